@@ -1,0 +1,84 @@
+"""Type stubs of the compiled module ``dualarm._core`` (kept in step with crates/py-bindings)."""
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+class CylinderParams:
+    """Parameters of a valve-controlled cylinder; every field settable by keyword (SI units)."""
+
+    bore: float
+    rod_diameter: float
+    stroke: float
+    dead_volume_a: float
+    dead_volume_b: float
+    supply_pressure: float
+    return_pressure: float
+    bulk_modulus: float
+    cavitation_pressure: float
+    bulk_modulus_floor: float
+    leakage: float
+    relief_pressure: float
+    relief_conductance: float
+    relief_blend: float
+    c_p1: float
+    c_n1: float
+    c_p2: float
+    c_n2: float
+    null_leakage_p1: float
+    null_leakage_n1: float
+    null_leakage_p2: float
+    null_leakage_n2: float
+    spool_natural_frequency_hz: float
+    spool_damping: float
+    slew_rate: float
+    limiter_time_constant: float
+    transition_pressure: float
+    coulomb_pos: float
+    coulomb_neg: float
+    friction_offset: float
+    viscous_pos: float
+    viscous_neg: float
+    static_pos: float
+    static_neg: float
+    bristle_saturation: float
+    switching: float
+    viscous_gain: float
+    static_gain: float
+    speed_filter_rate: float
+    end_stop_stiffness: float
+    end_stop_damping: float
+    end_stop_damping_ramp: float
+
+    def __init__(self, **kwargs: float) -> None: ...
+    @staticmethod
+    def fields() -> list[str]: ...
+    def to_dict(self) -> dict[str, float]: ...
+    @property
+    def area_a(self) -> float: ...
+    @property
+    def area_b(self) -> float: ...
+
+def nu(dp: float, transition_pressure: float = 50000.0) -> float: ...
+def flow_coefficient(nominal_flow: float, nominal_pressure_drop: float) -> float: ...
+def cylinder_derivative(
+    params: CylinderParams,
+    state: list[float] | tuple[float, ...] | npt.NDArray[np.float64],
+    x: float,
+    xdot: float,
+    command: float,
+) -> dict[str, object]: ...
+def simulate_cylinder(
+    params: CylinderParams,
+    command: npt.NDArray[np.float64],
+    load_force: npt.NDArray[np.float64],
+    dt: float,
+    load_mass: float,
+    gravity: bool,
+    substeps: int,
+    x0: float | None = None,
+    pa0: float | None = None,
+    pb0: float | None = None,
+    low_side_fraction: float = 0.25,
+) -> dict[str, npt.NDArray[np.float64]]: ...

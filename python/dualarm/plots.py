@@ -1,0 +1,37 @@
+"""Figures with matplotlib (an optional dependency: ``pip install dualarm[plot]``)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from dualarm.hydraulics import CylinderRun
+
+
+def plot_cylinder_run(run: CylinderRun, command: np.ndarray, path: Path) -> None:
+    """Command and spool, stroke, rate and chamber pressures of a cylinder run, saved to ``path``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(4, 1, sharex=True, figsize=(7, 8), constrained_layout=True)
+    ax[0].step(run.t[:-1], command, where="post", label="command")
+    ax[0].plot(run.t, run.spool, label="spool")
+    ax[0].set_ylabel("valve [-]")
+    ax[1].plot(run.t, 1e3 * run.x)
+    ax[1].set_ylabel("stroke [mm]")
+    ax[2].plot(run.t, 1e3 * run.v)
+    ax[2].set_ylabel("rate [mm/s]")
+    ax[3].plot(run.t, run.pa / 1e5, label="$p_a$ (piston side)")
+    ax[3].plot(run.t, run.pb / 1e5, label="$p_b$ (rod side)")
+    ax[3].set_ylabel("pressure [bar]")
+    ax[3].set_xlabel("time [s]")
+    for a in (ax[0], ax[3]):
+        a.legend(loc="best")
+    for a in ax:
+        a.grid(True, alpha=0.3)
+    fig.suptitle("Crane lift cylinder (80/45 mm, 100 L/min valve) lifting 500 kg")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
