@@ -2,6 +2,7 @@
 #![allow(missing_docs)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use dualarm_hydraulics::loaded_cylinder::{LoadedCylinder, STANDARD_GRAVITY};
 use dualarm_hydraulics::valve::SpoolState;
 use dualarm_hydraulics::{ActuatorState, CylinderParams, RotaryParams};
 use std::hint::black_box;
@@ -45,5 +46,18 @@ fn actuator_derivative(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, actuator_derivative);
+/// One 1 ms control period of the standalone cylinder at its default 20 RK4 substeps.
+fn loaded_cylinder_period(c: &mut Criterion) {
+    let sys = LoadedCylinder {
+        actuator: CylinderParams::default().actuator(),
+        mass: 500.0,
+        gravity: STANDARD_GRAVITY,
+    };
+    let start = sys.rest(0.3, 0.0, 47.5e5);
+    c.bench_function("loaded cylinder 1 ms period (20 substeps)", |b| {
+        b.iter(|| sys.simulate(black_box(&start), &[0.4], &[0.0], 1e-3, 20))
+    });
+}
+
+criterion_group!(benches, actuator_derivative, loaded_cylinder_period);
 criterion_main!(benches);

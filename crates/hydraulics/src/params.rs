@@ -397,14 +397,27 @@ macro_rules! geometry_and_circuit {
                 self.geometry.get(name).or_else(|| self.circuit.get(name))
             }
 
-            /// Sets the field called `name` and validates the whole set; on error nothing changes.
-            pub fn set(&mut self, name: &str, value: f64) -> Result<(), ParamError> {
+            /// A copy with the named fields changed, validated as a whole (so that fields that
+            /// constrain each other can change together); on error, the error names the field.
+            pub fn with<'a>(
+                &self,
+                fields: impl IntoIterator<Item = (&'a str, f64)>,
+            ) -> Result<Self, ParamError> {
                 let mut next = *self;
-                if !(next.geometry.set_field(name, value) || next.circuit.set_field(name, value)) {
-                    return Err(ParamError::new(name, "unknown parameter"));
+                for (name, value) in fields {
+                    if !(next.geometry.set_field(name, value)
+                        || next.circuit.set_field(name, value))
+                    {
+                        return Err(ParamError::new(name, "unknown parameter"));
+                    }
                 }
                 next.validate()?;
-                *self = next;
+                Ok(next)
+            }
+
+            /// Sets the field called `name` and validates the whole set; on error nothing changes.
+            pub fn set(&mut self, name: &str, value: f64) -> Result<(), ParamError> {
+                *self = self.with([(name, value)])?;
                 Ok(())
             }
         }

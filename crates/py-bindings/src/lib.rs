@@ -25,16 +25,17 @@ impl PyCylinderParams {
     #[new]
     #[pyo3(signature = (**kwargs))]
     fn new(kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
-        let mut inner = CylinderParams::default();
-        if let Some(kwargs) = kwargs {
-            for (k, v) in kwargs.iter() {
-                let name: String = k.extract()?;
-                let value: f64 = v
-                    .extract()
-                    .map_err(|_| PyValueError::new_err(format!("{name}: must be a number")))?;
-                inner.set(&name, value).map_err(value_error)?;
-            }
+        let mut fields = Vec::new();
+        for (k, v) in kwargs.iter().flat_map(|d| d.iter()) {
+            let name: String = k.extract()?;
+            let value: f64 = v
+                .extract()
+                .map_err(|_| PyValueError::new_err(format!("{name}: must be a number")))?;
+            fields.push((name, value));
         }
+        let inner = CylinderParams::default()
+            .with(fields.iter().map(|(n, v)| (n.as_str(), *v)))
+            .map_err(value_error)?;
         Ok(Self { inner })
     }
 

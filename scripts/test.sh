@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Every test of the project, as CI runs it: Rust format, lints and tests, then the wheel and pytest.
+# Creates (or reuses) a virtual environment in $VENV (default .venv) and installs into it only.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+VENV=${VENV:-.venv}
+
+step() { printf '\n==> %s\n' "$*"; }
+
+step "python environment ($VENV)"
+[ -x "$VENV/bin/python" ] || python3 -m venv "$VENV"
+"$VENV/bin/python" -m pip install --quiet --upgrade pip
+"$VENV/bin/python" -m pip install --quiet "maturin>=1.9,<2" numpy pytest hypothesis matplotlib ruff
+
+step "cargo fmt --check"
+cargo fmt --all --check
+
+step "cargo clippy (warnings denied)"
+cargo clippy --workspace --all-targets --locked -- -D warnings
+
+step "cargo test"
+cargo test --locked
+
+step "build and install the wheel"
+rm -rf target/wheels
+"$VENV/bin/maturin" build --release --locked --out target/wheels
+"$VENV/bin/python" -m pip install --quiet --force-reinstall --no-deps target/wheels/dualarm-*.whl
+
+step "ruff"
+"$VENV/bin/ruff" check python tests
+"$VENV/bin/ruff" format --check python tests
+
+step "pytest"
+# Run from outside the source tree so that the installed wheel, not python/, is imported.
+cd tests
+"../$VENV/bin/python" -m pytest -q -p no:cacheprovider .
