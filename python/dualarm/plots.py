@@ -10,7 +10,7 @@ from dualarm.hydraulics import CylinderRun
 
 
 def plot_cylinder_run(run: CylinderRun, command: np.ndarray, path: Path) -> None:
-    """Command and spool, stroke, rate and chamber pressures of a cylinder run, saved to ``path``."""
+    """Plot command and spool, stroke, rate and chamber pressures of a run to ``path``."""
     import matplotlib
 
     matplotlib.use("Agg")
