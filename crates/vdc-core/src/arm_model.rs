@@ -1,0 +1,258 @@
+//! `ArmModel`: the constant description of one 7-DoF hydraulic arm, and the algorithms on it.
+//!
+//! The model is immutable; the algorithms are functions of (model, q, q̇, q̈). Seven revolute joints
+//! about their frames' z axes; three of them (the closed chains CC1–CC3) are driven by cylinders whose
+//! barrel and rod are rigid bodies of their own, included exactly through the triangle geometry.
+//! Bodies 0–6 are the links; bodies 7–12 are the barrel and rod of each cylinder in turn.
+
+use crate::body_tree::{
+    Axis, Coordinate, DOF, Jacobian, JointMatrix, JointVector, TreeBody, TreeMotion, forward_pass,
+    generalized_force, mass_matrix,
+};
+use crate::rigid_body::RigidBody;
+use crate::spatial::Pose;
+use crate::triangle::{Triangle, TriangleState};
+use nalgebra::{Rotation3, Vector3};
+
+/// Number of cylinder-driven joints.
+pub const CYLINDERS: usize = 3;
+/// Number of rigid bodies: seven links, a barrel and a rod per cylinder.
+pub const BODIES: usize = DOF + 2 * CYLINDERS;
+
+/// One link and the joint that moves it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Link {
+    /// Pose of the joint frame (before its rotation) in the previous link's frame, or in the
+    /// arm's base frame for the first joint.
+    pub placement: Pose,
+    /// Inertial parameters in the link frame.
+    pub body: RigidBody,
+    /// Lower joint limit (rad).
+    pub lower: f64,
+    /// Upper joint limit (rad).
+    pub upper: f64,
+}
+
+/// A cylinder that drives one joint through a triangle closed chain.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Cylinder {
+    /// Index (0-based) of the joint it drives.
+    pub joint: usize,
+    /// Its pins.
+    pub triangle: Triangle,
+    /// Pin-to-pin length at zero stroke (m).
+    pub length_at_zero_stroke: f64,
+    /// Barrel body, in the barrel frame: origin at the barrel pin, x towards the rod pin, z along the
+    /// joint axis.
+    pub barrel: RigidBody,
+    /// Rod body, in the rod frame: origin at the rod pin, axes as the barrel frame's.
+    pub rod: RigidBody,
+}
+
+/// An invalid arm description.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModelError(pub String);
+
+impl std::fmt::Display for ModelError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for ModelError {}
+
+/// The constant description of one arm.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ArmModel {
+    /// Pose of the arm's base frame in the world.
+    pub base: Pose,
+    /// The seven links.
+    pub links: [Link; DOF],
+    /// Pose of the flange frame in the last link's frame.
+    pub flange: Pose,
+    /// The cylinder-driven joints.
+    pub cylinders: [Cylinder; CYLINDERS],
+    /// Gravitational acceleration in world axes (m/s²).
+    pub gravity: Vector3<f64>,
+    bodies: [TreeBody; BODIES],
+}
+
+/// The motion of every body, and the cylinders' triangle states, at one (q, q̇, q̈).
+#[derive(Clone, Debug)]
+pub struct ArmMotion {
+    /// Poses (in the base frame), twists, accelerations and Jacobians of all bodies.
+    pub tree: TreeMotion<BODIES>,
+    /// Length and barrel angle of each cylinder.
+    pub triangles: [TriangleState; CYLINDERS],
+}
+
+impl ArmModel {
+    /// Builds the body tree; checks that the cylinders drive distinct joints in their joint planes.
+    pub fn new(
+        base: Pose,
+        links: [Link; DOF],
+        flange: Pose,
+        cylinders: [Cylinder; CYLINDERS],
+        gravity: Vector3<f64>,
+    ) -> Result<Self, ModelError> {
+        for (i, c) in cylinders.iter().enumerate() {
+            if c.joint >= DOF || cylinders[..i].iter().any(|o| o.joint == c.joint) {
+                return Err(ModelError(format!(
+                    "cylinder {i}: joint {} is not a distinct joint index below {DOF}",
+                    c.joint
+                )));
+            }
+            if (c.triangle.barrel_pin.z - c.triangle.rod_pin.z).abs() > 1e-12 {
+                return Err(ModelError(format!(
+                    "cylinder {i}: barrel and rod pins must lie in one plane normal to the joint axis"
+                )));
+            }
+        }
+        let parent = |j: usize| if j == 0 { None } else { Some(j - 1) };
+        let mut bodies = [TreeBody {
+            parent: None,
+            placement: Pose::identity(),
+            axis: Axis::RevoluteZ,
+            joint: 0,
+            inertia: RigidBody::massless(),
+        }; BODIES];
+        for (j, link) in links.iter().enumerate() {
+            bodies[j] = TreeBody {
+                parent: parent(j),
+                placement: link.placement,
+                axis: Axis::RevoluteZ,
+                joint: j,
+                inertia: link.body,
+            };
+        }
+        for (i, c) in cylinders.iter().enumerate() {
+            let pin = Pose::new(Rotation3::identity(), c.triangle.barrel_pin);
+            bodies[DOF + 2 * i] = TreeBody {
+                parent: parent(c.joint),
+                placement: links[c.joint].placement.compose(&pin),
+                axis: Axis::RevoluteZ,
+                joint: c.joint,
+                inertia: c.barrel,
+            };
+            bodies[DOF + 2 * i + 1] = TreeBody {
+                parent: Some(DOF + 2 * i),
+                placement: Pose::identity(),
+                axis: Axis::PrismaticX,
+                joint: c.joint,
+                inertia: c.rod,
+            };
+        }
+        Ok(Self {
+            base,
+            links,
+            flange,
+            cylinders,
+            gravity,
+            bodies,
+        })
+    }
+
+    /// The rigid bodies in tree order (links, then barrel and rod of each cylinder).
+    pub fn bodies(&self) -> &[TreeBody; BODIES] {
+        &self.bodies
+    }
+
+    /// Joint coordinates of every body at `q`.
+    fn coordinates(&self, q: &JointVector) -> ([Coordinate; BODIES], [TriangleState; CYLINDERS]) {
+        let mut coords = [Coordinate::default(); BODIES];
+        for j in 0..DOF {
+            coords[j] = Coordinate {
+                value: q[j],
+                d1: 1.0,
+                d2: 0.0,
+            };
+        }
+        let mut triangles = [TriangleState::default(); CYLINDERS];
+        for (i, c) in self.cylinders.iter().enumerate() {
+            triangles[i] = c.triangle.at(q[c.joint]);
+            coords[DOF + 2 * i] = triangles[i].angle;
+            coords[DOF + 2 * i + 1] = triangles[i].length;
+        }
+        (coords, triangles)
+    }
+
+    /// Poses, twists, accelerations and Jacobians of every body.
+    pub fn motion(&self, q: &JointVector, qd: &JointVector, qdd: &JointVector) -> ArmMotion {
+        let (coords, triangles) = self.coordinates(q);
+        ArmMotion {
+            tree: forward_pass(&self.bodies, &coords, qd, qdd),
+            triangles,
+        }
+    }
+
+    fn body_count(cylinders: bool) -> usize {
+        if cylinders { BODIES } else { DOF }
+    }
+
+    /// Gravity's negative ("g up", as VDC writes it) in base axes.
+    fn g_up_base(&self) -> Vector3<f64> {
+        -(self.base.rotation.inverse() * self.gravity)
+    }
+
+    /// Pose of the flange in the world.
+    pub fn flange_pose(&self, q: &JointVector) -> Pose {
+        let m = self.motion(q, &JointVector::zeros(), &JointVector::zeros());
+        self.base
+            .compose(&m.tree.pose[DOF - 1])
+            .compose(&self.flange)
+    }
+
+    /// World pose of every body frame at `q`.
+    pub fn body_poses(&self, q: &JointVector) -> [Pose; BODIES] {
+        let m = self.motion(q, &JointVector::zeros(), &JointVector::zeros());
+        m.tree.pose.map(|p| self.base.compose(&p))
+    }
+
+    /// Flange Jacobian in flange axes: rows [v; ω] of the flange origin.
+    pub fn jacobian_flange(&self, q: &JointVector) -> Jacobian {
+        let m = self.motion(q, &JointVector::zeros(), &JointVector::zeros());
+        self.flange.u().transpose() * m.tree.jacobian[DOF - 1]
+    }
+
+    /// Flange Jacobian in world axes: rows [v; ω] of the flange origin.
+    pub fn jacobian_world(&self, q: &JointVector) -> Jacobian {
+        let r = *self.flange_pose(q).rotation.matrix();
+        let mut rot = nalgebra::Matrix6::zeros();
+        rot.fixed_view_mut::<3, 3>(0, 0).copy_from(&r);
+        rot.fixed_view_mut::<3, 3>(3, 3).copy_from(&r);
+        rot * self.jacobian_flange(q)
+    }
+
+    /// Joint-space mass matrix, with or without the cylinder bodies.
+    pub fn mass_matrix(&self, q: &JointVector, cylinders: bool) -> JointMatrix {
+        let m = self.motion(q, &JointVector::zeros(), &JointVector::zeros());
+        mass_matrix(&self.bodies, &m.tree, Self::body_count(cylinders))
+    }
+
+    /// Joint torques `M(q) q̈ + h(q, q̇)` (gravity included) for a free arm.
+    pub fn inverse_dynamics(
+        &self,
+        q: &JointVector,
+        qd: &JointVector,
+        qdd: &JointVector,
+        cylinders: bool,
+    ) -> JointVector {
+        let m = self.motion(q, qd, qdd);
+        generalized_force(
+            &self.bodies,
+            &m.tree,
+            &self.g_up_base(),
+            Self::body_count(cylinders),
+        )
+    }
+
+    /// Gravity torques `G(q)`.
+    pub fn gravity_torques(&self, q: &JointVector, cylinders: bool) -> JointVector {
+        self.inverse_dynamics(q, &JointVector::zeros(), &JointVector::zeros(), cylinders)
+    }
+
+    /// Pin-to-pin length, dl/dq (the lever arm) and d²l/dq² of each cylinder at `q`.
+    pub fn cylinder_lengths(&self, q: &JointVector) -> [Coordinate; CYLINDERS] {
+        self.cylinders.map(|c| c.triangle.at(q[c.joint]).length)
+    }
+}

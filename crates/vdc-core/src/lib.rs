@@ -1,0 +1,17 @@
+//! The modelling core of virtual decomposition control (VDC): spatial algebra, rigid bodies and
+//! the arm model that both the simulated plant and the controllers build on.
+//!
+//! Twists are [v; ω] and wrenches [f; m], each at its frame's origin and in its frame's axes
+//! (`vdc-notes.md` §1.1). This crate never depends on the plant.
+#![deny(missing_docs)]
+
+pub mod arm_model;
+pub mod body_tree;
+pub mod rigid_body;
+pub mod spatial;
+pub mod triangle;
+
+pub use arm_model::{ArmModel, Cylinder, Link, ModelError};
+pub use body_tree::{DOF, Jacobian, JointMatrix, JointVector};
+pub use rigid_body::RigidBody;
+pub use spatial::{Pose, Twist, Wrench};

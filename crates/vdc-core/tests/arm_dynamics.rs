@@ -1,0 +1,264 @@
+//! Kinematics and dynamics of `ArmModel` on random arms: Jacobians against finite differences,
+//! inverse dynamics against the mass matrix, energy, and the closed triangle of each cylinder.
+#![allow(missing_docs)]
+
+use dualarm_vdc_core::arm_model::{BODIES, CYLINDERS};
+use dualarm_vdc_core::spatial::Pose;
+use dualarm_vdc_core::triangle::Triangle;
+use dualarm_vdc_core::{ArmModel, Cylinder, DOF, JointVector, Link, RigidBody};
+use nalgebra::{Matrix3, Rotation3, Vector3};
+
+/// xorshift64*: deterministic random numbers without a dependency.
+struct Rng(u64);
+
+impl Rng {
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        let u = (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64;
+        lo + (hi - lo) * u
+    }
+    fn vector(&mut self, s: f64) -> Vector3<f64> {
+        Vector3::new(
+            self.uniform(-s, s),
+            self.uniform(-s, s),
+            self.uniform(-s, s),
+        )
+    }
+    fn rotation(&mut self) -> Rotation3<f64> {
+        Rotation3::from_scaled_axis(self.vector(2.0))
+    }
+    fn body(&mut self) -> RigidBody {
+        let r = self.rotation();
+        let d = Matrix3::from_diagonal(&Vector3::new(
+            self.uniform(0.5, 3.0),
+            self.uniform(0.5, 3.0),
+            self.uniform(0.5, 3.0),
+        ));
+        RigidBody {
+            mass: self.uniform(5.0, 60.0),
+            com: self.vector(0.4),
+            inertia: r * d * r.transpose(),
+        }
+    }
+    fn joints(&mut self, s: f64) -> JointVector {
+        JointVector::from_fn(|_, _| self.uniform(-s, s))
+    }
+}
+
+fn random_arm(seed: u64) -> ArmModel {
+    let mut rng = Rng(seed);
+    let links = std::array::from_fn(|_| Link {
+        placement: Pose::new(rng.rotation(), rng.vector(0.6)),
+        body: rng.body(),
+        lower: -3.0,
+        upper: 3.0,
+    });
+    let cylinders: [Cylinder; CYLINDERS] = std::array::from_fn(|i| {
+        let z = rng.uniform(-0.1, 0.1);
+        Cylinder {
+            joint: 1 + 2 * i,
+            triangle: Triangle {
+                barrel_pin: Vector3::new(rng.uniform(0.5, 0.9), rng.uniform(-0.2, 0.2), z),
+                rod_pin: Vector3::new(rng.uniform(-0.1, 0.1), rng.uniform(0.2, 0.4), z),
+            },
+            length_at_zero_stroke: 0.5,
+            barrel: rng.body(),
+            rod: rng.body(),
+        }
+    });
+    let base = Pose::new(rng.rotation(), rng.vector(1.0));
+    let flange = Pose::new(rng.rotation(), rng.vector(0.3));
+    ArmModel::new(
+        base,
+        links,
+        flange,
+        cylinders,
+        Vector3::new(0.0, 0.0, -9.81),
+    )
+    .unwrap()
+}
+
+/// Rotation vector of R_b R_aᵀ (world axes) for small rotations, from the skew part: exact to
+/// third order, where an arccos of the trace would lose half the digits.
+fn rotation_difference(a: &Rotation3<f64>, b: &Rotation3<f64>) -> Vector3<f64> {
+    let d = (b * a.inverse()).into_inner();
+    0.5 * Vector3::new(
+        d[(2, 1)] - d[(1, 2)],
+        d[(0, 2)] - d[(2, 0)],
+        d[(1, 0)] - d[(0, 1)],
+    )
+}
+
+#[test]
+fn world_jacobian_matches_finite_differences_of_the_flange_pose() {
+    for seed in 1..6 {
+        let arm = random_arm(seed);
+        let q = Rng(seed + 100).joints(1.5);
+        let j = arm.jacobian_world(&q);
+        let h = 1e-6;
+        for k in 0..DOF {
+            let mut dq = JointVector::zeros();
+            dq[k] = h;
+            let (p, m) = (arm.flange_pose(&(q + dq)), arm.flange_pose(&(q - dq)));
+            let v = (p.translation - m.translation) / (2.0 * h);
+            let w = rotation_difference(&m.rotation, &p.rotation) / (2.0 * h);
+            for r in 0..3 {
+                assert!(
+                    (j[(r, k)] - v[r]).abs() < 1e-7,
+                    "seed {seed} v row {r} col {k}"
+                );
+                assert!(
+                    (j[(r + 3, k)] - w[r]).abs() < 1e-7,
+                    "seed {seed} ω row {r} col {k}: {} vs {}",
+                    j[(r + 3, k)],
+                    w[r]
+                );
+            }
+        }
+        // The flange-axes Jacobian is the world one with both halves rotated back.
+        let r = *arm.flange_pose(&q).rotation.matrix();
+        let jf = arm.jacobian_flange(&q);
+        for k in 0..DOF {
+            let vf = r * Vector3::new(jf[(0, k)], jf[(1, k)], jf[(2, k)]);
+            let wf = r * Vector3::new(jf[(3, k)], jf[(4, k)], jf[(5, k)]);
+            assert!((vf - Vector3::new(j[(0, k)], j[(1, k)], j[(2, k)])).norm() < 1e-12);
+            assert!((wf - Vector3::new(j[(3, k)], j[(4, k)], j[(5, k)])).norm() < 1e-12);
+        }
+    }
+}
+
+#[test]
+fn inverse_dynamics_is_mass_matrix_times_acceleration_plus_bias() {
+    for seed in 1..6 {
+        let arm = random_arm(seed);
+        let mut rng = Rng(seed + 7);
+        let (q, qd, qdd) = (rng.joints(1.5), rng.joints(1.0), rng.joints(2.0));
+        for cylinders in [true, false] {
+            let m = arm.mass_matrix(&q, cylinders);
+            assert!((m - m.transpose()).norm() < 1e-9 * m.norm());
+            assert!(m.cholesky().is_some(), "M must be positive definite");
+            let lhs = arm.inverse_dynamics(&q, &qd, &qdd, cylinders)
+                - arm.inverse_dynamics(&q, &qd, &JointVector::zeros(), cylinders);
+            let rhs = m * qdd;
+            assert!((lhs - rhs).norm() < 1e-9 * rhs.norm(), "seed {seed}");
+        }
+        // The cylinder bodies add mass.
+        let extra = arm.mass_matrix(&q, true) - arm.mass_matrix(&q, false);
+        assert!(extra.norm() > 1.0);
+    }
+}
+
+/// Power balance along a trajectory: d/dt(½ q̇ᵀ M q̇) = q̇ᵀ (τ − G). This checks the velocity-product
+/// terms of the bias h(q, q̇), which the previous test cancels out.
+#[test]
+fn kinetic_energy_rate_equals_the_power_of_the_non_gravity_torques() {
+    for seed in 1..6 {
+        let arm = random_arm(seed);
+        let mut rng = Rng(seed + 11);
+        let (q0, qd0, qdd) = (rng.joints(1.5), rng.joints(1.0), rng.joints(2.0));
+        let state = |t: f64| (q0 + qd0 * t + qdd * (0.5 * t * t), qd0 + qdd * t);
+        let energy = |t: f64| {
+            let (q, qd) = state(t);
+            0.5 * qd.dot(&(arm.mass_matrix(&q, true) * qd))
+        };
+        let h = 1e-5;
+        let de = (energy(h) - energy(-h)) / (2.0 * h);
+        let (q, qd) = state(0.0);
+        let power =
+            qd.dot(&(arm.inverse_dynamics(&q, &qd, &qdd, true) - arm.gravity_torques(&q, true)));
+        assert!(
+            (de - power).abs() < 1e-6 * power.abs().max(1.0),
+            "seed {seed}: {de} vs {power}"
+        );
+    }
+}
+
+#[test]
+fn each_rod_frame_sits_on_its_rod_pin_and_the_triangle_rates_match_finite_differences() {
+    for seed in 1..6 {
+        let arm = random_arm(seed);
+        let q = Rng(seed + 3).joints(1.5);
+        let poses = arm.body_poses(&q);
+        for (i, c) in arm.cylinders.iter().enumerate() {
+            let rod = poses[DOF + 2 * i + 1];
+            let pin_on_link = poses[c.joint].transform_point(&c.triangle.rod_pin);
+            assert!(
+                (rod.translation - pin_on_link).norm() < 1e-12,
+                "loop {i} does not close"
+            );
+            let h = 1e-5;
+            let at = |x: f64| c.triangle.at(x);
+            let (p, m, s) = (at(q[c.joint] + h), at(q[c.joint] - h), at(q[c.joint]));
+            for (name, f, fp, fm) in [
+                ("length", s.length, p.length, m.length),
+                ("angle", s.angle, p.angle, m.angle),
+            ] {
+                assert!(
+                    ((fp.value - fm.value) / (2.0 * h) - f.d1).abs() < 1e-8,
+                    "{name}'"
+                );
+                assert!(
+                    ((fp.d1 - fm.d1) / (2.0 * h) - f.d2).abs() < 1e-7,
+                    "{name}''"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn cylinder_body_energy_from_finite_differences_of_its_pose() {
+    let arm = random_arm(42);
+    let mut rng = Rng(9);
+    let (q, qd) = (rng.joints(1.5), rng.joints(1.0));
+    let h = 1e-6;
+    let (plus, minus) = (arm.body_poses(&(q + qd * h)), arm.body_poses(&(q - qd * h)));
+    let motion = arm.motion(&q, &qd, &JointVector::zeros());
+    let poses = arm.body_poses(&q);
+    for b in 0..BODIES {
+        let r = poses[b].rotation;
+        let v_world = (plus[b].translation - minus[b].translation) / (2.0 * h);
+        let w_world = rotation_difference(&minus[b].rotation, &plus[b].rotation) / (2.0 * h);
+        let (v, w) = (r.inverse() * v_world, r.inverse() * w_world);
+        let twist = nalgebra::Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z);
+        let body = &arm.bodies()[b].inertia;
+        let fd = body.kinetic_energy(&twist);
+        let exact = body.kinetic_energy(&motion.tree.twist[b]);
+        assert!(
+            (fd - exact).abs() < 1e-6 * exact.max(1e-3),
+            "body {b}: {fd} vs {exact}"
+        );
+    }
+}
+
+/// G(q) is the gradient of the potential energy Σ_b m_b g_up · p_b (centres of mass in the world).
+#[test]
+fn gravity_torques_are_the_gradient_of_the_potential_energy() {
+    for seed in 1..6 {
+        let arm = random_arm(seed);
+        let q = Rng(seed + 5).joints(1.5);
+        let potential = |q: &JointVector| -> f64 {
+            let poses = arm.body_poses(q);
+            (0..BODIES)
+                .map(|b| {
+                    let body = &arm.bodies()[b].inertia;
+                    -body.mass * arm.gravity.dot(&poses[b].transform_point(&body.com))
+                })
+                .sum()
+        };
+        let g = arm.gravity_torques(&q, true);
+        let h = 1e-6;
+        for k in 0..DOF {
+            let mut dq = JointVector::zeros();
+            dq[k] = h;
+            let fd = (potential(&(q + dq)) - potential(&(q - dq))) / (2.0 * h);
+            assert!(
+                (fd - g[k]).abs() < 1e-5 * g.norm(),
+                "seed {seed} joint {k}: {fd} vs {}",
+                g[k]
+            );
+        }
+    }
+}
