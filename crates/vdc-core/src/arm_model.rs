@@ -256,3 +256,64 @@ impl ArmModel {
         self.cylinders.map(|c| c.triangle.at(q[c.joint]).length)
     }
 }
+
+/// The reflection S = diag(−1, 1, 1) in the plane x = 0.
+fn reflect() -> nalgebra::Matrix3<f64> {
+    nalgebra::Matrix3::from_diagonal(&Vector3::new(-1.0, 1.0, 1.0))
+}
+
+/// The mirror image S T S of a pose: positions p' = S p, rotations R' = S R S.
+fn mirror_pose(p: &Pose) -> Pose {
+    let s = reflect();
+    Pose::new(
+        Rotation3::from_matrix_unchecked(s * p.rotation.matrix() * s),
+        s * p.translation,
+    )
+}
+
+/// A body's inertial parameters after the change of frame `d` (a signed axis permutation).
+fn remap_body(b: &RigidBody, d: &nalgebra::Matrix3<f64>) -> RigidBody {
+    RigidBody {
+        mass: b.mass,
+        com: d * b.com,
+        inertia: d * b.inertia * d,
+    }
+}
+
+impl ArmModel {
+    /// The mirror image of this arm in the world plane x = 0.
+    ///
+    /// Every frame T becomes S T S (S = diag(−1, 1, 1)), so each stays right-handed; because a
+    /// reflection reverses the sense of every rotation, each joint angle changes sign:
+    /// `mirrored.flange_pose(−q) = S · flange_pose(q) · S`, with the limits negated and swapped.
+    /// A cylinder's barrel frame is defined by its pins (x towards the rod pin), which turns the
+    /// mirrored frame by π about z: its bodies are re-expressed with D = diag(1, −1, 1).
+    pub fn mirrored(&self) -> ArmModel {
+        let s = reflect();
+        let d = nalgebra::Matrix3::from_diagonal(&Vector3::new(1.0, -1.0, 1.0));
+        let links = self.links.map(|l| Link {
+            placement: mirror_pose(&l.placement),
+            body: remap_body(&l.body, &s),
+            lower: -l.upper,
+            upper: -l.lower,
+        });
+        let cylinders = self.cylinders.map(|c| Cylinder {
+            joint: c.joint,
+            triangle: Triangle {
+                barrel_pin: s * c.triangle.barrel_pin,
+                rod_pin: s * c.triangle.rod_pin,
+            },
+            length_at_zero_stroke: c.length_at_zero_stroke,
+            barrel: remap_body(&c.barrel, &d),
+            rod: remap_body(&c.rod, &d),
+        });
+        ArmModel::new(
+            mirror_pose(&self.base),
+            links,
+            mirror_pose(&self.flange),
+            cylinders,
+            s * self.gravity,
+        )
+        .expect("the mirror image of a valid arm is valid")
+    }
+}

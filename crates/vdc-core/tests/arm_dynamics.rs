@@ -262,3 +262,39 @@ fn gravity_torques_are_the_gradient_of_the_potential_energy() {
         }
     }
 }
+
+/// The mirrored arm: every frame right-handed, FK_right(−q) = S FK_left(q) S for every body, and
+/// the same dynamics (the mirror image of a motion needs the mirrored torques, −τ).
+#[test]
+fn mirrored_arm_is_the_mirror_image_frame_by_frame() {
+    let left = random_arm(77);
+    let right = left.mirrored();
+    let s = Matrix3::from_diagonal(&Vector3::new(-1.0, 1.0, 1.0));
+    let mut rng = Rng(5);
+    for _ in 0..5 {
+        let (q, qd, qdd) = (rng.joints(1.5), rng.joints(1.0), rng.joints(2.0));
+        let (pl, pr) = (left.body_poses(&q), right.body_poses(&(-q)));
+        for b in 0..BODIES {
+            assert!((pr[b].rotation.matrix().determinant() - 1.0).abs() < 1e-12);
+            assert!(
+                (pr[b].translation - s * pl[b].translation).norm() < 1e-12,
+                "body {b}"
+            );
+            let expect = s * pl[b].rotation.matrix() * s;
+            let got = if b < DOF {
+                *pr[b].rotation.matrix()
+            } else {
+                // Cylinder frames are turned by π about z (see ArmModel::mirrored).
+                pr[b].rotation.matrix() * Matrix3::from_diagonal(&Vector3::new(-1.0, -1.0, 1.0))
+            };
+            assert!((got - expect).norm() < 1e-12, "body {b}");
+        }
+        let fl = left.flange_pose(&q).to_homogeneous();
+        let fr = right.flange_pose(&(-q)).to_homogeneous();
+        let s4 = nalgebra::Matrix4::from_diagonal(&nalgebra::Vector4::new(-1.0, 1.0, 1.0, 1.0));
+        assert!((fr - s4 * fl * s4).norm() < 1e-12);
+        let tl = left.inverse_dynamics(&q, &qd, &qdd, true);
+        let tr = right.inverse_dynamics(&(-q), &(-qd), &(-qdd), true);
+        assert!((tr + tl).norm() < 1e-9 * tl.norm());
+    }
+}
