@@ -262,15 +262,6 @@ fn reflect() -> nalgebra::Matrix3<f64> {
     nalgebra::Matrix3::from_diagonal(&Vector3::new(-1.0, 1.0, 1.0))
 }
 
-/// The mirror image S T S of a pose: positions p' = S p, rotations R' = S R S.
-fn mirror_pose(p: &Pose) -> Pose {
-    let s = reflect();
-    Pose::new(
-        Rotation3::from_matrix_unchecked(s * p.rotation.matrix() * s),
-        s * p.translation,
-    )
-}
-
 /// A body's inertial parameters after the change of frame `d` (a signed axis permutation).
 fn remap_body(b: &RigidBody, d: &nalgebra::Matrix3<f64>) -> RigidBody {
     RigidBody {
@@ -292,7 +283,7 @@ impl ArmModel {
         let s = reflect();
         let d = nalgebra::Matrix3::from_diagonal(&Vector3::new(1.0, -1.0, 1.0));
         let links = self.links.map(|l| Link {
-            placement: mirror_pose(&l.placement),
+            placement: l.placement.mirrored(),
             body: remap_body(&l.body, &s),
             lower: -l.upper,
             upper: -l.lower,
@@ -308,9 +299,9 @@ impl ArmModel {
             rod: remap_body(&c.rod, &d),
         });
         ArmModel::new(
-            mirror_pose(&self.base),
+            self.base.mirrored(),
             links,
-            mirror_pose(&self.flange),
+            self.flange.mirrored(),
             cylinders,
             s * self.gravity,
         )

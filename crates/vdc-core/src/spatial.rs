@@ -78,6 +78,16 @@ impl Pose {
         m
     }
 
+    /// The mirror image S T S in the plane x = 0 (S = diag(−1, 1, 1)): p' = S p, R' = S R S, so
+    /// the mirrored frame stays right-handed.
+    pub fn mirrored(&self) -> Pose {
+        let s = Matrix3::from_diagonal(&Vector3::new(-1.0, 1.0, 1.0));
+        Pose::new(
+            Rotation3::from_matrix_unchecked(s * self.rotation.matrix() * s),
+            s * self.translation,
+        )
+    }
+
     /// ^A U_B of this pose (§1.2).
     pub fn u(&self) -> Matrix6<f64> {
         u_matrix(self.rotation.matrix(), &self.translation)

@@ -1,0 +1,14 @@
+//! Scenarios of the dual-arm experiment: parsing and validation of scenario files (TOML) into the
+//! models they describe. Every error names the dotted key of the entry at fault.
+#![deny(missing_docs)]
+
+pub mod arm_setup;
+pub mod convert;
+mod error;
+pub mod object;
+pub mod scenario;
+
+pub use arm_setup::{ArmSetup, Drive, JointActuator};
+pub use error::ScenarioError;
+pub use object::ObjectModel;
+pub use scenario::Scenario;

@@ -1,0 +1,74 @@
+//! Loading scenarios: the built-in one, extension, and errors that name the key.
+#![allow(missing_docs)]
+
+use dualarm_sim::{Drive, Scenario, arm_setup::left_arm};
+
+#[test]
+fn the_paper_scenario_loads_and_describes_seven_joints_three_cylinders() {
+    let s = Scenario::load("paper").expect("paper loads");
+    assert_eq!(s.spec.object.mass, 402.726);
+    let arm = left_arm(&s.spec).unwrap();
+    let cylinders: Vec<usize> = arm
+        .actuators
+        .iter()
+        .enumerate()
+        .filter(|(_, a)| matches!(a.drive, Drive::Cylinder { .. }))
+        .map(|(j, _)| j + 1)
+        .collect();
+    assert_eq!(
+        cylinders,
+        vec![2, 4, 6],
+        "J2, J4 and J6 are cylinder-driven"
+    );
+    // The stroke follows from the pins and the limits: at the limits the cylinder is at its ends.
+    for c in &arm.model.cylinders {
+        let link = &arm.model.links[c.joint];
+        let (a, b) = (
+            c.triangle.at(link.lower).length.value,
+            c.triangle.at(link.upper).length.value,
+        );
+        let stroke = arm.actuators[c.joint].model.chambers.stroke;
+        assert!((a.min(b) - c.length_at_zero_stroke).abs() < 1e-12);
+        assert!(((a - b).abs() - stroke).abs() < 1e-12);
+    }
+}
+
+fn paper_with(edit: &str) -> Result<Scenario, dualarm_sim::ScenarioError> {
+    Scenario::from_toml(&format!("extends = \"paper\"\n{edit}"), None)
+}
+
+#[test]
+fn a_file_extends_paper_and_overrides_one_value() {
+    let s = paper_with("[object]\nmass = 250.0\n").unwrap();
+    assert_eq!(s.spec.object.mass, 250.0);
+    assert_eq!(
+        s.spec.object.size,
+        [0.8, 0.4, 0.16],
+        "the rest of the table is kept"
+    );
+    assert_eq!(s.spec.trajectory.radius, 0.25);
+}
+
+#[test]
+fn errors_name_the_dotted_key() {
+    for (edit, key) in [
+        ("[object]\nmass = -1.0\n", "object.mass"),
+        ("[object]\nmass = \"heavy\"\n", "object.mass"),
+        ("[object]\ncolour = 3\n", "object"),
+        ("[trajectory]\nradius = 0.0\n", "trajectory.radius"),
+        ("[world]\ngravity = [0.0, 0.0]\n", "world.gravity"),
+        (
+            "[object]\ninertia = [1.0, 1.0, 5.0, 0.0, 0.0, 0.0]\n",
+            "object.inertia",
+        ),
+    ] {
+        let e = paper_with(edit).expect_err(edit);
+        assert!(
+            e.key.starts_with(key),
+            "{edit:?}: error at {:?} ({e})",
+            e.key
+        );
+    }
+    let e = Scenario::load("no-such-scenario").unwrap_err();
+    assert!(e.message.contains("paper"), "{e}");
+}
