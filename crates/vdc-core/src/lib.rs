@@ -7,6 +7,8 @@
 
 pub mod arm_model;
 pub mod body_tree;
+pub mod ik;
+pub mod internal_force;
 pub mod rigid_body;
 pub mod spatial;
 pub mod triangle;

@@ -117,6 +117,23 @@ pub fn rotation_from_wxyz(q: [f64; 4]) -> Rotation3<f64> {
     uq.to_rotation_matrix()
 }
 
+/// Rotation vector (angle × axis) of a rotation, from its quaternion: 2 atan2(|v|, w) v/|v|.
+///
+/// Accurate at small angles, where an arccos of the trace loses half the digits.
+pub fn rotation_vector(rotation: &Rotation3<f64>) -> Vector3<f64> {
+    let q = UnitQuaternion::from_rotation_matrix(rotation);
+    let (w, v) = if q.w < 0.0 {
+        (-q.w, -q.imag())
+    } else {
+        (q.w, q.imag())
+    };
+    let s = v.norm();
+    if s < 1e-300 {
+        return Vector3::zeros();
+    }
+    v * (2.0 * s.atan2(w) / s)
+}
+
 /// Splits a six-vector into its linear and angular halves.
 pub fn split(v: &Vector6<f64>) -> (Vector3<f64>, Vector3<f64>) {
     (

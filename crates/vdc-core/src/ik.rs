@@ -1,0 +1,84 @@
+//! Inverse kinematics of the redundant 7-DoF arm for a flange pose.
+//!
+//! Newton iterations on the pose error e = [p_d − p; rotation vector of R_d Rᵀ] (world axes) with the
+//! damped pseudo-inverse J^# = Jᵀ (J Jᵀ + λ² I)⁻¹ of the world Jacobian, and a null-space step
+//! (I − J^# J) k (q_posture − q) that resolves the redundancy towards a posture.
+
+use crate::arm_model::ArmModel;
+use crate::body_tree::{Jacobian, JointVector};
+use crate::spatial::{Pose, rotation_vector};
+use nalgebra::{Matrix6, Vector6};
+
+/// Settings of the solver.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct IkSettings {
+    /// Damping λ of the pseudo-inverse (m); 0 for the exact one.
+    pub damping: f64,
+    /// Gain of the null-space pull towards the posture (per iteration).
+    pub posture_gain: f64,
+    /// Convergence threshold on |e| (m and rad).
+    pub tolerance: f64,
+    /// Iteration limit.
+    pub max_iterations: usize,
+}
+
+impl Default for IkSettings {
+    fn default() -> Self {
+        Self {
+            damping: 1e-6,
+            posture_gain: 0.2,
+            tolerance: 1e-12,
+            max_iterations: 200,
+        }
+    }
+}
+
+/// Pose error [p_d − p; rotation vector of R_d Rᵀ] of `actual` against `desired`, in world axes.
+pub fn pose_error(desired: &Pose, actual: &Pose) -> Vector6<f64> {
+    let dp = desired.translation - actual.translation;
+    let dr = rotation_vector(&(desired.rotation * actual.rotation.inverse()));
+    Vector6::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z)
+}
+
+/// The damped pseudo-inverse Jᵀ (J Jᵀ + λ² I)⁻¹ of a 6 × 7 Jacobian.
+pub fn damped_pseudo_inverse(j: &Jacobian, damping: f64) -> nalgebra::SMatrix<f64, 7, 6> {
+    let jjt = j * j.transpose() + Matrix6::identity() * (damping * damping);
+    let inv = jjt
+        .cholesky()
+        .map(|c| c.inverse())
+        .unwrap_or_else(Matrix6::zeros);
+    j.transpose() * inv
+}
+
+/// The IK did not converge.
+#[derive(Clone, Debug, PartialEq)]
+pub struct IkFailure {
+    /// The last iterate.
+    pub q: JointVector,
+    /// Its error norm.
+    pub error: f64,
+}
+
+/// Joint angles that put the flange at `target`, starting from `seed`, pulled towards `posture`.
+pub fn solve(
+    model: &ArmModel,
+    target: &Pose,
+    seed: &JointVector,
+    posture: &JointVector,
+    settings: &IkSettings,
+) -> Result<JointVector, IkFailure> {
+    let mut q = *seed;
+    let mut error = f64::INFINITY;
+    for _ in 0..settings.max_iterations {
+        let e = pose_error(target, &model.flange_pose(&q));
+        error = e.norm();
+        if error < settings.tolerance {
+            return Ok(q);
+        }
+        let j = model.jacobian_world(&q);
+        let jp = damped_pseudo_inverse(&j, settings.damping);
+        let null = nalgebra::SMatrix::<f64, 7, 7>::identity() - jp * j;
+        q += jp * e + null * (settings.posture_gain * (posture - q));
+    }
+    Err(IkFailure { q, error })
+}
