@@ -4,9 +4,11 @@
 
 pub mod arm_setup;
 pub mod convert;
+pub mod design_report;
 mod error;
 pub mod object;
 pub mod scenario;
+pub mod trajectory;
 
 pub use arm_setup::{ArmSetup, Drive, JointActuator};
 pub use error::ScenarioError;

@@ -72,3 +72,47 @@ fn errors_name_the_dotted_key() {
     let e = Scenario::load("no-such-scenario").unwrap_err();
     assert!(e.message.contains("paper"), "{e}");
 }
+
+#[test]
+fn paper_design_report_meets_the_sizing_rules() {
+    use dualarm_sim::design_report::DesignReport;
+    let s = Scenario::load("paper").unwrap();
+    let r = DesignReport::run(&s, 241).unwrap();
+    for (name, arm) in [("left", &r.left), ("right", &r.right)] {
+        let deg: Vec<f64> = arm.joint_margin.iter().map(|m| m.to_degrees()).collect();
+        println!("{name}: joint margins (deg) {deg:.1?}");
+        println!("{name}: stroke margins {:.3?}", arm.stroke_margin);
+        println!("{name}: demand half {:.0?}", arm.demand_half_share);
+        println!("{name}: demand min-contact {:.0?}", arm.demand_min_contact);
+        println!("{name}: capacity ratio {:.2?}", arm.capacity_ratio);
+        let smin = arm
+            .min_singular_value
+            .iter()
+            .cloned()
+            .fold(f64::MAX, f64::min);
+        let reach = arm.reach_ratio.iter().cloned().fold(0.0, f64::max);
+        println!("{name}: min singular value {smin:.3} m, max reach ratio {reach:.3}");
+        assert!(
+            deg.iter().all(|d| *d >= 10.0),
+            "{name}: a joint comes within 10 degrees of a limit"
+        );
+        assert!(
+            arm.stroke_margin.iter().all(|m| *m >= 0.05),
+            "{name}: an actuator within 5 % of its stops"
+        );
+        assert!(reach < 0.85, "{name}: reach ratio {reach}");
+        assert!(smin >= 0.15, "{name}: singular value {smin}");
+        assert!(
+            arm.capacity_ratio.iter().all(|c| *c >= 2.0),
+            "{name}: an actuator below 2x its demand"
+        );
+    }
+    println!(
+        "min-contact grasp moment {:.3e} N·m",
+        r.min_contact_grasp_moment
+    );
+    assert!(
+        r.min_contact_grasp_moment < 1e-6,
+        "the wrists carry pure forces under eq. (26)"
+    );
+}

@@ -1,0 +1,175 @@
+//! The kinematic and static design check of a scenario's arms along its whole path.
+//!
+//! Both arms follow the path by inverse kinematics (the flange at {O}'s desired pose composed with
+//! the grasp, from the scenario's start posture), and at every sample the report records the joint
+//! margins to the limits, the cylinder stroke margins, the shoulder-to-wrist distance against the
+//! full reach, the smallest singular value of the 6 × 7 Jacobian (angular rows × 1 m), and the
+//! static actuator demand while the object is held, for two load shares: each arm carrying half of
+//! the net wrench at {O}, and the minimum-contact-force share of eq. (26) (W = I).
+
+use crate::ScenarioError;
+use crate::arm_setup::{ArmSetup, Drive, left_arm};
+use crate::object::object_model;
+use crate::scenario::Scenario;
+use crate::trajectory::path_point;
+use dualarm_vdc_core::ik::{IkSettings, solve};
+use dualarm_vdc_core::internal_force::{Weight, grasp_wrenches, optimal_internal_wrench};
+use dualarm_vdc_core::{DOF, JointVector, Pose, Wrench};
+use nalgebra::{Rotation3, Vector3};
+
+/// One arm's figures along the path.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ArmReport {
+    /// Joint angles at each sample (rad).
+    pub joint_angles: Vec<[f64; DOF]>,
+    /// Smallest singular value of the Jacobian with its angular rows × 1 m, at each sample (m).
+    pub min_singular_value: Vec<f64>,
+    /// Shoulder-to-wrist distance over the full reach, at each sample.
+    pub reach_ratio: Vec<f64>,
+    /// Smallest distance of each joint to its nearer limit over the path (rad).
+    pub joint_margin: [f64; DOF],
+    /// Smallest distance of each actuator to its nearer end stop over the path, as a fraction of
+    /// its stroke (or angular range).
+    pub stroke_margin: [f64; DOF],
+    /// Peak static demand of each actuator (N for cylinders, N·m for rotary actuators) with each
+    /// arm carrying half the net wrench.
+    pub demand_half_share: [f64; DOF],
+    /// Peak static demand with the minimum-contact-force share of eq. (26).
+    pub demand_min_contact: [f64; DOF],
+    /// Smallest ratio of available force (in the direction needed) to demand, over both shares.
+    pub capacity_ratio: [f64; DOF],
+}
+
+/// The design check of both arms.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct DesignReport {
+    /// Sample times (s).
+    pub times: Vec<f64>,
+    /// Arm 1 (left, {T1}).
+    pub left: ArmReport,
+    /// Arm 2 (right, {T2}).
+    pub right: ArmReport,
+    /// Largest torque of the grasp wrenches of the minimum-contact share (N·m): ≈ 0 when the
+    /// wrists carry pure forces.
+    pub min_contact_grasp_moment: f64,
+}
+
+/// Force an actuator can deliver in the direction of `demand` at supply pressure.
+fn capacity(setup: &ArmSetup, joint: usize, demand: f64) -> f64 {
+    let a = &setup.actuators[joint].model;
+    let (ps, pr) = (a.supply.supply_pressure, a.supply.return_pressure);
+    let c = &a.chambers;
+    if demand >= 0.0 {
+        c.area_a * ps - c.area_b * pr
+    } else {
+        c.area_b * ps - c.area_a * pr
+    }
+}
+
+/// Actuator force (or torque) and stroke position for joint torque `tau` at `q`.
+fn actuator_demand(setup: &ArmSetup, q: &JointVector, tau: &JointVector, j: usize) -> (f64, f64) {
+    match setup.actuators[j].drive {
+        Drive::Rotary { offset } => (tau[j], q[j] + offset),
+        Drive::Cylinder { index } => {
+            let c = &setup.model.cylinders[index];
+            let l = c.triangle.at(q[j]).length;
+            (tau[j] / l.d1, l.value - c.length_at_zero_stroke)
+        }
+    }
+}
+
+fn track(
+    setup: &ArmSetup,
+    targets: &[Pose],
+    wrenches: &[[Wrench; 2]],
+) -> Result<ArmReport, ScenarioError> {
+    let m = &setup.model;
+    let mut r = ArmReport {
+        joint_margin: [f64::INFINITY; DOF],
+        stroke_margin: [f64::INFINITY; DOF],
+        capacity_ratio: [f64::INFINITY; DOF],
+        ..Default::default()
+    };
+    let settings = IkSettings::default();
+    let mut q = setup.posture;
+    let reach = {
+        let p = m.body_poses(&q);
+        (p[3].translation - p[1].translation).norm() + (p[5].translation - p[3].translation).norm()
+    };
+    for (target, shares) in targets.iter().zip(wrenches) {
+        q = solve(m, target, &q, &setup.posture, &settings).map_err(|f| {
+            ScenarioError::new(
+                "arm",
+                format!("the path is out of reach (IK error {:.3e})", f.error),
+            )
+        })?;
+        // Angular rows × 1 m: numerically the Jacobian itself, in metres throughout.
+        r.min_singular_value
+            .push(m.jacobian_world(&q).singular_values().min());
+        let p = m.body_poses(&q);
+        r.reach_ratio
+            .push((p[5].translation - p[1].translation).norm() / reach);
+        for (k, link) in m.links.iter().enumerate() {
+            r.joint_margin[k] = r.joint_margin[k].min((q[k] - link.lower).min(link.upper - q[k]));
+        }
+        let jf = m.jacobian_flange(&q);
+        let g = m.gravity_torques(&q, true);
+        for (share, f) in shares.iter().enumerate() {
+            let tau = g + jf.transpose() * f;
+            for k in 0..DOF {
+                let (demand, x) = actuator_demand(setup, &q, &tau, k);
+                let stroke = setup.actuators[k].model.chambers.stroke;
+                r.stroke_margin[k] = r.stroke_margin[k].min(x.min(stroke - x) / stroke);
+                let peak = if share == 0 {
+                    &mut r.demand_half_share
+                } else {
+                    &mut r.demand_min_contact
+                };
+                peak[k] = peak[k].max(demand.abs());
+                r.capacity_ratio[k] =
+                    r.capacity_ratio[k].min(capacity(setup, k, demand) / demand.abs());
+            }
+        }
+        r.joint_angles.push(q.into());
+    }
+    Ok(r)
+}
+
+impl DesignReport {
+    /// Runs the check at `samples` evenly spaced times over the scenario's duration.
+    pub fn run(scenario: &Scenario, samples: usize) -> Result<Self, ScenarioError> {
+        let s = &scenario.spec;
+        let left = left_arm(s)?;
+        let right = left.mirrored();
+        let object = object_model(&s.object)?;
+        let g_up = -Vector3::from(s.world.gravity);
+        let (u1, u2) = (object.grasp_left.u(), object.grasp_right.u());
+        let mut report = DesignReport::default();
+        let mut targets = [Vec::new(), Vec::new()];
+        let mut shares = [Vec::new(), Vec::new()];
+        for k in 0..samples {
+            let t = s.trajectory.duration * k as f64 / (samples - 1).max(1) as f64;
+            let pose = Pose::new(Rotation3::identity(), path_point(&s.trajectory, t).position);
+            // At rest the net wrench on the object is its gravity term G_O (§1.3), in {O} axes.
+            let f = object
+                .body
+                .gravity_wrench(&(pose.rotation.inverse() * g_up));
+            let half = grasp_wrenches(&u1, &u2, &f, &Wrench::zeros());
+            let eta = optimal_internal_wrench(&u1, &u2, &f, &Weight::identity())
+                .expect("W = I is positive definite");
+            let best = grasp_wrenches(&u1, &u2, &f, &eta);
+            report.min_contact_grasp_moment = report
+                .min_contact_grasp_moment
+                .max(best.0.fixed_rows::<3>(3).norm())
+                .max(best.1.fixed_rows::<3>(3).norm());
+            targets[0].push(pose.compose(&object.grasp_left));
+            targets[1].push(pose.compose(&object.grasp_right));
+            shares[0].push([half.0, best.0]);
+            shares[1].push([half.1, best.1]);
+            report.times.push(t);
+        }
+        report.left = track(&left, &targets[0], &shares[0])?;
+        report.right = track(&right, &targets[1], &shares[1])?;
+        Ok(report)
+    }
+}
