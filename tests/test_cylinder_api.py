@@ -125,3 +125,9 @@ def test_readme_quickstart_runs(tmp_path, monkeypatch):
 
 def test_version_is_exported():
     assert re.fullmatch(r"\d+\.\d+\.\d+", dualarm.__version__)
+
+
+@pytest.mark.parametrize("args", [(1.0, 0.0), (0.0, 70e5), (float("nan"), 70e5)])
+def test_flow_coefficient_rejects_non_positive_inputs(args):
+    with pytest.raises(ValueError, match=r"^nominal_"):
+        dualarm.hydraulics.flow_coefficient(*args)

@@ -15,8 +15,15 @@ from typing import Any
 
 import numpy as np
 
-STATE_NAMES = ("pa", "pb", "spool_position", "spool_velocity", "spool_reference", "bristle_z",
-               "speed_lp")
+STATE_NAMES = (
+    "pa",
+    "pb",
+    "spool_position",
+    "spool_velocity",
+    "spool_reference",
+    "bristle_z",
+    "speed_lp",
+)
 
 
 def areas(bore, rod_diameter):
@@ -43,13 +50,15 @@ def nu(dp, transition_pressure=0.5e5):
 def flow_coefficient(nominal_flow, nominal_pressure_drop):
     """c = Q_N / sqrt(dp_N)."""
     return np.asarray(nominal_flow, dtype=float) / np.sqrt(
-        np.asarray(nominal_pressure_drop, dtype=float))
+        np.asarray(nominal_pressure_drop, dtype=float)
+    )
 
 
 def effective_bulk_modulus(p, beta, p_cav, eps):
     """Pressure-dependent bulk modulus, r = p / p_cav.
 
-    r >= 1: beta; 0 <= r < 1: beta (eps + (1 - eps) r (2 - r)); r < 0: beta eps exp(2 (1-eps) r/eps).
+    r >= 1: beta; 0 <= r < 1: beta (eps + (1 - eps) r (2 - r));
+    r < 0: beta eps exp(2 (1 - eps) r / eps).
     """
     r = np.asarray(p, dtype=float) / p_cav
     mid = beta * (eps + (1.0 - eps) * r * (2.0 - r))
@@ -73,7 +82,7 @@ def spool_rates(u, s, sv, r, natural_frequency_hz, damping, slew_rate, time_cons
     w = 2.0 * np.pi * natural_frequency_hz
     ds = sv
     dsv = w**2 * (r - s) - 2.0 * damping * w * sv
-    terms_dsv = (w**2 * np.abs(r) + w**2 * np.abs(s) + 2.0 * damping * w * np.abs(sv))
+    terms_dsv = w**2 * np.abs(r) + w**2 * np.abs(s) + 2.0 * damping * w * np.abs(sv)
     return ds, dsv, dr, terms_dsv
 
 
@@ -111,6 +120,17 @@ def step(x):
 
 def friction_regressor(v, z, vt, f_p, prm):
     """Zhu–Piedboeuf friction regressor Y_f (7 entries)."""
+    return _friction_regressor_and_scale(v, z, vt, f_p, 0.0, prm)[0]
+
+
+def _friction_regressor_and_scale(v, z, vt, f_p, f_p_scale, prm):
+    """Y_f and, per entry, the magnitude that bounds its rounding.
+
+    Entries 0-4 carry the factor 1 - L, a cancelling difference when L is close to 1, so their
+    scale uses (1 + L) in place of (1 - L). Entries 5-6 depend on f_p, itself a cancelling sum
+    of magnitude ``f_p_scale``; phi_f has slope 1/(1 + delta |f|)², so the error of f_p carries
+    over reduced by that slope.
+    """
     zss = prm["bristle_saturation"]
     lam = 1.0 / (1.0 + (prm["switching"] * vt) ** 3)
     slide = 1.0 - lam
@@ -118,21 +138,43 @@ def friction_regressor(v, z, vt, f_p, prm):
     g_neg = np.clip(-z / zss, 0.0, 1.0)
     phi_v = prm["viscous_gain"]
     phi_f = f_p / (1.0 + prm["static_gain"] * np.abs(f_p))
-    return np.array([
-        slide * g_pos * step(z),
-        -slide * g_neg * step(-z),
-        slide,
-        slide * step(v) * phi_v * v,
-        slide * step(-v) * phi_v * v,
-        step(f_p) * lam * phi_f,
-        step(-f_p) * lam * phi_f,
-    ])
+    sliding_factors = np.array(
+        [
+            g_pos * step(z),
+            -g_neg * step(-z),
+            1.0,
+            step(v) * phi_v * v,
+            step(-v) * phi_v * v,
+        ]
+    )
+    static_factors = np.array([step(f_p) * lam * phi_f, step(-f_p) * lam * phi_f])
+    y_f = np.concatenate([slide * sliding_factors, static_factors])
+    slope = 1.0 / (1.0 + prm["static_gain"] * np.abs(f_p)) ** 2
+    scale = np.concatenate(
+        [
+            (1.0 + lam) * np.abs(sliding_factors),
+            np.abs(static_factors) + lam * slope * f_p_scale,
+        ]
+    )
+    return y_f, scale
 
 
 def friction_parameters(prm):
     """theta_f in regressor order."""
-    return np.array([prm[k] for k in ("coulomb_pos", "coulomb_neg", "friction_offset",
-                                      "viscous_pos", "viscous_neg", "static_pos", "static_neg")])
+    return np.array(
+        [
+            prm[k]
+            for k in (
+                "coulomb_pos",
+                "coulomb_neg",
+                "friction_offset",
+                "viscous_pos",
+                "viscous_neg",
+                "static_pos",
+                "static_neg",
+            )
+        ]
+    )
 
 
 def end_stop_force(x, xdot, prm):
@@ -156,8 +198,9 @@ def end_stop_scale(x, xdot, prm):
     return k * depth + c * abs(xdot) * min(depth / dc, 1.0)
 
 
-def cylinder_derivative_ref(prm: dict[str, float], state, x: float, xdot: float,
-                            command: float) -> dict[str, Any]:
+def cylinder_derivative_ref(
+    prm: dict[str, float], state, x: float, xdot: float, command: float
+) -> dict[str, Any]:
     """Reference of ``dualarm.hydraulics.cylinder_derivative``.
 
     Returns the same keys as the library plus ``scales``: a dict of the same keys (``rates``
@@ -167,22 +210,37 @@ def cylinder_derivative_ref(prm: dict[str, float], state, x: float, xdot: float,
     a_a, a_b = (float(a) for a in areas(prm["bore"], prm["rod_diameter"]))
     beta, p_cav, eps = prm["bulk_modulus"], prm["cavitation_pressure"], prm["bulk_modulus_floor"]
 
-    ds, dsv, dr, dsv_scale = spool_rates(command, s, sv, r, prm["spool_natural_frequency_hz"],
-                                         prm["spool_damping"], prm["slew_rate"],
-                                         prm["limiter_time_constant"])
+    ds, dsv, dr, dsv_scale = spool_rates(
+        command,
+        s,
+        sv,
+        r,
+        prm["spool_natural_frequency_hz"],
+        prm["spool_damping"],
+        prm["slew_rate"],
+        prm["limiter_time_constant"],
+    )
 
     qa, qb, qa_scale, qb_scale = valve_flows(s, pa, pb, prm)
     q_l = prm["leakage"] * (pa - pb)
     q_l_scale = prm["leakage"] * (abs(pa) + abs(pb))
-    rel_a = float(relief_flow(pa, prm["relief_pressure"], prm["relief_conductance"],
-                              prm["relief_blend"]))
-    rel_b = float(relief_flow(pb, prm["relief_pressure"], prm["relief_conductance"],
-                              prm["relief_blend"]))
-    # Scale of the relief flow: its terms are g d and g w/2 (plus the subtraction p - p_relief).
-    rel_scale_a = prm["relief_conductance"] * (abs(pa) + prm["relief_pressure"] + prm["relief_blend"])
-    rel_scale_b = prm["relief_conductance"] * (abs(pb) + prm["relief_pressure"] + prm["relief_blend"])
-    rel_scale_a = rel_scale_a if rel_a != 0.0 else 0.0
-    rel_scale_b = rel_scale_b if rel_b != 0.0 else 0.0
+    rel_a = float(
+        relief_flow(pa, prm["relief_pressure"], prm["relief_conductance"], prm["relief_blend"])
+    )
+    rel_b = float(
+        relief_flow(pb, prm["relief_pressure"], prm["relief_conductance"], prm["relief_blend"])
+    )
+    # Scale of a relief flow: the magnitudes of p, p_relief and w/2 that its formula subtracts.
+    rel_scale_a = (
+        0.0
+        if rel_a == 0.0
+        else prm["relief_conductance"] * (abs(pa) + prm["relief_pressure"] + prm["relief_blend"])
+    )
+    rel_scale_b = (
+        0.0
+        if rel_b == 0.0
+        else prm["relief_conductance"] * (abs(pb) + prm["relief_pressure"] + prm["relief_blend"])
+    )
 
     v_a = prm["dead_volume_a"] + a_a * x
     v_b = prm["dead_volume_b"] + a_b * (prm["stroke"] - x)
@@ -191,8 +249,8 @@ def cylinder_derivative_ref(prm: dict[str, float], state, x: float, xdot: float,
 
     dpa = be_a * (qa - a_a * xdot - q_l - rel_a) / v_a
     dpb = be_b * (qb + a_b * xdot + q_l - rel_b) / v_b
-    # Volumes can themselves be a cancelling sum (x slightly beyond the end stops is not, but
-    # keep the division's sensitivity in mind: V >= V0 > 0 within the drawn inputs).
+    # The volumes are not a cancelling sum as long as A x stays well above -V0 (the tests keep
+    # the end-stop overshoot small), so the factor beta/V only adds relative rounding.
     dpa_scale = be_a * (qa_scale + a_a * abs(xdot) + q_l_scale + rel_scale_a) / v_a
     dpb_scale = be_b * (qb_scale + a_b * abs(xdot) + q_l_scale + rel_scale_b) / v_b
 
@@ -205,21 +263,26 @@ def cylinder_derivative_ref(prm: dict[str, float], state, x: float, xdot: float,
     dvt = prm["speed_filter_rate"] * (abs(xdot) - vt)
     dvt_scale = prm["speed_filter_rate"] * (abs(xdot) + abs(vt))
 
-    y_f = friction_regressor(xdot, z, vt, f_p, prm)
+    y_f, y_scale = _friction_regressor_and_scale(xdot, z, vt, f_p, f_p_scale, prm)
     theta = friction_parameters(prm)
     f_f = float(y_f @ theta)
-    # Regressor entries 5/6 depend on f_p, which may itself cancel; phi_f is Lipschitz with
-    # constant 1 so the absolute error of f_p carries over to the entry at most unchanged.
-    y_scale = np.abs(y_f) + np.array([1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]) * 0.0
-    y_scale[5:] += f_p_scale * 1.0 / (1.0 + prm["static_gain"] * abs(f_p)) ** 2
-    f_f_scale = float(np.abs(y_f) @ np.abs(theta) + y_scale[5:] @ np.abs(theta[5:]))
+    f_f_scale = float(y_scale @ np.abs(theta))
 
     f_e = end_stop_force(x, xdot, prm)
     k_h = be_a * a_a**2 / v_a + be_b * a_b**2 / v_b
 
     rates = np.array([dpa, dpb, ds, dsv, dr, dz, dvt])
-    rates_scale = np.array([dpa_scale, dpb_scale, abs(sv), dsv_scale,
-                            (1.0 + abs(r)) / prm["limiter_time_constant"], dz_scale, dvt_scale])
+    rates_scale = np.array(
+        [
+            dpa_scale,
+            dpb_scale,
+            abs(sv),
+            dsv_scale,
+            (1.0 + abs(r)) / prm["limiter_time_constant"],
+            dz_scale,
+            dvt_scale,
+        ]
+    )
     return {
         "rates": rates,
         "pressure_force": f_p,
