@@ -1,7 +1,15 @@
 """dualarm: simulation and virtual decomposition control of hydraulic dual-arm manipulators."""
 
 from dualarm import hydraulics
-from dualarm._core import __version__
+from dualarm._core import ArmModel, Scenario, __version__
 from dualarm.hydraulics import CylinderParams, CylinderRun, simulate_cylinder
 
-__all__ = ["CylinderParams", "CylinderRun", "__version__", "hydraulics", "simulate_cylinder"]
+__all__ = [
+    "ArmModel",
+    "CylinderParams",
+    "CylinderRun",
+    "Scenario",
+    "__version__",
+    "hydraulics",
+    "simulate_cylinder",
+]

@@ -1,229 +1,27 @@
 //! Thin PyO3 bindings: module `dualarm._core`. All logic lives in the library crates; this layer
 //! converts arguments, maps errors to `ValueError` and releases the GIL around long runs.
 
-use dualarm_hydraulics::loaded_cylinder::{LoadedCylinder, STANDARD_GRAVITY, Start};
-use dualarm_hydraulics::orifice;
-use dualarm_hydraulics::{ActuatorState, CylinderParams, ParamError};
-use numpy::{PyArray1, PyReadonlyArray1};
-use pyo3::exceptions::{PyAttributeError, PyValueError};
+mod hydraulics;
+mod model;
+
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
 
-fn value_error(e: ParamError) -> PyErr {
+/// Any error with a message that names its field becomes a `ValueError`.
+pub(crate) fn value_error(e: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(e.to_string())
-}
-
-/// Parameters of a valve-controlled cylinder (Python class `CylinderParams`).
-#[pyclass(name = "CylinderParams", module = "dualarm._core", from_py_object)]
-#[derive(Clone)]
-struct PyCylinderParams {
-    inner: CylinderParams,
-}
-
-#[pymethods]
-impl PyCylinderParams {
-    #[new]
-    #[pyo3(signature = (**kwargs))]
-    fn new(kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
-        let mut fields = Vec::new();
-        for (k, v) in kwargs.iter().flat_map(|d| d.iter()) {
-            let name: String = k.extract()?;
-            let value: f64 = v
-                .extract()
-                .map_err(|_| PyValueError::new_err(format!("{name}: must be a number")))?;
-            fields.push((name, value));
-        }
-        let inner = CylinderParams::default()
-            .with(fields.iter().map(|(n, v)| (n.as_str(), *v)))
-            .map_err(value_error)?;
-        Ok(Self { inner })
-    }
-
-    fn __getattr__(&self, name: &str) -> PyResult<f64> {
-        self.inner
-            .get(name)
-            .ok_or_else(|| PyAttributeError::new_err(format!("CylinderParams has no field {name}")))
-    }
-
-    fn __setattr__(&mut self, name: &str, value: f64) -> PyResult<()> {
-        self.inner.set(name, value).map_err(value_error)
-    }
-
-    /// The field names, geometry first.
-    #[staticmethod]
-    fn fields() -> Vec<&'static str> {
-        CylinderParams::field_names().collect()
-    }
-
-    /// All fields as a dict.
-    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let d = PyDict::new(py);
-        for name in CylinderParams::field_names() {
-            d.set_item(name, self.inner.get(name))?;
-        }
-        Ok(d)
-    }
-
-    /// Piston-side area (m²).
-    #[getter]
-    fn area_a(&self) -> f64 {
-        self.inner.area_a()
-    }
-
-    /// Rod-side area (m²).
-    #[getter]
-    fn area_b(&self) -> f64 {
-        self.inner.area_b()
-    }
-
-    fn __eq__(&self, other: &Self) -> bool {
-        self.inner == other.inner
-    }
-
-    fn __repr__(&self) -> String {
-        let changed: Vec<String> = CylinderParams::field_names()
-            .filter(|n| self.inner.get(n) != CylinderParams::default().get(n))
-            .map(|n| format!("{n}={}", self.inner.get(n).unwrap_or(f64::NAN)))
-            .collect();
-        format!("CylinderParams({})", changed.join(", "))
-    }
-}
-
-/// Regularised signed square root ν(Δp) of the orifice law.
-#[pyfunction]
-#[pyo3(signature = (dp, transition_pressure = orifice::DEFAULT_TRANSITION_PRESSURE))]
-fn nu(dp: f64, transition_pressure: f64) -> f64 {
-    orifice::nu(dp, transition_pressure)
-}
-
-/// Flow coefficient Q_N / sqrt(Δp_N).
-#[pyfunction]
-fn flow_coefficient(nominal_flow: f64, nominal_pressure_drop: f64) -> f64 {
-    orifice::flow_coefficient(nominal_flow, nominal_pressure_drop)
-}
-
-/// One evaluation of the actuator derivative: state is
-/// (pa, pb, spool position, spool velocity, spool reference, bristle, filtered speed).
-#[pyfunction]
-fn cylinder_derivative<'py>(
-    py: Python<'py>,
-    params: &PyCylinderParams,
-    state: [f64; ActuatorState::LEN],
-    x: f64,
-    xdot: f64,
-    command: f64,
-) -> PyResult<Bound<'py, PyDict>> {
-    let a = params.inner.actuator();
-    let d = a.derivative(&ActuatorState::from_array(&state), x, xdot, command);
-    let s = ActuatorState::from_array(&state);
-    let out = PyDict::new(py);
-    out.set_item("rates", d.rates.to_array().to_vec())?;
-    out.set_item("pressure_force", d.forces.pressure)?;
-    out.set_item("friction_force", d.forces.friction)?;
-    out.set_item("end_stop_force", d.forces.end_stop)?;
-    out.set_item(
-        "friction_regressor",
-        a.friction
-            .shape
-            .regressor(&s.friction, xdot, d.forces.pressure)
-            .to_vec(),
-    )?;
-    out.set_item("flow_a", d.flows.valve_a)?;
-    out.set_item("flow_b", d.flows.valve_b)?;
-    out.set_item("leakage", d.flows.leakage)?;
-    out.set_item("relief_a", d.flows.relief_a)?;
-    out.set_item("relief_b", d.flows.relief_b)?;
-    out.set_item("stiffness", a.chambers.hydraulic_stiffness(s.pa, s.pb, x))?;
-    Ok(out)
-}
-
-/// Runs a valve-controlled cylinder pushing a mass; returns a dict of numpy arrays.
-#[pyfunction]
-#[allow(clippy::too_many_arguments)]
-#[pyo3(signature = (params, command, load_force, dt, load_mass, gravity, substeps, x0=None, pa0=None, pb0=None, low_side_fraction=0.25))]
-fn simulate_cylinder<'py>(
-    py: Python<'py>,
-    params: &PyCylinderParams,
-    command: PyReadonlyArray1<'py, f64>,
-    load_force: PyReadonlyArray1<'py, f64>,
-    dt: f64,
-    load_mass: f64,
-    gravity: bool,
-    substeps: i64,
-    x0: Option<f64>,
-    pa0: Option<f64>,
-    pb0: Option<f64>,
-    low_side_fraction: f64,
-) -> PyResult<Bound<'py, PyDict>> {
-    let p = params.inner;
-    let system = LoadedCylinder {
-        actuator: p.actuator(),
-        mass: load_mass,
-        gravity: if gravity { STANDARD_GRAVITY } else { 0.0 },
-    };
-    let substeps = usize::try_from(substeps).map_err(|_| {
-        PyValueError::new_err(format!("substeps: must be at least 1, got {substeps}"))
-    })?;
-    let commands = command.as_slice()?;
-    let loads = load_force.as_slice()?;
-    let x = x0.unwrap_or(0.5 * p.geometry.stroke);
-    if !(x.is_finite() && (0.0..=p.geometry.stroke).contains(&x)) {
-        return Err(PyValueError::new_err(format!(
-            "x0: must lie in [0, stroke], got {x}"
-        )));
-    }
-    if !(low_side_fraction > 0.0 && low_side_fraction < 1.0) {
-        return Err(PyValueError::new_err(
-            "low_side_fraction: must lie in (0, 1)",
-        ));
-    }
-    let first_load = loads.first().copied().unwrap_or(0.0);
-    let mut start: Start =
-        system.rest(x, first_load, low_side_fraction * p.circuit.supply_pressure);
-    if let Some(pa) = pa0 {
-        start.actuator.pa = pa;
-    }
-    if let Some(pb) = pb0 {
-        start.actuator.pb = pb;
-    }
-    for (name, value) in [("pa0", start.actuator.pa), ("pb0", start.actuator.pb)] {
-        if !value.is_finite() || value <= 0.0 {
-            return Err(PyValueError::new_err(format!(
-                "{name}: must be finite and > 0, got {value}"
-            )));
-        }
-    }
-    let trace = py
-        .detach(|| system.simulate(&start, commands, loads, dt, substeps))
-        .map_err(value_error)?;
-    let out = PyDict::new(py);
-    for (name, v) in [
-        ("t", trace.t),
-        ("x", trace.x),
-        ("v", trace.v),
-        ("pa", trace.pa),
-        ("pb", trace.pb),
-        ("spool", trace.spool),
-        ("friction", trace.friction),
-        ("volume_valve_a", trace.volume_valve_a),
-        ("volume_valve_b", trace.volume_valve_b),
-        ("volume_leakage", trace.volume_leakage),
-        ("volume_relief_a", trace.volume_relief_a),
-        ("volume_relief_b", trace.volume_relief_b),
-    ] {
-        out.set_item(name, PyArray1::from_vec(py, v))?;
-    }
-    Ok(out)
 }
 
 /// The `dualarm._core` extension module.
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
-    m.add_class::<PyCylinderParams>()?;
-    m.add_function(wrap_pyfunction!(nu, m)?)?;
-    m.add_function(wrap_pyfunction!(flow_coefficient, m)?)?;
-    m.add_function(wrap_pyfunction!(cylinder_derivative, m)?)?;
-    m.add_function(wrap_pyfunction!(simulate_cylinder, m)?)?;
+    m.add_class::<hydraulics::PyCylinderParams>()?;
+    m.add_class::<model::PyScenario>()?;
+    m.add_class::<model::PyArmModel>()?;
+    m.add_function(wrap_pyfunction!(hydraulics::nu, m)?)?;
+    m.add_function(wrap_pyfunction!(hydraulics::flow_coefficient, m)?)?;
+    m.add_function(wrap_pyfunction!(hydraulics::cylinder_derivative, m)?)?;
+    m.add_function(wrap_pyfunction!(hydraulics::simulate_cylinder, m)?)?;
     Ok(())
 }

@@ -12,6 +12,7 @@ pub mod internal_force;
 pub mod rigid_body;
 pub mod spatial;
 pub mod triangle;
+pub mod urdf;
 
 pub use arm_model::{ArmModel, Cylinder, Link, ModelError};
 pub use body_tree::{DOF, Jacobian, JointMatrix, JointVector};

@@ -1,0 +1,385 @@
+//! Bindings of scenarios and arm models (`dualarm.Scenario`, `dualarm.ArmModel`).
+
+use crate::value_error;
+use dualarm_sim::design_report::{ArmReport, DesignReport};
+use dualarm_sim::{ArmSetup, Drive, Scenario, arm_setup::left_arm};
+use dualarm_vdc_core::arm_model::{BODIES, CYLINDERS};
+use dualarm_vdc_core::{DOF, JointVector, Pose};
+use numpy::ndarray::{Array1, Array2, Array3};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+/// A validated scenario (Python class `Scenario`).
+#[pyclass(name = "Scenario", module = "dualarm._core", frozen)]
+pub(crate) struct PyScenario {
+    inner: Scenario,
+}
+
+#[pymethods]
+impl PyScenario {
+    /// A built-in scenario by name, or a TOML file by path.
+    #[staticmethod]
+    fn load(py: Python<'_>, name_or_path: &str) -> PyResult<Self> {
+        let inner = py
+            .detach(|| Scenario::load(name_or_path))
+            .map_err(value_error)?;
+        Ok(Self { inner })
+    }
+
+    /// A scenario from TOML text (a relative `extends` path is taken from the working directory).
+    #[staticmethod]
+    fn from_toml(text: &str) -> PyResult<Self> {
+        Ok(Self {
+            inner: Scenario::from_toml(text, None).map_err(value_error)?,
+        })
+    }
+
+    /// Names of the built-in scenarios.
+    #[staticmethod]
+    fn builtin_names() -> Vec<&'static str> {
+        Scenario::builtin_names()
+    }
+
+    /// The scenario's name (`meta.name`).
+    #[getter]
+    fn name(&self) -> String {
+        self.inner.spec.meta.name.clone()
+    }
+
+    /// The merged scenario as TOML text.
+    fn to_toml(&self) -> String {
+        self.inner.to_toml()
+    }
+
+    /// The kinematic and static design check of both arms along the path.
+    #[pyo3(signature = (samples = 241))]
+    fn design_report<'py>(&self, py: Python<'py>, samples: usize) -> PyResult<Bound<'py, PyDict>> {
+        if samples < 2 {
+            return Err(PyValueError::new_err("samples: must be at least 2"));
+        }
+        let r = py
+            .detach(|| DesignReport::run(&self.inner, samples))
+            .map_err(value_error)?;
+        let out = PyDict::new(py);
+        out.set_item("times", r.times.clone().into_pyarray(py))?;
+        out.set_item("min_contact_grasp_moment", r.min_contact_grasp_moment)?;
+        out.set_item("left", arm_report(py, &r.left)?)?;
+        out.set_item("right", arm_report(py, &r.right)?)?;
+        Ok(out)
+    }
+
+    fn __repr__(&self) -> String {
+        format!("Scenario({:?})", self.inner.spec.meta.name)
+    }
+}
+
+fn arm_report<'py>(py: Python<'py>, r: &ArmReport) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let n = r.joint_angles.len();
+    let q = Array2::from_shape_fn((n, DOF), |(i, j)| r.joint_angles[i][j]);
+    d.set_item("joint_angles", q.into_pyarray(py))?;
+    d.set_item(
+        "min_singular_value",
+        r.min_singular_value.clone().into_pyarray(py),
+    )?;
+    d.set_item("reach_ratio", r.reach_ratio.clone().into_pyarray(py))?;
+    for (name, v) in [
+        ("joint_margin", &r.joint_margin),
+        ("stroke_margin", &r.stroke_margin),
+        ("demand_half_share", &r.demand_half_share),
+        ("demand_min_contact", &r.demand_min_contact),
+        ("capacity_ratio", &r.capacity_ratio),
+    ] {
+        d.set_item(name, v.to_vec().into_pyarray(py))?;
+    }
+    Ok(d)
+}
+
+/// One arm of a scenario (Python class `ArmModel`).
+#[pyclass(name = "ArmModel", module = "dualarm._core", frozen)]
+pub(crate) struct PyArmModel {
+    setup: ArmSetup,
+    side: &'static str,
+}
+
+fn joints(name: &str, v: Vec<f64>) -> PyResult<JointVector> {
+    if v.len() != DOF || v.iter().any(|x| !x.is_finite()) {
+        return Err(PyValueError::new_err(format!(
+            "{name}: needs {DOF} finite values, got {}",
+            v.len()
+        )));
+    }
+    Ok(JointVector::from_vec(v))
+}
+
+fn matrix<'py, const R: usize, const C: usize>(
+    py: Python<'py>,
+    m: &nalgebra::SMatrix<f64, R, C>,
+) -> Bound<'py, PyArray2<f64>> {
+    Array2::from_shape_fn((R, C), |(i, j)| m[(i, j)]).into_pyarray(py)
+}
+
+fn vector<'py>(py: Python<'py>, v: &JointVector) -> Bound<'py, PyArray1<f64>> {
+    Array1::from_iter(v.iter().copied()).into_pyarray(py)
+}
+
+fn poses<'py>(py: Python<'py>, p: &[Pose]) -> Bound<'py, PyArray3<f64>> {
+    let h: Vec<_> = p.iter().map(Pose::to_homogeneous).collect();
+    Array3::from_shape_fn((p.len(), 4, 4), |(b, i, j)| h[b][(i, j)]).into_pyarray(py)
+}
+
+#[pymethods]
+impl PyArmModel {
+    /// The arm `arm` ("left" or "right") of a built-in scenario or scenario file.
+    #[staticmethod]
+    #[pyo3(signature = (name_or_path, arm = "left"))]
+    fn load(name_or_path: &str, arm: &str) -> PyResult<Self> {
+        let scenario = Scenario::load(name_or_path).map_err(value_error)?;
+        Self::build(&scenario, arm)
+    }
+
+    /// The arm `arm` ("left" or "right") of a loaded scenario.
+    #[staticmethod]
+    #[pyo3(signature = (scenario, arm = "left"))]
+    fn from_scenario(scenario: &PyScenario, arm: &str) -> PyResult<Self> {
+        Self::build(&scenario.inner, arm)
+    }
+
+    /// "left" (arm 1, {T1}) or "right" (arm 2, {T2}).
+    #[getter]
+    fn arm(&self) -> &'static str {
+        self.side
+    }
+
+    /// Lower and upper joint limits (rad), shape (7, 2).
+    #[getter]
+    fn limits<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        let l = &self.setup.model.links;
+        Array2::from_shape_fn(
+            (DOF, 2),
+            |(j, k)| if k == 0 { l[j].lower } else { l[j].upper },
+        )
+        .into_pyarray(py)
+    }
+
+    /// The scenario's start posture for inverse kinematics (rad).
+    #[getter]
+    fn posture<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        vector(py, &self.setup.posture)
+    }
+
+    /// Indices (0-based) of the cylinder-driven joints.
+    #[getter]
+    fn cylinder_joints(&self) -> Vec<usize> {
+        self.setup.model.cylinders.iter().map(|c| c.joint).collect()
+    }
+
+    /// 4 × 4 pose of the flange in the world.
+    fn forward_kinematics<'py>(
+        &self,
+        py: Python<'py>,
+        q: Vec<f64>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let q = joints("q", q)?;
+        Ok(matrix(
+            py,
+            &self.setup.model.flange_pose(&q).to_homogeneous(),
+        ))
+    }
+
+    /// World poses of all 13 body frames (7 links, then barrel and rod of each cylinder), (13, 4, 4).
+    fn body_poses<'py>(&self, py: Python<'py>, q: Vec<f64>) -> PyResult<Bound<'py, PyArray3<f64>>> {
+        let q = joints("q", q)?;
+        Ok(poses(py, &self.setup.model.body_poses(&q)))
+    }
+
+    /// 6 × 7 flange Jacobian, rows [v; ω] of the flange origin, in `frame` "world" or "flange" axes.
+    #[pyo3(signature = (q, frame = "world"))]
+    fn jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        q: Vec<f64>,
+        frame: &str,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let q = joints("q", q)?;
+        let j = match frame {
+            "world" => self.setup.model.jacobian_world(&q),
+            "flange" => self.setup.model.jacobian_flange(&q),
+            _ => {
+                return Err(PyValueError::new_err(
+                    "frame: must be \"world\" or \"flange\"",
+                ));
+            }
+        };
+        Ok(matrix(py, &j))
+    }
+
+    /// Joint-space mass matrix, with or without the cylinder bodies.
+    #[pyo3(signature = (q, cylinders = true))]
+    fn mass_matrix<'py>(
+        &self,
+        py: Python<'py>,
+        q: Vec<f64>,
+        cylinders: bool,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let q = joints("q", q)?;
+        Ok(matrix(py, &self.setup.model.mass_matrix(&q, cylinders)))
+    }
+
+    /// Joint torques M(q) q̈ + h(q, q̇) of the free arm, gravity included.
+    #[pyo3(signature = (q, qd, qdd, cylinders = true))]
+    fn inverse_dynamics<'py>(
+        &self,
+        py: Python<'py>,
+        q: Vec<f64>,
+        qd: Vec<f64>,
+        qdd: Vec<f64>,
+        cylinders: bool,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let (q, qd, qdd) = (joints("q", q)?, joints("qd", qd)?, joints("qdd", qdd)?);
+        Ok(vector(
+            py,
+            &self.setup.model.inverse_dynamics(&q, &qd, &qdd, cylinders),
+        ))
+    }
+
+    /// Gravity torques G(q).
+    #[pyo3(signature = (q, cylinders = true))]
+    fn gravity<'py>(
+        &self,
+        py: Python<'py>,
+        q: Vec<f64>,
+        cylinders: bool,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let q = joints("q", q)?;
+        Ok(vector(py, &self.setup.model.gravity_torques(&q, cylinders)))
+    }
+
+    /// Pin-to-pin length of each cylinder (m).
+    fn cylinder_lengths(&self, q: Vec<f64>) -> PyResult<Vec<f64>> {
+        let q = joints("q", q)?;
+        Ok(self
+            .setup
+            .model
+            .cylinder_lengths(&q)
+            .iter()
+            .map(|c| c.value)
+            .collect())
+    }
+
+    /// Rate of each cylinder's length (m/s), dl/dq · q̇.
+    fn cylinder_length_rates(&self, q: Vec<f64>, qd: Vec<f64>) -> PyResult<Vec<f64>> {
+        let (q, qd) = (joints("q", q)?, joints("qd", qd)?);
+        let m = &self.setup.model;
+        Ok(m.cylinder_lengths(&q)
+            .iter()
+            .zip(&m.cylinders)
+            .map(|(l, c)| l.d1 * qd[c.joint])
+            .collect())
+    }
+
+    /// Cylinder strokes x = l − l_0 (m).
+    fn cylinder_strokes(&self, q: Vec<f64>) -> PyResult<Vec<f64>> {
+        let q = joints("q", q)?;
+        let m = &self.setup.model;
+        Ok(m.cylinder_lengths(&q)
+            .iter()
+            .zip(&m.cylinders)
+            .map(|(l, c)| l.value - c.length_at_zero_stroke)
+            .collect())
+    }
+
+    /// The model's constant description (base, placements, bodies, pins) as plain numbers.
+    fn description<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let m = &self.setup.model;
+        let d = PyDict::new(py);
+        d.set_item("base", matrix(py, &m.base.to_homogeneous()))?;
+        d.set_item("flange", matrix(py, &m.flange.to_homogeneous()))?;
+        let placements: Vec<Pose> = m.links.iter().map(|l| l.placement).collect();
+        d.set_item("placements", poses(py, &placements))?;
+        d.set_item("gravity", m.gravity.as_slice().to_vec())?;
+        let bodies = m.bodies();
+        d.set_item(
+            "masses",
+            bodies.iter().map(|b| b.inertia.mass).collect::<Vec<_>>(),
+        )?;
+        d.set_item(
+            "coms",
+            Array2::from_shape_fn((BODIES, 3), |(b, i)| bodies[b].inertia.com[i]).into_pyarray(py),
+        )?;
+        d.set_item(
+            "inertias",
+            Array3::from_shape_fn((BODIES, 3, 3), |(b, i, j)| {
+                bodies[b].inertia.inertia[(i, j)]
+            })
+            .into_pyarray(py),
+        )?;
+        let cyl = &m.cylinders;
+        d.set_item(
+            "cylinder_joints",
+            cyl.iter().map(|c| c.joint).collect::<Vec<_>>(),
+        )?;
+        d.set_item(
+            "barrel_pins",
+            Array2::from_shape_fn((CYLINDERS, 3), |(c, i)| cyl[c].triangle.barrel_pin[i])
+                .into_pyarray(py),
+        )?;
+        d.set_item(
+            "rod_pins",
+            Array2::from_shape_fn((CYLINDERS, 3), |(c, i)| cyl[c].triangle.rod_pin[i])
+                .into_pyarray(py),
+        )?;
+        d.set_item(
+            "lengths_at_zero_stroke",
+            cyl.iter()
+                .map(|c| c.length_at_zero_stroke)
+                .collect::<Vec<_>>(),
+        )?;
+        let drives: Vec<&str> = self
+            .setup
+            .actuators
+            .iter()
+            .map(|a| match a.drive {
+                Drive::Rotary { .. } => "rotary",
+                Drive::Cylinder { .. } => "cylinder",
+            })
+            .collect();
+        d.set_item("drives", drives)?;
+        Ok(d)
+    }
+
+    /// URDF text of the arm without its cylinder bodies.
+    fn to_urdf(&self) -> String {
+        self.setup.model.to_urdf(&format!("dualarm_{}", self.side))
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "ArmModel(arm={:?}, joints=7, cylinders at J{:?})",
+            self.side,
+            self.cylinder_joints()
+                .iter()
+                .map(|j| j + 1)
+                .collect::<Vec<_>>()
+        )
+    }
+}
+
+impl PyArmModel {
+    fn build(scenario: &Scenario, arm: &str) -> PyResult<Self> {
+        let left = left_arm(&scenario.spec).map_err(value_error)?;
+        match arm {
+            "left" => Ok(Self {
+                setup: left,
+                side: "left",
+            }),
+            "right" => Ok(Self {
+                setup: left.mirrored(),
+                side: "right",
+            }),
+            _ => Err(PyValueError::new_err("arm: must be \"left\" or \"right\"")),
+        }
+    }
+}
