@@ -35,3 +35,24 @@ def plot_cylinder_run(run: CylinderRun, command: np.ndarray, path: Path) -> None
     fig.suptitle("Crane lift cylinder (80/45 mm, 100 L/min valve) lifting 500 kg")
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def plot_singular_values(report: dict, path: Path) -> None:
+    """Smallest singular value of each arm's Jacobian along the path, saved to ``path``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 3.2), constrained_layout=True)
+    for side, style in (("left", "-"), ("right", ":")):
+        ax.plot(report["times"], report[side]["min_singular_value"], style, label=f"{side} arm")
+    ax.axhline(0.15, color="k", lw=0.8, ls="--", label="0.15 m floor")
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel(r"$\sigma_{min}(J)$ [m]")
+    ax.set_ylim(bottom=0.0)
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="lower right")
+    ax.set_title("Smallest singular value of the 6x7 Jacobian (angular rows x 1 m)")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

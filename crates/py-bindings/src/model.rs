@@ -94,6 +94,20 @@ fn arm_report<'py>(py: Python<'py>, r: &ArmReport) -> PyResult<Bound<'py, PyDict
     ] {
         d.set_item(name, v.to_vec().into_pyarray(py))?;
     }
+    let actuators = pyo3::types::PyList::empty(py);
+    for a in &r.actuators {
+        let e = PyDict::new(py);
+        e.set_item("kind", if a.cylinder { "cylinder" } else { "rotary" })?;
+        e.set_item(if a.cylinder { "bore" } else { "displacement" }, a.size)?;
+        if a.cylinder {
+            e.set_item("rod_diameter", a.rod_diameter)?;
+        }
+        e.set_item(if a.cylinder { "stroke" } else { "angular_range" }, a.stroke)?;
+        e.set_item("valve_flow_lpm_at_70bar", a.valve_flow_lpm)?;
+        e.set_item("natural_frequency_hz", a.natural_frequency_hz)?;
+        actuators.append(e)?;
+    }
+    d.set_item("actuators", actuators)?;
     Ok(d)
 }
 

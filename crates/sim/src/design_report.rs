@@ -14,7 +14,7 @@ use crate::scenario::Scenario;
 use crate::trajectory::path_point;
 use dualarm_vdc_core::ik::{IkSettings, solve};
 use dualarm_vdc_core::internal_force::{Weight, grasp_wrenches, optimal_internal_wrench};
-use dualarm_vdc_core::{DOF, JointVector, Pose, Wrench};
+use dualarm_vdc_core::{DOF, JointVector, Pose, RigidBody, Wrench};
 use nalgebra::{Rotation3, Vector3};
 
 /// One arm's figures along the path.
@@ -38,6 +38,27 @@ pub struct ArmReport {
     pub demand_min_contact: [f64; DOF],
     /// Smallest ratio of available force (in the direction needed) to demand, over both shares.
     pub capacity_ratio: [f64; DOF],
+    /// Size and oil-column frequency of each actuator.
+    pub actuators: [ActuatorSummary; DOF],
+}
+
+/// What an actuator is: its size, its valve and the frequency of its oil column.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ActuatorSummary {
+    /// True for a cylinder, false for a vane rotary actuator.
+    pub cylinder: bool,
+    /// Bore (m) of a cylinder, or displacement (m³/rad) of a rotary actuator.
+    pub size: f64,
+    /// Rod diameter (m) of a cylinder; 0 for a rotary actuator.
+    pub rod_diameter: f64,
+    /// Stroke (m) or angular range (rad).
+    pub stroke: f64,
+    /// Valve size: nominal flow of its P→A edge at 70 bar (L/min).
+    pub valve_flow_lpm: f64,
+    /// Oil-column natural frequency at the start pose (Hz): √(k_h / m) with the joint's own inertia
+    /// (the arm with half the object welded to the flange, the other joints locked), k_h the
+    /// locked chambers' stiffness reflected to the joint through the exact lever arm.
+    pub natural_frequency_hz: f64,
 }
 
 /// The design check of both arms.
@@ -76,6 +97,38 @@ fn actuator_demand(setup: &ArmSetup, q: &JointVector, tau: &JointVector, j: usiz
             (tau[j] / l.d1, l.value - c.length_at_zero_stroke)
         }
     }
+}
+
+/// Size and oil-column frequency of every actuator at `q`, with `payload` welded to the flange.
+fn summaries(setup: &ArmSetup, q: &JointVector, payload: &RigidBody) -> [ActuatorSummary; DOF] {
+    let m = &setup.model;
+    let jf = m.jacobian_flange(q);
+    let inertia = m.mass_matrix(q, true) + jf.transpose() * payload.mass_matrix() * jf;
+    std::array::from_fn(|j| {
+        let a = &setup.actuators[j].model;
+        let c = &a.chambers;
+        let (x, lever) = match setup.actuators[j].drive {
+            Drive::Rotary { offset } => (q[j] + offset, 1.0),
+            Drive::Cylinder { index } => {
+                let cyl = &m.cylinders[index];
+                let l = cyl.triangle.at(q[j]).length;
+                (l.value - cyl.length_at_zero_stroke, l.d1)
+            }
+        };
+        // Any pressure above cavitation: there the stiffness does not depend on it.
+        let p = a.supply.supply_pressure;
+        let k = c.hydraulic_stiffness(p, p, x) * lever * lever;
+        let cylinder = matches!(setup.actuators[j].drive, Drive::Cylinder { .. });
+        let bore = |area: f64| (4.0 * area / std::f64::consts::PI).sqrt();
+        ActuatorSummary {
+            cylinder,
+            size: if cylinder { bore(c.area_a) } else { c.area_a },
+            rod_diameter: if cylinder { bore(c.area_a - c.area_b) } else { 0.0 },
+            stroke: c.stroke,
+            valve_flow_lpm: a.valve.flow.p1 * 70e5_f64.sqrt() * 60_000.0,
+            natural_frequency_hz: (k / inertia[(j, j)]).sqrt() / (2.0 * std::f64::consts::PI),
+        }
+    })
 }
 
 fn track(
@@ -170,6 +223,20 @@ impl DesignReport {
         }
         report.left = track(&left, &targets[0], &shares[0])?;
         report.right = track(&right, &targets[1], &shares[1])?;
+        // Half the object, expressed in each flange frame (the flange coincides with {Ti}).
+        let half = RigidBody {
+            mass: 0.5 * object.body.mass,
+            com: object.body.com,
+            inertia: 0.5 * object.body.inertia,
+        };
+        for (arm, setup, grasp) in [
+            (&mut report.left, &left, &object.grasp_left),
+            (&mut report.right, &right, &object.grasp_right),
+        ] {
+            let q0 = JointVector::from(arm.joint_angles[0]);
+            let payload = half.in_frame(grasp.rotation.matrix(), &grasp.translation);
+            arm.actuators = summaries(setup, &q0, &payload);
+        }
         Ok(report)
     }
 }

@@ -1,0 +1,30 @@
+"""The command line: the demo and the design report write what they promise."""
+
+import json
+
+from dualarm.cli import main
+
+
+def test_demo_writes_its_summary(tmp_path):
+    assert main(["demo", "--out", str(tmp_path), "--no-plots"]) == 0
+    summary = json.loads((tmp_path / "step_response.json").read_text())
+    assert 0.1 < summary["extend_velocity_m_s"] < 0.3
+    assert -0.3 < summary["retract_velocity_m_s"] < -0.1
+    assert (tmp_path / "step_response.npz").exists()
+
+
+def test_design_report_meets_the_sizing_rules(tmp_path, capsys):
+    assert main(["design-report", "paper", "--out", str(tmp_path), "--no-plots"]) == 0
+    report = json.loads((tmp_path / "design_report.json").read_text())
+    for side in ("left", "right"):
+        arm = report[side]
+        assert arm["min_singular_value_m"] >= 0.15
+        assert arm["max_reach_ratio"] < 0.85
+        assert min(arm["joint_margin_deg"]) >= 10.0
+        assert min(arm["stroke_margin_fraction"]) >= 0.05
+        assert all(r is None or r >= 2.0 for r in arm["capacity_ratio"])
+        kinds = [a["kind"] for a in arm["actuators"]]
+        assert kinds == ["rotary", "cylinder"] * 3 + ["rotary"]
+        assert all(a["bore"] <= 0.1 for a in arm["actuators"] if a["kind"] == "cylinder")
+        assert all(a["valve_flow_lpm_at_70bar"] <= 100.0 + 1e-9 for a in arm["actuators"])
+    assert "smallest Jacobian singular value" in capsys.readouterr().out
