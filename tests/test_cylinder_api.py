@@ -119,8 +119,10 @@ def test_readme_quickstart_runs(tmp_path, monkeypatch):
     assert blocks, "the README has a Python quickstart"
     monkeypatch.chdir(tmp_path)
     namespace: dict = {}
-    exec(compile(blocks[0], "README quickstart", "exec"), namespace)
+    for k, block in enumerate(blocks):
+        exec(compile(block, f"README quickstart {k}", "exec"), namespace)
     assert isinstance(namespace["run"], CylinderRun)
+    assert isinstance(namespace["arm"], dualarm.ArmModel)
 
 
 def test_version_is_exported():
