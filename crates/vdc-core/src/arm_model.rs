@@ -10,7 +10,7 @@ use crate::body_tree::{
     generalized_force, mass_matrix,
 };
 use crate::rigid_body::RigidBody;
-use crate::spatial::Pose;
+use crate::spatial::{Pose, Twist};
 use crate::triangle::{Triangle, TriangleState};
 use nalgebra::{Rotation3, Vector3};
 
@@ -47,6 +47,25 @@ pub struct Cylinder {
     pub barrel: RigidBody,
     /// Rod body, in the rod frame: origin at the rod pin, axes as the barrel frame's.
     pub rod: RigidBody,
+}
+
+/// Everything a simulator needs of one arm at (q, q̇), from a single forward pass.
+#[derive(Clone, Debug)]
+pub struct ArmTerms {
+    /// Mass matrix M(q), cylinder bodies included.
+    pub mass: JointMatrix,
+    /// Bias h(q, q̇) = C(q, q̇) q̇ + G(q): the inverse dynamics at q̈ = 0.
+    pub bias: JointVector,
+    /// Flange Jacobian in flange axes.
+    pub jacobian: Jacobian,
+    /// Velocity-product acceleration J̇ q̇ of the flange, in flange axes.
+    pub flange_bias_acceleration: Twist,
+    /// Flange twist J q̇, in flange axes.
+    pub flange_twist: Twist,
+    /// Flange pose in the world.
+    pub flange_pose: Pose,
+    /// Length and barrel angle of each cylinder.
+    pub triangles: [TriangleState; CYLINDERS],
 }
 
 /// An invalid arm description.
@@ -249,6 +268,22 @@ impl ArmModel {
     /// Gravity torques `G(q)`.
     pub fn gravity_torques(&self, q: &JointVector, cylinders: bool) -> JointVector {
         self.inverse_dynamics(q, &JointVector::zeros(), &JointVector::zeros(), cylinders)
+    }
+
+    /// Mass matrix, bias, flange Jacobian and flange motion at (q, q̇), from one forward pass.
+    pub fn terms(&self, q: &JointVector, qd: &JointVector) -> ArmTerms {
+        let m = self.motion(q, qd, &JointVector::zeros());
+        let last = DOF - 1;
+        let ut = self.flange.u().transpose();
+        ArmTerms {
+            mass: mass_matrix(&self.bodies, &m.tree, BODIES),
+            bias: generalized_force(&self.bodies, &m.tree, &self.g_up_base(), BODIES),
+            jacobian: ut * m.tree.jacobian[last],
+            flange_bias_acceleration: ut * m.tree.accel[last],
+            flange_twist: ut * m.tree.twist[last],
+            flange_pose: self.base.compose(&m.tree.pose[last]).compose(&self.flange),
+            triangles: m.triangles,
+        }
     }
 
     /// Pin-to-pin length, dl/dq (the lever arm) and d²l/dq² of each cylinder at `q`.

@@ -298,3 +298,22 @@ fn mirrored_arm_is_the_mirror_image_frame_by_frame() {
         assert!((tr + tl).norm() < 1e-9 * tl.norm());
     }
 }
+
+/// `terms` agrees with the separate algorithms, and J̇q̇ with a finite difference of J q̇.
+#[test]
+fn simulator_terms_agree_with_the_separate_algorithms() {
+    let arm = random_arm(21);
+    let mut rng = Rng(4);
+    let (q, qd) = (rng.joints(1.5), rng.joints(1.0));
+    let t = arm.terms(&q, &qd);
+    assert!((t.mass - arm.mass_matrix(&q, true)).norm() < 1e-12 * t.mass.norm());
+    let zero = JointVector::zeros();
+    assert!((t.bias - arm.inverse_dynamics(&q, &qd, &zero, true)).norm() < 1e-12 * t.bias.norm());
+    assert!((t.jacobian - arm.jacobian_flange(&q)).norm() < 1e-12);
+    assert!((t.flange_twist - t.jacobian * qd).norm() < 1e-12);
+    // Along q(t) = q + q̇ t the flange twist in flange axes changes at J̇ q̇ (q̈ = 0).
+    let h = 1e-6;
+    let twist = |s: f64| arm.jacobian_flange(&(q + qd * s)) * qd;
+    let fd = (twist(h) - twist(-h)) / (2.0 * h);
+    assert!((fd - t.flange_bias_acceleration).norm() < 1e-6 * fd.norm().max(1.0));
+}
