@@ -102,7 +102,14 @@ fn arm_report<'py>(py: Python<'py>, r: &ArmReport) -> PyResult<Bound<'py, PyDict
         if a.cylinder {
             e.set_item("rod_diameter", a.rod_diameter)?;
         }
-        e.set_item(if a.cylinder { "stroke" } else { "angular_range" }, a.stroke)?;
+        e.set_item(
+            if a.cylinder {
+                "stroke"
+            } else {
+                "angular_range"
+            },
+            a.stroke,
+        )?;
         e.set_item("valve_flow_lpm_at_70bar", a.valve_flow_lpm)?;
         e.set_item("natural_frequency_hz", a.natural_frequency_hz)?;
         actuators.append(e)?;

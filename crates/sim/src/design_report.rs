@@ -123,7 +123,11 @@ fn summaries(setup: &ArmSetup, q: &JointVector, payload: &RigidBody) -> [Actuato
         ActuatorSummary {
             cylinder,
             size: if cylinder { bore(c.area_a) } else { c.area_a },
-            rod_diameter: if cylinder { bore(c.area_a - c.area_b) } else { 0.0 },
+            rod_diameter: if cylinder {
+                bore(c.area_a - c.area_b)
+            } else {
+                0.0
+            },
             stroke: c.stroke,
             valve_flow_lpm: a.valve.flow.p1 * 70e5_f64.sqrt() * 60_000.0,
             natural_frequency_hz: (k / inertia[(j, j)]).sqrt() / (2.0 * std::f64::consts::PI),
