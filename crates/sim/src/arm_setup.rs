@@ -8,46 +8,12 @@ use crate::convert;
 use crate::error::{ScenarioError, finite};
 use crate::scenario::{JointSpec, ScenarioSpec};
 use dualarm_hydraulics::{Actuator, CylinderParams, RotaryParams};
+use dualarm_plant::model::{ArmSetup, Drive, JointActuator};
 use dualarm_vdc_core::arm_model::CYLINDERS;
 use dualarm_vdc_core::triangle::Triangle;
 use dualarm_vdc_core::{ArmModel, Cylinder, DOF, JointVector, Link};
 use nalgebra::Vector3;
 use std::collections::BTreeMap;
-
-/// How a joint's angle maps to its actuator's stroke.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Drive {
-    /// A vane actuator: θ = q + `offset` (rad).
-    Rotary {
-        /// Actuator angle at q = 0 (rad).
-        offset: f64,
-    },
-    /// A cylinder through a triangle closed chain: x = l(q) − l_0.
-    Cylinder {
-        /// Index into `ArmModel::cylinders`.
-        index: usize,
-    },
-}
-
-/// The actuator of one joint.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct JointActuator {
-    /// How the joint drives it.
-    pub drive: Drive,
-    /// Its hydraulic model.
-    pub model: Actuator,
-}
-
-/// One arm of a scenario.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ArmSetup {
-    /// Kinematics and dynamics.
-    pub model: ArmModel,
-    /// The actuator of each joint.
-    pub actuators: [JointActuator; DOF],
-    /// Start posture for inverse kinematics (rad).
-    pub posture: JointVector,
-}
 
 fn params_key(joint: usize, table: &str, field: &str) -> String {
     format!("arm.joints[{joint}].{table}.{field}")
@@ -225,16 +191,4 @@ pub fn left_arm(spec: &ScenarioSpec) -> Result<ArmSetup, ScenarioError> {
         actuators: actuators.try_into().expect("seven actuators"),
         posture,
     })
-}
-
-impl ArmSetup {
-    /// The right arm (arm 2): the mirror image of this one. Joint angles change sign, so the
-    /// rotary mapping and the posture follow.
-    pub fn mirrored(&self) -> ArmSetup {
-        ArmSetup {
-            model: self.model.mirrored(),
-            actuators: self.actuators,
-            posture: -self.posture,
-        }
-    }
 }

@@ -8,10 +8,11 @@
 //! the net wrench at {O}, and the minimum-contact-force share of eq. (26) (W = I).
 
 use crate::ScenarioError;
-use crate::arm_setup::{ArmSetup, Drive, left_arm};
+use crate::arm_setup::left_arm;
 use crate::object::object_model;
 use crate::scenario::Scenario;
 use crate::trajectory::path_point;
+use dualarm_plant::model::ArmSetup;
 use dualarm_vdc_core::ik::{IkSettings, solve};
 use dualarm_vdc_core::internal_force::{Weight, grasp_wrenches, optimal_internal_wrench};
 use dualarm_vdc_core::{DOF, JointVector, Pose, RigidBody, Wrench};
@@ -89,14 +90,8 @@ fn capacity(setup: &ArmSetup, joint: usize, demand: f64) -> f64 {
 
 /// Actuator force (or torque) and stroke position for joint torque `tau` at `q`.
 fn actuator_demand(setup: &ArmSetup, q: &JointVector, tau: &JointVector, j: usize) -> (f64, f64) {
-    match setup.actuators[j].drive {
-        Drive::Rotary { offset } => (tau[j], q[j] + offset),
-        Drive::Cylinder { index } => {
-            let c = &setup.model.cylinders[index];
-            let l = c.triangle.at(q[j]).length;
-            (tau[j] / l.d1, l.value - c.length_at_zero_stroke)
-        }
-    }
+    let (x, _, lever) = setup.stroke(j, q[j], 0.0);
+    (tau[j] / lever, x)
 }
 
 /// Size and oil-column frequency of every actuator at `q`, with `payload` welded to the flange.
@@ -107,18 +102,14 @@ fn summaries(setup: &ArmSetup, q: &JointVector, payload: &RigidBody) -> [Actuato
     std::array::from_fn(|j| {
         let a = &setup.actuators[j].model;
         let c = &a.chambers;
-        let (x, lever) = match setup.actuators[j].drive {
-            Drive::Rotary { offset } => (q[j] + offset, 1.0),
-            Drive::Cylinder { index } => {
-                let cyl = &m.cylinders[index];
-                let l = cyl.triangle.at(q[j]).length;
-                (l.value - cyl.length_at_zero_stroke, l.d1)
-            }
-        };
+        let (x, _, lever) = setup.stroke(j, q[j], 0.0);
         // Any pressure above cavitation: there the stiffness does not depend on it.
         let p = a.supply.supply_pressure;
         let k = c.hydraulic_stiffness(p, p, x) * lever * lever;
-        let cylinder = matches!(setup.actuators[j].drive, Drive::Cylinder { .. });
+        let cylinder = matches!(
+            setup.actuators[j].drive,
+            dualarm_plant::model::Drive::Cylinder { .. }
+        );
         let bore = |area: f64| (4.0 * area / std::f64::consts::PI).sqrt();
         ActuatorSummary {
             cylinder,

@@ -10,7 +10,5 @@ pub mod object;
 pub mod scenario;
 pub mod trajectory;
 
-pub use arm_setup::{ArmSetup, Drive, JointActuator};
 pub use error::ScenarioError;
-pub use object::ObjectModel;
 pub use scenario::Scenario;

@@ -3,18 +3,7 @@
 use crate::convert;
 use crate::error::{ScenarioError, finite};
 use crate::scenario::ObjectSpec;
-use dualarm_vdc_core::{Pose, RigidBody};
-
-/// The object as a rigid body described in {O} (its centroid), and the grasp frames in {O}.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ObjectModel {
-    /// Inertial parameters in {O}.
-    pub body: RigidBody,
-    /// Pose of {T1} (left grasp) in {O}.
-    pub grasp_left: Pose,
-    /// Pose of {T2} (right grasp) in {O}: the mirror image of {T1} in the plane x = 0.
-    pub grasp_right: Pose,
-}
+use dualarm_plant::model::ObjectModel;
 
 /// Builds and checks the object.
 pub fn object_model(o: &ObjectSpec) -> Result<ObjectModel, ScenarioError> {

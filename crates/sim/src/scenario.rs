@@ -136,6 +136,22 @@ pub struct TrajectorySpec {
     pub duration: f64,
 }
 
+/// Settings of the simulated plant.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PlantSpec {
+    /// Control period: the valve commands are held over it (s).
+    pub control_period: f64,
+    /// Fixed RK4 step of the plant integrator (s); a whole number of steps per control period.
+    pub integrator_step: f64,
+    /// Natural frequency of the Baumgarte stabilisation of the closure (Hz).
+    pub baumgarte_frequency_hz: f64,
+    /// Damping ratio of the Baumgarte stabilisation.
+    pub baumgarte_damping: f64,
+    /// Initial pressures: the chamber against the load at this fraction of the supply pressure.
+    pub low_side_fraction: f64,
+}
+
 /// Free-form description of a scenario.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -170,6 +186,8 @@ pub struct ScenarioSpec {
     pub grasp: GraspSpec,
     /// The path.
     pub trajectory: TrajectorySpec,
+    /// The simulated plant.
+    pub plant: PlantSpec,
 }
 
 /// A loaded, validated scenario.
@@ -306,6 +324,33 @@ impl Scenario {
             return Err(ScenarioError::new(
                 "trajectory.hold",
                 "must be finite and >= 0",
+            ));
+        }
+        let p = &s.plant;
+        for (key, v) in [
+            ("plant.control_period", p.control_period),
+            ("plant.integrator_step", p.integrator_step),
+            ("plant.baumgarte_frequency_hz", p.baumgarte_frequency_hz),
+            ("plant.baumgarte_damping", p.baumgarte_damping),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(ScenarioError::new(
+                    key,
+                    format!("must be finite and > 0, got {v}"),
+                ));
+            }
+        }
+        let ratio = p.control_period / p.integrator_step;
+        if (ratio - ratio.round()).abs() > 1e-9 * ratio {
+            return Err(ScenarioError::new(
+                "plant.integrator_step",
+                "must divide plant.control_period a whole number of times",
+            ));
+        }
+        if !(p.low_side_fraction > 0.0 && p.low_side_fraction < 1.0) {
+            return Err(ScenarioError::new(
+                "plant.low_side_fraction",
+                "must lie in (0, 1)",
             ));
         }
         crate::object::object_model(&s.object)?;

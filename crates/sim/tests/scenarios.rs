@@ -1,7 +1,8 @@
 //! Loading scenarios: the built-in one, extension, and errors that name the key.
 #![allow(missing_docs)]
 
-use dualarm_sim::{Drive, Scenario, arm_setup::left_arm};
+use dualarm_plant::model::Drive;
+use dualarm_sim::{Scenario, arm_setup::left_arm};
 
 #[test]
 fn the_paper_scenario_loads_and_describes_seven_joints_three_cylinders() {

@@ -1,0 +1,116 @@
+//! The constant description of the dual-arm environment: two arms with their actuators, the
+//! object, and the integrator settings. Built from a scenario by `dualarm-sim`.
+
+use dualarm_hydraulics::Actuator;
+use dualarm_vdc_core::{ArmModel, DOF, JointVector, Pose, RigidBody};
+use nalgebra::Vector3;
+
+/// How a joint's angle maps to its actuator's stroke.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Drive {
+    /// A vane actuator: θ = q + `offset` (rad).
+    Rotary {
+        /// Actuator angle at q = 0 (rad).
+        offset: f64,
+    },
+    /// A cylinder through a triangle closed chain: x = l(q) − l_0.
+    Cylinder {
+        /// Index into `ArmModel::cylinders`.
+        index: usize,
+    },
+}
+
+/// The actuator of one joint.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JointActuator {
+    /// How the joint drives it.
+    pub drive: Drive,
+    /// Its hydraulic model.
+    pub model: Actuator,
+}
+
+/// One arm and its actuators.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ArmSetup {
+    /// Kinematics and dynamics.
+    pub model: ArmModel,
+    /// The actuator of each joint.
+    pub actuators: [JointActuator; DOF],
+    /// Start posture for inverse kinematics (rad).
+    pub posture: JointVector,
+}
+
+impl ArmSetup {
+    /// The mirror image of this arm in the plane x = 0: joint angles change sign, so the posture
+    /// follows; the actuators are the same hardware.
+    pub fn mirrored(&self) -> ArmSetup {
+        ArmSetup {
+            model: self.model.mirrored(),
+            actuators: self.actuators,
+            posture: -self.posture,
+        }
+    }
+
+    /// Stroke (or actuator angle), its rate, and the lever dx/dq of joint `j`'s actuator, from the
+    /// joint's angle and rate and the cylinder triangles' lengths at that angle.
+    pub fn stroke(&self, j: usize, q: f64, qd: f64) -> (f64, f64, f64) {
+        match self.actuators[j].drive {
+            Drive::Rotary { offset } => (q + offset, qd, 1.0),
+            Drive::Cylinder { index } => {
+                let c = &self.model.cylinders[index];
+                let l = c.triangle.at(q).length;
+                (l.value - c.length_at_zero_stroke, l.d1 * qd, l.d1)
+            }
+        }
+    }
+}
+
+/// The held object: a rigid body described in {O} (its centroid), and the grasp frames in {O}.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ObjectModel {
+    /// Inertial parameters in {O}.
+    pub body: RigidBody,
+    /// Pose of {T1} (left grasp) in {O}.
+    pub grasp_left: Pose,
+    /// Pose of {T2} (right grasp) in {O}: the mirror image of {T1} in the plane x = 0.
+    pub grasp_right: Pose,
+}
+
+impl ObjectModel {
+    /// Pose of {Ti} in {O} for arm `i` (0 = left, 1 = right).
+    pub fn grasp(&self, i: usize) -> &Pose {
+        if i == 0 {
+            &self.grasp_left
+        } else {
+            &self.grasp_right
+        }
+    }
+}
+
+/// Integrator and closure settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlantSettings {
+    /// Control period over which commands are held (s).
+    pub control_period: f64,
+    /// RK4 steps per control period.
+    pub substeps: usize,
+    /// Baumgarte natural frequency ω (rad/s).
+    pub baumgarte_omega: f64,
+    /// Baumgarte damping ratio ζ.
+    pub baumgarte_zeta: f64,
+    /// Initial pressures: the chamber against the load at this fraction of the supply pressure.
+    pub low_side_fraction: f64,
+}
+
+/// The whole dual-arm environment.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlantModel {
+    /// Arm 1 (left, {T1}) and arm 2 (right, {T2}).
+    pub arms: [ArmSetup; 2],
+    /// The object.
+    pub object: ObjectModel,
+    /// Gravitational acceleration in world axes (m/s²).
+    pub gravity: Vector3<f64>,
+    /// Integrator and closure settings.
+    pub settings: PlantSettings,
+}
