@@ -3,4 +3,9 @@
 //! wrenches out. Closure equations: `vdc-notes.md` §7.
 #![deny(missing_docs)]
 
+pub mod dynamics;
+pub mod initial;
+pub mod integrator;
 pub mod model;
+pub mod sensors;
+pub mod state;

@@ -7,6 +7,7 @@ pub mod convert;
 pub mod design_report;
 mod error;
 pub mod object;
+pub mod plant_setup;
 pub mod scenario;
 pub mod trajectory;
 

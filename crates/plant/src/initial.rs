@@ -1,0 +1,71 @@
+//! The initial state: at rest, holding the object at the start of its path.
+//!
+//! Joint angles from inverse kinematics of each flange at {O}'s start pose composed with its grasp,
+//! from the scenario's start posture; the grasp wrenches are the minimum-contact-force share of
+//! eq. (26) (W = I) of the object's weight; each actuator delivers the static torque
+//! τ_i = G_i(q_i) + J_iᵀ F_i, with the chamber against the load at the scenario's fraction of the
+//! supply pressure and the other in equilibrium; spools centred, friction relaxed.
+
+use crate::model::PlantModel;
+use crate::state::{ArmState, ObjectState, PlantState};
+use dualarm_hydraulics::ActuatorState;
+use dualarm_vdc_core::ik::{IkFailure, IkSettings, solve};
+use dualarm_vdc_core::internal_force::{Weight, grasp_wrenches, optimal_internal_wrench};
+use dualarm_vdc_core::{DOF, Pose, Twist};
+use nalgebra::UnitQuaternion;
+
+/// The start pose could not be reached by an arm.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Unreachable {
+    /// 0 for the left arm, 1 for the right.
+    pub arm: usize,
+    /// The solver's last iterate and error.
+    pub failure: IkFailure,
+}
+
+impl PlantModel {
+    /// The state at rest holding the object with {O} at `object_pose`.
+    pub fn rest_state(&self, object_pose: &Pose) -> Result<PlantState, Unreachable> {
+        let g_up_o = object_pose.rotation.inverse() * (-self.gravity);
+        let weight = self.object.body.gravity_wrench(&g_up_o);
+        let (u1, u2) = (self.object.grasp_left.u(), self.object.grasp_right.u());
+        let eta = optimal_internal_wrench(&u1, &u2, &weight, &Weight::identity())
+            .expect("W = I is positive definite");
+        let (f1, f2) = grasp_wrenches(&u1, &u2, &weight, &eta);
+        let mut arms = [None, None];
+        for (i, (arm, f)) in self.arms.iter().zip([f1, f2]).enumerate() {
+            let target = object_pose.compose(self.object.grasp(i));
+            let q = solve(
+                &arm.model,
+                &target,
+                &arm.posture,
+                &arm.posture,
+                &IkSettings::default(),
+            )
+            .map_err(|failure| Unreachable { arm: i, failure })?;
+            let tau =
+                arm.model.gravity_torques(&q, true) + arm.model.jacobian_flange(&q).transpose() * f;
+            let actuators: [ActuatorState; DOF] = std::array::from_fn(|j| {
+                let a = &arm.actuators[j].model;
+                let (_, _, lever) = arm.stroke(j, q[j], 0.0);
+                a.rest_state(
+                    tau[j] / lever,
+                    self.settings.low_side_fraction * a.supply.supply_pressure,
+                )
+            });
+            arms[i] = Some(ArmState {
+                q,
+                qd: Default::default(),
+                actuators,
+            });
+        }
+        Ok(PlantState {
+            arms: arms.map(|a| a.expect("both arms solved")),
+            object: ObjectState {
+                position: object_pose.translation,
+                orientation: UnitQuaternion::from_rotation_matrix(&object_pose.rotation),
+                twist: Twist::zeros(),
+            },
+        })
+    }
+}

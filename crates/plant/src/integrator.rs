@@ -1,0 +1,47 @@
+//! Fixed-step RK4 over the whole plant state, the command held over each control period.
+//!
+//! Mechanics, pressures, spools and friction states advance together in one state vector. After
+//! each step the object's quaternion is renormalised (a projection onto the unit sphere).
+
+use crate::dynamics::{Commands, PlantError, derivative};
+use crate::model::PlantModel;
+use crate::state::{ARM_LEN, StateVector};
+
+/// One RK4 step of size `h`.
+pub fn rk4_step(
+    model: &PlantModel,
+    x: &StateVector,
+    commands: &Commands,
+    h: f64,
+) -> Result<StateVector, PlantError> {
+    let f = |y: &StateVector| derivative(model, y, commands, true).map(|(d, _)| d);
+    let k1 = f(x)?;
+    let k2 = f(&(x + k1 * (0.5 * h)))?;
+    let k3 = f(&(x + k2 * (0.5 * h)))?;
+    let k4 = f(&(x + k3 * h))?;
+    let mut y = x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0);
+    let o = 2 * ARM_LEN + 3;
+    let norm = y.fixed_rows::<4>(o).norm();
+    y.fixed_rows_mut::<4>(o).unscale_mut(norm);
+    if y.iter().all(|v| v.is_finite()) {
+        Ok(y)
+    } else {
+        Err(PlantError::NonFinite)
+    }
+}
+
+/// Advances one control period with `substeps` RK4 steps.
+pub fn advance(
+    model: &PlantModel,
+    x: &StateVector,
+    commands: &Commands,
+    period: f64,
+    substeps: usize,
+) -> Result<StateVector, PlantError> {
+    let h = period / substeps as f64;
+    let mut y = *x;
+    for _ in 0..substeps {
+        y = rk4_step(model, &y, commands, h)?;
+    }
+    Ok(y)
+}

@@ -1,0 +1,39 @@
+//! The plant a scenario describes.
+
+use crate::ScenarioError;
+use crate::arm_setup::left_arm;
+use crate::object::object_model;
+use crate::scenario::Scenario;
+use crate::trajectory::path_point;
+use dualarm_plant::model::{PlantModel, PlantSettings};
+use dualarm_vdc_core::Pose;
+use nalgebra::{Rotation3, Vector3};
+use std::f64::consts::PI;
+
+/// The dual-arm environment of a scenario: the left arm, its mirror image, the object.
+pub fn plant_model(scenario: &Scenario) -> Result<PlantModel, ScenarioError> {
+    let s = &scenario.spec;
+    let left = left_arm(s)?;
+    let right = left.mirrored();
+    let p = &s.plant;
+    Ok(PlantModel {
+        arms: [left, right],
+        object: object_model(&s.object)?,
+        gravity: Vector3::from(s.world.gravity),
+        settings: PlantSettings {
+            control_period: p.control_period,
+            substeps: (p.control_period / p.integrator_step).round() as usize,
+            baumgarte_omega: 2.0 * PI * p.baumgarte_frequency_hz,
+            baumgarte_zeta: p.baumgarte_damping,
+            low_side_fraction: p.low_side_fraction,
+        },
+    })
+}
+
+/// {O}'s pose at the start of the path: its lowest point, aligned with the world.
+pub fn start_pose(scenario: &Scenario) -> Pose {
+    Pose::new(
+        Rotation3::identity(),
+        path_point(&scenario.spec.trajectory, 0.0).position,
+    )
+}
