@@ -79,7 +79,7 @@ pub fn derivative(
     let pose_o = Pose::new(r_o, s.object.position);
     let v_o = s.object.twist;
     let omega = v_o.fixed_rows::<3>(3).into_owned();
-    let g_up_o = r_o.inverse() * (-model.gravity);
+    let g_up_o = r_o.inverse() * (-model.gravity());
     let m_o_inv = obj
         .body
         .mass_matrix()

@@ -26,7 +26,7 @@ pub struct Unreachable {
 impl PlantModel {
     /// The state at rest holding the object with {O} at `object_pose`.
     pub fn rest_state(&self, object_pose: &Pose) -> Result<PlantState, Unreachable> {
-        let g_up_o = object_pose.rotation.inverse() * (-self.gravity);
+        let g_up_o = object_pose.rotation.inverse() * (-self.gravity());
         let weight = self.object.body.gravity_wrench(&g_up_o);
         let (u1, u2) = (self.object.grasp_left.u(), self.object.grasp_right.u());
         let eta = optimal_internal_wrench(&u1, &u2, &weight, &Weight::identity())

@@ -109,8 +109,20 @@ pub struct PlantModel {
     pub arms: [ArmSetup; 2],
     /// The object.
     pub object: ObjectModel,
-    /// Gravitational acceleration in world axes (m/s²).
-    pub gravity: Vector3<f64>,
     /// Integrator and closure settings.
     pub settings: PlantSettings,
+}
+
+impl PlantModel {
+    /// Gravitational acceleration in world axes (m/s²): the world's, which the arm models carry.
+    pub fn gravity(&self) -> Vector3<f64> {
+        self.arms[0].model.gravity
+    }
+
+    /// Sets the world's gravity (in both arm models).
+    pub fn set_gravity(&mut self, g: Vector3<f64>) {
+        for arm in &mut self.arms {
+            arm.model.gravity = g;
+        }
+    }
 }

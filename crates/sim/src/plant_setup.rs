@@ -7,7 +7,7 @@ use crate::scenario::Scenario;
 use crate::trajectory::path_point;
 use dualarm_plant::model::{PlantModel, PlantSettings};
 use dualarm_vdc_core::Pose;
-use nalgebra::{Rotation3, Vector3};
+use nalgebra::Rotation3;
 use std::f64::consts::PI;
 
 /// The dual-arm environment of a scenario: the left arm, its mirror image, the object.
@@ -19,7 +19,6 @@ pub fn plant_model(scenario: &Scenario) -> Result<PlantModel, ScenarioError> {
     Ok(PlantModel {
         arms: [left, right],
         object: object_model(&s.object)?,
-        gravity: Vector3::from(s.world.gravity),
         settings: PlantSettings {
             control_period: p.control_period,
             substeps: (p.control_period / p.integrator_step).round() as usize,

@@ -314,6 +314,7 @@ impl ArmModel {
     /// `mirrored.flange_pose(−q) = S · flange_pose(q) · S`, with the limits negated and swapped.
     /// A cylinder's barrel frame is defined by its pins (x towards the rod pin), which turns the
     /// mirrored frame by π about z: its bodies are re-expressed with D = diag(1, −1, 1).
+    /// Gravity belongs to the world, which both arms share: it is not mirrored.
     pub fn mirrored(&self) -> ArmModel {
         let s = reflect();
         let d = nalgebra::Matrix3::from_diagonal(&Vector3::new(1.0, -1.0, 1.0));
@@ -338,7 +339,7 @@ impl ArmModel {
             links,
             self.flange.mirrored(),
             cylinders,
-            s * self.gravity,
+            self.gravity,
         )
         .expect("the mirror image of a valid arm is valid")
     }
