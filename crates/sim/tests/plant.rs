@@ -361,3 +361,40 @@ fn the_default_step_is_converged_on_the_ringing_hold() {
         "grasp wrenches differ by {df1:e} N between h and h/2"
     );
 }
+
+/// The same with the valves moving: small opposite commands on the shoulders and elbows.
+#[test]
+fn the_default_step_is_converged_with_moving_valves() {
+    let (m, s0) = paper();
+    let mut cmd = CLOSED;
+    cmd[0][3] = 0.05;
+    cmd[1][3] = -0.05;
+    cmd[0][1] = -0.03;
+    cmd[1][1] = 0.03;
+    let run = |substeps: usize| {
+        let mut x = s0.to_vector();
+        (0..500)
+            .map(|_| {
+                x = advance(&m, &x, &cmd, 1e-3, substeps).unwrap();
+                let s = PlantState::from_vector(&x);
+                let o = outputs(&m, &x);
+                [
+                    m.arms[0].model.flange_pose(&s.arms[0].q).translation.norm(),
+                    m.arms[1].model.flange_pose(&s.arms[1].q).translation.norm(),
+                    o.grasp_wrenches[0].norm(),
+                    o.grasp_wrenches[1].norm(),
+                ]
+            })
+            .collect::<Vec<_>>()
+    };
+    let (a, b) = (run(m.settings.substeps), run(2 * m.settings.substeps));
+    let d = |c: std::ops::Range<usize>| {
+        a.iter()
+            .zip(&b)
+            .map(|(x, y)| c.clone().map(|k| (x[k] - y[k]).abs()).fold(0.0, f64::max))
+            .fold(0.0, f64::max)
+    };
+    let (dp, df) = (d(0..2), d(2..4));
+    println!("moving valves, h vs h/2: {dp:.3e} m, {df:.3e} N");
+    assert!(dp < 1e-6 && df < 0.1, "{dp:e} m, {df:e} N");
+}
