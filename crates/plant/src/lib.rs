@@ -4,6 +4,7 @@
 #![deny(missing_docs)]
 
 pub mod dynamics;
+pub mod environment;
 pub mod initial;
 pub mod integrator;
 pub mod model;

@@ -398,3 +398,38 @@ fn the_default_step_is_converged_with_moving_valves() {
     println!("moving valves, h vs h/2: {dp:.3e} m, {df:.3e} N");
     assert!(dp < 1e-6 && df < 0.1, "{dp:e} m, {df:e} N");
 }
+
+/// Closure residuals at position, velocity and acceleration level, and the share of the Baumgarte
+/// terms in the reported wrenches, along the moving-valves run.
+#[test]
+fn closure_residuals_and_the_stabilisation_share_are_negligible() {
+    use dualarm_plant::environment::{Environment, RigidPlant};
+    let (m, s0) = paper();
+    let mut plant = RigidPlant::new(m, &s0).unwrap();
+    let mut cmd = CLOSED;
+    cmd[0][3] = 0.05;
+    cmd[1][3] = -0.05;
+    let (mut e, mut ed, mut ea, mut share, mut wrench): (f64, f64, f64, f64, f64) =
+        (0.0, 0.0, 0.0, 0.0, 0.0);
+    for _ in 0..1000 {
+        plant.step(&cmd).unwrap();
+        let o = *plant.outputs();
+        let raw = plant.unstabilised_outputs().unwrap();
+        for i in 0..2 {
+            e = e.max(o.closure_error[i].norm());
+            ed = ed.max(o.closure_rate_error[i].norm());
+            ea = ea.max(o.closure_acceleration_residual[i].norm());
+            share = share.max((o.grasp_wrenches[i] - raw.grasp_wrenches[i]).norm());
+            wrench = wrench.max(o.grasp_wrenches[i].norm());
+        }
+    }
+    assert!((plant.time() - 1.0).abs() < 1e-12);
+    println!(
+        "closure: |e| {e:.2e}, |ė| {ed:.2e}, acceleration residual {ea:.2e}; Baumgarte share {share:.2e} N of {wrench:.3e}"
+    );
+    assert!(e < 1e-9 && ed < 1e-8 && ea < 1e-6, "{e:e} {ed:e} {ea:e}");
+    assert!(
+        share < 1e-6 * wrench,
+        "the stabilisation contributes {share:e} N"
+    );
+}

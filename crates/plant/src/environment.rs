@@ -1,0 +1,105 @@
+//! The plant behind a small interface: valve commands in, measurements out, state get and set.
+//! A second physics engine implements the same trait without touching the controller or the loop.
+
+use crate::dynamics::{Commands, PlantError, PlantOutputs, derivative};
+use crate::integrator::advance;
+use crate::model::PlantModel;
+use crate::sensors::{Measurements, measure};
+use crate::state::{PlantState, StateVector};
+
+/// What the closed loop needs of a dual-arm environment.
+pub trait Environment {
+    /// Simulated time (s).
+    fn time(&self) -> f64;
+    /// The sensors at the current time.
+    fn measurements(&self) -> Measurements;
+    /// Holds `commands` over one control period.
+    fn step(&mut self, commands: &Commands) -> Result<(), PlantError>;
+    /// The full true state (for analysis, never for the controller).
+    fn state(&self) -> PlantState;
+    /// Replaces the state.
+    fn set_state(&mut self, state: &PlantState, time: f64) -> Result<(), PlantError>;
+}
+
+/// The rigid closed chain of this crate.
+#[derive(Clone, Debug)]
+pub struct RigidPlant {
+    model: PlantModel,
+    x: StateVector,
+    start_time: f64,
+    steps: u64,
+    outputs: PlantOutputs,
+    last_commands: Commands,
+}
+
+impl RigidPlant {
+    /// A plant at `state`, time 0, valves closed.
+    pub fn new(model: PlantModel, state: &PlantState) -> Result<Self, PlantError> {
+        let x = state.to_vector();
+        let closed = [[0.0; 7]; 2];
+        let (_, outputs) = derivative(&model, &x, &closed, true)?;
+        Ok(Self {
+            model,
+            x,
+            start_time: 0.0,
+            steps: 0,
+            outputs,
+            last_commands: closed,
+        })
+    }
+
+    /// The constant description.
+    pub fn model(&self) -> &PlantModel {
+        &self.model
+    }
+
+    /// Wrenches, torques, accelerations and closure residuals at the current state.
+    pub fn outputs(&self) -> &PlantOutputs {
+        &self.outputs
+    }
+
+    /// The grasp wrenches without the Baumgarte terms, to measure those terms' share.
+    pub fn unstabilised_outputs(&self) -> Result<PlantOutputs, PlantError> {
+        derivative(&self.model, &self.x, &self.last_commands, false).map(|(_, o)| o)
+    }
+}
+
+impl Environment for RigidPlant {
+    fn time(&self) -> f64 {
+        // Counted in periods, so that 12 000 steps do not accumulate rounding.
+        self.start_time + self.steps as f64 * self.model.settings.control_period
+    }
+
+    fn measurements(&self) -> Measurements {
+        measure(
+            &self.model,
+            &PlantState::from_vector(&self.x),
+            &self.outputs,
+        )
+    }
+
+    fn step(&mut self, commands: &Commands) -> Result<(), PlantError> {
+        let s = &self.model.settings;
+        let x = advance(&self.model, &self.x, commands, s.control_period, s.substeps)?;
+        let (_, outputs) = derivative(&self.model, &x, commands, true)?;
+        self.x = x;
+        self.outputs = outputs;
+        self.last_commands = *commands;
+        self.steps += 1;
+        Ok(())
+    }
+
+    fn state(&self) -> PlantState {
+        PlantState::from_vector(&self.x)
+    }
+
+    fn set_state(&mut self, state: &PlantState, time: f64) -> Result<(), PlantError> {
+        let x = state.to_vector();
+        let (_, outputs) = derivative(&self.model, &x, &self.last_commands, true)?;
+        self.x = x;
+        self.outputs = outputs;
+        self.start_time = time;
+        self.steps = 0;
+        Ok(())
+    }
+}
