@@ -3,6 +3,7 @@
 
 mod hydraulics;
 mod model;
+mod plant;
 
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -19,6 +20,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<hydraulics::PyCylinderParams>()?;
     m.add_class::<model::PyScenario>()?;
     m.add_class::<model::PyArmModel>()?;
+    m.add_class::<plant::PyPlant>()?;
     m.add_function(wrap_pyfunction!(hydraulics::nu, m)?)?;
     m.add_function(wrap_pyfunction!(hydraulics::flow_coefficient, m)?)?;
     m.add_function(wrap_pyfunction!(hydraulics::cylinder_derivative, m)?)?;

@@ -18,6 +18,13 @@ pub(crate) struct PyScenario {
     inner: Scenario,
 }
 
+impl PyScenario {
+    /// The validated Rust scenario.
+    pub(crate) fn inner(&self) -> &Scenario {
+        &self.inner
+    }
+}
+
 #[pymethods]
 impl PyScenario {
     /// A built-in scenario by name, or a TOML file by path.

@@ -1,0 +1,76 @@
+"""The dual-arm environment from Python: sensors, the wrench sign, state round trips, errors."""
+
+import numpy as np
+import pytest
+
+import dualarm
+
+MASS = 402.726
+G = 9.81
+
+
+@pytest.fixture(scope="module")
+def scenario():
+    return dualarm.Scenario.load("paper")
+
+
+def test_the_wrists_push_the_held_object_up_with_half_its_weight_each(scenario):
+    plant = dualarm.Plant(scenario)
+    m = plant.measurements()
+    assert m["q"].shape == (2, 7) and m["strokes"].shape == (2, 7)
+    assert m["pressures"].shape == (2, 7, 2) and m["wrist"].shape == (2, 6)
+    # ^{Ti}F is the wrench arm i applies to the object, in {Ti} axes: rotate it to the world.
+    grasp = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])  # {T1} in {O} = world
+    mirror = np.diag([-1.0, 1.0, 1.0])
+    for i, r in enumerate([grasp, mirror @ grasp @ mirror]):
+        force_world = r @ m["wrist"][i, :3]
+        np.testing.assert_allclose(force_world, [0.0, 0.0, MASS * G / 2], atol=1e-6)
+        np.testing.assert_allclose(m["wrist"][i, 3:], 0.0, atol=1e-6)
+
+
+def test_closed_valves_hold_the_object(scenario):
+    plant = dualarm.Plant(scenario)
+    before = plant.get_state()
+    plant.step(np.zeros((2, 7)), duration=0.2)
+    after = plant.get_state()
+    assert plant.time == pytest.approx(0.2)
+    # Only the internal leakage (1e-16 m³/(s·Pa)) lets the loaded cylinders sag.
+    assert np.abs(after["object_position"] - before["object_position"]).max() < 1e-5
+
+
+def test_state_round_trip_reproduces_the_run(scenario):
+    plant = dualarm.Plant(scenario)
+    start = plant.get_state()
+    commands = np.zeros((2, 7))
+    commands[0, 3], commands[1, 3] = 0.05, -0.05
+    plant.step(commands, duration=0.05)
+    first = plant.get_state()
+    plant.set_state(start)
+    plant.step(commands, duration=0.05)
+    again = plant.get_state()
+    for key in ("q", "qd", "actuators", "object_position", "object_twist"):
+        np.testing.assert_array_equal(first[key], again[key], err_msg=key)
+    assert np.abs(first["q"] - start["q"]).max() > 1e-4, "the valves moved the arms"
+
+
+@pytest.mark.parametrize(
+    ("commands", "duration", "field"),
+    [
+        (np.zeros((2, 6)), None, "commands"),
+        (np.full((2, 7), np.nan), None, "commands"),
+        (np.zeros((2, 7)), 0.0, "duration"),
+        (np.zeros((2, 7)), 1.5e-3, "duration"),
+    ],
+)
+def test_bad_step_arguments_name_the_argument(scenario, commands, duration, field):
+    plant = dualarm.Plant(scenario)
+    with pytest.raises(ValueError, match=rf"^{field}"):
+        plant.step(commands, duration=duration)
+
+
+def test_set_state_checks_shapes(scenario):
+    plant = dualarm.Plant(scenario)
+    state = plant.get_state()
+    state["q"] = np.zeros((2, 6))
+    with pytest.raises(ValueError, match="^q: needs shape"):
+        plant.set_state(state)
