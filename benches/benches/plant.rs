@@ -1,0 +1,35 @@
+//! Benchmarks of the dual-arm plant of the paper scenario, in its converged configuration.
+#![allow(missing_docs)]
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use dualarm_plant::dynamics::derivative;
+use dualarm_plant::environment::{Environment, RigidPlant};
+use dualarm_sim::Scenario;
+use dualarm_sim::plant_setup::{plant_model, start_pose};
+use std::hint::black_box;
+
+fn plant(c: &mut Criterion) {
+    let s = Scenario::load("paper").unwrap();
+    let model = plant_model(&s).unwrap();
+    let state = model.rest_state(&start_pose(&s)).unwrap();
+    let x = state.to_vector();
+    let mut commands = [[0.0; 7]; 2];
+    commands[0][3] = 0.05;
+    commands[1][3] = -0.05;
+    c.bench_function("plant derivative (both arms, object, 14 actuators)", |b| {
+        b.iter(|| derivative(black_box(&model), black_box(&x), black_box(&commands), true))
+    });
+    // Valves closed from the hold: the plant rings but stays bounded however long criterion runs.
+    let mut p = RigidPlant::new(model.clone(), &state).unwrap();
+    let closed = [[0.0; 7]; 2];
+    c.bench_function(
+        &format!(
+            "plant 1 ms control period ({} RK4 steps and the sensor read)",
+            model.settings.substeps
+        ),
+        |b| b.iter(|| p.step(black_box(&closed)).unwrap()),
+    );
+}
+
+criterion_group!(benches, plant);
+criterion_main!(benches);
