@@ -9,8 +9,9 @@
 //! `(diag(Λ_1⁻¹, Λ_2⁻¹) + Uᵀ M_O⁻¹ U) F = [J_i M_i⁻¹(τ_i − h_i) + J̇_i q̇_i]_i + Uᵀ M_O⁻¹(C_O V + G_O) − b`,
 //! with Λ_i⁻¹ = J_i M_i⁻¹ J_iᵀ. F_i is the wrench arm i applies to the object at {Ti}, in {Ti} axes:
 //! what the wrist sensor measures. The multipliers are unique while both Jacobians have full rank.
+//! With a compliant grasp there is no closure: F_i = K e_i + D ė_i from the wrist springs.
 
-use crate::model::PlantModel;
+use crate::model::{Grasp, PlantModel};
 use crate::state::{ARM_LEN, PlantState, StateVector};
 use dualarm_hydraulics::{ActuatorForces, ActuatorState};
 use dualarm_vdc_core::spatial::rotation_vector;
@@ -154,18 +155,26 @@ pub fn derivative(
         let o = i * ARM_LEN;
         dx.fixed_rows_mut::<DOF>(o).copy_from(&st.qd);
     }
-    for i in 0..2 {
-        for k in 0..2 {
-            let block = u[i].transpose() * m_o_inv * u[k];
-            let mut view = a.fixed_view_mut::<6, 6>(6 * i, 6 * k);
-            view += block;
+    let fi = match model.grasp {
+        Grasp::Rigid => {
+            for i in 0..2 {
+                for k in 0..2 {
+                    let block = u[i].transpose() * m_o_inv * u[k];
+                    let mut view = a.fixed_view_mut::<6, 6>(6 * i, 6 * k);
+                    view += block;
+                }
+            }
+            let f = a.cholesky().ok_or(PlantError::SingularClosure)?.solve(&rhs);
+            [
+                f.fixed_rows::<6>(0).into_owned(),
+                f.fixed_rows::<6>(6).into_owned(),
+            ]
         }
-    }
-    let f = a.cholesky().ok_or(PlantError::SingularClosure)?.solve(&rhs);
-    let fi = [
-        f.fixed_rows::<6>(0).into_owned(),
-        f.fixed_rows::<6>(6).into_owned(),
-    ];
+        Grasp::Compliant { stiffness, damping } => [0, 1].map(|i| {
+            stiffness.component_mul(&out.closure_error[i])
+                + damping.component_mul(&out.closure_rate_error[i])
+        }),
+    };
     let vdot = m_o_inv * (u[0] * fi[0] + u[1] * fi[1] - object_bias);
     for i in 0..2 {
         let qdd = minv_f[i] - minv_jt[i] * fi[i];

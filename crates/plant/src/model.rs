@@ -3,7 +3,7 @@
 
 use dualarm_hydraulics::Actuator;
 use dualarm_vdc_core::{ArmModel, DOF, JointVector, Pose, RigidBody};
-use nalgebra::Vector3;
+use nalgebra::{Vector3, Vector6};
 
 /// How a joint's angle maps to its actuator's stroke.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -102,6 +102,21 @@ pub struct PlantSettings {
     pub low_side_fraction: f64,
 }
 
+/// How the flanges hold the object.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Grasp {
+    /// Welded: a holonomic closure whose Lagrange multipliers are the grasp wrenches.
+    Rigid,
+    /// A 6-DoF spring–damper per wrist on the flange's pose error against {Ti} (in {Ti} axes):
+    /// F_i = K e_i + D ė_i. Valid for small deflections.
+    Compliant {
+        /// Stiffness K (diagonal: N/m, N·m/rad).
+        stiffness: Vector6<f64>,
+        /// Damping D (diagonal: N·s/m, N·m·s/rad).
+        damping: Vector6<f64>,
+    },
+}
+
 /// The whole dual-arm environment.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlantModel {
@@ -109,6 +124,8 @@ pub struct PlantModel {
     pub arms: [ArmSetup; 2],
     /// The object.
     pub object: ObjectModel,
+    /// The grasp model.
+    pub grasp: Grasp,
     /// Integrator and closure settings.
     pub settings: PlantSettings,
 }

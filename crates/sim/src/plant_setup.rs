@@ -3,9 +3,10 @@
 use crate::ScenarioError;
 use crate::arm_setup::left_arm;
 use crate::object::object_model;
+use crate::scenario::GraspKind;
 use crate::scenario::Scenario;
 use crate::trajectory::path_point;
-use dualarm_plant::model::{PlantModel, PlantSettings};
+use dualarm_plant::model::{Grasp, PlantModel, PlantSettings};
 use dualarm_vdc_core::Pose;
 use nalgebra::Rotation3;
 use std::f64::consts::PI;
@@ -19,6 +20,13 @@ pub fn plant_model(scenario: &Scenario) -> Result<PlantModel, ScenarioError> {
     Ok(PlantModel {
         arms: [left, right],
         object: object_model(&s.object)?,
+        grasp: match s.grasp.kind {
+            GraspKind::Rigid => Grasp::Rigid,
+            GraspKind::Compliant => Grasp::Compliant {
+                stiffness: s.grasp.stiffness.into(),
+                damping: s.grasp.damping.into(),
+            },
+        },
         settings: PlantSettings {
             control_period: p.control_period,
             substeps: (p.control_period / p.integrator_step).round() as usize,

@@ -118,6 +118,11 @@ pub enum GraspKind {
 pub struct GraspSpec {
     /// Rigid or compliant.
     pub kind: GraspKind,
+    /// Compliant grasp: stiffness of each wrist's spring on [position; rotation] in {Ti} axes
+    /// (N/m, N·m/rad).
+    pub stiffness: [f64; 6],
+    /// Compliant grasp: damping of each wrist (N·s/m, N·m·s/rad).
+    pub damping: [f64; 6],
 }
 
 /// The path of {O}: the seed's eq. (29).
@@ -352,6 +357,17 @@ impl Scenario {
                 "plant.low_side_fraction",
                 "must lie in (0, 1)",
             ));
+        }
+        for (key, v) in [
+            ("grasp.stiffness", &s.grasp.stiffness),
+            ("grasp.damping", &s.grasp.damping),
+        ] {
+            if v.iter().any(|x| !(x.is_finite() && *x > 0.0)) {
+                return Err(ScenarioError::new(
+                    key,
+                    "every entry must be finite and > 0",
+                ));
+            }
         }
         crate::object::object_model(&s.object)?;
         crate::arm_setup::left_arm(s)?;

@@ -433,3 +433,39 @@ fn closure_residuals_and_the_stabilisation_share_are_negligible() {
         "the stabilisation contributes {share:e} N"
     );
 }
+
+/// The compliant grasp: from the rigid rest state the wrist springs take up the load and settle at
+/// the deflection that carries it; the net wrench then balances the object's weight.
+#[test]
+fn compliant_grasp_settles_carrying_the_weight() {
+    let s =
+        Scenario::from_toml("extends = \"paper\"\n[grasp]\nkind = \"compliant\"\n", None).unwrap();
+    let m = plant_model(&s).unwrap();
+    assert!(matches!(
+        m.grasp,
+        dualarm_plant::model::Grasp::Compliant { .. }
+    ));
+    let mut x = m.rest_state(&start_pose(&s)).unwrap().to_vector();
+    for _ in 0..1500 {
+        x = advance(&m, &x, &CLOSED, 1e-3, m.settings.substeps).unwrap();
+    }
+    let o = outputs(&m, &x);
+    let (u1, u2) = (m.object.grasp_left.u(), m.object.grasp_right.u());
+    let net = u1 * o.grasp_wrenches[0] + u2 * o.grasp_wrenches[1];
+    let weight = m.object.body.gravity_wrench(&(-m.gravity()));
+    println!(
+        "net {:?}, deflection {:.2e} m",
+        net.as_slice(),
+        o.closure_error[0].fixed_rows::<3>(0).norm()
+    );
+    // The oil columns (2.6 to 18 Hz) are still ringing lightly after 1.5 s.
+    assert!(
+        (net - weight).norm() < 1e-2 * weight.norm(),
+        "net wrench {net:?}"
+    );
+    let sag = o.closure_error[0].fixed_rows::<3>(0).norm();
+    assert!(
+        sag > 1e-6 && sag < 1e-3,
+        "the springs deflect a little: {sag:e} m"
+    );
+}
