@@ -74,3 +74,30 @@ def test_set_state_checks_shapes(scenario):
     state["q"] = np.zeros((2, 6))
     with pytest.raises(ValueError, match="^q: needs shape"):
         plant.set_state(state)
+
+
+def test_sensor_noise_is_seeded_and_has_the_configured_spread():
+    noisy = dualarm.Scenario.from_toml(
+        'extends = "paper"\n[sensors]\nseed = 7\nencoder_noise = 1e-4\npressure_noise = 2e4\n'
+        "encoder_bias = 0.0\nstroke_noise = 0.0\nstroke_bias = 0.0\npressure_bias = 5e3\n"
+        "force_noise = 2.0\nforce_bias = 0.0\ntorque_noise = 0.0\ntorque_bias = 0.0\n"
+    )
+    ideal = dualarm.Plant(dualarm.Scenario.load("paper")).measurements()
+    runs = []
+    for _ in range(2):
+        plant = dualarm.Plant(noisy)
+        samples = []
+        for _ in range(200):
+            plant.step(np.zeros((2, 7)))
+            samples.append(plant.measurements())
+        runs.append(samples)
+    q = np.array([s["q"] for s in runs[0]])
+    p = np.array([s["pressures"] for s in runs[0]])
+    np.testing.assert_array_equal(
+        q, np.array([s["q"] for s in runs[1]]), "the seed fixes the noise"
+    )
+    assert np.std(q - q.mean(axis=0)) == pytest.approx(1e-4, rel=0.1)
+    assert np.mean(p - ideal["pressures"]) == pytest.approx(5e3, rel=0.1)
+    assert np.std(np.array([s["wrist"][:, :3] for s in runs[0]]), axis=0).mean() == pytest.approx(
+        2.0, rel=0.15
+    )

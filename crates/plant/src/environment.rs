@@ -4,7 +4,7 @@
 use crate::dynamics::{Commands, PlantError, PlantOutputs, derivative};
 use crate::integrator::advance;
 use crate::model::PlantModel;
-use crate::sensors::{Measurements, measure};
+use crate::sensors::{Measurements, NoiseSource, SensorModel, measure};
 use crate::state::{PlantState, StateVector};
 
 /// What the closed loop needs of a dual-arm environment.
@@ -30,14 +30,28 @@ pub struct RigidPlant {
     steps: u64,
     outputs: PlantOutputs,
     last_commands: Commands,
+    sensors: SensorModel,
+    noise: NoiseSource,
+    measured: Measurements,
 }
 
 impl RigidPlant {
-    /// A plant at `state`, time 0, valves closed.
+    /// A plant at `state`, time 0, valves closed, with ideal sensors.
     pub fn new(model: PlantModel, state: &PlantState) -> Result<Self, PlantError> {
+        Self::with_sensors(model, state, SensorModel::default())
+    }
+
+    /// A plant whose sensors have the noise and biases of `sensors`.
+    pub fn with_sensors(
+        model: PlantModel,
+        state: &PlantState,
+        sensors: SensorModel,
+    ) -> Result<Self, PlantError> {
         let x = state.to_vector();
         let closed = [[0.0; 7]; 2];
         let (_, outputs) = derivative(&model, &x, &closed, true)?;
+        let mut noise = NoiseSource::new(sensors.seed);
+        let measured = sensors.corrupt(&measure(&model, state, &outputs), &mut noise);
         Ok(Self {
             model,
             x,
@@ -45,7 +59,19 @@ impl RigidPlant {
             steps: 0,
             outputs,
             last_commands: closed,
+            sensors,
+            noise,
+            measured,
         })
+    }
+
+    fn sample(&mut self) {
+        let ideal = measure(
+            &self.model,
+            &PlantState::from_vector(&self.x),
+            &self.outputs,
+        );
+        self.measured = self.sensors.corrupt(&ideal, &mut self.noise);
     }
 
     /// The constant description.
@@ -71,11 +97,7 @@ impl Environment for RigidPlant {
     }
 
     fn measurements(&self) -> Measurements {
-        measure(
-            &self.model,
-            &PlantState::from_vector(&self.x),
-            &self.outputs,
-        )
+        self.measured
     }
 
     fn step(&mut self, commands: &Commands) -> Result<(), PlantError> {
@@ -86,6 +108,7 @@ impl Environment for RigidPlant {
         self.outputs = outputs;
         self.last_commands = *commands;
         self.steps += 1;
+        self.sample();
         Ok(())
     }
 
@@ -100,6 +123,7 @@ impl Environment for RigidPlant {
         self.outputs = outputs;
         self.start_time = time;
         self.steps = 0;
+        self.sample();
         Ok(())
     }
 }

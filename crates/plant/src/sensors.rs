@@ -32,3 +32,88 @@ pub fn measure(model: &PlantModel, s: &PlantState, out: &PlantOutputs) -> Measur
         wrist: out.grasp_wrenches,
     }
 }
+
+/// Noise (standard deviations) and constant biases of the sensors; all zero by default.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SensorModel {
+    /// Seed of the noise generator (runs with one seed are bit-identical).
+    pub seed: u64,
+    /// Encoder noise (rad) and bias (rad).
+    pub encoder: (f64, f64),
+    /// Stroke noise and bias (m for cylinders, rad for vanes).
+    pub stroke: (f64, f64),
+    /// Pressure noise and bias (Pa).
+    pub pressure: (f64, f64),
+    /// Wrist force noise and bias (N), per component.
+    pub force: (f64, f64),
+    /// Wrist torque noise and bias (N·m), per component.
+    pub torque: (f64, f64),
+}
+
+/// Gaussian numbers from SplitMix64 and the Box–Muller transform: deterministic for a seed.
+#[derive(Clone, Debug)]
+pub struct NoiseSource {
+    state: u64,
+    spare: Option<f64>,
+}
+
+impl NoiseSource {
+    /// A source seeded with `seed`.
+    pub fn new(seed: u64) -> Self {
+        Self {
+            state: seed,
+            spare: None,
+        }
+    }
+
+    fn uniform(&mut self) -> f64 {
+        self.state = self.state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        ((z >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    }
+
+    /// A standard normal number.
+    pub fn gaussian(&mut self) -> f64 {
+        if let Some(g) = self.spare.take() {
+            return g;
+        }
+        let (u1, u2) = (self.uniform(), self.uniform());
+        let r = (-2.0 * u1.ln()).sqrt();
+        let (s, c) = (2.0 * std::f64::consts::PI * u2).sin_cos();
+        self.spare = Some(r * s);
+        r * c
+    }
+}
+
+impl SensorModel {
+    /// Applies noise and bias to ideal measurements.
+    pub fn corrupt(&self, ideal: &Measurements, noise: &mut NoiseSource) -> Measurements {
+        let mut m = *ideal;
+        let mut add = |v: &mut f64, (sigma, bias): (f64, f64)| {
+            *v += bias
+                + if sigma > 0.0 {
+                    sigma * noise.gaussian()
+                } else {
+                    0.0
+                };
+        };
+        for i in 0..2 {
+            for j in 0..DOF {
+                add(&mut m.q[i][j], self.encoder);
+                add(&mut m.strokes[i][j], self.stroke);
+                add(&mut m.pressures[i][j][0], self.pressure);
+                add(&mut m.pressures[i][j][1], self.pressure);
+            }
+            for k in 0..6 {
+                add(
+                    &mut m.wrist[i][k],
+                    if k < 3 { self.force } else { self.torque },
+                );
+            }
+        }
+        m
+    }
+}

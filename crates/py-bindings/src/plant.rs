@@ -6,7 +6,7 @@ use dualarm_hydraulics::ActuatorState;
 use dualarm_plant::dynamics::Commands;
 use dualarm_plant::environment::{Environment, RigidPlant};
 use dualarm_plant::state::PlantState;
-use dualarm_sim::plant_setup::{plant_model, start_pose};
+use dualarm_sim::plant_setup::{plant_model, sensor_model, start_pose};
 use dualarm_vdc_core::{DOF, JointVector};
 use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::{IntoPyArray, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3};
@@ -45,7 +45,7 @@ impl PyPlant {
                 ))
             })?;
         Ok(Self {
-            inner: RigidPlant::new(model, &state).map_err(plant_error)?,
+            inner: RigidPlant::with_sensors(model, &state, sensor_model(s)).map_err(plant_error)?,
         })
     }
 

@@ -7,6 +7,7 @@ use crate::scenario::GraspKind;
 use crate::scenario::Scenario;
 use crate::trajectory::path_point;
 use dualarm_plant::model::{Grasp, PlantModel, PlantSettings};
+use dualarm_plant::sensors::SensorModel;
 use dualarm_vdc_core::Pose;
 use nalgebra::Rotation3;
 use std::f64::consts::PI;
@@ -43,4 +44,17 @@ pub fn start_pose(scenario: &Scenario) -> Pose {
         Rotation3::identity(),
         path_point(&scenario.spec.trajectory, 0.0).position,
     )
+}
+
+/// The sensors a scenario describes.
+pub fn sensor_model(scenario: &Scenario) -> SensorModel {
+    let n = &scenario.spec.sensors;
+    SensorModel {
+        seed: n.seed,
+        encoder: (n.encoder_noise, n.encoder_bias),
+        stroke: (n.stroke_noise, n.stroke_bias),
+        pressure: (n.pressure_noise, n.pressure_bias),
+        force: (n.force_noise, n.force_bias),
+        torque: (n.torque_noise, n.torque_bias),
+    }
 }

@@ -157,6 +157,34 @@ pub struct PlantSpec {
     pub low_side_fraction: f64,
 }
 
+/// Sensor noise (standard deviations) and biases; zero means ideal.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SensorSpec {
+    /// Seed of the noise generator.
+    pub seed: u64,
+    /// Encoder noise and bias (rad).
+    pub encoder_noise: f64,
+    /// Encoder bias (rad).
+    pub encoder_bias: f64,
+    /// Stroke noise (m, or rad for vanes).
+    pub stroke_noise: f64,
+    /// Stroke bias.
+    pub stroke_bias: f64,
+    /// Pressure noise (Pa).
+    pub pressure_noise: f64,
+    /// Pressure bias (Pa).
+    pub pressure_bias: f64,
+    /// Wrist force noise (N).
+    pub force_noise: f64,
+    /// Wrist force bias (N).
+    pub force_bias: f64,
+    /// Wrist torque noise (N·m).
+    pub torque_noise: f64,
+    /// Wrist torque bias (N·m).
+    pub torque_bias: f64,
+}
+
 /// Free-form description of a scenario.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -193,6 +221,8 @@ pub struct ScenarioSpec {
     pub trajectory: TrajectorySpec,
     /// The simulated plant.
     pub plant: PlantSpec,
+    /// The sensors.
+    pub sensors: SensorSpec,
 }
 
 /// A loaded, validated scenario.
@@ -369,6 +399,28 @@ impl Scenario {
                 ));
             }
         }
+        let n = &s.sensors;
+        for (key, v) in [
+            ("sensors.encoder_noise", n.encoder_noise),
+            ("sensors.stroke_noise", n.stroke_noise),
+            ("sensors.pressure_noise", n.pressure_noise),
+            ("sensors.force_noise", n.force_noise),
+            ("sensors.torque_noise", n.torque_noise),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(ScenarioError::new(key, "must be finite and >= 0"));
+            }
+        }
+        finite(
+            "sensors",
+            &[
+                n.encoder_bias,
+                n.stroke_bias,
+                n.pressure_bias,
+                n.force_bias,
+                n.torque_bias,
+            ],
+        )?;
         crate::object::object_model(&s.object)?;
         crate::arm_setup::left_arm(s)?;
         Ok(())
