@@ -9,6 +9,7 @@ pub mod arm_model;
 pub mod body_tree;
 pub mod ik;
 pub mod internal_force;
+pub mod regressor;
 pub mod rigid_body;
 pub mod spatial;
 pub mod triangle;
