@@ -5,8 +5,10 @@
 //! (`vdc-notes.md` §1.1). This crate never depends on the plant.
 #![deny(missing_docs)]
 
+pub mod adaptation;
 pub mod arm_model;
 pub mod body_tree;
+pub mod filters;
 pub mod ik;
 pub mod internal_force;
 pub mod regressor;

@@ -1,0 +1,69 @@
+//! Projection-based parameter adaptation (notes §1.5).
+//!
+//! Per parameter γ, with s_γ the adaptation signal (for a rigid body s = Yᵀ (V_r − V)):
+//! ```text
+//! dθ̂_γ/dt = P(s_γ, ρ_γ, θ⁻_γ, θ⁺_γ, θ̂_γ) = 0     if θ̂_γ ≤ θ⁻_γ and s_γ ≤ 0
+//!                                        = 0     if θ̂_γ ≥ θ⁺_γ and s_γ ≥ 0
+//!                                        = ρ_γ s_γ otherwise
+//! ```
+//! For θ⁻ ≤ θ ≤ θ⁺ this gives (θ_γ − θ̂_γ)(s_γ − P_γ/ρ_γ) ≤ 0, which removes the adaptation terms
+//! from the Lyapunov derivative. Its discrete form is the limited integrator
+//! θ̂ ← clip(θ̂ + Δt ρ s, θ⁻, θ⁺), as in PET.
+
+use nalgebra::SVector;
+
+/// The projection function P of notes §1.5 for one parameter.
+pub fn projection(s: f64, rho: f64, lower: f64, upper: f64, estimate: f64) -> f64 {
+    if (estimate <= lower && s <= 0.0) || (estimate >= upper && s >= 0.0) {
+        0.0
+    } else {
+        rho * s
+    }
+}
+
+/// Gains and bounds of one adapted parameter vector.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Adaptation<const N: usize> {
+    /// Adaptation gains ρ (one per parameter, ≥ 0; 0 freezes it).
+    pub gain: SVector<f64, N>,
+    /// Lower bounds θ⁻.
+    pub lower: SVector<f64, N>,
+    /// Upper bounds θ⁺.
+    pub upper: SVector<f64, N>,
+}
+
+impl<const N: usize> Adaptation<N> {
+    /// Bounds `nominal × [low, high]` around a nominal vector (swapped where the nominal is
+    /// negative, so that the lower bound stays below), with gains `gain`.
+    pub fn around(nominal: &SVector<f64, N>, low: f64, high: f64, gain: SVector<f64, N>) -> Self {
+        let a = nominal * low;
+        let b = nominal * high;
+        Self {
+            gain,
+            lower: a.zip_map(&b, f64::min),
+            upper: a.zip_map(&b, f64::max),
+        }
+    }
+
+    /// One step of length `dt` of the limited integrator: θ̂ ← clip(θ̂ + dt ρ s, θ⁻, θ⁺).
+    pub fn update(&self, estimate: &mut SVector<f64, N>, s: &SVector<f64, N>, dt: f64) {
+        for k in 0..N {
+            let step = dt
+                * projection(
+                    s[k],
+                    self.gain[k],
+                    self.lower[k],
+                    self.upper[k],
+                    estimate[k],
+                );
+            estimate[k] = (estimate[k] + step).clamp(self.lower[k], self.upper[k]);
+        }
+    }
+
+    /// How many estimates sit on a bound.
+    pub fn on_bounds(&self, estimate: &SVector<f64, N>) -> usize {
+        (0..N)
+            .filter(|&k| estimate[k] <= self.lower[k] || estimate[k] >= self.upper[k])
+            .count()
+    }
+}

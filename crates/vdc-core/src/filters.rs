@@ -1,0 +1,96 @@
+//! Discrete filters of measured signals (notes §1.6 and §6): the controller differentiates encoders
+//! and strokes itself.
+//!
+//! A second-order low-pass `ω_c²/(s² + 2ζω_c s + ω_c²)` and its filtered derivative
+//! `s ω_c²/(s² + 2ζω_c s + ω_c²)`, both discretised by Tustin (s = (2/T)(z − 1)/(z + 1)) as in PET,
+//! and a first-order low-pass `dy/dt = c (x − y)` discretised exactly for a held input (the seed's
+//! eqs. 18–19). Each filter starts at its first input: in steady state, so a start causes no
+//! transient.
+
+use std::f64::consts::PI;
+
+/// A biquad in transposed direct form II.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Biquad {
+    b: [f64; 3],
+    a: [f64; 2],
+    z: [f64; 2],
+    started: bool,
+}
+
+impl Biquad {
+    fn tustin(cutoff_hz: f64, damping: f64, dt: f64, derivative: bool) -> Self {
+        let w = 2.0 * PI * cutoff_hz;
+        let k = 2.0 / dt;
+        let a0 = k * k + 2.0 * damping * w * k + w * w;
+        let b = if derivative {
+            [k * w * w / a0, 0.0, -k * w * w / a0]
+        } else {
+            [w * w / a0, 2.0 * w * w / a0, w * w / a0]
+        };
+        Self {
+            b,
+            a: [
+                (2.0 * w * w - 2.0 * k * k) / a0,
+                (k * k - 2.0 * damping * w * k + w * w) / a0,
+            ],
+            z: [0.0; 2],
+            started: false,
+        }
+    }
+
+    /// Second-order low-pass with cut-off `cutoff_hz`, damping ratio `damping`, sample time `dt`.
+    pub fn low_pass(cutoff_hz: f64, damping: f64, dt: f64) -> Self {
+        Self::tustin(cutoff_hz, damping, dt, false)
+    }
+
+    /// The low-pass's filtered derivative: the rate of the signal, low-passed.
+    pub fn derivative(cutoff_hz: f64, damping: f64, dt: f64) -> Self {
+        Self::tustin(cutoff_hz, damping, dt, true)
+    }
+
+    /// Filters the next sample.
+    pub fn step(&mut self, x: f64) -> f64 {
+        if !self.started {
+            // Steady state at x: the output is the DC gain (1 or 0) times x.
+            let y = x * (self.b[0] + self.b[1] + self.b[2]) / (1.0 + self.a[0] + self.a[1]);
+            self.z[1] = self.b[2] * x - self.a[1] * y;
+            self.z[0] = y - self.b[0] * x;
+            self.started = true;
+        }
+        let y = self.b[0] * x + self.z[0];
+        self.z[0] = self.b[1] * x - self.a[0] * y + self.z[1];
+        self.z[1] = self.b[2] * x - self.a[1] * y;
+        y
+    }
+}
+
+/// First-order low-pass dy/dt = c (x − y), exact for an input held over each sample.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FirstOrder {
+    alpha: f64,
+    y: f64,
+    started: bool,
+}
+
+impl FirstOrder {
+    /// A filter of rate `c` (1/s) sampled every `dt`.
+    pub fn new(c: f64, dt: f64) -> Self {
+        Self {
+            alpha: 1.0 - (-c * dt).exp(),
+            y: 0.0,
+            started: false,
+        }
+    }
+
+    /// Filters the next sample; the first sample sets the state.
+    pub fn step(&mut self, x: f64) -> f64 {
+        if self.started {
+            self.y += self.alpha * (x - self.y);
+        } else {
+            self.y = x;
+            self.started = true;
+        }
+        self.y
+    }
+}
