@@ -9,6 +9,7 @@ pub mod adaptation;
 pub mod arm_model;
 pub mod body_tree;
 pub mod filters;
+pub mod hydraulic_control;
 pub mod ik;
 pub mod internal_force;
 pub mod regressor;

@@ -1,8 +1,9 @@
-//! The controller's core never depends on the plant: they share model definitions, not state.
+//! The controller's core never depends on the plant: they share model definitions (the
+//! hydraulics crate's actuator models), not state.
 #![allow(missing_docs)]
 
 #[test]
-fn vdc_core_depends_on_no_other_dualarm_crate() {
+fn vdc_core_depends_on_no_plant_or_simulation_crate() {
     let manifest = include_str!("../Cargo.toml");
     let deps: Vec<&str> = manifest
         .lines()
@@ -13,8 +14,9 @@ fn vdc_core_depends_on_no_other_dualarm_crate() {
         .collect();
     assert!(!deps.is_empty(), "the [dependencies] table was found");
     for d in deps {
+        let name = d.trim_start();
         assert!(
-            !d.trim_start().starts_with("dualarm-"),
+            !(name.starts_with("dualarm-plant") || name.starts_with("dualarm-sim")),
             "vdc-core depends on {d}"
         );
     }
