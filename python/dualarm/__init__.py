@@ -1,6 +1,6 @@
 """dualarm: simulation and virtual decomposition control of hydraulic dual-arm manipulators."""
 
-from dualarm import hydraulics
+from dualarm import hydraulics, vdc
 from dualarm._core import ArmModel, Plant, Scenario, __version__
 from dualarm.hydraulics import CylinderParams, CylinderRun, simulate_cylinder
 
@@ -13,4 +13,5 @@ __all__ = [
     "__version__",
     "hydraulics",
     "simulate_cylinder",
+    "vdc",
 ]

@@ -1,6 +1,7 @@
 //! Thin PyO3 bindings: module `dualarm._core`. All logic lives in the library crates; this layer
 //! converts arguments, maps errors to `ValueError` and releases the GIL around long runs.
 
+mod algebra;
 mod hydraulics;
 mod model;
 mod plant;
@@ -21,6 +22,20 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<model::PyScenario>()?;
     m.add_class::<model::PyArmModel>()?;
     m.add_class::<plant::PyPlant>()?;
+    for f in [
+        wrap_pyfunction!(algebra::u_transform, m)?,
+        wrap_pyfunction!(algebra::body_regressor, m)?,
+        wrap_pyfunction!(algebra::body_parameters, m)?,
+        wrap_pyfunction!(algebra::projection, m)?,
+        wrap_pyfunction!(algebra::internal_wrench, m)?,
+        wrap_pyfunction!(algebra::grasp_wrenches, m)?,
+        wrap_pyfunction!(algebra::optimal_internal_wrench, m)?,
+        wrap_pyfunction!(algebra::cylinder_regressor, m)?,
+        wrap_pyfunction!(algebra::valve_regressor, m)?,
+        wrap_pyfunction!(algebra::inverse_valve_map, m)?,
+    ] {
+        m.add_function(f)?;
+    }
     m.add_function(wrap_pyfunction!(hydraulics::nu, m)?)?;
     m.add_function(wrap_pyfunction!(hydraulics::flow_coefficient, m)?)?;
     m.add_function(wrap_pyfunction!(hydraulics::cylinder_derivative, m)?)?;

@@ -1,0 +1,216 @@
+//! Bindings of the controller's equations (`dualarm.vdc`): each Python function calls the very
+//! Rust function the controllers use, so that tests can check them against NumPy references.
+
+use dualarm_vdc_core::adaptation;
+use dualarm_vdc_core::hydraulic_control::{ActuatorGeometry, ValveParameters};
+use dualarm_vdc_core::internal_force::{self, Weight};
+use dualarm_vdc_core::regressor::{Parameters, regressor};
+use dualarm_vdc_core::spatial::u_matrix;
+use dualarm_vdc_core::{RigidBody, Wrench};
+use nalgebra::{Matrix3, Matrix6, SMatrix, Vector3};
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray2};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+
+fn fixed<const R: usize, const C: usize>(
+    name: &str,
+    a: &PyReadonlyArray2<'_, f64>,
+) -> PyResult<SMatrix<f64, R, C>> {
+    let v = a.as_array();
+    if v.shape() != [R, C] {
+        return Err(PyValueError::new_err(format!(
+            "{name}: needs shape ({R}, {C}), got {:?}",
+            v.shape()
+        )));
+    }
+    Ok(SMatrix::<f64, R, C>::from_fn(|i, j| v[[i, j]]))
+}
+
+fn vec_n<const N: usize>(name: &str, v: &[f64]) -> PyResult<nalgebra::SVector<f64, N>> {
+    if v.len() != N {
+        return Err(PyValueError::new_err(format!(
+            "{name}: needs {N} values, got {}",
+            v.len()
+        )));
+    }
+    Ok(nalgebra::SVector::<f64, N>::from_column_slice(v))
+}
+
+fn out2<'py, const R: usize, const C: usize>(
+    py: Python<'py>,
+    m: &SMatrix<f64, R, C>,
+) -> Bound<'py, PyArray2<f64>> {
+    Array2::from_shape_fn((R, C), |(i, j)| m[(i, j)]).into_pyarray(py)
+}
+
+fn out1<'py, const N: usize>(
+    py: Python<'py>,
+    v: &nalgebra::SVector<f64, N>,
+) -> Bound<'py, PyArray1<f64>> {
+    v.as_slice().to_vec().into_pyarray(py)
+}
+
+/// ^A U_B = [R 0; (r×)R R] from a rotation (3, 3) and a translation (3).
+#[pyfunction]
+pub(crate) fn u_transform<'py>(
+    py: Python<'py>,
+    rotation: PyReadonlyArray2<'py, f64>,
+    translation: Vec<f64>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let r: Matrix3<f64> = fixed("rotation", &rotation)?;
+    let t: Vector3<f64> = vec_n("translation", &translation)?;
+    Ok(out2(py, &u_matrix(&r, &t)))
+}
+
+/// The 6 × 13 regressor Y(V_r, V̇_r, ω, g_up) of notes §1.4.
+#[pyfunction]
+pub(crate) fn body_regressor<'py>(
+    py: Python<'py>,
+    vr: Vec<f64>,
+    dvr: Vec<f64>,
+    omega: Vec<f64>,
+    g_up: Vec<f64>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let y = regressor(
+        &vec_n("vr", &vr)?,
+        &vec_n("dvr", &dvr)?,
+        &vec_n("omega", &omega)?,
+        &vec_n("g_up", &g_up)?,
+    );
+    Ok(out2(py, &y))
+}
+
+/// The 13 parameters θ of a body (mass, centre of mass, central inertia (3, 3)).
+#[pyfunction]
+pub(crate) fn body_parameters<'py>(
+    py: Python<'py>,
+    mass: f64,
+    com: Vec<f64>,
+    inertia: PyReadonlyArray2<'py, f64>,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let body = RigidBody {
+        mass,
+        com: vec_n("com", &com)?,
+        inertia: fixed("inertia", &inertia)?,
+    };
+    let theta: Parameters = body.parameters();
+    Ok(out1(py, &theta))
+}
+
+/// The projection function P(s, ρ, θ⁻, θ⁺, θ̂) of notes §1.5.
+#[pyfunction]
+pub(crate) fn projection(s: f64, rho: f64, lower: f64, upper: f64, estimate: f64) -> f64 {
+    adaptation::projection(s, rho, lower, upper, estimate)
+}
+
+fn wrench(name: &str, v: &[f64]) -> PyResult<Wrench> {
+    vec_n::<6>(name, v)
+}
+
+/// Eq. (12): η from the two grasp wrenches, with U_1 = ^O U_T1 and U_2 = ^O U_T2 (6, 6).
+#[pyfunction]
+pub(crate) fn internal_wrench<'py>(
+    py: Python<'py>,
+    u1: PyReadonlyArray2<'py, f64>,
+    u2: PyReadonlyArray2<'py, f64>,
+    f1: Vec<f64>,
+    f2: Vec<f64>,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let (u1, u2): (Matrix6<f64>, Matrix6<f64>) = (fixed("u1", &u1)?, fixed("u2", &u2)?);
+    Ok(out1(
+        py,
+        &internal_force::internal_wrench(&u1, &u2, &wrench("f1", &f1)?, &wrench("f2", &f2)?),
+    ))
+}
+
+/// Eq. (7): the grasp wrenches (2, 6) that give net wrench `f_net` with internal wrench `eta`.
+#[pyfunction]
+pub(crate) fn grasp_wrenches<'py>(
+    py: Python<'py>,
+    u1: PyReadonlyArray2<'py, f64>,
+    u2: PyReadonlyArray2<'py, f64>,
+    f_net: Vec<f64>,
+    eta: Vec<f64>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let (u1, u2): (Matrix6<f64>, Matrix6<f64>) = (fixed("u1", &u1)?, fixed("u2", &u2)?);
+    let (a, b) =
+        internal_force::grasp_wrenches(&u1, &u2, &wrench("f_net", &f_net)?, &wrench("eta", &eta)?);
+    Ok(Array2::from_shape_fn((2, 6), |(i, k)| if i == 0 { a[k] } else { b[k] }).into_pyarray(py))
+}
+
+/// Eq. (26): the internal wrench minimising F_Tᵀ W F_T for the net wrench `f_net`; W is (12, 12).
+#[pyfunction]
+pub(crate) fn optimal_internal_wrench<'py>(
+    py: Python<'py>,
+    u1: PyReadonlyArray2<'py, f64>,
+    u2: PyReadonlyArray2<'py, f64>,
+    f_net: Vec<f64>,
+    weight: PyReadonlyArray2<'py, f64>,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let (u1, u2): (Matrix6<f64>, Matrix6<f64>) = (fixed("u1", &u1)?, fixed("u2", &u2)?);
+    let w: Weight = fixed("weight", &weight)?;
+    let eta = internal_force::optimal_internal_wrench(&u1, &u2, &wrench("f_net", &f_net)?, &w)
+        .ok_or_else(|| PyValueError::new_err("weight: must be symmetric positive definite"))?;
+    Ok(out1(py, &eta))
+}
+
+/// (A_a, A_b, s_p, V_0a, V_0b, p_S, p_R, Δp_tr), the geometry argument of the actuator functions.
+type Geometry = (f64, f64, f64, f64, f64, f64, f64, f64);
+
+fn actuator(g: Geometry) -> ActuatorGeometry {
+    ActuatorGeometry {
+        area_a: g.0,
+        area_b: g.1,
+        stroke: g.2,
+        dead_volume_a: g.3,
+        dead_volume_b: g.4,
+        supply_pressure: g.5,
+        return_pressure: g.6,
+        transition_pressure: g.7,
+    }
+}
+
+/// Y_d of notes §2.2 at (x, ẋ, p_a, p_b, ḟ); `geometry` = (A_a, A_b, s_p, V_0a, V_0b, p_S, p_R, Δp_tr).
+#[pyfunction]
+pub(crate) fn cylinder_regressor<'py>(
+    py: Python<'py>,
+    geometry: Geometry,
+    x: f64,
+    xdot: f64,
+    pa: f64,
+    pb: f64,
+    force_rate: f64,
+) -> Bound<'py, PyArray1<f64>> {
+    let g = actuator(geometry);
+    out1(py, &g.cylinder_regressor(x, xdot, pa, pb, force_rate))
+}
+
+/// Y_v(u) of notes §2.2.
+#[pyfunction]
+pub(crate) fn valve_regressor<'py>(
+    py: Python<'py>,
+    geometry: Geometry,
+    x: f64,
+    pa: f64,
+    pb: f64,
+    u: f64,
+) -> Bound<'py, PyArray1<f64>> {
+    let g = actuator(geometry);
+    out1(py, &g.valve_regressor(x, pa, pb, u))
+}
+
+/// The valve command u with Y_v(u) θ̂_v = u_fr (notes §2.2).
+#[pyfunction]
+pub(crate) fn inverse_valve_map(
+    geometry: Geometry,
+    x: f64,
+    pa: f64,
+    pb: f64,
+    u_fr: f64,
+    valve: Vec<f64>,
+) -> PyResult<f64> {
+    let g = actuator(geometry);
+    let v: ValveParameters = vec_n("valve", &valve)?;
+    Ok(g.inverse_valve_map(x, pa, pb, u_fr, &v))
+}
