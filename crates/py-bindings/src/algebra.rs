@@ -9,13 +9,13 @@ use dualarm_vdc_core::spatial::u_matrix;
 use dualarm_vdc_core::{RigidBody, Wrench};
 use nalgebra::{Matrix3, Matrix6, SMatrix, Vector3};
 use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray2};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArrayDyn};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 fn fixed<const R: usize, const C: usize>(
     name: &str,
-    a: &PyReadonlyArray2<'_, f64>,
+    a: &PyReadonlyArrayDyn<'_, f64>,
 ) -> PyResult<SMatrix<f64, R, C>> {
     let v = a.as_array();
     if v.shape() != [R, C] {
@@ -55,7 +55,7 @@ fn out1<'py, const N: usize>(
 #[pyfunction]
 pub(crate) fn u_transform<'py>(
     py: Python<'py>,
-    rotation: PyReadonlyArray2<'py, f64>,
+    rotation: PyReadonlyArrayDyn<'py, f64>,
     translation: Vec<f64>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let r: Matrix3<f64> = fixed("rotation", &rotation)?;
@@ -87,7 +87,7 @@ pub(crate) fn body_parameters<'py>(
     py: Python<'py>,
     mass: f64,
     com: Vec<f64>,
-    inertia: PyReadonlyArray2<'py, f64>,
+    inertia: PyReadonlyArrayDyn<'py, f64>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let body = RigidBody {
         mass,
@@ -112,8 +112,8 @@ fn wrench(name: &str, v: &[f64]) -> PyResult<Wrench> {
 #[pyfunction]
 pub(crate) fn internal_wrench<'py>(
     py: Python<'py>,
-    u1: PyReadonlyArray2<'py, f64>,
-    u2: PyReadonlyArray2<'py, f64>,
+    u1: PyReadonlyArrayDyn<'py, f64>,
+    u2: PyReadonlyArrayDyn<'py, f64>,
     f1: Vec<f64>,
     f2: Vec<f64>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
@@ -128,8 +128,8 @@ pub(crate) fn internal_wrench<'py>(
 #[pyfunction]
 pub(crate) fn grasp_wrenches<'py>(
     py: Python<'py>,
-    u1: PyReadonlyArray2<'py, f64>,
-    u2: PyReadonlyArray2<'py, f64>,
+    u1: PyReadonlyArrayDyn<'py, f64>,
+    u2: PyReadonlyArrayDyn<'py, f64>,
     f_net: Vec<f64>,
     eta: Vec<f64>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
@@ -143,10 +143,10 @@ pub(crate) fn grasp_wrenches<'py>(
 #[pyfunction]
 pub(crate) fn optimal_internal_wrench<'py>(
     py: Python<'py>,
-    u1: PyReadonlyArray2<'py, f64>,
-    u2: PyReadonlyArray2<'py, f64>,
+    u1: PyReadonlyArrayDyn<'py, f64>,
+    u2: PyReadonlyArrayDyn<'py, f64>,
     f_net: Vec<f64>,
-    weight: PyReadonlyArray2<'py, f64>,
+    weight: PyReadonlyArrayDyn<'py, f64>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let (u1, u2): (Matrix6<f64>, Matrix6<f64>) = (fixed("u1", &u1)?, fixed("u2", &u2)?);
     let w: Weight = fixed("weight", &weight)?;
@@ -155,62 +155,71 @@ pub(crate) fn optimal_internal_wrench<'py>(
     Ok(out1(py, &eta))
 }
 
-/// (A_a, A_b, s_p, V_0a, V_0b, p_S, p_R, Δp_tr), the geometry argument of the actuator functions.
-type Geometry = (f64, f64, f64, f64, f64, f64, f64, f64);
-
-fn actuator(g: Geometry) -> ActuatorGeometry {
-    ActuatorGeometry {
-        area_a: g.0,
-        area_b: g.1,
-        stroke: g.2,
-        dead_volume_a: g.3,
-        dead_volume_b: g.4,
-        supply_pressure: g.5,
-        return_pressure: g.6,
-        transition_pressure: g.7,
-    }
+/// The geometry argument of the actuator functions: (A_a, A_b, s_p, V_0a, V_0b, p_S, p_R, Δp_tr).
+fn actuator(g: &[f64]) -> PyResult<ActuatorGeometry> {
+    let [
+        area_a,
+        area_b,
+        stroke,
+        dead_volume_a,
+        dead_volume_b,
+        supply_pressure,
+        return_pressure,
+        transition_pressure,
+    ] = <[f64; 8]>::try_from(g)
+        .map_err(|_| PyValueError::new_err(format!("geometry: needs 8 values, got {}", g.len())))?;
+    Ok(ActuatorGeometry {
+        area_a,
+        area_b,
+        stroke,
+        dead_volume_a,
+        dead_volume_b,
+        supply_pressure,
+        return_pressure,
+        transition_pressure,
+    })
 }
 
 /// Y_d of notes §2.2 at (x, ẋ, p_a, p_b, ḟ); `geometry` = (A_a, A_b, s_p, V_0a, V_0b, p_S, p_R, Δp_tr).
 #[pyfunction]
 pub(crate) fn cylinder_regressor<'py>(
     py: Python<'py>,
-    geometry: Geometry,
+    geometry: Vec<f64>,
     x: f64,
     xdot: f64,
     pa: f64,
     pb: f64,
     force_rate: f64,
-) -> Bound<'py, PyArray1<f64>> {
-    let g = actuator(geometry);
-    out1(py, &g.cylinder_regressor(x, xdot, pa, pb, force_rate))
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let g = actuator(&geometry)?;
+    Ok(out1(py, &g.cylinder_regressor(x, xdot, pa, pb, force_rate)))
 }
 
 /// Y_v(u) of notes §2.2.
 #[pyfunction]
 pub(crate) fn valve_regressor<'py>(
     py: Python<'py>,
-    geometry: Geometry,
+    geometry: Vec<f64>,
     x: f64,
     pa: f64,
     pb: f64,
     u: f64,
-) -> Bound<'py, PyArray1<f64>> {
-    let g = actuator(geometry);
-    out1(py, &g.valve_regressor(x, pa, pb, u))
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let g = actuator(&geometry)?;
+    Ok(out1(py, &g.valve_regressor(x, pa, pb, u)))
 }
 
 /// The valve command u with Y_v(u) θ̂_v = u_fr (notes §2.2).
 #[pyfunction]
 pub(crate) fn inverse_valve_map(
-    geometry: Geometry,
+    geometry: Vec<f64>,
     x: f64,
     pa: f64,
     pb: f64,
     u_fr: f64,
     valve: Vec<f64>,
 ) -> PyResult<f64> {
-    let g = actuator(geometry);
+    let g = actuator(&geometry)?;
     let v: ValveParameters = vec_n("valve", &valve)?;
     Ok(g.inverse_valve_map(x, pa, pb, u_fr, &v))
 }

@@ -53,13 +53,17 @@ pub fn grasp_wrenches(
 }
 
 /// Eqs. (23)–(26): the internal wrench that minimises F_Tᵀ W F_T for the net wrench `f_net`;
-/// `None` when W is not positive definite.
+/// `None` when W is not symmetric positive definite.
 pub fn optimal_internal_wrench(
     u1: &Matrix6<f64>,
     u2: &Matrix6<f64>,
     f_net: &Wrench,
     w: &Weight,
 ) -> Option<Wrench> {
+    let symmetric = (w - w.transpose()).amax() <= 1e-12 * w.amax();
+    if !symmetric || w.cholesky().is_none() {
+        return None;
+    }
     let (i1, i2) = (inverse_u(u1), inverse_u(u2));
     let mut a = SMatrix::<f64, 12, 6>::zeros();
     a.fixed_view_mut::<6, 6>(0, 0).copy_from(&i1);

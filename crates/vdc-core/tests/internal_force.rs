@@ -47,4 +47,10 @@ fn the_optimum_minimises_the_weighted_contact_wrenches() {
         }
     }
     assert!(optimal_internal_wrench(&u1, &u2, &f_net, &(-w)).is_none());
+    let mut indefinite = Weight::identity();
+    indefinite[(11, 11)] = -0.1;
+    assert!(optimal_internal_wrench(&u1, &u2, &f_net, &indefinite).is_none());
+    let mut asymmetric = Weight::identity() * 3.0;
+    asymmetric[(0, 5)] = 1.0;
+    assert!(optimal_internal_wrench(&u1, &u2, &f_net, &asymmetric).is_none());
 }
