@@ -61,6 +61,10 @@ fn locked_cylinder_deflects_by_the_oil_column_stiffness_and_holds() {
     let window = &t.x[4000..=5000];
     let spread = window.iter().cloned().fold(f64::MIN, f64::max)
         - window.iter().cloned().fold(f64::MAX, f64::min);
+    println!(
+        "load step: deflection {settled:.6e} m, oil-column prediction {predicted:.6e} m ({:.3} %), then {spread:.2e} m over 1 s",
+        100.0 * (settled - predicted).abs() / predicted.abs()
+    );
     assert!(spread < 1e-6, "moved {spread:e} m over the last second");
     // Before the step it held its weight; only the 1e-16 m³/(s·Pa) internal leakage moves it.
     assert!(
@@ -120,6 +124,10 @@ fn constant_opening_gives_the_orifice_law_velocity() {
         assert!(all_finite(&t));
         let measured = t.v[1000];
         let predicted = predicted_velocity(&p, u, load);
+        println!(
+            "opening {u}: {measured:.6} m/s, orifice law {predicted:.6} m/s ({:.1e} relative)",
+            ((measured - predicted) / predicted).abs()
+        );
         assert!(
             ((measured - predicted) / predicted).abs() < 0.01,
             "u = {u}: {measured} m/s, orifice law {predicted} m/s"
@@ -187,6 +195,13 @@ fn oil_volume_balance_of_each_chamber_closes() {
     let into_a = t.volume_valve_a[last] - t.volume_leakage[last] - t.volume_relief_a[last];
     let into_b = t.volume_valve_b[last] + t.volume_leakage[last] - t.volume_relief_b[last];
     let tolerance = 1e-9; // m³: the trapezoid rule's error at 20 µs samples
+    println!(
+        "volume balance: A {:.2e} m³, B {:.2e} m³ off, of {:.3e} and {:.3e} m³ exchanged",
+        (into_a - stored_a).abs(),
+        (into_b - stored_b).abs(),
+        t.volume_valve_a[last].abs(),
+        t.volume_valve_b[last].abs()
+    );
     assert!(
         (into_a - stored_a).abs() < tolerance,
         "chamber A: {into_a:e} in, {stored_a:e} stored"
@@ -216,6 +231,7 @@ fn reversing_and_closing_at_full_speed_stays_finite_and_inside_the_limits() {
         assert!(all_finite(&t), "mass {mass}: non-finite state");
         let p_max = t.pa.iter().chain(&t.pb).cloned().fold(f64::MIN, f64::max);
         let p_min = t.pa.iter().chain(&t.pb).cloned().fold(f64::MAX, f64::min);
+        println!("reversing with {mass} kg: pressures in [{p_min:.0}, {p_max:.0}] Pa");
         assert!(
             p_max < p.circuit.relief_pressure + 20e5,
             "mass {mass}: {p_max:e} Pa"
@@ -235,6 +251,11 @@ fn end_stop_stops_the_piston() {
     let stroke = p.geometry.stroke;
     let x_max = t.x.iter().cloned().fold(f64::MIN, f64::max);
     assert!(x_max > stroke, "never reached the stop");
+    println!(
+        "end stop: {:.2e} m past the stroke, then {:.1e} m/s",
+        x_max - stroke,
+        t.v[t.v.len() - 1]
+    );
     assert!(x_max < stroke + 1e-3, "penetrated {:e} m", x_max - stroke);
     let last = t.x.len() - 1;
     assert!(t.v[last].abs() < 1e-4, "still moving at {} m/s", t.v[last]);
