@@ -68,6 +68,15 @@ pub struct Trace {
     pub volume_relief_b: Vec<f64>,
 }
 
+/// The flat run state of `start`, with the flow quadratures at zero.
+fn pack(start: &Start) -> [f64; N] {
+    let mut y = [0.0; N];
+    y[0] = start.x;
+    y[1] = start.v;
+    y[MECH..MECH + ActuatorState::LEN].copy_from_slice(&start.actuator.to_array());
+    y
+}
+
 impl LoadedCylinder {
     /// State derivative of the flat run state `y` under `command` and load force `load`.
     fn rates(&self, y: &[f64; N], command: f64, load: f64) -> [f64; N] {
@@ -133,10 +142,7 @@ impl LoadedCylinder {
                 format!("entry {i} is not finite"),
             ));
         }
-        let mut y = [0.0; N];
-        y[0] = start.x;
-        y[1] = start.v;
-        y[MECH..MECH + ActuatorState::LEN].copy_from_slice(&start.actuator.to_array());
+        let mut y = pack(start);
         let mut trace = Trace::default();
         let h = dt / substeps as f64;
         self.record(&mut trace, 0.0, &y);
@@ -148,6 +154,23 @@ impl LoadedCylinder {
             self.record(&mut trace, (k + 1) as f64 * dt, &y);
         }
         Ok(trace)
+    }
+
+    /// Advances `state` by one period `dt` under a held `command` and `load`, with `substeps` RK4
+    /// steps: the building block of a closed loop around the cylinder.
+    pub fn advance(&self, state: &mut Start, command: f64, load: f64, dt: f64, substeps: usize) {
+        let mut y = pack(state);
+        let h = dt / substeps as f64;
+        for _ in 0..substeps {
+            rk4_step(&mut y, h, |y| self.rates(y, command, load));
+        }
+        let mut a = [0.0; ActuatorState::LEN];
+        a.copy_from_slice(&y[MECH..MECH + ActuatorState::LEN]);
+        *state = Start {
+            x: y[0],
+            v: y[1],
+            actuator: ActuatorState::from_array(&a),
+        };
     }
 
     fn record(&self, trace: &mut Trace, t: f64, y: &[f64; N]) {

@@ -14,6 +14,9 @@
 //! `u_fr = Y_d θ̂_d + k_x (ẋ_r − ẋ) + k_f (f_pr − f_p)` and the valve command the u with
 //! Y_v(u) θ̂_v = u_fr, solved in closed form on either side of u = 0.
 
+use crate::adaptation::Adaptation;
+use crate::filters::Biquad;
+use dualarm_hydraulics::friction::{FRICTION_PARAMETERS, FrictionShape, FrictionState};
 use dualarm_hydraulics::orifice::nu;
 use nalgebra::SVector;
 
@@ -108,6 +111,148 @@ impl ActuatorGeometry {
             u_fr / (valve[0] * r[0] + valve[3] * r[3]).max(floor)
         } else {
             u_fr / (valve[1] * r[1] + valve[2] * r[2]).max(floor)
+        }
+    }
+}
+
+/// Feedback gains of one actuator's control law.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ActuatorGains {
+    /// k_x on the rate error (m for a cylinder; PET: 5e-3 for lift and tilt).
+    pub rate: f64,
+    /// k_f on the force error (m²/(N·s); PET: 2e-8).
+    pub force: f64,
+}
+
+/// Estimates the controller adapts for one actuator.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ActuatorEstimates {
+    /// Friction parameters θ̂_f.
+    pub friction: SVector<f64, FRICTION_PARAMETERS>,
+    /// Cylinder parameters θ̂_d = [1/β, A_a, A_b, c_l].
+    pub cylinder: CylinderParameters,
+    /// Valve coefficients θ̂_v = [c_p1, c_n1, c_p2, c_n2].
+    pub valve: ValveParameters,
+}
+
+/// Adaptation gains and bounds of one actuator's three parameter sets.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ActuatorAdaptation {
+    /// θ_f, with s = Y_fᵀ (ẋ_r − ẋ).
+    pub friction: Adaptation<FRICTION_PARAMETERS>,
+    /// θ_d, with s = Y_dᵀ (f_pr − f_p).
+    pub cylinder: Adaptation<4>,
+    /// θ_v, with s = −Y_vᵀ (f_pr − f_p): the opposite sign of θ_d's (notes §2.2, derived from the
+    /// Lyapunov function; more flow than modelled makes f_p overshoot, and ĉ must then grow).
+    pub valve: Adaptation<4>,
+}
+
+/// The constant description of one actuator's controller.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ActuatorController {
+    /// Exact geometry and supply.
+    pub geometry: ActuatorGeometry,
+    /// The friction family's shape, shared with the plant.
+    pub friction_shape: FrictionShape,
+    /// Feedback gains.
+    pub gains: ActuatorGains,
+    /// Adaptation laws.
+    pub adaptation: ActuatorAdaptation,
+    /// Cut-off of the filtered derivative of f_pr (Hz; PET: 8 Hz).
+    pub force_rate_cutoff_hz: f64,
+}
+
+/// The controller's own dynamic state for one actuator.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ActuatorControllerState {
+    /// Current estimates.
+    pub estimates: ActuatorEstimates,
+    /// The controller's copy of the friction states, integrated from measured rates.
+    pub friction: FrictionState,
+    /// Filtered derivative of the required force, ḟ_pr.
+    pub force_rate: Biquad,
+}
+
+/// What one actuator control step needs: measured (filtered) signals and the mechanical demand.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ActuatorInputs {
+    /// Stroke x.
+    pub x: f64,
+    /// Stroke rate ẋ (filtered derivative of the stroke sensor).
+    pub xdot: f64,
+    /// Chamber pressures (filtered).
+    pub pa: f64,
+    /// Chamber B pressure (filtered).
+    pub pb: f64,
+    /// Required stroke rate ẋ_r.
+    pub xdot_required: f64,
+    /// Required net actuator force f_cr from the mechanical VDC.
+    pub force_required: f64,
+}
+
+/// What one actuator control step produced.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ActuatorOutputs {
+    /// Valve command, saturated to ±1.
+    pub command: f64,
+    /// The command before saturation.
+    pub command_unsaturated: f64,
+    /// Required pressure-induced force f_pr = f_cr + Y_f θ̂_f.
+    pub force_pressure_required: f64,
+    /// Measured pressure-induced force f_p.
+    pub force_pressure: f64,
+}
+
+impl ActuatorController {
+    /// The state at the first sample: estimates at `nominal`, friction relaxed, the force-rate
+    /// filter starting at its first input.
+    pub fn start(&self, nominal: ActuatorEstimates, dt: f64) -> ActuatorControllerState {
+        ActuatorControllerState {
+            estimates: nominal,
+            friction: FrictionState::default(),
+            force_rate: Biquad::derivative(self.force_rate_cutoff_hz, 1.0, dt),
+        }
+    }
+
+    /// One control period of length `dt`: the valve command (notes §2.2, steps 6–8 of the cascade).
+    pub fn tick(
+        &self,
+        state: &mut ActuatorControllerState,
+        input: &ActuatorInputs,
+        dt: f64,
+    ) -> ActuatorOutputs {
+        let g = &self.geometry;
+        let (x, xdot, pa, pb) = (input.x, input.xdot, input.pa, input.pb);
+        let est = &mut state.estimates;
+        let f_p = g.area_a * pa - g.area_b * pb;
+        let y_f = SVector::<f64, FRICTION_PARAMETERS>::from(self.friction_shape.regressor(
+            &state.friction,
+            xdot,
+            f_p,
+        ));
+        let f_pr = input.force_required + y_f.dot(&est.friction);
+        let f_pr_rate = state.force_rate.step(f_pr);
+        let y_d = g.cylinder_regressor(x, xdot, pa, pb, f_pr_rate);
+        let rate_error = input.xdot_required - xdot;
+        let force_error = f_pr - f_p;
+        let u_fr =
+            y_d.dot(&est.cylinder) + self.gains.rate * rate_error + self.gains.force * force_error;
+        let u = g.inverse_valve_map(x, pa, pb, u_fr, &est.valve);
+        let y_v = g.valve_regressor(x, pa, pb, u);
+        let a = &self.adaptation;
+        a.friction
+            .update(&mut est.friction, &(y_f * rate_error), dt);
+        a.cylinder
+            .update(&mut est.cylinder, &(y_d * force_error), dt);
+        a.valve.update(&mut est.valve, &(-y_v * force_error), dt);
+        let rates = self.friction_shape.state_rates(&state.friction, xdot);
+        state.friction.bristle += dt * rates.bristle;
+        state.friction.speed += dt * rates.speed;
+        ActuatorOutputs {
+            command: u.clamp(-1.0, 1.0),
+            command_unsaturated: u,
+            force_pressure_required: f_pr,
+            force_pressure: f_p,
         }
     }
 }
