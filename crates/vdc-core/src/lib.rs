@@ -12,6 +12,7 @@ pub mod filters;
 pub mod hydraulic_control;
 pub mod ik;
 pub mod internal_force;
+pub mod joint_reference;
 pub mod regressor;
 pub mod rigid_body;
 pub mod spatial;

@@ -1,0 +1,123 @@
+//! Desired joint motion for the redundant 7-DoF arm (the seed's Fig. 5, step 2).
+//!
+//! Two modes:
+//! - (i) closed-loop IK on a desired flange pose trajectory: q̇_d = J^#(q_d) (V_d + λ e(X_d, X(q_d)))
+//!   plus a null-space pull towards a posture; the pose feedback keeps the integrated angles on the
+//!   task (no drift). Used by a single arm and by the PC baseline.
+//! - (ii) integration of a required flange twist: q̇_d = J^#(q_d) V_r,flange from q_d(0) = q(0). Used
+//!   by the object controller, where departing from the nominal pose is how the compliance acts.
+//!
+//! J^# = W⁻¹ Jᵀ (J W⁻¹ Jᵀ + μ² I)⁻¹ is a weighted pseudo-inverse, damped only near singularity:
+//! μ² = μ_max² (1 − (σ_min/σ_0)²) when the smallest singular value σ_min falls below σ_0.
+//! Joint-level required rates follow as q̇_r = q̇_d + λ_q (q_d − q).
+
+use crate::arm_model::ArmModel;
+use crate::body_tree::{DOF, Jacobian, JointMatrix, JointVector};
+use crate::ik::pose_error;
+use crate::spatial::{Pose, Twist};
+use nalgebra::{Matrix6, SMatrix};
+
+/// Settings of the redundancy resolution.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RedundancySettings {
+    /// Joint weights W (diagonal): larger moves a joint less.
+    pub weights: JointVector,
+    /// Singular value σ_0 below which damping starts (m).
+    pub damping_threshold: f64,
+    /// Largest damping μ_max (m).
+    pub damping_max: f64,
+    /// Gain of the null-space pull towards the posture (1/s).
+    pub posture_gain: f64,
+    /// Pose feedback gain λ of mode (i) (1/s).
+    pub pose_gain: f64,
+}
+
+/// The weighted, damped pseudo-inverse J^# and the null-space projector I − J^# J.
+pub fn weighted_pseudo_inverse(
+    j: &Jacobian,
+    s: &RedundancySettings,
+) -> (SMatrix<f64, DOF, 6>, JointMatrix) {
+    let w_inv = JointMatrix::from_diagonal(&s.weights.map(|w| 1.0 / w));
+    let sigma = j.singular_values().min();
+    let mu2 = if sigma < s.damping_threshold {
+        s.damping_max.powi(2) * (1.0 - (sigma / s.damping_threshold).powi(2))
+    } else {
+        0.0
+    };
+    let core = j * w_inv * j.transpose() + Matrix6::identity() * mu2;
+    let inv = core
+        .cholesky()
+        .map(|c| c.inverse())
+        .unwrap_or_else(Matrix6::zeros);
+    let jp = w_inv * j.transpose() * inv;
+    (jp, JointMatrix::identity() - jp * j)
+}
+
+/// The desired joint motion and its task residual.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JointReference {
+    /// Desired angles q_d (rad).
+    pub q: JointVector,
+    /// Desired rates q̇_d (rad/s).
+    pub qd: JointVector,
+    /// ‖J(q_d) q̇_d − V‖: how much of the commanded flange twist the joints do not realise.
+    pub residual: f64,
+}
+
+impl JointReference {
+    /// Starts at the measured angles, at rest.
+    pub fn at(q: &JointVector) -> Self {
+        Self {
+            q: *q,
+            qd: JointVector::zeros(),
+            residual: 0.0,
+        }
+    }
+
+    /// Mode (i): one step `dt` of closed-loop IK towards the flange pose `desired` moving with
+    /// `twist` (world axes, [v; ω] of the flange origin).
+    pub fn track_pose(
+        &mut self,
+        model: &ArmModel,
+        desired: &Pose,
+        twist: &Twist,
+        posture: &JointVector,
+        s: &RedundancySettings,
+        dt: f64,
+    ) {
+        let e = pose_error(desired, &model.flange_pose(&self.q));
+        let v = twist + e * s.pose_gain;
+        self.integrate(&model.jacobian_world(&self.q), &v, posture, s, dt);
+    }
+
+    /// Mode (ii): one step `dt` integrating the required flange twist `twist` (flange axes).
+    pub fn follow_twist(
+        &mut self,
+        model: &ArmModel,
+        twist: &Twist,
+        posture: &JointVector,
+        s: &RedundancySettings,
+        dt: f64,
+    ) {
+        self.integrate(&model.jacobian_flange(&self.q), twist, posture, s, dt);
+    }
+
+    fn integrate(
+        &mut self,
+        j: &Jacobian,
+        v: &Twist,
+        posture: &JointVector,
+        s: &RedundancySettings,
+        dt: f64,
+    ) {
+        let (jp, null) = weighted_pseudo_inverse(j, s);
+        self.qd = jp * v + null * ((posture - self.q) * s.posture_gain);
+        self.residual = (j * self.qd - v).norm();
+        self.q += self.qd * dt;
+    }
+
+    /// Joint-level required rates q̇_r = q̇_d + λ_q (q_d − q).
+    pub fn required_rates(&self, q: &JointVector, gain: f64) -> JointVector {
+        self.qd + (self.q - q) * gain
+    }
+}
