@@ -345,7 +345,8 @@ def test_projection_matches_reference(s, rho, lu, frac, where):
 
 @FAST
 @given(
-    st.floats(-1e6, 1e6),
+    # Subnormal signals underflow in ρ·s and cannot satisfy a relative bound.
+    st.floats(-1e6, 1e6, allow_subnormal=False),
     st.floats(1e-6, 1e3),
     bounds,
     st.floats(-0.5, 1.5),
