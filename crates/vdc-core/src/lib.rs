@@ -7,6 +7,7 @@
 
 pub mod adaptation;
 pub mod arm_model;
+pub mod arm_vdc;
 pub mod body_tree;
 pub mod filters;
 pub mod hydraulic_control;

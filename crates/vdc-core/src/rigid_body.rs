@@ -82,6 +82,21 @@ impl RigidBody {
         0.5 * v.dot(&(self.mass_matrix() * v))
     }
 
+    /// Two bodies described in the same frame, welded into one (parallel-axis theorem).
+    pub fn combined(&self, other: &RigidBody) -> RigidBody {
+        let mass = self.mass + other.mass;
+        let com = (self.com * self.mass + other.com * other.mass) / mass;
+        let shifted = |b: &RigidBody| {
+            let d = b.com - com;
+            b.inertia + (Matrix3::identity() * d.norm_squared() - d * d.transpose()) * b.mass
+        };
+        RigidBody {
+            mass,
+            com,
+            inertia: shifted(self) + shifted(other),
+        }
+    }
+
     /// The same body described in a frame {B} whose pose in {A} is (`rotation`, `translation`).
     pub fn in_frame(&self, rotation: &Matrix3<f64>, translation: &Vector3<f64>) -> Self {
         let rt = rotation.transpose();

@@ -52,3 +52,27 @@ fn regressor_times_parameters_is_the_rigid_body_dynamics() {
         );
     }
 }
+
+/// Welding two bodies adds their spatial inertias: M(a ⊕ b) = M(a) + M(b) in a common frame.
+#[test]
+fn combined_bodies_add_their_spatial_inertias() {
+    let mut rng = Rng(99);
+    for _ in 0..50 {
+        let body = |rng: &mut Rng| {
+            let r = Rotation3::from_scaled_axis(rng.v3() * 2.0);
+            let d = Matrix3::from_diagonal(&Vector3::new(
+                rng.u(0.5, 3.0),
+                rng.u(0.5, 3.0),
+                rng.u(0.5, 3.0),
+            ));
+            RigidBody {
+                mass: rng.u(1.0, 50.0),
+                com: rng.v3(),
+                inertia: r * d * r.transpose(),
+            }
+        };
+        let (a, b) = (body(&mut rng), body(&mut rng));
+        let sum = a.mass_matrix() + b.mass_matrix();
+        assert!((a.combined(&b).mass_matrix() - sum).norm() < 1e-10 * sum.norm());
+    }
+}

@@ -1,0 +1,101 @@
+//! The virtual decomposition of one arm (notes §1.5–§1.7): required net forces of every rigid body,
+//! the backward recursion of the required forces from the tip to the base, and the required joint
+//! torques and actuator forces.
+//!
+//! ```text
+//! F*_r,b = Y_b(V_r,b, V̇_r,b, ω_b, g_b) θ̂_b + K_b (V_r,b − V_b)              (§1.5)
+//! F_r,b  = F*_r,b + Σ_{c ∈ children(b)} ^b U_c F_r,c,   tip: ^7 U_flange F_tip      (§1.7)
+//! τ_r,k  = Σ_{b driven by q_k} c′_b s_bᵀ F_r,b                                        (virtual power)
+//! ```
+//! s_b is the body's joint axis (z_τ or x_f) and c′_b the derivative of its joint coordinate in q_k:
+//! 1 for a link, ψ′ for a cylinder's barrel and l′ for its rod. For a cylinder joint the sum runs
+//! over the closed chain's link, barrel and rod, and the cylinder's required force is τ_r / l′: the
+//! barrel and rod bodies are included exactly, as in the paper's CC1–CC3. F_tip is the wrench the
+//! flange is required to apply to its environment (zero for a free arm; the object-side required
+//! wrench of eq. 22 when grasping), in flange axes.
+
+use crate::arm_model::{ArmModel, ArmMotion, BODIES};
+use crate::body_tree::{Axis, DOF, JointVector};
+use crate::regressor::{Parameters, regressor};
+use crate::spatial::{Twist, Wrench};
+use nalgebra::{Matrix6, Vector3};
+
+/// The required forces of one arm at one instant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RequiredForces {
+    /// Required net force F*_r of each body, in its frame.
+    pub net: [Wrench; BODIES],
+    /// Required force F_r transmitted into each body through its joint, in its frame.
+    pub transmitted: [Wrench; BODIES],
+    /// Required generalised force of each joint (N·m).
+    pub joint_torques: JointVector,
+}
+
+/// Eq. (21) for every body: F*_r,b = Y_b θ̂_b + K_b (V_r,b − V_b), with ω_b and g_b taken from the
+/// measured motion. Returns the required net forces and the adaptation signals s_b = Y_bᵀ (V_r − V).
+pub fn required_net_forces(
+    model: &ArmModel,
+    measured: &ArmMotion,
+    required: &[Twist; BODIES],
+    required_rate: &[Twist; BODIES],
+    estimates: &[Parameters; BODIES],
+    gains: &[Matrix6<f64>; BODIES],
+) -> ([Wrench; BODIES], [Parameters; BODIES]) {
+    let g_up_base = -(model.base.rotation.inverse() * model.gravity);
+    let mut net = [Wrench::zeros(); BODIES];
+    let mut signals = [Parameters::zeros(); BODIES];
+    for b in 0..BODIES {
+        let v = &measured.tree.twist[b];
+        let omega = Vector3::new(v[3], v[4], v[5]);
+        let g = measured.tree.pose[b].rotation.inverse() * g_up_base;
+        let y = regressor(&required[b], &required_rate[b], &omega, &g);
+        let e = required[b] - v;
+        net[b] = y * estimates[b] + gains[b] * e;
+        signals[b] = y.transpose() * e;
+    }
+    (net, signals)
+}
+
+/// The backward recursion of §1.7 and the required joint torques, for required net forces `net`
+/// at the motion `measured` (its poses and triangles), and the required tip wrench `tip`.
+pub fn backward_recursion(
+    model: &ArmModel,
+    measured: &ArmMotion,
+    net: &[Wrench; BODIES],
+    tip: &Wrench,
+) -> RequiredForces {
+    let bodies = model.bodies();
+    let pose = &measured.tree.pose;
+    let mut transmitted = *net;
+    transmitted[DOF - 1] += model.flange.u() * tip;
+    for b in (0..BODIES).rev() {
+        if let Some(p) = bodies[b].parent {
+            let local = pose[p].inverse().compose(&pose[b]);
+            let f = local.u() * transmitted[b];
+            transmitted[p] += f;
+        }
+    }
+    let mut joint_torques = JointVector::zeros();
+    for (b, body) in bodies.iter().enumerate() {
+        let rate = if b < DOF {
+            1.0
+        } else {
+            let t = &measured.triangles[(b - DOF) / 2];
+            if (b - DOF) % 2 == 0 {
+                t.angle.d1
+            } else {
+                t.length.d1
+            }
+        };
+        let along = match body.axis {
+            Axis::RevoluteZ => transmitted[b][5],
+            Axis::PrismaticX => transmitted[b][0],
+        };
+        joint_torques[body.joint] += rate * along;
+    }
+    RequiredForces {
+        net: *net,
+        transmitted,
+        joint_torques,
+    }
+}

@@ -1,0 +1,62 @@
+//! Two computations of the same physics: with exact parameters and V_r = V, the VDC backward
+//! recursion of required forces (regressor, U transforms, virtual power at every joint, the cylinder
+//! bodies included) gives the joint torques of the inverse dynamics (Σ Jᵀ(M a + C V + G)).
+#![allow(missing_docs)]
+
+mod common;
+use common::{Rng, random_arm};
+use dualarm_vdc_core::arm_model::BODIES;
+use dualarm_vdc_core::arm_vdc::{backward_recursion, required_net_forces};
+use dualarm_vdc_core::{JointVector, Wrench};
+use nalgebra::Matrix6;
+
+#[test]
+fn vdc_recursion_with_exact_parameters_is_the_inverse_dynamics() {
+    for seed in 1..6 {
+        let arm = random_arm(seed);
+        let mut rng = Rng(seed + 30);
+        let (q, qd, qdd) = (rng.joints(1.5), rng.joints(1.0), rng.joints(2.0));
+        let m = arm.motion(&q, &qd, &qdd);
+        let theta = arm.bodies().map(|b| b.inertia.parameters());
+        let gains = [Matrix6::identity() * 5.0; BODIES];
+        let (net, _) = required_net_forces(&arm, &m, &m.tree.twist, &m.tree.accel, &theta, &gains);
+        let tip = Wrench::new(120.0, -40.0, 900.0, 30.0, -15.0, 60.0);
+        let vdc = backward_recursion(&arm, &m, &net, &tip).joint_torques;
+        let id =
+            arm.inverse_dynamics(&q, &qd, &qdd, true) + arm.jacobian_flange(&q).transpose() * tip;
+        assert!(
+            (vdc - id).norm() < 1e-9 * id.norm(),
+            "seed {seed}: {vdc:?} vs {id:?}"
+        );
+    }
+}
+
+/// Changing one body's required twist by δ changes its required net force by (C(ω) + K) δ (the
+/// regressor is linear in V_r) and its adaptation signal by Yᵀ δ; no other body changes.
+#[test]
+fn required_net_forces_are_linear_in_the_required_twist() {
+    let arm = random_arm(3);
+    let mut rng = Rng(8);
+    let (q, qd) = (rng.joints(1.5), rng.joints(1.0));
+    let m = arm.motion(&q, &qd, &JointVector::zeros());
+    let theta = arm.bodies().map(|b| b.inertia.parameters());
+    let gains = [Matrix6::identity() * 7.0; BODIES];
+    let delta = nalgebra::Vector6::new(0.0, 0.0, 0.01, 0.0, 0.02, 0.0);
+    let mut required = m.tree.twist;
+    required[4] += delta;
+    let (net, s) = required_net_forces(&arm, &m, &required, &m.tree.accel, &theta, &gains);
+    let (exact, s0) = required_net_forces(&arm, &m, &m.tree.twist, &m.tree.accel, &theta, &gains);
+    assert!(
+        s0.iter().all(|s| s.norm() == 0.0),
+        "no error, no adaptation"
+    );
+    let v = m.tree.twist[4];
+    let omega = nalgebra::Vector3::new(v[3], v[4], v[5]);
+    let expect = (arm.bodies()[4].inertia.coriolis_matrix(&omega) + gains[4]) * delta;
+    assert!((net[4] - exact[4] - expect).norm() < 1e-12 * expect.norm());
+    for b in (0..BODIES).filter(|&b| b != 4) {
+        assert_eq!(net[b], exact[b]);
+        assert_eq!(s[b].norm(), 0.0);
+    }
+    assert!(s[4].norm() > 0.0);
+}
