@@ -2,7 +2,7 @@
 #![allow(missing_docs)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use dualarm_plant::dynamics::derivative;
+use dualarm_plant::dynamics::{Dynamics, derivative};
 use dualarm_plant::environment::{Environment, RigidPlant};
 use dualarm_sim::Scenario;
 use dualarm_sim::plant_setup::{plant_model, start_pose};
@@ -16,8 +16,20 @@ fn plant(c: &mut Criterion) {
     let mut commands = [[0.0; 7]; 2];
     commands[0][3] = 0.05;
     commands[1][3] = -0.05;
+    // The hot path of every derivative, once per arm: M, h, the flange Jacobian and motion.
+    let arm = &state.arms[0];
+    let qd = arm.qd.map(|_| 0.1);
+    c.bench_function(
+        "arm terms (mass matrix, bias, flange Jacobian and motion)",
+        |b| b.iter(|| black_box(&model.arms[0].model).terms(black_box(&arm.q), black_box(&qd))),
+    );
     c.bench_function("plant derivative (both arms, object, 14 actuators)", |b| {
         b.iter(|| derivative(black_box(&model), black_box(&x), black_box(&commands), true))
+    });
+    // As the integrator evaluates it: the object's constant terms prepared once per period.
+    let dynamics = Dynamics::new(&model).unwrap();
+    c.bench_function("plant derivative, object terms prepared", |b| {
+        b.iter(|| dynamics.derivative(black_box(&x), black_box(&commands), true))
     });
     // Valves closed from the hold: the plant rings but stays bounded however long criterion runs.
     let mut p = RigidPlant::new(model.clone(), &state).unwrap();

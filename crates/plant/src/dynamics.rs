@@ -14,8 +14,9 @@
 use crate::model::{Grasp, PlantModel};
 use crate::state::{ARM_LEN, PlantState, StateVector};
 use dualarm_hydraulics::{ActuatorForces, ActuatorState};
+use dualarm_vdc_core::body_tree::force_cross;
 use dualarm_vdc_core::spatial::rotation_vector;
-use dualarm_vdc_core::{DOF, JointVector, Pose, Twist, Wrench};
+use dualarm_vdc_core::{DOF, Jacobian, JointMatrix, JointVector, Pose, Twist, Wrench};
 use nalgebra::{Matrix6, Quaternion, SMatrix, SVector, Vector6};
 
 /// Valve commands of both arms, one per joint, held over a control period.
@@ -70,128 +71,250 @@ pub fn derivative(
     commands: &Commands,
     stabilise: bool,
 ) -> Result<(StateVector, PlantOutputs), PlantError> {
-    if !x.iter().all(|v| v.is_finite()) {
-        return Err(PlantError::NonFinite);
-    }
-    let s = PlantState::from_vector(x);
-    let mut dx = StateVector::zeros();
-    let obj = &model.object;
-    let r_o = s.object.orientation.to_rotation_matrix();
-    let pose_o = Pose::new(r_o, s.object.position);
-    let v_o = s.object.twist;
-    let omega = v_o.fixed_rows::<3>(3).into_owned();
-    let g_up_o = r_o.inverse() * (-model.gravity());
-    let m_o_inv = obj
-        .body
-        .mass_matrix()
-        .cholesky()
-        .ok_or(PlantError::SingularClosure)?
-        .inverse();
-    let object_bias = obj.body.coriolis_matrix(&omega) * v_o + obj.body.gravity_wrench(&g_up_o);
-    let (w, z) = (
-        model.settings.baumgarte_omega,
-        model.settings.baumgarte_zeta,
-    );
+    Dynamics::new(model)?.derivative(x, commands, stabilise)
+}
 
-    let mut a = SMatrix::<f64, 12, 12>::zeros();
-    let mut rhs = SVector::<f64, 12>::zeros();
-    let mut u = [Matrix6::zeros(); 2];
-    let mut minv_jt = [SMatrix::<f64, DOF, 6>::zeros(); 2];
-    let mut minv_f = [JointVector::zeros(); 2];
-    let mut jac = [SMatrix::<f64, 6, DOF>::zeros(); 2];
-    let mut jdqd = [Twist::zeros(); 2];
-    let mut b = [Vector6::zeros(); 2];
-    let mut out = PlantOutputs {
-        grasp_wrenches: [Wrench::zeros(); 2],
-        joint_torques: [JointVector::zeros(); 2],
-        actuator_forces: [[ActuatorForces::default(); DOF]; 2],
-        joint_accelerations: [JointVector::zeros(); 2],
-        object_acceleration: Twist::zeros(),
-        closure_error: [Vector6::zeros(); 2],
-        closure_rate_error: [Vector6::zeros(); 2],
-        closure_acceleration_residual: [Vector6::zeros(); 2],
-    };
+/// The equations of motion of one model, with the object's constant terms prepared once for the
+/// many derivative evaluations of an integration: the grasp transforms U_i, M_O, M_O⁻¹, M_O⁻¹ U_i
+/// and the object's block Uᵀ M_O⁻¹ U of the closure matrix (the object is described in {O}, so none
+/// of them depends on the state).
+#[derive(Clone, Debug)]
+pub struct Dynamics<'a> {
+    model: &'a PlantModel,
+    u: [Matrix6<f64>; 2],
+    m_o: Matrix6<f64>,
+    m_o_inv: Matrix6<f64>,
+    m_o_inv_u: [Matrix6<f64>; 2],
+    object_block: SMatrix<f64, 12, 12>,
+}
 
-    for (i, (arm, st)) in model.arms.iter().zip(&s.arms).enumerate() {
-        let t = arm.model.terms(&st.q, &st.qd);
-        let mut tau = JointVector::zeros();
-        for j in 0..DOF {
-            let (xs, xd, lever) = arm.stroke(j, st.q[j], st.qd[j]);
-            let d = arm.actuators[j]
-                .model
-                .derivative(&st.actuators[j], xs, xd, commands[i][j]);
-            tau[j] = d.forces.net() * lever;
-            out.actuator_forces[i][j] = d.forces;
-            let k = i * ARM_LEN + 2 * DOF + j * ActuatorState::LEN;
-            dx.fixed_rows_mut::<{ ActuatorState::LEN }>(k)
-                .copy_from_slice(&d.rates.to_array());
+impl<'a> Dynamics<'a> {
+    /// Prepares the object's terms of `model`.
+    pub fn new(model: &'a PlantModel) -> Result<Self, PlantError> {
+        let m_o = model.object.body.mass_matrix();
+        let m_o_inv = m_o.cholesky().ok_or(PlantError::SingularClosure)?.inverse();
+        let u = [0, 1].map(|i| model.object.grasp(i).u());
+        let m_o_inv_u = u.map(|u| m_o_inv * u);
+        let mut object_block = SMatrix::<f64, 12, 12>::zeros();
+        for (i, u_i) in u.iter().enumerate() {
+            for (k, m_o_inv_u_k) in m_o_inv_u.iter().enumerate() {
+                object_block
+                    .fixed_view_mut::<6, 6>(6 * i, 6 * k)
+                    .copy_from(&u_i.tr_mul(m_o_inv_u_k));
+            }
         }
-        out.joint_torques[i] = tau;
-        let grasp = obj.grasp(i);
-        u[i] = grasp.u();
-        let target = pose_o.compose(grasp);
-        let rt = target.rotation.inverse();
-        let ep = rt * (t.flange_pose.translation - target.translation);
-        let er = rotation_vector(&(rt * t.flange_pose.rotation));
-        let e = Vector6::new(ep.x, ep.y, ep.z, er.x, er.y, er.z);
-        let edot = t.flange_twist - u[i].transpose() * v_o;
-        out.closure_error[i] = e;
-        out.closure_rate_error[i] = edot;
-        b[i] = if stabilise {
-            -2.0 * z * w * edot - w * w * e
-        } else {
-            Vector6::zeros()
-        };
-        let chol = t.mass.cholesky().ok_or(PlantError::SingularClosure)?;
-        minv_jt[i] = chol.solve(&t.jacobian.transpose());
-        minv_f[i] = chol.solve(&(tau - t.bias));
-        jac[i] = t.jacobian;
-        jdqd[i] = t.flange_bias_acceleration;
-        let lambda_inv = t.jacobian * minv_jt[i];
-        a.fixed_view_mut::<6, 6>(6 * i, 6 * i)
-            .copy_from(&lambda_inv);
-        let r = t.jacobian * minv_f[i] + jdqd[i] + u[i].transpose() * m_o_inv * object_bias - b[i];
-        rhs.fixed_rows_mut::<6>(6 * i).copy_from(&r);
-        let o = i * ARM_LEN;
-        dx.fixed_rows_mut::<DOF>(o).copy_from(&st.qd);
+        Ok(Self {
+            model,
+            u,
+            m_o,
+            m_o_inv,
+            m_o_inv_u,
+            object_block,
+        })
     }
-    let fi = match model.grasp {
-        Grasp::Rigid => {
-            for i in 0..2 {
-                for k in 0..2 {
-                    let block = u[i].transpose() * m_o_inv * u[k];
-                    let mut view = a.fixed_view_mut::<6, 6>(6 * i, 6 * k);
-                    view += block;
+
+    /// State rates and outputs at state `x` under `commands`; see [`derivative`].
+    ///
+    /// Each arm's M_i = L_i L_iᵀ is factored once and one forward substitution gives
+    /// [B_i y_i] = L_i⁻¹ [J_iᵀ (τ_i − h_i)]; then Λ_i⁻¹ = B_iᵀ B_i, J_i M_i⁻¹(τ_i − h_i) = B_iᵀ y_i and
+    /// q̈_i = L_i⁻ᵀ(y_i − B_i F_i), so no inverse is formed.
+    pub fn derivative(
+        &self,
+        x: &StateVector,
+        commands: &Commands,
+        stabilise: bool,
+    ) -> Result<(StateVector, PlantOutputs), PlantError> {
+        if !all_finite(x) {
+            return Err(PlantError::NonFinite);
+        }
+        let model = self.model;
+        let s = PlantState::from_vector(x);
+        let mut dx = StateVector::zeros();
+        let obj = &model.object;
+        let r_o = s.object.orientation.to_rotation_matrix();
+        let pose_o = Pose::new(r_o, s.object.position);
+        let v_o = s.object.twist;
+        let g_up_o = r_o.inverse() * (-model.gravity());
+        // C_O(ω) V = V ×* M_O V, the velocity-product wrench of §1.3 without forming C_O.
+        let object_bias = force_cross(&v_o, &(self.m_o * v_o)) + obj.body.gravity_wrench(&g_up_o);
+        let m_inv_bias = self.m_o_inv * object_bias;
+        let (w, z) = (
+            model.settings.baumgarte_omega,
+            model.settings.baumgarte_zeta,
+        );
+        let u = &self.u;
+
+        let mut out = PlantOutputs {
+            grasp_wrenches: [Wrench::zeros(); 2],
+            joint_torques: [JointVector::zeros(); 2],
+            actuator_forces: [[ActuatorForces::default(); DOF]; 2],
+            joint_accelerations: [JointVector::zeros(); 2],
+            object_acceleration: Twist::zeros(),
+            closure_error: [Vector6::zeros(); 2],
+            closure_rate_error: [Vector6::zeros(); 2],
+            closure_acceleration_residual: [Vector6::zeros(); 2],
+        };
+
+        let mut arm_part = |i: usize| -> Result<ArmPart, PlantError> {
+            let (arm, st) = (&model.arms[i], &s.arms[i]);
+            let t = arm.model.terms(&st.q, &st.qd);
+            let mut tau = JointVector::zeros();
+            for j in 0..DOF {
+                let (xs, xd, lever) = arm.stroke_from(j, st.q[j], st.qd[j], &t.triangles);
+                let d = arm.actuators[j]
+                    .model
+                    .derivative(&st.actuators[j], xs, xd, commands[i][j]);
+                tau[j] = d.forces.net() * lever;
+                out.actuator_forces[i][j] = d.forces;
+                let k = i * ARM_LEN + 2 * DOF + j * ActuatorState::LEN;
+                dx.fixed_rows_mut::<{ ActuatorState::LEN }>(k)
+                    .copy_from_slice(&d.rates.to_array());
+            }
+            out.joint_torques[i] = tau;
+            let target = pose_o.compose(obj.grasp(i));
+            let rt = target.rotation.inverse();
+            let ep = rt * (t.flange_pose.translation - target.translation);
+            let er = rotation_vector(&(rt * t.flange_pose.rotation));
+            let e = Vector6::new(ep.x, ep.y, ep.z, er.x, er.y, er.z);
+            let edot = t.flange_twist - u[i].tr_mul(&v_o);
+            out.closure_error[i] = e;
+            out.closure_rate_error[i] = edot;
+            dx.fixed_rows_mut::<DOF>(i * ARM_LEN).copy_from(&st.qd);
+            let factor = Factor::new(t.mass).ok_or(PlantError::SingularClosure)?;
+            let mut rhs = JointMatrix::zeros();
+            rhs.fixed_columns_mut::<6>(0)
+                .copy_from(&t.jacobian.transpose());
+            rhs.set_column(6, &(tau - t.bias));
+            Ok(ArmPart {
+                solved: factor.forward(&rhs),
+                factor,
+                jacobian: t.jacobian,
+                bias_acceleration: t.flange_bias_acceleration,
+                baumgarte: if stabilise {
+                    -2.0 * z * w * edot - w * w * e
+                } else {
+                    Vector6::zeros()
+                },
+            })
+        };
+        let arms = [arm_part(0)?, arm_part(1)?];
+        let fi = match model.grasp {
+            Grasp::Rigid => {
+                let mut a = self.object_block;
+                let mut rhs = SVector::<f64, 12>::zeros();
+                for (i, p) in arms.iter().enumerate() {
+                    // [B y]ᵀ [B y] holds Λ⁻¹ = BᵀB and J M⁻¹(τ − h) = Bᵀy.
+                    let g = p.solved.tr_mul(&p.solved);
+                    let mut block = a.fixed_view_mut::<6, 6>(6 * i, 6 * i);
+                    block += g.fixed_view::<6, 6>(0, 0);
+                    let r =
+                        g.fixed_view::<6, 1>(0, 6) + p.bias_acceleration + u[i].tr_mul(&m_inv_bias)
+                            - p.baumgarte;
+                    rhs.fixed_rows_mut::<6>(6 * i).copy_from(&r);
+                }
+                let a = Factor::new(a).ok_or(PlantError::SingularClosure)?;
+                let f = a.back(&a.forward(&rhs));
+                [
+                    f.fixed_rows::<6>(0).into_owned(),
+                    f.fixed_rows::<6>(6).into_owned(),
+                ]
+            }
+            Grasp::Compliant { stiffness, damping } => [0, 1].map(|i| {
+                stiffness.component_mul(&out.closure_error[i])
+                    + damping.component_mul(&out.closure_rate_error[i])
+            }),
+        };
+        let vdot = self.m_o_inv_u[0] * fi[0] + self.m_o_inv_u[1] * fi[1] - m_inv_bias;
+        for (i, p) in arms.iter().enumerate() {
+            let y = p.solved.column(6) - p.solved.fixed_columns::<6>(0) * fi[i];
+            let qdd = p.factor.back(&y);
+            out.grasp_wrenches[i] = fi[i];
+            out.joint_accelerations[i] = qdd;
+            out.closure_acceleration_residual[i] =
+                p.jacobian * qdd + p.bias_acceleration - u[i].tr_mul(&vdot) - p.baumgarte;
+            dx.fixed_rows_mut::<DOF>(i * ARM_LEN + DOF).copy_from(&qdd);
+        }
+        out.object_acceleration = vdot;
+        let o = 2 * ARM_LEN;
+        let (lin, omega) = (v_o.fixed_rows::<3>(0), v_o.fixed_rows::<3>(3));
+        dx.fixed_rows_mut::<3>(o).copy_from(&(r_o * lin));
+        let q = s.object.orientation.quaternion();
+        let qdot = q * Quaternion::new(0.0, omega.x, omega.y, omega.z) * 0.5;
+        dx.fixed_rows_mut::<4>(o + 3)
+            .copy_from_slice(&[qdot.w, qdot.i, qdot.j, qdot.k]);
+        dx.fixed_rows_mut::<6>(o + 7).copy_from(&vdot);
+        Ok((dx, out))
+    }
+}
+
+/// Whether every entry is finite. Over the slice: nalgebra's element iterator tracks (row,
+/// column) and costs five times as much on the 139 entries, checked at every evaluation.
+pub(crate) fn all_finite(x: &StateVector) -> bool {
+    x.as_slice().iter().all(|v| v.is_finite())
+}
+
+/// One arm's share of the closure solve.
+struct ArmPart {
+    /// M = L Lᵀ.
+    factor: Factor<DOF>,
+    /// [B y] = L⁻¹ [Jᵀ (τ − h)].
+    solved: JointMatrix,
+    /// Flange Jacobian J.
+    jacobian: Jacobian,
+    /// J̇ q̇ of the flange.
+    bias_acceleration: Twist,
+    /// The Baumgarte term b (zero unless stabilising).
+    baumgarte: Vector6<f64>,
+}
+
+/// The Cholesky factor L of a symmetric positive-definite A = L Lᵀ, with its reciprocal diagonal
+/// for the substitutions. nalgebra factors; the substitutions are fixed-size loops that multiply
+/// by the stored reciprocals, where nalgebra's solver walks dynamic views and divides in series:
+/// the 12 × 12 solve takes less than half the time.
+struct Factor<const N: usize> {
+    l: SMatrix<f64, N, N>,
+    inv_diag: SVector<f64, N>,
+}
+
+impl<const N: usize> Factor<N> {
+    /// The factor of `a`, or `None` if `a` is not positive definite.
+    fn new(a: SMatrix<f64, N, N>) -> Option<Self> {
+        let l = a.cholesky()?.unpack_dirty();
+        let inv_diag = SVector::from_fn(|i, _| 1.0 / l[(i, i)]);
+        Some(Self { l, inv_diag })
+    }
+
+    /// L⁻¹ B (forward substitution), all columns at once.
+    fn forward<const C: usize>(&self, b: &SMatrix<f64, N, C>) -> SMatrix<f64, N, C> {
+        let mut x = *b;
+        for i in 0..N {
+            for k in 0..i {
+                let lik = self.l[(i, k)];
+                for c in 0..C {
+                    x[(i, c)] -= lik * x[(k, c)];
                 }
             }
-            let f = a.cholesky().ok_or(PlantError::SingularClosure)?.solve(&rhs);
-            [
-                f.fixed_rows::<6>(0).into_owned(),
-                f.fixed_rows::<6>(6).into_owned(),
-            ]
+            for c in 0..C {
+                x[(i, c)] *= self.inv_diag[i];
+            }
         }
-        Grasp::Compliant { stiffness, damping } => [0, 1].map(|i| {
-            stiffness.component_mul(&out.closure_error[i])
-                + damping.component_mul(&out.closure_rate_error[i])
-        }),
-    };
-    let vdot = m_o_inv * (u[0] * fi[0] + u[1] * fi[1] - object_bias);
-    for i in 0..2 {
-        let qdd = minv_f[i] - minv_jt[i] * fi[i];
-        out.grasp_wrenches[i] = fi[i];
-        out.joint_accelerations[i] = qdd;
-        out.closure_acceleration_residual[i] =
-            jac[i] * qdd + jdqd[i] - u[i].transpose() * vdot - b[i];
-        dx.fixed_rows_mut::<DOF>(i * ARM_LEN + DOF).copy_from(&qdd);
+        x
     }
-    out.object_acceleration = vdot;
-    let o = 2 * ARM_LEN;
-    let lin = v_o.fixed_rows::<3>(0).into_owned();
-    dx.fixed_rows_mut::<3>(o).copy_from(&(r_o * lin));
-    let q = s.object.orientation.quaternion();
-    let qdot = q * Quaternion::new(0.0, omega.x, omega.y, omega.z) * 0.5;
-    dx.fixed_rows_mut::<4>(o + 3)
-        .copy_from_slice(&[qdot.w, qdot.i, qdot.j, qdot.k]);
-    dx.fixed_rows_mut::<6>(o + 7).copy_from(&vdot);
-    Ok((dx, out))
+
+    /// L⁻ᵀ B (back substitution), all columns at once.
+    fn back<const C: usize>(&self, b: &SMatrix<f64, N, C>) -> SMatrix<f64, N, C> {
+        let mut x = *b;
+        for i in (0..N).rev() {
+            for k in i + 1..N {
+                let lki = self.l[(k, i)];
+                for c in 0..C {
+                    x[(i, c)] -= lki * x[(k, c)];
+                }
+            }
+            for c in 0..C {
+                x[(i, c)] *= self.inv_diag[i];
+            }
+        }
+        x
+    }
 }

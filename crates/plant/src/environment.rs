@@ -1,8 +1,7 @@
 //! The plant behind a small interface: valve commands in, measurements out, state get and set.
 //! A second physics engine implements the same trait without touching the controller or the loop.
 
-use crate::dynamics::{Commands, PlantError, PlantOutputs, derivative};
-use crate::integrator::advance;
+use crate::dynamics::{Commands, Dynamics, PlantError, PlantOutputs, derivative};
 use crate::model::PlantModel;
 use crate::sensors::{Measurements, NoiseSource, SensorModel, measure};
 use crate::state::{PlantState, StateVector};
@@ -102,8 +101,9 @@ impl Environment for RigidPlant {
 
     fn step(&mut self, commands: &Commands) -> Result<(), PlantError> {
         let s = &self.model.settings;
-        let x = advance(&self.model, &self.x, commands, s.control_period, s.substeps)?;
-        let (_, outputs) = derivative(&self.model, &x, commands, true)?;
+        let dynamics = Dynamics::new(&self.model)?;
+        let x = dynamics.advance(&self.x, commands, s.control_period, s.substeps)?;
+        let (_, outputs) = dynamics.derivative(&x, commands, true)?;
         self.x = x;
         self.outputs = outputs;
         self.last_commands = *commands;

@@ -3,9 +3,50 @@
 //! Mechanics, pressures, spools and friction states advance together in one state vector. After
 //! each step the object's quaternion is renormalised (a projection onto the unit sphere).
 
-use crate::dynamics::{Commands, PlantError, derivative};
+use crate::dynamics::{Commands, Dynamics, PlantError, all_finite};
 use crate::model::PlantModel;
 use crate::state::{ARM_LEN, StateVector};
+
+impl Dynamics<'_> {
+    /// One RK4 step of size `h`.
+    pub fn rk4_step(
+        &self,
+        x: &StateVector,
+        commands: &Commands,
+        h: f64,
+    ) -> Result<StateVector, PlantError> {
+        let f = |y: &StateVector| self.derivative(y, commands, true).map(|(d, _)| d);
+        let k1 = f(x)?;
+        let k2 = f(&(x + k1 * (0.5 * h)))?;
+        let k3 = f(&(x + k2 * (0.5 * h)))?;
+        let k4 = f(&(x + k3 * h))?;
+        let mut y = x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0);
+        let o = 2 * ARM_LEN + 3;
+        let norm = y.fixed_rows::<4>(o).norm();
+        y.fixed_rows_mut::<4>(o).unscale_mut(norm);
+        if all_finite(&y) {
+            Ok(y)
+        } else {
+            Err(PlantError::NonFinite)
+        }
+    }
+
+    /// Advances one control period with `substeps` RK4 steps.
+    pub fn advance(
+        &self,
+        x: &StateVector,
+        commands: &Commands,
+        period: f64,
+        substeps: usize,
+    ) -> Result<StateVector, PlantError> {
+        let h = period / substeps as f64;
+        let mut y = *x;
+        for _ in 0..substeps {
+            y = self.rk4_step(&y, commands, h)?;
+        }
+        Ok(y)
+    }
+}
 
 /// One RK4 step of size `h`.
 pub fn rk4_step(
@@ -14,23 +55,11 @@ pub fn rk4_step(
     commands: &Commands,
     h: f64,
 ) -> Result<StateVector, PlantError> {
-    let f = |y: &StateVector| derivative(model, y, commands, true).map(|(d, _)| d);
-    let k1 = f(x)?;
-    let k2 = f(&(x + k1 * (0.5 * h)))?;
-    let k3 = f(&(x + k2 * (0.5 * h)))?;
-    let k4 = f(&(x + k3 * h))?;
-    let mut y = x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0);
-    let o = 2 * ARM_LEN + 3;
-    let norm = y.fixed_rows::<4>(o).norm();
-    y.fixed_rows_mut::<4>(o).unscale_mut(norm);
-    if y.iter().all(|v| v.is_finite()) {
-        Ok(y)
-    } else {
-        Err(PlantError::NonFinite)
-    }
+    Dynamics::new(model)?.rk4_step(x, commands, h)
 }
 
-/// Advances one control period with `substeps` RK4 steps.
+/// Advances one control period with `substeps` RK4 steps, the object's terms prepared once for all
+/// of its evaluations.
 pub fn advance(
     model: &PlantModel,
     x: &StateVector,
@@ -38,10 +67,5 @@ pub fn advance(
     period: f64,
     substeps: usize,
 ) -> Result<StateVector, PlantError> {
-    let h = period / substeps as f64;
-    let mut y = *x;
-    for _ in 0..substeps {
-        y = rk4_step(model, &y, commands, h)?;
-    }
-    Ok(y)
+    Dynamics::new(model)?.advance(x, commands, period, substeps)
 }

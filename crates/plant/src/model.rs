@@ -2,6 +2,9 @@
 //! object, and the integrator settings. Built from a scenario by `dualarm-sim`.
 
 use dualarm_hydraulics::Actuator;
+use dualarm_vdc_core::arm_model::CYLINDERS;
+use dualarm_vdc_core::body_tree::Coordinate;
+use dualarm_vdc_core::triangle::TriangleState;
 use dualarm_vdc_core::{ArmModel, DOF, JointVector, Pose, RigidBody};
 use nalgebra::{Vector3, Vector6};
 
@@ -54,12 +57,36 @@ impl ArmSetup {
     /// Stroke (or actuator angle), its rate, and the lever dx/dq of joint `j`'s actuator, from the
     /// joint's angle and rate and the cylinder triangles' lengths at that angle.
     pub fn stroke(&self, j: usize, q: f64, qd: f64) -> (f64, f64, f64) {
+        self.drive_stroke(j, q, qd, |index| {
+            self.model.cylinders[index].triangle.at(q).length
+        })
+    }
+
+    /// [`ArmSetup::stroke`] from the cylinders' triangles at the arm's angles (as
+    /// `ArmModel::terms` returns them), so that no triangle is solved twice.
+    pub fn stroke_from(
+        &self,
+        j: usize,
+        q: f64,
+        qd: f64,
+        triangles: &[TriangleState; CYLINDERS],
+    ) -> (f64, f64, f64) {
+        self.drive_stroke(j, q, qd, |index| triangles[index].length)
+    }
+
+    fn drive_stroke(
+        &self,
+        j: usize,
+        q: f64,
+        qd: f64,
+        length: impl FnOnce(usize) -> Coordinate,
+    ) -> (f64, f64, f64) {
         match self.actuators[j].drive {
             Drive::Rotary { offset } => (q + offset, qd, 1.0),
             Drive::Cylinder { index } => {
-                let c = &self.model.cylinders[index];
-                let l = c.triangle.at(q).length;
-                (l.value - c.length_at_zero_stroke, l.d1 * qd, l.d1)
+                let l = length(index);
+                let zero = self.model.cylinders[index].length_at_zero_stroke;
+                (l.value - zero, l.d1 * qd, l.d1)
             }
         }
     }

@@ -7,7 +7,7 @@
 
 use crate::body_tree::{
     Axis, Coordinate, DOF, Jacobian, JointMatrix, JointVector, TreeBody, TreeMotion, forward_pass,
-    generalized_force, mass_matrix,
+    generalized_force, mass_matrix, tree_dynamics, twist_in_frame,
 };
 use crate::rigid_body::RigidBody;
 use crate::spatial::{Pose, Twist};
@@ -49,7 +49,7 @@ pub struct Cylinder {
     pub rod: RigidBody,
 }
 
-/// Everything a simulator needs of one arm at (q, q̇), from a single forward pass.
+/// Everything a simulator needs of one arm at (q, q̇), from one pass of [`tree_dynamics`].
 #[derive(Clone, Debug)]
 pub struct ArmTerms {
     /// Mass matrix M(q), cylinder bodies included.
@@ -270,19 +270,27 @@ impl ArmModel {
         self.inverse_dynamics(q, &JointVector::zeros(), &JointVector::zeros(), cylinders)
     }
 
-    /// Mass matrix, bias, flange Jacobian and flange motion at (q, q̇), from one forward pass.
+    /// Mass matrix, bias, flange Jacobian and flange motion at (q, q̇). The plant needs them in
+    /// every derivative, so they come from the recursive algorithms of [`tree_dynamics`] (RNEA and
+    /// CRBA) rather than from [`ArmModel::motion`] with its Jacobian per body; both agree to
+    /// rounding.
     pub fn terms(&self, q: &JointVector, qd: &JointVector) -> ArmTerms {
-        let m = self.motion(q, qd, &JointVector::zeros());
-        let last = DOF - 1;
-        let ut = self.flange.u().transpose();
+        let (coords, triangles) = self.coordinates(q);
+        let d = tree_dynamics(&self.bodies, &coords, qd, &self.g_up_base(), DOF - 1);
+        let flange = d.pose.compose(&self.flange);
+        let mut jacobian = d.jacobian;
+        for mut col in jacobian.column_iter_mut() {
+            let in_flange = twist_in_frame(&flange, &col.clone_owned());
+            col.copy_from(&in_flange);
+        }
         ArmTerms {
-            mass: mass_matrix(&self.bodies, &m.tree, BODIES),
-            bias: generalized_force(&self.bodies, &m.tree, &self.g_up_base(), BODIES),
-            jacobian: ut * m.tree.jacobian[last],
-            flange_bias_acceleration: ut * m.tree.accel[last],
-            flange_twist: ut * m.tree.twist[last],
-            flange_pose: self.base.compose(&m.tree.pose[last]).compose(&self.flange),
-            triangles: m.triangles,
+            mass: d.mass,
+            bias: d.bias,
+            jacobian,
+            flange_bias_acceleration: twist_in_frame(&flange, &d.bias_acceleration),
+            flange_twist: twist_in_frame(&flange, &d.velocity),
+            flange_pose: self.base.compose(&flange),
+            triangles,
         }
     }
 

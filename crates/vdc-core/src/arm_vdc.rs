@@ -81,7 +81,7 @@ pub fn backward_recursion(
             1.0
         } else {
             let t = &measured.triangles[(b - DOF) / 2];
-            if (b - DOF) % 2 == 0 {
+            if (b - DOF).is_multiple_of(2) {
                 t.angle.d1
             } else {
                 t.length.d1

@@ -10,10 +10,13 @@
 //! ^B a = ^A U_Bᵀ ^A a + s (c′ q̈_k + c″ q̇_k²) + (^B V ×) s c′ q̇_k
 //! ```
 //! with s = z_τ or x_f, and a the body-frame derivative of the twist (the V̇ of §1.3).
+//!
+//! [`forward_pass`] follows it literally, with a Jacobian per body; [`tree_dynamics`] gets the mass
+//! matrix and bias a simulator needs in every derivative from the recursive algorithms instead.
 
 use crate::rigid_body::RigidBody;
-use crate::spatial::{Pose, Twist, skew};
-use nalgebra::{Matrix6, Rotation3, SMatrix, SVector, Vector3};
+use crate::spatial::{Pose, Twist, Wrench, join, split};
+use nalgebra::{Matrix3, Rotation3, SMatrix, SVector, Vector3};
 
 /// Number of arm joints.
 pub const DOF: usize = 7;
@@ -41,6 +44,40 @@ impl Axis {
         match self {
             Axis::RevoluteZ => Twist::new(0.0, 0.0, 0.0, 0.0, 0.0, 1.0),
             Axis::PrismaticX => Twist::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+        }
+    }
+
+    /// The unit joint motion as a spatial motion vector in base coordinates (at the base origin,
+    /// in base axes), for the joint frame's pose `frame` in the base: [o × z; z] for a rotation
+    /// about the frame's z axis through its origin o, [x; 0] for a translation along its x axis.
+    /// The joint moves neither, so the same vector serves the parent and the body.
+    fn spatial(self, frame: &Pose) -> Twist {
+        let r = frame.rotation.matrix();
+        match self {
+            Axis::RevoluteZ => {
+                let z = r.column(2).into_owned();
+                join(&frame.translation.cross(&z), &z)
+            }
+            Axis::PrismaticX => join(&r.column(0).into_owned(), &Vector3::zeros()),
+        }
+    }
+
+    /// `frame.compose(&self.motion(c))` from the motion's structure: a rotation about z mixes the
+    /// first two columns, a translation along x moves the origin along the first.
+    fn moved(self, frame: &Pose, c: f64) -> Pose {
+        let r = frame.rotation.matrix();
+        let (x, y) = (r.column(0).into_owned(), r.column(1).into_owned());
+        match self {
+            Axis::RevoluteZ => {
+                let (s, cos) = c.sin_cos();
+                let rotation =
+                    Matrix3::from_columns(&[x * cos + y * s, y * cos - x * s, r.column(2).into()]);
+                Pose::new(
+                    Rotation3::from_matrix_unchecked(rotation),
+                    frame.translation,
+                )
+            }
+            Axis::PrismaticX => Pose::new(frame.rotation, frame.translation + x * c),
         }
     }
 
@@ -80,15 +117,29 @@ pub struct TreeMotion<const N: usize> {
     pub jacobian: [Jacobian; N],
 }
 
-/// (V×) for motion vectors in [v; ω] order: [ω× v×; 0 ω×].
-pub fn motion_cross(v: &Twist) -> Matrix6<f64> {
-    let lin = Vector3::new(v[0], v[1], v[2]);
-    let ang = Vector3::new(v[3], v[4], v[5]);
-    let mut m = Matrix6::zeros();
-    m.fixed_view_mut::<3, 3>(0, 0).copy_from(&skew(&ang));
-    m.fixed_view_mut::<3, 3>(0, 3).copy_from(&skew(&lin));
-    m.fixed_view_mut::<3, 3>(3, 3).copy_from(&skew(&ang));
-    m
+/// V × m for motion vectors in [v; ω] order: (V×) = [ω× v×; 0 ω×], applied without forming it.
+pub fn motion_cross(v: &Twist, m: &Twist) -> Twist {
+    let (lin, ang) = split(v);
+    let (m_lin, m_ang) = split(m);
+    join(&(ang.cross(&m_lin) + lin.cross(&m_ang)), &ang.cross(&m_ang))
+}
+
+/// V ×* F for a force vector: (V×*) = −(V×)ᵀ = [ω× 0; v× ω×].
+pub fn force_cross(v: &Twist, f: &Wrench) -> Wrench {
+    let (lin, ang) = split(v);
+    let (force, moment) = split(f);
+    join(
+        &ang.cross(&force),
+        &(lin.cross(&force) + ang.cross(&moment)),
+    )
+}
+
+/// ^B V = ^A U_Bᵀ ^A V for `pose` = ^A T_B, from the structure of U (§1.2) instead of a 6 × 6
+/// product: v_B = Rᵀ(v_A + ω_A × r), ω_B = Rᵀ ω_A.
+pub fn twist_in_frame(pose: &Pose, v: &Twist) -> Twist {
+    let (lin, ang) = split(v);
+    let rt = pose.rotation.inverse();
+    join(&(rt * (lin + ang.cross(&pose.translation))), &(rt * ang))
 }
 
 /// One body of the tree.
@@ -141,7 +192,7 @@ pub fn forward_pass<const N: usize>(
         let twist = ut * v_parent + s * rate;
         let accel = ut * a_parent
             + s * (c.d1 * qdd[k] + c.d2 * qd[k] * qd[k])
-            + motion_cross(&twist) * s * rate;
+            + motion_cross(&twist, &(s * rate));
         let mut jac = ut * j_parent;
         let mut col = jac.column_mut(k);
         col += s * c.d1;
@@ -184,4 +235,172 @@ pub fn mass_matrix<const N: usize>(
         m += j.transpose() * body.inertia.mass_matrix() * j;
     }
     m
+}
+
+/// A spatial inertia in base coordinates: mass m, first moment h = m c of the centre of mass c,
+/// and rotational inertia Ī about the base origin, so that `I [v; ω] = [m v − h × ω; h × v + Ī ω]`
+/// (the M_A of §1.3 about the base origin). Taken about one point in one frame, the inertias of
+/// several bodies add: the composite bodies of the CRBA are sums.
+#[derive(Clone, Copy, Debug)]
+struct SpatialInertia {
+    mass: f64,
+    moment: Vector3<f64>,
+    rotational: Matrix3<f64>,
+}
+
+impl SpatialInertia {
+    /// `body` with its frame at `pose` in the base: Ī = R I Rᵀ + m (|c|² 1 − c cᵀ) (parallel axes),
+    /// of which only the upper triangle is computed.
+    fn of(body: &RigidBody, pose: &Pose) -> Self {
+        let r = pose.rotation.matrix();
+        let c = pose.transform_point(&body.com);
+        let h = c * body.mass;
+        let ri = r * body.inertia;
+        let ch = c.dot(&h);
+        let e = |i: usize, j: usize| ri.row(i).dot(&r.row(j)) - c[i] * h[j];
+        let (xy, xz, yz) = (e(0, 1), e(0, 2), e(1, 2));
+        Self {
+            mass: body.mass,
+            moment: h,
+            rotational: Matrix3::new(
+                e(0, 0) + ch,
+                xy,
+                xz,
+                xy,
+                e(1, 1) + ch,
+                yz,
+                xz,
+                yz,
+                e(2, 2) + ch,
+            ),
+        }
+    }
+
+    /// The momentum (or, for an acceleration, the inertial wrench) I x.
+    fn apply(&self, x: &Twist) -> Wrench {
+        let (v, w) = split(x);
+        join(
+            &(v * self.mass - self.moment.cross(&w)),
+            &(self.moment.cross(&v) + self.rotational * w),
+        )
+    }
+
+    fn add(&mut self, other: &Self) {
+        self.mass += other.mass;
+        self.moment += other.moment;
+        self.rotational += other.rotational;
+    }
+}
+
+/// What a simulator needs of the tree at (q, q̇): the joint-space terms, and the motion of one
+/// body in base coordinates (spatial vectors at the base origin, in base axes).
+#[derive(Clone, Debug)]
+pub struct TreeDynamics {
+    /// Joint-space mass matrix `Σ_b J_bᵀ M_b J_b`.
+    pub mass: JointMatrix,
+    /// Bias `h(q, q̇) = C(q, q̇) q̇ + G(q)`: the generalised force at q̈ = 0.
+    pub bias: JointVector,
+    /// The body's pose in the base frame.
+    pub pose: Pose,
+    /// Its Jacobian: spatial velocity per unit joint rate.
+    pub jacobian: Jacobian,
+    /// Its spatial velocity.
+    pub velocity: Twist,
+    /// Its spatial velocity-product acceleration (q̈ = 0, gravity left out).
+    pub bias_acceleration: Twist,
+}
+
+/// Mass matrix, bias and the motion of body `target` at (q, q̇), with `g_up` (the negative of
+/// gravity) in base axes, in O(N) passes plus the O(N·depth) mass-matrix sums.
+///
+/// All spatial vectors are in base coordinates, where a joint's axis stays fixed in both the bodies
+/// it joins, composite inertias are plain sums, and (Featherstone, *Rigid Body Dynamics
+/// Algorithms*, 2008, ch. 5–6):
+/// ```text
+/// forward:   V_b = V_p + S_b ċ_b,   A_b = A_p + S_b c″ q̇_k² + V_b × S_b ċ_b          (RNEA)
+///            f_b = I_b (A_b + A_g) + V_b ×* I_b V_b,   A_g = [g_up; 0]
+/// backward:  F_b = f_b + Σ_children F_c,   h_k = Σ_{b: joint k} c′_b S_bᵀ F_b
+/// mass:      I^c_b = I_b + Σ_children I^c_c,
+///            M_{k_a k_b} += (S_a c′_a)ᵀ I^c_b (S_b c′_b) for b and each ancestor a         (CRBA)
+/// ```
+/// with ċ_b = c′_b q̇_k. A pair of bodies on one joint (a barrel and its rod) adds both ways to
+/// the diagonal. The result equals `mass_matrix` and `generalized_force` of a forward pass at
+/// q̈ = 0, without its 6 × 7 Jacobian per body.
+pub fn tree_dynamics<const N: usize>(
+    bodies: &[TreeBody; N],
+    coords: &[Coordinate; N],
+    qd: &JointVector,
+    g_up_base: &Vector3<f64>,
+    target: usize,
+) -> TreeDynamics {
+    // One array per quantity: each is then cleared at once rather than body by body.
+    let mut pose = [Pose::identity(); N];
+    let mut axis = [Twist::zeros(); N];
+    let mut velocity = [Twist::zeros(); N];
+    let mut acceleration = [Twist::zeros(); N];
+    let mut force = [Wrench::zeros(); N];
+    let mut inertia = [SpatialInertia {
+        mass: 0.0,
+        moment: Vector3::zeros(),
+        rotational: Matrix3::zeros(),
+    }; N];
+    let gravity = join(g_up_base, &Vector3::zeros());
+    for (b, body) in bodies.iter().enumerate() {
+        let c = coords[b];
+        let (frame, v_parent, a_parent) = match body.parent {
+            Some(p) => (
+                pose[p].compose(&body.placement),
+                velocity[p],
+                acceleration[p],
+            ),
+            None => (body.placement, Twist::zeros(), Twist::zeros()),
+        };
+        let s = body.axis.spatial(&frame);
+        let rate = qd[body.joint];
+        axis[b] = s * c.d1;
+        let sdot = axis[b] * rate;
+        velocity[b] = v_parent + sdot;
+        acceleration[b] = a_parent + s * (c.d2 * rate * rate) + motion_cross(&velocity[b], &sdot);
+        pose[b] = body.axis.moved(&frame, c.value);
+        inertia[b] = SpatialInertia::of(&body.inertia, &pose[b]);
+        force[b] = inertia[b].apply(&(acceleration[b] + gravity))
+            + force_cross(&velocity[b], &inertia[b].apply(&velocity[b]));
+    }
+    let mut bias = JointVector::zeros();
+    // Children come after their parents, so a reverse sweep completes each subtree first.
+    for (b, body) in bodies.iter().enumerate().rev() {
+        bias[body.joint] += axis[b].dot(&force[b]);
+        if let Some(p) = body.parent {
+            let (f, i) = (force[b], inertia[b]);
+            force[p] += f;
+            inertia[p].add(&i);
+        }
+    }
+    let mut mass = JointMatrix::zeros();
+    for (b, body) in bodies.iter().enumerate() {
+        let y = inertia[b].apply(&axis[b]);
+        mass[(body.joint, body.joint)] += axis[b].dot(&y);
+        let mut a = body.parent;
+        while let Some(i) = a {
+            let m = axis[i].dot(&y);
+            mass[(bodies[i].joint, body.joint)] += m;
+            mass[(body.joint, bodies[i].joint)] += m;
+            a = bodies[i].parent;
+        }
+    }
+    let mut jacobian = Jacobian::zeros();
+    let mut a = Some(target);
+    while let Some(i) = a {
+        let mut col = jacobian.column_mut(bodies[i].joint);
+        col += axis[i];
+        a = bodies[i].parent;
+    }
+    TreeDynamics {
+        mass,
+        bias,
+        pose: pose[target],
+        jacobian,
+        velocity: velocity[target],
+        bias_acceleration: acceleration[target],
+    }
 }
