@@ -48,16 +48,6 @@ impl Dynamics<'_> {
     }
 }
 
-/// One RK4 step of size `h`.
-pub fn rk4_step(
-    model: &PlantModel,
-    x: &StateVector,
-    commands: &Commands,
-    h: f64,
-) -> Result<StateVector, PlantError> {
-    Dynamics::new(model)?.rk4_step(x, commands, h)
-}
-
 /// Advances one control period with `substeps` RK4 steps, the object's terms prepared once for all
 /// of its evaluations.
 pub fn advance(
