@@ -5,7 +5,7 @@
 //! (I − J^# J) k (q_posture − q) that resolves the redundancy towards a posture.
 
 use crate::arm_model::ArmModel;
-use crate::body_tree::{Jacobian, JointVector};
+use crate::body_tree::{Jacobian, JointMatrix, JointVector};
 use crate::spatial::{Pose, rotation_vector};
 use nalgebra::{Matrix6, Vector6};
 
@@ -40,14 +40,25 @@ pub fn pose_error(desired: &Pose, actual: &Pose) -> Vector6<f64> {
     Vector6::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z)
 }
 
-/// The damped pseudo-inverse Jᵀ (J Jᵀ + λ² I)⁻¹ of a 6 × 7 Jacobian.
-pub fn damped_pseudo_inverse(j: &Jacobian, damping: f64) -> nalgebra::SMatrix<f64, 7, 6> {
-    let jjt = j * j.transpose() + Matrix6::identity() * (damping * damping);
-    let inv = jjt
+/// The regularised, weighted pseudo-inverse W⁻¹ Jᵀ (J W⁻¹ Jᵀ + μ² I)⁻¹ of a 6 × 7 Jacobian, for the
+/// diagonal `w_inv` = W⁻¹ and `mu2` = μ².
+pub fn regularised_pseudo_inverse(
+    j: &Jacobian,
+    w_inv: &JointVector,
+    mu2: f64,
+) -> nalgebra::SMatrix<f64, 7, 6> {
+    let wjt = JointMatrix::from_diagonal(w_inv) * j.transpose();
+    let core = j * wjt + Matrix6::identity() * mu2;
+    let inv = core
         .cholesky()
         .map(|c| c.inverse())
         .unwrap_or_else(Matrix6::zeros);
-    j.transpose() * inv
+    wjt * inv
+}
+
+/// The damped pseudo-inverse Jᵀ (J Jᵀ + λ² I)⁻¹ of a 6 × 7 Jacobian.
+pub fn damped_pseudo_inverse(j: &Jacobian, damping: f64) -> nalgebra::SMatrix<f64, 7, 6> {
+    regularised_pseudo_inverse(j, &JointVector::repeat(1.0), damping * damping)
 }
 
 /// The IK did not converge.

@@ -13,9 +13,9 @@
 
 use crate::arm_model::ArmModel;
 use crate::body_tree::{DOF, Jacobian, JointMatrix, JointVector};
-use crate::ik::pose_error;
+use crate::ik::{pose_error, regularised_pseudo_inverse};
 use crate::spatial::{Pose, Twist};
-use nalgebra::{Matrix6, SMatrix};
+use nalgebra::SMatrix;
 
 /// Settings of the redundancy resolution.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -37,19 +37,13 @@ pub fn weighted_pseudo_inverse(
     j: &Jacobian,
     s: &RedundancySettings,
 ) -> (SMatrix<f64, DOF, 6>, JointMatrix) {
-    let w_inv = JointMatrix::from_diagonal(&s.weights.map(|w| 1.0 / w));
     let sigma = j.singular_values().min();
     let mu2 = if sigma < s.damping_threshold {
         s.damping_max.powi(2) * (1.0 - (sigma / s.damping_threshold).powi(2))
     } else {
         0.0
     };
-    let core = j * w_inv * j.transpose() + Matrix6::identity() * mu2;
-    let inv = core
-        .cholesky()
-        .map(|c| c.inverse())
-        .unwrap_or_else(Matrix6::zeros);
-    let jp = w_inv * j.transpose() * inv;
+    let jp = regularised_pseudo_inverse(j, &s.weights.map(|w| 1.0 / w), mu2);
     (jp, JointMatrix::identity() - jp * j)
 }
 
