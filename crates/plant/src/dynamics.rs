@@ -11,11 +11,13 @@
 //! what the wrist sensor measures. The multipliers are unique while both Jacobians have full rank.
 //! With a compliant grasp there is no closure: F_i = K e_i + D ė_i from the wrist springs.
 
-use crate::model::{Grasp, PlantModel};
-use crate::state::{ARM_LEN, PlantState, StateVector};
+use crate::model::{ArmSetup, Grasp, PlantModel};
+use crate::state::{ARM_LEN, ArmState, PlantState, StateVector};
 use dualarm_hydraulics::{ActuatorForces, ActuatorState};
+use dualarm_vdc_core::arm_model::CYLINDERS;
 use dualarm_vdc_core::body_tree::force_cross;
 use dualarm_vdc_core::spatial::rotation_vector;
+use dualarm_vdc_core::triangle::TriangleState;
 use dualarm_vdc_core::{DOF, Jacobian, JointMatrix, JointVector, Pose, Twist, Wrench};
 use nalgebra::{Matrix6, Quaternion, SMatrix, SVector, Vector6};
 
@@ -158,18 +160,14 @@ impl<'a> Dynamics<'a> {
         let mut arm_part = |i: usize| -> Result<ArmPart, PlantError> {
             let (arm, st) = (&model.arms[i], &s.arms[i]);
             let t = arm.model.terms(&st.q, &st.qd);
-            let mut tau = JointVector::zeros();
-            for j in 0..DOF {
-                let (xs, xd, lever) = arm.stroke_from(j, st.q[j], st.qd[j], &t.triangles);
-                let d = arm.actuators[j]
-                    .model
-                    .derivative(&st.actuators[j], xs, xd, commands[i][j]);
-                tau[j] = d.forces.net() * lever;
-                out.actuator_forces[i][j] = d.forces;
-                let k = i * ARM_LEN + 2 * DOF + j * ActuatorState::LEN;
-                dx.fixed_rows_mut::<{ ActuatorState::LEN }>(k)
-                    .copy_from_slice(&d.rates.to_array());
-            }
+            let tau = actuator_torques(
+                arm,
+                st,
+                &t.triangles,
+                &commands[i],
+                &mut dx.as_mut_slice()[i * ARM_LEN + 2 * DOF..(i + 1) * ARM_LEN],
+                &mut out.actuator_forces[i],
+            );
             out.joint_torques[i] = tau;
             let target = pose_o.compose(obj.grasp(i));
             let rt = target.rotation.inverse();
@@ -247,9 +245,34 @@ impl<'a> Dynamics<'a> {
     }
 }
 
+/// The joint torques the actuators of `arm` deliver at `st` under `commands`; each actuator's
+/// state rates go into `rates` (the arm's actuator block of the state layout), its forces into
+/// `forces`. `triangles` are the cylinders' triangles at `st.q`.
+pub(crate) fn actuator_torques(
+    arm: &ArmSetup,
+    st: &ArmState,
+    triangles: &[TriangleState; CYLINDERS],
+    commands: &[f64; DOF],
+    rates: &mut [f64],
+    forces: &mut [ActuatorForces; DOF],
+) -> JointVector {
+    let mut tau = JointVector::zeros();
+    for j in 0..DOF {
+        let (xs, xd, lever) = arm.stroke_from(j, st.q[j], st.qd[j], triangles);
+        let d = arm.actuators[j]
+            .model
+            .derivative(&st.actuators[j], xs, xd, commands[j]);
+        tau[j] = d.forces.net() * lever;
+        forces[j] = d.forces;
+        let k = j * ActuatorState::LEN;
+        rates[k..k + ActuatorState::LEN].copy_from_slice(&d.rates.to_array());
+    }
+    tau
+}
+
 /// Whether every entry is finite. Over the slice: nalgebra's element iterator tracks (row,
 /// column) and costs five times as much on the 139 entries, checked at every evaluation.
-pub(crate) fn all_finite(x: &StateVector) -> bool {
+pub(crate) fn all_finite<const N: usize>(x: &SVector<f64, N>) -> bool {
     x.as_slice().iter().all(|v| v.is_finite())
 }
 
@@ -271,21 +294,21 @@ struct ArmPart {
 /// for the substitutions. nalgebra factors; the substitutions are fixed-size loops that multiply
 /// by the stored reciprocals, where nalgebra's solver walks dynamic views and divides in series:
 /// the 12 × 12 solve takes less than half the time.
-struct Factor<const N: usize> {
+pub(crate) struct Factor<const N: usize> {
     l: SMatrix<f64, N, N>,
     inv_diag: SVector<f64, N>,
 }
 
 impl<const N: usize> Factor<N> {
     /// The factor of `a`, or `None` if `a` is not positive definite.
-    fn new(a: SMatrix<f64, N, N>) -> Option<Self> {
+    pub(crate) fn new(a: SMatrix<f64, N, N>) -> Option<Self> {
         let l = a.cholesky()?.unpack_dirty();
         let inv_diag = SVector::from_fn(|i, _| 1.0 / l[(i, i)]);
         Some(Self { l, inv_diag })
     }
 
     /// L⁻¹ B (forward substitution), all columns at once.
-    fn forward<const C: usize>(&self, b: &SMatrix<f64, N, C>) -> SMatrix<f64, N, C> {
+    pub(crate) fn forward<const C: usize>(&self, b: &SMatrix<f64, N, C>) -> SMatrix<f64, N, C> {
         let mut x = *b;
         for i in 0..N {
             for k in 0..i {
@@ -302,7 +325,7 @@ impl<const N: usize> Factor<N> {
     }
 
     /// L⁻ᵀ B (back substitution), all columns at once.
-    fn back<const C: usize>(&self, b: &SMatrix<f64, N, C>) -> SMatrix<f64, N, C> {
+    pub(crate) fn back<const C: usize>(&self, b: &SMatrix<f64, N, C>) -> SMatrix<f64, N, C> {
         let mut x = *b;
         for i in (0..N).rev() {
             for k in i + 1..N {

@@ -6,6 +6,7 @@
 use crate::dynamics::{Commands, Dynamics, PlantError, all_finite};
 use crate::model::PlantModel;
 use crate::state::{ARM_LEN, StateVector};
+use nalgebra::SVector;
 
 impl Dynamics<'_> {
     /// One RK4 step of size `h`.
@@ -15,12 +16,11 @@ impl Dynamics<'_> {
         commands: &Commands,
         h: f64,
     ) -> Result<StateVector, PlantError> {
-        let f = |y: &StateVector| self.derivative(y, commands, true).map(|(d, _)| d);
-        let k1 = f(x)?;
-        let k2 = f(&(x + k1 * (0.5 * h)))?;
-        let k3 = f(&(x + k2 * (0.5 * h)))?;
-        let k4 = f(&(x + k3 * h))?;
-        let mut y = x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0);
+        let mut y = rk4(
+            |y: &StateVector| self.derivative(y, commands, true).map(|(d, _)| d),
+            x,
+            h,
+        )?;
         let o = 2 * ARM_LEN + 3;
         let norm = y.fixed_rows::<4>(o).norm();
         y.fixed_rows_mut::<4>(o).unscale_mut(norm);
@@ -46,6 +46,19 @@ impl Dynamics<'_> {
         }
         Ok(y)
     }
+}
+
+/// One classical RK4 step of size `h` of dx/dt = f(x).
+pub(crate) fn rk4<const N: usize>(
+    f: impl Fn(&SVector<f64, N>) -> Result<SVector<f64, N>, PlantError>,
+    x: &SVector<f64, N>,
+    h: f64,
+) -> Result<SVector<f64, N>, PlantError> {
+    let k1 = f(x)?;
+    let k2 = f(&(x + k1 * (0.5 * h)))?;
+    let k3 = f(&(x + k2 * (0.5 * h)))?;
+    let k4 = f(&(x + k3 * h))?;
+    Ok(x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0))
 }
 
 /// Advances one control period with `substeps` RK4 steps, the object's terms prepared once for all

@@ -9,4 +9,5 @@ pub mod initial;
 pub mod integrator;
 pub mod model;
 pub mod sensors;
+pub mod single_arm;
 pub mod state;

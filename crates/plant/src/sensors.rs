@@ -4,6 +4,7 @@
 use crate::dynamics::PlantOutputs;
 use crate::model::PlantModel;
 use crate::state::PlantState;
+use dualarm_vdc_core::arm_controller::ArmMeasurements;
 use dualarm_vdc_core::{DOF, JointVector, Wrench};
 
 /// One sample of every sensor.
@@ -88,9 +89,22 @@ impl NoiseSource {
     }
 }
 
+impl Measurements {
+    /// The sensors of arm `i` (0 = left, 1 = right).
+    pub fn arm(&self, i: usize) -> ArmMeasurements {
+        ArmMeasurements {
+            q: self.q[i],
+            strokes: self.strokes[i],
+            pressures: self.pressures[i],
+            wrist: self.wrist[i],
+        }
+    }
+}
+
 impl SensorModel {
-    /// Applies noise and bias to ideal measurements.
-    pub fn corrupt(&self, ideal: &Measurements, noise: &mut NoiseSource) -> Measurements {
+    /// Applies noise and bias to one arm's ideal measurements (encoders, strokes and pressures
+    /// joint by joint, then the wrist's six components).
+    pub fn corrupt_arm(&self, ideal: &ArmMeasurements, noise: &mut NoiseSource) -> ArmMeasurements {
         let mut m = *ideal;
         let mut add = |v: &mut f64, (sigma, bias): (f64, f64)| {
             *v += bias
@@ -100,19 +114,30 @@ impl SensorModel {
                     0.0
                 };
         };
+        for j in 0..DOF {
+            add(&mut m.q[j], self.encoder);
+            add(&mut m.strokes[j], self.stroke);
+            add(&mut m.pressures[j][0], self.pressure);
+            add(&mut m.pressures[j][1], self.pressure);
+        }
+        for k in 0..6 {
+            add(
+                &mut m.wrist[k],
+                if k < 3 { self.force } else { self.torque },
+            );
+        }
+        m
+    }
+
+    /// Applies noise and bias to ideal measurements.
+    pub fn corrupt(&self, ideal: &Measurements, noise: &mut NoiseSource) -> Measurements {
+        let mut m = *ideal;
         for i in 0..2 {
-            for j in 0..DOF {
-                add(&mut m.q[i][j], self.encoder);
-                add(&mut m.strokes[i][j], self.stroke);
-                add(&mut m.pressures[i][j][0], self.pressure);
-                add(&mut m.pressures[i][j][1], self.pressure);
-            }
-            for k in 0..6 {
-                add(
-                    &mut m.wrist[i][k],
-                    if k < 3 { self.force } else { self.torque },
-                );
-            }
+            let arm = self.corrupt_arm(&m.arm(i), noise);
+            m.q[i] = arm.q;
+            m.strokes[i] = arm.strokes;
+            m.pressures[i] = arm.pressures;
+            m.wrist[i] = arm.wrist;
         }
         m
     }

@@ -25,6 +25,32 @@ pub struct ArmState {
     pub actuators: [ActuatorState; DOF],
 }
 
+impl ArmState {
+    /// Writes the arm's layout (q, q̇, then each actuator's state) into `out` (`ARM_LEN` long).
+    pub fn write(&self, out: &mut [f64]) {
+        out[..DOF].copy_from_slice(self.q.as_slice());
+        out[DOF..2 * DOF].copy_from_slice(self.qd.as_slice());
+        for (j, a) in self.actuators.iter().enumerate() {
+            let k = 2 * DOF + j * ActuatorState::LEN;
+            out[k..k + ActuatorState::LEN].copy_from_slice(&a.to_array());
+        }
+    }
+
+    /// Reads the layout of [`ArmState::write`].
+    pub fn read(v: &[f64]) -> Self {
+        ArmState {
+            q: JointVector::from_column_slice(&v[..DOF]),
+            qd: JointVector::from_column_slice(&v[DOF..2 * DOF]),
+            actuators: std::array::from_fn(|j| {
+                let k = 2 * DOF + j * ActuatorState::LEN;
+                let mut a = [0.0; ActuatorState::LEN];
+                a.copy_from_slice(&v[k..k + ActuatorState::LEN]);
+                ActuatorState::from_array(&a)
+            }),
+        }
+    }
+}
+
 /// The object's state.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ObjectState {
@@ -51,14 +77,7 @@ impl PlantState {
     pub fn to_vector(&self) -> StateVector {
         let mut v = StateVector::zeros();
         for (i, arm) in self.arms.iter().enumerate() {
-            let o = i * ARM_LEN;
-            v.fixed_rows_mut::<DOF>(o).copy_from(&arm.q);
-            v.fixed_rows_mut::<DOF>(o + DOF).copy_from(&arm.qd);
-            for (j, a) in arm.actuators.iter().enumerate() {
-                let k = o + 2 * DOF + j * ActuatorState::LEN;
-                v.fixed_rows_mut::<{ ActuatorState::LEN }>(k)
-                    .copy_from_slice(&a.to_array());
-            }
+            arm.write(&mut v.as_mut_slice()[i * ARM_LEN..(i + 1) * ARM_LEN]);
         }
         let o = 2 * ARM_LEN;
         let q = self.object.orientation.quaternion();
@@ -71,19 +90,7 @@ impl PlantState {
 
     /// The state from the flat layout; the quaternion is normalised.
     pub fn from_vector(v: &StateVector) -> Self {
-        let arm = |i: usize| {
-            let o = i * ARM_LEN;
-            ArmState {
-                q: v.fixed_rows::<DOF>(o).into_owned(),
-                qd: v.fixed_rows::<DOF>(o + DOF).into_owned(),
-                actuators: std::array::from_fn(|j| {
-                    let k = o + 2 * DOF + j * ActuatorState::LEN;
-                    let mut a = [0.0; ActuatorState::LEN];
-                    a.copy_from_slice(v.fixed_rows::<{ ActuatorState::LEN }>(k).as_slice());
-                    ActuatorState::from_array(&a)
-                }),
-            }
-        };
+        let arm = |i: usize| ArmState::read(&v.as_slice()[i * ARM_LEN..(i + 1) * ARM_LEN]);
         let o = 2 * ARM_LEN;
         let q = nalgebra::Quaternion::new(v[o + 3], v[o + 4], v[o + 5], v[o + 6]);
         PlantState {

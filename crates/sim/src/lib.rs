@@ -3,12 +3,16 @@
 #![deny(missing_docs)]
 
 pub mod arm_setup;
+pub mod controller_setup;
 pub mod convert;
 pub mod design_report;
 mod error;
+pub mod log;
+pub mod metrics;
 pub mod object;
 pub mod plant_setup;
 pub mod scenario;
+pub mod single_arm_run;
 pub mod trajectory;
 
 pub use error::ScenarioError;

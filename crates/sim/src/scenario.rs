@@ -10,10 +10,16 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// The built-in scenarios: (name, TOML text). The files ship inside the Python package.
-pub const BUILTIN: &[(&str, &str)] = &[(
-    "paper",
-    include_str!("../../../python/dualarm/scenarios/paper.toml"),
-)];
+pub const BUILTIN: &[(&str, &str)] = &[
+    (
+        "paper",
+        include_str!("../../../python/dualarm/scenarios/paper.toml"),
+    ),
+    (
+        "single-arm-circle",
+        include_str!("../../../python/dualarm/scenarios/single-arm-circle.toml"),
+    ),
+];
 
 /// A pose: translation and URDF roll-pitch-yaw angles (R = Rz(yaw) Ry(pitch) Rx(roll)).
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
@@ -139,6 +145,10 @@ pub struct TrajectorySpec {
     pub hold: f64,
     /// Length of the run (s).
     pub duration: f64,
+    /// Ramp of the path's phase rate from 0 to 2π/T over this time after the hold (s); 0 keeps
+    /// the paper's velocity step.
+    #[serde(default)]
+    pub ramp_in_s: f64,
 }
 
 /// Settings of the simulated plant.
@@ -185,6 +195,135 @@ pub struct SensorSpec {
     pub torque_bias: f64,
 }
 
+/// Which controller a run uses.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum ControllerKind {
+    /// VDC of one arm carrying a payload (the `single_arm` table).
+    Vdc,
+    /// Separate position control of both arms.
+    Pc,
+    /// Compliance motion control of the held object.
+    Cmc,
+}
+
+impl ControllerKind {
+    /// The kind's name as scenario files spell it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            ControllerKind::Vdc => "vdc",
+            ControllerKind::Pc => "pc",
+            ControllerKind::Cmc => "cmc",
+        }
+    }
+}
+
+/// The nominal model the controller believes: the true model scaled by these factors.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct UncertaintySpec {
+    /// Every link's and cylinder body's 13 inertial parameters (and a payload's).
+    pub inertia: f64,
+    /// Bulk modulus β.
+    pub bulk_modulus: f64,
+    /// Valve flow coefficients.
+    pub valve_flow: f64,
+    /// Internal leakage coefficient.
+    pub leakage: f64,
+    /// Friction parameters, alternating over the seven (×first, ×second, ×first, ...).
+    pub friction: [f64; 2],
+}
+
+/// Gains and filters of one arm's VDC.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ArmControlSpec {
+    /// λ of q̇_r = q̇_d + λ (q_d − q) (1/s).
+    pub joint_gain: f64,
+    /// K_b of every body: [linear (N·s/m), angular (N·m·s/rad)], diagonal.
+    pub body_gain: [f64; 2],
+    /// Pose feedback gain of IK mode (i) (1/s).
+    pub pose_gain: f64,
+    /// Null-space pull towards the start posture (1/s).
+    pub posture_gain: f64,
+    /// IK joint weights (larger moves a joint less).
+    pub joint_weights: [f64; 7],
+    /// Smallest Jacobian singular value below which the IK is damped (m).
+    pub damping_threshold: f64,
+    /// Largest IK damping (m).
+    pub damping_max: f64,
+    /// Valve feedback gain on the stroke-rate error, per joint (k_x).
+    pub rate_gains: [f64; 7],
+    /// Valve feedback gain on the force error, per joint (k_f).
+    pub force_gains: [f64; 7],
+}
+
+/// Cut-offs of the controller's filters.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct FilterSpec {
+    /// Filtered derivative of encoders and strokes (Hz).
+    pub rate_cutoff_hz: f64,
+    /// Low-pass of the pressures (Hz).
+    pub pressure_cutoff_hz: f64,
+    /// Filtered derivative of the required body twists (Hz).
+    pub required_rate_cutoff_hz: f64,
+    /// Filtered derivative of the required pressure force (Hz).
+    pub force_rate_cutoff_hz: f64,
+    /// Damping ratio of every second-order filter.
+    pub damping: f64,
+}
+
+/// Adaptation gains ρ and bounds (as factors of the nominal estimate, never of the truth).
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct AdaptationSpec {
+    /// ρ of every body's 13 inertial parameters.
+    pub inertia_gain: f64,
+    /// Bounds of the inertial parameters: nominal × [low, high].
+    pub inertia_bounds: [f64; 2],
+    /// ρ of the friction parameters, per joint.
+    pub friction_gains: [f64; 7],
+    /// Bounds of the friction parameters: nominal × [low, high].
+    pub friction_bounds: [f64; 2],
+    /// ρ of 1/β (Pa⁻² s⁻¹ scale: with PET's 1e-17 it is frozen).
+    pub bulk_modulus_gain: f64,
+    /// Bounds of 1/β: nominal × [low, high].
+    pub bulk_modulus_bounds: [f64; 2],
+    /// ρ of the leakage coefficient.
+    pub leakage_gain: f64,
+    /// Bounds of the leakage coefficient: nominal × [low, high].
+    pub leakage_bounds: [f64; 2],
+    /// ρ of the valve flow coefficients, per joint.
+    pub valve_gains: [f64; 7],
+    /// Bounds of the valve flow coefficients: nominal × [low, high].
+    pub valve_bounds: [f64; 2],
+}
+
+/// The controller of a run.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ControllerSpec {
+    /// `vdc` (one arm), `pc` or `cmc`.
+    pub kind: ControllerKind,
+    /// The nominal model's factors.
+    pub uncertainty: UncertaintySpec,
+    /// Each arm's VDC.
+    pub arm: ArmControlSpec,
+    /// Filters.
+    pub filters: FilterSpec,
+    /// Adaptation.
+    pub adaptation: AdaptationSpec,
+}
+
+/// The single-arm experiment: the left arm alone with part of the object welded to its flange.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SingleArmSpec {
+    /// Share of the object's mass and inertia the flange carries (centre of mass at {O}).
+    pub payload_share: f64,
+}
+
 /// Free-form description of a scenario.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -223,6 +362,10 @@ pub struct ScenarioSpec {
     pub plant: PlantSpec,
     /// The sensors.
     pub sensors: SensorSpec,
+    /// The controller.
+    pub controller: ControllerSpec,
+    /// The single-arm experiment (needed by `controller.kind = "vdc"`).
+    pub single_arm: Option<SingleArmSpec>,
 }
 
 /// A loaded, validated scenario.
@@ -421,8 +564,118 @@ impl Scenario {
                 n.torque_bias,
             ],
         )?;
+        if !(t.ramp_in_s.is_finite() && t.ramp_in_s >= 0.0) {
+            return Err(ScenarioError::new(
+                "trajectory.ramp_in_s",
+                "must be finite and >= 0",
+            ));
+        }
+        self.validate_controller()?;
         crate::object::object_model(&s.object)?;
         crate::arm_setup::left_arm(s)?;
+        Ok(())
+    }
+
+    fn validate_controller(&self) -> Result<(), ScenarioError> {
+        let s = &self.spec;
+        let c = &s.controller;
+        let positive = |key: &str, values: &[f64]| -> Result<(), ScenarioError> {
+            if values.iter().all(|v| v.is_finite() && *v > 0.0) {
+                Ok(())
+            } else {
+                Err(ScenarioError::new(
+                    key,
+                    "every entry must be finite and > 0",
+                ))
+            }
+        };
+        let non_negative = |key: &str, values: &[f64]| -> Result<(), ScenarioError> {
+            if values.iter().all(|v| v.is_finite() && *v >= 0.0) {
+                Ok(())
+            } else {
+                Err(ScenarioError::new(
+                    key,
+                    "every entry must be finite and >= 0",
+                ))
+            }
+        };
+        let bounds = |key: &str, b: &[f64; 2]| -> Result<(), ScenarioError> {
+            if b[0].is_finite() && b[1].is_finite() && 0.0 <= b[0] && b[0] <= 1.0 && b[1] >= 1.0 {
+                Ok(())
+            } else {
+                Err(ScenarioError::new(
+                    key,
+                    "must be [low, high] with 0 <= low <= 1 <= high: the nominal lies inside",
+                ))
+            }
+        };
+        let u = &c.uncertainty;
+        positive("controller.uncertainty.inertia", &[u.inertia])?;
+        positive("controller.uncertainty.bulk_modulus", &[u.bulk_modulus])?;
+        positive("controller.uncertainty.valve_flow", &[u.valve_flow])?;
+        non_negative("controller.uncertainty.leakage", &[u.leakage])?;
+        positive("controller.uncertainty.friction", &u.friction)?;
+        let a = &c.arm;
+        positive("controller.arm.joint_gain", &[a.joint_gain])?;
+        positive("controller.arm.body_gain", &a.body_gain)?;
+        positive("controller.arm.pose_gain", &[a.pose_gain])?;
+        non_negative("controller.arm.posture_gain", &[a.posture_gain])?;
+        positive("controller.arm.joint_weights", &a.joint_weights)?;
+        non_negative("controller.arm.damping_threshold", &[a.damping_threshold])?;
+        non_negative("controller.arm.damping_max", &[a.damping_max])?;
+        non_negative("controller.arm.rate_gains", &a.rate_gains)?;
+        non_negative("controller.arm.force_gains", &a.force_gains)?;
+        let f = &c.filters;
+        let nyquist = 0.5 / s.plant.control_period;
+        for (key, v) in [
+            ("controller.filters.rate_cutoff_hz", f.rate_cutoff_hz),
+            (
+                "controller.filters.pressure_cutoff_hz",
+                f.pressure_cutoff_hz,
+            ),
+            (
+                "controller.filters.required_rate_cutoff_hz",
+                f.required_rate_cutoff_hz,
+            ),
+            (
+                "controller.filters.force_rate_cutoff_hz",
+                f.force_rate_cutoff_hz,
+            ),
+        ] {
+            if !(v.is_finite() && v > 0.0 && v < nyquist) {
+                return Err(ScenarioError::new(
+                    key,
+                    format!("must lie in (0, {nyquist}) Hz (below the Nyquist frequency)"),
+                ));
+            }
+        }
+        positive("controller.filters.damping", &[f.damping])?;
+        let d = &c.adaptation;
+        non_negative("controller.adaptation.inertia_gain", &[d.inertia_gain])?;
+        bounds("controller.adaptation.inertia_bounds", &d.inertia_bounds)?;
+        non_negative("controller.adaptation.friction_gains", &d.friction_gains)?;
+        bounds("controller.adaptation.friction_bounds", &d.friction_bounds)?;
+        non_negative(
+            "controller.adaptation.bulk_modulus_gain",
+            &[d.bulk_modulus_gain],
+        )?;
+        bounds(
+            "controller.adaptation.bulk_modulus_bounds",
+            &d.bulk_modulus_bounds,
+        )?;
+        non_negative("controller.adaptation.leakage_gain", &[d.leakage_gain])?;
+        bounds("controller.adaptation.leakage_bounds", &d.leakage_bounds)?;
+        non_negative("controller.adaptation.valve_gains", &d.valve_gains)?;
+        bounds("controller.adaptation.valve_bounds", &d.valve_bounds)?;
+        if s.single_arm.is_none() && c.kind == ControllerKind::Vdc {
+            return Err(ScenarioError::new(
+                "single_arm",
+                "controller.kind = \"vdc\" runs one arm and needs the single_arm table",
+            ));
+        }
+        if let Some(sa) = &s.single_arm {
+            non_negative("single_arm.payload_share", &[sa.payload_share])?;
+        }
         Ok(())
     }
 }

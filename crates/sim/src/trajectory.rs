@@ -31,10 +31,19 @@ pub fn path_point(spec: &TrajectorySpec, t: f64) -> PathPoint {
         };
     }
     let w = 2.0 * PI / spec.period;
-    let (s, co) = (w * (t - spec.hold)).sin_cos();
+    // The phase φ and its rates: φ̇ ramps linearly from 0 to ω over `ramp_in_s`, then stays.
+    let tau = t - spec.hold;
+    let ramp = spec.ramp_in_s;
+    let (phi, phi_d, phi_dd) = if tau < ramp {
+        (0.5 * w * tau * tau / ramp, w * tau / ramp, w / ramp)
+    } else {
+        (w * (tau - 0.5 * ramp), w, 0.0)
+    };
+    let (s, co) = phi.sin_cos();
     PathPoint {
         position: c + Vector3::new(0.0, r * s, -r * co),
-        velocity: Vector3::new(0.0, r * w * co, r * w * s),
-        acceleration: Vector3::new(0.0, -r * w * w * s, r * w * w * co),
+        velocity: Vector3::new(0.0, r * co, r * s) * phi_d,
+        acceleration: Vector3::new(0.0, r * co, r * s) * phi_dd
+            + Vector3::new(0.0, -r * s, r * co) * (phi_d * phi_d),
     }
 }

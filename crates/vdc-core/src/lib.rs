@@ -6,6 +6,7 @@
 #![deny(missing_docs)]
 
 pub mod adaptation;
+pub mod arm_controller;
 pub mod arm_model;
 pub mod arm_vdc;
 pub mod body_tree;

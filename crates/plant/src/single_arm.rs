@@ -1,0 +1,225 @@
+//! One hydraulic arm with a payload welded to its flange: the plant of the single-arm VDC
+//! experiment. The payload is a rigid body fixed in the flange frame, so the arm carries it as part
+//! of its last link; the wrist sensor reads the wrench the flange applies to it.
+//!
+//! ```text
+//! M(q) q̈ + h(q, q̇) = τ(actuators)      (link 7 and the payload as one body)
+//! ^F F_wrist = M_P V̇_F + C_P(ω_F) V_F + G_P
+//! ```
+
+use crate::dynamics::{Factor, PlantError, actuator_torques, all_finite};
+use crate::integrator::rk4;
+use crate::model::{ArmSetup, PlantSettings};
+use crate::sensors::{NoiseSource, SensorModel};
+use crate::state::{ARM_LEN, ArmState};
+use dualarm_hydraulics::{ActuatorForces, ActuatorState};
+use dualarm_vdc_core::arm_controller::ArmMeasurements;
+use dualarm_vdc_core::ik::{IkFailure, IkSettings, solve};
+use dualarm_vdc_core::{ArmModel, DOF, JointVector, Pose, RigidBody, Wrench};
+use nalgebra::SVector;
+
+/// The flat state of one arm: q, q̇ and the actuator states.
+pub type ArmStateVector = SVector<f64, ARM_LEN>;
+
+/// The constant description of the single-arm plant.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SingleArmModel {
+    /// The arm and its actuators (without the payload).
+    pub arm: ArmSetup,
+    /// The payload's inertial parameters in the flange frame.
+    pub payload: RigidBody,
+    /// Integrator settings (the closure settings are unused).
+    pub settings: PlantSettings,
+}
+
+impl SingleArmModel {
+    /// The arm model whose last link carries the payload.
+    pub fn loaded_arm(&self) -> ArmModel {
+        let m = &self.arm.model;
+        let mut links = m.links;
+        // in_frame takes the new frame's pose in the current one: the link's pose in the flange.
+        let link_in_flange = m.flange.inverse();
+        let payload = self.payload.in_frame(
+            link_in_flange.rotation.matrix(),
+            &link_in_flange.translation,
+        );
+        links[DOF - 1].body = links[DOF - 1].body.combined(&payload);
+        ArmModel::new(m.base, links, m.flange, m.cylinders, m.gravity)
+            .expect("the arm's cylinders were validated when it was built")
+    }
+
+    /// At rest with the flange at `flange_pose`: IK from the arm's posture, and every actuator
+    /// holding the static torque of the arm and its payload with the chamber against the load at
+    /// the settings' fraction of the supply pressure.
+    pub fn rest_state(&self, flange_pose: &Pose) -> Result<ArmState, IkFailure> {
+        let arm = &self.arm;
+        let q = solve(
+            &arm.model,
+            flange_pose,
+            &arm.posture,
+            &arm.posture,
+            &IkSettings::default(),
+        )?;
+        let tau = self.loaded_arm().gravity_torques(&q, true);
+        Ok(ArmState {
+            q,
+            qd: JointVector::zeros(),
+            actuators: std::array::from_fn(|j| {
+                let a = &arm.actuators[j].model;
+                let (_, _, lever) = arm.stroke(j, q[j], 0.0);
+                a.rest_state(
+                    tau[j] / lever,
+                    self.settings.low_side_fraction * a.supply.supply_pressure,
+                )
+            }),
+        })
+    }
+}
+
+/// What one derivative evaluation computes besides the state rates.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SingleArmOutputs {
+    /// The wrench the flange applies to the payload, flange axes (the wrist sensor).
+    pub wrist: Wrench,
+    /// Joint torques the actuators produce (N·m).
+    pub joint_torques: JointVector,
+    /// Joint accelerations (rad/s²).
+    pub joint_accelerations: JointVector,
+    /// Forces (or torques) along each actuator's stroke.
+    pub actuator_forces: [ActuatorForces; DOF],
+}
+
+/// The single-arm plant: the state, its integrator and its sensors.
+#[derive(Clone, Debug)]
+pub struct SingleArmPlant {
+    model: SingleArmModel,
+    loaded: ArmModel,
+    x: ArmStateVector,
+    steps: u64,
+    outputs: SingleArmOutputs,
+    sensors: SensorModel,
+    noise: NoiseSource,
+    measured: ArmMeasurements,
+}
+
+impl SingleArmPlant {
+    /// The plant at `state`, time 0, valves closed, with sensors `sensors`.
+    pub fn new(
+        model: SingleArmModel,
+        state: &ArmState,
+        sensors: SensorModel,
+    ) -> Result<Self, PlantError> {
+        let mut x = ArmStateVector::zeros();
+        state.write(x.as_mut_slice());
+        let loaded = model.loaded_arm();
+        let mut plant = Self {
+            noise: NoiseSource::new(sensors.seed),
+            model,
+            loaded,
+            x,
+            steps: 0,
+            outputs: SingleArmOutputs::default(),
+            sensors,
+            measured: ArmMeasurements::default(),
+        };
+        plant.outputs = plant.derivative(&x, &[0.0; DOF])?.1;
+        plant.sample();
+        Ok(plant)
+    }
+
+    /// State rates and outputs at `x` under `commands`.
+    pub fn derivative(
+        &self,
+        x: &ArmStateVector,
+        commands: &[f64; DOF],
+    ) -> Result<(ArmStateVector, SingleArmOutputs), PlantError> {
+        if !all_finite(x) {
+            return Err(PlantError::NonFinite);
+        }
+        let st = ArmState::read(x.as_slice());
+        let t = self.loaded.terms(&st.q, &st.qd);
+        let mut dx = ArmStateVector::zeros();
+        let mut out = SingleArmOutputs::default();
+        let tau = actuator_torques(
+            &self.model.arm,
+            &st,
+            &t.triangles,
+            commands,
+            &mut dx.as_mut_slice()[2 * DOF..],
+            &mut out.actuator_forces,
+        );
+        let factor = Factor::new(t.mass).ok_or(PlantError::SingularClosure)?;
+        let qdd = factor.back(&factor.forward(&(tau - t.bias)));
+        dx.fixed_rows_mut::<DOF>(0).copy_from(&st.qd);
+        dx.fixed_rows_mut::<DOF>(DOF).copy_from(&qdd);
+        let vdot = t.jacobian * qdd + t.flange_bias_acceleration;
+        let g_up = t.flange_pose.rotation.inverse() * (-self.loaded.gravity);
+        out.wrist = self.model.payload.net_wrench(&t.flange_twist, &vdot, &g_up);
+        out.joint_torques = tau;
+        out.joint_accelerations = qdd;
+        Ok((dx, out))
+    }
+
+    fn sample(&mut self) {
+        let st = self.state();
+        let ideal = ArmMeasurements {
+            q: st.q,
+            strokes: std::array::from_fn(|j| self.model.arm.stroke(j, st.q[j], 0.0).0),
+            pressures: std::array::from_fn(|j| [st.actuators[j].pa, st.actuators[j].pb]),
+            wrist: self.outputs.wrist,
+        };
+        self.measured = self.sensors.corrupt_arm(&ideal, &mut self.noise);
+    }
+
+    /// Holds `commands` over one control period.
+    pub fn step(&mut self, commands: &[f64; DOF]) -> Result<(), PlantError> {
+        let s = &self.model.settings;
+        let h = s.control_period / s.substeps as f64;
+        let mut x = self.x;
+        for _ in 0..s.substeps {
+            x = rk4(|y| self.derivative(y, commands).map(|(d, _)| d), &x, h)?;
+        }
+        self.outputs = self.derivative(&x, commands)?.1;
+        self.x = x;
+        self.steps += 1;
+        self.sample();
+        Ok(())
+    }
+
+    /// Simulated time (s), counted in periods.
+    pub fn time(&self) -> f64 {
+        self.steps as f64 * self.model.settings.control_period
+    }
+
+    /// The sensors at the current time.
+    pub fn measurements(&self) -> ArmMeasurements {
+        self.measured
+    }
+
+    /// The true state (for analysis, never for the controller).
+    pub fn state(&self) -> ArmState {
+        ArmState::read(self.x.as_slice())
+    }
+
+    /// Outputs at the current state.
+    pub fn outputs(&self) -> &SingleArmOutputs {
+        &self.outputs
+    }
+
+    /// The constant description.
+    pub fn model(&self) -> &SingleArmModel {
+        &self.model
+    }
+
+    /// The arm model with the payload in its last link (the true dynamics).
+    pub fn loaded_arm(&self) -> &ArmModel {
+        &self.loaded
+    }
+
+    /// The true flange pose.
+    pub fn flange_pose(&self) -> Pose {
+        self.loaded.flange_pose(&self.state().q)
+    }
+}
+
+const _: () = assert!(ActuatorState::LEN * DOF + 2 * DOF == ARM_LEN);

@@ -1,0 +1,184 @@
+//! The controller a scenario describes: one arm's VDC built on a nominal model, the truth scaled by
+//! the scenario's uncertainty factors (areas and geometry exact), with adaptation bounds set around
+//! that nominal model.
+
+use crate::scenario::{AdaptationSpec, ControllerSpec};
+use dualarm_hydraulics::Actuator;
+use dualarm_hydraulics::friction::FRICTION_PARAMETERS;
+use dualarm_plant::model::ArmSetup;
+use dualarm_vdc_core::adaptation::Adaptation;
+use dualarm_vdc_core::arm_controller::{ArmController, ArmEstimates, FilterSettings};
+use dualarm_vdc_core::arm_model::BODIES;
+use dualarm_vdc_core::hydraulic_control::{
+    ActuatorAdaptation, ActuatorController, ActuatorEstimates, ActuatorGains, ActuatorGeometry,
+    CylinderParameters, ValveParameters,
+};
+use dualarm_vdc_core::joint_reference::RedundancySettings;
+use dualarm_vdc_core::{ArmModel, DOF, JointVector, RigidBody};
+use nalgebra::{Matrix6, SVector, Vector6};
+
+/// A body with every inertial parameter scaled by `factor` (mass and inertia; the centre of mass
+/// stays).
+fn scaled(body: &RigidBody, factor: f64) -> RigidBody {
+    RigidBody {
+        mass: body.mass * factor,
+        com: body.com,
+        inertia: body.inertia * factor,
+    }
+}
+
+/// The arm model the controller believes: every link and cylinder body scaled by `factor`; the
+/// last link carries `payload` (a body in the flange frame), scaled likewise.
+pub fn nominal_arm(model: &ArmModel, payload: Option<&RigidBody>, factor: f64) -> ArmModel {
+    let mut links = model.links;
+    if let Some(p) = payload {
+        let link_in_flange = model.flange.inverse();
+        let p = p.in_frame(
+            link_in_flange.rotation.matrix(),
+            &link_in_flange.translation,
+        );
+        links[DOF - 1].body = links[DOF - 1].body.combined(&p);
+    }
+    for l in &mut links {
+        l.body = scaled(&l.body, factor);
+    }
+    let mut cylinders = model.cylinders;
+    for c in &mut cylinders {
+        c.barrel = scaled(&c.barrel, factor);
+        c.rod = scaled(&c.rod, factor);
+    }
+    ArmModel::new(model.base, links, model.flange, cylinders, model.gravity)
+        .expect("the cylinders were validated with the true model")
+}
+
+fn geometry(a: &Actuator) -> ActuatorGeometry {
+    ActuatorGeometry {
+        area_a: a.chambers.area_a,
+        area_b: a.chambers.area_b,
+        stroke: a.chambers.stroke,
+        dead_volume_a: a.chambers.dead_volume_a,
+        dead_volume_b: a.chambers.dead_volume_b,
+        supply_pressure: a.supply.supply_pressure,
+        return_pressure: a.supply.return_pressure,
+        transition_pressure: a.valve.transition_pressure,
+    }
+}
+
+fn bounded<const N: usize>(
+    nominal: &SVector<f64, N>,
+    bounds: [f64; 2],
+    gain: f64,
+) -> Adaptation<N> {
+    Adaptation::around(nominal, bounds[0], bounds[1], SVector::repeat(gain))
+}
+
+/// The nominal estimates of one actuator and its controller.
+fn actuator_controller(
+    a: &Actuator,
+    joint: usize,
+    spec: &ControllerSpec,
+) -> (ActuatorController, ActuatorEstimates) {
+    let u = &spec.uncertainty;
+    let g = geometry(a);
+    let friction = SVector::<f64, FRICTION_PARAMETERS>::from(a.friction.coefficients.to_array())
+        .zip_map(
+            &SVector::<f64, FRICTION_PARAMETERS>::from_fn(|k, _| u.friction[k % 2]),
+            |c, f| c * f,
+        );
+    let v = &a.valve.flow;
+    let estimates = ActuatorEstimates {
+        friction,
+        cylinder: CylinderParameters::new(
+            1.0 / (u.bulk_modulus * a.chambers.fluid.bulk_modulus),
+            g.area_a,
+            g.area_b,
+            u.leakage * a.chambers.leakage,
+        ),
+        valve: ValveParameters::new(v.p1, v.n1, v.p2, v.n2) * u.valve_flow,
+    };
+    let d: &AdaptationSpec = &spec.adaptation;
+    let c = &estimates.cylinder;
+    let controller = ActuatorController {
+        geometry: g,
+        friction_shape: a.friction.shape,
+        gains: ActuatorGains {
+            rate: spec.arm.rate_gains[joint],
+            force: spec.arm.force_gains[joint],
+        },
+        adaptation: ActuatorAdaptation {
+            friction: bounded(&friction, d.friction_bounds, d.friction_gains[joint]),
+            // The areas are exact and pinned; 1/β and the leakage adapt within their bounds.
+            cylinder: Adaptation {
+                gain: SVector::from([d.bulk_modulus_gain, 0.0, 0.0, d.leakage_gain]),
+                lower: SVector::from([
+                    d.bulk_modulus_bounds[0] * c[0],
+                    c[1],
+                    c[2],
+                    d.leakage_bounds[0] * c[3],
+                ]),
+                upper: SVector::from([
+                    d.bulk_modulus_bounds[1] * c[0],
+                    c[1],
+                    c[2],
+                    d.leakage_bounds[1] * c[3],
+                ]),
+            },
+            valve: bounded(&estimates.valve, d.valve_bounds, d.valve_gains[joint]),
+        },
+        force_rate_cutoff_hz: spec.filters.force_rate_cutoff_hz,
+    };
+    (controller, estimates)
+}
+
+/// One arm's controller and its initial estimates, for the true arm `arm` whose flange carries
+/// `payload` (flange frame), with control period `dt`.
+pub fn arm_controller(
+    arm: &ArmSetup,
+    payload: Option<&RigidBody>,
+    spec: &ControllerSpec,
+    dt: f64,
+) -> (ArmController, ArmEstimates) {
+    let model = nominal_arm(&arm.model, payload, spec.uncertainty.inertia);
+    let bodies: [_; BODIES] = std::array::from_fn(|b| model.bodies()[b].inertia.parameters());
+    let pairs: [_; DOF] =
+        std::array::from_fn(|j| actuator_controller(&arm.actuators[j].model, j, spec));
+    let a = &spec.arm;
+    let k = Vector6::new(
+        a.body_gain[0],
+        a.body_gain[0],
+        a.body_gain[0],
+        a.body_gain[1],
+        a.body_gain[1],
+        a.body_gain[1],
+    );
+    let d = &spec.adaptation;
+    let f = &spec.filters;
+    let controller = ArmController {
+        actuators: pairs.map(|p| p.0),
+        body_gains: [Matrix6::from_diagonal(&k); BODIES],
+        body_adaptation: bodies.map(|t| bounded(&t, d.inertia_bounds, d.inertia_gain)),
+        joint_gain: a.joint_gain,
+        redundancy: RedundancySettings {
+            weights: JointVector::from(a.joint_weights),
+            damping_threshold: a.damping_threshold,
+            damping_max: a.damping_max,
+            posture_gain: a.posture_gain,
+            pose_gain: a.pose_gain,
+        },
+        filters: FilterSettings {
+            rate_cutoff_hz: f.rate_cutoff_hz,
+            pressure_cutoff_hz: f.pressure_cutoff_hz,
+            required_rate_cutoff_hz: f.required_rate_cutoff_hz,
+            damping: f.damping,
+        },
+        dt,
+        model,
+    };
+    (
+        controller,
+        ArmEstimates {
+            bodies,
+            actuators: pairs.map(|p| p.1),
+        },
+    )
+}

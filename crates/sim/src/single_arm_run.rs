@@ -1,0 +1,255 @@
+//! The closed loop of the single-arm experiment (`controller.kind = "vdc"`): the left arm with
+//! part of the object welded to its flange, under adaptive VDC, following the left flange's path
+//! of the dual-arm experiment (eq. 29 composed with the grasp transform, orientation constant).
+//!
+//! Per 1 ms tick: read the sensors, run the controller, log, hold the commands over one period.
+//! The controller sees only the measurements; the log's errors come from the plant's true pose.
+
+use crate::ScenarioError;
+use crate::controller_setup::arm_controller;
+use crate::log::Log;
+use crate::metrics::{TrackingMetrics, tracking_metrics};
+use crate::object::object_model;
+use crate::plant_setup::{plant_model, sensor_model, start_pose};
+use crate::scenario::{ControllerKind, Scenario, TrajectorySpec};
+use crate::trajectory::path_point;
+use dualarm_plant::dynamics::PlantError;
+use dualarm_plant::single_arm::{SingleArmModel, SingleArmPlant};
+use dualarm_vdc_core::arm_controller::{ArmController, ArmControllerState, FlangeCommand};
+use dualarm_vdc_core::arm_model::BODIES;
+use dualarm_vdc_core::regressor::PARAMETERS;
+use dualarm_vdc_core::spatial::{quaternion_wxyz, rotation_vector};
+use dualarm_vdc_core::{DOF, Pose, RigidBody, Twist, Wrench};
+use std::time::Instant;
+
+/// The log's channels: (name, width).
+pub const CHANNELS: &[(&str, usize)] = &[
+    ("time", 1),
+    ("desired_flange_position", 3),
+    ("desired_flange_quaternion", 4),
+    ("flange_position", 3),
+    ("flange_quaternion", 4),
+    ("position_error", 3),
+    ("orientation_error_deg", 3),
+    ("joint_angles", DOF),
+    ("desired_joint_angles", DOF),
+    ("strokes", DOF),
+    ("pressures", 2 * DOF),
+    ("valve_commands", DOF),
+    ("valve_commands_unsaturated", DOF),
+    ("reference_residual", 1),
+    ("body_estimates", BODIES * PARAMETERS),
+    ("friction_estimates", DOF * 7),
+    ("cylinder_estimates", DOF * 4),
+    ("valve_estimates", DOF * 4),
+    ("payload_mass_estimate", 1),
+];
+
+/// The single-arm closed loop, advanced a chunk of ticks at a time.
+#[derive(Clone, Debug)]
+pub struct SingleArmRun {
+    plant: SingleArmPlant,
+    controller: ArmController,
+    state: ArmControllerState,
+    trajectory: TrajectorySpec,
+    grasp: Pose,
+    ticks: usize,
+    log: Log,
+    link_mass_nominal: f64,
+    payload_mass: f64,
+    wall_s: f64,
+    error: Option<PlantError>,
+}
+
+impl SingleArmRun {
+    /// The run a scenario describes; `controller.kind` must be `vdc`.
+    pub fn new(scenario: &Scenario) -> Result<Self, ScenarioError> {
+        let s = &scenario.spec;
+        if s.controller.kind != ControllerKind::Vdc {
+            return Err(ScenarioError::new(
+                "controller.kind",
+                format!(
+                    "the single-arm run needs \"vdc\", got {:?}",
+                    s.controller.kind.name()
+                ),
+            ));
+        }
+        let share = s
+            .single_arm
+            .as_ref()
+            .ok_or_else(|| ScenarioError::new("single_arm", "is required by kind \"vdc\""))?
+            .payload_share;
+        let dual = plant_model(scenario)?;
+        let object = object_model(&s.object)?;
+        let grasp = object.grasp_left;
+        // Half the object about {O}, described in {T1} = the flange frame.
+        let half = RigidBody {
+            mass: object.body.mass * share,
+            com: object.body.com,
+            inertia: object.body.inertia * share,
+        };
+        let payload = half.in_frame(grasp.rotation.matrix(), &grasp.translation);
+        let arm = dual.arms[0].clone();
+        let model = SingleArmModel {
+            arm: arm.clone(),
+            payload,
+            settings: dual.settings,
+        };
+        let start = start_pose(scenario).compose(&grasp);
+        let rest = model.rest_state(&start).map_err(|f| {
+            ScenarioError::new(
+                "trajectory.centre",
+                format!(
+                    "the start flange pose is out of reach (IK error {:.3e})",
+                    f.error
+                ),
+            )
+        })?;
+        let plant = SingleArmPlant::new(model, &rest, sensor_model(scenario))
+            .map_err(|e| ScenarioError::new("", format!("the start state is invalid: {e}")))?;
+        let dt = dual.settings.control_period;
+        let (controller, estimates) = arm_controller(&arm, Some(&payload), &s.controller, dt);
+        let state = controller.start(&plant.measurements(), &estimates);
+        let ticks = (s.trajectory.duration / dt).round() as usize;
+        Ok(Self {
+            link_mass_nominal: s.controller.uncertainty.inertia
+                * arm.model.links[DOF - 1].body.mass,
+            payload_mass: payload.mass,
+            plant,
+            controller,
+            state,
+            trajectory: s.trajectory.clone(),
+            grasp,
+            ticks,
+            log: Log::new(CHANNELS, ticks),
+            wall_s: 0.0,
+            error: None,
+        })
+    }
+
+    /// Desired flange pose and world twist at time `t`.
+    fn desired(&self, t: f64) -> (Pose, Twist) {
+        let p = path_point(&self.trajectory, t);
+        let object = Pose::new(nalgebra::Rotation3::identity(), p.position);
+        // {O} does not rotate, so the flange moves with {O}'s velocity.
+        let twist = Twist::new(p.velocity.x, p.velocity.y, p.velocity.z, 0.0, 0.0, 0.0);
+        (object.compose(&self.grasp), twist)
+    }
+
+    /// Runs up to `n` more ticks; stops early at the end or at a plant failure (kept in
+    /// [`SingleArmRun::error`]). Returns the ticks run.
+    pub fn advance(&mut self, n: usize) -> usize {
+        let begin = Instant::now();
+        let mut done = 0;
+        while done < n && !self.finished() {
+            if let Err(e) = self.tick() {
+                self.error = Some(e);
+                break;
+            }
+            done += 1;
+        }
+        self.wall_s += begin.elapsed().as_secs_f64();
+        done
+    }
+
+    fn tick(&mut self) -> Result<(), PlantError> {
+        let t = self.plant.time();
+        let m = self.plant.measurements();
+        let (pose, twist) = self.desired(t);
+        let out = self.controller.tick(
+            &mut self.state,
+            &m,
+            &FlangeCommand::Pose { pose, twist },
+            &Wrench::zeros(),
+        );
+        let truth = self.plant.state();
+        let flange = self.plant.flange_pose();
+        let dp = pose.translation - flange.translation;
+        let dr = rotation_vector(&(pose.rotation * flange.rotation.inverse())).map(f64::to_degrees);
+        let payload_mass = self.payload_mass_estimate();
+        let log = &mut self.log;
+        log.push(0, &[t]);
+        log.push(1, pose.translation.as_slice());
+        log.push(2, &quaternion_wxyz(&pose.rotation));
+        log.push(3, flange.translation.as_slice());
+        log.push(4, &quaternion_wxyz(&flange.rotation));
+        log.push(5, dp.as_slice());
+        log.push(6, dr.as_slice());
+        log.push(7, truth.q.as_slice());
+        log.push(8, out.desired_angles.as_slice());
+        log.push(9, &m.strokes);
+        log.push(10, m.pressures.as_flattened());
+        log.push(11, &out.commands);
+        log.push(12, &out.commands_unsaturated);
+        log.push(13, &[out.reference_residual]);
+        for b in &self.state.bodies {
+            log.push(14, b.as_slice());
+        }
+        for a in &self.state.actuators {
+            log.push(15, a.estimates.friction.as_slice());
+            log.push(16, a.estimates.cylinder.as_slice());
+            log.push(17, a.estimates.valve.as_slice());
+        }
+        log.push(18, &[payload_mass]);
+        log.end_row();
+        self.plant.step(&out.commands)
+    }
+
+    /// The controller's payload mass estimate: the last body's mass estimate less the nominal
+    /// mass of the link itself (the controller attributes the adaptation to the payload).
+    pub fn payload_mass_estimate(&self) -> f64 {
+        self.state.bodies[DOF - 1][0] - self.link_mass_nominal
+    }
+
+    /// The payload's true mass.
+    pub fn payload_mass(&self) -> f64 {
+        self.payload_mass
+    }
+
+    /// Whether every tick of the scenario's duration has run.
+    pub fn finished(&self) -> bool {
+        self.log.rows() >= self.ticks
+    }
+
+    /// Ticks of the whole run.
+    pub fn total_ticks(&self) -> usize {
+        self.ticks
+    }
+
+    /// The plant failure that stopped the run, if any.
+    pub fn error(&self) -> Option<PlantError> {
+        self.error
+    }
+
+    /// The log so far.
+    pub fn log(&self) -> &Log {
+        &self.log
+    }
+
+    /// The controller's current state (its estimates among them).
+    pub fn controller_state(&self) -> &ArmControllerState {
+        &self.state
+    }
+
+    /// The controller's constant description (gains, bounds, nominal model).
+    pub fn controller(&self) -> &ArmController {
+        &self.controller
+    }
+
+    /// The plant.
+    pub fn plant(&self) -> &SingleArmPlant {
+        &self.plant
+    }
+
+    /// Wall-clock time spent in [`SingleArmRun::advance`] (s).
+    pub fn wall_s(&self) -> f64 {
+        self.wall_s
+    }
+
+    /// The shared metrics of the ticks run so far, the step window being the half second after
+    /// the hold.
+    pub fn metrics(&self) -> Option<TrackingMetrics> {
+        let h = self.trajectory.hold;
+        tracking_metrics(&self.log, (h, h + 0.5))
+    }
+}

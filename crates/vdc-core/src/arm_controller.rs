@@ -1,0 +1,260 @@
+//! The adaptive VDC controller of one hydraulic arm, one 1 ms tick at a time (the seed's Fig. 5
+//! for one arm; notes §1.5–§1.7 and §2.2, with the cascade of §2.2 per joint).
+//!
+//! ```text
+//! measurements ─ filters ─► q, q̇, x, ẋ, p_a, p_b
+//! flange command ─ IK (mode i or ii) ─► q_d, q̇_d ─► q̇_r = q̇_d + λ (q_d − q)
+//! forward recursion: V_b = J_b(q) q̇, V_r,b = J_b(q) q̇_r; V̇_r,b by filtered differentiation
+//! F*_r,b = Y_b θ̂_b + K_b (V_r,b − V_b), θ̂_b by projection                 (§1.5)
+//! backward recursion with the tip wrench ─► τ_r ─► f_cr = τ_r / l′, ẋ_r = l′ q̇_r (cylinders)
+//! actuator VDC (§2.2) ─► valve commands
+//! ```
+//! The model is immutable ([`ArmController`]); everything that changes lives in
+//! [`ArmControllerState`], a fixed-size value: a tick allocates nothing and two controllers fed the
+//! same measurements produce the same commands bit for bit.
+
+use crate::adaptation::Adaptation;
+use crate::arm_model::{ArmModel, BODIES};
+use crate::arm_vdc::{backward_recursion, required_net_forces};
+use crate::body_tree::{DOF, JointVector};
+use crate::filters::Biquad;
+use crate::hydraulic_control::{
+    ActuatorController, ActuatorControllerState, ActuatorEstimates, ActuatorInputs,
+};
+use crate::joint_reference::{JointReference, RedundancySettings};
+use crate::regressor::Parameters;
+use crate::spatial::{Pose, Twist, Wrench};
+use nalgebra::Matrix6;
+
+/// One sample of one arm's sensors: what the controller is allowed to see.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ArmMeasurements {
+    /// Joint encoders (rad).
+    pub q: JointVector,
+    /// Actuator strokes: cylinder stroke (m) or vane angle (rad), per joint.
+    pub strokes: [f64; DOF],
+    /// Chamber pressures (p_a, p_b) per joint (Pa).
+    pub pressures: [[f64; 2]; DOF],
+    /// Wrist force/torque sensor: the wrench the flange applies to what it holds, flange axes.
+    pub wrist: Wrench,
+}
+
+/// What the flange is asked to do this tick.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum FlangeCommand {
+    /// Mode (i): follow a desired flange pose moving with `twist` (world axes, [v; ω] of the
+    /// flange origin), by closed-loop IK.
+    Pose {
+        /// Desired flange pose in the world.
+        pose: Pose,
+        /// Its desired twist, world axes.
+        twist: Twist,
+    },
+    /// Mode (ii): integrate a required flange twist (flange axes).
+    Twist(Twist),
+}
+
+/// Cut-offs of the controller's filters (Hz) and their damping ratio.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FilterSettings {
+    /// Filtered derivative of encoders and strokes (PET: 24 Hz).
+    pub rate_cutoff_hz: f64,
+    /// Low-pass of the chamber pressures (PET: 24 Hz).
+    pub pressure_cutoff_hz: f64,
+    /// Filtered derivative of the required body twists, d/dt V_r (PET: 8 Hz).
+    pub required_rate_cutoff_hz: f64,
+    /// Damping ratio of every second-order filter (PET: 1).
+    pub damping: f64,
+}
+
+/// The constant description of one arm's controller: its nominal model, gains and filters.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ArmController {
+    /// Kinematics (exact geometry) of the arm; its inertial parameters are not used: the
+    /// estimates in the state are.
+    pub model: ArmModel,
+    /// The controller of each joint's actuator.
+    pub actuators: [ActuatorController; DOF],
+    /// K_b of every body (links, then barrel and rod of each cylinder).
+    pub body_gains: [Matrix6<f64>; BODIES],
+    /// Adaptation gains and bounds of every body's 13 parameters.
+    pub body_adaptation: [Adaptation<13>; BODIES],
+    /// λ of q̇_r = q̇_d + λ (q_d − q) (1/s).
+    pub joint_gain: f64,
+    /// Redundancy resolution of the IK.
+    pub redundancy: RedundancySettings,
+    /// Filters.
+    pub filters: FilterSettings,
+    /// Control period (s).
+    pub dt: f64,
+}
+
+/// The estimates a controller starts from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ArmEstimates {
+    /// θ̂ of every body.
+    pub bodies: [Parameters; BODIES],
+    /// Friction, cylinder and valve estimates of every actuator.
+    pub actuators: [ActuatorEstimates; DOF],
+}
+
+/// Everything one arm's controller remembers between ticks.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ArmControllerState {
+    /// Desired joint motion.
+    pub reference: JointReference,
+    /// The posture the IK's null space pulls towards: the measured start (rad).
+    pub posture: JointVector,
+    /// θ̂ of every body.
+    pub bodies: [Parameters; BODIES],
+    /// Each actuator controller's state (its estimates among them).
+    pub actuators: [ActuatorControllerState; DOF],
+    joint_rate: [Biquad; DOF],
+    stroke_rate: [Biquad; DOF],
+    pressure: [[Biquad; 2]; DOF],
+    required_rate: [[Biquad; 6]; BODIES],
+}
+
+/// What a tick computed, for the valves and for the log.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ArmTick {
+    /// Valve commands, saturated to ±1.
+    pub commands: [f64; DOF],
+    /// Valve commands before saturation.
+    pub commands_unsaturated: [f64; DOF],
+    /// Filtered joint rates q̇ (rad/s).
+    pub joint_rates: JointVector,
+    /// Desired joint angles q_d at this tick (rad).
+    pub desired_angles: JointVector,
+    /// Required joint rates q̇_r (rad/s).
+    pub required_rates: JointVector,
+    /// Required joint torques τ_r (N·m).
+    pub required_torques: JointVector,
+    /// ‖J(q_d) q̇_d − V‖ of the IK.
+    pub reference_residual: f64,
+    /// V_r,b − V_b of every body (body axes).
+    pub velocity_errors: [Twist; BODIES],
+    /// F*_r,b of every body (body axes).
+    pub required_net_forces: [Wrench; BODIES],
+}
+
+/// The stroke a joint's actuator moves and its lever dx/dq at `q`: a cylinder's l′ or 1.
+fn lever(model: &ArmModel, joint: usize, triangles: &[crate::triangle::TriangleState]) -> f64 {
+    model
+        .cylinders
+        .iter()
+        .position(|c| c.joint == joint)
+        .map_or(1.0, |i| triangles[i].length.d1)
+}
+
+impl ArmController {
+    /// The state at the first measurement `m`: the reference at the measured angles, at rest, and
+    /// the null-space posture there; every filter starting at its first input.
+    pub fn start(&self, m: &ArmMeasurements, estimates: &ArmEstimates) -> ArmControllerState {
+        let f = &self.filters;
+        let rate = Biquad::derivative(f.rate_cutoff_hz, f.damping, self.dt);
+        let low = Biquad::low_pass(f.pressure_cutoff_hz, f.damping, self.dt);
+        let vr = Biquad::derivative(f.required_rate_cutoff_hz, f.damping, self.dt);
+        ArmControllerState {
+            reference: JointReference::at(&m.q),
+            posture: m.q,
+            bodies: estimates.bodies,
+            actuators: std::array::from_fn(|j| {
+                self.actuators[j].start(estimates.actuators[j], self.dt)
+            }),
+            joint_rate: [rate; DOF],
+            stroke_rate: [rate; DOF],
+            pressure: [[low; 2]; DOF],
+            required_rate: [[vr; 6]; BODIES],
+        }
+    }
+
+    /// One control period: measurements `m`, the flange `command` and the required tip wrench
+    /// `tip` (flange axes; what the flange must apply to what it holds) in; valve commands out.
+    pub fn tick(
+        &self,
+        state: &mut ArmControllerState,
+        m: &ArmMeasurements,
+        command: &FlangeCommand,
+        tip: &Wrench,
+    ) -> ArmTick {
+        let dt = self.dt;
+        let q = m.q;
+        let qd = JointVector::from_fn(|j, _| state.joint_rate[j].step(q[j]));
+        let desired_angles = state.reference.q;
+        match command {
+            FlangeCommand::Pose { pose, twist } => state.reference.track_pose(
+                &self.model,
+                pose,
+                twist,
+                &state.posture,
+                &self.redundancy,
+                dt,
+            ),
+            FlangeCommand::Twist(v) => {
+                state
+                    .reference
+                    .follow_twist(&self.model, v, &state.posture, &self.redundancy, dt)
+            }
+        }
+        let qr = state.reference.qd + (desired_angles - q) * self.joint_gain;
+
+        // Forward recursion: every body's twist is linear in the joint rates, so one pass gives
+        // the body Jacobians for both V and V_r.
+        let motion = self.model.motion(&q, &qd, &JointVector::zeros());
+        let mut required = [Twist::zeros(); BODIES];
+        let mut required_rate = [Twist::zeros(); BODIES];
+        let mut velocity_errors = [Twist::zeros(); BODIES];
+        for b in 0..BODIES {
+            required[b] = motion.tree.jacobian[b] * qr;
+            for k in 0..6 {
+                required_rate[b][k] = state.required_rate[b][k].step(required[b][k]);
+            }
+            velocity_errors[b] = required[b] - motion.tree.twist[b];
+        }
+        let (net, signals) = required_net_forces(
+            &self.model,
+            &motion,
+            &required,
+            &required_rate,
+            &state.bodies,
+            &self.body_gains,
+        );
+        for ((adaptation, estimate), s) in self
+            .body_adaptation
+            .iter()
+            .zip(&mut state.bodies)
+            .zip(&signals)
+        {
+            adaptation.update(estimate, s, dt);
+        }
+        let forces = backward_recursion(&self.model, &motion, &net, tip);
+
+        let mut out = ArmTick {
+            joint_rates: qd,
+            desired_angles,
+            required_rates: qr,
+            required_torques: forces.joint_torques,
+            reference_residual: state.reference.residual,
+            velocity_errors,
+            required_net_forces: net,
+            ..ArmTick::default()
+        };
+        for j in 0..DOF {
+            let l = lever(&self.model, j, &motion.triangles);
+            let x = m.strokes[j];
+            let input = ActuatorInputs {
+                x,
+                xdot: state.stroke_rate[j].step(x),
+                pa: state.pressure[j][0].step(m.pressures[j][0]),
+                pb: state.pressure[j][1].step(m.pressures[j][1]),
+                xdot_required: l * qr[j],
+                force_required: forces.joint_torques[j] / l,
+            };
+            let a = self.actuators[j].tick(&mut state.actuators[j], &input, dt);
+            out.commands[j] = a.command;
+            out.commands_unsaturated[j] = a.command_unsaturated;
+        }
+        out
+    }
+}
