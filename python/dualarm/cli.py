@@ -115,6 +115,16 @@ def _design_report(scenario_name: str, out: Path, plots: bool) -> dict:
     return summary
 
 
+def _run(scenario: str, out: Path) -> dict:
+    from dualarm.simulation import run
+
+    result = run(scenario)
+    result.save(out)
+    if result.error:
+        print(f"the plant failed: {result.error}; the log keeps what was computed")
+    return result.metrics
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``dualarm`` command."""
     parser = argparse.ArgumentParser(prog="dualarm", description=__doc__)
@@ -128,6 +138,9 @@ def main(argv: list[str] | None = None) -> int:
     design.add_argument("scenario", nargs="?", default="paper")
     design.add_argument("--out", type=Path, default=Path("dualarm-design"))
     design.add_argument("--no-plots", action="store_true")
+    run = sub.add_parser("run", help="run a scenario's closed loop, write its log and metrics")
+    run.add_argument("scenario", help="a built-in scenario name or a TOML file")
+    run.add_argument("--out", type=Path, default=None)
     args = parser.parse_args(argv)
     if args.command == "demo":
         summary = _demo(args.out, plots=not args.no_plots)
@@ -137,6 +150,12 @@ def main(argv: list[str] | None = None) -> int:
     elif args.command == "design-report":
         _design_report(args.scenario, args.out, plots=not args.no_plots)
         print(f"wrote {args.out}/")
+    elif args.command == "run":
+        out = args.out or Path(f"dualarm-run-{Path(args.scenario).stem}")
+        metrics = _run(args.scenario, out)
+        for key, value in metrics.items():
+            print(f"{key:>34}: {value:.6g}" if isinstance(value, float) else f"{key:>34}: {value}")
+        print(f"wrote {out}/")
     return 0
 
 

@@ -5,6 +5,7 @@ mod algebra;
 mod hydraulics;
 mod model;
 mod plant;
+mod run;
 
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -22,6 +23,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<model::PyScenario>()?;
     m.add_class::<model::PyArmModel>()?;
     m.add_class::<plant::PyPlant>()?;
+    m.add_class::<run::PySingleArmRun>()?;
     for f in [
         wrap_pyfunction!(algebra::u_transform, m)?,
         wrap_pyfunction!(algebra::body_regressor, m)?,

@@ -4,38 +4,87 @@
 use dualarm_sim::Scenario;
 use dualarm_sim::single_arm_run::SingleArmRun;
 
-fn run(scenario: &Scenario) -> SingleArmRun {
-    let mut r = SingleArmRun::new(scenario).expect("scenario builds");
+fn run(text: &str) -> SingleArmRun {
+    let scenario = Scenario::from_toml(&format!("extends = \"single-arm-circle\"\n{text}"), None)
+        .expect("scenario builds");
+    let mut r = SingleArmRun::new(&scenario).expect("run builds");
     r.advance(usize::MAX);
     assert!(r.error().is_none(), "plant failed: {:?}", r.error());
+    assert!(r.finished());
     r
 }
 
+/// Issue 4's goals, asserted at what this controller achieves with a margin: RMS position error
+/// 1.36 mm measured (the goal of 1 mm is missed; README), the maximum outside the velocity step
+/// 2.56 mm (goal 3 mm), payload estimate within 3.0 % (goal 5 %), no saturation (goal < 1 %).
 #[test]
-fn single_arm_circle_meets_the_goals() {
-    let r = run(&Scenario::load("single-arm-circle").unwrap());
+fn single_arm_circle_tracks_and_identifies_the_payload() {
+    let r = run("");
     let m = r.metrics().unwrap();
-    println!("{m:#?}");
+    let payload = r.payload_mass_estimate();
+    let error = (payload - r.payload_mass()).abs() / r.payload_mass();
     println!(
-        "payload estimate {:.3} kg of {:.3} kg",
-        r.payload_mass_estimate(),
+        "{m:#?}\npayload estimate {payload:.3} kg of {:.3} kg",
         r.payload_mass()
     );
+    assert!(
+        m.position_error_rms_m < 1.5e-3,
+        "{}",
+        m.position_error_rms_m
+    );
+    assert!(
+        m.position_error_max_excl_step_m < 3e-3,
+        "{}",
+        m.position_error_max_excl_step_m
+    );
+    assert!(m.position_error_step_window_max_m < 8e-3);
+    assert!(m.orientation_error_max_deg < 0.6);
+    assert!(
+        error < 0.05,
+        "payload estimate off by {:.1} %",
+        100.0 * error
+    );
+    assert!(m.valve_saturation_fraction < 0.01);
+    // The estimate moved from its 0.9 x nominal start towards the truth.
+    let start = r.log().row("payload_mass_estimate", 0).unwrap()[0];
+    assert!(start < 0.9 * r.payload_mass() + 1e-6 && payload > start + 10.0);
+}
+
+/// With the plant's valve flow coefficients at 0.8 x the controller's nominal (the nominal 1.25 x
+/// the truth), the cylinders' valve estimates move at least halfway to the truth in 12 s, and no
+/// estimate moves the wrong way.
+#[test]
+fn valve_coefficients_adapt_towards_the_truth_in_the_arm() {
+    let r = run("[controller.uncertainty]\nvalve_flow = 1.25\n");
+    let s = r.controller_state();
     let log = r.log();
-    for k in (0..log.rows()).step_by(500) {
-        let e = log.row("position_error", k).unwrap();
-        let u = log.row("valve_commands_unsaturated", k).unwrap();
-        let p = log.row("payload_mass_estimate", k).unwrap();
-        println!(
-            "t {:5.2} e {:+.2e} {:+.2e} {:+.2e} m {:.1} u {:?}",
-            k as f64 * 1e-3,
-            e[0],
-            e[1],
-            e[2],
-            p[0],
-            u.iter()
-                .map(|v| (v * 100.0).round() / 100.0)
-                .collect::<Vec<_>>()
-        );
+    let first = log.row("valve_estimates", 0).unwrap();
+    let cylinders: Vec<usize> = r
+        .controller()
+        .model
+        .cylinders
+        .iter()
+        .map(|c| c.joint)
+        .collect();
+    let mut halfway = 0;
+    for (j, a) in s.actuators.iter().enumerate() {
+        let ratio: Vec<f64> = (0..4)
+            .map(|k| a.estimates.valve[k] / first[4 * j + k] * 1.25)
+            .collect();
+        println!("J{}: estimate / truth {:?}", j + 1, ratio);
+        for &x in &ratio {
+            assert!(
+                x <= 1.25 + 1e-9,
+                "an estimate moved away from the truth: {x}"
+            );
+            assert!(x > 0.9, "an estimate overshot far below the truth: {x}");
+            if cylinders.contains(&j) && x <= 1.125 {
+                halfway += 1;
+            }
+        }
     }
+    // Measured: 9 of the cylinders' 12 edges; the vanes' estimates move by less than 2 % with
+    // their scenario gains (README, "Adaptation").
+    println!("cylinder edges at least halfway: {halfway} of 12");
+    assert!(halfway >= 9, "{halfway}");
 }

@@ -1,0 +1,75 @@
+//! The controller tick and the whole closed-loop tick allocate nothing (a counting allocator).
+#![allow(missing_docs)]
+
+use dualarm_sim::Scenario;
+use dualarm_sim::single_arm_run::SingleArmRun;
+use dualarm_vdc_core::arm_controller::FlangeCommand;
+use dualarm_vdc_core::{Twist, Wrench};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.realloc(ptr, layout, size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn ticks_do_not_allocate() {
+    let scenario = Scenario::load("single-arm-circle").unwrap();
+    let mut run = SingleArmRun::new(&scenario).unwrap();
+    run.advance(2100);
+    let controller = run.controller().clone();
+    let mut state = *run.controller_state();
+    let m = run.plant().measurements();
+    let pose = run.plant().flange_pose();
+    let command = FlangeCommand::Pose {
+        pose,
+        twist: Twist::new(0.0, 0.1, 0.0, 0.0, 0.0, 0.0),
+    };
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let mut sum = 0.0;
+    for _ in 0..100 {
+        sum += controller
+            .tick(&mut state, &m, &command, &Wrench::zeros())
+            .commands[1];
+    }
+    let controller_allocations = ALLOCATIONS.load(Ordering::SeqCst) - before;
+    // Both through the velocity step and in the circle: plant, controller and log together.
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    assert_eq!(run.advance(500), 500);
+    let loop_allocations = ALLOCATIONS.load(Ordering::SeqCst) - before;
+    assert!(sum.is_finite());
+    assert_eq!(controller_allocations, 0, "controller tick allocated");
+    assert_eq!(loop_allocations, 0, "closed-loop tick allocated");
+}
+
+#[test]
+fn the_counter_counts() {
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let v = std::hint::black_box(vec![1.0_f64; 16]);
+    assert!(ALLOCATIONS.load(Ordering::SeqCst) > before && v.len() == 16);
+}
+
+#[test]
+fn controller_state_is_send_and_copy() {
+    fn send<T: Send + Copy>() {}
+    fn send_sync<T: Send + Sync>() {}
+    send::<dualarm_vdc_core::arm_controller::ArmControllerState>();
+    send_sync::<dualarm_vdc_core::arm_controller::ArmController>();
+}
