@@ -235,11 +235,23 @@ impl ArmModel {
 
     /// Flange Jacobian in world axes: rows [v; ω] of the flange origin.
     pub fn jacobian_world(&self, q: &JointVector) -> Jacobian {
-        let r = *self.flange_pose(q).rotation.matrix();
+        self.flange_kinematics(q).1
+    }
+
+    /// The flange's world pose and its world-axes Jacobian from one forward pass (the IK needs
+    /// both at every tick).
+    pub fn flange_kinematics(&self, q: &JointVector) -> (Pose, Jacobian) {
+        let m = self.motion(q, &JointVector::zeros(), &JointVector::zeros());
+        let pose = self
+            .base
+            .compose(&m.tree.pose[DOF - 1])
+            .compose(&self.flange);
+        let r = *pose.rotation.matrix();
         let mut rot = nalgebra::Matrix6::zeros();
         rot.fixed_view_mut::<3, 3>(0, 0).copy_from(&r);
         rot.fixed_view_mut::<3, 3>(3, 3).copy_from(&r);
-        rot * self.jacobian_flange(q)
+        let jacobian = rot * (self.flange.u().transpose() * m.tree.jacobian[DOF - 1]);
+        (pose, jacobian)
     }
 
     /// Joint-space mass matrix, with or without the cylinder bodies.

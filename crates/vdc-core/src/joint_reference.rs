@@ -79,9 +79,9 @@ impl JointReference {
         s: &RedundancySettings,
         dt: f64,
     ) {
-        let e = pose_error(desired, &model.flange_pose(&self.q));
-        let v = twist + e * s.pose_gain;
-        self.integrate(&model.jacobian_world(&self.q), &v, posture, s, dt);
+        let (pose, jacobian) = model.flange_kinematics(&self.q);
+        let v = twist + pose_error(desired, &pose) * s.pose_gain;
+        self.integrate(&jacobian, &v, posture, s, dt);
     }
 
     /// Mode (ii): one step `dt` integrating the required flange twist `twist` (flange axes).
