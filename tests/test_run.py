@@ -1,0 +1,87 @@
+"""`dualarm run` on the single-arm scenario: files, keys, metric definitions from the log."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import dualarm
+from dualarm.cli import main
+from dualarm.simulation import run
+from reference.rotation_ref import angle_deg
+
+KEYS = {
+    "position_error_max_m",
+    "position_error_rms_m",
+    "orientation_error_max_deg",
+    "orientation_error_rms_deg",
+    "valve_saturation_fraction",
+    "wall_s",
+    "position_error_step_window_max_m",
+    "position_error_max_excl_step_m",
+    "payload_mass_estimate_final_kg",
+}
+
+
+@pytest.fixture(scope="module")
+def cli_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    out = tmp_path_factory.mktemp("run")
+    assert main(["run", "single-arm-circle", "--out", str(out)]) == 0
+    return out
+
+
+def test_run_writes_the_log_and_the_shared_metric_keys(cli_run: Path) -> None:
+    metrics = json.loads((cli_run / "metrics.json").read_text())
+    assert KEYS <= metrics.keys()
+    log = np.load(cli_run / "log.npz")
+    assert log["time"].shape == (12000,)
+    for name in ("desired_flange_position", "flange_position", "joint_angles", "strokes"):
+        assert log[name].shape[0] == 12000
+    assert log["pressures"].shape == (12000, 14)
+    assert log["body_estimates"].shape == (12000, 169)
+    # Goals of issue 4 that this controller meets (README): the RMS goal of 1 mm is missed.
+    assert metrics["position_error_max_excl_step_m"] < 3e-3
+    assert abs(metrics["payload_mass_estimate_final_kg"] / 201.363 - 1.0) < 0.05
+    assert metrics["valve_saturation_fraction"] < 0.01
+
+
+def test_metrics_follow_their_definitions_from_the_logged_poses(cli_run: Path) -> None:
+    metrics = json.loads((cli_run / "metrics.json").read_text())
+    log = np.load(cli_run / "log.npz")
+    e = log["desired_flange_position"] - log["flange_position"]
+    np.testing.assert_allclose(e, log["position_error"], atol=1e-15)
+    t = log["time"]
+    step = (t >= 2.0) & (t < 2.5)
+    assert np.abs(e).max() == pytest.approx(metrics["position_error_max_m"], rel=1e-12)
+    assert np.abs(e[step]).max() == pytest.approx(
+        metrics["position_error_step_window_max_m"], rel=1e-12
+    )
+    assert np.abs(e[~step]).max() == pytest.approx(
+        metrics["position_error_max_excl_step_m"], rel=1e-12
+    )
+    rms = np.sqrt(np.mean(np.sum(e**2, axis=1)))
+    assert rms == pytest.approx(metrics["position_error_rms_m"], rel=1e-12)
+    u = log["valve_commands_unsaturated"]
+    assert np.mean(np.abs(u) >= 1.0) == pytest.approx(metrics["valve_saturation_fraction"])
+    # Orientation error from the quaternions, independently: the angle of R_d R^T.
+    ang = angle_deg(log["desired_flange_quaternion"], log["flange_quaternion"])
+    assert ang.max() == pytest.approx(
+        np.linalg.norm(log["orientation_error_deg"], axis=1).max(), rel=1e-6
+    )
+
+
+def test_run_keeps_the_scenario_and_the_estimate_report(cli_run: Path) -> None:
+    estimates = json.loads((cli_run / "estimates.json").read_text())
+    body = estimates["body_estimates"]
+    # The last body starts at 0.9 x (link + payload) and its mass estimate grows.
+    assert body["final"][6 * 13] > body["initial"][6 * 13] + 10.0
+    scenario = dualarm.Scenario.from_toml((cli_run / "scenario.toml").read_text())
+    assert scenario.name == "single-arm-circle"
+
+
+def test_a_non_vdc_scenario_is_refused_naming_the_key() -> None:
+    with pytest.raises(ValueError, match="controller.kind"):
+        run("paper", progress=False)
