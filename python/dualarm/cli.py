@@ -115,11 +115,17 @@ def _design_report(scenario_name: str, out: Path, plots: bool) -> dict:
     return summary
 
 
-def _run(scenario: str, out: Path) -> dict:
+def _run(scenario: str, out: Path, plots: bool) -> dict:
     from dualarm.simulation import run
 
     result = run(scenario)
     result.save(out)
+    if plots and result.controller == "vdc":
+        from dualarm.plots import plot_single_arm
+
+        plot_single_arm(
+            result.arrays, float(result.metrics["payload_mass_true_kg"]), out / "run.png"
+        )
     if result.error:
         print(f"the plant failed: {result.error}; the log keeps what was computed")
     return result.metrics
@@ -141,6 +147,7 @@ def main(argv: list[str] | None = None) -> int:
     run = sub.add_parser("run", help="run a scenario's closed loop, write its log and metrics")
     run.add_argument("scenario", help="a built-in scenario name or a TOML file")
     run.add_argument("--out", type=Path, default=None)
+    run.add_argument("--no-plots", action="store_true")
     args = parser.parse_args(argv)
     if args.command == "demo":
         summary = _demo(args.out, plots=not args.no_plots)
@@ -152,7 +159,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"wrote {args.out}/")
     elif args.command == "run":
         out = args.out or Path(f"dualarm-run-{Path(args.scenario).stem}")
-        metrics = _run(args.scenario, out)
+        metrics = _run(args.scenario, out, plots=not args.no_plots)
         for key, value in metrics.items():
             print(f"{key:>34}: {value:.6g}" if isinstance(value, float) else f"{key:>34}: {value}")
         print(f"wrote {out}/")

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import sys
+import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -84,17 +85,20 @@ def run(scenario: Scenario | str, progress: bool = True) -> RunResult:
         scenario = Scenario.load(scenario)
     loop = SingleArmRun(scenario)
     completed = True
+    start = time.perf_counter()
+    shown = False
     try:
         while not loop.finished:
             if loop.advance(CHUNK) == 0:
                 break
-            if progress and loop.total_ticks > 1000:
-                done = loop.ticks / loop.total_ticks
-                sys.stderr.write(f"\r{scenario.name}: {100 * done:5.1f} %")
+            # A progress line only for runs that last longer than a second.
+            if progress and time.perf_counter() - start > 1.0:
+                shown = True
+                sys.stderr.write(f"\r{scenario.name}: {100 * loop.ticks / loop.total_ticks:5.1f} %")
                 sys.stderr.flush()
     except KeyboardInterrupt:
         completed = False
-    if progress and loop.total_ticks > 1000:
+    if shown:
         sys.stderr.write("\n")
     completed = completed and loop.finished
     arrays = {k: v[:, 0] if v.shape[1] == 1 else v for k, v in loop.log().items()}
