@@ -23,6 +23,7 @@ KEYS = {
     "position_error_step_window_max_m",
     "position_error_max_excl_step_m",
     "payload_mass_estimate_final_kg",
+    "ramp_in_s",
 }
 
 

@@ -146,6 +146,7 @@ impl PySingleArmRun {
             "payload_mass_estimate_final_kg",
             self.inner.payload_mass_estimate(),
         )?;
+        d.set_item("ramp_in_s", self.inner.ramp_in_s())?;
         Ok(Some(d))
     }
 }

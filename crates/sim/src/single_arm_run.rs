@@ -201,6 +201,11 @@ impl SingleArmRun {
         self.state.bodies[DOF - 1][0] - self.link_mass_nominal
     }
 
+    /// The ramp of the path's velocity step (s; 0 keeps the paper's step), for the report.
+    pub fn ramp_in_s(&self) -> f64 {
+        self.trajectory.ramp_in_s
+    }
+
     /// The payload's true mass.
     pub fn payload_mass(&self) -> f64 {
         self.payload_mass
