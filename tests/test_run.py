@@ -37,7 +37,7 @@ def cli_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
 def test_run_writes_the_log_and_the_shared_metric_keys(cli_run: Path) -> None:
     metrics = json.loads((cli_run / "metrics.json").read_text())
     assert KEYS <= metrics.keys()
-    log = np.load(cli_run / "log.npz")
+    log = np.load(cli_run / "run.npz")
     assert log["time"].shape == (12000,)
     for name in ("desired_flange_position", "flange_position", "joint_angles", "strokes"):
         assert log[name].shape[0] == 12000
@@ -51,7 +51,7 @@ def test_run_writes_the_log_and_the_shared_metric_keys(cli_run: Path) -> None:
 
 def test_metrics_follow_their_definitions_from_the_logged_poses(cli_run: Path) -> None:
     metrics = json.loads((cli_run / "metrics.json").read_text())
-    log = np.load(cli_run / "log.npz")
+    log = np.load(cli_run / "run.npz")
     e = log["desired_flange_position"] - log["flange_position"]
     np.testing.assert_allclose(e, log["position_error"], atol=1e-15)
     t = log["time"]
@@ -75,14 +75,20 @@ def test_metrics_follow_their_definitions_from_the_logged_poses(cli_run: Path) -
 
 
 def test_run_keeps_the_scenario_and_the_estimate_report(cli_run: Path) -> None:
-    estimates = json.loads((cli_run / "estimates.json").read_text())
-    body = estimates["body_estimates"]
+    meta = json.loads((cli_run / "run.json").read_text())
+    body = meta["estimates"]["body_estimates"]
     # The last body starts at 0.9 x (link + payload) and its mass estimate grows.
     assert body["final"][6 * 13] > body["initial"][6 * 13] + 10.0
-    scenario = dualarm.Scenario.from_toml((cli_run / "scenario.toml").read_text())
+    scenario = dualarm.Scenario.from_toml(meta["scenario"])
     assert scenario.name == "single-arm-circle"
+    assert meta["controller"] == "vdc" and meta["version"] == dualarm.__version__
 
 
-def test_a_non_vdc_scenario_is_refused_naming_the_key() -> None:
-    with pytest.raises(ValueError, match="controller.kind"):
-        run("paper", progress=False)
+def test_an_unknown_controller_kind_is_refused() -> None:
+    with pytest.raises(ValueError, match="controller"):
+        run("paper", controller="lqr", progress=False)
+
+
+def test_a_single_arm_kind_needs_its_table() -> None:
+    with pytest.raises(ValueError, match="single_arm"):
+        run("paper", controller="vdc", progress=False)

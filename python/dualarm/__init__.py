@@ -1,17 +1,21 @@
 """dualarm: simulation and virtual decomposition control of hydraulic dual-arm manipulators."""
 
-from dualarm import hydraulics, vdc
+from dualarm import hydraulics, simulation, vdc
 from dualarm._core import ArmModel, Plant, Scenario, __version__
 from dualarm.hydraulics import CylinderParams, CylinderRun, simulate_cylinder
+from dualarm.simulation import Result, Simulator
 
 __all__ = [
     "ArmModel",
     "CylinderParams",
     "CylinderRun",
     "Plant",
+    "Result",
     "Scenario",
+    "Simulator",
     "__version__",
     "hydraulics",
     "simulate_cylinder",
+    "simulation",
     "vdc",
 ]

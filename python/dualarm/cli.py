@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from dualarm._core import Scenario
 from dualarm.hydraulics import CylinderParams, CylinderRun, simulate_cylinder
 
 
@@ -115,20 +116,131 @@ def _design_report(scenario_name: str, out: Path, plots: bool) -> dict:
     return summary
 
 
-def _run(scenario: str, out: Path, plots: bool) -> dict:
-    from dualarm.simulation import run
+def _value(text: str) -> object:
+    """A --set value: TOML syntax (numbers, booleans, arrays, quoted strings), else a string."""
+    import tomllib
 
-    result = run(scenario)
-    result.save(out)
+    try:
+        return tomllib.loads(f"v = {text}")["v"]
+    except tomllib.TOMLDecodeError:
+        return text
+
+
+def _scenario(name: str, sets: list[str]) -> Scenario:
+    scenario = Scenario.load(name)
+    overrides = {}
+    for item in sets:
+        key, sep, value = item.partition("=")
+        if not sep:
+            raise SystemExit(f"--set {item!r}: expected KEY=VALUE")
+        overrides[key.strip()] = _value(value.strip())
+    return scenario.with_overrides(overrides) if overrides else scenario
+
+
+def _run(scenario: Scenario, controller: str | None, out: Path, plots: bool) -> dict:
+    from dualarm.simulation import Simulator
+
+    result = Simulator(scenario).run(controller=controller)
+    result.save(out / "run")
+    (out / "metrics.json").write_text(json.dumps(result.metrics(), indent=2) + "\n")
     if plots and result.controller == "vdc":
         from dualarm.plots import plot_single_arm
 
-        plot_single_arm(
-            result.arrays, float(result.metrics["payload_mass_true_kg"]), out / "run.png"
-        )
+        plot_single_arm(result.arrays, float(result.summary["true_mass_kg"]), out / "run.png")
     if result.error:
         print(f"the plant failed: {result.error}; the log keeps what was computed")
-    return result.metrics
+    return result.metrics()
+
+
+#: Table II of the seed paper as printed, our reading of its typo, and the reductions its text
+#: states (its 54.1 % is 54.0 % from the table).
+PAPER = {
+    "table_ii_as_printed": {
+        "pc": {
+            "position_error_max_m": 2.71e-3,
+            "orientation_error_max_deg": 4.11e-4,
+            "internal_force_max_n": 115.81,
+            "internal_moment_max_nm": 279.28,
+        },
+        "cmc": {
+            "position_error_max_m": 0.547e-4,
+            "orientation_error_max_deg": 1.89e-4,
+            "internal_force_max_n": 41.81,
+            "internal_moment_max_nm": 29.60,
+        },
+    },
+    "cmc_position_error_max_m_as_read": 0.547e-3,
+    "typo_note": (
+        "only 0.547e-3 m gives the text's 79.8 % against 2.71e-3 m; the exponent is an inference "
+        "(0.547e-4 against 2.71e-4 would give it too)"
+    ),
+    "reduction_pct_as_stated": {
+        "position": 79.8,
+        "orientation": 54.1,
+        "internal_force": 63.9,
+        "internal_moment": 89.4,
+    },
+}
+
+REDUCTION_KEYS = {
+    "position": "position_error_max_m",
+    "orientation": "orientation_error_max_deg",
+    "internal_force": "internal_force_max_n",
+    "internal_moment": "internal_moment_max_nm",
+}
+
+
+def _reproduce(out: Path, plots: bool) -> dict:
+    from dualarm.simulation import Simulator
+
+    start = time.perf_counter()
+    sim = Simulator("paper")
+    runs = {kind: sim.run(controller=kind) for kind in ("pc", "cmc")}
+    for kind, result in runs.items():
+        result.save(out / kind)
+    pc, cmc = (runs[k].metrics() for k in ("pc", "cmc"))
+    reduction = {name: 100.0 * (1.0 - cmc[key] / pc[key]) for name, key in REDUCTION_KEYS.items()}
+    summary = {
+        "pc": pc,
+        "cmc": cmc,
+        "reduction_pct": reduction,
+        "paper": PAPER,
+        "wall_s": time.perf_counter() - start,
+    }
+    (out / "metrics.json").write_text(json.dumps(summary, indent=2) + "\n")
+    paper_pc = PAPER["table_ii_as_printed"]["pc"]
+    paper_cmc = dict(PAPER["table_ii_as_printed"]["cmc"])
+    paper_cmc["position_error_max_m"] = PAPER["cmc_position_error_max_m_as_read"]
+    print(
+        f"{'Table II (max)':<26} {'PC':>10} {'CMC':>10} {'reduction':>10}"
+        "   paper: PC, CMC, reduction"
+    )
+    for name, key in REDUCTION_KEYS.items():
+        stated = PAPER["reduction_pct_as_stated"][name]
+        print(
+            f"{key:<26} {pc[key]:>10.4g} {cmc[key]:>10.4g} {reduction[name]:>9.1f}%"
+            f"   {paper_pc[key]:.4g}, {paper_cmc[key]:.4g}, {stated:.1f}%"
+        )
+    print(
+        f"mass estimate at 12 s: {cmc['mass_estimate_final_kg']:.2f} kg "
+        f"({cmc['mass_estimate_error_pct']:+.2f} %), converged: {cmc['mass_converged']}"
+    )
+    if plots:
+        from dualarm.plots import plot_fig7, plot_fig8, plot_fig9
+
+        plot_fig7(runs["pc"].arrays, runs["cmc"].arrays, out / "fig7.png")
+        plot_fig8(runs["pc"].arrays, runs["cmc"].arrays, out / "fig8.png")
+        plot_fig9(runs["cmc"].arrays, float(cmc["true_mass_kg"]), out / "fig9.png")
+    return summary
+
+
+def _new_folder(stem: str) -> Path:
+    """A folder in the working directory that does not exist yet."""
+    out, k = Path(stem), 1
+    while out.exists():
+        k += 1
+        out = Path(f"{stem}-{k}")
+    return out
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -146,8 +258,13 @@ def main(argv: list[str] | None = None) -> int:
     design.add_argument("--no-plots", action="store_true")
     run = sub.add_parser("run", help="run a scenario's closed loop, write its log and metrics")
     run.add_argument("scenario", help="a built-in scenario name or a TOML file")
+    run.add_argument("--controller", choices=("vdc", "pc", "cmc"), default=None)
+    run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     run.add_argument("--out", type=Path, default=None)
     run.add_argument("--no-plots", action="store_true")
+    reproduce = sub.add_parser("reproduce", help="the paper's experiment: PC and CMC, Table II")
+    reproduce.add_argument("--out", type=Path, default=None)
+    reproduce.add_argument("--no-plots", action="store_true")
     args = parser.parse_args(argv)
     if args.command == "demo":
         summary = _demo(args.out, plots=not args.no_plots)
@@ -158,10 +275,16 @@ def main(argv: list[str] | None = None) -> int:
         _design_report(args.scenario, args.out, plots=not args.no_plots)
         print(f"wrote {args.out}/")
     elif args.command == "run":
-        out = args.out or Path(f"dualarm-run-{Path(args.scenario).stem}")
-        metrics = _run(args.scenario, out, plots=not args.no_plots)
+        out = args.out or _new_folder(f"dualarm-run-{Path(args.scenario).stem}")
+        metrics = _run(
+            _scenario(args.scenario, args.set), args.controller, out, plots=not args.no_plots
+        )
         for key, value in metrics.items():
             print(f"{key:>34}: {value:.6g}" if isinstance(value, float) else f"{key:>34}: {value}")
+        print(f"wrote {out}/")
+    elif args.command == "reproduce":
+        out = args.out or _new_folder("dualarm-reproduce")
+        _reproduce(out, plots=not args.no_plots)
         print(f"wrote {out}/")
     return 0
 

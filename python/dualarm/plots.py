@@ -87,3 +87,86 @@ def plot_single_arm(arrays: dict[str, np.ndarray], payload_mass: float, path: Pa
         a.legend(loc="upper right", fontsize=7, ncol=4)
     fig.savefig(path, dpi=120)
     plt.close(fig)
+
+
+def _shade(ax: object) -> None:
+    for a in np.atleast_1d(ax):
+        a.axvspan(0.0, 2.0, color="0.93", lw=0)
+        a.axvspan(2.0, 12.0, color="0.97", lw=0)
+
+
+def _internal(arrays: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """‖force‖ and ‖moment‖ of η − η_opt per tick."""
+    d = arrays["eta"] - arrays["eta_opt"]
+    return np.linalg.norm(d[:, :3], axis=1), np.linalg.norm(d[:, 3:], axis=1)
+
+
+def plot_fig7(pc: dict[str, np.ndarray], cmc: dict[str, np.ndarray], path: Path) -> None:
+    """The paper's Fig. 7: position and orientation errors of {O}, PC solid, CMC dotted."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(2, 1, sharex=True, figsize=(7, 6), constrained_layout=True)
+    _shade(ax)
+    colors = ("C0", "C1", "C2")
+    for k, name in enumerate("xyz"):
+        ax[0].plot(pc["time"], 1e3 * pc["position_error"][:, k], colors[k], label=f"PC $e_{name}$")
+        ax[0].plot(
+            cmc["time"],
+            1e3 * cmc["position_error"][:, k],
+            colors[k],
+            ls=":",
+            label=f"CMC $e_{name}$",
+        )
+        ax[1].plot(pc["time"], pc["orientation_error_deg"][:, k], colors[k])
+        ax[1].plot(cmc["time"], cmc["orientation_error_deg"][:, k], colors[k], ls=":")
+    ax[0].set_ylabel("position error [mm]")
+    ax[1].set_ylabel("orientation error [deg]")
+    ax[1].set_xlabel("time [s] (0-2 s hold, 2-12 s circle)")
+    ax[0].legend(fontsize=7, ncol=3)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def plot_fig8(pc: dict[str, np.ndarray], cmc: dict[str, np.ndarray], path: Path) -> None:
+    """The paper's Fig. 8: internal force and moment beyond the minimum-contact share."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(2, 1, sharex=True, figsize=(7, 6), constrained_layout=True)
+    _shade(ax)
+    for arrays, style, label in ((pc, "-", "PC"), (cmc, ":", "CMC")):
+        f, m = _internal(arrays)
+        ax[0].plot(arrays["time"], f, "k", ls=style, label=label)
+        ax[1].plot(arrays["time"], m, "k", ls=style, label=label)
+    ax[0].set_ylabel(r"$\|\eta - \eta_{opt}\|$ force [N]")
+    ax[1].set_ylabel(r"$\|\eta - \eta_{opt}\|$ moment [N m]")
+    ax[1].set_xlabel("time [s]")
+    ax[0].legend()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def plot_fig9(cmc: dict[str, np.ndarray], true_mass: float, path: Path) -> None:
+    """The paper's Fig. 9: the estimated object mass against the true mass."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 3.5), constrained_layout=True)
+    _shade(ax)
+    ax.plot(cmc["time"], cmc["mass_estimate"], label="estimate (CMC)")
+    ax.axhline(true_mass, color="k", ls="--", lw=0.8, label=f"true {true_mass:.3f} kg")
+    ax.fill_between(
+        cmc["time"], 0.985 * true_mass, 1.015 * true_mass, color="C2", alpha=0.15, label="±1.5 %"
+    )
+    ax.set_ylabel("object mass [kg]")
+    ax.set_xlabel("time [s]")
+    ax.legend()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)

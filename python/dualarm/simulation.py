@@ -1,7 +1,9 @@
-"""Closed-loop runs: the single-arm VDC experiment (``controller.kind = "vdc"``).
+"""Closed-loop runs: ``Simulator(scenario).run()`` returns a :class:`Result`.
 
-The loop runs in Rust in chunks with the GIL released; between chunks Python shows progress and
-checks for Ctrl-C, which stops the run and keeps what was computed.
+Controller kinds: ``vdc`` (one arm carrying a payload), ``pc`` (separate position control of both
+arms) and ``cmc`` (compliance motion control of the held object). The loop runs in Rust in chunks
+with the GIL released; between chunks Python shows progress on runs longer than a second and
+checks for Ctrl-C, which stops the run cleanly and keeps what was computed.
 """
 
 from __future__ import annotations
@@ -14,53 +16,87 @@ from pathlib import Path
 
 import numpy as np
 
-from dualarm._core import Scenario, SingleArmRun, __version__
+from dualarm._core import Run, Scenario, __git_revision__, __version__
 
 #: Ticks per chunk between progress reports and signal checks (0.25 s of simulated time).
 CHUNK = 250
 
 
 @dataclass
-class RunResult:
-    """The log, metrics and estimate report of one run."""
+class Result:
+    """The arrays, metrics and provenance of one run."""
 
-    scenario: str
+    scenario_toml: str
+    scenario_name: str
     controller: str
     arrays: dict[str, np.ndarray]
-    metrics: dict[str, float | int | bool | None]
-    estimates: dict[str, dict[str, list[float]]]
-    scenario_toml: str
+    summary: dict[str, float | int | bool | None]
     completed: bool
     error: str | None = None
-    extra: dict[str, object] = field(default_factory=dict)
+    seed: int = 0
+    version: str = __version__
+    git_revision: str = __git_revision__
+    estimates: dict[str, dict[str, list[float]]] = field(default_factory=dict)
+
+    def metrics(self) -> dict[str, float | int | bool | None]:
+        """The run's metrics (the keys of the issue's definitions)."""
+        return dict(self.summary)
+
+    @property
+    def scenario(self) -> Scenario:
+        """The full scenario the run used."""
+        return Scenario.from_toml(self.scenario_toml)
 
     def __repr__(self) -> str:
-        m = self.metrics
         return (
-            f"RunResult(scenario={self.scenario!r}, controller={self.controller!r}, "
+            f"Result(scenario={self.scenario_name!r}, controller={self.controller!r}, "
             f"ticks={len(self.arrays['time'])}, completed={self.completed}, "
-            f"position_error_rms_m={m.get('position_error_rms_m')!r})"
+            f"position_error_max_m={self.summary.get('position_error_max_m')!r})"
         )
 
-    def save(self, out: Path) -> None:
-        """Writes ``out/log.npz``, ``out/metrics.json``, ``out/estimates.json`` and the scenario."""
-        out.mkdir(parents=True, exist_ok=True)
-        np.savez_compressed(out / "log.npz", **self.arrays)
-        (out / "metrics.json").write_text(json.dumps(self.metrics, indent=2) + "\n")
-        (out / "estimates.json").write_text(json.dumps(self.estimates, indent=2) + "\n")
-        (out / "scenario.toml").write_text(self.scenario_toml)
+    def save(self, path: Path | str) -> None:
+        """Writes ``path.npz`` (the arrays) and ``path.json`` (metrics and provenance)."""
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        np.savez_compressed(path.with_suffix(".npz"), **self.arrays)
         meta = {
-            "scenario": self.scenario,
+            "scenario_name": self.scenario_name,
             "controller": self.controller,
-            "version": __version__,
             "completed": self.completed,
             "error": self.error,
+            "seed": self.seed,
+            "version": self.version,
+            "git_revision": self.git_revision,
+            "metrics": self.summary,
+            "estimates": self.estimates,
+            "scenario": self.scenario_toml,
         }
-        (out / "run.json").write_text(json.dumps(meta, indent=2) + "\n")
+        path.with_suffix(".json").write_text(json.dumps(meta, indent=2) + "\n")
+
+    @classmethod
+    def load(cls, path: Path | str) -> Result:
+        """Reads what :meth:`save` wrote."""
+        path = Path(path)
+        meta = json.loads(path.with_suffix(".json").read_text())
+        with np.load(path.with_suffix(".npz")) as data:
+            arrays = {k: data[k] for k in data.files}
+        return cls(
+            scenario_toml=meta["scenario"],
+            scenario_name=meta["scenario_name"],
+            controller=meta["controller"],
+            arrays=arrays,
+            summary=meta["metrics"],
+            completed=meta["completed"],
+            error=meta["error"],
+            seed=meta["seed"],
+            version=meta["version"],
+            git_revision=meta["git_revision"],
+            estimates=meta["estimates"],
+        )
 
 
-def _estimate_report(run: SingleArmRun, arrays: dict[str, np.ndarray]) -> dict:
-    """Initial and final value of every estimate, and which sit on a bound at the end."""
+def _estimate_report(run: Run, arrays: dict[str, np.ndarray]) -> dict:
+    """Initial and final value of every arm estimate, and which sit on a bound at the end."""
     report: dict[str, dict[str, list[float]]] = {}
     for name, (lower, upper) in run.estimate_bounds().items():
         series = arrays[name]
@@ -79,40 +115,57 @@ def _estimate_report(run: SingleArmRun, arrays: dict[str, np.ndarray]) -> dict:
     return report
 
 
-def run(scenario: Scenario | str, progress: bool = True) -> RunResult:
-    """Runs a scenario whose ``controller.kind`` is ``vdc`` to its end (or to Ctrl-C)."""
-    if isinstance(scenario, str):
-        scenario = Scenario.load(scenario)
-    loop = SingleArmRun(scenario)
-    completed = True
-    start = time.perf_counter()
-    shown = False
-    try:
-        while not loop.finished:
-            if loop.advance(CHUNK) == 0:
-                break
-            # A progress line only for runs that last longer than a second.
-            if progress and time.perf_counter() - start > 1.0:
-                shown = True
-                sys.stderr.write(f"\r{scenario.name}: {100 * loop.ticks / loop.total_ticks:5.1f} %")
-                sys.stderr.flush()
-    except KeyboardInterrupt:
-        completed = False
-    if shown:
-        sys.stderr.write("\n")
-    completed = completed and loop.finished
-    arrays = {k: v[:, 0] if v.shape[1] == 1 else v for k, v in loop.log().items()}
-    metrics = dict(loop.metrics() or {})
-    estimates = _estimate_report(loop, arrays) if loop.ticks else {}
-    metrics["estimates_on_bounds_final"] = sum(len(e["on_bound"]) for e in estimates.values())
-    metrics["payload_mass_true_kg"] = loop.payload_mass
-    return RunResult(
-        scenario=scenario.name,
-        controller="vdc",
-        arrays=arrays,
-        metrics=metrics,
-        estimates=estimates,
-        scenario_toml=scenario.to_toml(),
-        completed=completed,
-        error=loop.error,
-    )
+class Simulator:
+    """Runs a scenario's closed loop: ``Simulator("paper").run(controller="pc")``."""
+
+    def __init__(self, scenario: Scenario | str) -> None:
+        self.scenario = Scenario.load(scenario) if isinstance(scenario, str) else scenario
+
+    def __repr__(self) -> str:
+        return f"Simulator({self.scenario!r})"
+
+    def run(self, controller: str | None = None, progress: bool = True) -> Result:
+        """Runs to the scenario's end, or to Ctrl-C or a plant failure (keeping what was
+        computed). `controller` overrides the scenario's ``controller.kind``."""
+        loop = Run(self.scenario, controller)
+        completed = True
+        start = time.perf_counter()
+        shown = False
+        label = f"{self.scenario.name} ({loop.controller})"
+        try:
+            while not loop.finished:
+                if loop.advance(CHUNK) == 0:
+                    break
+                if progress and time.perf_counter() - start > 1.0:
+                    shown = True
+                    done = 100 * loop.ticks / loop.total_ticks
+                    sys.stderr.write(f"\r{label}: {done:5.1f} %")
+                    sys.stderr.flush()
+        except KeyboardInterrupt:
+            completed = False
+        if shown:
+            sys.stderr.write("\n")
+        arrays = {k: v[:, 0] if v.shape[1] == 1 else v for k, v in loop.log_arrays().items()}
+        summary = dict(loop.metrics() or {})
+        estimates = _estimate_report(loop, arrays) if loop.ticks else {}
+        if estimates:
+            summary["estimates_on_bounds_final"] = sum(
+                len(e["on_bound"]) for e in estimates.values()
+            )
+        summary["true_mass_kg"] = loop.true_mass
+        return Result(
+            scenario_toml=self.scenario.to_toml(),
+            scenario_name=self.scenario.name,
+            controller=loop.controller,
+            arrays=arrays,
+            summary=summary,
+            completed=completed and loop.finished,
+            error=loop.error,
+            seed=self.scenario.seed,
+            estimates=estimates,
+        )
+
+
+def run(scenario: Scenario | str, controller: str | None = None, progress: bool = True) -> Result:
+    """``Simulator(scenario).run(controller, progress)``."""
+    return Simulator(scenario).run(controller=controller, progress=progress)

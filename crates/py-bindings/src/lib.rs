@@ -19,11 +19,13 @@ pub(crate) fn value_error(e: impl std::fmt::Display) -> PyErr {
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    // Empty when the extension was not built from a git checkout.
+    m.add("__git_revision__", env!("DUALARM_GIT_REVISION"))?;
     m.add_class::<hydraulics::PyCylinderParams>()?;
     m.add_class::<model::PyScenario>()?;
     m.add_class::<model::PyArmModel>()?;
     m.add_class::<plant::PyPlant>()?;
-    m.add_class::<run::PySingleArmRun>()?;
+    m.add_class::<run::PyRun>()?;
     for f in [
         wrap_pyfunction!(algebra::u_transform, m)?,
         wrap_pyfunction!(algebra::body_regressor, m)?,

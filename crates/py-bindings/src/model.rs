@@ -61,6 +61,32 @@ impl PyScenario {
         self.inner.to_toml()
     }
 
+    /// The controller kind the scenario names (`controller.kind`).
+    #[getter]
+    fn controller_kind(&self) -> &'static str {
+        self.inner.spec.controller.kind.name()
+    }
+
+    /// The sensors' noise seed (`sensors.seed`).
+    #[getter]
+    fn seed(&self) -> u64 {
+        self.inner.spec.sensors.seed
+    }
+
+    /// A copy with entries replaced by dotted keys (`{"object.mass": 480.0}`), validated again;
+    /// a `ValueError` names any key that is unknown, of the wrong type or out of range.
+    fn with_overrides(&self, overrides: &Bound<'_, PyDict>) -> PyResult<Self> {
+        let mut pairs = Vec::with_capacity(overrides.len());
+        for (k, v) in overrides.iter() {
+            let key: String = k.extract()?;
+            let value = to_toml(&v).map_err(|why| value_error(format!("{key}: {why}")))?;
+            pairs.push((key, value));
+        }
+        Ok(Self {
+            inner: self.inner.with_overrides(&pairs).map_err(value_error)?,
+        })
+    }
+
     /// The kinematic and static design check of both arms along the path.
     #[pyo3(signature = (samples = 241))]
     fn design_report<'py>(&self, py: Python<'py>, samples: usize) -> PyResult<Bound<'py, PyDict>> {
@@ -411,4 +437,45 @@ impl PyArmModel {
             _ => Err(PyValueError::new_err("arm: must be \"left\" or \"right\"")),
         }
     }
+}
+
+/// A Python value as a TOML value: bool, int, float, str, and lists or dicts of them.
+fn to_toml(v: &Bound<'_, PyAny>) -> Result<toml::Value, String> {
+    use pyo3::types::{PyBool, PyFloat, PyInt, PyList, PyString, PyTuple};
+    let text = |e: PyErr| e.to_string();
+    if v.is_instance_of::<PyBool>() {
+        return Ok(toml::Value::Boolean(v.extract::<bool>().map_err(text)?));
+    }
+    if v.is_instance_of::<PyInt>() {
+        return Ok(toml::Value::Integer(v.extract::<i64>().map_err(text)?));
+    }
+    if v.is_instance_of::<PyFloat>() {
+        return Ok(toml::Value::Float(v.extract::<f64>().map_err(text)?));
+    }
+    if v.is_instance_of::<PyString>() {
+        return Ok(toml::Value::String(v.extract::<String>().map_err(text)?));
+    }
+    if v.is_instance_of::<PyList>() || v.is_instance_of::<PyTuple>() {
+        let items: Vec<Bound<'_, PyAny>> = v.extract().map_err(text)?;
+        return items
+            .iter()
+            .map(to_toml)
+            .collect::<Result<_, _>>()
+            .map(toml::Value::Array);
+    }
+    if let Ok(d) = v.cast::<PyDict>() {
+        let mut t = toml::Table::new();
+        for (k, x) in d.iter() {
+            t.insert(k.extract::<String>().map_err(text)?, to_toml(&x)?);
+        }
+        return Ok(toml::Value::Table(t));
+    }
+    if let Ok(x) = v.extract::<f64>() {
+        // numpy scalars and other numbers.
+        return Ok(toml::Value::Float(x));
+    }
+    Err(format!(
+        "cannot be set from a {}",
+        v.get_type().name().map_err(|e| e.to_string())?
+    ))
 }

@@ -2,6 +2,7 @@
 //! the scenario's uncertainty factors (areas and geometry exact), with adaptation bounds set around
 //! that nominal model.
 
+use crate::ScenarioError;
 use crate::scenario::{AdaptationSpec, ControllerSpec};
 use dualarm_hydraulics::Actuator;
 use dualarm_hydraulics::friction::FRICTION_PARAMETERS;
@@ -13,13 +14,16 @@ use dualarm_vdc_core::hydraulic_control::{
     ActuatorAdaptation, ActuatorController, ActuatorEstimates, ActuatorGains, ActuatorGeometry,
     CylinderParameters, ValveParameters,
 };
+use dualarm_vdc_core::internal_force::Weight;
 use dualarm_vdc_core::joint_reference::RedundancySettings;
-use dualarm_vdc_core::{ArmModel, DOF, JointVector, RigidBody};
-use nalgebra::{Matrix6, SVector, Vector6};
+use dualarm_vdc_core::object_controller::{ObjectController, ObjectGains};
+use dualarm_vdc_core::regressor::Parameters;
+use dualarm_vdc_core::{ArmModel, DOF, JointVector, Pose, RigidBody};
+use nalgebra::{Matrix6, SVector, Vector3, Vector6};
 
 /// A body with every inertial parameter scaled by `factor` (mass and inertia; the centre of mass
 /// stays).
-fn scaled(body: &RigidBody, factor: f64) -> RigidBody {
+pub fn scaled(body: &RigidBody, factor: f64) -> RigidBody {
     RigidBody {
         mass: body.mass * factor,
         com: body.com,
@@ -28,9 +32,12 @@ fn scaled(body: &RigidBody, factor: f64) -> RigidBody {
 }
 
 /// The arm model the controller believes: every link and cylinder body scaled by `factor`; the
-/// last link carries `payload` (a body in the flange frame), scaled likewise.
+/// last link carries the controller's estimate `payload` (a body in the flange frame) as it is.
 pub fn nominal_arm(model: &ArmModel, payload: Option<&RigidBody>, factor: f64) -> ArmModel {
     let mut links = model.links;
+    for l in &mut links {
+        l.body = scaled(&l.body, factor);
+    }
     if let Some(p) = payload {
         let link_in_flange = model.flange.inverse();
         let p = p.in_frame(
@@ -38,9 +45,6 @@ pub fn nominal_arm(model: &ArmModel, payload: Option<&RigidBody>, factor: f64) -
             &link_in_flange.translation,
         );
         links[DOF - 1].body = links[DOF - 1].body.combined(&p);
-    }
-    for l in &mut links {
-        l.body = scaled(&l.body, factor);
     }
     let mut cylinders = model.cylinders;
     for c in &mut cylinders {
@@ -130,8 +134,8 @@ fn actuator_controller(
     (controller, estimates)
 }
 
-/// One arm's controller and its initial estimates, for the true arm `arm` whose flange carries
-/// `payload` (flange frame), with control period `dt`.
+/// One arm's controller and its initial estimates, for the true arm `arm` whose flange carries a
+/// payload the controller estimates as `payload` (flange frame), with control period `dt`.
 pub fn arm_controller(
     arm: &ArmSetup,
     payload: Option<&RigidBody>,
@@ -181,4 +185,91 @@ pub fn arm_controller(
             actuators: pairs.map(|p| p.1),
         },
     )
+}
+
+/// The controller's initial estimate of the object, in {O}.
+pub fn initial_object(spec: &ControllerSpec) -> RigidBody {
+    let o = &spec.object_initial;
+    let i = o.inertia;
+    RigidBody {
+        mass: o.mass,
+        com: o.com.into(),
+        inertia: nalgebra::Matrix3::new(i[0], i[3], i[4], i[3], i[1], i[5], i[4], i[5], i[2]),
+    }
+}
+
+/// Bounds of θ_O around the initial estimate `theta` (never the truth): the mass and the
+/// central inertias within `[low, high]` × their guess; the first moments m r within
+/// ±(high · m) · `com_bound`, the second moments m r² within [0, guess · high + high · m ·
+/// com_bound²], the products within ±(high · m · com_bound² + high · max I).
+pub fn object_adaptation(
+    theta: &Parameters,
+    bounds: [f64; 2],
+    com_bound: f64,
+    gain: &Parameters,
+) -> Adaptation<13> {
+    let [low, high] = bounds;
+    let m = high * theta[0];
+    let i_max = theta[10].max(theta[11]).max(theta[12]) * high;
+    let mut lower = Parameters::zeros();
+    let mut upper = Parameters::zeros();
+    for k in 0..13 {
+        let (lo, hi) = match k {
+            0 | 10..=12 => (low * theta[k], high * theta[k]),
+            1..=3 => (theta[k] - m * com_bound, theta[k] + m * com_bound),
+            4..=6 => (0.0, high * theta[k] + m * com_bound * com_bound),
+            _ => {
+                let r = m * com_bound * com_bound + i_max;
+                (theta[k] - r, theta[k] + r)
+            }
+        };
+        lower[k] = lo;
+        upper[k] = hi;
+    }
+    Adaptation {
+        gain: *gain,
+        lower,
+        upper,
+    }
+}
+
+/// The object controller of a scenario for the grasps `grasp` ({Ti} in {O}), and θ̂_O(0).
+pub fn object_controller(
+    spec: &ControllerSpec,
+    grasp: [Pose; 2],
+    gravity: Vector3<f64>,
+    dt: f64,
+) -> Result<(ObjectController, Parameters), ScenarioError> {
+    let o = &spec.object;
+    let theta = initial_object(spec).parameters();
+    let gains = ObjectGains {
+        position: o.position_gain,
+        orientation: o.orientation_gain,
+        internal_force: o.internal_force_gain.into(),
+        internal_filter: o.internal_filter.into(),
+        velocity: Matrix6::from_diagonal(&Vector6::from(o.velocity_gain)),
+    };
+    let weight = Weight::from_diagonal(&SVector::<f64, 12>::from(o.weight));
+    let controller = ObjectController::new(
+        grasp,
+        gains,
+        &weight,
+        object_adaptation(
+            &theta,
+            o.adaptation_bounds,
+            o.com_bound_m,
+            &Parameters::from(o.adaptation_gain),
+        ),
+        gravity,
+        spec.filters.required_rate_cutoff_hz,
+        spec.filters.damping,
+        dt,
+    )
+    .ok_or_else(|| {
+        ScenarioError::new(
+            "controller.object.weight",
+            "W_eta must be symmetric positive definite",
+        )
+    })?;
+    Ok((controller, theta))
 }

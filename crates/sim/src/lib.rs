@@ -6,6 +6,7 @@ pub mod arm_setup;
 pub mod controller_setup;
 pub mod convert;
 pub mod design_report;
+pub mod dual_arm_run;
 mod error;
 pub mod log;
 pub mod metrics;

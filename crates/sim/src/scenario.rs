@@ -300,6 +300,44 @@ pub struct AdaptationSpec {
     pub valve_bounds: [f64; 2],
 }
 
+/// The object controller (the seed's Table I) and its adaptation.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ObjectControlSpec {
+    /// k_x of eq. (16) (1/s).
+    pub position_gain: f64,
+    /// k_ω of eq. (16) (1/s).
+    pub orientation_gain: f64,
+    /// A_fη (diagonal) of eq. (17).
+    pub internal_force_gain: [f64; 6],
+    /// C_fη (diagonal) of eqs. (18)–(19) (1/s).
+    pub internal_filter: [f64; 6],
+    /// K_O (diagonal) of eq. (21).
+    pub velocity_gain: [f64; 6],
+    /// W_η (diagonal) of eqs. (26)–(27).
+    pub weight: [f64; 12],
+    /// ρ_O of each of the 13 parameters (the order of θ: mass, first moments, second moments,
+    /// products, central inertias).
+    pub adaptation_gain: [f64; 13],
+    /// Bounds of the mass and the central inertias: initial estimate × [low, high].
+    pub adaptation_bounds: [f64; 2],
+    /// How far the centre of mass may sit from {O} in each axis (m), for the bounds of the first
+    /// and second moments.
+    pub com_bound_m: f64,
+}
+
+/// The controller's initial estimate of the object (CMC's θ̂_O(0); PC's payloads are half of it).
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ObjectInitialSpec {
+    /// Mass (kg).
+    pub mass: f64,
+    /// Centre of mass in {O} (m).
+    pub com: [f64; 3],
+    /// Inertia about the centre of mass, [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] (kg·m²).
+    pub inertia: [f64; 6],
+}
+
 /// The controller of a run.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -314,6 +352,10 @@ pub struct ControllerSpec {
     pub filters: FilterSpec,
     /// Adaptation.
     pub adaptation: AdaptationSpec,
+    /// The object controller.
+    pub object: ObjectControlSpec,
+    /// The initial estimate of the object.
+    pub object_initial: ObjectInitialSpec,
 }
 
 /// The single-arm experiment: the left arm alone with part of the object welded to its flange.
@@ -392,6 +434,63 @@ fn merge(base: &mut toml::Table, over: toml::Table) {
             }
         }
     }
+}
+
+/// Sets `key` (dotted, with `[i]` array indices) in `table` to `value`.
+fn set_dotted(table: &mut toml::Table, key: &str, value: toml::Value) -> Result<(), ScenarioError> {
+    let segments: Vec<&str> = key.split('.').collect();
+    if segments.iter().any(|s| s.is_empty()) {
+        return Err(ScenarioError::new(key, "is not a dotted key"));
+    }
+    set_in(table, &segments, key, value)
+}
+
+fn set_in(
+    table: &mut toml::Table,
+    segments: &[&str],
+    key: &str,
+    value: toml::Value,
+) -> Result<(), ScenarioError> {
+    let bad = |why: String| ScenarioError::new(key, why);
+    let (segment, rest) = segments.split_first().expect("at least one segment");
+    let (name, index) = match segment.split_once('[') {
+        Some((name, i)) => {
+            let i = i
+                .strip_suffix(']')
+                .and_then(|i| i.parse::<usize>().ok())
+                .ok_or_else(|| bad("has a malformed [index]".into()))?;
+            (name, Some(i))
+        }
+        None => (*segment, None),
+    };
+    if rest.is_empty() && index.is_none() {
+        table.insert(name.to_owned(), value);
+        return Ok(());
+    }
+    let child = table
+        .get_mut(name)
+        .ok_or_else(|| bad(format!("no entry {name:?} to descend into")))?;
+    let child = match index {
+        Some(i) => {
+            let a = child
+                .as_array_mut()
+                .ok_or_else(|| bad(format!("{name:?} is not an array")))?;
+            let len = a.len();
+            let slot = a
+                .get_mut(i)
+                .ok_or_else(|| bad(format!("index {i} is out of range (length {len})")))?;
+            if rest.is_empty() {
+                *slot = value;
+                return Ok(());
+            }
+            slot
+        }
+        None => child,
+    };
+    let t = child
+        .as_table_mut()
+        .ok_or_else(|| bad(format!("{segment:?} is not a table")))?;
+    set_in(t, rest, key, value)
 }
 
 impl Scenario {
@@ -473,6 +572,20 @@ impl Scenario {
         let scenario = Self { table, spec };
         scenario.validate()?;
         Ok(scenario)
+    }
+
+    /// This scenario with entries replaced by dotted keys (`object.mass`,
+    /// `arm.joints[1].link.mass`), validated again as a whole. A key whose parent does not exist
+    /// is refused naming it; an unknown last segment is refused by the validation.
+    pub fn with_overrides(
+        &self,
+        overrides: &[(String, toml::Value)],
+    ) -> Result<Self, ScenarioError> {
+        let mut table = self.table.clone();
+        for (key, value) in overrides {
+            set_dotted(&mut table, key, value.clone())?;
+        }
+        Self::from_table(table)
     }
 
     /// The scenario as TOML text.
@@ -667,6 +780,27 @@ impl Scenario {
         bounds("controller.adaptation.leakage_bounds", &d.leakage_bounds)?;
         non_negative("controller.adaptation.valve_gains", &d.valve_gains)?;
         bounds("controller.adaptation.valve_bounds", &d.valve_bounds)?;
+        let o = &c.object;
+        positive("controller.object.position_gain", &[o.position_gain])?;
+        positive("controller.object.orientation_gain", &[o.orientation_gain])?;
+        non_negative(
+            "controller.object.internal_force_gain",
+            &o.internal_force_gain,
+        )?;
+        positive("controller.object.internal_filter", &o.internal_filter)?;
+        positive("controller.object.velocity_gain", &o.velocity_gain)?;
+        positive("controller.object.weight", &o.weight)?;
+        non_negative("controller.object.adaptation_gain", &o.adaptation_gain)?;
+        bounds("controller.object.adaptation_bounds", &o.adaptation_bounds)?;
+        non_negative("controller.object.com_bound_m", &[o.com_bound_m])?;
+        crate::convert::body(
+            "controller.object_initial",
+            &BodySpec {
+                mass: c.object_initial.mass,
+                com: c.object_initial.com,
+                inertia: c.object_initial.inertia,
+            },
+        )?;
         if s.single_arm.is_none() && c.kind == ControllerKind::Vdc {
             return Err(ScenarioError::new(
                 "single_arm",

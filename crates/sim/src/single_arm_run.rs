@@ -6,12 +6,12 @@
 //! The controller sees only the measurements; the log's errors come from the plant's true pose.
 
 use crate::ScenarioError;
-use crate::controller_setup::arm_controller;
+use crate::controller_setup::{arm_controller, scaled};
 use crate::log::Log;
 use crate::metrics::{TrackingMetrics, tracking_metrics};
 use crate::object::object_model;
 use crate::plant_setup::{plant_model, sensor_model, start_pose};
-use crate::scenario::{ControllerKind, Scenario, TrajectorySpec};
+use crate::scenario::{Scenario, TrajectorySpec};
 use crate::trajectory::path_point;
 use dualarm_plant::dynamics::PlantError;
 use dualarm_plant::single_arm::{SingleArmModel, SingleArmPlant};
@@ -62,18 +62,10 @@ pub struct SingleArmRun {
 }
 
 impl SingleArmRun {
-    /// The run a scenario describes; `controller.kind` must be `vdc`.
+    /// The single-arm run a scenario describes (its `single_arm` table), whatever its
+    /// `controller.kind`: the caller chose `vdc`.
     pub fn new(scenario: &Scenario) -> Result<Self, ScenarioError> {
         let s = &scenario.spec;
-        if s.controller.kind != ControllerKind::Vdc {
-            return Err(ScenarioError::new(
-                "controller.kind",
-                format!(
-                    "the single-arm run needs \"vdc\", got {:?}",
-                    s.controller.kind.name()
-                ),
-            ));
-        }
         let share = s
             .single_arm
             .as_ref()
@@ -108,7 +100,8 @@ impl SingleArmRun {
         let plant = SingleArmPlant::new(model, &rest, sensor_model(scenario))
             .map_err(|e| ScenarioError::new("", format!("the start state is invalid: {e}")))?;
         let dt = dual.settings.control_period;
-        let (controller, estimates) = arm_controller(&arm, Some(&payload), &s.controller, dt);
+        let guess = scaled(&payload, s.controller.uncertainty.inertia);
+        let (controller, estimates) = arm_controller(&arm, Some(&guess), &s.controller, dt);
         let state = controller.start(&plant.measurements(), &estimates);
         let ticks = (s.trajectory.duration / dt).round() as usize;
         Ok(Self {

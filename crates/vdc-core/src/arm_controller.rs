@@ -178,9 +178,29 @@ impl ArmController {
         command: &FlangeCommand,
         tip: &Wrench,
     ) -> ArmTick {
+        let qd = self.joint_rates(state, m);
+        self.control(state, m, &qd, command, tip)
+    }
+
+    /// The first half of a tick: the filtered joint rates from the encoders (once per tick; an
+    /// object controller needs them before it can give this arm its command and tip wrench).
+    pub fn joint_rates(&self, state: &mut ArmControllerState, m: &ArmMeasurements) -> JointVector {
+        JointVector::from_fn(|j, _| state.joint_rate[j].step(m.q[j]))
+    }
+
+    /// The rest of a tick, given this tick's filtered joint rates `qd` from
+    /// [`ArmController::joint_rates`].
+    pub fn control(
+        &self,
+        state: &mut ArmControllerState,
+        m: &ArmMeasurements,
+        qd: &JointVector,
+        command: &FlangeCommand,
+        tip: &Wrench,
+    ) -> ArmTick {
         let dt = self.dt;
         let q = m.q;
-        let qd = JointVector::from_fn(|j, _| state.joint_rate[j].step(q[j]));
+        let qd = *qd;
         let desired_angles = state.reference.q;
         match command {
             FlangeCommand::Pose { pose, twist } => state.reference.track_pose(

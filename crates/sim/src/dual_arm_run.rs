@@ -1,0 +1,425 @@
+//! The closed loop of the dual-arm experiment: the rigid closed chain of `paper` under PC or CMC.
+//!
+//! Per 1 ms tick: read the sensors, run the controller, log, hold the commands over one period.
+//! The controller sees only the measurements; the log's errors, grasp wrenches and internal
+//! wrenches come from the plant's true state.
+
+use crate::ScenarioError;
+use crate::controller_setup::{arm_controller, initial_object, object_controller};
+use crate::log::Log;
+use crate::metrics::{TrackingMetrics, tracking_metrics};
+use crate::plant_setup::{plant_model, sensor_model, start_pose};
+use crate::scenario::{ControllerKind, Scenario, TrajectorySpec};
+use crate::trajectory::path_point;
+use dualarm_plant::dynamics::PlantError;
+use dualarm_plant::environment::{Environment, RigidPlant};
+use dualarm_vdc_core::cooperative::{CmcController, CmcState, DualTick, PcController, PcState};
+use dualarm_vdc_core::internal_force::{
+    Weight, internal_wrench, net_wrench, optimal_internal_wrench,
+};
+use dualarm_vdc_core::object_controller::ObjectDesired;
+use dualarm_vdc_core::spatial::{quaternion_wxyz, rotation_vector};
+use dualarm_vdc_core::{DOF, Pose, RigidBody};
+use nalgebra::{Matrix6, Rotation3, SVector};
+use std::time::Instant;
+
+/// The log's channels: (name, width).
+pub const CHANNELS: &[(&str, usize)] = &[
+    ("time", 1),
+    ("desired_object_position", 3),
+    ("desired_object_quaternion", 4),
+    ("object_position", 3),
+    ("object_quaternion", 4),
+    ("estimated_object_position", 3),
+    ("estimated_object_quaternion", 4),
+    ("estimate_disagreement", 2),
+    ("position_error", 3),
+    ("orientation_error_deg", 3),
+    ("wrist_wrenches", 12),
+    ("eta", 6),
+    ("eta_opt", 6),
+    ("eta_desired", 6),
+    ("eta_filtered", 6),
+    ("eta_desired_filtered", 6),
+    ("object_estimates", 13),
+    ("mass_estimate", 1),
+    ("payload_mass_estimates", 2),
+    ("joint_angles", 2 * DOF),
+    ("desired_joint_angles", 2 * DOF),
+    ("strokes", 2 * DOF),
+    ("pressures", 4 * DOF),
+    ("valve_commands", 2 * DOF),
+    ("valve_commands_unsaturated", 2 * DOF),
+    ("reference_residual", 2),
+];
+
+// One per run, so the 3 kB between the variants costs nothing worth a box.
+#[allow(clippy::large_enum_variant)]
+#[derive(Clone, Debug)]
+enum Control {
+    Pc(PcController, PcState),
+    Cmc(CmcController, CmcState),
+}
+
+/// The metrics of a dual-arm run beyond the shared tracking metrics (issue 5's definitions).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DualMetrics {
+    /// The shared metrics, of {O} against {D}.
+    pub tracking: TrackingMetrics,
+    /// Largest ‖force part of η − η_opt‖ (N): the internal force beyond the minimum-contact share.
+    pub internal_force_max_n: f64,
+    /// Largest ‖moment part of η − η_opt‖ (N·m).
+    pub internal_moment_max_nm: f64,
+    /// RMS of ‖force part of η − η_opt‖ (N).
+    pub internal_force_rms_n: f64,
+    /// RMS of ‖moment part of η − η_opt‖ (N·m).
+    pub internal_moment_rms_nm: f64,
+    /// Largest ‖force part of η‖ (literal eq. 12) (N).
+    pub eta_force_max_n: f64,
+    /// Largest ‖moment part of η‖ (N·m).
+    pub eta_moment_max_nm: f64,
+    /// Largest wrist force magnitude over both arms (N).
+    pub grasp_force_max_n: f64,
+    /// Largest wrist moment magnitude over both arms (N·m).
+    pub grasp_moment_max_nm: f64,
+    /// CMC: m̂_O at the end (kg).
+    pub mass_estimate_final_kg: Option<f64>,
+    /// CMC: mean of m̂_O over the last 2 s (kg).
+    pub mass_estimate_mean_last2s_kg: Option<f64>,
+    /// CMC: (m̂_O(end) − m)/m in percent.
+    pub mass_estimate_error_pct: Option<f64>,
+    /// CMC: |m̂_O − m|/m ≤ 1.5 % at every tick of the last 2 s.
+    pub mass_converged: Option<bool>,
+    /// PC: the two arms' payload estimates summed at the end (kg).
+    pub payload_mass_estimate_final_kg: Option<f64>,
+}
+
+/// The dual-arm closed loop, advanced a chunk of ticks at a time.
+#[derive(Clone, Debug)]
+pub struct DualArmRun {
+    plant: RigidPlant,
+    control: Control,
+    kind: ControllerKind,
+    trajectory: TrajectorySpec,
+    grasp_u: [Matrix6<f64>; 2],
+    weight: Weight,
+    link_mass_nominal: [f64; 2],
+    object_mass: f64,
+    ticks: usize,
+    log: Log,
+    wall_s: f64,
+    error: Option<PlantError>,
+}
+
+impl DualArmRun {
+    /// The run a scenario describes, with the controller `kind` (the scenario's when `None`);
+    /// `pc` or `cmc`.
+    pub fn new(scenario: &Scenario, kind: Option<ControllerKind>) -> Result<Self, ScenarioError> {
+        let s = &scenario.spec;
+        let kind = kind.unwrap_or(s.controller.kind);
+        if kind == ControllerKind::Vdc {
+            return Err(ScenarioError::new(
+                "controller.kind",
+                "the dual-arm run needs \"pc\" or \"cmc\"; \"vdc\" runs one arm",
+            ));
+        }
+        let model = plant_model(scenario)?;
+        let state = model.rest_state(&start_pose(scenario)).map_err(|u| {
+            ScenarioError::new(
+                "arm.posture_deg",
+                format!(
+                    "the start pose is out of reach of arm {} (IK error {:.3e})",
+                    u.arm + 1,
+                    u.failure.error
+                ),
+            )
+        })?;
+        let dt = model.settings.control_period;
+        let grasp = [model.object.grasp_left, model.object.grasp_right];
+        let arms = model.arms.clone();
+        let gravity = model.gravity();
+        let object_mass = model.object.body.mass;
+        let plant = RigidPlant::with_sensors(model, &state, sensor_model(scenario))
+            .map_err(|e| ScenarioError::new("", format!("the start state is invalid: {e}")))?;
+        let m = plant.measurements();
+        let ms = [m.arm(0), m.arm(1)];
+        let c = &s.controller;
+        let control = match kind {
+            ControllerKind::Pc => {
+                // Half the controller's initial object estimate, centre of mass at {O}, in each
+                // flange frame {Ti}.
+                let guess = initial_object(c);
+                let half = RigidBody {
+                    mass: 0.5 * guess.mass,
+                    com: guess.com,
+                    inertia: guess.inertia * 0.5,
+                };
+                let pairs = [0, 1].map(|i| {
+                    let payload = half.in_frame(grasp[i].rotation.matrix(), &grasp[i].translation);
+                    arm_controller(&arms[i], Some(&payload), c, dt)
+                });
+                let pc = PcController {
+                    arms: [pairs[0].0.clone(), pairs[1].0.clone()],
+                    grasp,
+                };
+                let state = pc.start(&ms, &[pairs[0].1, pairs[1].1]);
+                Control::Pc(pc, state)
+            }
+            _ => {
+                let pairs = [0, 1].map(|i| arm_controller(&arms[i], None, c, dt));
+                let (object, theta) = object_controller(c, grasp, gravity, dt)?;
+                let cmc = CmcController {
+                    arms: [pairs[0].0.clone(), pairs[1].0.clone()],
+                    object,
+                };
+                let state = cmc.start(&ms, &[pairs[0].1, pairs[1].1], theta);
+                Control::Cmc(cmc, state)
+            }
+        };
+        let ticks = (s.trajectory.duration / dt).round() as usize;
+        let nominal = c.uncertainty.inertia;
+        Ok(Self {
+            link_mass_nominal: [0, 1].map(|i| nominal * arms[i].model.links[DOF - 1].body.mass),
+            plant,
+            control,
+            kind,
+            trajectory: s.trajectory.clone(),
+            grasp_u: grasp.map(|g| g.u()),
+            weight: Weight::from_diagonal(&SVector::<f64, 12>::from(c.object.weight)),
+            object_mass,
+            ticks,
+            log: Log::new(CHANNELS, ticks),
+            wall_s: 0.0,
+            error: None,
+        })
+    }
+
+    /// Runs up to `n` more ticks; stops early at the end or at a plant failure (kept in
+    /// [`DualArmRun::error`]). Returns the ticks run.
+    pub fn advance(&mut self, n: usize) -> usize {
+        let begin = Instant::now();
+        let mut done = 0;
+        while done < n && !self.finished() {
+            if let Err(e) = self.tick() {
+                self.error = Some(e);
+                break;
+            }
+            done += 1;
+        }
+        self.wall_s += begin.elapsed().as_secs_f64();
+        done
+    }
+
+    fn tick(&mut self) -> Result<(), PlantError> {
+        let t = self.plant.time();
+        let m = self.plant.measurements();
+        let ms = [m.arm(0), m.arm(1)];
+        let p = path_point(&self.trajectory, t);
+        let desired = ObjectDesired {
+            position: p.position,
+            velocity: p.velocity,
+            acceleration: p.acceleration,
+            rotation: Rotation3::identity(),
+        };
+        let out: DualTick = match &mut self.control {
+            Control::Pc(c, s) => c.tick(s, &ms, &desired),
+            Control::Cmc(c, s) => c.tick(s, &ms, &desired),
+        };
+        let truth = self.plant.state();
+        let outputs = self.plant.outputs();
+        let object = Pose::new(
+            truth.object.orientation.to_rotation_matrix(),
+            truth.object.position,
+        );
+        let dp = desired.position - object.translation;
+        let dr =
+            rotation_vector(&(desired.rotation * object.rotation.inverse())).map(f64::to_degrees);
+        let [f1, f2] = outputs.grasp_wrenches;
+        let (u1, u2) = (&self.grasp_u[0], &self.grasp_u[1]);
+        let eta = internal_wrench(u1, u2, &f1, &f2);
+        let net = net_wrench(u1, u2, &f1, &f2);
+        let eta_opt = optimal_internal_wrench(u1, u2, &net, &self.weight)
+            .expect("W_eta was checked positive definite");
+        let (object_estimates, mass, payloads) = match &self.control {
+            Control::Pc(_, s) => (
+                [f64::NAN; 13],
+                f64::NAN,
+                [0, 1].map(|i| s.arms[i].bodies[DOF - 1][0] - self.link_mass_nominal[i]),
+            ),
+            Control::Cmc(_, s) => {
+                let mut th = [0.0; 13];
+                th.copy_from_slice(s.object.estimate.as_slice());
+                (th, s.object.estimate[0], [f64::NAN; 2])
+            }
+        };
+        let log = &mut self.log;
+        log.push(0, &[t]);
+        log.push(1, desired.position.as_slice());
+        log.push(2, &quaternion_wxyz(&desired.rotation));
+        log.push(3, object.translation.as_slice());
+        log.push(4, &quaternion_wxyz(&object.rotation));
+        log.push(5, out.object_position.as_slice());
+        log.push(6, &out.object_quaternion);
+        log.push(7, &[out.disagreement.0, out.disagreement.1]);
+        log.push(8, dp.as_slice());
+        log.push(9, dr.as_slice());
+        log.push(10, f1.as_slice());
+        log.push(10, f2.as_slice());
+        log.push(11, eta.as_slice());
+        log.push(12, eta_opt.as_slice());
+        log.push(13, out.object.eta_desired.as_slice());
+        log.push(14, out.object.eta_filtered.as_slice());
+        log.push(15, out.object.eta_desired_filtered.as_slice());
+        log.push(16, &object_estimates);
+        log.push(17, &[mass]);
+        log.push(18, &payloads);
+        for i in 0..2 {
+            log.push(19, truth.arms[i].q.as_slice());
+        }
+        for a in &out.arms {
+            log.push(20, a.desired_angles.as_slice());
+        }
+        for arm in &ms {
+            log.push(21, &arm.strokes);
+        }
+        for arm in &ms {
+            log.push(22, arm.pressures.as_flattened());
+        }
+        for a in &out.arms {
+            log.push(23, &a.commands);
+        }
+        for a in &out.arms {
+            log.push(24, &a.commands_unsaturated);
+        }
+        log.push(
+            25,
+            &[
+                out.arms[0].reference_residual,
+                out.arms[1].reference_residual,
+            ],
+        );
+        log.end_row();
+        self.plant.step(&out.commands())
+    }
+
+    /// The controller kind in effect.
+    pub fn kind(&self) -> ControllerKind {
+        self.kind
+    }
+
+    /// Whether every tick of the scenario's duration has run.
+    pub fn finished(&self) -> bool {
+        self.log.rows() >= self.ticks
+    }
+
+    /// Ticks of the whole run.
+    pub fn total_ticks(&self) -> usize {
+        self.ticks
+    }
+
+    /// The plant failure that stopped the run, if any.
+    pub fn error(&self) -> Option<PlantError> {
+        self.error
+    }
+
+    /// The log so far.
+    pub fn log(&self) -> &Log {
+        &self.log
+    }
+
+    /// The plant.
+    pub fn plant(&self) -> &RigidPlant {
+        &self.plant
+    }
+
+    /// Wall-clock time spent in [`DualArmRun::advance`] (s).
+    pub fn wall_s(&self) -> f64 {
+        self.wall_s
+    }
+
+    /// The ramp of the path's velocity step (s; 0 keeps the paper's step), for the report.
+    pub fn ramp_in_s(&self) -> f64 {
+        self.trajectory.ramp_in_s
+    }
+
+    /// The true object mass (kg).
+    pub fn object_mass(&self) -> f64 {
+        self.object_mass
+    }
+
+    /// The metrics of the ticks run so far (the step window is the half second after the hold;
+    /// the mass convergence window the last 2 s of the scenario).
+    pub fn metrics(&self) -> Option<DualMetrics> {
+        let h = self.trajectory.hold;
+        let tracking = tracking_metrics(&self.log, (h, h + 0.5))?;
+        let log = &self.log;
+        let n = log.rows();
+        let norms = |name: &str, offset: usize, minus: Option<&str>| -> Vec<f64> {
+            let a = &log.channel(name).expect("declared").data;
+            let b = minus.map(|m| &log.channel(m).expect("declared").data);
+            let w = a.len() / n;
+            (0..n)
+                .map(|k| {
+                    (0..3)
+                        .map(|c| {
+                            let i = k * w + offset + c;
+                            let v = a[i] - b.map_or(0.0, |b| b[i]);
+                            v * v
+                        })
+                        .sum::<f64>()
+                        .sqrt()
+                })
+                .collect()
+        };
+        let max = |v: &[f64]| v.iter().fold(0.0_f64, |m, x| m.max(*x));
+        let rms = |v: &[f64]| (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();
+        let internal_force = norms("eta", 0, Some("eta_opt"));
+        let internal_moment = norms("eta", 3, Some("eta_opt"));
+        let grasp_force =
+            max(&norms("wrist_wrenches", 0, None)).max(max(&norms("wrist_wrenches", 6, None)));
+        let grasp_moment =
+            max(&norms("wrist_wrenches", 3, None)).max(max(&norms("wrist_wrenches", 9, None)));
+        let time = &log.channel("time").expect("declared").data;
+        let end = self.trajectory.duration;
+        let mut out = DualMetrics {
+            tracking,
+            internal_force_max_n: max(&internal_force),
+            internal_moment_max_nm: max(&internal_moment),
+            internal_force_rms_n: rms(&internal_force),
+            internal_moment_rms_nm: rms(&internal_moment),
+            eta_force_max_n: max(&norms("eta", 0, None)),
+            eta_moment_max_nm: max(&norms("eta", 3, None)),
+            grasp_force_max_n: grasp_force,
+            grasp_moment_max_nm: grasp_moment,
+            mass_estimate_final_kg: None,
+            mass_estimate_mean_last2s_kg: None,
+            mass_estimate_error_pct: None,
+            mass_converged: None,
+            payload_mass_estimate_final_kg: None,
+        };
+        match self.kind {
+            ControllerKind::Cmc => {
+                let mass = &log.channel("mass_estimate").expect("declared").data;
+                let last: Vec<f64> = time
+                    .iter()
+                    .zip(mass)
+                    .filter(|(t, _)| **t >= end - 2.0)
+                    .map(|(_, m)| *m)
+                    .collect();
+                let m = self.object_mass;
+                let final_mass = mass[n - 1];
+                out.mass_estimate_final_kg = Some(final_mass);
+                out.mass_estimate_mean_last2s_kg =
+                    (!last.is_empty()).then(|| last.iter().sum::<f64>() / last.len() as f64);
+                out.mass_estimate_error_pct = Some(100.0 * (final_mass - m) / m);
+                out.mass_converged =
+                    Some(self.finished() && last.iter().all(|x| (x - m).abs() / m <= 0.015));
+            }
+            _ => {
+                let p = log.row("payload_mass_estimates", n - 1).expect("declared");
+                out.payload_mass_estimate_final_kg = Some(p[0] + p[1]);
+            }
+        }
+        Some(out)
+    }
+}

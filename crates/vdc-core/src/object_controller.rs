@@ -1,0 +1,306 @@
+//! Compliance motion control of the held object (the seed's eqs. 14–28; notes §0 and §5).
+//!
+//! ```text
+//! (14) ^O V_r = ^O V_d + E
+//! (15) ^O V_d = [^O R_W ẋ_d; ^O R_W ω_d]                      ω_d = 0: the orientation is held
+//! (16) E = [k_x ^O R_W (x_d − x); k_ω μ]                       μ: vector part of q(^O R_D), w ≥ 0
+//! (17) ^{Ti}V_r = ^O U_Tiᵀ (^O V_r ± ½ A_fη (η̃_d − η̃))        + for T1, − for T2
+//! (18) dη̃_d/dt = C_fη (η_d − η̃_d),  (19) dη̃/dt = C_fη (η − η̃)
+//! (21) ^O F*_r = Y_O θ̂_O + K_O (^O V_r − ^O V),  θ̂_O by projection with s_O = Y_Oᵀ(^O V_r − ^O V)
+//! (22) ^{Ti}F_r = ^{Ti}U_O (½ ^O F*_r ± η_d)
+//! (27) η_d = N ^O F*_r,  N from eq. (26)'s least squares on the unit wrenches
+//! ```
+//! d/dt ^O V_r: the feedforward part analytically, with the rotating-frame term
+//! d/dt(^O R_W ẋ_d) = ^O R_W ẍ_d − ^O ω × ^O R_W ẋ_d; the feedback part E through a filtered
+//! derivative. ^O ω is the measured angular velocity of {O}.
+
+use crate::adaptation::Adaptation;
+use crate::filters::Biquad;
+use crate::internal_force::{Weight, internal_wrench, optimal_internal_wrench};
+use crate::regressor::{Parameters, regressor};
+use crate::spatial::{Pose, Twist, Wrench, join, split};
+use nalgebra::{Matrix3, Matrix6, Rotation3, UnitQuaternion, Vector3, Vector6};
+
+/// The gains of Table I.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ObjectGains {
+    /// k_x of eq. (16) (1/s).
+    pub position: f64,
+    /// k_ω of eq. (16) (1/s).
+    pub orientation: f64,
+    /// A_fη (diagonal) of eq. (17).
+    pub internal_force: Vector6<f64>,
+    /// C_fη (diagonal) of eqs. (18)–(19) (1/s).
+    pub internal_filter: Vector6<f64>,
+    /// K_O of eq. (21).
+    pub velocity: Matrix6<f64>,
+}
+
+/// The measured state of the object, as the controller estimates it from the arms.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ObjectMeasured {
+    /// Position of {O} in the world (m).
+    pub position: Vector3<f64>,
+    /// Orientation ^W R_O.
+    pub rotation: Rotation3<f64>,
+    /// Twist ^O V, {O} axes.
+    pub twist: Twist,
+    /// Wrist wrenches ^{Ti}F: what arm i applies to the object, {Ti} axes.
+    pub wrist: [Wrench; 2],
+}
+
+/// The desired motion of {O} (world axes); the desired orientation is held (ω_d = 0).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ObjectDesired {
+    /// x_d (m).
+    pub position: Vector3<f64>,
+    /// ẋ_d (m/s).
+    pub velocity: Vector3<f64>,
+    /// ẍ_d (m/s²).
+    pub acceleration: Vector3<f64>,
+    /// ^W R_D.
+    pub rotation: Rotation3<f64>,
+}
+
+/// The constant description of the object controller.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ObjectController {
+    /// {T1} and {T2} in {O}.
+    pub grasp: [Pose; 2],
+    /// Gains.
+    pub gains: ObjectGains,
+    /// Adaptation gains and bounds of θ_O.
+    pub adaptation: Adaptation<13>,
+    /// World gravity (m/s²).
+    pub gravity: Vector3<f64>,
+    /// Cut-off of the filtered derivative of E (Hz) and its damping ratio.
+    pub feedback_rate_cutoff_hz: f64,
+    /// Damping ratio of that filter.
+    pub feedback_rate_damping: f64,
+    /// Control period (s).
+    pub dt: f64,
+    u: [Matrix6<f64>; 2],
+    u_inverse: [Matrix6<f64>; 2],
+    eta_map: Matrix6<f64>,
+}
+
+/// The object controller's memory.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ObjectControllerState {
+    /// θ̂_O.
+    pub estimate: Parameters,
+    /// η̃: the filtered measured internal wrench (eq. 19).
+    pub eta_filtered: Wrench,
+    /// η̃_d: the filtered desired internal wrench (eq. 18).
+    pub eta_desired_filtered: Wrench,
+    feedback_rate: [Biquad; 6],
+    started: bool,
+}
+
+/// What one tick of the object controller computed.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ObjectTick {
+    /// ^O V_r (eq. 14).
+    pub required_twist: Twist,
+    /// d/dt ^O V_r.
+    pub required_twist_rate: Twist,
+    /// ^O V_r − ^O V.
+    pub velocity_error: Twist,
+    /// ^{Ti}V_r of eq. (17), {Ti} axes: each flange's required twist.
+    pub required_flange_twists: [Twist; 2],
+    /// ^O F*_r of eq. (21).
+    pub required_net_wrench: Wrench,
+    /// ^{Ti}F_r of eq. (22), {Ti} axes: each arm's required tip wrench.
+    pub required_grasp_wrenches: [Wrench; 2],
+    /// η of eq. (12) from the wrist sensors.
+    pub eta: Wrench,
+    /// η_d of eq. (27).
+    pub eta_desired: Wrench,
+    /// η̃ and η̃_d used in eq. (17) this tick.
+    pub eta_filtered: Wrench,
+    /// η̃_d used in eq. (17) this tick.
+    pub eta_desired_filtered: Wrench,
+}
+
+/// μ of eq. (16): the vector part of the unit quaternion of ^O R_D, with a non-negative scalar.
+pub fn orientation_error(rotation: &Rotation3<f64>, desired: &Rotation3<f64>) -> Vector3<f64> {
+    let q = UnitQuaternion::from_rotation_matrix(&(rotation.inverse() * desired));
+    let v = q.imag();
+    if q.w < 0.0 { -v } else { v }
+}
+
+impl ObjectController {
+    /// The controller for grasps `grasp` ({Ti} in {O}) with weighting `weight` (W_η of eq. 26);
+    /// `None` when W_η is not symmetric positive definite.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        grasp: [Pose; 2],
+        gains: ObjectGains,
+        weight: &Weight,
+        adaptation: Adaptation<13>,
+        gravity: Vector3<f64>,
+        feedback_rate_cutoff_hz: f64,
+        feedback_rate_damping: f64,
+        dt: f64,
+    ) -> Option<Self> {
+        let u = grasp.map(|g| g.u());
+        let u_inverse = grasp.map(|g| g.inverse().u());
+        // Eq. (27) is linear in ^O F*_r: its columns are eq. (26) for the unit wrenches.
+        let mut eta_map = Matrix6::zeros();
+        for k in 0..6 {
+            let e = Wrench::from_fn(|i, _| if i == k { 1.0 } else { 0.0 });
+            eta_map.set_column(k, &optimal_internal_wrench(&u[0], &u[1], &e, weight)?);
+        }
+        Some(Self {
+            grasp,
+            gains,
+            adaptation,
+            gravity,
+            feedback_rate_cutoff_hz,
+            feedback_rate_damping,
+            dt,
+            u,
+            u_inverse,
+            eta_map,
+        })
+    }
+
+    /// ^O U_Ti: moves arm i's wrench at {Ti} to {O}.
+    pub fn grasp_transform(&self, i: usize) -> &Matrix6<f64> {
+        &self.u[i]
+    }
+
+    /// N of eq. (27): η_d = N ^O F*_r.
+    pub fn eta_map(&self) -> &Matrix6<f64> {
+        &self.eta_map
+    }
+
+    /// The state before the first tick, from the initial estimate θ̂_O(0).
+    pub fn start(&self, estimate: Parameters) -> ObjectControllerState {
+        ObjectControllerState {
+            estimate,
+            eta_filtered: Wrench::zeros(),
+            eta_desired_filtered: Wrench::zeros(),
+            feedback_rate: [Biquad::derivative(
+                self.feedback_rate_cutoff_hz,
+                self.feedback_rate_damping,
+                self.dt,
+            ); 6],
+            started: false,
+        }
+    }
+
+    /// One control period.
+    pub fn tick(
+        &self,
+        state: &mut ObjectControllerState,
+        measured: &ObjectMeasured,
+        desired: &ObjectDesired,
+    ) -> ObjectTick {
+        let g = &self.gains;
+        let to_o: Matrix3<f64> = *measured.rotation.inverse().matrix();
+        let v = measured.twist;
+        let (_, omega) = split(&v);
+        let velocity_d = to_o * desired.velocity;
+        let mu = orientation_error(&measured.rotation, &desired.rotation);
+        let e = join(
+            &(to_o * (desired.position - measured.position) * g.position),
+            &(mu * g.orientation),
+        );
+        let required = join(&velocity_d, &Vector3::zeros()) + e;
+        let feedforward_rate = join(
+            &(to_o * desired.acceleration - omega.cross(&velocity_d)),
+            &Vector3::zeros(),
+        );
+        let e_rate = Twist::from_fn(|k, _| state.feedback_rate[k].step(e[k]));
+        let required_rate = feedforward_rate + e_rate;
+        let error = required - v;
+        let g_up = to_o * (-self.gravity);
+        let y = regressor(&required, &required_rate, &omega, &g_up);
+        let net = y * state.estimate + g.velocity * error;
+        let eta = internal_wrench(
+            &self.u[0],
+            &self.u[1],
+            &measured.wrist[0],
+            &measured.wrist[1],
+        );
+        let eta_desired = self.eta_map * net;
+        if !state.started {
+            // The filters (18)–(19) start at their first input.
+            state.eta_filtered = eta;
+            state.eta_desired_filtered = eta_desired;
+            state.started = true;
+        }
+        let squeeze = g
+            .internal_force
+            .component_mul(&(state.eta_desired_filtered - state.eta_filtered))
+            * 0.5;
+        let out = ObjectTick {
+            required_twist: required,
+            required_twist_rate: required_rate,
+            velocity_error: error,
+            required_flange_twists: [
+                self.u[0].tr_mul(&(required + squeeze)),
+                self.u[1].tr_mul(&(required - squeeze)),
+            ],
+            required_net_wrench: net,
+            required_grasp_wrenches: [
+                self.u_inverse[0] * (net * 0.5 + eta_desired),
+                self.u_inverse[1] * (net * 0.5 - eta_desired),
+            ],
+            eta,
+            eta_desired,
+            eta_filtered: state.eta_filtered,
+            eta_desired_filtered: state.eta_desired_filtered,
+        };
+        let c = &g.internal_filter;
+        state.eta_desired_filtered +=
+            c.component_mul(&(eta_desired - state.eta_desired_filtered)) * self.dt;
+        state.eta_filtered += c.component_mul(&(eta - state.eta_filtered)) * self.dt;
+        self.adaptation
+            .update(&mut state.estimate, &(y.transpose() * error), self.dt);
+        out
+    }
+}
+
+/// The object's pose and twist as the arms see them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ObjectEstimate {
+    /// Position of {O} (m).
+    pub position: Vector3<f64>,
+    /// ^W R_O.
+    pub rotation: Rotation3<f64>,
+    /// ^O V, {O} axes.
+    pub twist: Twist,
+    /// Distance between the two arms' estimates of {O} (m).
+    pub disagreement_m: f64,
+    /// Angle between the two arms' estimates of {O} (rad).
+    pub disagreement_rad: f64,
+}
+
+/// The object's pose and twist from the two arms: each flange's world pose and twist (flange
+/// axes) composed with its constant grasp; positions averaged, rotations by the sign-aligned,
+/// normalised quaternion mean, twists moved to {O} and averaged.
+pub fn object_from_flanges(
+    flange: &[Pose; 2],
+    flange_twist: &[Twist; 2],
+    grasp: &[Pose; 2],
+) -> ObjectEstimate {
+    let o = [0, 1].map(|i| flange[i].compose(&grasp[i].inverse()));
+    let q = o.map(|p| UnitQuaternion::from_rotation_matrix(&p.rotation));
+    let q1 = if q[0].coords.dot(&q[1].coords) < 0.0 {
+        -q[1].coords
+    } else {
+        q[1].coords
+    };
+    let mean = UnitQuaternion::from_quaternion(nalgebra::Quaternion::from(q[0].coords + q1));
+    // ^{Ti}V = ^O U_Tiᵀ ^O V, so ^O V = (^O U_Tiᵀ)⁻¹ ^{Ti}V = ^{Ti}U_Oᵀ ^{Ti}V.
+    let twist = [0, 1].map(|i| grasp[i].inverse().u().tr_mul(&flange_twist[i]));
+    ObjectEstimate {
+        position: (o[0].translation + o[1].translation) * 0.5,
+        rotation: mean.to_rotation_matrix(),
+        twist: (twist[0] + twist[1]) * 0.5,
+        disagreement_m: (o[0].translation - o[1].translation).norm(),
+        disagreement_rad: q[0].angle_to(&q[1]),
+    }
+}
