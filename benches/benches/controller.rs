@@ -3,6 +3,7 @@
 #![allow(missing_docs)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use dualarm_plant::environment::Environment;
 use dualarm_sim::Scenario;
 use dualarm_sim::single_arm_run::SingleArmRun;
 use dualarm_vdc_core::arm_controller::FlangeCommand;
@@ -30,6 +31,40 @@ fn controller(c: &mut Criterion) {
     group.bench_function("12 s closed loop (plant, controller, log)", |b| {
         b.iter(|| {
             let mut r = SingleArmRun::new(&scenario).unwrap();
+            r.advance(usize::MAX)
+        })
+    });
+    group.finish();
+    dual(c);
+}
+
+/// The tick `dualarm reproduce` runs (both arms and the object, with all adaptation, IK and
+/// actuator control) and a whole 12 s run of `paper` under CMC, plant in its default configuration.
+fn dual(c: &mut Criterion) {
+    use dualarm_sim::dual_arm_run::DualArmRun;
+    use dualarm_sim::scenario::ControllerKind;
+    let scenario = Scenario::load("paper").unwrap();
+    let mut run = DualArmRun::new(&scenario, Some(ControllerKind::Cmc)).unwrap();
+    run.advance(3000);
+    let (controller, start) = run.cmc().expect("a CMC run");
+    let (controller, start) = (controller.clone(), *start);
+    let m = run.plant().measurements();
+    let ms = [m.arm(0), m.arm(1)];
+    let desired = dualarm_vdc_core::object_controller::ObjectDesired {
+        position: nalgebra::Vector3::new(0.0, 1.6, 1.1),
+        velocity: nalgebra::Vector3::new(0.0, 0.1, 0.12),
+        acceleration: nalgebra::Vector3::new(0.0, -0.1, 0.05),
+        rotation: nalgebra::Rotation3::identity(),
+    };
+    c.bench_function("CMC tick (object level, both arms' VDC, IK mode ii)", |b| {
+        let mut state = start;
+        b.iter(|| controller.tick(&mut state, black_box(&ms), &desired))
+    });
+    let mut group = c.benchmark_group("paper");
+    group.sample_size(10);
+    group.bench_function("12 s CMC closed loop (plant, controller, log)", |b| {
+        b.iter(|| {
+            let mut r = DualArmRun::new(&scenario, Some(ControllerKind::Cmc)).unwrap();
             r.advance(usize::MAX)
         })
     });

@@ -197,3 +197,17 @@ def valve_regressor(
 def inverse_valve_map(
     geometry: Geometry, x: float, pa: float, pb: float, u_fr: float, valve: list[float]
 ) -> float: ...
+def object_controller_tick(
+    grasp: npt.ArrayLike,
+    gains: list[float],
+    diagonals: npt.ArrayLike,
+    weight: npt.ArrayLike,
+    adaptation: npt.ArrayLike,
+    gravity: list[float],
+    dt: float,
+    estimate: list[float],
+    eta_filtered: list[float],
+    eta_desired_filtered: list[float],
+    measured: dict[str, list[float]],
+    desired: dict[str, list[float]],
+) -> dict[str, npt.NDArray[np.float64]]: ...

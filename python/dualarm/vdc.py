@@ -5,7 +5,9 @@ Spatial algebra (``u_transform``), the rigid-body regressor of VDC (``body_regre
 algebra of the seed's eqs. 7, 12 and 26 (``grasp_wrenches``, ``internal_wrench``,
 ``optimal_internal_wrench``), and the actuator regressors with the inverse valve map
 (``cylinder_regressor``, ``valve_regressor``, ``inverse_valve_map``; ``geometry`` is the tuple
-``(A_a, A_b, stroke, V_0a, V_0b, p_S, p_R, transition_pressure)``).
+``(A_a, A_b, stroke, V_0a, V_0b, p_S, p_R, transition_pressure)``), and one tick of the object
+controller of compliance motion control (``object_controller_tick``: eqs. 12, 14–22, 27 and the
+θ̂_O update, from a state in mid-run).
 """
 
 from dualarm._core import (
@@ -15,6 +17,7 @@ from dualarm._core import (
     grasp_wrenches,
     internal_wrench,
     inverse_valve_map,
+    object_controller_tick,
     optimal_internal_wrench,
     projection,
     u_transform,
@@ -28,6 +31,7 @@ __all__ = [
     "grasp_wrenches",
     "internal_wrench",
     "inverse_valve_map",
+    "object_controller_tick",
     "optimal_internal_wrench",
     "projection",
     "u_transform",

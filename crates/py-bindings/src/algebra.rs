@@ -223,3 +223,126 @@ pub(crate) fn inverse_valve_map(
     let v: ValveParameters = vec_n("valve", &valve)?;
     Ok(g.inverse_valve_map(x, pa, pb, u_fr, &v))
 }
+
+/// One tick of the object controller (eqs. 12, 14–22, 27 and the θ̂_O update) from a state in
+/// mid-run, with every input explicit. `grasp` is (2, 4, 4): the poses of {T1} and {T2} in {O};
+/// `gains` holds k_x, k_ω; `diagonals` (4, 6) holds A_fη, C_fη, K_O and W_η's first six, with
+/// `weight` the full (12, 12) W_η; `adaptation` (3, 13) holds ρ, lower and upper bounds.
+#[pyfunction]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn object_controller_tick<'py>(
+    py: Python<'py>,
+    grasp: PyReadonlyArrayDyn<'py, f64>,
+    gains: Vec<f64>,
+    diagonals: PyReadonlyArrayDyn<'py, f64>,
+    weight: PyReadonlyArrayDyn<'py, f64>,
+    adaptation: PyReadonlyArrayDyn<'py, f64>,
+    gravity: Vec<f64>,
+    dt: f64,
+    estimate: Vec<f64>,
+    eta_filtered: Vec<f64>,
+    eta_desired_filtered: Vec<f64>,
+    measured: &Bound<'py, pyo3::types::PyDict>,
+    desired: &Bound<'py, pyo3::types::PyDict>,
+) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+    use dualarm_vdc_core::object_controller::{
+        ObjectController, ObjectDesired, ObjectGains, ObjectMeasured,
+    };
+    use dualarm_vdc_core::{Pose, Twist};
+    use nalgebra::{Rotation3, Vector6};
+    let g = grasp.as_array();
+    if g.shape() != [2, 4, 4] {
+        return Err(PyValueError::new_err("grasp: needs shape (2, 4, 4)"));
+    }
+    let pose = |i: usize| {
+        let r = Matrix3::from_fn(|a, b| g[[i, a, b]]);
+        Pose::new(
+            Rotation3::from_matrix_unchecked(r),
+            Vector3::new(g[[i, 0, 3]], g[[i, 1, 3]], g[[i, 2, 3]]),
+        )
+    };
+    let d: SMatrix<f64, 4, 6> = fixed("diagonals", &diagonals)?;
+    let row = |k: usize| Vector6::from_fn(|i, _| d[(k, i)]);
+    let gains = vec_n::<2>("gains", &gains)?;
+    let a: SMatrix<f64, 3, 13> = fixed("adaptation", &adaptation)?;
+    let controller = ObjectController::new(
+        [pose(0), pose(1)],
+        ObjectGains {
+            position: gains[0],
+            orientation: gains[1],
+            internal_force: row(0),
+            internal_filter: row(1),
+            velocity: Matrix6::from_diagonal(&row(2)),
+        },
+        &fixed::<12, 12>("weight", &weight)?,
+        adaptation::Adaptation {
+            gain: a.row(0).transpose(),
+            lower: a.row(1).transpose(),
+            upper: a.row(2).transpose(),
+        },
+        vec_n::<3>("gravity", &gravity)?,
+        8.0,
+        1.0,
+        dt,
+    )
+    .ok_or_else(|| PyValueError::new_err("weight: must be symmetric positive definite"))?;
+    let get = |dict: &Bound<'py, pyo3::types::PyDict>, key: &str| -> PyResult<Vec<f64>> {
+        let v = dict
+            .get_item(key)?
+            .ok_or_else(|| PyValueError::new_err(format!("{key}: missing")))?;
+        v.extract::<Vec<f64>>()
+    };
+    let rotation = |v: Vec<f64>, key: &str| -> PyResult<Rotation3<f64>> {
+        let m = vec_n::<9>(key, &v)?;
+        Ok(Rotation3::from_matrix_unchecked(Matrix3::from_row_slice(
+            m.as_slice(),
+        )))
+    };
+    let wrist = get(measured, "wrist")?;
+    let wrist = vec_n::<12>("wrist", &wrist)?;
+    let m = ObjectMeasured {
+        position: vec_n::<3>("position", &get(measured, "position")?)?,
+        rotation: rotation(get(measured, "rotation")?, "rotation")?,
+        twist: vec_n::<6>("twist", &get(measured, "twist")?)?,
+        wrist: [
+            Twist::from_column_slice(&wrist.as_slice()[..6]),
+            Twist::from_column_slice(&wrist.as_slice()[6..]),
+        ],
+    };
+    let dd = ObjectDesired {
+        position: vec_n::<3>("position", &get(desired, "position")?)?,
+        velocity: vec_n::<3>("velocity", &get(desired, "velocity")?)?,
+        acceleration: vec_n::<3>("acceleration", &get(desired, "acceleration")?)?,
+        rotation: rotation(get(desired, "rotation")?, "rotation")?,
+    };
+    let mut state = controller.resume(
+        vec_n::<13>("estimate", &estimate)?,
+        wrench("eta_filtered", &eta_filtered)?,
+        wrench("eta_desired_filtered", &eta_desired_filtered)?,
+    );
+    let t = controller.tick(&mut state, &m, &dd);
+    let out = pyo3::types::PyDict::new(py);
+    let pair = |a: &Twist, b: &Twist| {
+        Array2::from_shape_fn((2, 6), |(i, k)| if i == 0 { a[k] } else { b[k] }).into_pyarray(py)
+    };
+    out.set_item("required_twist", out1(py, &t.required_twist))?;
+    out.set_item("required_twist_rate", out1(py, &t.required_twist_rate))?;
+    out.set_item(
+        "required_flange_twists",
+        pair(&t.required_flange_twists[0], &t.required_flange_twists[1]),
+    )?;
+    out.set_item("required_net_wrench", out1(py, &t.required_net_wrench))?;
+    out.set_item(
+        "required_grasp_wrenches",
+        pair(&t.required_grasp_wrenches[0], &t.required_grasp_wrenches[1]),
+    )?;
+    out.set_item("eta", out1(py, &t.eta))?;
+    out.set_item("eta_desired", out1(py, &t.eta_desired))?;
+    out.set_item("eta_filtered_next", out1(py, &state.eta_filtered))?;
+    out.set_item(
+        "eta_desired_filtered_next",
+        out1(py, &state.eta_desired_filtered),
+    )?;
+    out.set_item("estimate_next", out1(py, &state.estimate))?;
+    Ok(out)
+}

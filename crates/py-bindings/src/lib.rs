@@ -37,6 +37,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
         wrap_pyfunction!(algebra::cylinder_regressor, m)?,
         wrap_pyfunction!(algebra::valve_regressor, m)?,
         wrap_pyfunction!(algebra::inverse_valve_map, m)?,
+        wrap_pyfunction!(algebra::object_controller_tick, m)?,
     ] {
         m.add_function(f)?;
     }

@@ -51,6 +51,7 @@ pub const CHANNELS: &[(&str, usize)] = &[
     ("valve_commands", 2 * DOF),
     ("valve_commands_unsaturated", 2 * DOF),
     ("reference_residual", 2),
+    ("object_twist", 6),
 ];
 
 // One per run, so the 3 kB between the variants costs nothing worth a box.
@@ -298,8 +299,17 @@ impl DualArmRun {
                 out.arms[1].reference_residual,
             ],
         );
+        log.push(26, truth.object.twist.as_slice());
         log.end_row();
         self.plant.step(&out.commands())
+    }
+
+    /// The CMC controller and its current state (None for PC).
+    pub fn cmc(&self) -> Option<(&CmcController, &CmcState)> {
+        match &self.control {
+            Control::Cmc(c, s) => Some((c, s)),
+            Control::Pc(..) => None,
+        }
     }
 
     /// The controller kind in effect.

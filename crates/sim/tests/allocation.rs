@@ -60,6 +60,25 @@ fn ticks_do_not_allocate() {
 }
 
 #[test]
+fn dual_arm_ticks_do_not_allocate() {
+    use dualarm_sim::dual_arm_run::DualArmRun;
+    use dualarm_sim::scenario::ControllerKind;
+    let scenario = Scenario::load("paper").unwrap();
+    for kind in [ControllerKind::Pc, ControllerKind::Cmc] {
+        let mut run = DualArmRun::new(&scenario, Some(kind)).unwrap();
+        run.advance(1900);
+        let before = ALLOCATIONS.load(Ordering::SeqCst);
+        // Through the velocity step at 2 s: plant, both arms, the object level and the log.
+        assert_eq!(run.advance(300), 300);
+        assert_eq!(
+            ALLOCATIONS.load(Ordering::SeqCst) - before,
+            0,
+            "{kind:?} allocated"
+        );
+    }
+}
+
+#[test]
 fn the_counter_counts() {
     let before = ALLOCATIONS.load(Ordering::SeqCst);
     let v = std::hint::black_box(vec![1.0_f64; 16]);

@@ -219,18 +219,15 @@ impl ArmController {
         }
         let qr = state.reference.qd + (desired_angles - q) * self.joint_gain;
 
-        // Forward recursion: every body's twist is linear in the joint rates, so one pass gives
-        // the body Jacobians for both V and V_r.
-        let motion = self.model.motion(&q, &qd, &JointVector::zeros());
-        let mut required = [Twist::zeros(); BODIES];
+        // Forward recursion of V and V_r in one pass (§1.6).
+        let (motion, required) = self.model.velocities(&q, &qd, &qr);
         let mut required_rate = [Twist::zeros(); BODIES];
         let mut velocity_errors = [Twist::zeros(); BODIES];
         for b in 0..BODIES {
-            required[b] = motion.tree.jacobian[b] * qr;
             for k in 0..6 {
                 required_rate[b][k] = state.required_rate[b][k].step(required[b][k]);
             }
-            velocity_errors[b] = required[b] - motion.tree.twist[b];
+            velocity_errors[b] = required[b] - motion.twist[b];
         }
         let (net, signals) = required_net_forces(
             &self.model,

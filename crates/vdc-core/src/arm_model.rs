@@ -105,6 +105,29 @@ pub struct ArmMotion {
     pub triangles: [TriangleState; CYLINDERS],
 }
 
+/// What the virtual decomposition reads of a motion: every body's pose (in the base frame) and
+/// twist ^B V, and the cylinders' triangles.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BodyKinematics {
+    /// Pose of each body in the arm's base frame.
+    pub pose: [Pose; BODIES],
+    /// Body twist ^B V.
+    pub twist: [Twist; BODIES],
+    /// Length and barrel angle of each cylinder.
+    pub triangles: [TriangleState; CYLINDERS],
+}
+
+impl ArmMotion {
+    /// The poses, twists and triangles of this motion.
+    pub fn kinematics(&self) -> BodyKinematics {
+        BodyKinematics {
+            pose: self.tree.pose,
+            twist: self.tree.twist,
+            triangles: self.triangles,
+        }
+    }
+}
+
 impl ArmModel {
     /// Builds the body tree; checks that the cylinders drive distinct joints in their joint planes.
     pub fn new(
@@ -213,6 +236,41 @@ impl ArmModel {
         -(self.base.rotation.inverse() * self.gravity)
     }
 
+    /// The forward recursion of §1.6 for the controller: every body's pose and twist at (q, q̇),
+    /// and its required twist ^B V_r = ^A U_Bᵀ ^A V_r + s c′ q̇_r for the required rates `qr`, in
+    /// one pass without Jacobians.
+    pub fn velocities(
+        &self,
+        q: &JointVector,
+        qd: &JointVector,
+        qr: &JointVector,
+    ) -> (BodyKinematics, [Twist; BODIES]) {
+        let (coords, triangles) = self.coordinates(q);
+        let mut k = BodyKinematics {
+            pose: [Pose::identity(); BODIES],
+            twist: [Twist::zeros(); BODIES],
+            triangles,
+        };
+        let mut required = [Twist::zeros(); BODIES];
+        for (b, body) in self.bodies.iter().enumerate() {
+            let c = coords[b];
+            let local = body.placement.compose(&body.axis.motion(c.value));
+            let s = body.axis.unit();
+            let (pose, v, vr) = match body.parent {
+                Some(p) => (
+                    k.pose[p].compose(&local),
+                    twist_in_frame(&local, &k.twist[p]),
+                    twist_in_frame(&local, &required[p]),
+                ),
+                None => (local, Twist::zeros(), Twist::zeros()),
+            };
+            k.pose[b] = pose;
+            k.twist[b] = v + s * (c.d1 * qd[body.joint]);
+            required[b] = vr + s * (c.d1 * qr[body.joint]);
+        }
+        (k, required)
+    }
+
     /// Pose of the flange in the world.
     pub fn flange_pose(&self, q: &JointVector) -> Pose {
         let m = self.motion(q, &JointVector::zeros(), &JointVector::zeros());
@@ -235,23 +293,28 @@ impl ArmModel {
 
     /// Flange Jacobian in world axes: rows [v; ω] of the flange origin.
     pub fn jacobian_world(&self, q: &JointVector) -> Jacobian {
-        self.flange_kinematics(q).1
+        let (pose, jacobian) = self.flange_kinematics(q);
+        Self::to_world(&pose, &jacobian)
     }
 
-    /// The flange's world pose and its world-axes Jacobian from one forward pass (the IK needs
-    /// both at every tick).
+    /// The flange's world pose and its Jacobian in flange axes from one forward pass (the IK and
+    /// the object estimate need both at every tick).
     pub fn flange_kinematics(&self, q: &JointVector) -> (Pose, Jacobian) {
         let m = self.motion(q, &JointVector::zeros(), &JointVector::zeros());
         let pose = self
             .base
             .compose(&m.tree.pose[DOF - 1])
             .compose(&self.flange);
+        (pose, self.flange.u().transpose() * m.tree.jacobian[DOF - 1])
+    }
+
+    /// A flange-axes Jacobian in world axes, for the flange at `pose`.
+    pub fn to_world(pose: &Pose, jacobian: &Jacobian) -> Jacobian {
         let r = *pose.rotation.matrix();
         let mut rot = nalgebra::Matrix6::zeros();
         rot.fixed_view_mut::<3, 3>(0, 0).copy_from(&r);
         rot.fixed_view_mut::<3, 3>(3, 3).copy_from(&r);
-        let jacobian = rot * (self.flange.u().transpose() * m.tree.jacobian[DOF - 1]);
-        (pose, jacobian)
+        rot * jacobian
     }
 
     /// Joint-space mass matrix, with or without the cylinder bodies.

@@ -14,7 +14,7 @@
 //! flange is required to apply to its environment (zero for a free arm; the object-side required
 //! wrench of eq. 22 when grasping), in flange axes.
 
-use crate::arm_model::{ArmModel, ArmMotion, BODIES};
+use crate::arm_model::{ArmModel, BODIES, BodyKinematics};
 use crate::body_tree::{Axis, DOF, JointVector};
 use crate::regressor::{Parameters, regressor};
 use crate::spatial::{Twist, Wrench};
@@ -35,7 +35,7 @@ pub struct RequiredForces {
 /// measured motion. Returns the required net forces and the adaptation signals s_b = Y_bᵀ (V_r − V).
 pub fn required_net_forces(
     model: &ArmModel,
-    measured: &ArmMotion,
+    measured: &BodyKinematics,
     required: &[Twist; BODIES],
     required_rate: &[Twist; BODIES],
     estimates: &[Parameters; BODIES],
@@ -45,9 +45,9 @@ pub fn required_net_forces(
     let mut net = [Wrench::zeros(); BODIES];
     let mut signals = [Parameters::zeros(); BODIES];
     for b in 0..BODIES {
-        let v = &measured.tree.twist[b];
+        let v = &measured.twist[b];
         let omega = Vector3::new(v[3], v[4], v[5]);
-        let g = measured.tree.pose[b].rotation.inverse() * g_up_base;
+        let g = measured.pose[b].rotation.inverse() * g_up_base;
         let y = regressor(&required[b], &required_rate[b], &omega, &g);
         let e = required[b] - v;
         net[b] = y * estimates[b] + gains[b] * e;
@@ -60,12 +60,12 @@ pub fn required_net_forces(
 /// at the motion `measured` (its poses and triangles), and the required tip wrench `tip`.
 pub fn backward_recursion(
     model: &ArmModel,
-    measured: &ArmMotion,
+    measured: &BodyKinematics,
     net: &[Wrench; BODIES],
     tip: &Wrench,
 ) -> RequiredForces {
     let bodies = model.bodies();
-    let pose = &measured.tree.pose;
+    let pose = &measured.pose;
     let mut transmitted = *net;
     transmitted[DOF - 1] += model.flange.u() * tip;
     for b in (0..BODIES).rev() {

@@ -40,7 +40,7 @@ pub enum Axis {
 }
 
 impl Axis {
-    fn unit(self) -> Twist {
+    pub(crate) fn unit(self) -> Twist {
         match self {
             Axis::RevoluteZ => Twist::new(0.0, 0.0, 0.0, 0.0, 0.0, 1.0),
             Axis::PrismaticX => Twist::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0),
@@ -81,7 +81,7 @@ impl Axis {
         }
     }
 
-    fn motion(self, c: f64) -> Pose {
+    pub(crate) fn motion(self, c: f64) -> Pose {
         match self {
             Axis::RevoluteZ => Pose::new(
                 Rotation3::from_axis_angle(&Vector3::z_axis(), c),

@@ -47,8 +47,9 @@ fn estimate_object(
     qd: &[crate::JointVector; 2],
     grasp: &[Pose; 2],
 ) -> ObjectEstimate {
-    let flange = [0, 1].map(|i| arms[i].model.flange_pose(&m[i].q));
-    let twist = [0, 1].map(|i| arms[i].model.jacobian_flange(&m[i].q) * qd[i]);
+    let k = [0, 1].map(|i| arms[i].model.flange_kinematics(&m[i].q));
+    let flange = [k[0].0, k[1].0];
+    let twist = [0, 1].map(|i| k[i].1 * qd[i]);
     object_from_flanges(&flange, &twist, grasp)
 }
 

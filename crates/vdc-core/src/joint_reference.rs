@@ -81,7 +81,7 @@ impl JointReference {
     ) {
         let (pose, jacobian) = model.flange_kinematics(&self.q);
         let v = twist + pose_error(desired, &pose) * s.pose_gain;
-        self.integrate(&jacobian, &v, posture, s, dt);
+        self.integrate(&ArmModel::to_world(&pose, &jacobian), &v, posture, s, dt);
     }
 
     /// Mode (ii): one step `dt` integrating the required flange twist `twist` (flange axes).

@@ -190,6 +190,22 @@ impl ObjectController {
         }
     }
 
+    /// A state in mid-run: estimate θ̂_O and filter states η̃, η̃_d given; the derivative filter of
+    /// E starts at the next tick's input.
+    pub fn resume(
+        &self,
+        estimate: Parameters,
+        eta_filtered: Wrench,
+        eta_desired_filtered: Wrench,
+    ) -> ObjectControllerState {
+        ObjectControllerState {
+            eta_filtered,
+            eta_desired_filtered,
+            started: true,
+            ..self.start(estimate)
+        }
+    }
+
     /// One control period.
     pub fn tick(
         &self,

@@ -19,9 +19,10 @@ fn vdc_recursion_with_exact_parameters_is_the_inverse_dynamics() {
         let m = arm.motion(&q, &qd, &qdd);
         let theta = arm.bodies().map(|b| b.inertia.parameters());
         let gains = [Matrix6::identity() * 5.0; BODIES];
-        let (net, _) = required_net_forces(&arm, &m, &m.tree.twist, &m.tree.accel, &theta, &gains);
+        let k = m.kinematics();
+        let (net, _) = required_net_forces(&arm, &k, &m.tree.twist, &m.tree.accel, &theta, &gains);
         let tip = Wrench::new(120.0, -40.0, 900.0, 30.0, -15.0, 60.0);
-        let vdc = backward_recursion(&arm, &m, &net, &tip).joint_torques;
+        let vdc = backward_recursion(&arm, &k, &net, &tip).joint_torques;
         let id =
             arm.inverse_dynamics(&q, &qd, &qdd, true) + arm.jacobian_flange(&q).transpose() * tip;
         assert!(
@@ -44,8 +45,9 @@ fn required_net_forces_are_linear_in_the_required_twist() {
     let delta = nalgebra::Vector6::new(0.0, 0.0, 0.01, 0.0, 0.02, 0.0);
     let mut required = m.tree.twist;
     required[4] += delta;
-    let (net, s) = required_net_forces(&arm, &m, &required, &m.tree.accel, &theta, &gains);
-    let (exact, s0) = required_net_forces(&arm, &m, &m.tree.twist, &m.tree.accel, &theta, &gains);
+    let k = m.kinematics();
+    let (net, s) = required_net_forces(&arm, &k, &required, &m.tree.accel, &theta, &gains);
+    let (exact, s0) = required_net_forces(&arm, &k, &m.tree.twist, &m.tree.accel, &theta, &gains);
     assert!(
         s0.iter().all(|s| s.norm() == 0.0),
         "no error, no adaptation"
@@ -59,4 +61,28 @@ fn required_net_forces_are_linear_in_the_required_twist() {
         assert_eq!(s[b].norm(), 0.0);
     }
     assert!(s[4].norm() > 0.0);
+}
+
+/// The controller's one-pass recursion of twists and required twists agrees with the forward pass
+/// with Jacobians: V = J q̇ and V_r = J q̇_r for every body, and the same poses.
+#[test]
+#[allow(clippy::needless_range_loop)]
+fn one_pass_velocities_match_the_body_jacobians() {
+    for seed in 1..4 {
+        let arm = random_arm(seed);
+        let mut rng = Rng(seed + 50);
+        let (q, qd, qr) = (rng.joints(1.5), rng.joints(1.0), rng.joints(1.0));
+        let m = arm.motion(&q, &qd, &JointVector::zeros());
+        let (k, required) = arm.velocities(&q, &qd, &qr);
+        for b in 0..BODIES {
+            let vr = m.tree.jacobian[b] * qr;
+            assert!((k.twist[b] - m.tree.twist[b]).norm() < 1e-12 * (1.0 + m.tree.twist[b].norm()));
+            assert!(
+                (required[b] - vr).norm() < 1e-12 * (1.0 + vr.norm()),
+                "seed {seed} body {b}"
+            );
+            assert!((k.pose[b].translation - m.tree.pose[b].translation).norm() < 1e-12);
+        }
+        assert_eq!(k.triangles, m.triangles);
+    }
 }
