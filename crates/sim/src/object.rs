@@ -11,7 +11,7 @@ pub fn object_model(o: &ObjectSpec) -> Result<ObjectModel, ScenarioError> {
         "object",
         &crate::scenario::BodySpec {
             mass: o.mass,
-            com: [0.0; 3],
+            com: o.com,
             inertia: o.inertia,
         },
     )?;

@@ -102,8 +102,11 @@ pub struct ObjectSpec {
     pub mass: f64,
     /// Box edges x, y, z (m).
     pub size: [f64; 3],
-    /// Inertia about the centroid {O}, [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] (kg·m²).
+    /// Inertia about the centre of mass, [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] (kg·m²).
     pub inertia: [f64; 6],
+    /// Centre of mass in {O} (m); {O} stays at the box's centroid, where the grasps are defined.
+    #[serde(default)]
+    pub com: [f64; 3],
     /// Pose of {T1} (the left grasp) in {O}; {T2} is its mirror image.
     pub grasp_left: PoseSpec,
 }

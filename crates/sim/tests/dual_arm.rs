@@ -97,3 +97,34 @@ fn two_runs_are_bit_identical() {
         );
     }
 }
+
+fn cmc_mass(overrides: &str) -> (f64, f64, f64) {
+    let scenario = Scenario::from_toml(&format!("extends = \"paper\"\n{overrides}"), None).unwrap();
+    let mut r = DualArmRun::new(&scenario, Some(ControllerKind::Cmc)).unwrap();
+    r.advance(usize::MAX);
+    assert!(r.finished(), "{overrides}: {:?}", r.error());
+    let m = r.log().channel("mass_estimate").unwrap().data.clone();
+    (m[0], m[m.len() - 1], r.object_mass())
+}
+
+/// The same object-adaptation gains from initial guesses of 50 % and 150 % and for a 250 kg and a
+/// 600 kg object (centre of mass 5 cm off {O}): the mass estimate moves towards the truth and
+/// stays stable, but it does not converge in 12 s with the gain the loop tolerates (README:
+/// 201 -> 218, 604 -> 591, 322 -> 320 for 250 kg, 322 -> 349 for 600 kg).
+#[test]
+fn object_mass_estimates_move_towards_the_truth() {
+    for overrides in [
+        "[controller.object_initial]\nmass = 201.363\n",
+        "[controller.object_initial]\nmass = 604.089\n",
+        "[object]\nmass = 250.0\n",
+        "[object]\nmass = 600.0\ncom = [0.05, 0.0, 0.0]\n",
+    ] {
+        let (start, end, truth) = cmc_mass(overrides);
+        println!("{overrides:?}: {start:.2} -> {end:.2} kg (truth {truth:.3})");
+        assert!(
+            (end - truth).abs() < (start - truth).abs() - 1.0,
+            "{overrides}"
+        );
+        assert!((end - start).signum() == (truth - start).signum());
+    }
+}

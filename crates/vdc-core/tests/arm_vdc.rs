@@ -86,3 +86,39 @@ fn one_pass_velocities_match_the_body_jacobians() {
         assert_eq!(k.triangles, m.triangles);
     }
 }
+
+/// Virtual power flows (notes §1.8): for any required and actual motions (V_r = J q̇_r, V = J q̇)
+/// and any required and actual net forces, the flows at all cuts sum to zero: the bodies' net
+/// virtual powers Σ_b (V_r,b − V_b)ᵀ (F*_r,b − F*_b) equal what the joints and the tip pass on,
+/// (q̇_r − q̇)ᵀ (τ_r − τ) + (V_r,F − V_F)ᵀ (F_r,tip − F_tip), with τ and the tip's share from the
+/// backward recursion. Each body's power is the difference of the flows at its two cuts.
+#[test]
+fn virtual_power_flows_of_all_cuts_sum_to_zero() {
+    for seed in 1..6 {
+        let arm = random_arm(seed);
+        let mut rng = Rng(seed + 70);
+        let (q, qd, qr) = (rng.joints(1.5), rng.joints(1.0), rng.joints(1.0));
+        let (k, required) = arm.velocities(&q, &qd, &qr);
+        let net_r: [Wrench; BODIES] =
+            std::array::from_fn(|_| Wrench::from_fn(|_, _| 200.0 * (rng.joints(1.0)[0])));
+        let net: [Wrench; BODIES] =
+            std::array::from_fn(|_| Wrench::from_fn(|_, _| 200.0 * (rng.joints(1.0)[0])));
+        let (tip_r, tip) = (
+            Wrench::new(50.0, -20.0, 300.0, 10.0, 5.0, -8.0),
+            Wrench::new(45.0, -25.0, 310.0, 12.0, 4.0, -9.0),
+        );
+        let body_power: f64 = (0..BODIES)
+            .map(|b| (required[b] - k.twist[b]).dot(&(net_r[b] - net[b])))
+            .sum();
+        let tau_r = backward_recursion(&arm, &k, &net_r, &tip_r).joint_torques;
+        let tau = backward_recursion(&arm, &k, &net, &tip).joint_torques;
+        let j = arm.jacobian_flange(&q);
+        let joint_power = (qr - qd).dot(&(tau_r - tau));
+        let tip_power = (j * (qr - qd)).dot(&(tip_r - tip));
+        let scale = joint_power.abs() + tip_power.abs() + body_power.abs();
+        assert!(
+            (body_power - (joint_power - tip_power)).abs() < 1e-10 * scale,
+            "seed {seed}: bodies {body_power}, joints {joint_power}, tip {tip_power}"
+        );
+    }
+}

@@ -1,0 +1,122 @@
+"""The Python surface of issue 5: Scenario overrides, Simulator, Result, run --set, reproduce."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import dualarm
+from dualarm.cli import main
+
+PER_RUN = {
+    "position_error_max_m",
+    "position_error_rms_m",
+    "orientation_error_max_deg",
+    "orientation_error_rms_deg",
+    "valve_saturation_fraction",
+    "wall_s",
+    "internal_force_max_n",
+    "internal_moment_max_nm",
+    "internal_force_rms_n",
+    "internal_moment_rms_nm",
+    "eta_force_max_n",
+    "eta_moment_max_nm",
+    "grasp_force_max_n",
+    "grasp_moment_max_nm",
+    "mass_estimate_final_kg",
+    "mass_estimate_mean_last2s_kg",
+    "mass_estimate_error_pct",
+    "mass_converged",
+    "payload_mass_estimate_final_kg",
+}
+
+
+def test_overrides_apply_and_are_validated_naming_the_key() -> None:
+    base = dualarm.Scenario.load("paper")
+    s = base.with_overrides({"object.mass": 480.0, "controller.kind": "pc"})
+    assert s.controller_kind == "pc"
+    assert "mass = 480.0" in s.to_toml()
+    assert base.controller_kind == "cmc"
+    for overrides, key in [
+        ({"object.mas": 1.0}, "object"),
+        ({"object.mass": -5.0}, "object.mass"),
+        ({"object.mass": float("nan")}, "object.mass"),
+        ({"controller.kind": "lqr"}, "controller.kind"),
+        ({"controller.object.velocity_gain": [1.0, 2.0]}, "controller.object.velocity_gain"),
+        ({"arm.joints[9].link.mass": 1.0}, "arm.joints[9].link.mass"),
+        ({"nothing.here": 1.0}, "nothing.here"),
+    ]:
+        with pytest.raises(ValueError, match=key.replace("[", r"\[").replace("]", r"\]")):
+            base.with_overrides(overrides)
+
+
+def test_an_indexed_override_reaches_an_array_of_tables() -> None:
+    s = dualarm.Scenario.load("paper").with_overrides({"arm.joints[1].link.mass": 30.0})
+    arm = dualarm.ArmModel.from_scenario(s, "left")
+    assert "30" in s.to_toml()
+    assert isinstance(arm, dualarm.ArmModel)
+
+
+def test_a_short_run_saves_and_loads(tmp_path: Path) -> None:
+    s = dualarm.Scenario.load("paper").with_overrides({"trajectory.duration": 0.3})
+    result = dualarm.Simulator(s).run(controller="pc", progress=False)
+    assert result.controller == "pc" and result.completed
+    assert result.arrays["time"].shape == (300,)
+    assert result.arrays["wrist_wrenches"].shape == (300, 12)
+    assert PER_RUN <= result.metrics().keys()
+    assert result.metrics()["mass_estimate_final_kg"] is None
+    result.save(tmp_path / "pc")
+    back = dualarm.Result.load(tmp_path / "pc")
+    assert back.controller == "pc" and back.seed == s.seed
+    assert back.version == dualarm.__version__
+    np.testing.assert_array_equal(back.arrays["object_position"], result.arrays["object_position"])
+    assert back.scenario.to_toml() == s.to_toml()
+    meta = json.loads((tmp_path / "pc.json").read_text())
+    assert {"scenario", "controller", "version", "git_revision", "seed", "metrics"} <= meta.keys()
+
+
+def test_cli_run_takes_a_controller_and_overrides(tmp_path: Path) -> None:
+    out = tmp_path / "run"
+    code = main(
+        [
+            "run",
+            "paper",
+            "--controller",
+            "cmc",
+            "--set",
+            "trajectory.duration=0.2",
+            "--set",
+            "object.mass=420.0",
+            "--out",
+            str(out),
+        ]
+    )
+    assert code == 0
+    metrics = json.loads((out / "metrics.json").read_text())
+    assert PER_RUN <= metrics.keys()
+    meta = json.loads((out / "run.json").read_text())
+    assert meta["controller"] == "cmc" and "mass = 420.0" in meta["scenario"]
+    assert metrics["true_mass_kg"] == 420.0
+
+
+def test_reproduce_writes_table_ii_and_the_reductions(tmp_path: Path) -> None:
+    out = tmp_path / "repro"
+    assert main(["reproduce", "--out", str(out), "--no-plots"]) == 0
+    summary = json.loads((out / "metrics.json").read_text())
+    assert {"pc", "cmc", "reduction_pct", "paper", "wall_s"} <= summary.keys()
+    pc, cmc = summary["pc"], summary["cmc"]
+    for name, key in [
+        ("position", "position_error_max_m"),
+        ("orientation", "orientation_error_max_deg"),
+        ("internal_force", "internal_force_max_n"),
+        ("internal_moment", "internal_moment_max_nm"),
+    ]:
+        assert summary["reduction_pct"][name] == pytest.approx(100 * (1 - cmc[key] / pc[key]))
+        assert cmc[key] < pc[key], name
+    paper = summary["paper"]
+    assert paper["cmc_position_error_max_m_as_read"] == 0.547e-3
+    assert paper["table_ii_as_printed"]["cmc"]["position_error_max_m"] == 0.547e-4
+    assert (out / "pc.npz").exists() and (out / "cmc.json").exists()
