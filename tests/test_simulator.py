@@ -120,3 +120,20 @@ def test_reproduce_writes_table_ii_and_the_reductions(tmp_path: Path) -> None:
     assert paper["cmc_position_error_max_m_as_read"] == 0.547e-3
     assert paper["table_ii_as_printed"]["cmc"]["position_error_max_m"] == 0.547e-4
     assert (out / "pc.npz").exists() and (out / "cmc.json").exists()
+
+
+def test_ctrl_c_stops_a_run_and_keeps_what_was_computed() -> None:
+    import _thread
+    import threading
+
+    timer = threading.Timer(0.5, _thread.interrupt_main)
+    timer.start()
+    try:
+        result = dualarm.Simulator("paper").run(controller="cmc", progress=False)
+    finally:
+        timer.cancel()
+    n = len(result.arrays["time"])
+    assert not result.completed
+    assert 0 < n < 12000
+    assert result.arrays["object_position"].shape == (n, 3)
+    assert np.isfinite(result.metrics()["position_error_max_m"])

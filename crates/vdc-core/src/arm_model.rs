@@ -299,13 +299,26 @@ impl ArmModel {
 
     /// The flange's world pose and its Jacobian in flange axes from one forward pass (the IK and
     /// the object estimate need both at every tick).
+    ///
+    /// Only the links matter here (the cylinder bodies hang off the chain), and column k is joint
+    /// k's unit twist moved to the flange: ^F U_kᵀ s_k.
     pub fn flange_kinematics(&self, q: &JointVector) -> (Pose, Jacobian) {
-        let m = self.motion(q, &JointVector::zeros(), &JointVector::zeros());
-        let pose = self
-            .base
-            .compose(&m.tree.pose[DOF - 1])
-            .compose(&self.flange);
-        (pose, self.flange.u().transpose() * m.tree.jacobian[DOF - 1])
+        let mut link = [Pose::identity(); DOF];
+        for (j, body) in self.bodies[..DOF].iter().enumerate() {
+            let local = body.placement.compose(&body.axis.motion(q[j]));
+            link[j] = if j == 0 {
+                local
+            } else {
+                link[j - 1].compose(&local)
+            };
+        }
+        let flange = link[DOF - 1].compose(&self.flange);
+        let mut jacobian = Jacobian::zeros();
+        for (j, body) in self.bodies[..DOF].iter().enumerate() {
+            let column = twist_in_frame(&link[j].inverse().compose(&flange), &body.axis.unit());
+            jacobian.set_column(j, &column);
+        }
+        (self.base.compose(&flange), jacobian)
     }
 
     /// A flange-axes Jacobian in world axes, for the flange at `pose`.

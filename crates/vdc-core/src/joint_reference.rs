@@ -93,7 +93,7 @@ impl JointReference {
         s: &RedundancySettings,
         dt: f64,
     ) {
-        self.integrate(&model.jacobian_flange(&self.q), twist, posture, s, dt);
+        self.integrate(&model.flange_kinematics(&self.q).1, twist, posture, s, dt);
     }
 
     fn integrate(

@@ -84,6 +84,12 @@ fn one_pass_velocities_match_the_body_jacobians() {
             assert!((k.pose[b].translation - m.tree.pose[b].translation).norm() < 1e-12);
         }
         assert_eq!(k.triangles, m.triangles);
+        // The links-only flange kinematics of the IK agree with the full forward pass.
+        let (pose, jacobian) = arm.flange_kinematics(&q);
+        assert!((jacobian - arm.jacobian_flange(&q)).norm() < 1e-12 * jacobian.norm());
+        let full = arm.flange_pose(&q);
+        assert!((pose.translation - full.translation).norm() < 1e-12);
+        assert!((pose.rotation.matrix() - full.rotation.matrix()).norm() < 1e-12);
     }
 }
 
