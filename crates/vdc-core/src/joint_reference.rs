@@ -37,11 +37,17 @@ pub fn weighted_pseudo_inverse(
     j: &Jacobian,
     s: &RedundancySettings,
 ) -> (SMatrix<f64, DOF, 6>, JointMatrix) {
-    let sigma = j.singular_values().min();
-    let mu2 = if sigma < s.damping_threshold {
-        s.damping_max.powi(2) * (1.0 - (sigma / s.damping_threshold).powi(2))
-    } else {
+    // σ_min ≥ σ_0 exactly when J Jᵀ − σ_0² I is positive semi-definite: a 6 × 6 Cholesky settles
+    // the common case, and the SVD (a third of a tick) runs only near a singularity.
+    let threshold2 = s.damping_threshold.powi(2);
+    let clear = (j * j.transpose() - nalgebra::Matrix6::identity() * threshold2)
+        .cholesky()
+        .is_some();
+    let mu2 = if clear {
         0.0
+    } else {
+        let sigma = j.singular_values().min();
+        s.damping_max.powi(2) * (1.0 - (sigma / s.damping_threshold).powi(2)).max(0.0)
     };
     let jp = regularised_pseudo_inverse(j, &s.weights.map(|w| 1.0 / w), mu2);
     (jp, JointMatrix::identity() - jp * j)
