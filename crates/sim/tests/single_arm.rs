@@ -88,3 +88,61 @@ fn valve_coefficients_adapt_towards_the_truth_in_the_arm() {
     println!("cylinder edges at least halfway: {halfway} of 12");
     assert!(halfway >= 9, "{halfway}");
 }
+
+/// Virtual power flows along a real closed-loop run (notes §1.8): at every tick, with the
+/// controller's required twists V_r,b = J_b q̇_r and required net forces F*_r,b, and the plant's
+/// true twists V_b, accelerations and inertias (net forces F*_b = M V̇ + C V + G), the bodies' net
+/// virtual powers Σ_b (V_r,b − V_b)ᵀ (F*_r,b − F*_b) equal the joints' (q̇_r − q̇)ᵀ (τ_r − τ), with
+/// τ_r the controller's required torques and τ the actuator torques the plant applied: the flows
+/// at all cuts inside the arm cancel.
+#[test]
+fn virtual_power_flows_cancel_along_a_closed_loop_run() {
+    use dualarm_sim::trajectory::path_point;
+    use dualarm_vdc_core::arm_controller::FlangeCommand;
+    use dualarm_vdc_core::arm_model::BODIES;
+    use dualarm_vdc_core::{Pose, Twist, Wrench};
+
+    let scenario = Scenario::load("single-arm-circle").unwrap();
+    let run = SingleArmRun::new(&scenario).unwrap();
+    let controller = run.controller().clone();
+    let mut state = *run.controller_state();
+    let mut plant = run.plant().clone();
+    let truth_model = plant.loaded_arm().clone();
+    let grasp = dualarm_sim::object::object_model(&scenario.spec.object)
+        .unwrap()
+        .grasp_left;
+    let g_up = -(truth_model.base.rotation.inverse() * truth_model.gravity);
+    let (mut worst, mut scale) = (0.0_f64, 0.0_f64);
+    for k in 0..4000 {
+        let t = k as f64 * 1e-3;
+        let p = path_point(&scenario.spec.trajectory, t);
+        let pose = Pose::new(nalgebra::Rotation3::identity(), p.position).compose(&grasp);
+        let twist = Twist::new(p.velocity.x, p.velocity.y, p.velocity.z, 0.0, 0.0, 0.0);
+        let m = plant.measurements();
+        let out = controller.tick(
+            &mut state,
+            &m,
+            &FlangeCommand::Pose { pose, twist },
+            &Wrench::zeros(),
+        );
+        let s = plant.state();
+        let qdd = plant.outputs().joint_accelerations;
+        let motion = truth_model.motion(&s.q, &s.qd, &qdd);
+        let mut bodies = 0.0;
+        for b in 0..BODIES {
+            let body = &truth_model.bodies()[b].inertia;
+            let g = motion.tree.pose[b].rotation.inverse() * g_up;
+            let net = body.net_wrench(&motion.tree.twist[b], &motion.tree.accel[b], &g);
+            let e = motion.tree.jacobian[b] * out.required_rates - motion.tree.twist[b];
+            bodies += e.dot(&(out.required_net_forces[b] - net));
+        }
+        let joints = (out.required_rates - s.qd)
+            .dot(&(out.required_torques - plant.outputs().joint_torques));
+        worst = worst.max((bodies - joints).abs());
+        scale = scale.max(bodies.abs().max(joints.abs()));
+        plant.step(&out.commands).unwrap();
+    }
+    println!("largest |bodies − joints| {worst:.3e} W of {scale:.3e} W");
+    assert!(scale > 1.0, "the run exchanges virtual power");
+    assert!(worst < 1e-8 * scale, "{worst} of {scale}");
+}
