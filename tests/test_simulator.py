@@ -53,6 +53,24 @@ def test_overrides_apply_and_are_validated_naming_the_key() -> None:
             base.with_overrides(overrides)
 
 
+def test_numpy_values_are_accepted_as_overrides() -> None:
+    s = dualarm.Scenario.load("paper").with_overrides(
+        {
+            "sensors.seed": np.int64(3),
+            "object.mass": np.float64(410.0),
+            "world.gravity": np.array([0.0, 0.0, -9.8]),
+        }
+    )
+    assert s.seed == 3 and "mass = 410.0" in s.to_toml()
+
+
+def test_a_too_fast_internal_force_filter_is_refused() -> None:
+    with pytest.raises(ValueError, match="controller.object.internal_filter"):
+        dualarm.Scenario.load("paper").with_overrides(
+            {"controller.object.internal_filter": [2000.0] * 6}
+        )
+
+
 def test_an_indexed_override_reaches_an_array_of_tables() -> None:
     s = dualarm.Scenario.load("paper").with_overrides({"arm.joints[1].link.mass": 30.0})
     arm = dualarm.ArmModel.from_scenario(s, "left")
@@ -68,6 +86,15 @@ def test_a_short_run_saves_and_loads(tmp_path: Path) -> None:
     assert result.arrays["wrist_wrenches"].shape == (300, 12)
     assert PER_RUN <= result.metrics().keys()
     assert result.metrics()["mass_estimate_final_kg"] is None
+    # The shared `_max_` rule (largest absolute component) and RMS of the norm, from the arrays.
+    d = result.arrays["eta"] - result.arrays["eta_opt"]
+    m = result.metrics()
+    assert m["internal_force_max_n"] == pytest.approx(np.abs(d[:, :3]).max(), rel=1e-12)
+    assert m["internal_moment_max_nm"] == pytest.approx(np.abs(d[:, 3:]).max(), rel=1e-12)
+    rms = np.sqrt(np.mean(np.sum(d[:, :3] ** 2, axis=1)))
+    assert m["internal_force_rms_n"] == pytest.approx(rms, rel=1e-12)
+    w = result.arrays["wrist_wrenches"].reshape(-1, 2, 6)
+    assert m["grasp_force_max_n"] == pytest.approx(np.linalg.norm(w[:, :, :3], axis=2).max())
     result.save(tmp_path / "pc")
     back = dualarm.Result.load(tmp_path / "pc")
     assert back.controller == "pc" and back.seed == s.seed

@@ -195,9 +195,18 @@ def _reproduce(out: Path, plots: bool) -> dict:
 
     start = time.perf_counter()
     sim = Simulator("paper")
-    runs = {kind: sim.run(controller=kind) for kind in ("pc", "cmc")}
-    for kind, result in runs.items():
-        result.save(out / kind)
+    runs = {}
+    for kind in ("pc", "cmc"):
+        runs[kind] = sim.run(controller=kind)
+        runs[kind].save(out / kind)
+        if not runs[kind].completed:
+            # Ctrl-C or a plant failure: keep the partial log, compare nothing.
+            why = runs[kind].error or "interrupted"
+            print(f"the {kind} run stopped early ({why}); its partial log is in {out}/")
+            (out / "metrics.json").write_text(
+                json.dumps({kind: runs[kind].metrics(), "completed": False}, indent=2) + "\n"
+            )
+            return {"completed": False}
     pc, cmc = (runs[k].metrics() for k in ("pc", "cmc"))
     reduction = {name: 100.0 * (1.0 - cmc[key] / pc[key]) for name, key in REDUCTION_KEYS.items()}
     summary = {

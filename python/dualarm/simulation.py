@@ -133,7 +133,7 @@ class Simulator:
         shown = False
         label = f"{self.scenario.name} ({loop.controller})"
         try:
-            while not loop.finished:
+            while not loop.finished and loop.error is None:
                 if loop.advance(CHUNK) == 0:
                     break
                 if progress and time.perf_counter() - start > 1.0:

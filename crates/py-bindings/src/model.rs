@@ -455,6 +455,10 @@ fn to_toml(v: &Bound<'_, PyAny>) -> Result<toml::Value, String> {
     if v.is_instance_of::<PyString>() {
         return Ok(toml::Value::String(v.extract::<String>().map_err(text)?));
     }
+    if !v.is_instance_of::<PyList>() && v.hasattr("tolist").map_err(text)? {
+        // numpy scalars and arrays: their Python equivalents (int, float, bool, nested lists).
+        return to_toml(&v.call_method0("tolist").map_err(text)?);
+    }
     if v.is_instance_of::<PyList>() || v.is_instance_of::<PyTuple>() {
         let items: Vec<Bound<'_, PyAny>> = v.extract().map_err(text)?;
         return items
@@ -469,10 +473,6 @@ fn to_toml(v: &Bound<'_, PyAny>) -> Result<toml::Value, String> {
             t.insert(k.extract::<String>().map_err(text)?, to_toml(&x)?);
         }
         return Ok(toml::Value::Table(t));
-    }
-    if let Ok(x) = v.extract::<f64>() {
-        // numpy scalars and other numbers.
-        return Ok(toml::Value::Float(x));
     }
     Err(format!(
         "cannot be set from a {}",

@@ -67,17 +67,18 @@ enum Control {
 pub struct DualMetrics {
     /// The shared metrics, of {O} against {D}.
     pub tracking: TrackingMetrics,
-    /// Largest ‖force part of η − η_opt‖ (N): the internal force beyond the minimum-contact share.
+    /// Largest absolute force component of η − η_opt (N): the internal force beyond the
+    /// minimum-contact share.
     pub internal_force_max_n: f64,
-    /// Largest ‖moment part of η − η_opt‖ (N·m).
+    /// Largest absolute moment component of η − η_opt (N·m).
     pub internal_moment_max_nm: f64,
     /// RMS of ‖force part of η − η_opt‖ (N).
     pub internal_force_rms_n: f64,
     /// RMS of ‖moment part of η − η_opt‖ (N·m).
     pub internal_moment_rms_nm: f64,
-    /// Largest ‖force part of η‖ (literal eq. 12) (N).
+    /// Largest absolute force component of η (literal eq. 12) (N).
     pub eta_force_max_n: f64,
-    /// Largest ‖moment part of η‖ (N·m).
+    /// Largest absolute moment component of η (N·m).
     pub eta_moment_max_nm: f64,
     /// Largest wrist force magnitude over both arms (N).
     pub grasp_force_max_n: f64,
@@ -200,7 +201,8 @@ impl DualArmRun {
     pub fn advance(&mut self, n: usize) -> usize {
         let begin = Instant::now();
         let mut done = 0;
-        while done < n && !self.finished() {
+        // A plant failure ends the run: the log keeps the ticks before it.
+        while done < n && !self.finished() && self.error.is_none() {
             if let Err(e) = self.tick() {
                 self.error = Some(e);
                 break;
@@ -382,6 +384,16 @@ impl DualArmRun {
                 .collect()
         };
         let max = |v: &[f64]| v.iter().fold(0.0_f64, |m, x| m.max(*x));
+        // The shared `_max_` rule: the largest absolute x, y, z component over the run.
+        let component_max = |name: &str, offset: usize, minus: Option<&str>| -> f64 {
+            let a = &log.channel(name).expect("declared").data;
+            let b = minus.map(|m| &log.channel(m).expect("declared").data);
+            let w = a.len() / n;
+            (0..n)
+                .flat_map(|k| (0..3).map(move |c| k * w + offset + c))
+                .map(|i| (a[i] - b.map_or(0.0, |b| b[i])).abs())
+                .fold(0.0, f64::max)
+        };
         let rms = |v: &[f64]| (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();
         let internal_force = norms("eta", 0, Some("eta_opt"));
         let internal_moment = norms("eta", 3, Some("eta_opt"));
@@ -393,12 +405,12 @@ impl DualArmRun {
         let end = self.trajectory.duration;
         let mut out = DualMetrics {
             tracking,
-            internal_force_max_n: max(&internal_force),
-            internal_moment_max_nm: max(&internal_moment),
+            internal_force_max_n: component_max("eta", 0, Some("eta_opt")),
+            internal_moment_max_nm: component_max("eta", 3, Some("eta_opt")),
             internal_force_rms_n: rms(&internal_force),
             internal_moment_rms_nm: rms(&internal_moment),
-            eta_force_max_n: max(&norms("eta", 0, None)),
-            eta_moment_max_nm: max(&norms("eta", 3, None)),
+            eta_force_max_n: component_max("eta", 0, None),
+            eta_moment_max_nm: component_max("eta", 3, None),
             grasp_force_max_n: grasp_force,
             grasp_moment_max_nm: grasp_moment,
             mass_estimate_final_kg: None,

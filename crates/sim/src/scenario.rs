@@ -791,6 +791,19 @@ impl Scenario {
             &o.internal_force_gain,
         )?;
         positive("controller.object.internal_filter", &o.internal_filter)?;
+        // Eqs. (18)–(19) run as forward-Euler filters: C_fη Δt < 1 keeps them monotone.
+        if o.internal_filter
+            .iter()
+            .any(|c| c * s.plant.control_period >= 1.0)
+        {
+            return Err(ScenarioError::new(
+                "controller.object.internal_filter",
+                format!(
+                    "every entry times plant.control_period must be below 1 (entries below {})",
+                    1.0 / s.plant.control_period
+                ),
+            ));
+        }
         positive("controller.object.velocity_gain", &o.velocity_gain)?;
         positive("controller.object.weight", &o.weight)?;
         non_negative("controller.object.adaptation_gain", &o.adaptation_gain)?;

@@ -134,7 +134,8 @@ impl SingleArmRun {
     pub fn advance(&mut self, n: usize) -> usize {
         let begin = Instant::now();
         let mut done = 0;
-        while done < n && !self.finished() {
+        // A plant failure ends the run: the log keeps the ticks before it.
+        while done < n && !self.finished() && self.error.is_none() {
             if let Err(e) = self.tick() {
                 self.error = Some(e);
                 break;
