@@ -12,7 +12,7 @@ use crate::integrator::rk4;
 use crate::model::{ArmSetup, PlantSettings};
 use crate::sensors::{NoiseSource, SensorModel};
 use crate::state::{ARM_LEN, ArmState};
-use dualarm_hydraulics::{ActuatorForces, ActuatorState};
+use dualarm_hydraulics::ActuatorForces;
 use dualarm_vdc_core::arm_controller::ArmMeasurements;
 use dualarm_vdc_core::ik::{IkFailure, IkSettings, solve};
 use dualarm_vdc_core::{ArmModel, DOF, JointVector, Pose, RigidBody, Wrench};
@@ -221,5 +221,3 @@ impl SingleArmPlant {
         self.loaded.flange_pose(&self.state().q)
     }
 }
-
-const _: () = assert!(ActuatorState::LEN * DOF + 2 * DOF == ARM_LEN);

@@ -132,8 +132,6 @@ pub struct ArmTick {
     pub required_torques: JointVector,
     /// ‖J(q_d) q̇_d − V‖ of the IK.
     pub reference_residual: f64,
-    /// V_r,b − V_b of every body (body axes).
-    pub velocity_errors: [Twist; BODIES],
     /// F*_r,b of every body (body axes).
     pub required_net_forces: [Wrench; BODIES],
 }
@@ -222,12 +220,10 @@ impl ArmController {
         // Forward recursion of V and V_r in one pass (§1.6).
         let (motion, required) = self.model.velocities(&q, &qd, &qr);
         let mut required_rate = [Twist::zeros(); BODIES];
-        let mut velocity_errors = [Twist::zeros(); BODIES];
         for b in 0..BODIES {
             for k in 0..6 {
                 required_rate[b][k] = state.required_rate[b][k].step(required[b][k]);
             }
-            velocity_errors[b] = required[b] - motion.twist[b];
         }
         let (net, signals) = required_net_forces(
             &self.model,
@@ -253,7 +249,6 @@ impl ArmController {
             required_rates: qr,
             required_torques: forces.joint_torques,
             reference_residual: state.reference.residual,
-            velocity_errors,
             required_net_forces: net,
             ..ArmTick::default()
         };
