@@ -4,8 +4,8 @@
 
 use crate::model::PyScenario;
 use crate::value_error;
+use dualarm_sim::closed_loop::ClosedLoop;
 use dualarm_sim::dual_arm_run::DualArmRun;
-use dualarm_sim::log::Log;
 use dualarm_sim::metrics::TrackingMetrics;
 use dualarm_sim::scenario::ControllerKind;
 use dualarm_sim::single_arm_run::SingleArmRun;
@@ -54,10 +54,10 @@ fn tracking(d: &Bound<'_, PyDict>, m: &TrackingMetrics, wall_s: f64) -> PyResult
 }
 
 impl PyRun {
-    fn log(&self) -> &Log {
+    fn run(&self) -> &dyn ClosedLoop {
         match &self.inner {
-            Inner::Single(r) => r.log(),
-            Inner::Dual(r) => r.log(),
+            Inner::Single(r) => r.as_ref(),
+            Inner::Dual(r) => r.as_ref(),
         }
     }
 }
@@ -91,53 +91,41 @@ impl PyRun {
 
     /// Runs up to `ticks` more control periods with the GIL released; returns how many ran.
     fn advance(&mut self, py: Python<'_>, ticks: usize) -> usize {
-        match &mut self.inner {
-            Inner::Single(r) => py.detach(|| r.advance(ticks)),
-            Inner::Dual(r) => py.detach(|| r.advance(ticks)),
-        }
+        let run: &mut dyn ClosedLoop = match &mut self.inner {
+            Inner::Single(r) => r.as_mut(),
+            Inner::Dual(r) => r.as_mut(),
+        };
+        py.detach(|| run.advance(ticks))
     }
 
     /// Whether the scenario's duration has been run.
     #[getter]
     fn finished(&self) -> bool {
-        match &self.inner {
-            Inner::Single(r) => r.finished(),
-            Inner::Dual(r) => r.finished(),
-        }
+        self.run().finished()
     }
 
     /// Control periods of the whole run.
     #[getter]
     fn total_ticks(&self) -> usize {
-        match &self.inner {
-            Inner::Single(r) => r.total_ticks(),
-            Inner::Dual(r) => r.total_ticks(),
-        }
+        self.run().total_ticks()
     }
 
     /// Control periods run so far.
     #[getter]
     fn ticks(&self) -> usize {
-        self.log().rows()
+        self.run().log().rows()
     }
 
     /// The plant failure that stopped the run (a message), or None.
     #[getter]
     fn error(&self) -> Option<String> {
-        match &self.inner {
-            Inner::Single(r) => r.error(),
-            Inner::Dual(r) => r.error(),
-        }
-        .map(|e| e.to_string())
+        self.run().error().map(|e| e.to_string())
     }
 
     /// Wall-clock time spent running (s).
     #[getter]
     fn wall_s(&self) -> f64 {
-        match &self.inner {
-            Inner::Single(r) => r.wall_s(),
-            Inner::Dual(r) => r.wall_s(),
-        }
+        self.run().wall_s()
     }
 
     /// The true mass of what the controller estimates: the payload (vdc) or the object (kg).
@@ -152,7 +140,7 @@ impl PyRun {
     /// Every logged channel as an array of shape (ticks, width).
     fn log_arrays<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
-        let log = self.log();
+        let log = self.run().log();
         for c in &log.channels {
             let a = Array2::from_shape_vec((log.rows(), c.width), c.data.clone())
                 .map_err(value_error)?;

@@ -5,8 +5,8 @@
 //! wrenches come from the plant's true state.
 
 use crate::ScenarioError;
+use crate::closed_loop::{ClosedLoop, RunRecord};
 use crate::controller_setup::{arm_controller, initial_object, object_controller};
-use crate::log::Log;
 use crate::metrics::{TrackingMetrics, tracking_metrics};
 use crate::plant_setup::{plant_model, sensor_model, start_pose};
 use crate::scenario::{ControllerKind, Scenario, TrajectorySpec};
@@ -21,7 +21,6 @@ use dualarm_vdc_core::object_controller::ObjectDesired;
 use dualarm_vdc_core::spatial::{quaternion_wxyz, rotation_vector};
 use dualarm_vdc_core::{DOF, Pose, RigidBody};
 use nalgebra::{Matrix6, Rotation3, SVector};
-use std::time::Instant;
 
 /// The log's channels: (name, width).
 pub const CHANNELS: &[(&str, usize)] = &[
@@ -107,10 +106,7 @@ pub struct DualArmRun {
     weight: Weight,
     link_mass_nominal: [f64; 2],
     object_mass: f64,
-    ticks: usize,
-    log: Log,
-    wall_s: f64,
-    error: Option<PlantError>,
+    record: RunRecord,
 }
 
 impl DualArmRun {
@@ -189,121 +185,8 @@ impl DualArmRun {
             grasp_u: grasp.map(|g| g.u()),
             weight: Weight::from_diagonal(&SVector::<f64, 12>::from(c.object.weight)),
             object_mass,
-            ticks,
-            log: Log::new(CHANNELS, ticks),
-            wall_s: 0.0,
-            error: None,
+            record: RunRecord::new(CHANNELS, ticks),
         })
-    }
-
-    /// Runs up to `n` more ticks; stops early at the end or at a plant failure (kept in
-    /// [`DualArmRun::error`]). Returns the ticks run.
-    pub fn advance(&mut self, n: usize) -> usize {
-        let begin = Instant::now();
-        let mut done = 0;
-        // A plant failure ends the run: the log keeps the ticks before it.
-        while done < n && !self.finished() && self.error.is_none() {
-            if let Err(e) = self.tick() {
-                self.error = Some(e);
-                break;
-            }
-            done += 1;
-        }
-        self.wall_s += begin.elapsed().as_secs_f64();
-        done
-    }
-
-    fn tick(&mut self) -> Result<(), PlantError> {
-        let t = self.plant.time();
-        let m = self.plant.measurements();
-        let ms = [m.arm(0), m.arm(1)];
-        let p = path_point(&self.trajectory, t);
-        let desired = ObjectDesired {
-            position: p.position,
-            velocity: p.velocity,
-            acceleration: p.acceleration,
-            rotation: Rotation3::identity(),
-        };
-        let out: DualTick = match &mut self.control {
-            Control::Pc(c, s) => c.tick(s, &ms, &desired),
-            Control::Cmc(c, s) => c.tick(s, &ms, &desired),
-        };
-        let truth = self.plant.state();
-        let outputs = self.plant.outputs();
-        let object = Pose::new(
-            truth.object.orientation.to_rotation_matrix(),
-            truth.object.position,
-        );
-        let dp = desired.position - object.translation;
-        let dr =
-            rotation_vector(&(desired.rotation * object.rotation.inverse())).map(f64::to_degrees);
-        let [f1, f2] = outputs.grasp_wrenches;
-        let (u1, u2) = (&self.grasp_u[0], &self.grasp_u[1]);
-        let eta = internal_wrench(u1, u2, &f1, &f2);
-        let net = net_wrench(u1, u2, &f1, &f2);
-        let eta_opt = optimal_internal_wrench(u1, u2, &net, &self.weight)
-            .expect("W_eta was checked positive definite");
-        let (object_estimates, mass, payloads) = match &self.control {
-            Control::Pc(_, s) => (
-                [f64::NAN; 13],
-                f64::NAN,
-                [0, 1].map(|i| s.arms[i].bodies[DOF - 1][0] - self.link_mass_nominal[i]),
-            ),
-            Control::Cmc(_, s) => {
-                let mut th = [0.0; 13];
-                th.copy_from_slice(s.object.estimate.as_slice());
-                (th, s.object.estimate[0], [f64::NAN; 2])
-            }
-        };
-        let log = &mut self.log;
-        log.push(0, &[t]);
-        log.push(1, desired.position.as_slice());
-        log.push(2, &quaternion_wxyz(&desired.rotation));
-        log.push(3, object.translation.as_slice());
-        log.push(4, &quaternion_wxyz(&object.rotation));
-        log.push(5, out.object_position.as_slice());
-        log.push(6, &out.object_quaternion);
-        log.push(7, &[out.disagreement.0, out.disagreement.1]);
-        log.push(8, dp.as_slice());
-        log.push(9, dr.as_slice());
-        log.push(10, f1.as_slice());
-        log.push(10, f2.as_slice());
-        log.push(11, eta.as_slice());
-        log.push(12, eta_opt.as_slice());
-        log.push(13, out.object.eta_desired.as_slice());
-        log.push(14, out.object.eta_filtered.as_slice());
-        log.push(15, out.object.eta_desired_filtered.as_slice());
-        log.push(16, &object_estimates);
-        log.push(17, &[mass]);
-        log.push(18, &payloads);
-        for i in 0..2 {
-            log.push(19, truth.arms[i].q.as_slice());
-        }
-        for a in &out.arms {
-            log.push(20, a.desired_angles.as_slice());
-        }
-        for arm in &ms {
-            log.push(21, &arm.strokes);
-        }
-        for arm in &ms {
-            log.push(22, arm.pressures.as_flattened());
-        }
-        for a in &out.arms {
-            log.push(23, &a.commands);
-        }
-        for a in &out.arms {
-            log.push(24, &a.commands_unsaturated);
-        }
-        log.push(
-            25,
-            &[
-                out.arms[0].reference_residual,
-                out.arms[1].reference_residual,
-            ],
-        );
-        log.push(26, truth.object.twist.as_slice());
-        log.end_row();
-        self.plant.step(&out.commands())
     }
 
     /// The CMC controller and its current state (None for PC).
@@ -319,34 +202,9 @@ impl DualArmRun {
         self.kind
     }
 
-    /// Whether every tick of the scenario's duration has run.
-    pub fn finished(&self) -> bool {
-        self.log.rows() >= self.ticks
-    }
-
-    /// Ticks of the whole run.
-    pub fn total_ticks(&self) -> usize {
-        self.ticks
-    }
-
-    /// The plant failure that stopped the run, if any.
-    pub fn error(&self) -> Option<PlantError> {
-        self.error
-    }
-
-    /// The log so far.
-    pub fn log(&self) -> &Log {
-        &self.log
-    }
-
     /// The plant.
     pub fn plant(&self) -> &RigidPlant {
         &self.plant
-    }
-
-    /// Wall-clock time spent in [`DualArmRun::advance`] (s).
-    pub fn wall_s(&self) -> f64 {
-        self.wall_s
     }
 
     /// The ramp of the path's velocity step (s; 0 keeps the paper's step), for the report.
@@ -363,8 +221,8 @@ impl DualArmRun {
     /// the mass convergence window the last 2 s of the scenario).
     pub fn metrics(&self) -> Option<DualMetrics> {
         let h = self.trajectory.hold;
-        let tracking = tracking_metrics(&self.log, (h, h + 0.5))?;
-        let log = &self.log;
+        let tracking = tracking_metrics(&self.record.log, (h, h + 0.5))?;
+        let log = &self.record.log;
         let n = log.rows();
         let norms = |name: &str, offset: usize, minus: Option<&str>| -> Vec<f64> {
             let a = &log.channel(name).expect("declared").data;
@@ -443,5 +301,108 @@ impl DualArmRun {
             }
         }
         Some(out)
+    }
+}
+
+impl ClosedLoop for DualArmRun {
+    fn tick(&mut self) -> Result<(), PlantError> {
+        let t = self.plant.time();
+        let m = self.plant.measurements();
+        let ms = [m.arm(0), m.arm(1)];
+        let p = path_point(&self.trajectory, t);
+        let desired = ObjectDesired {
+            position: p.position,
+            velocity: p.velocity,
+            acceleration: p.acceleration,
+            rotation: Rotation3::identity(),
+        };
+        let out: DualTick = match &mut self.control {
+            Control::Pc(c, s) => c.tick(s, &ms, &desired),
+            Control::Cmc(c, s) => c.tick(s, &ms, &desired),
+        };
+        let truth = self.plant.state();
+        let outputs = self.plant.outputs();
+        let object = Pose::new(
+            truth.object.orientation.to_rotation_matrix(),
+            truth.object.position,
+        );
+        let dp = desired.position - object.translation;
+        let dr =
+            rotation_vector(&(desired.rotation * object.rotation.inverse())).map(f64::to_degrees);
+        let [f1, f2] = outputs.grasp_wrenches;
+        let (u1, u2) = (&self.grasp_u[0], &self.grasp_u[1]);
+        let eta = internal_wrench(u1, u2, &f1, &f2);
+        let net = net_wrench(u1, u2, &f1, &f2);
+        let eta_opt = optimal_internal_wrench(u1, u2, &net, &self.weight)
+            .expect("W_eta was checked positive definite");
+        let (object_estimates, mass, payloads) = match &self.control {
+            Control::Pc(_, s) => (
+                [f64::NAN; 13],
+                f64::NAN,
+                [0, 1].map(|i| s.arms[i].bodies[DOF - 1][0] - self.link_mass_nominal[i]),
+            ),
+            Control::Cmc(_, s) => {
+                let mut th = [0.0; 13];
+                th.copy_from_slice(s.object.estimate.as_slice());
+                (th, s.object.estimate[0], [f64::NAN; 2])
+            }
+        };
+        let log = &mut self.record.log;
+        log.push(0, &[t]);
+        log.push(1, desired.position.as_slice());
+        log.push(2, &quaternion_wxyz(&desired.rotation));
+        log.push(3, object.translation.as_slice());
+        log.push(4, &quaternion_wxyz(&object.rotation));
+        log.push(5, out.object_position.as_slice());
+        log.push(6, &out.object_quaternion);
+        log.push(7, &[out.disagreement.0, out.disagreement.1]);
+        log.push(8, dp.as_slice());
+        log.push(9, dr.as_slice());
+        log.push(10, f1.as_slice());
+        log.push(10, f2.as_slice());
+        log.push(11, eta.as_slice());
+        log.push(12, eta_opt.as_slice());
+        log.push(13, out.object.eta_desired.as_slice());
+        log.push(14, out.object.eta_filtered.as_slice());
+        log.push(15, out.object.eta_desired_filtered.as_slice());
+        log.push(16, &object_estimates);
+        log.push(17, &[mass]);
+        log.push(18, &payloads);
+        for i in 0..2 {
+            log.push(19, truth.arms[i].q.as_slice());
+        }
+        for a in &out.arms {
+            log.push(20, a.desired_angles.as_slice());
+        }
+        for arm in &ms {
+            log.push(21, &arm.strokes);
+        }
+        for arm in &ms {
+            log.push(22, arm.pressures.as_flattened());
+        }
+        for a in &out.arms {
+            log.push(23, &a.commands);
+        }
+        for a in &out.arms {
+            log.push(24, &a.commands_unsaturated);
+        }
+        log.push(
+            25,
+            &[
+                out.arms[0].reference_residual,
+                out.arms[1].reference_residual,
+            ],
+        );
+        log.push(26, truth.object.twist.as_slice());
+        log.end_row();
+        self.plant.step(&out.commands())
+    }
+
+    fn record(&self) -> &RunRecord {
+        &self.record
+    }
+
+    fn record_mut(&mut self) -> &mut RunRecord {
+        &mut self.record
     }
 }

@@ -3,6 +3,7 @@
 #![deny(missing_docs)]
 
 pub mod arm_setup;
+pub mod closed_loop;
 pub mod controller_setup;
 pub mod convert;
 pub mod design_report;

@@ -6,8 +6,8 @@
 //! The controller sees only the measurements; the log's errors come from the plant's true pose.
 
 use crate::ScenarioError;
+use crate::closed_loop::{ClosedLoop, RunRecord};
 use crate::controller_setup::{arm_controller, scaled};
-use crate::log::Log;
 use crate::metrics::{TrackingMetrics, tracking_metrics};
 use crate::object::object_model;
 use crate::plant_setup::{plant_model, sensor_model, start_pose};
@@ -20,7 +20,6 @@ use dualarm_vdc_core::arm_model::BODIES;
 use dualarm_vdc_core::regressor::PARAMETERS;
 use dualarm_vdc_core::spatial::{quaternion_wxyz, rotation_vector};
 use dualarm_vdc_core::{DOF, Pose, RigidBody, Twist, Wrench};
-use std::time::Instant;
 
 /// The log's channels: (name, width).
 pub const CHANNELS: &[(&str, usize)] = &[
@@ -53,12 +52,9 @@ pub struct SingleArmRun {
     state: ArmControllerState,
     trajectory: TrajectorySpec,
     grasp: Pose,
-    ticks: usize,
-    log: Log,
+    record: RunRecord,
     link_mass_nominal: f64,
     payload_mass: f64,
-    wall_s: f64,
-    error: Option<PlantError>,
 }
 
 impl SingleArmRun {
@@ -113,10 +109,7 @@ impl SingleArmRun {
             state,
             trajectory: s.trajectory.clone(),
             grasp,
-            ticks,
-            log: Log::new(CHANNELS, ticks),
-            wall_s: 0.0,
-            error: None,
+            record: RunRecord::new(CHANNELS, ticks),
         })
     }
 
@@ -129,23 +122,46 @@ impl SingleArmRun {
         (object.compose(&self.grasp), twist)
     }
 
-    /// Runs up to `n` more ticks; stops early at the end or at a plant failure (kept in
-    /// [`SingleArmRun::error`]). Returns the ticks run.
-    pub fn advance(&mut self, n: usize) -> usize {
-        let begin = Instant::now();
-        let mut done = 0;
-        // A plant failure ends the run: the log keeps the ticks before it.
-        while done < n && !self.finished() && self.error.is_none() {
-            if let Err(e) = self.tick() {
-                self.error = Some(e);
-                break;
-            }
-            done += 1;
-        }
-        self.wall_s += begin.elapsed().as_secs_f64();
-        done
+    /// The controller's payload mass estimate: the last body's mass estimate less the nominal
+    /// mass of the link itself (the controller attributes the adaptation to the payload).
+    pub fn payload_mass_estimate(&self) -> f64 {
+        self.state.bodies[DOF - 1][0] - self.link_mass_nominal
     }
 
+    /// The ramp of the path's velocity step (s; 0 keeps the paper's step), for the report.
+    pub fn ramp_in_s(&self) -> f64 {
+        self.trajectory.ramp_in_s
+    }
+
+    /// The payload's true mass.
+    pub fn payload_mass(&self) -> f64 {
+        self.payload_mass
+    }
+
+    /// The controller's current state (its estimates among them).
+    pub fn controller_state(&self) -> &ArmControllerState {
+        &self.state
+    }
+
+    /// The controller's constant description (gains, bounds, nominal model).
+    pub fn controller(&self) -> &ArmController {
+        &self.controller
+    }
+
+    /// The plant.
+    pub fn plant(&self) -> &SingleArmPlant {
+        &self.plant
+    }
+
+    /// The shared metrics of the ticks run so far, the step window being the half second after
+    /// the hold.
+    pub fn metrics(&self) -> Option<TrackingMetrics> {
+        let h = self.trajectory.hold;
+        tracking_metrics(&self.record.log, (h, h + 0.5))
+    }
+}
+
+impl ClosedLoop for SingleArmRun {
     fn tick(&mut self) -> Result<(), PlantError> {
         let t = self.plant.time();
         let m = self.plant.measurements();
@@ -161,7 +177,7 @@ impl SingleArmRun {
         let dp = pose.translation - flange.translation;
         let dr = rotation_vector(&(pose.rotation * flange.rotation.inverse())).map(f64::to_degrees);
         let payload_mass = self.payload_mass_estimate();
-        let log = &mut self.log;
+        let log = &mut self.record.log;
         log.push(0, &[t]);
         log.push(1, pose.translation.as_slice());
         log.push(2, &quaternion_wxyz(&pose.rotation));
@@ -189,66 +205,11 @@ impl SingleArmRun {
         self.plant.step(&out.commands)
     }
 
-    /// The controller's payload mass estimate: the last body's mass estimate less the nominal
-    /// mass of the link itself (the controller attributes the adaptation to the payload).
-    pub fn payload_mass_estimate(&self) -> f64 {
-        self.state.bodies[DOF - 1][0] - self.link_mass_nominal
+    fn record(&self) -> &RunRecord {
+        &self.record
     }
 
-    /// The ramp of the path's velocity step (s; 0 keeps the paper's step), for the report.
-    pub fn ramp_in_s(&self) -> f64 {
-        self.trajectory.ramp_in_s
-    }
-
-    /// The payload's true mass.
-    pub fn payload_mass(&self) -> f64 {
-        self.payload_mass
-    }
-
-    /// Whether every tick of the scenario's duration has run.
-    pub fn finished(&self) -> bool {
-        self.log.rows() >= self.ticks
-    }
-
-    /// Ticks of the whole run.
-    pub fn total_ticks(&self) -> usize {
-        self.ticks
-    }
-
-    /// The plant failure that stopped the run, if any.
-    pub fn error(&self) -> Option<PlantError> {
-        self.error
-    }
-
-    /// The log so far.
-    pub fn log(&self) -> &Log {
-        &self.log
-    }
-
-    /// The controller's current state (its estimates among them).
-    pub fn controller_state(&self) -> &ArmControllerState {
-        &self.state
-    }
-
-    /// The controller's constant description (gains, bounds, nominal model).
-    pub fn controller(&self) -> &ArmController {
-        &self.controller
-    }
-
-    /// The plant.
-    pub fn plant(&self) -> &SingleArmPlant {
-        &self.plant
-    }
-
-    /// Wall-clock time spent in [`SingleArmRun::advance`] (s).
-    pub fn wall_s(&self) -> f64 {
-        self.wall_s
-    }
-
-    /// The shared metrics of the ticks run so far, the step window being the half second after
-    /// the hold.
-    pub fn metrics(&self) -> Option<TrackingMetrics> {
-        let h = self.trajectory.hold;
-        tracking_metrics(&self.log, (h, h + 0.5))
+    fn record_mut(&mut self) -> &mut RunRecord {
+        &mut self.record
     }
 }

@@ -2,6 +2,7 @@
 #![allow(missing_docs)]
 
 use dualarm_sim::Scenario;
+use dualarm_sim::closed_loop::ClosedLoop;
 use dualarm_sim::single_arm_run::SingleArmRun;
 use dualarm_vdc_core::arm_controller::FlangeCommand;
 use dualarm_vdc_core::{Twist, Wrench};

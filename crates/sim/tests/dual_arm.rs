@@ -3,6 +3,7 @@
 #![allow(missing_docs)]
 
 use dualarm_sim::Scenario;
+use dualarm_sim::closed_loop::ClosedLoop;
 use dualarm_sim::dual_arm_run::{DualArmRun, DualMetrics};
 use dualarm_sim::scenario::ControllerKind;
 use dualarm_vdc_core::body_tree::force_cross;
