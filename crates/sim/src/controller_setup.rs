@@ -55,19 +55,6 @@ pub fn nominal_arm(model: &ArmModel, payload: Option<&RigidBody>, factor: f64) -
         .expect("the cylinders were validated with the true model")
 }
 
-fn geometry(a: &Actuator) -> ActuatorGeometry {
-    ActuatorGeometry {
-        area_a: a.chambers.area_a,
-        area_b: a.chambers.area_b,
-        stroke: a.chambers.stroke,
-        dead_volume_a: a.chambers.dead_volume_a,
-        dead_volume_b: a.chambers.dead_volume_b,
-        supply_pressure: a.supply.supply_pressure,
-        return_pressure: a.supply.return_pressure,
-        transition_pressure: a.valve.transition_pressure,
-    }
-}
-
 fn bounded<const N: usize>(
     nominal: &SVector<f64, N>,
     bounds: [f64; 2],
@@ -83,7 +70,7 @@ fn actuator_controller(
     spec: &ControllerSpec,
 ) -> (ActuatorController, ActuatorEstimates) {
     let u = &spec.uncertainty;
-    let g = geometry(a);
+    let g = ActuatorGeometry::of(a);
     let friction = SVector::<f64, FRICTION_PARAMETERS>::from(a.friction.coefficients.to_array())
         .zip_map(
             &SVector::<f64, FRICTION_PARAMETERS>::from_fn(|k, _| u.friction[k % 2]),

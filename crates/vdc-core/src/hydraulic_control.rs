@@ -16,6 +16,7 @@
 
 use crate::adaptation::Adaptation;
 use crate::filters::Biquad;
+use dualarm_hydraulics::Actuator;
 use dualarm_hydraulics::friction::{FRICTION_PARAMETERS, FrictionShape, FrictionState};
 use dualarm_hydraulics::orifice::nu;
 use nalgebra::SVector;
@@ -47,6 +48,20 @@ pub type CylinderParameters = SVector<f64, 4>;
 pub type ValveParameters = SVector<f64, 4>;
 
 impl ActuatorGeometry {
+    /// The geometry and supply of an actuator model: what the controller may know exactly.
+    pub fn of(a: &Actuator) -> Self {
+        Self {
+            area_a: a.chambers.area_a,
+            area_b: a.chambers.area_b,
+            stroke: a.chambers.stroke,
+            dead_volume_a: a.chambers.dead_volume_a,
+            dead_volume_b: a.chambers.dead_volume_b,
+            supply_pressure: a.supply.supply_pressure,
+            return_pressure: a.supply.return_pressure,
+            transition_pressure: a.valve.transition_pressure,
+        }
+    }
+
     /// (h_a, h_b) = (V_0a/A_a + x, V_0b/A_b + s_p − x): chamber volumes per area.
     fn heights(&self, x: f64) -> (f64, f64) {
         (

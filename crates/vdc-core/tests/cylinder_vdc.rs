@@ -35,16 +35,7 @@ fn run(valve_truth_scale: f64, seconds: f64) -> Run {
     };
     let a = &plant.actuator;
     let nominal = CylinderParams::default().actuator();
-    let geometry = ActuatorGeometry {
-        area_a: a.chambers.area_a,
-        area_b: a.chambers.area_b,
-        stroke: a.chambers.stroke,
-        dead_volume_a: a.chambers.dead_volume_a,
-        dead_volume_b: a.chambers.dead_volume_b,
-        supply_pressure: a.supply.supply_pressure,
-        return_pressure: a.supply.return_pressure,
-        transition_pressure: a.valve.transition_pressure,
-    };
+    let geometry = ActuatorGeometry::of(a);
     let theta_f = SVector::<f64, 7>::from(nominal.friction.coefficients.to_array()).component_mul(
         &SVector::<f64, 7>::from([0.9, 1.1, 0.9, 1.1, 0.9, 1.1, 0.9]),
     );
