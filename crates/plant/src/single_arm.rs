@@ -35,17 +35,7 @@ pub struct SingleArmModel {
 impl SingleArmModel {
     /// The arm model whose last link carries the payload.
     pub fn loaded_arm(&self) -> ArmModel {
-        let m = &self.arm.model;
-        let mut links = m.links;
-        // in_frame takes the new frame's pose in the current one: the link's pose in the flange.
-        let link_in_flange = m.flange.inverse();
-        let payload = self.payload.in_frame(
-            link_in_flange.rotation.matrix(),
-            &link_in_flange.translation,
-        );
-        links[DOF - 1].body = links[DOF - 1].body.combined(&payload);
-        ArmModel::new(m.base, links, m.flange, m.cylinders, m.gravity)
-            .expect("the arm's cylinders were validated when it was built")
+        self.arm.model.with_payload(&self.payload)
     }
 
     /// At rest with the flange at `flange_pose`: IK from the arm's posture, and every actuator

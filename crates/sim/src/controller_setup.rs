@@ -21,38 +21,24 @@ use dualarm_vdc_core::regressor::Parameters;
 use dualarm_vdc_core::{ArmModel, DOF, JointVector, Pose, RigidBody};
 use nalgebra::{Matrix6, SVector, Vector3, Vector6};
 
-/// A body with every inertial parameter scaled by `factor` (mass and inertia; the centre of mass
-/// stays).
-pub fn scaled(body: &RigidBody, factor: f64) -> RigidBody {
-    RigidBody {
-        mass: body.mass * factor,
-        com: body.com,
-        inertia: body.inertia * factor,
-    }
-}
-
 /// The arm model the controller believes: every link and cylinder body scaled by `factor`; the
 /// last link carries the controller's estimate `payload` (a body in the flange frame) as it is.
 pub fn nominal_arm(model: &ArmModel, payload: Option<&RigidBody>, factor: f64) -> ArmModel {
     let mut links = model.links;
     for l in &mut links {
-        l.body = scaled(&l.body, factor);
-    }
-    if let Some(p) = payload {
-        let link_in_flange = model.flange.inverse();
-        let p = p.in_frame(
-            link_in_flange.rotation.matrix(),
-            &link_in_flange.translation,
-        );
-        links[DOF - 1].body = links[DOF - 1].body.combined(&p);
+        l.body = l.body.scaled(factor);
     }
     let mut cylinders = model.cylinders;
     for c in &mut cylinders {
-        c.barrel = scaled(&c.barrel, factor);
-        c.rod = scaled(&c.rod, factor);
+        c.barrel = c.barrel.scaled(factor);
+        c.rod = c.rod.scaled(factor);
     }
-    ArmModel::new(model.base, links, model.flange, cylinders, model.gravity)
-        .expect("the cylinders were validated with the true model")
+    let nominal = ArmModel::new(model.base, links, model.flange, cylinders, model.gravity)
+        .expect("the cylinders were validated with the true model");
+    match payload {
+        Some(p) => nominal.with_payload(p),
+        None => nominal,
+    }
 }
 
 fn bounded<const N: usize>(

@@ -219,11 +219,7 @@ impl DesignReport {
         report.left = track(&left, &targets[0], &shares[0])?;
         report.right = track(&right, &targets[1], &shares[1])?;
         // Half the object, expressed in each flange frame (the flange coincides with {Ti}).
-        let half = RigidBody {
-            mass: 0.5 * object.body.mass,
-            com: object.body.com,
-            inertia: 0.5 * object.body.inertia,
-        };
+        let half = object.body.scaled(0.5);
         for (arm, setup, grasp) in [
             (&mut report.left, &left, &object.grasp_left),
             (&mut report.right, &right, &object.grasp_right),

@@ -19,7 +19,7 @@ use dualarm_vdc_core::internal_force::{
 };
 use dualarm_vdc_core::object_controller::ObjectDesired;
 use dualarm_vdc_core::spatial::{quaternion_wxyz, rotation_vector};
-use dualarm_vdc_core::{DOF, Pose, RigidBody};
+use dualarm_vdc_core::{DOF, Pose};
 use nalgebra::{Matrix6, Rotation3, SVector};
 
 /// The log's channels: (name, width).
@@ -146,12 +146,7 @@ impl DualArmRun {
             ControllerKind::Pc => {
                 // Half the controller's initial object estimate, centre of mass at {O}, in each
                 // flange frame {Ti}.
-                let guess = initial_object(c);
-                let half = RigidBody {
-                    mass: 0.5 * guess.mass,
-                    com: guess.com,
-                    inertia: guess.inertia * 0.5,
-                };
+                let half = initial_object(c).scaled(0.5);
                 let pairs = [0, 1].map(|i| {
                     let payload = half.in_frame(grasp[i].rotation.matrix(), &grasp[i].translation);
                     arm_controller(&arms[i], Some(&payload), c, dt)

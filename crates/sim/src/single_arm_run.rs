@@ -7,7 +7,7 @@
 
 use crate::ScenarioError;
 use crate::closed_loop::{ClosedLoop, RunRecord};
-use crate::controller_setup::{arm_controller, scaled};
+use crate::controller_setup::arm_controller;
 use crate::metrics::{TrackingMetrics, tracking_metrics};
 use crate::object::object_model;
 use crate::plant_setup::{plant_model, sensor_model, start_pose};
@@ -19,7 +19,7 @@ use dualarm_vdc_core::arm_controller::{ArmController, ArmControllerState, Flange
 use dualarm_vdc_core::arm_model::BODIES;
 use dualarm_vdc_core::regressor::PARAMETERS;
 use dualarm_vdc_core::spatial::{quaternion_wxyz, rotation_vector};
-use dualarm_vdc_core::{DOF, Pose, RigidBody, Twist, Wrench};
+use dualarm_vdc_core::{DOF, Pose, Twist, Wrench};
 
 /// The log's channels: (name, width).
 pub const CHANNELS: &[(&str, usize)] = &[
@@ -70,13 +70,11 @@ impl SingleArmRun {
         let dual = plant_model(scenario)?;
         let object = object_model(&s.object)?;
         let grasp = object.grasp_left;
-        // Half the object about {O}, described in {T1} = the flange frame.
-        let half = RigidBody {
-            mass: object.body.mass * share,
-            com: object.body.com,
-            inertia: object.body.inertia * share,
-        };
-        let payload = half.in_frame(grasp.rotation.matrix(), &grasp.translation);
+        // The share of the object about {O}, described in {T1} = the flange frame.
+        let payload = object
+            .body
+            .scaled(share)
+            .in_frame(grasp.rotation.matrix(), &grasp.translation);
         let arm = dual.arms[0].clone();
         let model = SingleArmModel {
             arm: arm.clone(),
@@ -96,7 +94,7 @@ impl SingleArmRun {
         let plant = SingleArmPlant::new(model, &rest, sensor_model(scenario))
             .map_err(|e| ScenarioError::new("", format!("the start state is invalid: {e}")))?;
         let dt = dual.settings.control_period;
-        let guess = scaled(&payload, s.controller.uncertainty.inertia);
+        let guess = payload.scaled(s.controller.uncertainty.inertia);
         let (controller, estimates) = arm_controller(&arm, Some(&guess), &s.controller, dt);
         let state = controller.start(&plant.measurements(), &estimates);
         let ticks = (s.trajectory.duration / dt).round() as usize;

@@ -194,6 +194,20 @@ impl ArmModel {
         })
     }
 
+    /// This arm with `payload` (inertial parameters in the flange frame) welded to its last link.
+    pub fn with_payload(&self, payload: &RigidBody) -> ArmModel {
+        // in_frame takes the new frame's pose in the current one: the link's pose in the flange.
+        let link_in_flange = self.flange.inverse();
+        let payload = payload.in_frame(
+            link_in_flange.rotation.matrix(),
+            &link_in_flange.translation,
+        );
+        let mut links = self.links;
+        links[DOF - 1].body = links[DOF - 1].body.combined(&payload);
+        ArmModel::new(self.base, links, self.flange, self.cylinders, self.gravity)
+            .expect("the cylinders were validated when this arm was built")
+    }
+
     /// The rigid bodies in tree order (links, then barrel and rod of each cylinder).
     pub fn bodies(&self) -> &[TreeBody; BODIES] {
         &self.bodies

@@ -82,6 +82,16 @@ impl RigidBody {
         0.5 * v.dot(&(self.mass_matrix() * v))
     }
 
+    /// This body with its mass and inertia scaled by `factor` (the centre of mass stays): a share
+    /// of it, or a nominal model's uncertain copy.
+    pub fn scaled(&self, factor: f64) -> RigidBody {
+        RigidBody {
+            mass: self.mass * factor,
+            com: self.com,
+            inertia: self.inertia * factor,
+        }
+    }
+
     /// Two bodies described in the same frame, welded into one (parallel-axis theorem).
     pub fn combined(&self, other: &RigidBody) -> RigidBody {
         let mass = self.mass + other.mass;
