@@ -14,9 +14,7 @@ use crate::trajectory::path_point;
 use dualarm_plant::dynamics::PlantError;
 use dualarm_plant::environment::{Environment, RigidPlant};
 use dualarm_vdc_core::cooperative::{CmcController, CmcState, DualTick, PcController, PcState};
-use dualarm_vdc_core::internal_force::{
-    Weight, internal_wrench, net_wrench, optimal_internal_wrench,
-};
+use dualarm_vdc_core::internal_force::{Weight, internal_wrench, net_wrench, optimal_internal_map};
 use dualarm_vdc_core::object_controller::ObjectDesired;
 use dualarm_vdc_core::spatial::{quaternion_wxyz, rotation_vector};
 use dualarm_vdc_core::{DOF, Pose};
@@ -103,7 +101,8 @@ pub struct DualArmRun {
     kind: ControllerKind,
     trajectory: TrajectorySpec,
     grasp_u: [Matrix6<f64>; 2],
-    weight: Weight,
+    /// N of eq. (26) for the scenario's W_η: η_opt = N ^O F*.
+    eta_opt_map: Matrix6<f64>,
     link_mass_nominal: [f64; 2],
     object_mass: f64,
     record: RunRecord,
@@ -171,14 +170,23 @@ impl DualArmRun {
         };
         let ticks = (s.trajectory.duration / dt).round() as usize;
         let nominal = c.uncertainty.inertia;
+        let grasp_u = grasp.map(|g| g.u());
+        let weight = Weight::from_diagonal(&SVector::<f64, 12>::from(c.object.weight));
+        let eta_opt_map =
+            optimal_internal_map(&grasp_u[0], &grasp_u[1], &weight).ok_or_else(|| {
+                ScenarioError::new(
+                    "controller.object.weight",
+                    "W_eta must be symmetric positive definite",
+                )
+            })?;
         Ok(Self {
             link_mass_nominal: [0, 1].map(|i| nominal * arms[i].model.links[DOF - 1].body.mass),
             plant,
             control,
             kind,
             trajectory: s.trajectory.clone(),
-            grasp_u: grasp.map(|g| g.u()),
-            weight: Weight::from_diagonal(&SVector::<f64, 12>::from(c.object.weight)),
+            grasp_u,
+            eta_opt_map,
             object_mass,
             record: RunRecord::new(CHANNELS, ticks),
         })
@@ -328,8 +336,7 @@ impl ClosedLoop for DualArmRun {
         let (u1, u2) = (&self.grasp_u[0], &self.grasp_u[1]);
         let eta = internal_wrench(u1, u2, &f1, &f2);
         let net = net_wrench(u1, u2, &f1, &f2);
-        let eta_opt = optimal_internal_wrench(u1, u2, &net, &self.weight)
-            .expect("W_eta was checked positive definite");
+        let eta_opt = self.eta_opt_map * net;
         let (object_estimates, mass, payloads) = match &self.control {
             Control::Pc(_, s) => (
                 [f64::NAN; 13],

@@ -76,3 +76,19 @@ pub fn optimal_internal_wrench(
     let rhs = -(atw * b);
     normal.cholesky().map(|c| c.solve(&rhs))
 }
+
+/// Eq. (26) is linear in the net wrench, η_opt = N ^O F*: N, whose columns are eq. (26) for the
+/// unit wrenches, so that a loop applies one 6 × 6 product per tick. `None` when W is not
+/// symmetric positive definite.
+pub fn optimal_internal_map(
+    u1: &Matrix6<f64>,
+    u2: &Matrix6<f64>,
+    w: &Weight,
+) -> Option<Matrix6<f64>> {
+    let mut n = Matrix6::zeros();
+    for k in 0..6 {
+        let e = Wrench::from_fn(|i, _| if i == k { 1.0 } else { 0.0 });
+        n.set_column(k, &optimal_internal_wrench(u1, u2, &e, w)?);
+    }
+    Some(n)
+}

@@ -16,7 +16,7 @@
 
 use crate::adaptation::Adaptation;
 use crate::filters::Biquad;
-use crate::internal_force::{Weight, internal_wrench, optimal_internal_wrench};
+use crate::internal_force::{Weight, internal_wrench, optimal_internal_map};
 use crate::regressor::{Parameters, regressor};
 use crate::spatial::{Pose, Twist, Wrench, join, split};
 use nalgebra::{Matrix3, Matrix6, Rotation3, UnitQuaternion, Vector3, Vector6};
@@ -145,12 +145,8 @@ impl ObjectController {
     ) -> Option<Self> {
         let u = grasp.map(|g| g.u());
         let u_inverse = grasp.map(|g| g.inverse().u());
-        // Eq. (27) is linear in ^O F*_r: its columns are eq. (26) for the unit wrenches.
-        let mut eta_map = Matrix6::zeros();
-        for k in 0..6 {
-            let e = Wrench::from_fn(|i, _| if i == k { 1.0 } else { 0.0 });
-            eta_map.set_column(k, &optimal_internal_wrench(&u[0], &u[1], &e, weight)?);
-        }
+        // Eq. (27) is eq. (26) for the required net wrench.
+        let eta_map = optimal_internal_map(&u[0], &u[1], weight)?;
         Some(Self {
             grasp,
             gains,

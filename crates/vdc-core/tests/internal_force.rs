@@ -2,7 +2,8 @@
 #![allow(missing_docs)]
 
 use dualarm_vdc_core::internal_force::{
-    Weight, grasp_wrenches, internal_wrench, net_wrench, optimal_internal_wrench,
+    Weight, grasp_wrenches, internal_wrench, net_wrench, optimal_internal_map,
+    optimal_internal_wrench,
 };
 use dualarm_vdc_core::{Pose, Wrench};
 use nalgebra::{Rotation3, SVector, Vector3};
@@ -53,4 +54,22 @@ fn the_optimum_minimises_the_weighted_contact_wrenches() {
     let mut asymmetric = Weight::identity() * 3.0;
     asymmetric[(0, 5)] = 1.0;
     assert!(optimal_internal_wrench(&u1, &u2, &f_net, &asymmetric).is_none());
+}
+
+/// The linear map of eq. (26) gives the optimum of every net wrench, for a general SPD W, and
+/// refuses an indefinite W as eq. (26) does.
+#[test]
+fn optimal_internal_map_is_eq_26_for_every_net_wrench() {
+    let (u1, u2) = (grasp(0.7, -0.4), grasp(-0.9, 0.45));
+    let a = Weight::from_fn(|i, j| ((i * 13 + j * 7) as f64 * 0.31).sin());
+    let w = a * a.transpose() + Weight::identity() * 0.5;
+    let n = optimal_internal_map(&u1, &u2, &w).unwrap();
+    for f in [
+        Wrench::new(10.0, -20.0, 3950.0, 5.0, -40.0, 7.0),
+        Wrench::new(-300.0, 80.0, -12.0, 600.0, 2.0, -90.0),
+    ] {
+        let direct = optimal_internal_wrench(&u1, &u2, &f, &w).unwrap();
+        assert!((n * f - direct).norm() < 1e-10 * direct.norm());
+    }
+    assert!(optimal_internal_map(&u1, &u2, &(-w)).is_none());
 }
