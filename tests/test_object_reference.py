@@ -23,6 +23,7 @@ from hypothesis import strategies as st
 
 from dualarm import vdc
 from reference import object_ref as ref
+from reference import vdc_ref
 
 REL = 1e-9
 SEEDS = st.integers(min_value=0, max_value=2**32 - 1)
@@ -54,7 +55,7 @@ def assert_scaled(
 def random_grasp(rng: np.random.Generator, offset: float = 1.0) -> npt.NDArray[np.float64]:
     grasp = np.tile(np.eye(4), (2, 1, 1))
     for i in range(2):
-        grasp[i, :3, :3] = ref.random_rotation(rng)
+        grasp[i, :3, :3] = vdc_ref.random_rotation(rng)
         grasp[i, :3, 3] = rng.uniform(-offset, offset, size=3)
     return grasp
 
@@ -70,13 +71,13 @@ def random_theta(rng: np.random.Generator) -> npt.NDArray[np.float64]:
     com = rng.uniform(-0.3, 0.3, size=3)
     principal = rng.uniform(0.1, 1.0, size=3) * m * 0.05
     principal[2] = rng.uniform(abs(principal[0] - principal[1]), principal[0] + principal[1])
-    rot = ref.random_rotation(rng)
-    theta = ref.body_theta(m, com, rot @ np.diag(principal) @ rot.T)
+    rot = vdc_ref.random_rotation(rng)
+    theta = vdc_ref.body_parameters(m, com, rot @ np.diag(principal) @ rot.T)
     return theta * (1.0 + 0.2 * rng.normal(size=13))
 
 
 def random_inputs(rng: np.random.Generator, identity_weight: bool = False) -> ref.TickInputs:
-    rot_o = ref.random_rotation(rng)
+    rot_o = vdc_ref.random_rotation(rng)
     weight = np.eye(12) if identity_weight else random_spd(rng, 12)
     diagonals = np.vstack(
         [
@@ -181,9 +182,9 @@ def test_omega_phi_identities() -> None:
 def test_reference_u_and_quaternion(seed: int) -> None:
     """Reference self-checks: U^{-1}, the twist mapping and μ of a known rotation."""
     rng = np.random.default_rng(seed)
-    rot, r = ref.random_rotation(rng), rng.uniform(-2.0, 2.0, size=3)
-    u = ref.u_matrix(rot, r)
-    assert_scaled(u @ ref.u_inverse(rot, r), np.eye(6), 10.0, rel=1e-13, what="U U^-1")
+    rot, r = vdc_ref.random_rotation(rng), rng.uniform(-2.0, 2.0, size=3)
+    u = vdc_ref.u_transform(rot, r)
+    assert_scaled(u @ vdc_ref.u_inverse(rot, r), np.eye(6), 10.0, rel=1e-13, what="U U^-1")
     v_a, w_a = rng.normal(size=3), rng.normal(size=3)
     v_b = u.T @ np.concatenate([v_a, w_a])  # twist of {B} in {B} axes
     assert_scaled(rot @ v_b[:3], v_a + np.cross(w_a, r), 10.0, rel=1e-13, what="v_B")
@@ -337,13 +338,13 @@ def test_regressor_identity(seed: int) -> None:
     vr, dvr = rng.normal(size=6), rng.normal(size=6)
     omega, g_up = rng.normal(size=3), rng.normal(size=3) * 10.0
     want = ref.newton_euler_wrench(m, com, inertia, vr, dvr, omega, g_up)
-    mm, cc, gg = ref.rigid_body_mcg(m, com, inertia, omega, g_up)
+    mm, cc, gg = vdc_ref.rigid_body_mcg(m, com, inertia, omega, g_up)
     scale = float(
         np.abs(mm).sum() * (np.abs(dvr).sum() + np.abs(vr).sum() * (1 + np.abs(omega).sum()))
     )
     scale += float(np.abs(gg).sum())
     theta_lib = np.asarray(vdc.body_parameters(m, com.tolist(), inertia), dtype=float)
-    theta_ref = ref.body_theta(m, com, inertia)
+    theta_ref = vdc_ref.body_parameters(m, com, inertia)
     assert_scaled(theta_lib, theta_ref, float(np.abs(theta_ref).sum()), rel=1e-13, what="θ")
     y_lib = np.asarray(vdc.body_regressor(vr.tolist(), dvr.tolist(), omega.tolist(), g_up.tolist()))
     y_ref = ref.regressor(vr, dvr, omega, g_up)
@@ -391,7 +392,7 @@ def test_static_hold_of_symmetric_box(a: float, mass: float, seed: int) -> None:
     grasp = np.tile(np.eye(4), (2, 1, 1))
     grasp[0, 0, 3], grasp[1, 0, 3] = -a, a
     inertia = np.diag(rng.uniform(0.1, 10.0, size=3)) * mass
-    theta = ref.body_theta(mass, np.zeros(3), inertia)
+    theta = vdc_ref.body_parameters(mass, np.zeros(3), inertia)
     inp = replace(
         random_inputs(rng, identity_weight=True),
         grasp=grasp,
@@ -418,7 +419,7 @@ def test_static_hold_of_symmetric_box(a: float, mass: float, seed: int) -> None:
     assert_scaled(got["required_grasp_wrenches"], [half, half], scale, what="F_Tr")
     assert_scaled(got["estimate_next"], theta, float(np.abs(theta).sum()), what="θ̂ at rest")
     # arbitrary orientation of {O}: F*_r = m g_up in {O} axes, η_d moment = −(a/2) x̂ × F*_force
-    rot = ref.random_rotation(rng)
+    rot = vdc_ref.random_rotation(rng)
     inp2 = replace(inp, rotation=rot, desired_rotation=rot)
     got2 = call_library(inp2)
     f_up = rot.T @ np.array([0.0, 0.0, weight])
@@ -434,7 +435,7 @@ def test_static_hold_seed_numbers() -> None:
     a, mass = 0.4, 402.726
     grasp = np.tile(np.eye(4), (2, 1, 1))
     grasp[0, 0, 3], grasp[1, 0, 3] = -a, a
-    theta = ref.body_theta(mass, np.zeros(3), np.diag([40.0, 50.0, 60.0]))
+    theta = vdc_ref.body_parameters(mass, np.zeros(3), np.diag([40.0, 50.0, 60.0]))
     inp = replace(
         random_inputs(np.random.default_rng(0), identity_weight=True),
         grasp=grasp,

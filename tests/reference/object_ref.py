@@ -30,6 +30,11 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+# The spatial algebra, the body parameters and M, C, G are the issue-4 reference's (written from
+# the same notes); what is new here is the object level.
+from reference.vdc_ref import rigid_body_mcg, skew, u_inverse
+from reference.vdc_ref import u_transform as u_matrix
+
 FloatArray = npt.NDArray[np.float64]
 
 I3: FloatArray = np.eye(3)
@@ -52,28 +57,6 @@ KEYS: tuple[str, ...] = (
 # ---------------------------------------------------------------------------------------------
 # spatial algebra (notes §1.2) and the grasp matrices (eqs. (3), (4), (8), (9), (11))
 # ---------------------------------------------------------------------------------------------
-
-
-def skew(r: npt.ArrayLike) -> FloatArray:
-    """(r×) = [0 −r3 r2; r3 0 −r1; −r2 r1 0]."""
-    x, y, z = np.asarray(r, dtype=float)
-    return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
-
-
-def u_matrix(rot: npt.ArrayLike, r: npt.ArrayLike) -> FloatArray:
-    """^A U_B = [[R, 0], [(r×) R, R]] for ^A R_B = R and ^A r_AB = r."""
-    rot_a = np.asarray(rot, dtype=float)
-    u = np.zeros((6, 6))
-    u[:3, :3] = rot_a
-    u[3:, :3] = skew(r) @ rot_a
-    u[3:, 3:] = rot_a
-    return u
-
-
-def u_inverse(rot: npt.ArrayLike, r: npt.ArrayLike) -> FloatArray:
-    """(^A U_B)^{-1} = ^B U_A = U(Rᵀ, −Rᵀ r)."""
-    rot_t = np.asarray(rot, dtype=float).T
-    return u_matrix(rot_t, -rot_t @ np.asarray(r, dtype=float))
 
 
 def grasp_u(grasp: npt.ArrayLike) -> tuple[FloatArray, FloatArray]:
@@ -170,18 +153,6 @@ def quaternion_from_rotation(rot: npt.ArrayLike) -> FloatArray:
     return -q if q[0] < 0.0 else q
 
 
-def rotation_from_quaternion(q: npt.ArrayLike) -> FloatArray:
-    """Rotation matrix of a (not necessarily normalised) quaternion [w, x, y, z]."""
-    w, x, y, z = np.asarray(q, dtype=float) / np.linalg.norm(q)
-    return np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-        ]
-    )
-
-
 def axis_angle(axis: npt.ArrayLike, angle: float) -> FloatArray:
     """Rotation by ``angle`` about ``axis`` (Rodrigues)."""
     n = np.asarray(axis, dtype=float)
@@ -190,61 +161,9 @@ def axis_angle(axis: npt.ArrayLike, angle: float) -> FloatArray:
     return I3 + np.sin(angle) * k + (1.0 - np.cos(angle)) * (k @ k)
 
 
-def random_rotation(rng: np.random.Generator) -> FloatArray:
-    return rotation_from_quaternion(rng.normal(size=4))
-
-
 # ---------------------------------------------------------------------------------------------
 # rigid-body dynamics (notes §1.3) and the 13-parameter regressor (notes §1.4)
 # ---------------------------------------------------------------------------------------------
-
-
-def body_theta(mass: float, com: npt.ArrayLike, inertia: npt.ArrayLike) -> FloatArray:
-    """θ of notes §1.4 from m, the COM r and the central inertia matrix I (3, 3)."""
-    rx, ry, rz = np.asarray(com, dtype=float)
-    i = np.asarray(inertia, dtype=float)
-    m = float(mass)
-    return np.array(
-        [
-            m,
-            m * rx,
-            m * ry,
-            m * rz,
-            m * rx * rx,
-            m * ry * ry,
-            m * rz * rz,
-            m * rx * ry - i[0, 1],
-            m * rx * rz - i[0, 2],
-            m * ry * rz - i[1, 2],
-            i[0, 0],
-            i[1, 1],
-            i[2, 2],
-        ]
-    )
-
-
-def rigid_body_mcg(
-    mass: float,
-    com: npt.ArrayLike,
-    inertia: npt.ArrayLike,
-    omega: npt.ArrayLike,
-    g_up: npt.ArrayLike,
-) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """M_A, C_A(ω), G_A of notes §1.3 with I the central inertia (in body axes)."""
-    m = float(mass)
-    rs = skew(com)
-    ws = skew(omega)
-    i_c = np.asarray(inertia, dtype=float)
-    g = np.asarray(g_up, dtype=float)
-    mm = np.block([[m * I3, -m * rs], [m * rs, i_c - m * rs @ rs]])
-    cc = np.block(
-        [
-            [m * ws, -m * ws @ rs],
-            [m * rs @ ws, -m * rs @ ws @ rs + i_c @ ws + ws @ i_c],
-        ]
-    )
-    gg = np.concatenate([m * g, m * rs @ g])
-    return mm, cc, gg
 
 
 def newton_euler_wrench(
