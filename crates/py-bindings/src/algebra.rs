@@ -104,6 +104,11 @@ pub(crate) fn projection(s: f64, rho: f64, lower: f64, upper: f64, estimate: f64
     adaptation::projection(s, rho, lower, upper, estimate)
 }
 
+/// Two wrenches (or twists) as the rows of a (2, 6) array.
+fn pair<'py>(py: Python<'py>, a: &Wrench, b: &Wrench) -> Bound<'py, PyArray2<f64>> {
+    Array2::from_shape_fn((2, 6), |(i, k)| if i == 0 { a[k] } else { b[k] }).into_pyarray(py)
+}
+
 fn wrench(name: &str, v: &[f64]) -> PyResult<Wrench> {
     vec_n::<6>(name, v)
 }
@@ -136,7 +141,7 @@ pub(crate) fn grasp_wrenches<'py>(
     let (u1, u2): (Matrix6<f64>, Matrix6<f64>) = (fixed("u1", &u1)?, fixed("u2", &u2)?);
     let (a, b) =
         internal_force::grasp_wrenches(&u1, &u2, &wrench("f_net", &f_net)?, &wrench("eta", &eta)?);
-    Ok(Array2::from_shape_fn((2, 6), |(i, k)| if i == 0 { a[k] } else { b[k] }).into_pyarray(py))
+    Ok(pair(py, &a, &b))
 }
 
 /// Eq. (26): the internal wrench minimising F_Tᵀ W F_T for the net wrench `f_net`; W is (12, 12).
@@ -322,19 +327,24 @@ pub(crate) fn object_controller_tick<'py>(
     );
     let t = controller.tick(&mut state, &m, &dd);
     let out = pyo3::types::PyDict::new(py);
-    let pair = |a: &Twist, b: &Twist| {
-        Array2::from_shape_fn((2, 6), |(i, k)| if i == 0 { a[k] } else { b[k] }).into_pyarray(py)
-    };
     out.set_item("required_twist", out1(py, &t.required_twist))?;
     out.set_item("required_twist_rate", out1(py, &t.required_twist_rate))?;
     out.set_item(
         "required_flange_twists",
-        pair(&t.required_flange_twists[0], &t.required_flange_twists[1]),
+        pair(
+            py,
+            &t.required_flange_twists[0],
+            &t.required_flange_twists[1],
+        ),
     )?;
     out.set_item("required_net_wrench", out1(py, &t.required_net_wrench))?;
     out.set_item(
         "required_grasp_wrenches",
-        pair(&t.required_grasp_wrenches[0], &t.required_grasp_wrenches[1]),
+        pair(
+            py,
+            &t.required_grasp_wrenches[0],
+            &t.required_grasp_wrenches[1],
+        ),
     )?;
     out.set_item("eta", out1(py, &t.eta))?;
     out.set_item("eta_desired", out1(py, &t.eta_desired))?;
