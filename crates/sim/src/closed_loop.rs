@@ -1,0 +1,84 @@
+//! What every closed-loop run shares: its log, its length, the wall time spent, the plant failure
+//! that stopped it, and advancing it a chunk of ticks at a time.
+
+use crate::log::Log;
+use dualarm_plant::dynamics::PlantError;
+use std::time::Instant;
+
+/// The bookkeeping of a run.
+#[derive(Clone, Debug)]
+pub struct RunRecord {
+    /// The log, one row per tick run.
+    pub log: Log,
+    /// Ticks of the whole run.
+    pub ticks: usize,
+    /// Wall-clock time spent advancing (s).
+    pub wall_s: f64,
+    /// The plant failure that stopped the run.
+    pub error: Option<PlantError>,
+}
+
+impl RunRecord {
+    /// A record for `ticks` ticks, the log's channels `layout` preallocated for all of them.
+    pub fn new(layout: &[(&'static str, usize)], ticks: usize) -> Self {
+        Self {
+            log: Log::new(layout, ticks),
+            ticks,
+            wall_s: 0.0,
+            error: None,
+        }
+    }
+}
+
+/// A run the closed loop advances one control period at a time.
+pub trait ClosedLoop: Send {
+    /// One control period: sensors, controller, log row, plant step.
+    fn tick(&mut self) -> Result<(), PlantError>;
+
+    /// The run's bookkeeping.
+    fn record(&self) -> &RunRecord;
+
+    /// The run's bookkeeping, to update.
+    fn record_mut(&mut self) -> &mut RunRecord;
+
+    /// Runs up to `n` more ticks; stops early at the end or at a plant failure (kept in
+    /// [`ClosedLoop::error`]; the log keeps the ticks before it). Returns the ticks run.
+    fn advance(&mut self, n: usize) -> usize {
+        let begin = Instant::now();
+        let mut done = 0;
+        while done < n && !self.finished() && self.error().is_none() {
+            if let Err(e) = self.tick() {
+                self.record_mut().error = Some(e);
+                break;
+            }
+            done += 1;
+        }
+        self.record_mut().wall_s += begin.elapsed().as_secs_f64();
+        done
+    }
+
+    /// The log so far.
+    fn log(&self) -> &Log {
+        &self.record().log
+    }
+
+    /// Whether every tick of the scenario's duration has run.
+    fn finished(&self) -> bool {
+        self.log().rows() >= self.record().ticks
+    }
+
+    /// Ticks of the whole run.
+    fn total_ticks(&self) -> usize {
+        self.record().ticks
+    }
+
+    /// The plant failure that stopped the run, if any.
+    fn error(&self) -> Option<PlantError> {
+        self.record().error
+    }
+
+    /// Wall-clock time spent in [`ClosedLoop::advance`] (s).
+    fn wall_s(&self) -> f64 {
+        self.record().wall_s
+    }
+}
