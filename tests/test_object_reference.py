@@ -104,6 +104,7 @@ def random_inputs(rng: np.random.Generator, identity_weight: bool = False) -> re
         rotation=rot_o,
         twist=rng.normal(size=6),
         wrist=rng.normal(size=12) * 500.0,
+        arm_feedback=rng.normal(size=6) * 0.05,
         desired_position=position + rng.normal(size=3) * 0.1,
         desired_velocity=rng.normal(size=3) * 0.5,
         desired_acceleration=rng.normal(size=3),
@@ -113,8 +114,9 @@ def random_inputs(rng: np.random.Generator, identity_weight: bool = False) -> re
     # the step is clipped. The step size comes from the reference s = Yᵀ(V_r − V).
     u_ref = ref.object_controller_tick(inp)
     v_r, dv_r = u_ref["required_twist"], u_ref["required_twist_rate"]
-    y = ref.regressor(v_r, dv_r, inp.twist[3:], ref.gravity_up_in_object(inp))
-    step = np.abs(inp.dt * inp.adaptation[0] * (y.T @ (v_r - inp.twist)))
+    v_arms = v_r + inp.arm_feedback
+    y = ref.regressor(v_arms, dv_r, inp.twist[3:], ref.gravity_up_in_object(inp))
+    step = np.abs(inp.dt * inp.adaptation[0] * (y.T @ (v_arms - inp.twist)))
     wide = 0.5 * np.abs(theta) + 1.0
     lower, upper = theta - wide, theta + wide
     for k, mode in enumerate(rng.integers(0, 4, size=13)):
@@ -146,6 +148,7 @@ def call_library(inp: ref.TickInputs) -> dict[str, npt.NDArray[np.float64]]:
             "rotation": inp.rotation.ravel().tolist(),
             "twist": inp.twist.tolist(),
             "wrist": inp.wrist.tolist(),
+            "arm_feedback": inp.arm_feedback.tolist(),
         },
         {
             "position": inp.desired_position.tolist(),
@@ -283,9 +286,11 @@ def test_tick_matches_reference(seed: int, identity_weight: bool) -> None:
     for key in ref.KEYS:
         assert_scaled(got[key], want[key], scales[key], what=key)
     # the projection: at a bound and pushing outwards, the estimate does not move at all
-    v_r, dv_r = want["required_twist"], want["required_twist_rate"]
-    y = ref.regressor(v_r, dv_r, inp.twist[3:], ref.gravity_up_in_object(inp))
-    s = y.T @ (v_r - inp.twist)
+    v_arms = want["required_twist"] + inp.arm_feedback
+    y = ref.regressor(
+        v_arms, want["required_twist_rate"], inp.twist[3:], ref.gravity_up_in_object(inp)
+    )
+    s = y.T @ (v_arms - inp.twist)
     rho, lower, upper = inp.adaptation
     held = ((inp.estimate <= lower) & (s <= 0)) | ((inp.estimate >= upper) & (s >= 0))
     np.testing.assert_array_equal(got["estimate_next"][held], inp.estimate[held])
@@ -402,6 +407,7 @@ def test_static_hold_of_symmetric_box(a: float, mass: float, seed: int) -> None:
         position=np.array([0.0, 1.5, 1.05]),
         rotation=np.eye(3),
         twist=np.zeros(6),
+        arm_feedback=np.zeros(6),
         desired_position=np.array([0.0, 1.5, 1.05]),
         desired_velocity=np.zeros(3),
         desired_acceleration=np.zeros(3),
@@ -445,6 +451,7 @@ def test_static_hold_seed_numbers() -> None:
         position=np.array([0.0, 1.5, 1.05]),
         rotation=np.eye(3),
         twist=np.zeros(6),
+        arm_feedback=np.zeros(6),
         desired_position=np.array([0.0, 1.5, 1.05]),
         desired_velocity=np.zeros(3),
         desired_acceleration=np.zeros(3),

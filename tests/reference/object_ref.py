@@ -288,6 +288,7 @@ class TickInputs:
     rotation: FloatArray  # ^W R_O (3, 3)
     twist: FloatArray  # ^O V (6)
     wrist: FloatArray  # [F_1; F_2] (12)
+    arm_feedback: FloatArray  # c̄: the arms' joint-level feedback moved to {O}, averaged (6)
     desired_position: FloatArray  # x_d
     desired_velocity: FloatArray  # ẋ_d
     desired_acceleration: FloatArray  # ẍ_d
@@ -329,9 +330,10 @@ def object_controller_tick(inp: TickInputs) -> dict[str, FloatArray]:
     correction = a_f * (inp.eta_desired_filtered - inp.eta_filtered)
     v_tr = block_diag(u1, u2).T @ (h_matrix().T @ v_r + phi_matrix().T @ correction)
 
-    # (20)-(21)
-    y = regressor(v_r, dv_r, inp.twist[3:], gravity_up_in_object(inp))
-    e = v_r - inp.twist
+    # (20)-(21) on the velocity the arms are asked for: ^O V_r + c̄ (its rate without c̄)
+    v_arms = v_r + inp.arm_feedback
+    y = regressor(v_arms, dv_r, inp.twist[3:], gravity_up_in_object(inp))
+    e = v_arms - inp.twist
     f_net = y @ inp.estimate + k_o * e
 
     # (27)-(28) and (22)
@@ -375,8 +377,9 @@ def tick_scales(inp: TickInputs) -> dict[str, float]:
     k_x, k_w = inp.gains
     v_r = required_twist(inp)
     dv_r = required_twist_rate(inp)
-    y = regressor(v_r, dv_r, inp.twist[3:], gravity_up_in_object(inp))
-    e = v_r - inp.twist
+    v_arms = v_r + inp.arm_feedback
+    y = regressor(v_arms, dv_r, inp.twist[3:], gravity_up_in_object(inp))
+    e = v_arms - inp.twist
 
     s_vr = float(
         np.abs(inp.desired_velocity).sum()
@@ -391,7 +394,7 @@ def tick_scales(inp: TickInputs) -> dict[str, float]:
         np.abs(a_f).max()
         * (np.abs(inp.eta_desired_filtered).sum() + np.abs(inp.eta_filtered).sum())
     )
-    s_e = float(np.abs(v_r).sum() + np.abs(inp.twist).sum())
+    s_e = float(np.abs(v_arms).sum() + np.abs(inp.twist).sum())
     s_f = float((np.abs(y) @ np.abs(inp.estimate)).sum() + np.abs(k_o).max() * s_e)
     s_eta_d = float(nu * nui * s_f)
     s_eta = float(nu * np.abs(inp.wrist).sum())

@@ -313,6 +313,7 @@ pub(crate) fn object_controller_tick<'py>(
             Twist::from_column_slice(&wrist.as_slice()[..6]),
             Twist::from_column_slice(&wrist.as_slice()[6..]),
         ],
+        arm_feedback: vec_n::<6>("arm_feedback", &get(measured, "arm_feedback")?)?,
     };
     let dd = ObjectDesired {
         position: vec_n::<3>("position", &get(desired, "position")?)?,

@@ -163,6 +163,7 @@ impl DualArmRun {
                 let cmc = CmcController {
                     arms: [pairs[0].0.clone(), pairs[1].0.clone()],
                     object,
+                    arm_feedback: c.object.arm_feedback,
                 };
                 let state = cmc.start(&ms, &[pairs[0].1, pairs[1].1], theta);
                 Control::Cmc(cmc, state)

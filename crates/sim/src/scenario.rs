@@ -327,6 +327,9 @@ pub struct ObjectControlSpec {
     /// How far the centre of mass may sit from {O} in each axis (m), for the bounds of the first
     /// and second moments.
     pub com_bound_m: f64,
+    /// Whether eq. (21) and the adaptation use the velocity the arms are asked for, eq. (14)'s
+    /// ^O V_r plus the arms' joint-level feedback (true), or eq. (14) literally (false).
+    pub arm_feedback: bool,
 }
 
 /// The controller's initial estimate of the object (CMC's θ̂_O(0); PC's payloads are half of it).

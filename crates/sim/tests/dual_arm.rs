@@ -24,29 +24,92 @@ fn metrics(r: &DualArmRun) -> DualMetrics {
 }
 
 /// CMC against PC on the paper's experiment, asserted at what this implementation achieves:
-/// CMC lower on the maximum of each Table II quantity, and on the RMS of position, orientation
-/// and internal moment (its internal-force RMS is not lower: README).
+/// CMC lower on the maximum and the RMS of position, orientation and internal moment, and on the
+/// RMS of the internal force; its internal-force maximum (the velocity step) is not lower (README).
+/// The object's mass converges: within 1.5 % of the truth for every t in [10, 12] s.
 #[test]
-fn cmc_beats_pc_on_the_table_ii_maxima() {
+fn cmc_beats_pc_and_identifies_the_mass() {
     let pc = run(ControllerKind::Pc, usize::MAX);
     let cmc = run(ControllerKind::Cmc, usize::MAX);
     assert!(pc.finished() && cmc.finished());
     let (p, c) = (metrics(&pc), metrics(&cmc));
     println!("PC  {p:#?}\nCMC {c:#?}");
     let (pt, ct) = (p.tracking, c.tracking);
-    assert!(ct.position_error_max_m < pt.position_error_max_m);
+    // Measured: 6.82 / 7.54 mm, 2.05 / 2.48 mm, 0.454 / 0.464 deg, 0.117 / 0.137 deg.
+    assert!(ct.position_error_max_m < 0.95 * pt.position_error_max_m);
+    assert!(ct.position_error_rms_m < 0.9 * pt.position_error_rms_m);
     assert!(ct.orientation_error_max_deg < pt.orientation_error_max_deg);
-    assert!(c.internal_force_max_n < p.internal_force_max_n);
+    assert!(ct.orientation_error_rms_deg < 0.9 * pt.orientation_error_rms_deg);
+    // Measured: 58.1 / 80.9 N RMS; 398 / 805 N·m max, 131 / 493 N·m RMS.
+    assert!(c.internal_force_rms_n < 0.8 * p.internal_force_rms_n);
     assert!(c.internal_moment_max_nm < 0.6 * p.internal_moment_max_nm);
-    assert!(ct.position_error_rms_m < 0.7 * pt.position_error_rms_m);
-    assert!(ct.orientation_error_rms_deg < 0.7 * pt.orientation_error_rms_deg);
-    assert!(c.internal_moment_rms_nm < 0.5 * p.internal_moment_rms_nm);
+    assert!(c.internal_moment_rms_nm < 0.35 * p.internal_moment_rms_nm);
     assert_eq!(pt.valve_saturation_fraction, 0.0);
     assert_eq!(ct.valve_saturation_fraction, 0.0);
     assert!(p.mass_estimate_final_kg.is_none() && c.payload_mass_estimate_final_kg.is_none());
-    // The mass estimate moves up from its 80 % start, but does not converge in 12 s (README).
+    assert_eq!(c.mass_converged, Some(true));
     let m = c.mass_estimate_final_kg.unwrap();
-    assert!(m > 322.1808 + 1.0 && m < 402.726, "{m}");
+    assert!((m / 402.726 - 1.0).abs() < 0.015, "{m}");
+}
+
+/// Eq. (14) literally (`controller.object.arm_feedback = false`): the arms' integral of q_d − q
+/// removes the object's velocity error and θ̂_O barely moves from its 80 % start (README).
+#[test]
+fn without_the_arm_feedback_the_mass_is_not_identified() {
+    let scenario = Scenario::from_toml(
+        "extends = \"paper\"\n[controller.object]\narm_feedback = false\n",
+        None,
+    )
+    .unwrap();
+    let mut r = DualArmRun::new(&scenario, Some(ControllerKind::Cmc)).unwrap();
+    r.advance(usize::MAX);
+    let m = r.metrics().unwrap().mass_estimate_final_kg.unwrap();
+    println!("mass estimate at 12 s without the arm feedback: {m:.2} kg");
+    // Measured: 325.5 kg from 322.2 kg.
+    assert!(m > 322.1808 && m < 340.0, "{m}");
+}
+
+/// The paper run's metrics do not depend on the integrator step it ships with: 5e-4 against 2.5e-4.
+#[test]
+fn paper_run_is_converged_in_the_integrator_step() {
+    let metrics_at = |h: f64| {
+        let scenario = Scenario::from_toml(
+            &format!("extends = \"paper\"\n[plant]\nintegrator_step = {h:e}\n"),
+            None,
+        )
+        .unwrap();
+        let mut r = DualArmRun::new(&scenario, Some(ControllerKind::Cmc)).unwrap();
+        r.advance(usize::MAX);
+        r.metrics().unwrap()
+    };
+    let (a, b) = (metrics_at(5e-4), metrics_at(2.5e-4));
+    let pairs = [
+        (
+            a.tracking.position_error_max_m,
+            b.tracking.position_error_max_m,
+        ),
+        (
+            a.tracking.position_error_rms_m,
+            b.tracking.position_error_rms_m,
+        ),
+        (
+            a.tracking.orientation_error_max_deg,
+            b.tracking.orientation_error_max_deg,
+        ),
+        (a.internal_force_max_n, b.internal_force_max_n),
+        (a.internal_force_rms_n, b.internal_force_rms_n),
+        (a.internal_moment_max_nm, b.internal_moment_max_nm),
+        (
+            a.mass_estimate_final_kg.unwrap(),
+            b.mass_estimate_final_kg.unwrap(),
+        ),
+    ];
+    let worst = pairs
+        .iter()
+        .map(|(x, y)| (x / y - 1.0).abs())
+        .fold(0.0, f64::max);
+    println!("largest relative change of a metric, h = 5e-4 against 2.5e-4: {worst:.2e}");
+    assert!(worst < 1e-3, "{pairs:?}");
 }
 
 /// At every logged step the true wrist wrenches moved to {O} equal the object's inertial and
@@ -109,11 +172,11 @@ fn cmc_mass(overrides: &str) -> (f64, f64, f64) {
 }
 
 /// The same object-adaptation gains from initial guesses of 50 % and 150 % and for a 250 kg and a
-/// 600 kg object (centre of mass 5 cm off {O}): the mass estimate moves towards the truth and
-/// stays stable, but it does not converge in 12 s with the gain the loop tolerates (README:
-/// 201 -> 218, 604 -> 591, 322 -> 320 for 250 kg, 322 -> 349 for 600 kg).
+/// 600 kg object (centre of mass 5 cm off {O}): the mass estimate covers at least three quarters
+/// of the way to the truth in 12 s and ends within 7 % of it, but only the default case settles
+/// inside 1.5 % (README: 201 -> 391, 604 -> 426, 322 -> 265 for 250 kg, 322 -> 593 for 600 kg).
 #[test]
-fn object_mass_estimates_move_towards_the_truth() {
+fn object_mass_estimates_converge_towards_the_truth() {
     for overrides in [
         "[controller.object_initial]\nmass = 201.363\n",
         "[controller.object_initial]\nmass = 604.089\n",
@@ -123,9 +186,9 @@ fn object_mass_estimates_move_towards_the_truth() {
         let (start, end, truth) = cmc_mass(overrides);
         println!("{overrides:?}: {start:.2} -> {end:.2} kg (truth {truth:.3})");
         assert!(
-            (end - truth).abs() < (start - truth).abs() - 1.0,
+            (end - truth).abs() < 0.25 * (start - truth).abs(),
             "{overrides}"
         );
-        assert!((end - start).signum() == (truth - start).signum());
+        assert!((end / truth - 1.0).abs() < 0.07, "{overrides}");
     }
 }

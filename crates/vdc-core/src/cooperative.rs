@@ -10,7 +10,7 @@
 use crate::arm_controller::{
     ArmController, ArmControllerState, ArmEstimates, ArmMeasurements, ArmTick, FlangeCommand,
 };
-use crate::body_tree::DOF;
+use crate::body_tree::{DOF, Jacobian};
 use crate::object_controller::{
     ObjectController, ObjectControllerState, ObjectDesired, ObjectEstimate, ObjectMeasured,
     ObjectTick, object_from_flanges,
@@ -41,13 +41,16 @@ impl DualTick {
     }
 }
 
+/// Each arm's flange pose and flange-axes Jacobian at the measured angles.
+fn flanges(arms: &[ArmController; 2], m: &[ArmMeasurements; 2]) -> [(Pose, Jacobian); 2] {
+    [0, 1].map(|i| arms[i].model.flange_kinematics(&m[i].q))
+}
+
 fn estimate_object(
-    arms: &[ArmController; 2],
-    m: &[ArmMeasurements; 2],
+    k: &[(Pose, Jacobian); 2],
     qd: &[crate::JointVector; 2],
     grasp: &[Pose; 2],
 ) -> ObjectEstimate {
-    let k = [0, 1].map(|i| arms[i].model.flange_kinematics(&m[i].q));
     let flange = [k[0].0, k[1].0];
     let twist = [0, 1].map(|i| k[i].1 * qd[i]);
     object_from_flanges(&flange, &twist, grasp)
@@ -89,7 +92,7 @@ impl PcController {
         desired: &ObjectDesired,
     ) -> DualTick {
         let qd = [0, 1].map(|i| self.arms[i].joint_rates(&mut state.arms[i], &m[i]));
-        let o = estimate_object(&self.arms, m, &qd, &self.grasp);
+        let o = estimate_object(&flanges(&self.arms, m), &qd, &self.grasp);
         let target = Pose::new(desired.rotation, desired.position);
         let mut out = DualTick {
             object_position: o.position,
@@ -129,6 +132,9 @@ pub struct CmcController {
     pub arms: [ArmController; 2],
     /// The object level.
     pub object: ObjectController,
+    /// Whether the object's required velocity includes the arms' joint-level feedback c̄
+    /// ([`crate::object_controller`]); false is eq. (14) literally.
+    pub arm_feedback: bool,
 }
 
 /// CMC's memory.
@@ -162,12 +168,25 @@ impl CmcController {
         desired: &ObjectDesired,
     ) -> DualTick {
         let qd = [0, 1].map(|i| self.arms[i].joint_rates(&mut state.arms[i], &m[i]));
-        let o = estimate_object(&self.arms, m, &qd, &self.object.grasp);
+        let k = flanges(&self.arms, m);
+        let o = estimate_object(&k, &qd, &self.object.grasp);
+        let arm_feedback = if self.arm_feedback {
+            // c_i = λ J_i(q_i)(q_d,i − q_i) with the q_d this tick's q̇_r will use, moved to {O}.
+            let c = [0, 1].map(|i| {
+                let a = &self.arms[i];
+                let flange = k[i].1 * ((state.arms[i].reference.q - m[i].q) * a.joint_gain);
+                self.object.grasp[i].inverse().u().tr_mul(&flange)
+            });
+            (c[0] + c[1]) * 0.5
+        } else {
+            Twist::zeros()
+        };
         let measured = ObjectMeasured {
             position: o.position,
             rotation: o.rotation,
             twist: o.twist,
             wrist: [m[0].wrist, m[1].wrist],
+            arm_feedback,
         };
         let object = self.object.tick(&mut state.object, &measured, desired);
         let mut out = DualTick {

@@ -13,6 +13,16 @@
 //! d/dt ^O V_r: the feedforward part analytically, with the rotating-frame term
 //! d/dt(^O R_W ẋ_d) = ^O R_W ẍ_d − ^O ω × ^O R_W ẋ_d; the feedback part E through a filtered
 //! derivative. ^O ω is the measured angular velocity of {O}.
+//!
+//! The arms' joint-level feedback. Each arm realises q̇_r = q̇_d + λ (q_d − q), so at its grasp
+//! cut it is asked for ^{Ti}V_r of eq. (17) plus c_i = λ J_i(q_i)(q_d,i − q_i). The virtual power
+//! flows of the object and the arms cancel at the cuts only if the object's required velocity is
+//! the one its neighbours are asked for, so eq. (21) and the adaptation use
+//! ^O V_r + c̄, c̄ the mean of the c_i moved to {O} ([`ObjectMeasured::arm_feedback`]); eq. (17)
+//! still gives the arms eq. (14)'s ^O V_r (they add c_i themselves). Without c̄ the arms' integral
+//! of q_d − q removes ^O V_r − ^O V at rest and θ̂_O loses its signal (README). c̄ is not
+//! differentiated into d/dt ^O V_r: it carries the arms' joint errors, which the object's mass
+//! would multiply into the required wrench.
 
 use crate::adaptation::Adaptation;
 use crate::filters::Biquad;
@@ -47,6 +57,9 @@ pub struct ObjectMeasured {
     pub twist: Twist,
     /// Wrist wrenches ^{Ti}F: what arm i applies to the object, {Ti} axes.
     pub wrist: [Wrench; 2],
+    /// c̄: the arms' joint-level feedback λ J_i (q_d,i − q_i) moved to {O} and averaged, {O} axes
+    /// (the module's doc); zeros for eq. (14) literally.
+    pub arm_feedback: Twist,
 }
 
 /// The desired motion of {O} (world axes); the desired orientation is held (ω_d = 0).
@@ -100,11 +113,11 @@ pub struct ObjectControllerState {
 /// What one tick of the object controller computed.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ObjectTick {
-    /// ^O V_r (eq. 14).
+    /// ^O V_r (eq. 14): what eq. (17) asks of the arms.
     pub required_twist: Twist,
     /// d/dt ^O V_r.
     pub required_twist_rate: Twist,
-    /// ^O V_r − ^O V.
+    /// ^O V_r + c̄ − ^O V: the error of eq. (21) and of the adaptation.
     pub velocity_error: Twist,
     /// ^{Ti}V_r of eq. (17), {Ti} axes: each flange's required twist.
     pub required_flange_twists: [Twist; 2],
@@ -219,7 +232,8 @@ impl ObjectController {
             &(to_o * (desired.position - measured.position) * g.position),
             &(mu * g.orientation),
         );
-        let required = join(&velocity_d, &Vector3::zeros()) + e;
+        let asked = join(&velocity_d, &Vector3::zeros()) + e;
+        let required = asked + measured.arm_feedback;
         let feedforward_rate = join(
             &(to_o * desired.acceleration - omega.cross(&velocity_d)),
             &Vector3::zeros(),
@@ -248,12 +262,12 @@ impl ObjectController {
             .component_mul(&(state.eta_desired_filtered - state.eta_filtered))
             * 0.5;
         let out = ObjectTick {
-            required_twist: required,
+            required_twist: asked,
             required_twist_rate: required_rate,
             velocity_error: error,
             required_flange_twists: [
-                self.u[0].tr_mul(&(required + squeeze)),
-                self.u[1].tr_mul(&(required - squeeze)),
+                self.u[0].tr_mul(&(asked + squeeze)),
+                self.u[1].tr_mul(&(asked - squeeze)),
             ],
             required_net_wrench: net,
             required_grasp_wrenches: [
