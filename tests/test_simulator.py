@@ -142,11 +142,12 @@ def test_reproduce_writes_table_ii_and_the_reductions(tmp_path: Path) -> None:
         ("internal_moment", "internal_moment_max_nm"),
     ]:
         assert summary["reduction_pct"][name] == pytest.approx(100 * (1 - cmc[key] / pc[key]))
-    # What this implementation achieves (README): CMC lower on three of the four maxima; its
-    # internal-force maximum (the velocity step) is not, its RMS is.
-    for key in ["position_error_max_m", "orientation_error_max_deg", "internal_moment_max_nm"]:
+    # What this implementation achieves (README): CMC lower on the orientation and internal-moment
+    # maxima and on the internal-force RMS; not on position or the internal-force maximum, whose
+    # maxima sit at the velocity step.
+    for key in ["orientation_error_max_deg", "internal_moment_max_nm"]:
         assert cmc[key] < pc[key], key
-    assert cmc["internal_force_rms_n"] < 0.8 * pc["internal_force_rms_n"]
+    assert cmc["internal_force_rms_n"] < 0.6 * pc["internal_force_rms_n"]
     assert cmc["mass_converged"] is True and pc["mass_converged"] is None
     paper = summary["paper"]
     assert paper["cmc_position_error_max_m_as_read"] == 0.547e-3

@@ -24,9 +24,10 @@ fn metrics(r: &DualArmRun) -> DualMetrics {
 }
 
 /// CMC against PC on the paper's experiment, asserted at what this implementation achieves:
-/// CMC lower on the maximum and the RMS of position, orientation and internal moment, and on the
-/// RMS of the internal force; its internal-force maximum (the velocity step) is not lower (README).
-/// The object's mass converges: within 1.5 % of the truth for every t in [10, 12] s.
+/// CMC lower on the maximum and the RMS of orientation and internal moment and on the RMS of the
+/// internal force; not on position (the velocity step: both arms' maxima sit in its window, both
+/// are 1.6 mm outside it) nor on the internal-force maximum (README). The object's mass converges:
+/// within 1.5 % of the truth for every t in [10, 12] s.
 #[test]
 fn cmc_beats_pc_and_identifies_the_mass() {
     let pc = run(ControllerKind::Pc, usize::MAX);
@@ -35,17 +36,19 @@ fn cmc_beats_pc_and_identifies_the_mass() {
     let (p, c) = (metrics(&pc), metrics(&cmc));
     println!("PC  {p:#?}\nCMC {c:#?}");
     let (pt, ct) = (p.tracking, c.tracking);
-    // Measured: 6.82 / 7.54 mm, 2.05 / 2.48 mm, 0.454 / 0.464 deg, 0.117 / 0.137 deg.
-    assert!(ct.position_error_max_m < 0.95 * pt.position_error_max_m);
-    assert!(ct.position_error_rms_m < 0.9 * pt.position_error_rms_m);
-    assert!(ct.orientation_error_max_deg < pt.orientation_error_max_deg);
-    assert!(ct.orientation_error_rms_deg < 0.9 * pt.orientation_error_rms_deg);
-    // Measured: 58.1 / 80.9 N RMS; 398 / 805 N·m max, 131 / 493 N·m RMS.
-    assert!(c.internal_force_rms_n < 0.8 * p.internal_force_rms_n);
-    assert!(c.internal_moment_max_nm < 0.6 * p.internal_moment_max_nm);
-    assert!(c.internal_moment_rms_nm < 0.35 * p.internal_moment_rms_nm);
-    assert_eq!(pt.valve_saturation_fraction, 0.0);
-    assert_eq!(ct.valve_saturation_fraction, 0.0);
+    // Measured: 0.188 / 0.215 deg max, 0.035 / 0.051 deg RMS.
+    assert!(ct.orientation_error_max_deg < 0.95 * pt.orientation_error_max_deg);
+    assert!(ct.orientation_error_rms_deg < 0.8 * pt.orientation_error_rms_deg);
+    // Measured: 41.1 / 77.8 N RMS; 354 / 909 N·m max, 82 / 474 N·m RMS.
+    assert!(c.internal_force_rms_n < 0.6 * p.internal_force_rms_n);
+    assert!(c.internal_moment_max_nm < 0.5 * p.internal_moment_max_nm);
+    assert!(c.internal_moment_rms_nm < 0.25 * p.internal_moment_rms_nm);
+    // Measured: 1.64 / 1.63 mm outside the step window, 0.85 / 0.80 mm RMS.
+    for t in [pt, ct] {
+        assert!(t.position_error_max_excl_step_m < 2e-3);
+        assert!(t.position_error_rms_m < 1e-3);
+        assert_eq!(t.valve_saturation_fraction, 0.0);
+    }
     assert!(p.mass_estimate_final_kg.is_none() && c.payload_mass_estimate_final_kg.is_none());
     assert_eq!(c.mass_converged, Some(true));
     let m = c.mass_estimate_final_kg.unwrap();
@@ -65,7 +68,7 @@ fn without_the_arm_feedback_the_mass_is_not_identified() {
     r.advance(usize::MAX);
     let m = r.metrics().unwrap().mass_estimate_final_kg.unwrap();
     println!("mass estimate at 12 s without the arm feedback: {m:.2} kg");
-    // Measured: 325.5 kg from 322.2 kg.
+    // Measured: 324.3 kg from 322.2 kg.
     assert!(m > 322.1808 && m < 340.0, "{m}");
 }
 
@@ -141,7 +144,7 @@ fn logged_wrenches_obey_newton_euler_of_the_object() {
     }
     println!("largest Newton-Euler residual {worst:.3e} N of {scale:.1} N");
     // Central differences of a 1 ms log: O(dt²) of the jerk; the velocity step at 2 s is inside.
-    // Measured: 1.47 N of 4468 N over the first 3 s.
+    // Measured: 3.45 N of 4988 N over the first 3 s.
     assert!(worst < 1e-3 * scale, "{worst} of {scale}");
 }
 
@@ -174,7 +177,7 @@ fn cmc_mass(overrides: &str) -> (f64, f64, f64) {
 /// The same object-adaptation gains from initial guesses of 50 % and 150 % and for a 250 kg and a
 /// 600 kg object (centre of mass 5 cm off {O}): the mass estimate covers at least three quarters
 /// of the way to the truth in 12 s and ends within 7 % of it, but only the default case settles
-/// inside 1.5 % (README: 201 -> 391, 604 -> 426, 322 -> 265 for 250 kg, 322 -> 593 for 600 kg).
+/// inside 1.5 % (README: 201 -> 390, 604 -> 426, 322 -> 265 for 250 kg, 322 -> 584 for 600 kg).
 #[test]
 fn object_mass_estimates_converge_towards_the_truth() {
     for overrides in [

@@ -15,9 +15,9 @@ fn run(text: &str) -> SingleArmRun {
     r
 }
 
-/// Issue 4's goals, asserted at what this controller achieves with a margin: RMS position error
-/// 1.36 mm measured (the goal of 1 mm is missed; README), the maximum outside the velocity step
-/// 2.56 mm (goal 3 mm), payload estimate within 3.0 % (goal 5 %), no saturation (goal < 1 %).
+/// Issue 4's goals, asserted with a margin: RMS position error 0.83 mm measured (goal 1 mm), the
+/// maximum outside the velocity step 1.92 mm (goal 3 mm), the step window's 4.01 mm (reported),
+/// payload estimate within 2.9 % (goal 5 %), no saturation (goal < 1 %).
 #[test]
 fn single_arm_circle_tracks_and_identifies_the_payload() {
     let r = run("");
@@ -29,19 +29,19 @@ fn single_arm_circle_tracks_and_identifies_the_payload() {
         r.payload_mass()
     );
     assert!(
-        m.position_error_rms_m < 1.5e-3,
+        m.position_error_rms_m < 0.9e-3,
         "{}",
         m.position_error_rms_m
     );
     assert!(
-        m.position_error_max_excl_step_m < 3e-3,
+        m.position_error_max_excl_step_m < 2.5e-3,
         "{}",
         m.position_error_max_excl_step_m
     );
-    assert!(m.position_error_step_window_max_m < 8e-3);
-    assert!(m.orientation_error_max_deg < 0.6);
+    assert!(m.position_error_step_window_max_m < 5e-3);
+    assert!(m.orientation_error_max_deg < 0.35);
     assert!(
-        error < 0.05,
+        error < 0.04,
         "payload estimate off by {:.1} %",
         100.0 * error
     );
