@@ -245,6 +245,33 @@ impl<'a> Dynamics<'a> {
     }
 }
 
+impl Dynamics<'_> {
+    /// The rates at `x` under `commands`, given its `rates` under other commands: the commands
+    /// drive only the actuators' own states (spools, slew limiters), never a force, so only the
+    /// actuators' blocks are redone (a bit-identical shortcut; test `reused_first_stage…`).
+    pub fn rates_under(
+        &self,
+        x: &StateVector,
+        rates: &StateVector,
+        commands: &Commands,
+    ) -> StateVector {
+        let s = PlantState::from_vector(x);
+        let mut dx = *rates;
+        let mut forces = [ActuatorForces::default(); DOF];
+        for (i, (arm, st)) in self.model.arms.iter().zip(&s.arms).enumerate() {
+            actuator_torques(
+                arm,
+                st,
+                &arm.model.triangles(&st.q),
+                &commands[i],
+                &mut dx.as_mut_slice()[i * ARM_LEN + 2 * DOF..(i + 1) * ARM_LEN],
+                &mut forces,
+            );
+        }
+        dx
+    }
+}
+
 /// The joint torques the actuators of `arm` deliver at `st` under `commands`; each actuator's
 /// state rates go into `rates` (the arm's actuator block of the state layout), its forces into
 /// `forces`. `triangles` are the cylinders' triangles at `st.q`.

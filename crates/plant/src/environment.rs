@@ -28,6 +28,8 @@ pub struct RigidPlant {
     start_time: f64,
     steps: u64,
     outputs: PlantOutputs,
+    /// The state rates at `x` under `last_commands`, from the evaluation of `outputs`.
+    rates: StateVector,
     last_commands: Commands,
     sensors: SensorModel,
     noise: NoiseSource,
@@ -48,7 +50,7 @@ impl RigidPlant {
     ) -> Result<Self, PlantError> {
         let x = state.to_vector();
         let closed = [[0.0; 7]; 2];
-        let (_, outputs) = derivative(&model, &x, &closed, true)?;
+        let (rates, outputs) = derivative(&model, &x, &closed, true)?;
         let mut noise = NoiseSource::new(sensors.seed);
         let measured = sensors.corrupt(&measure(&model, state, &outputs), &mut noise);
         Ok(Self {
@@ -57,6 +59,7 @@ impl RigidPlant {
             start_time: 0.0,
             steps: 0,
             outputs,
+            rates,
             last_commands: closed,
             sensors,
             noise,
@@ -102,9 +105,11 @@ impl Environment for RigidPlant {
     fn step(&mut self, commands: &Commands) -> Result<(), PlantError> {
         let s = &self.model.settings;
         let dynamics = Dynamics::new(&self.model)?;
-        let x = dynamics.advance(&self.x, commands, s.control_period, s.substeps)?;
-        let (_, outputs) = dynamics.derivative(&x, commands, true)?;
+        let k1 = dynamics.rates_under(&self.x, &self.rates, commands);
+        let x = dynamics.advance_from(&self.x, &k1, commands, s.control_period, s.substeps)?;
+        let (rates, outputs) = dynamics.derivative(&x, commands, true)?;
         self.x = x;
+        self.rates = rates;
         self.outputs = outputs;
         self.last_commands = *commands;
         self.steps += 1;
@@ -118,8 +123,9 @@ impl Environment for RigidPlant {
 
     fn set_state(&mut self, state: &PlantState, time: f64) -> Result<(), PlantError> {
         let x = state.to_vector();
-        let (_, outputs) = derivative(&self.model, &x, &self.last_commands, true)?;
+        let (rates, outputs) = derivative(&self.model, &x, &self.last_commands, true)?;
         self.x = x;
+        self.rates = rates;
         self.outputs = outputs;
         self.start_time = time;
         self.steps = 0;

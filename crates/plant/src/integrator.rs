@@ -9,16 +9,18 @@ use crate::state::{ARM_LEN, StateVector};
 use nalgebra::SVector;
 
 impl Dynamics<'_> {
-    /// One RK4 step of size `h`.
-    pub fn rk4_step(
+    /// One RK4 step of size `h` whose first stage is `k1`, the rates at `x` under `commands`.
+    fn rk4_step(
         &self,
         x: &StateVector,
+        k1: &StateVector,
         commands: &Commands,
         h: f64,
     ) -> Result<StateVector, PlantError> {
-        let mut y = rk4(
+        let mut y = rk4_from(
             |y: &StateVector| self.derivative(y, commands, true).map(|(d, _)| d),
             x,
+            k1,
             h,
         )?;
         let o = 2 * ARM_LEN + 3;
@@ -39,10 +41,26 @@ impl Dynamics<'_> {
         period: f64,
         substeps: usize,
     ) -> Result<StateVector, PlantError> {
+        let (k1, _) = self.derivative(x, commands, true)?;
+        self.advance_from(x, &k1, commands, period, substeps)
+    }
+
+    /// [`Dynamics::advance`] given the rates `k1` at `x` under `commands`: a plant that evaluated
+    /// them at the end of its last period (for its sensors) saves the first stage, with
+    /// [`Dynamics::rates_under`] for the new commands.
+    pub fn advance_from(
+        &self,
+        x: &StateVector,
+        k1: &StateVector,
+        commands: &Commands,
+        period: f64,
+        substeps: usize,
+    ) -> Result<StateVector, PlantError> {
         let h = period / substeps as f64;
-        let mut y = *x;
-        for _ in 0..substeps {
-            y = self.rk4_step(&y, commands, h)?;
+        let mut y = self.rk4_step(x, k1, commands, h)?;
+        for _ in 1..substeps {
+            let (k, _) = self.derivative(&y, commands, true)?;
+            y = self.rk4_step(&y, &k, commands, h)?;
         }
         Ok(y)
     }
@@ -55,6 +73,16 @@ pub(crate) fn rk4<const N: usize>(
     h: f64,
 ) -> Result<SVector<f64, N>, PlantError> {
     let k1 = f(x)?;
+    rk4_from(f, x, &k1, h)
+}
+
+/// [`rk4`] with its first stage `k1 = f(x)` given.
+fn rk4_from<const N: usize>(
+    f: impl Fn(&SVector<f64, N>) -> Result<SVector<f64, N>, PlantError>,
+    x: &SVector<f64, N>,
+    k1: &SVector<f64, N>,
+    h: f64,
+) -> Result<SVector<f64, N>, PlantError> {
     let k2 = f(&(x + k1 * (0.5 * h)))?;
     let k3 = f(&(x + k2 * (0.5 * h)))?;
     let k4 = f(&(x + k3 * h))?;

@@ -469,3 +469,33 @@ fn compliant_grasp_settles_carrying_the_weight() {
         "the springs deflect a little: {sag:e} m"
     );
 }
+
+/// The plant reuses its sensor evaluation as the next period's first RK4 stage, with only the
+/// actuators' rates redone for the new commands: the trajectory is bit for bit the one of fresh
+/// evaluations, with commands that change every period.
+#[test]
+fn reused_first_stage_is_bit_identical_to_a_fresh_one() {
+    use dualarm_plant::environment::{Environment, RigidPlant};
+    let (m, s0) = paper();
+    let mut plant = RigidPlant::new(m.clone(), &s0).unwrap();
+    let mut x = s0.to_vector();
+    for k in 0..300 {
+        let a = 0.1 * (0.05 * k as f64).sin();
+        let cmd = [
+            std::array::from_fn(|j| a * (1.0 + 0.1 * j as f64)),
+            [-0.7 * a; 7],
+        ];
+        plant.step(&cmd).unwrap();
+        x = advance(&m, &x, &cmd, 1e-3, m.settings.substeps).unwrap();
+        // Through the same PlantState round trip (it renormalises the quaternion).
+        let x = &PlantState::from_vector(&x).to_vector();
+        let y = plant.state().to_vector();
+        assert!(
+            x.iter()
+                .zip(y.iter())
+                .all(|(p, q)| p.to_bits() == q.to_bits()),
+            "period {k}: largest difference {:e}",
+            (x - y).amax()
+        );
+    }
+}

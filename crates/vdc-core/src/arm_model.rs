@@ -232,6 +232,11 @@ impl ArmModel {
         (coords, triangles)
     }
 
+    /// The cylinders' triangles at `q`.
+    pub fn triangles(&self, q: &JointVector) -> [TriangleState; CYLINDERS] {
+        self.coordinates(q).1
+    }
+
     /// Poses, twists, accelerations and Jacobians of every body.
     pub fn motion(&self, q: &JointVector, qd: &JointVector, qdd: &JointVector) -> ArmMotion {
         let (coords, triangles) = self.coordinates(q);
