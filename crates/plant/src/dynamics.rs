@@ -243,9 +243,7 @@ impl<'a> Dynamics<'a> {
         dx.fixed_rows_mut::<6>(o + 7).copy_from(&vdot);
         Ok((dx, out))
     }
-}
 
-impl Dynamics<'_> {
     /// The rates at `x` under `commands`, given its `rates` under other commands: the commands
     /// drive only the actuators' own states (spools, slew limiters), never a force, so only the
     /// actuators' blocks are redone (a bit-identical shortcut; test `reused_first_stage…`).

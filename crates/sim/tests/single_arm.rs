@@ -90,6 +90,64 @@ fn valve_coefficients_adapt_towards_the_truth_in_the_arm() {
     assert!(halfway >= 9, "{halfway}");
 }
 
+/// One tick of single-arm-circle's loop, run outside `SingleArmRun` so that a test sees it all.
+struct Tick<'a> {
+    k: usize,
+    m: dualarm_vdc_core::arm_controller::ArmMeasurements,
+    out: dualarm_vdc_core::arm_controller::ArmTick,
+    estimates_before:
+        [dualarm_vdc_core::regressor::Parameters; dualarm_vdc_core::arm_model::BODIES],
+    estimates_after: [dualarm_vdc_core::regressor::Parameters; dualarm_vdc_core::arm_model::BODIES],
+    /// The plant before it applies this tick's commands.
+    plant: &'a dualarm_plant::single_arm::SingleArmPlant,
+}
+
+/// Runs `ticks` periods of single-arm-circle, handing every tick to `visit`; returns the
+/// controller and the plant's true (loaded) arm model.
+fn visit_ticks(
+    ticks: usize,
+    mut visit: impl FnMut(&Tick),
+) -> (
+    dualarm_vdc_core::arm_controller::ArmController,
+    dualarm_vdc_core::ArmModel,
+) {
+    use dualarm_sim::trajectory::path_point;
+    use dualarm_vdc_core::arm_controller::FlangeCommand;
+    use dualarm_vdc_core::{Pose, Twist, Wrench};
+
+    let scenario = Scenario::load("single-arm-circle").unwrap();
+    let run = SingleArmRun::new(&scenario).unwrap();
+    let controller = run.controller().clone();
+    let mut state = *run.controller_state();
+    let mut plant = run.plant().clone();
+    let grasp = dualarm_sim::object::object_model(&scenario.spec.object)
+        .unwrap()
+        .grasp_left;
+    for k in 0..ticks {
+        let p = path_point(&scenario.spec.trajectory, k as f64 * 1e-3);
+        let pose = Pose::new(nalgebra::Rotation3::identity(), p.position).compose(&grasp);
+        let twist = Twist::new(p.velocity.x, p.velocity.y, p.velocity.z, 0.0, 0.0, 0.0);
+        let m = plant.measurements();
+        let estimates_before = state.bodies;
+        let out = controller.tick(
+            &mut state,
+            &m,
+            &FlangeCommand::Pose { pose, twist },
+            &Wrench::zeros(),
+        );
+        visit(&Tick {
+            k,
+            m,
+            out,
+            estimates_before,
+            estimates_after: state.bodies,
+            plant: &plant,
+        });
+        plant.step(&out.commands).unwrap();
+    }
+    (controller, plant.loaded_arm().clone())
+}
+
 /// Virtual power flows along a real closed-loop run (notes §1.8): at every tick, with the
 /// controller's required twists V_r,b = J_b q̇_r and required net forces F*_r,b, and the plant's
 /// true twists V_b, accelerations and inertias (net forces F*_b = M V̇ + C V + G), the bodies' net
@@ -98,34 +156,13 @@ fn valve_coefficients_adapt_towards_the_truth_in_the_arm() {
 /// at all cuts inside the arm cancel.
 #[test]
 fn virtual_power_flows_cancel_along_a_closed_loop_run() {
-    use dualarm_sim::trajectory::path_point;
-    use dualarm_vdc_core::arm_controller::FlangeCommand;
     use dualarm_vdc_core::arm_model::BODIES;
-    use dualarm_vdc_core::{Pose, Twist, Wrench};
 
-    let scenario = Scenario::load("single-arm-circle").unwrap();
-    let run = SingleArmRun::new(&scenario).unwrap();
-    let controller = run.controller().clone();
-    let mut state = *run.controller_state();
-    let mut plant = run.plant().clone();
-    let truth_model = plant.loaded_arm().clone();
-    let grasp = dualarm_sim::object::object_model(&scenario.spec.object)
-        .unwrap()
-        .grasp_left;
-    let g_up = -(truth_model.base.rotation.inverse() * truth_model.gravity);
     let (mut worst, mut scale) = (0.0_f64, 0.0_f64);
-    for k in 0..4000 {
-        let t = k as f64 * 1e-3;
-        let p = path_point(&scenario.spec.trajectory, t);
-        let pose = Pose::new(nalgebra::Rotation3::identity(), p.position).compose(&grasp);
-        let twist = Twist::new(p.velocity.x, p.velocity.y, p.velocity.z, 0.0, 0.0, 0.0);
-        let m = plant.measurements();
-        let out = controller.tick(
-            &mut state,
-            &m,
-            &FlangeCommand::Pose { pose, twist },
-            &Wrench::zeros(),
-        );
+    visit_ticks(4000, |tick| {
+        let (out, plant) = (&tick.out, tick.plant);
+        let truth_model = plant.loaded_arm();
+        let g_up = -(truth_model.base.rotation.inverse() * truth_model.gravity);
         let s = plant.state();
         let qdd = plant.outputs().joint_accelerations;
         let motion = truth_model.motion(&s.q, &s.qd, &qdd);
@@ -141,9 +178,151 @@ fn virtual_power_flows_cancel_along_a_closed_loop_run() {
             .dot(&(out.required_torques - plant.outputs().joint_torques));
         worst = worst.max((bodies - joints).abs());
         scale = scale.max(bodies.abs().max(joints.abs()));
-        plant.step(&out.commands).unwrap();
-    }
+    });
     println!("largest |bodies − joints| {worst:.3e} W of {scale:.3e} W");
     assert!(scale > 1.0, "the run exchanges virtual power");
     assert!(worst < 1e-8 * scale, "{worst} of {scale}");
+}
+
+/// Virtual stability of every rigid body along a real closed-loop run (notes §1.5). With
+/// e = V_r − V from the plant's true twists, θ̃ = θ − θ̂ against the true parameters and
+/// ν = ½ eᵀ M e + ½ Σ θ̃²/ρ, the ideal law gives ν̇ = −eᵀ K e + p with p = eᵀ (F*_r − F*), the net
+/// virtual power at the body's cuts. The sampled law runs on filtered rates (e_m = V_r − V_m) and a
+/// filtered d/dt V_r (its regressor Y^f instead of Y), and its projection only removes:
+///   ν̇ = −eᵀ K e + p + Δ + P,  Δ = eᵀ K (e − e_m) + θ̃ᵀ Y^fᵀ (e − e_m) + eᵀ (Y − Y^f) θ,
+///   P = θ̃ᵀ (Y^fᵀ e_m − ρ⁻¹ dθ̂/dt) ≤ 0,
+/// so ν̇ ≤ −eᵀ K e + p + Δ, and the issue's inequality holds up to the filter terms Δ. Checked
+/// per body and period (the velocity step at 2 s excluded): ν over each period against the
+/// kinetic part eᵀ (Y θ − F*) by the trapezoid rule and the estimates' part exactly for the Euler
+/// step taken (d/dt V_r by central differences), and P ≤ 0 at every tick.
+#[test]
+fn virtual_stability_of_every_body_along_a_closed_loop_run() {
+    use dualarm_vdc_core::Twist;
+    use dualarm_vdc_core::arm_model::BODIES;
+    use dualarm_vdc_core::regressor::{Parameters, regressor};
+    use nalgebra::{Matrix6, Vector3};
+
+    /// What one body's terms are at one tick.
+    #[derive(Clone, Copy)]
+    struct Sample {
+        e: Twist,
+        e_m: Twist,
+        v_r: Twist,
+        v_r_rate_filtered: Twist,
+        omega: Vector3<f64>,
+        omega_m: Vector3<f64>,
+        g: Vector3<f64>,
+        p: f64,
+        theta_hat: Parameters,
+        theta_hat_next: Parameters,
+    }
+
+    let dt = 1e-3;
+    let ticks = 6000;
+    let mut samples: Vec<[Sample; BODIES]> = Vec::with_capacity(ticks);
+    let (controller, truth) = visit_ticks(ticks, |tick| {
+        let (m, out, plant) = (&tick.m, &tick.out, tick.plant);
+        let truth = plant.loaded_arm();
+        let g_up = -(truth.base.rotation.inverse() * truth.gravity);
+        let s = plant.state();
+        let qdd = plant.outputs().joint_accelerations;
+        let motion = truth.motion(&s.q, &s.qd, &qdd);
+        // V_m = J_b(q) q̇_f as the controller formed it (its geometry is the plant's, exactly).
+        let (measured, _) = truth.velocities(&m.q, &out.joint_rates, &out.required_rates);
+        samples.push(std::array::from_fn(|b| {
+            let v = motion.tree.twist[b];
+            let g = motion.tree.pose[b].rotation.inverse() * g_up;
+            let net = truth.bodies()[b]
+                .inertia
+                .net_wrench(&v, &motion.tree.accel[b], &g);
+            let v_r = motion.tree.jacobian[b] * out.required_rates;
+            let e = v_r - v;
+            let v_m = measured.twist[b];
+            Sample {
+                e,
+                e_m: v_r - v_m,
+                v_r,
+                v_r_rate_filtered: out.required_twist_rates[b],
+                omega: Vector3::new(v[3], v[4], v[5]),
+                omega_m: Vector3::new(v_m[3], v_m[4], v_m[5]),
+                g,
+                p: e.dot(&(out.required_net_forces[b] - net)),
+                theta_hat: tick.estimates_before[b],
+                theta_hat_next: tick.estimates_after[b],
+            }
+        }));
+        assert_eq!(samples.len(), tick.k + 1);
+    });
+
+    let (mut worst_identity, mut worst_projection, mut scale) = (0.0_f64, 0.0_f64, 0.0_f64);
+    let (mut exceeded, mut checked, mut largest_delta) = (0, 0, 0.0_f64);
+    for (b, truth_body) in truth.bodies().iter().enumerate() {
+        let body = &truth_body.inertia;
+        let mass = body.mass_matrix();
+        let theta = body.parameters();
+        let rho = controller.body_adaptation[b].gain;
+        let k_b: Matrix6<f64> = controller.body_gains[b];
+        let adapted: Vec<usize> = (0..13).filter(|&i| rho[i] > 0.0).collect();
+        let kinetic = |s: &Sample| 0.5 * s.e.dot(&(mass * s.e));
+        // The ideal bound −eᵀ K e + p and Δ at tick j (d/dt V_r by central differences).
+        let terms = |j: usize| {
+            let s = &samples[j][b];
+            let v_r_rate = (samples[j + 1][b].v_r - samples[j - 1][b].v_r) / (2.0 * dt);
+            let y = regressor(&s.v_r, &v_r_rate, &s.omega, &s.g);
+            let y_f = regressor(&s.v_r, &s.v_r_rate_filtered, &s.omega_m, &s.g);
+            let theta_tilde = theta - s.theta_hat;
+            let ideal = -s.e.dot(&(k_b * s.e)) + s.p;
+            let delta = s.e.dot(&(k_b * (s.e - s.e_m)))
+                + theta_tilde.dot(&(y_f.transpose() * (s.e - s.e_m)))
+                + s.e.dot(&((y - y_f) * theta));
+            // What the estimates' part of ν̇ would be under the unprojected law.
+            let law = -theta_tilde.dot(&(y_f.transpose() * s.e_m));
+            (ideal, delta, law, y_f)
+        };
+        for k in 1..ticks - 2 {
+            let t = k as f64 * dt;
+            if (1.99..2.6).contains(&t) || t < 0.1 {
+                continue;
+            }
+            let (s, next) = (&samples[k][b], &samples[k + 1][b]);
+            let (now, then) = (terms(k), terms(k + 1));
+            // ν over one period: the kinetic part by the trapezoid rule, the estimates' part
+            // exactly for the Euler step the controller took.
+            let step = s.theta_hat_next - s.theta_hat;
+            let theta_tilde = theta - s.theta_hat;
+            let estimates_rate: f64 = adapted
+                .iter()
+                .map(|&i| (-theta_tilde[i] * step[i] + 0.5 * step[i] * step[i]) / (rho[i] * dt))
+                .sum();
+            let nu_rate = (kinetic(next) - kinetic(s)) / dt + estimates_rate;
+            let projection: f64 = adapted
+                .iter()
+                .map(|&i| {
+                    theta_tilde[i] * ((now.3.transpose() * s.e_m)[i] - step[i] / (rho[i] * dt))
+                })
+                .sum();
+            let ideal = 0.5 * (now.0 + then.0);
+            let delta = 0.5 * (now.1 + then.1);
+            // eᵀ (Y θ − F*) = ideal + Δ − law: the kinetic part's rate.
+            let kinetic_rate = 0.5 * (now.0 + now.1 - now.2 + then.0 + then.1 - then.2);
+            let size = now.0.abs() + now.1.abs() + s.p.abs() + nu_rate.abs();
+            scale = scale.max(size);
+            worst_identity = worst_identity.max((nu_rate - kinetic_rate - estimates_rate).abs());
+            worst_projection = worst_projection.max(projection);
+            largest_delta = largest_delta.max(delta.abs());
+            checked += 1;
+            if nu_rate > ideal + 1e-3 * size {
+                exceeded += 1;
+            }
+        }
+    }
+    println!(
+        "identity residual {worst_identity:.3e} W of {scale:.3e} W; largest projection term \
+         {worst_projection:.3e} W; the ideal bound is exceeded on {exceeded} of {checked} \
+         body-ticks, by the filter terms (|Δ| up to {largest_delta:.3e} W)"
+    );
+    assert!(scale > 10.0, "the run exchanges virtual power");
+    // Measured: 2.3e-2 W of 22.3 W; using θ̂ for θ in Δ (a 10 % error) gives 0.17 W.
+    assert!(worst_identity < 3e-3 * scale, "{worst_identity} of {scale}");
+    assert!(worst_projection < 1e-9 * scale, "{worst_projection}");
 }

@@ -134,6 +134,8 @@ pub struct ArmTick {
     pub reference_residual: f64,
     /// F*_r,b of every body (body axes).
     pub required_net_forces: [Wrench; BODIES],
+    /// d/dt V_r,b of every body as the regressor used it: the filtered derivative (body axes).
+    pub required_twist_rates: [Twist; BODIES],
 }
 
 /// The stroke a joint's actuator moves and its lever dx/dq at `q`: a cylinder's l′ or 1.
@@ -250,6 +252,7 @@ impl ArmController {
             required_torques: forces.joint_torques,
             reference_residual: state.reference.residual,
             required_net_forces: net,
+            required_twist_rates: required_rate,
             ..ArmTick::default()
         };
         for j in 0..DOF {
