@@ -11,15 +11,10 @@ import pytest
 import dualarm
 from dualarm.cli import main
 from dualarm.simulation import run
+from metric_keys import SHARED
 from reference.rotation_ref import angle_deg
 
-KEYS = {
-    "position_error_max_m",
-    "position_error_rms_m",
-    "orientation_error_max_deg",
-    "orientation_error_rms_deg",
-    "valve_saturation_fraction",
-    "wall_s",
+KEYS = SHARED | {
     "position_error_step_window_max_m",
     "position_error_max_excl_step_m",
     "payload_mass_estimate_final_kg",

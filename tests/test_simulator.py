@@ -10,14 +10,9 @@ import pytest
 
 import dualarm
 from dualarm.cli import main
+from metric_keys import SHARED
 
-PER_RUN = {
-    "position_error_max_m",
-    "position_error_rms_m",
-    "orientation_error_max_deg",
-    "orientation_error_rms_deg",
-    "valve_saturation_fraction",
-    "wall_s",
+PER_RUN = SHARED | {
     "internal_force_max_n",
     "internal_moment_max_nm",
     "internal_force_rms_n",
