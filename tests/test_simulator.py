@@ -42,7 +42,7 @@ def test_overrides_apply_and_are_validated_naming_the_key() -> None:
         ({"controller.kind": "lqr"}, "controller.kind"),
         ({"controller.object.velocity_gain": [1.0, 2.0]}, "controller.object.velocity_gain"),
         ({"arm.joints[9].link.mass": 1.0}, "arm.joints[9].link.mass"),
-        ({"nothing.here": 1.0}, "nothing.here"),
+        ({"nothing.here": 1.0}, "nothing: unknown field"),
     ]:
         with pytest.raises(ValueError, match=key.replace("[", r"\[").replace("]", r"\]")):
             base.with_overrides(overrides)

@@ -473,6 +473,11 @@ fn set_in(
         table.insert(name.to_owned(), value);
         return Ok(());
     }
+    // An optional table the file leaves out (a joint's `hydraulics`, say) is created, so that a
+    // key inside it can be set; a misspelt name then fails validation, naming the key.
+    if index.is_none() && !table.contains_key(name) {
+        table.insert(name.to_owned(), toml::Value::Table(toml::Table::new()));
+    }
     let child = table
         .get_mut(name)
         .ok_or_else(|| bad(format!("no entry {name:?} to descend into")))?;

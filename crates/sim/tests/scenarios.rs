@@ -117,3 +117,35 @@ fn paper_design_report_meets_the_sizing_rules() {
         "the wrists carry pure forces under eq. (26)"
     );
 }
+
+/// A dotted key may reach into an optional table the file leaves out (J1 has no `hydraulics`
+/// table in `paper`); a misspelt table name still fails, naming the key.
+#[test]
+fn overrides_create_an_optional_table_and_name_a_misspelt_one() {
+    let paper = Scenario::load("paper").unwrap();
+    let value = toml::Value::Float(40.0);
+    let s = paper
+        .with_overrides(&[("arm.joints[0].hydraulics.coulomb_pos".into(), value.clone())])
+        .unwrap();
+    let coulomb = |s: &Scenario| {
+        left_arm(&s.spec).unwrap().actuators[0]
+            .model
+            .friction
+            .coefficients
+            .coulomb_pos
+    };
+    assert_eq!(coulomb(&s), 40.0);
+    assert!(coulomb(&paper) > 100.0);
+    for (key, named) in [
+        ("arm.joints[0].hydraulic.coulomb_pos", "hydraulic"),
+        ("arm.joints[0].hydraulics.coulombpos", "coulombpos"),
+        ("objekt.mass", "objekt"),
+    ] {
+        let e = paper
+            .with_overrides(&[(key.into(), value.clone())])
+            .unwrap_err()
+            .to_string();
+        println!("{key}: {e}");
+        assert!(e.contains(named), "{key}: {e}");
+    }
+}
