@@ -131,7 +131,17 @@ def random_inputs(rng: np.random.Generator, identity_weight: bool = False) -> re
     return ref.TickInputs(**{**inp.__dict__, "adaptation": adaptation})
 
 
-def call_library(inp: ref.TickInputs) -> dict[str, npt.NDArray[np.float64]]:
+def call_library(
+    inp: ref.TickInputs, pass_arm_feedback: bool = True
+) -> dict[str, npt.NDArray[np.float64]]:
+    measured = {
+        "position": inp.position.tolist(),
+        "rotation": inp.rotation.ravel().tolist(),
+        "twist": inp.twist.tolist(),
+        "wrist": inp.wrist.tolist(),
+    }
+    if pass_arm_feedback:
+        measured["arm_feedback"] = inp.arm_feedback.tolist()
     out = vdc.object_controller_tick(
         inp.grasp,
         inp.gains.tolist(),
@@ -143,13 +153,7 @@ def call_library(inp: ref.TickInputs) -> dict[str, npt.NDArray[np.float64]]:
         inp.estimate.tolist(),
         inp.eta_filtered.tolist(),
         inp.eta_desired_filtered.tolist(),
-        {
-            "position": inp.position.tolist(),
-            "rotation": inp.rotation.ravel().tolist(),
-            "twist": inp.twist.tolist(),
-            "wrist": inp.wrist.tolist(),
-            "arm_feedback": inp.arm_feedback.tolist(),
-        },
+        measured,
         {
             "position": inp.desired_position.tolist(),
             "velocity": inp.desired_velocity.tolist(),
@@ -460,3 +464,13 @@ def test_static_hold_seed_numbers() -> None:
     eta_d = call_library(inp)["eta_desired"]
     assert abs(eta_d[4] - 790.0) < 1.0, eta_d
     assert np.all(np.abs(np.delete(eta_d, 4)) < 1e-9), eta_d
+
+
+def test_arm_feedback_may_be_left_out_and_then_is_zero() -> None:
+    inp = replace(random_inputs(np.random.default_rng(7), True), arm_feedback=np.zeros(6))
+    without = call_library(inp, pass_arm_feedback=False)
+    with_zeros = call_library(inp)
+    for key, value in with_zeros.items():
+        np.testing.assert_array_equal(without[key], value, err_msg=key)
+    moved = call_library(replace(inp, arm_feedback=np.full(6, 0.01)))
+    assert not np.array_equal(moved["required_net_wrench"], with_zeros["required_net_wrench"])

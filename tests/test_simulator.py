@@ -138,8 +138,8 @@ def test_reproduce_writes_table_ii_and_the_reductions(tmp_path: Path) -> None:
     ]:
         assert summary["reduction_pct"][name] == pytest.approx(100 * (1 - cmc[key] / pc[key]))
     # What this implementation achieves (README): CMC lower on the orientation and internal-moment
-    # maxima and on the internal-force RMS; not on position or the internal-force maximum, whose
-    # maxima sit at the velocity step.
+    # maxima and on the internal-force RMS; not on position (the velocity step) or the
+    # internal-force maximum (Coulomb friction at a joint reversal).
     for key in ["orientation_error_max_deg", "internal_moment_max_nm"]:
         assert cmc[key] < pc[key], key
     assert cmc["internal_force_rms_n"] < 0.6 * pc["internal_force_rms_n"]

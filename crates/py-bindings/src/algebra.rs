@@ -313,7 +313,11 @@ pub(crate) fn object_controller_tick<'py>(
             Twist::from_column_slice(&wrist.as_slice()[..6]),
             Twist::from_column_slice(&wrist.as_slice()[6..]),
         ],
-        arm_feedback: vec_n::<6>("arm_feedback", &get(measured, "arm_feedback")?)?,
+        // Optional: eq. (14) literally when the caller leaves it out.
+        arm_feedback: match measured.get_item("arm_feedback")? {
+            Some(v) => vec_n::<6>("arm_feedback", &v.extract::<Vec<f64>>()?)?,
+            None => Twist::zeros(),
+        },
     };
     let dd = ObjectDesired {
         position: vec_n::<3>("position", &get(desired, "position")?)?,

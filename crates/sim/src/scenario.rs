@@ -328,8 +328,13 @@ pub struct ObjectControlSpec {
     /// and second moments.
     pub com_bound_m: f64,
     /// Whether eq. (21) and the adaptation use the velocity the arms are asked for, eq. (14)'s
-    /// ^O V_r plus the arms' joint-level feedback (true), or eq. (14) literally (false).
+    /// ^O V_r plus the arms' joint-level feedback (true, the default), or eq. (14) literally.
+    #[serde(default = "yes")]
     pub arm_feedback: bool,
+}
+
+fn yes() -> bool {
+    true
 }
 
 /// The controller's initial estimate of the object (CMC's θ̂_O(0); PC's payloads are half of it).

@@ -188,13 +188,14 @@ fn virtual_power_flows_cancel_along_a_closed_loop_run() {
 /// e = V_r − V from the plant's true twists, θ̃ = θ − θ̂ against the true parameters and
 /// ν = ½ eᵀ M e + ½ Σ θ̃²/ρ, the ideal law gives ν̇ = −eᵀ K e + p with p = eᵀ (F*_r − F*), the net
 /// virtual power at the body's cuts. The sampled law runs on filtered rates (e_m = V_r − V_m) and a
-/// filtered d/dt V_r (its regressor Y^f instead of Y), and its projection only removes:
-///   ν̇ = −eᵀ K e + p + Δ + P,  Δ = eᵀ K (e − e_m) + θ̃ᵀ Y^fᵀ (e − e_m) + eᵀ (Y − Y^f) θ,
-///   P = θ̃ᵀ (Y^fᵀ e_m − ρ⁻¹ dθ̂/dt) ≤ 0,
-/// so ν̇ ≤ −eᵀ K e + p + Δ, and the issue's inequality holds up to the filter terms Δ. Checked
-/// per body and period (the velocity step at 2 s excluded): ν over each period against the
-/// kinetic part eᵀ (Y θ − F*) by the trapezoid rule and the estimates' part exactly for the Euler
-/// step taken (d/dt V_r by central differences), and P ≤ 0 at every tick.
+/// filtered d/dt V_r (its regressor Y^f instead of Y), updates θ̂ by Euler steps and projects:
+///   ν̇ = −eᵀ K e + p + Δ + P + Q,  Δ = eᵀ K (e − e_m) + θ̃ᵀ Y^fᵀ (e − e_m) + eᵀ (Y − Y^f) θ,
+///   P = θ̃ᵀ (Y^fᵀ e_m − ρ⁻¹ dθ̂/dt) ≤ 0 (the projection),  Q = ½ Σ (Δθ̂)²/(ρ Δt) ≥ 0 (the Euler step),
+/// so the issue's inequality holds up to the filter terms Δ and the O(Δt) term Q. Checked per body
+/// and period (the velocity step at 2 s excluded): the kinetic part, d/dt ½ eᵀ M e = eᵀ (Y θ − F*)
+/// written as −eᵀ K e + p + Δ − θ̃ᵀ Y^fᵀ e_m (which holds only if F*_r = Y^f θ̂ + K e_m and Y θ is the
+/// body's M V̇_r + C V_r + G), by the trapezoid rule with d/dt V_r by central differences, to a
+/// tolerance per body; and P ≤ 0 at every tick (the adaptation law and its projection).
 #[test]
 fn virtual_stability_of_every_body_along_a_closed_loop_run() {
     use dualarm_vdc_core::Twist;
@@ -254,8 +255,9 @@ fn virtual_stability_of_every_body_along_a_closed_loop_run() {
         assert_eq!(samples.len(), tick.k + 1);
     });
 
-    let (mut worst_identity, mut worst_projection, mut scale) = (0.0_f64, 0.0_f64, 0.0_f64);
-    let (mut exceeded, mut checked, mut largest_delta) = (0, 0, 0.0_f64);
+    let mut worst_ratio = (0.0_f64, 0, 0.0_f64, 0.0_f64);
+    let (mut worst_projection, mut largest_q, mut largest_delta) = (0.0_f64, 0.0_f64, 0.0_f64);
+    let (mut exceeded, mut checked) = (0, 0);
     for (b, truth_body) in truth.bodies().iter().enumerate() {
         let body = &truth_body.inertia;
         let mass = body.mass_matrix();
@@ -264,7 +266,8 @@ fn virtual_stability_of_every_body_along_a_closed_loop_run() {
         let k_b: Matrix6<f64> = controller.body_gains[b];
         let adapted: Vec<usize> = (0..13).filter(|&i| rho[i] > 0.0).collect();
         let kinetic = |s: &Sample| 0.5 * s.e.dot(&(mass * s.e));
-        // The ideal bound −eᵀ K e + p and Δ at tick j (d/dt V_r by central differences).
+        // At tick j: the ideal bound −eᵀ K e + p, Δ, and the unprojected law's estimates part
+        // −θ̃ᵀ Y^fᵀ e_m (d/dt V_r by central differences).
         let terms = |j: usize| {
             let s = &samples[j][b];
             let v_r_rate = (samples[j + 1][b].v_r - samples[j - 1][b].v_r) / (2.0 * dt);
@@ -275,10 +278,10 @@ fn virtual_stability_of_every_body_along_a_closed_loop_run() {
             let delta = s.e.dot(&(k_b * (s.e - s.e_m)))
                 + theta_tilde.dot(&(y_f.transpose() * (s.e - s.e_m)))
                 + s.e.dot(&((y - y_f) * theta));
-            // What the estimates' part of ν̇ would be under the unprojected law.
             let law = -theta_tilde.dot(&(y_f.transpose() * s.e_m));
             (ideal, delta, law, y_f)
         };
+        let (mut worst, mut scale) = (0.0_f64, 0.0_f64);
         for k in 1..ticks - 2 {
             let t = k as f64 * dt;
             if (1.99..2.6).contains(&t) || t < 0.1 {
@@ -286,43 +289,48 @@ fn virtual_stability_of_every_body_along_a_closed_loop_run() {
             }
             let (s, next) = (&samples[k][b], &samples[k + 1][b]);
             let (now, then) = (terms(k), terms(k + 1));
-            // ν over one period: the kinetic part by the trapezoid rule, the estimates' part
-            // exactly for the Euler step the controller took.
+            let kinetic_rate = (kinetic(next) - kinetic(s)) / dt;
+            let predicted = 0.5 * (now.0 + now.1 - now.2 + then.0 + then.1 - then.2);
+            // The estimates' part of ν over the period, exactly for the Euler step taken, is
+            // law + P + Q.
             let step = s.theta_hat_next - s.theta_hat;
             let theta_tilde = theta - s.theta_hat;
-            let estimates_rate: f64 = adapted
-                .iter()
-                .map(|&i| (-theta_tilde[i] * step[i] + 0.5 * step[i] * step[i]) / (rho[i] * dt))
-                .sum();
-            let nu_rate = (kinetic(next) - kinetic(s)) / dt + estimates_rate;
+            let y_f_s = now.3.transpose() * s.e_m;
             let projection: f64 = adapted
                 .iter()
-                .map(|&i| {
-                    theta_tilde[i] * ((now.3.transpose() * s.e_m)[i] - step[i] / (rho[i] * dt))
-                })
+                .map(|&i| theta_tilde[i] * (y_f_s[i] - step[i] / (rho[i] * dt)))
                 .sum();
+            let q: f64 = adapted
+                .iter()
+                .map(|&i| 0.5 * step[i] * step[i] / (rho[i] * dt))
+                .sum();
+            let nu_rate = kinetic_rate + now.2 + projection + q;
             let ideal = 0.5 * (now.0 + then.0);
-            let delta = 0.5 * (now.1 + then.1);
-            // eᵀ (Y θ − F*) = ideal + Δ − law: the kinetic part's rate.
-            let kinetic_rate = 0.5 * (now.0 + now.1 - now.2 + then.0 + then.1 - then.2);
-            let size = now.0.abs() + now.1.abs() + s.p.abs() + nu_rate.abs();
+            let size = now.0.abs() + now.1.abs() + s.p.abs() + kinetic_rate.abs();
             scale = scale.max(size);
-            worst_identity = worst_identity.max((nu_rate - kinetic_rate - estimates_rate).abs());
+            worst = worst.max((kinetic_rate - predicted).abs());
             worst_projection = worst_projection.max(projection);
-            largest_delta = largest_delta.max(delta.abs());
+            largest_q = largest_q.max(q);
+            largest_delta = largest_delta.max((0.5 * (now.1 + then.1)).abs());
             checked += 1;
             if nu_rate > ideal + 1e-3 * size {
                 exceeded += 1;
             }
         }
+        assert!(scale > 0.0, "body {b} exchanges no virtual power");
+        if worst / scale > worst_ratio.0 {
+            worst_ratio = (worst / scale, b, worst, scale);
+        }
     }
+    let (ratio, body, worst, scale) = worst_ratio;
     println!(
-        "identity residual {worst_identity:.3e} W of {scale:.3e} W; largest projection term \
-         {worst_projection:.3e} W; the ideal bound is exceeded on {exceeded} of {checked} \
-         body-ticks, by the filter terms (|Δ| up to {largest_delta:.3e} W)"
+        "kinetic identity: worst body {body}, residual {worst:.3e} W of {scale:.3e} W \
+         ({ratio:.2e}); largest projection term {worst_projection:.3e} W, largest Euler term \
+         {largest_q:.3e} W; the ideal bound is exceeded on {exceeded} of {checked} body-ticks, \
+         the filter terms reaching |Δ| = {largest_delta:.3e} W"
     );
-    assert!(scale > 10.0, "the run exchanges virtual power");
-    // Measured: 2.3e-2 W of 22.3 W; using θ̂ for θ in Δ (a 10 % error) gives 0.17 W.
-    assert!(worst_identity < 3e-3 * scale, "{worst_identity} of {scale}");
-    assert!(worst_projection < 1e-9 * scale, "{worst_projection}");
+    // Measured: 4.5e-3 at worst (body 0); with 1.5 K_b assumed instead of K_b, 9 of the 13 bodies
+    // exceed 6e-3 (up to 0.11), with θ̂ for θ inside Δ or 1 % more true net force, the test fails too.
+    assert!(ratio < 6e-3, "body {body}: {worst} of {scale}");
+    assert!(worst_projection < 1e-9, "{worst_projection}");
 }

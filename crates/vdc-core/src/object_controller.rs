@@ -15,14 +15,16 @@
 //! derivative. ^O ω is the measured angular velocity of {O}.
 //!
 //! The arms' joint-level feedback. Each arm realises q̇_r = q̇_d + λ (q_d − q), so at its grasp
-//! cut it is asked for ^{Ti}V_r of eq. (17) plus c_i = λ J_i(q_i)(q_d,i − q_i). The virtual power
-//! flows of the object and the arms cancel at the cuts only if the object's required velocity is
-//! the one its neighbours are asked for, so eq. (21) and the adaptation use
-//! ^O V_r + c̄, c̄ the mean of the c_i moved to {O} ([`ObjectMeasured::arm_feedback`]); eq. (17)
-//! still gives the arms eq. (14)'s ^O V_r (they add c_i themselves). Without c̄ the arms' integral
-//! of q_d − q removes ^O V_r − ^O V at rest and θ̂_O loses its signal (README). c̄ is not
-//! differentiated into d/dt ^O V_r: it carries the arms' joint errors, which the object's mass
-//! would multiply into the required wrench.
+//! cut it is asked for (nearly: J(q) q̇_d differs from eq. 17's ^{Ti}V_r by the IK's residual and
+//! by q ≠ q_d) ^{Ti}V_r plus c_i = λ J_i(q_i)(q_d,i − q_i). The virtual power flows of the object
+//! and the arms cancel at the cuts only if the object's required velocity is the one its
+//! neighbours are asked for, so eq. (21) and the adaptation use ^O V_r + c̄, c̄ the mean of the c_i
+//! moved to {O} ([`ObjectMeasured::arm_feedback`]); eq. (17) still gives the arms eq. (14)'s ^O V_r
+//! (they add c_i themselves). The mean is the net-motion part: the half-difference of the c_i is an
+//! internal motion, like eq. (17)'s squeeze term, and its flow against the internal-wrench error
+//! is left uncancelled. Without c̄ the arms' integral of q_d − q removes ^O V_r − ^O V at rest and
+//! θ̂_O loses its signal (README). c̄ is not differentiated into d/dt ^O V_r: it carries the arms'
+//! joint errors, which the object's mass would multiply into the required wrench.
 
 use crate::adaptation::Adaptation;
 use crate::filters::Biquad;
