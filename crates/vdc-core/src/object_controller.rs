@@ -15,8 +15,8 @@
 //! derivative. ^O ω is the measured angular velocity of {O}.
 //!
 //! The arms' joint-level feedback. Each arm realises q̇_r = q̇_d + λ (q_d − q), so at its grasp
-//! cut it is asked for (nearly: J(q) q̇_d differs from eq. 17's ^{Ti}V_r by the IK's residual and
-//! by q ≠ q_d) ^{Ti}V_r plus c_i = λ J_i(q_i)(q_d,i − q_i). The virtual power flows of the object
+//! cut it is asked for eq. (17)'s ^{Ti}V_r (up to the IK's residual and J(q) ≠ J(q_d)) plus
+//! c_i = λ J_i(q_i)(q_d,i − q_i). The virtual power flows of the object
 //! and the arms cancel at the cuts only if the object's required velocity is the one its
 //! neighbours are asked for, so eq. (21) and the adaptation use ^O V_r + c̄, c̄ the mean of the c_i
 //! moved to {O} ([`ObjectMeasured::arm_feedback`]); eq. (17) still gives the arms eq. (14)'s ^O V_r
