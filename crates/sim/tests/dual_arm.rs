@@ -23,6 +23,15 @@ fn metrics(r: &DualArmRun) -> DualMetrics {
     r.metrics().unwrap()
 }
 
+/// A whole CMC run of `paper` with the TOML `overrides` on top.
+fn cmc_run(overrides: &str) -> DualArmRun {
+    let scenario = Scenario::from_toml(&format!("extends = \"paper\"\n{overrides}"), None).unwrap();
+    let mut r = DualArmRun::new(&scenario, Some(ControllerKind::Cmc)).unwrap();
+    r.advance(usize::MAX);
+    assert!(r.finished(), "{overrides}: {:?}", r.error());
+    r
+}
+
 /// CMC against PC on the paper's experiment, asserted at what this implementation achieves:
 /// CMC lower on the maximum and the RMS of orientation and internal moment and on the RMS of the
 /// internal force; not on position (the velocity step: both arms' maxima sit in its window, both
@@ -59,14 +68,8 @@ fn cmc_beats_pc_and_identifies_the_mass() {
 /// removes the object's velocity error and θ̂_O barely moves from its 80 % start (README).
 #[test]
 fn without_the_arm_feedback_the_mass_is_not_identified() {
-    let scenario = Scenario::from_toml(
-        "extends = \"paper\"\n[controller.object]\narm_feedback = false\n",
-        None,
-    )
-    .unwrap();
-    let mut r = DualArmRun::new(&scenario, Some(ControllerKind::Cmc)).unwrap();
-    r.advance(usize::MAX);
-    let m = r.metrics().unwrap().mass_estimate_final_kg.unwrap();
+    let r = cmc_run("[controller.object]\narm_feedback = false\n");
+    let m = metrics(&r).mass_estimate_final_kg.unwrap();
     println!("mass estimate at 12 s without the arm feedback: {m:.2} kg");
     // Measured: 324.3 kg from 322.2 kg.
     assert!(m > 322.1808 && m < 340.0, "{m}");
@@ -75,16 +78,7 @@ fn without_the_arm_feedback_the_mass_is_not_identified() {
 /// The paper run's metrics do not depend on the integrator step it ships with: 5e-4 against 2.5e-4.
 #[test]
 fn paper_run_is_converged_in_the_integrator_step() {
-    let metrics_at = |h: f64| {
-        let scenario = Scenario::from_toml(
-            &format!("extends = \"paper\"\n[plant]\nintegrator_step = {h:e}\n"),
-            None,
-        )
-        .unwrap();
-        let mut r = DualArmRun::new(&scenario, Some(ControllerKind::Cmc)).unwrap();
-        r.advance(usize::MAX);
-        r.metrics().unwrap()
-    };
+    let metrics_at = |h: f64| metrics(&cmc_run(&format!("[plant]\nintegrator_step = {h:e}\n")));
     let (a, b) = (metrics_at(5e-4), metrics_at(2.5e-4));
     let pairs = [
         (
@@ -166,10 +160,7 @@ fn two_runs_are_bit_identical() {
 }
 
 fn cmc_mass(overrides: &str) -> (f64, f64, f64) {
-    let scenario = Scenario::from_toml(&format!("extends = \"paper\"\n{overrides}"), None).unwrap();
-    let mut r = DualArmRun::new(&scenario, Some(ControllerKind::Cmc)).unwrap();
-    r.advance(usize::MAX);
-    assert!(r.finished(), "{overrides}: {:?}", r.error());
+    let r = cmc_run(overrides);
     let m = r.log().channel("mass_estimate").unwrap().data.clone();
     (m[0], m[m.len() - 1], r.object_mass())
 }

@@ -175,7 +175,7 @@ impl CmcController {
             let c = [0, 1].map(|i| {
                 let a = &self.arms[i];
                 let flange = k[i].1 * ((state.arms[i].reference.q - m[i].q) * a.joint_gain);
-                self.object.grasp[i].inverse().u().tr_mul(&flange)
+                self.object.twist_to_object(i, &flange)
             });
             (c[0] + c[1]) * 0.5
         } else {

@@ -181,6 +181,11 @@ impl ObjectController {
         &self.u[i]
     }
 
+    /// A twist of flange i (at {Ti}, {Ti} axes) moved to {O}: ^{Ti}U_Oᵀ ^{Ti}V.
+    pub fn twist_to_object(&self, i: usize, twist: &Twist) -> Twist {
+        self.u_inverse[i].tr_mul(twist)
+    }
+
     /// N of eq. (27): η_d = N ^O F*_r.
     pub fn eta_map(&self) -> &Matrix6<f64> {
         &self.eta_map
