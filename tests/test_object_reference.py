@@ -394,15 +394,11 @@ def test_newton_euler_check_of_mcg(seed: int) -> None:
 # =============================================================================================
 
 
-@FAST
-@given(st.floats(0.05, 2.0), st.floats(1.0, 2000.0), SEEDS)
-def test_static_hold_of_symmetric_box(a: float, mass: float, seed: int) -> None:
-    rng = np.random.default_rng(seed)
+def static_hold_inputs(rng: np.random.Generator, a: float, theta: np.ndarray) -> ref.TickInputs:
+    """A box at rest on its desired pose, grasped at ±a along x of {O}, estimate θ̂_O = `theta`."""
     grasp = np.tile(np.eye(4), (2, 1, 1))
     grasp[0, 0, 3], grasp[1, 0, 3] = -a, a
-    inertia = np.diag(rng.uniform(0.1, 10.0, size=3)) * mass
-    theta = vdc_ref.body_parameters(mass, np.zeros(3), inertia)
-    inp = replace(
+    return replace(
         random_inputs(rng, identity_weight=True),
         grasp=grasp,
         gravity=GRAVITY,
@@ -417,6 +413,15 @@ def test_static_hold_of_symmetric_box(a: float, mass: float, seed: int) -> None:
         desired_acceleration=np.zeros(3),
         desired_rotation=np.eye(3),
     )
+
+
+@FAST
+@given(st.floats(0.05, 2.0), st.floats(1.0, 2000.0), SEEDS)
+def test_static_hold_of_symmetric_box(a: float, mass: float, seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    inertia = np.diag(rng.uniform(0.1, 10.0, size=3)) * mass
+    theta = vdc_ref.body_parameters(mass, np.zeros(3), inertia)
+    inp = static_hold_inputs(rng, a, theta)
     got = call_library(inp)
     weight = mass * 9.81
     scale = weight * (1.0 + a)
@@ -443,24 +448,8 @@ def test_static_hold_of_symmetric_box(a: float, mass: float, seed: int) -> None:
 def test_static_hold_seed_numbers() -> None:
     """Notes §5.2: a = 0.4 m and m = 402.726 kg give η_d = (0, 0, 0, 0, ≈ 790 N·m, 0)."""
     a, mass = 0.4, 402.726
-    grasp = np.tile(np.eye(4), (2, 1, 1))
-    grasp[0, 0, 3], grasp[1, 0, 3] = -a, a
     theta = vdc_ref.body_parameters(mass, np.zeros(3), np.diag([40.0, 50.0, 60.0]))
-    inp = replace(
-        random_inputs(np.random.default_rng(0), identity_weight=True),
-        grasp=grasp,
-        gravity=GRAVITY,
-        estimate=theta,
-        adaptation=np.vstack([np.full(13, 10.0), theta - 1.0, theta + 1.0]),
-        position=np.array([0.0, 1.5, 1.05]),
-        rotation=np.eye(3),
-        twist=np.zeros(6),
-        arm_feedback=np.zeros(6),
-        desired_position=np.array([0.0, 1.5, 1.05]),
-        desired_velocity=np.zeros(3),
-        desired_acceleration=np.zeros(3),
-        desired_rotation=np.eye(3),
-    )
+    inp = static_hold_inputs(np.random.default_rng(0), a, theta)
     eta_d = call_library(inp)["eta_desired"]
     assert abs(eta_d[4] - 790.0) < 1.0, eta_d
     assert np.all(np.abs(np.delete(eta_d, 4)) < 1e-9), eta_d
