@@ -282,15 +282,15 @@ fn virtual_stability_of_every_body_along_a_closed_loop_run() {
             (ideal, delta, law, y_f)
         };
         let (mut worst, mut scale) = (0.0_f64, 0.0_f64);
-        // Each tick's terms serve two periods: computed once.
-        let all: Vec<_> = (0..ticks - 1).map(|j| (j > 0).then(|| terms(j))).collect();
+        // Each tick's terms serve two periods: computed once, all[j − 1] for tick j.
+        let all: Vec<_> = (1..ticks - 1).map(terms).collect();
         for k in 1..ticks - 2 {
             let t = k as f64 * dt;
             if (1.99..2.6).contains(&t) || t < 0.1 {
                 continue;
             }
             let (s, next) = (&samples[k][b], &samples[k + 1][b]);
-            let (now, then) = (all[k].unwrap(), all[k + 1].unwrap());
+            let (now, then) = (all[k - 1], all[k]);
             let kinetic_rate = (kinetic(next) - kinetic(s)) / dt;
             let predicted = 0.5 * (now.0 + now.1 - now.2 + then.0 + then.1 - then.2);
             // The estimates' part of ν over the period, exactly for the Euler step taken, is
