@@ -7,22 +7,36 @@ use dualarm_sim::single_arm_run::SingleArmRun;
 use dualarm_vdc_core::arm_controller::FlangeCommand;
 use dualarm_vdc_core::{Twist, Wrench};
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 struct Counting;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    // Per thread: the test harness runs tests (and prints their results) on other threads at the
+    // same time, and a process-wide counter would count their allocations too. The loop under
+    // test runs on the calling thread and spawns none, so nothing it allocates escapes the count.
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn count() {
+    // `try_with`: a thread being torn down may still free or allocate after its locals are gone.
+    let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
+}
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        count();
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        count();
         unsafe { System.realloc(ptr, layout, size) }
     }
 }
@@ -43,18 +57,18 @@ fn ticks_do_not_allocate() {
         pose,
         twist: Twist::new(0.0, 0.1, 0.0, 0.0, 0.0, 0.0),
     };
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = allocations();
     let mut sum = 0.0;
     for _ in 0..100 {
         sum += controller
             .tick(&mut state, &m, &command, &Wrench::zeros())
             .commands[1];
     }
-    let controller_allocations = ALLOCATIONS.load(Ordering::SeqCst) - before;
+    let controller_allocations = allocations() - before;
     // Both through the velocity step and in the circle: plant, controller and log together.
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = allocations();
     assert_eq!(run.advance(500), 500);
-    let loop_allocations = ALLOCATIONS.load(Ordering::SeqCst) - before;
+    let loop_allocations = allocations() - before;
     assert!(sum.is_finite());
     assert_eq!(controller_allocations, 0, "controller tick allocated");
     assert_eq!(loop_allocations, 0, "closed-loop tick allocated");
@@ -68,22 +82,18 @@ fn dual_arm_ticks_do_not_allocate() {
     for kind in [ControllerKind::Pc, ControllerKind::Cmc] {
         let mut run = DualArmRun::new(&scenario, Some(kind)).unwrap();
         run.advance(1900);
-        let before = ALLOCATIONS.load(Ordering::SeqCst);
+        let before = allocations();
         // Through the velocity step at 2 s: plant, both arms, the object level and the log.
         assert_eq!(run.advance(300), 300);
-        assert_eq!(
-            ALLOCATIONS.load(Ordering::SeqCst) - before,
-            0,
-            "{kind:?} allocated"
-        );
+        assert_eq!(allocations() - before, 0, "{kind:?} allocated");
     }
 }
 
 #[test]
 fn the_counter_counts() {
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = allocations();
     let v = std::hint::black_box(vec![1.0_f64; 16]);
-    assert!(ALLOCATIONS.load(Ordering::SeqCst) > before && v.len() == 16);
+    assert!(allocations() > before && v.len() == 16);
 }
 
 #[test]
