@@ -157,11 +157,13 @@ def test_ctrl_c_stops_a_run_and_keeps_what_was_computed() -> None:
     timer = threading.Timer(0.5, _thread.interrupt_main)
     timer.start()
     try:
-        result = dualarm.Simulator("paper").run(controller="cmc", progress=False)
+        # A 60 s run: the interrupt at 0.5 s lands mid-run however fast the machine is.
+        long = dualarm.Scenario.load("paper").with_overrides({"trajectory.duration": 60.0})
+        result = dualarm.Simulator(long).run(controller="cmc", progress=False)
     finally:
         timer.cancel()
     n = len(result.arrays["time"])
     assert not result.completed
-    assert 0 < n < 12000
+    assert 0 < n < 60000
     assert result.arrays["object_position"].shape == (n, 3)
     assert np.isfinite(result.metrics()["position_error_max_m"])
