@@ -30,7 +30,7 @@ impl PlantModel {
         let weight = self.object.body.gravity_wrench(&g_up_o);
         let (u1, u2) = (self.object.grasp_left.u(), self.object.grasp_right.u());
         let eta = optimal_internal_wrench(&u1, &u2, &weight, &Weight::identity())
-            .expect("W = I is positive definite");
+            .expect("the scenario checked eq. (26) for these grasps");
         let (f1, f2) = grasp_wrenches(&u1, &u2, &weight, &eta);
         let mut arms = [None, None];
         for (i, (arm, f)) in self.arms.iter().zip([f1, f2]).enumerate() {

@@ -168,6 +168,7 @@ pub fn left_arm(spec: &ScenarioSpec) -> Result<ArmSetup, ScenarioError> {
             format!("needs {CYLINDERS} cylinder joints, got {}", c.len()),
         )
     })?;
+    let cylinder_joints = cylinders.map(|c| c.joint);
     let gravity = Vector3::from(spec.world.gravity);
     let model = ArmModel::new(
         convert::pose("arm.base", &arm.base)?,
@@ -176,7 +177,12 @@ pub fn left_arm(spec: &ScenarioSpec) -> Result<ArmSetup, ScenarioError> {
         cylinders,
         gravity,
     )
-    .map_err(|e| ScenarioError::new("arm", e.0))?;
+    .map_err(|e| {
+        ScenarioError::new(
+            format!("arm.joints[{}].cylinder", cylinder_joints[e.cylinder]),
+            e.reason,
+        )
+    })?;
     let posture = JointVector::from_iterator(arm.posture_deg.iter().map(|d| d.to_radians()));
     for (j, link) in model.links.iter().enumerate() {
         if !(link.lower..=link.upper).contains(&posture[j]) {

@@ -1,6 +1,7 @@
 //! What every closed-loop run shares: its log, its length, the wall time spent, the plant failure
 //! that stopped it, and advancing it a chunk of ticks at a time.
 
+use crate::error::ScenarioError;
 use crate::log::Log;
 use dualarm_plant::dynamics::PlantError;
 use std::time::Instant;
@@ -19,14 +20,39 @@ pub struct RunRecord {
 }
 
 impl RunRecord {
-    /// A record for `ticks` ticks, the log's channels `layout` preallocated for all of them.
-    pub fn new(layout: &[(&'static str, usize)], ticks: usize) -> Self {
-        Self {
-            log: Log::new(layout, ticks),
+    /// A record for a run of `duration` seconds at `control_period`, the log's channels `layout`
+    /// preallocated for all of its ticks.
+    pub fn new(
+        layout: &[(&'static str, usize)],
+        duration: f64,
+        control_period: f64,
+    ) -> Result<Self, ScenarioError> {
+        let ticks = (duration / control_period).round();
+        if ticks < 1.0 {
+            return Err(ScenarioError::new(
+                "trajectory.duration",
+                format!(
+                    "must last at least one control period ({control_period} s), got {duration} s"
+                ),
+            ));
+        }
+        let ticks = ticks as usize;
+        let log = Log::new(layout, ticks).ok_or_else(|| {
+            let width: usize = layout.iter().map(|&(_, w)| w).sum();
+            ScenarioError::new(
+                "trajectory.duration",
+                format!(
+                    "{duration} s is {ticks} ticks, whose log needs {:.3e} bytes: more than can be allocated",
+                    8.0 * ticks as f64 * width as f64
+                ),
+            )
+        })?;
+        Ok(Self {
+            log,
             ticks,
             wall_s: 0.0,
             error: None,
-        }
+        })
     }
 }
 

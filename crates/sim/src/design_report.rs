@@ -204,7 +204,7 @@ impl DesignReport {
                 .gravity_wrench(&(pose.rotation.inverse() * g_up));
             let half = grasp_wrenches(&u1, &u2, &f, &Wrench::zeros());
             let eta = optimal_internal_wrench(&u1, &u2, &f, &Weight::identity())
-                .expect("W = I is positive definite");
+                .expect("the scenario checked eq. (26) for these grasps");
             let best = grasp_wrenches(&u1, &u2, &f, &eta);
             report.min_contact_grasp_moment = report
                 .min_contact_grasp_moment

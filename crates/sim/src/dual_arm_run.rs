@@ -169,7 +169,6 @@ impl DualArmRun {
                 Control::Cmc(cmc, state)
             }
         };
-        let ticks = (s.trajectory.duration / dt).round() as usize;
         let nominal = c.uncertainty.inertia;
         let grasp_u = grasp.map(|g| g.u());
         let weight = Weight::from_diagonal(&SVector::<f64, 12>::from(c.object.weight));
@@ -189,7 +188,7 @@ impl DualArmRun {
             grasp_u,
             eta_opt_map,
             object_mass,
-            record: RunRecord::new(CHANNELS, ticks),
+            record: RunRecord::new(CHANNELS, s.trajectory.duration, dt)?,
         })
     }
 

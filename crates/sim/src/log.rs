@@ -21,19 +21,16 @@ pub struct Log {
 }
 
 impl Log {
-    /// Declares channels `(name, width)` with room for `rows` ticks.
-    pub fn new(layout: &[(&'static str, usize)], rows: usize) -> Self {
-        Self {
-            channels: layout
-                .iter()
-                .map(|&(name, width)| Channel {
-                    name,
-                    width,
-                    data: Vec::with_capacity(rows * width),
-                })
-                .collect(),
-            rows: 0,
+    /// Declares channels `(name, width)` with room for `rows` ticks; `None` when that room cannot
+    /// be allocated (a run too long for the machine's memory), instead of aborting the process.
+    pub fn new(layout: &[(&'static str, usize)], rows: usize) -> Option<Self> {
+        let mut channels = Vec::with_capacity(layout.len());
+        for &(name, width) in layout {
+            let mut data = Vec::new();
+            data.try_reserve_exact(rows.checked_mul(width)?).ok()?;
+            channels.push(Channel { name, width, data });
         }
+        Some(Self { channels, rows: 0 })
     }
 
     /// Appends `values` to channel `index`; a row may be pushed in parts.

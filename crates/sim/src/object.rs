@@ -4,6 +4,7 @@ use crate::convert;
 use crate::error::{ScenarioError, finite};
 use crate::scenario::ObjectSpec;
 use dualarm_plant::model::ObjectModel;
+use dualarm_vdc_core::internal_force::{Weight, optimal_internal_map};
 
 /// Builds and checks the object.
 pub fn object_model(o: &ObjectSpec) -> Result<ObjectModel, ScenarioError> {
@@ -20,9 +21,24 @@ pub fn object_model(o: &ObjectSpec) -> Result<ObjectModel, ScenarioError> {
         return Err(ScenarioError::new("object.size", "every edge must be > 0"));
     }
     let left = convert::pose("object.grasp_left", &o.grasp_left)?;
-    Ok(ObjectModel {
+    let model = ObjectModel {
         body,
         grasp_left: left,
         grasp_right: left.mirrored(),
-    })
+    };
+    // The rest state and the metrics solve eq. (26) for these grasps; far-off grasps make its
+    // normal matrix singular in floating point.
+    if optimal_internal_map(
+        &model.grasp_left.u(),
+        &model.grasp_right.u(),
+        &Weight::identity(),
+    )
+    .is_none()
+    {
+        return Err(ScenarioError::new(
+            "object.grasp_left",
+            "the two grasps make eq. (26)'s least-squares problem singular",
+        ));
+    }
+    Ok(model)
 }

@@ -683,16 +683,15 @@ impl Scenario {
                 return Err(ScenarioError::new(key, "must be finite and >= 0"));
             }
         }
-        finite(
-            "sensors",
-            &[
-                n.encoder_bias,
-                n.stroke_bias,
-                n.pressure_bias,
-                n.force_bias,
-                n.torque_bias,
-            ],
-        )?;
+        for (key, v) in [
+            ("sensors.encoder_bias", n.encoder_bias),
+            ("sensors.stroke_bias", n.stroke_bias),
+            ("sensors.pressure_bias", n.pressure_bias),
+            ("sensors.force_bias", n.force_bias),
+            ("sensors.torque_bias", n.torque_bias),
+        ] {
+            finite(key, &[v])?;
+        }
         if !(t.ramp_in_s.is_finite() && t.ramp_in_s >= 0.0) {
             return Err(ScenarioError::new(
                 "trajectory.ramp_in_s",
@@ -774,7 +773,9 @@ impl Scenario {
             if !(v.is_finite() && v > 0.0 && v < nyquist) {
                 return Err(ScenarioError::new(
                     key,
-                    format!("must lie in (0, {nyquist}) Hz (below the Nyquist frequency)"),
+                    format!(
+                        "must lie in (0, {nyquist}) Hz, below the Nyquist frequency of plant.control_period"
+                    ),
                 ));
             }
         }

@@ -97,7 +97,6 @@ impl SingleArmRun {
         let guess = payload.scaled(s.controller.uncertainty.inertia);
         let (controller, estimates) = arm_controller(&arm, Some(&guess), &s.controller, dt);
         let state = controller.start(&plant.measurements(), &estimates);
-        let ticks = (s.trajectory.duration / dt).round() as usize;
         Ok(Self {
             link_mass_nominal: s.controller.uncertainty.inertia
                 * arm.model.links[DOF - 1].body.mass,
@@ -107,7 +106,7 @@ impl SingleArmRun {
             state,
             trajectory: s.trajectory.clone(),
             grasp,
-            record: RunRecord::new(CHANNELS, ticks),
+            record: RunRecord::new(CHANNELS, s.trajectory.duration, dt)?,
         })
     }
 

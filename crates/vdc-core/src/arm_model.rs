@@ -68,13 +68,18 @@ pub struct ArmTerms {
     pub triangles: [TriangleState; CYLINDERS],
 }
 
-/// An invalid arm description.
+/// An invalid arm description: what is wrong with which cylinder.
 #[derive(Clone, Debug, PartialEq)]
-pub struct ModelError(pub String);
+pub struct ModelError {
+    /// Index of the offending cylinder in the `cylinders` given to [`ArmModel::new`].
+    pub cylinder: usize,
+    /// What is wrong with it.
+    pub reason: String,
+}
 
 impl std::fmt::Display for ModelError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
+        write!(f, "cylinder {}: {}", self.cylinder, self.reason)
     }
 }
 
@@ -139,15 +144,20 @@ impl ArmModel {
     ) -> Result<Self, ModelError> {
         for (i, c) in cylinders.iter().enumerate() {
             if c.joint >= DOF || cylinders[..i].iter().any(|o| o.joint == c.joint) {
-                return Err(ModelError(format!(
-                    "cylinder {i}: joint {} is not a distinct joint index below {DOF}",
-                    c.joint
-                )));
+                return Err(ModelError {
+                    cylinder: i,
+                    reason: format!(
+                        "joint {} is not a distinct joint index below {DOF}",
+                        c.joint
+                    ),
+                });
             }
             if (c.triangle.barrel_pin.z - c.triangle.rod_pin.z).abs() > 1e-12 {
-                return Err(ModelError(format!(
-                    "cylinder {i}: barrel and rod pins must lie in one plane normal to the joint axis"
-                )));
+                return Err(ModelError {
+                    cylinder: i,
+                    reason: "barrel and rod pins must lie in one plane normal to the joint axis"
+                        .into(),
+                });
             }
         }
         let parent = |j: usize| if j == 0 { None } else { Some(j - 1) };

@@ -53,7 +53,8 @@ pub fn grasp_wrenches(
 }
 
 /// Eqs. (23)–(26): the internal wrench that minimises F_Tᵀ W F_T for the net wrench `f_net`;
-/// `None` when W is not symmetric positive definite.
+/// `None` when W is not symmetric positive definite or the grasps make the normal matrix
+/// singular in floating point.
 pub fn optimal_internal_wrench(
     u1: &Matrix6<f64>,
     u2: &Matrix6<f64>,
@@ -78,8 +79,8 @@ pub fn optimal_internal_wrench(
 }
 
 /// Eq. (26) is linear in the net wrench, η_opt = N ^O F*: N, whose columns are eq. (26) for the
-/// unit wrenches, so that a loop applies one 6 × 6 product per tick. `None` when W is not
-/// symmetric positive definite.
+/// unit wrenches, so that a loop applies one 6 × 6 product per tick. `None` when
+/// [`optimal_internal_wrench`] is.
 pub fn optimal_internal_map(
     u1: &Matrix6<f64>,
     u2: &Matrix6<f64>,

@@ -1,0 +1,98 @@
+"""Every number of the built-in scenarios, set to a bad value: loading either fails with a
+ValueError that names the key (or the table holding it), or the run starts and advances. Nothing
+panics across the FFI boundary (a PanicException is a BaseException, not a ValueError) and nothing
+aborts the process."""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from collections.abc import Iterator
+
+import pytest
+
+import dualarm
+from dualarm import _core
+
+
+def numeric_leaves(table: object, prefix: str = "") -> Iterator[tuple[str, object]]:
+    """(dotted key, value) of every number and every array of numbers, in the override syntax."""
+    if isinstance(table, dict):
+        for key, value in table.items():
+            yield from numeric_leaves(value, f"{prefix}.{key}" if prefix else key)
+    elif isinstance(table, list) and table and all(isinstance(x, dict) for x in table):
+        for i, value in enumerate(table):
+            yield from numeric_leaves(value, f"{prefix}[{i}]")
+    elif isinstance(table, bool):
+        return
+    elif isinstance(table, (int, float)) or (
+        isinstance(table, list)
+        and table
+        and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in table)
+    ):
+        yield prefix, table
+
+
+def bad_values(value: object) -> list[object]:
+    if isinstance(value, list):
+        return [
+            [math.nan, *value[1:]],
+            value[:-1],
+            [*value, 1.0],
+            [0.0] * len(value),
+            [1e12] * len(value),
+            [-x for x in value],
+        ]
+    assert isinstance(value, (int, float))
+    values: list[object] = [0.0, -abs(value) - 1.0, math.nan, math.inf, 1e9 * (abs(value) + 1.0)]
+    if isinstance(value, int):
+        values = [int(v) if math.isfinite(v) else v for v in values]  # type: ignore[arg-type]
+    return values
+
+
+def names_key(message: str, key: str) -> bool:
+    """The message names `key` or a table holding it below the top level (`object.grasp_left`
+    for `object.grasp_left.xyz`; `sensors` alone for `sensors.force_bias` is too vague)."""
+    parts = key.split(".")
+    return any(
+        ".".join(parts[:n]) in message for n in range(len(parts), min(2, len(parts)) - 1, -1)
+    )
+
+
+@pytest.mark.parametrize("name", ["paper", "single-arm-circle"])
+def test_every_bad_number_is_a_named_value_error_or_a_run(name: str) -> None:
+    base = dualarm.Scenario.load(name)
+    leaves = list(numeric_leaves(tomllib.loads(base.to_toml())))
+    assert len(leaves) > 150, "the walk missed most of the scenario"
+    problems = []
+    rejected = ran = 0
+    for key, value in leaves:
+        for bad in bad_values(value):
+            try:
+                scenario = base.with_overrides({key: bad})
+            except ValueError as e:
+                rejected += 1
+                if not names_key(str(e), key):
+                    problems.append(f"{key} = {bad}: error does not name it: {e}")
+                continue
+            except BaseException as e:  # noqa: BLE001 - a panic is what this test looks for
+                problems.append(f"{key} = {bad}: load raised {type(e).__name__}: {e}")
+                continue
+            try:
+                run = _core.Run(scenario)
+                run.advance(30)
+                run.metrics()
+                ran += 1
+            except ValueError:
+                rejected += 1
+            except BaseException as e:  # noqa: BLE001
+                problems.append(f"{key} = {bad}: run raised {type(e).__name__}: {e}")
+    assert not problems, "\n".join(problems)
+    # Both branches are exercised: most bad numbers are refused, some are merely unusual.
+    assert rejected > 500 and ran > 50, (rejected, ran)
+
+
+def test_an_absurdly_long_run_is_refused_naming_its_duration() -> None:
+    long = dualarm.Scenario.load("paper").with_overrides({"trajectory.duration": 1e13})
+    with pytest.raises(ValueError, match=r"trajectory\.duration: .*log needs"):
+        _core.Run(long)
