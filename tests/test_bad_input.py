@@ -9,6 +9,7 @@ import math
 import tomllib
 from collections.abc import Iterator
 
+import numpy as np
 import pytest
 
 import dualarm
@@ -96,3 +97,42 @@ def test_an_absurdly_long_run_is_refused_naming_its_duration() -> None:
     long = dualarm.Scenario.load("paper").with_overrides({"trajectory.duration": 1e13})
     with pytest.raises(ValueError, match=r"trajectory\.duration: .*log needs"):
         _core.Run(long)
+
+
+@pytest.mark.parametrize(
+    ("field", "value"),
+    [
+        ("q", np.full((2, 7), np.nan)),
+        ("qd", np.full((2, 7), np.inf)),
+        ("object_position", np.array([0.0, np.nan, 0.0])),
+        ("object_twist", np.full(6, np.nan)),
+        ("object_quaternion", np.zeros(4)),
+    ],
+)
+def test_set_state_refuses_a_non_finite_state_naming_the_field(
+    field: str, value: np.ndarray
+) -> None:
+    plant = _core.Plant(dualarm.Scenario.load("paper"))
+    state = plant.get_state()
+    before = plant.get_state()["q"].copy()
+    state[field] = value
+    with pytest.raises(ValueError, match=rf"^{field}: must be finite"):
+        plant.set_state(state)
+    # The refused state left the plant as it was.
+    np.testing.assert_array_equal(plant.get_state()["q"], before)
+
+
+def test_arm_model_refuses_wrong_shapes_and_names() -> None:
+    arm = _core.ArmModel.load("paper")
+    calls = [
+        lambda: arm.forward_kinematics(np.zeros(6)),
+        lambda: arm.jacobian(np.zeros(8)),
+        lambda: arm.jacobian(np.zeros(7), frame="tool"),
+        lambda: arm.mass_matrix(np.zeros((7, 1))),
+        lambda: arm.inverse_dynamics(np.zeros(7), np.zeros(7), np.zeros(6)),
+        lambda: arm.cylinder_length_rates(np.zeros(7), np.zeros(3)),
+        lambda: _core.ArmModel.load("paper", arm="middle"),
+    ]
+    for call in calls:
+        with pytest.raises((ValueError, TypeError)):
+            call()

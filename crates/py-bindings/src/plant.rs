@@ -201,6 +201,26 @@ impl PyPlant {
                 )));
             }
         }
+        let (p, w, t) = (pos.as_slice()?, quat.as_slice()?, tw.as_slice()?);
+        fn finite<'a>(mut v: impl Iterator<Item = &'a f64>) -> bool {
+            v.all(|x| x.is_finite())
+        }
+        for (key, ok, need) in [
+            ("q", finite(q.iter()), "finite"),
+            ("qd", finite(qd.iter()), "finite"),
+            ("actuators", finite(act.iter()), "finite"),
+            ("object_position", finite(p.iter()), "finite"),
+            ("object_twist", finite(t.iter()), "finite"),
+            (
+                "object_quaternion",
+                finite(w.iter()) && w.iter().any(|v| *v != 0.0),
+                "finite and not zero",
+            ),
+        ] {
+            if !ok {
+                return Err(PyValueError::new_err(format!("{key}: must be {need}")));
+            }
+        }
         let mut s: PlantState = self.inner.state();
         for i in 0..2 {
             s.arms[i].q = JointVector::from_fn(|j, _| q[[i, j]]);
@@ -213,7 +233,6 @@ impl PyPlant {
                 s.arms[i].actuators[j] = ActuatorState::from_array(&a);
             }
         }
-        let (p, w, t) = (pos.as_slice()?, quat.as_slice()?, tw.as_slice()?);
         s.object.position = nalgebra::Vector3::from_column_slice(p);
         s.object.orientation = nalgebra::UnitQuaternion::from_quaternion(
             nalgebra::Quaternion::new(w[0], w[1], w[2], w[3]),
