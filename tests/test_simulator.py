@@ -167,3 +167,20 @@ def test_ctrl_c_stops_a_run_and_keeps_what_was_computed() -> None:
     assert 0 < n < 60000
     assert result.arrays["object_position"].shape == (n, 3)
     assert np.isfinite(result.metrics()["position_error_max_m"])
+
+
+def test_run_many_runs_variants_in_parallel_and_matches_each_run_alone() -> None:
+    base = dualarm.Scenario.load("paper").with_overrides({"trajectory.duration": 2.5})
+    variants = [base.with_overrides({"object.mass": m}) for m in (300.0, 402.726, 500.0)]
+    together = dualarm.run_many(variants, controller="cmc", workers=2)
+    assert [r.scenario_toml for r in together] == [v.to_toml() for v in variants]
+    for variant, result in zip(variants, together, strict=True):
+        alone = dualarm.Simulator(variant).run(controller="cmc", progress=False)
+        assert result.completed and result.arrays.keys() == alone.arrays.keys()
+        for name, array in alone.arrays.items():
+            np.testing.assert_array_equal(result.arrays[name], array, err_msg=name)
+    # The masses differ, so the runs do: the order of the results is the order given.
+    masses = [r.metrics()["true_mass_kg"] for r in together]
+    assert masses == pytest.approx([300.0, 402.726, 500.0])
+    with pytest.raises(ValueError, match="workers"):
+        dualarm.run_many(variants, workers=0)

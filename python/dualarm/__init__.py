@@ -3,7 +3,7 @@
 from dualarm import hydraulics, simulation, vdc
 from dualarm._core import ArmModel, Plant, Scenario, __version__
 from dualarm.hydraulics import CylinderParams, CylinderRun, simulate_cylinder
-from dualarm.simulation import Result, Simulator
+from dualarm.simulation import Result, Simulator, run_many
 
 __all__ = [
     "ArmModel",
@@ -15,6 +15,7 @@ __all__ = [
     "Simulator",
     "__version__",
     "hydraulics",
+    "run_many",
     "simulate_cylinder",
     "simulation",
     "vdc",

@@ -9,8 +9,11 @@ checks for Ctrl-C, which stops the run cleanly and keeps what was computed.
 from __future__ import annotations
 
 import json
+import os
 import sys
 import time
+from collections.abc import Iterable
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -169,3 +172,25 @@ class Simulator:
 def run(scenario: Scenario | str, controller: str | None = None, progress: bool = True) -> Result:
     """``Simulator(scenario).run(controller, progress)``."""
     return Simulator(scenario).run(controller=controller, progress=progress)
+
+
+def run_many(
+    scenarios: Iterable[Scenario | str],
+    controller: str | None = None,
+    workers: int | None = None,
+) -> list[Result]:
+    """Runs every scenario, `workers` at a time (default: one per CPU), and returns their results
+    in the order given. The runs share nothing and the loop releases the GIL, so threads run them
+    in parallel; each result is bit-identical to a run of its own. Ctrl-C cancels the runs not yet
+    started and waits for the ones in progress."""
+    jobs = [Simulator(s) for s in scenarios]
+    if workers is None:
+        workers = os.cpu_count() or 1
+    if workers < 1:
+        raise ValueError(f"workers: must be at least 1, got {workers}")
+    pool = ThreadPoolExecutor(max_workers=workers)
+    try:
+        futures = [pool.submit(job.run, controller, False) for job in jobs]
+        return [f.result() for f in futures]
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
