@@ -136,3 +136,10 @@ def test_arm_model_refuses_wrong_shapes_and_names() -> None:
     for call in calls:
         with pytest.raises((ValueError, TypeError)):
             call()
+
+
+@pytest.mark.parametrize("name", ["paper", "single-arm-circle"])
+def test_a_path_out_of_reach_is_refused_naming_the_trajectory(name: str) -> None:
+    far = dualarm.Scenario.load(name).with_overrides({"trajectory.radius": 4.0})
+    with pytest.raises(ValueError, match=r"^trajectory\.centre: the path's start.*out of reach"):
+        _core.Run(far)

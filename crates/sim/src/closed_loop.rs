@@ -108,3 +108,62 @@ pub trait ClosedLoop: Send {
         self.record().wall_s
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A loop whose plant fails in the period after `fail_at` rows, as a real tick does: the row
+    /// of that period is logged before the plant step that fails.
+    struct Failing {
+        record: RunRecord,
+        fail_at: usize,
+    }
+
+    impl ClosedLoop for Failing {
+        fn tick(&mut self) -> Result<(), PlantError> {
+            let row = self.record.log.rows();
+            self.record.log.push(0, &[row as f64]);
+            self.record.log.end_row();
+            if row == self.fail_at {
+                Err(PlantError::NonFinite)
+            } else {
+                Ok(())
+            }
+        }
+        fn record(&self) -> &RunRecord {
+            &self.record
+        }
+        fn record_mut(&mut self) -> &mut RunRecord {
+            &mut self.record
+        }
+    }
+
+    #[test]
+    fn a_plant_failure_stops_the_run_and_keeps_the_log_before_it() {
+        let mut run = Failing {
+            record: RunRecord::new(&[("time", 1)], 1.0, 0.1).unwrap(),
+            fail_at: 4,
+        };
+        assert_eq!(run.total_ticks(), 10);
+        assert_eq!(run.advance(3), 3);
+        assert_eq!(
+            run.advance(10),
+            1,
+            "the failing period is not counted as run"
+        );
+        assert_eq!(run.error(), Some(PlantError::NonFinite));
+        assert_eq!(run.advance(10), 0, "a failed run does not go on");
+        assert!(!run.finished());
+        assert_eq!(
+            run.log().channel("time").unwrap().data,
+            [0.0, 1.0, 2.0, 3.0, 4.0]
+        );
+    }
+
+    #[test]
+    fn a_run_shorter_than_one_period_is_refused_naming_the_duration() {
+        let e = RunRecord::new(&[("time", 1)], 0.04, 0.1).unwrap_err();
+        assert_eq!(e.key, "trajectory.duration");
+    }
+}

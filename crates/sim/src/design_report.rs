@@ -147,8 +147,11 @@ fn track(
     for (target, shares) in targets.iter().zip(wrenches) {
         q = solve(m, target, &q, &setup.posture, &settings).map_err(|f| {
             ScenarioError::new(
-                "arm",
-                format!("the path is out of reach (IK error {:.3e})", f.error),
+                "trajectory",
+                format!(
+                    "the path, held at the grasps, leaves the arm's reach (IK error {:.3e})",
+                    f.error
+                ),
             )
         })?;
         // Angular rows × 1 m: numerically the Jacobian itself, in metres throughout.

@@ -123,9 +123,9 @@ impl DualArmRun {
         let model = plant_model(scenario)?;
         let state = model.rest_state(&start_pose(scenario)).map_err(|u| {
             ScenarioError::new(
-                "arm.posture_deg",
+                "trajectory.centre",
                 format!(
-                    "the start pose is out of reach of arm {} (IK error {:.3e})",
+                    "the path's start, held at the grasps, is out of reach of arm {} (IK error {:.3e})",
                     u.arm + 1,
                     u.failure.error
                 ),

@@ -86,7 +86,7 @@ impl SingleArmRun {
             ScenarioError::new(
                 "trajectory.centre",
                 format!(
-                    "the start flange pose is out of reach (IK error {:.3e})",
+                    "the path's start, held at the grasp, is out of reach (IK error {:.3e})",
                     f.error
                 ),
             )
