@@ -105,6 +105,7 @@ struct Tick<'a> {
 /// Runs `ticks` periods of single-arm-circle, handing every tick to `visit`; returns the
 /// controller and the plant's true (loaded) arm model.
 fn visit_ticks(
+    scenario: &Scenario,
     ticks: usize,
     mut visit: impl FnMut(&Tick),
 ) -> (
@@ -115,8 +116,7 @@ fn visit_ticks(
     use dualarm_vdc_core::arm_controller::FlangeCommand;
     use dualarm_vdc_core::{Pose, Twist, Wrench};
 
-    let scenario = Scenario::load("single-arm-circle").unwrap();
-    let run = SingleArmRun::new(&scenario).unwrap();
+    let run = SingleArmRun::new(scenario).unwrap();
     let controller = run.controller().clone();
     let mut state = *run.controller_state();
     let mut plant = run.plant().clone();
@@ -159,26 +159,30 @@ fn virtual_power_flows_cancel_along_a_closed_loop_run() {
     use dualarm_vdc_core::arm_model::BODIES;
 
     let (mut worst, mut scale) = (0.0_f64, 0.0_f64);
-    visit_ticks(4000, |tick| {
-        let (out, plant) = (&tick.out, tick.plant);
-        let truth_model = plant.loaded_arm();
-        let g_up = -(truth_model.base.rotation.inverse() * truth_model.gravity);
-        let s = plant.state();
-        let qdd = plant.outputs().joint_accelerations;
-        let motion = truth_model.motion(&s.q, &s.qd, &qdd);
-        let mut bodies = 0.0;
-        for b in 0..BODIES {
-            let body = &truth_model.bodies()[b].inertia;
-            let g = motion.tree.pose[b].rotation.inverse() * g_up;
-            let net = body.net_wrench(&motion.tree.twist[b], &motion.tree.accel[b], &g);
-            let e = motion.tree.jacobian[b] * out.required_rates - motion.tree.twist[b];
-            bodies += e.dot(&(out.required_net_forces[b] - net));
-        }
-        let joints = (out.required_rates - s.qd)
-            .dot(&(out.required_torques - plant.outputs().joint_torques));
-        worst = worst.max((bodies - joints).abs());
-        scale = scale.max(bodies.abs().max(joints.abs()));
-    });
+    visit_ticks(
+        &Scenario::load("single-arm-circle").unwrap(),
+        4000,
+        |tick| {
+            let (out, plant) = (&tick.out, tick.plant);
+            let truth_model = plant.loaded_arm();
+            let g_up = -(truth_model.base.rotation.inverse() * truth_model.gravity);
+            let s = plant.state();
+            let qdd = plant.outputs().joint_accelerations;
+            let motion = truth_model.motion(&s.q, &s.qd, &qdd);
+            let mut bodies = 0.0;
+            for b in 0..BODIES {
+                let body = &truth_model.bodies()[b].inertia;
+                let g = motion.tree.pose[b].rotation.inverse() * g_up;
+                let net = body.net_wrench(&motion.tree.twist[b], &motion.tree.accel[b], &g);
+                let e = motion.tree.jacobian[b] * out.required_rates - motion.tree.twist[b];
+                bodies += e.dot(&(out.required_net_forces[b] - net));
+            }
+            let joints = (out.required_rates - s.qd)
+                .dot(&(out.required_torques - plant.outputs().joint_torques));
+            worst = worst.max((bodies - joints).abs());
+            scale = scale.max(bodies.abs().max(joints.abs()));
+        },
+    );
     println!("largest |bodies − joints| {worst:.3e} W of {scale:.3e} W");
     assert!(scale > 1.0, "the run exchanges virtual power");
     assert!(worst < 1e-8 * scale, "{worst} of {scale}");
@@ -195,9 +199,82 @@ fn virtual_power_flows_cancel_along_a_closed_loop_run() {
 /// and period (the velocity step at 2 s excluded): the kinetic part, d/dt ½ eᵀ M e = eᵀ (Y θ − F*)
 /// written as −eᵀ K e + p + Δ − θ̃ᵀ Y^fᵀ e_m (which holds only if F*_r = Y^f θ̂ + K e_m and Y θ is the
 /// body's M V̇_r + C V_r + G), by the trapezoid rule with d/dt V_r by central differences, to a
-/// tolerance per body; and P ≤ 0 at every tick (the adaptation law and its projection).
+/// tolerance per body; and P ≤ 0 at every tick (the adaptation law and its projection). Run again
+/// with faster rate filters, Δ shrinks: it is the filters' share.
 #[test]
 fn virtual_stability_of_every_body_along_a_closed_loop_run() {
+    let shipped = virtual_stability(&Scenario::load("single-arm-circle").unwrap());
+    println!("shipped filters: {shipped}");
+    // Measured: 4.5e-3 at worst (body 0); with 1.5 K_b assumed instead of K_b, 9 of the 13 bodies
+    // exceed 6e-3 (up to 0.11), with θ̂ for θ inside Δ or 1 % more true net force, the test fails too.
+    assert!(shipped.ratio < 6e-3, "{shipped}");
+    assert!(shipped.worst_projection < 1e-9, "{shipped}");
+    // Δ is the filters' share: with the rate filters at 100 Hz instead of 24 Hz it shrinks with
+    // their lag. Measured: |Δ| ≤ 0.87 W at 24 Hz, 0.49 W at 50 Hz, 0.29 W at 100 Hz, 0.13 W at
+    // 150 Hz (the loop tracks worse beyond 100 Hz: 1.6 mm RMS at 200 Hz).
+    let fast_rates: Vec<(String, toml::Value)> = [
+        "rate_cutoff_hz",
+        "required_rate_cutoff_hz",
+        "force_rate_cutoff_hz",
+    ]
+    .iter()
+    .map(|k| (format!("controller.filters.{k}"), toml::Value::Float(100.0)))
+    .collect();
+    let fast = virtual_stability(
+        &Scenario::load("single-arm-circle")
+            .unwrap()
+            .with_overrides(&fast_rates)
+            .unwrap(),
+    );
+    println!("rate filters at 100 Hz: {fast}");
+    assert!(fast.ratio < 6e-3, "{fast}");
+    assert!(fast.worst_projection < 1e-9, "{fast}");
+    assert!(
+        fast.largest_delta < 0.5 * shipped.largest_delta,
+        "{} W against {} W",
+        fast.largest_delta,
+        shipped.largest_delta
+    );
+}
+
+/// What [`virtual_stability`] measured over a run.
+struct Stability {
+    /// Worst residual of the kinetic identity over its body's scale, that body, residual, scale.
+    ratio: f64,
+    body: usize,
+    worst: f64,
+    scale: f64,
+    /// Largest projection term P (W; ≤ 0 up to round-off) and Euler term Q (W).
+    worst_projection: f64,
+    largest_q: f64,
+    /// Largest |Δ| (W), and the body-ticks where ν̇ exceeds the ideal bound, of those checked.
+    largest_delta: f64,
+    exceeded: usize,
+    checked: usize,
+}
+
+impl std::fmt::Display for Stability {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "kinetic identity: worst body {}, residual {:.3e} W of {:.3e} W ({:.2e}); largest \
+             projection term {:.3e} W, largest Euler term {:.3e} W; the ideal bound is exceeded on \
+             {} of {} body-ticks, the filter terms reaching |Δ| = {:.3e} W",
+            self.body,
+            self.worst,
+            self.scale,
+            self.ratio,
+            self.worst_projection,
+            self.largest_q,
+            self.exceeded,
+            self.checked,
+            self.largest_delta
+        )
+    }
+}
+
+/// The terms of the accompanying functions of every body over 6 s of `scenario`'s loop.
+fn virtual_stability(scenario: &Scenario) -> Stability {
     use dualarm_vdc_core::Twist;
     use dualarm_vdc_core::arm_model::BODIES;
     use dualarm_vdc_core::regressor::{Parameters, regressor};
@@ -221,7 +298,7 @@ fn virtual_stability_of_every_body_along_a_closed_loop_run() {
     let dt = 1e-3;
     let ticks = 6000;
     let mut samples: Vec<[Sample; BODIES]> = Vec::with_capacity(ticks);
-    let (controller, truth) = visit_ticks(ticks, |tick| {
+    let (controller, truth) = visit_ticks(scenario, ticks, |tick| {
         let (m, out, plant) = (&tick.m, &tick.out, tick.plant);
         let truth = plant.loaded_arm();
         let g_up = -(truth.base.rotation.inverse() * truth.gravity);
@@ -325,14 +402,15 @@ fn virtual_stability_of_every_body_along_a_closed_loop_run() {
         }
     }
     let (ratio, body, worst, scale) = worst_ratio;
-    println!(
-        "kinetic identity: worst body {body}, residual {worst:.3e} W of {scale:.3e} W \
-         ({ratio:.2e}); largest projection term {worst_projection:.3e} W, largest Euler term \
-         {largest_q:.3e} W; the ideal bound is exceeded on {exceeded} of {checked} body-ticks, \
-         the filter terms reaching |Δ| = {largest_delta:.3e} W"
-    );
-    // Measured: 4.5e-3 at worst (body 0); with 1.5 K_b assumed instead of K_b, 9 of the 13 bodies
-    // exceed 6e-3 (up to 0.11), with θ̂ for θ inside Δ or 1 % more true net force, the test fails too.
-    assert!(ratio < 6e-3, "body {body}: {worst} of {scale}");
-    assert!(worst_projection < 1e-9, "{worst_projection}");
+    Stability {
+        ratio,
+        body,
+        worst,
+        scale,
+        worst_projection,
+        largest_q,
+        largest_delta,
+        exceeded,
+        checked,
+    }
 }
