@@ -211,7 +211,7 @@ fn virtual_stability_of_every_body_along_a_closed_loop_run() {
     assert!(shipped.worst_projection < 1e-9, "{shipped}");
     // Δ is the filters' share: with the rate filters at 100 Hz instead of 24 Hz it shrinks with
     // their lag. Measured: |Δ| ≤ 0.87 W at 24 Hz, 0.49 W at 50 Hz, 0.29 W at 100 Hz, 0.13 W at
-    // 150 Hz (the loop tracks worse beyond 100 Hz: 1.6 mm RMS at 200 Hz).
+    // 150 Hz (the loop tracks worse beyond 100 Hz: 1.6 mm RMS with every filter at 200 Hz).
     let fast_rates: Vec<(String, toml::Value)> = [
         "rate_cutoff_hz",
         "required_rate_cutoff_hz",
