@@ -1,7 +1,11 @@
-"""The command line: the demo and the design report write what they promise."""
+"""The command line: the demo and the design report write what they promise; bad input is one
+line of error, not a traceback."""
 
 import json
 
+import pytest
+
+import dualarm
 from dualarm.cli import main
 
 
@@ -28,3 +32,20 @@ def test_design_report_meets_the_sizing_rules(tmp_path, capsys):
         assert all(a["bore"] <= 0.1 for a in arm["actuators"] if a["kind"] == "cylinder")
         assert all(a["valve_flow_lpm_at_70bar"] <= 100.0 + 1e-9 for a in arm["actuators"])
     assert "smallest Jacobian singular value" in capsys.readouterr().out
+
+
+def test_bad_input_is_one_line_naming_the_key_and_exit_status_2(tmp_path, capsys):
+    status = main(["run", "paper", "--set", "object.mas=3", "--out", str(tmp_path / "r")])
+    err = capsys.readouterr().err
+    assert status == 2
+    assert err.startswith("dualarm run: error: object.mas: unknown field")
+    assert "Traceback" not in err and not (tmp_path / "r").exists()
+    assert main(["run", str(tmp_path / "missing.toml"), "--out", str(tmp_path / "m")]) == 2
+    assert "missing.toml" in capsys.readouterr().err
+
+
+def test_version(capsys):
+    with pytest.raises(SystemExit) as exit_:
+        main(["--version"])
+    assert exit_.value.code == 0
+    assert capsys.readouterr().out.strip() == f"dualarm {dualarm.__version__}"

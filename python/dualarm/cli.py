@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from dualarm._core import Scenario
+from dualarm._core import Scenario, __version__
 from dualarm.hydraulics import CylinderParams, CylinderRun, simulate_cylinder
 
 
@@ -254,7 +254,12 @@ def _new_folder(stem: str) -> Path:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``dualarm`` command."""
-    parser = argparse.ArgumentParser(prog="dualarm", description=__doc__)
+    parser = argparse.ArgumentParser(
+        prog="dualarm",
+        description="Simulation and virtual decomposition control of hydraulic dual-arm "
+        "manipulators carrying an object together.",
+    )
+    parser.add_argument("--version", action="version", version=f"dualarm {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
     demo = sub.add_parser("demo", help="hydraulic demo: step response of a crane cylinder")
     demo.add_argument("--out", type=Path, default=Path("dualarm-demo"))
@@ -267,14 +272,35 @@ def main(argv: list[str] | None = None) -> int:
     design.add_argument("--no-plots", action="store_true")
     run = sub.add_parser("run", help="run a scenario's closed loop, write its log and metrics")
     run.add_argument("scenario", help="a built-in scenario name or a TOML file")
-    run.add_argument("--controller", choices=("vdc", "pc", "cmc"), default=None)
-    run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
-    run.add_argument("--out", type=Path, default=None)
+    run.add_argument(
+        "--controller",
+        choices=("vdc", "pc", "cmc"),
+        default=None,
+        help="overrides the scenario's controller.kind",
+    )
+    run.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a dotted key, VALUE in TOML syntax (object.mass=480, "
+        "arm.joints[0].link.mass=90); repeatable",
+    )
+    run.add_argument("--out", type=Path, default=None, help="output folder (default: a new one)")
     run.add_argument("--no-plots", action="store_true")
     reproduce = sub.add_parser("reproduce", help="the paper's experiment: PC and CMC, Table II")
     reproduce.add_argument("--out", type=Path, default=None)
     reproduce.add_argument("--no-plots", action="store_true")
     args = parser.parse_args(argv)
+    try:
+        return _dispatch(args)
+    except (ValueError, OSError) as e:
+        # Bad input (a scenario key, a file): its message names it; a traceback would bury it.
+        print(f"dualarm {args.command}: error: {e}", file=sys.stderr)
+        return 2
+
+
+def _dispatch(args: argparse.Namespace) -> int:
     if args.command == "demo":
         summary = _demo(args.out, plots=not args.no_plots)
         for key, value in summary.items():
