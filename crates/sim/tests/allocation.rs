@@ -48,7 +48,7 @@ static GLOBAL: Counting = Counting;
 fn ticks_do_not_allocate() {
     let scenario = Scenario::load("single-arm-circle").unwrap();
     let mut run = SingleArmRun::new(&scenario).unwrap();
-    run.advance(2100);
+    run.advance(1900);
     let controller = run.controller().clone();
     let mut state = *run.controller_state();
     let m = run.plant().measurements();
@@ -65,7 +65,7 @@ fn ticks_do_not_allocate() {
             .commands[1];
     }
     let controller_allocations = allocations() - before;
-    // Both through the velocity step and in the circle: plant, controller and log together.
+    // From 1.9 s through the velocity step at 2 s into the circle: plant, controller and log.
     let before = allocations();
     assert_eq!(run.advance(500), 500);
     let loop_allocations = allocations() - before;

@@ -58,6 +58,14 @@ fn rest_state_holds_with_the_minimum_contact_share_and_stays_at_rest() {
         }
         let s = PlantState::from_vector(&x);
         let drift = (s.object.position - s0.object.position).norm();
+        let leakage = if std::ptr::eq(model, &tight) {
+            "off"
+        } else {
+            "on"
+        };
+        println!(
+            "at rest, valves closed, leakage {leakage}: the object moves {drift:.2e} m in 1 s"
+        );
         assert!(drift < bound, "the object drifted {drift:e} m in 1 s");
         for i in 0..2 {
             assert!((s.arms[i].q - s0.arms[i].q).norm() < 10.0 * bound);
