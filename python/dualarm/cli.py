@@ -6,12 +6,17 @@ import argparse
 import json
 import sys
 import time
+import tomllib
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from dualarm._core import Scenario, __version__
 from dualarm.hydraulics import CylinderParams, CylinderRun, simulate_cylinder
+
+if TYPE_CHECKING:
+    from dualarm.simulation import Result
 
 
 def step_response(substeps: int = 20) -> tuple[CylinderRun, np.ndarray]:
@@ -118,8 +123,6 @@ def _design_report(scenario_name: str, out: Path, plots: bool) -> dict:
 
 def _value(text: str) -> object:
     """A --set value: TOML syntax (numbers, booleans, arrays, quoted strings), else a string."""
-    import tomllib
-
     try:
         return tomllib.loads(f"v = {text}")["v"]
     except tomllib.TOMLDecodeError:
@@ -137,16 +140,25 @@ def _scenario(name: str, sets: list[str]) -> Scenario:
     return scenario.with_overrides(overrides) if overrides else scenario
 
 
+def _hold(result: Result) -> float:
+    """The run's hold at the start of the path (s), from the scenario it ran."""
+    return float(tomllib.loads(result.scenario_toml)["trajectory"]["hold"])
+
+
 def _run(scenario: Scenario, controller: str | None, out: Path, plots: bool) -> dict:
     from dualarm.simulation import Simulator
 
     result = Simulator(scenario).run(controller=controller)
     result.save(out / "run")
     (out / "metrics.json").write_text(json.dumps(result.metrics(), indent=2) + "\n")
-    if plots and result.controller == "vdc":
-        from dualarm.plots import plot_single_arm
+    if plots:
+        from dualarm import plots as figures
 
-        plot_single_arm(result.arrays, float(result.summary["true_mass_kg"]), out / "run.png")
+        mass, hold = float(result.summary["true_mass_kg"]), _hold(result)
+        if result.controller == "vdc":
+            figures.plot_single_arm(result.arrays, mass, out / "run.png", hold=hold)
+        else:
+            figures.plot_dual_arm(result.arrays, mass, result.controller, out / "run.png", hold)
     if result.error:
         print(f"the plant failed: {result.error}; the log keeps what was computed")
     return result.metrics()
@@ -237,9 +249,10 @@ def _reproduce(out: Path, plots: bool) -> dict:
     if plots:
         from dualarm.plots import plot_fig7, plot_fig8, plot_fig9
 
-        plot_fig7(runs["pc"].arrays, runs["cmc"].arrays, out / "fig7.png")
-        plot_fig8(runs["pc"].arrays, runs["cmc"].arrays, out / "fig8.png")
-        plot_fig9(runs["cmc"].arrays, float(cmc["true_mass_kg"]), out / "fig9.png")
+        hold = _hold(runs["cmc"])
+        plot_fig7(runs["pc"].arrays, runs["cmc"].arrays, out / "fig7.png", hold)
+        plot_fig8(runs["pc"].arrays, runs["cmc"].arrays, out / "fig8.png", hold)
+        plot_fig9(runs["cmc"].arrays, float(cmc["true_mass_kg"]), out / "fig9.png", hold)
     return summary
 
 

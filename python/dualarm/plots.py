@@ -1,22 +1,41 @@
-"""Figures with matplotlib (an optional dependency: ``pip install dualarm[plot]``)."""
+"""Figures with matplotlib (an optional dependency: ``pip install dualarm[plot]``).
+
+Every function returns the :class:`matplotlib.figure.Figure` it drew and saves it when given a
+path. They build figures without pyplot, so they neither switch the caller's backend nor touch
+pyplot's global state (they are safe from threads and in notebooks: display the returned figure).
+"""
 
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from dualarm.hydraulics import CylinderRun
 
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
-def plot_cylinder_run(run: CylinderRun, command: np.ndarray, path: Path) -> None:
-    """Plot command and spool, stroke, rate and chamber pressures of a run to ``path``."""
-    import matplotlib
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+def _figure(rows: int, size: tuple[float, float], sharex: bool = True) -> tuple[Figure, Any]:
+    from matplotlib.figure import Figure
 
-    fig, ax = plt.subplots(4, 1, sharex=True, figsize=(7, 8), constrained_layout=True)
+    fig = Figure(figsize=size, layout="constrained")
+    return fig, fig.subplots(rows, 1, sharex=sharex)
+
+
+def _finish(fig: Figure, path: Path | str | None, dpi: int) -> Figure:
+    if path is not None:
+        fig.savefig(path, dpi=dpi)
+    return fig
+
+
+def plot_cylinder_run(
+    run: CylinderRun, command: np.ndarray, path: Path | str | None = None
+) -> Figure:
+    """Command and spool, stroke, rate and chamber pressures of a cylinder run."""
+    fig, ax = _figure(4, (7, 8))
     ax[0].step(run.t[:-1], command, where="post", label="command")
     ax[0].plot(run.t, run.spool, label="spool")
     ax[0].set_ylabel("valve [-]")
@@ -33,18 +52,12 @@ def plot_cylinder_run(run: CylinderRun, command: np.ndarray, path: Path) -> None
     for a in ax:
         a.grid(True, alpha=0.3)
     fig.suptitle("Crane lift cylinder (80/45 mm, 100 L/min valve) lifting 500 kg")
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    return _finish(fig, path, 110)
 
 
-def plot_singular_values(report: dict, path: Path) -> None:
-    """Smallest singular value of each arm's Jacobian along the path, saved to ``path``."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(7, 3.2), constrained_layout=True)
+def plot_singular_values(report: dict, path: Path | str | None = None) -> Figure:
+    """Smallest singular value of each arm's Jacobian along the path."""
+    fig, ax = _figure(1, (7, 3.2))
     for side, style in (("left", "-"), ("right", ":")):
         ax.plot(report["times"], report[side]["min_singular_value"], style, label=f"{side} arm")
     ax.axhline(0.15, color="k", lw=0.8, ls="--", label="0.15 m floor")
@@ -54,23 +67,22 @@ def plot_singular_values(report: dict, path: Path) -> None:
     ax.grid(True, alpha=0.3)
     ax.legend(loc="lower right")
     ax.set_title("Smallest singular value of the 6x7 Jacobian (angular rows x 1 m)")
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    return _finish(fig, path, 110)
 
 
-def plot_single_arm(arrays: dict[str, np.ndarray], payload_mass: float, path: Path) -> None:
+def plot_single_arm(
+    arrays: dict[str, np.ndarray],
+    payload_mass: float,
+    path: Path | str | None = None,
+    hold: float = 2.0,
+) -> Figure:
     """Flange position and orientation errors, valve commands and the payload mass estimate of a
-    single-arm run, with the 0–2 s hold and the velocity-step window shaded."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    single-arm run, with the hold and the half second after it (the velocity step) shaded."""
     t = arrays["time"]
-    fig, ax = plt.subplots(4, 1, sharex=True, figsize=(7, 9), constrained_layout=True)
+    fig, ax = _figure(4, (7, 9))
     for a in ax:
-        a.axvspan(0.0, 2.0, color="0.92", lw=0)
-        a.axvspan(2.0, 2.5, color="0.82", lw=0)
+        a.axvspan(0.0, hold, color="0.92", lw=0)
+        a.axvspan(hold, hold + 0.5, color="0.82", lw=0)
     for k, name in enumerate("xyz"):
         ax[0].plot(t, 1e3 * arrays["position_error"][:, k], label=f"$e_{name}$")
         ax[1].plot(t, arrays["orientation_error_deg"][:, k], label=f"$\\phi_{name}$")
@@ -85,14 +97,14 @@ def plot_single_arm(arrays: dict[str, np.ndarray], payload_mass: float, path: Pa
     ax[3].set_xlabel("time [s]")
     for a in ax:
         a.legend(loc="upper right", fontsize=7, ncol=4)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    return _finish(fig, path, 120)
 
 
-def _shade(ax: object) -> None:
+def _shade(ax: Any, hold: float, end: float) -> None:
+    """The hold and the motion after it."""
     for a in np.atleast_1d(ax):
-        a.axvspan(0.0, 2.0, color="0.93", lw=0)
-        a.axvspan(2.0, 12.0, color="0.97", lw=0)
+        a.axvspan(0.0, hold, color="0.93", lw=0)
+        a.axvspan(hold, end, color="0.97", lw=0)
 
 
 def _internal(arrays: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
@@ -101,15 +113,15 @@ def _internal(arrays: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
     return np.linalg.norm(d[:, :3], axis=1), np.linalg.norm(d[:, 3:], axis=1)
 
 
-def plot_fig7(pc: dict[str, np.ndarray], cmc: dict[str, np.ndarray], path: Path) -> None:
+def plot_fig7(
+    pc: dict[str, np.ndarray],
+    cmc: dict[str, np.ndarray],
+    path: Path | str | None = None,
+    hold: float = 2.0,
+) -> Figure:
     """The paper's Fig. 7: position and orientation errors of {O}, PC solid, CMC dotted."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(2, 1, sharex=True, figsize=(7, 6), constrained_layout=True)
-    _shade(ax)
+    fig, ax = _figure(2, (7, 6))
+    _shade(ax, hold, float(pc["time"][-1]))
     colors = ("C0", "C1", "C2")
     for k, name in enumerate("xyz"):
         ax[0].plot(pc["time"], 1e3 * pc["position_error"][:, k], colors[k], label=f"PC $e_{name}$")
@@ -124,21 +136,20 @@ def plot_fig7(pc: dict[str, np.ndarray], cmc: dict[str, np.ndarray], path: Path)
         ax[1].plot(cmc["time"], cmc["orientation_error_deg"][:, k], colors[k], ls=":")
     ax[0].set_ylabel("position error [mm]")
     ax[1].set_ylabel("orientation error [deg]")
-    ax[1].set_xlabel("time [s] (0-2 s hold, 2-12 s circle)")
+    ax[1].set_xlabel(f"time [s] (0-{hold:g} s hold, then the circle)")
     ax[0].legend(fontsize=7, ncol=3)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    return _finish(fig, path, 120)
 
 
-def plot_fig8(pc: dict[str, np.ndarray], cmc: dict[str, np.ndarray], path: Path) -> None:
+def plot_fig8(
+    pc: dict[str, np.ndarray],
+    cmc: dict[str, np.ndarray],
+    path: Path | str | None = None,
+    hold: float = 2.0,
+) -> Figure:
     """The paper's Fig. 8: internal force and moment beyond the minimum-contact share."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(2, 1, sharex=True, figsize=(7, 6), constrained_layout=True)
-    _shade(ax)
+    fig, ax = _figure(2, (7, 6))
+    _shade(ax, hold, float(pc["time"][-1]))
     for arrays, style, label in ((pc, "-", "PC"), (cmc, ":", "CMC")):
         f, m = _internal(arrays)
         ax[0].plot(arrays["time"], f, "k", ls=style, label=label)
@@ -147,19 +158,18 @@ def plot_fig8(pc: dict[str, np.ndarray], cmc: dict[str, np.ndarray], path: Path)
     ax[1].set_ylabel(r"$\|\eta - \eta_{opt}\|$ moment [N m]")
     ax[1].set_xlabel("time [s]")
     ax[0].legend()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    return _finish(fig, path, 120)
 
 
-def plot_fig9(cmc: dict[str, np.ndarray], true_mass: float, path: Path) -> None:
+def plot_fig9(
+    cmc: dict[str, np.ndarray],
+    true_mass: float,
+    path: Path | str | None = None,
+    hold: float = 2.0,
+) -> Figure:
     """The paper's Fig. 9: the estimated object mass against the true mass."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(7, 3.5), constrained_layout=True)
-    _shade(ax)
+    fig, ax = _figure(1, (7, 3.5))
+    _shade(ax, hold, float(cmc["time"][-1]))
     ax.plot(cmc["time"], cmc["mass_estimate"], label="estimate (CMC)")
     ax.axhline(true_mass, color="k", ls="--", lw=0.8, label=f"true {true_mass:.3f} kg")
     ax.fill_between(
@@ -168,5 +178,39 @@ def plot_fig9(cmc: dict[str, np.ndarray], true_mass: float, path: Path) -> None:
     ax.set_ylabel("object mass [kg]")
     ax.set_xlabel("time [s]")
     ax.legend()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    return _finish(fig, path, 120)
+
+
+def plot_dual_arm(
+    arrays: dict[str, np.ndarray],
+    true_mass: float,
+    controller: str,
+    path: Path | str | None = None,
+    hold: float = 2.0,
+) -> Figure:
+    """One dual-arm run: {O}'s position and orientation errors, the internal force and moment
+    beyond the minimum-contact share, and the mass estimate (CMC: θ̂_O's; PC: the two arms'
+    payload estimates summed)."""
+    t = arrays["time"]
+    fig, ax = _figure(4, (7, 9))
+    _shade(ax, hold, float(t[-1]))
+    for k, name in enumerate("xyz"):
+        ax[0].plot(t, 1e3 * arrays["position_error"][:, k], label=f"$e_{name}$")
+        ax[1].plot(t, arrays["orientation_error_deg"][:, k], label=f"$\\phi_{name}$")
+    ax[0].set_ylabel("position error [mm]")
+    ax[1].set_ylabel("orientation error [deg]")
+    f, m = _internal(arrays)
+    ax[2].plot(t, f, "k", label="force [N]")
+    ax[2].plot(t, m, "k", ls=":", label="moment [N m]")
+    ax[2].set_ylabel(r"$\|\eta - \eta_{opt}\|$")
+    mass = (
+        arrays["mass_estimate"] if controller == "cmc" else arrays["payload_mass_estimates"].sum(1)
+    )
+    ax[3].plot(t, mass, label="estimate" if controller == "cmc" else "payload estimates summed")
+    ax[3].axhline(true_mass, color="k", ls="--", lw=0.8, label=f"true {true_mass:.3f} kg")
+    ax[3].set_ylabel("object mass [kg]")
+    ax[3].set_xlabel("time [s]")
+    for a in ax:
+        a.legend(loc="upper right", fontsize=7, ncol=3)
+    fig.suptitle(f"{controller.upper()}: the object held by both arms")
+    return _finish(fig, path, 120)

@@ -1,0 +1,80 @@
+"""The figures draw the logged data they claim to, without pyplot's global state."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import dualarm
+
+pytest.importorskip("matplotlib")
+from dualarm import plots  # noqa: E402  (after the skip: matplotlib is an optional dependency)
+
+
+@pytest.fixture(scope="module")
+def runs() -> dict[str, dualarm.Result]:
+    scenario = dualarm.Scenario.load("paper").with_overrides(
+        {"trajectory.duration": 3.0, "trajectory.hold": 1.5}
+    )
+    return {k: dualarm.Simulator(scenario).run(controller=k, progress=False) for k in ("pc", "cmc")}
+
+
+def lines(ax: object) -> list[np.ndarray]:
+    return [np.asarray(line.get_ydata()) for line in ax.get_lines()]  # type: ignore[attr-defined]
+
+
+def test_fig7_draws_both_runs_errors_in_mm_and_degrees(runs, tmp_path: Path) -> None:
+    pc, cmc = runs["pc"].arrays, runs["cmc"].arrays
+    fig = plots.plot_fig7(pc, cmc, tmp_path / "fig7.png", hold=1.5)
+    position, orientation = (lines(a) for a in fig.axes)
+    for k in range(3):
+        np.testing.assert_array_equal(position[2 * k], 1e3 * pc["position_error"][:, k])
+        np.testing.assert_array_equal(position[2 * k + 1], 1e3 * cmc["position_error"][:, k])
+        np.testing.assert_array_equal(orientation[2 * k + 1], cmc["orientation_error_deg"][:, k])
+    # The shading follows the scenario's hold, not the paper's 2 s.
+    hold_patch = fig.axes[0].patches[0]
+    assert hold_patch.get_x() == 0.0 and hold_patch.get_width() == pytest.approx(1.5)
+    assert (tmp_path / "fig7.png").stat().st_size > 10_000
+
+
+def test_fig8_draws_the_norms_of_eta_minus_eta_opt(runs) -> None:
+    fig = plots.plot_fig8(runs["pc"].arrays, runs["cmc"].arrays)
+    force, moment = (lines(a) for a in fig.axes)
+    for drawn_f, drawn_m, kind in zip(force, moment, ("pc", "cmc"), strict=True):
+        a = runs[kind].arrays
+        d = a["eta"] - a["eta_opt"]
+        np.testing.assert_allclose(drawn_f, np.sqrt((d[:, :3] ** 2).sum(1)), rtol=1e-14)
+        np.testing.assert_allclose(drawn_m, np.sqrt((d[:, 3:] ** 2).sum(1)), rtol=1e-14)
+
+
+def test_fig9_and_the_run_figure_draw_the_mass_estimates(runs, tmp_path: Path) -> None:
+    cmc, pc = runs["cmc"].arrays, runs["pc"].arrays
+    fig = plots.plot_fig9(cmc, 402.726)
+    drawn = lines(fig.axes[0])
+    np.testing.assert_array_equal(drawn[0], cmc["mass_estimate"])
+    assert drawn[1][0] == 402.726
+    one = plots.plot_dual_arm(pc, 402.726, "pc", tmp_path / "run.png")
+    np.testing.assert_array_equal(lines(one.axes[3])[0], pc["payload_mass_estimates"].sum(1))
+    assert (tmp_path / "run.png").stat().st_size > 10_000
+
+
+def test_the_figures_leave_pyplot_and_the_backend_alone(runs) -> None:
+    import matplotlib
+
+    backend = matplotlib.get_backend()
+    had_pyplot = "matplotlib.pyplot" in sys.modules
+    plots.plot_dual_arm(runs["cmc"].arrays, 402.726, "cmc")
+    assert matplotlib.get_backend() == backend
+    assert ("matplotlib.pyplot" in sys.modules) == had_pyplot
+
+
+def test_cli_run_writes_a_figure_for_a_dual_arm_run(tmp_path: Path) -> None:
+    from dualarm.cli import main
+
+    out = tmp_path / "r"
+    args = ["run", "paper", "--controller", "cmc", "--set", "trajectory.duration=0.5"]
+    assert main([*args, "--out", str(out)]) == 0
+    assert (out / "run.png").stat().st_size > 10_000
