@@ -184,3 +184,32 @@ def test_run_many_runs_variants_in_parallel_and_matches_each_run_alone() -> None
     assert masses == pytest.approx([300.0, 402.726, 500.0])
     with pytest.raises(ValueError, match="workers"):
         dualarm.run_many(variants, workers=0)
+
+
+WAYPOINTS = """
+extends = "paper"
+[trajectory]
+kind = "waypoints"
+duration = 11.0
+waypoints = [
+    [1.0, 0.0, 1.5, 1.05], [4.0, 0.0, 1.5, 1.30], [7.0, 0.0, 1.3, 1.30], [10.0, 0.0, 1.5, 1.05],
+]
+"""
+
+
+def test_a_waypoint_path_runs_under_both_controllers() -> None:
+    scenario = dualarm.Scenario.from_toml(WAYPOINTS)
+    assert scenario.motion_start == 1.0
+    for kind in ("pc", "cmc"):
+        result = dualarm.Simulator(scenario).run(controller=kind, progress=False)
+        a, m = result.arrays, result.metrics()
+        assert result.completed and len(a["time"]) == 11000
+        # The desired path passes the waypoints at their times and rests there.
+        for t, x in ((1.0, [0.0, 1.5, 1.05]), (4.0, [0.0, 1.5, 1.30]), (7.0, [0.0, 1.3, 1.30])):
+            k = int(round(t / 1e-3))
+            np.testing.assert_allclose(a["desired_object_position"][k], x, atol=1e-12)
+        # Measured: 1.6 mm maximum under both, 0.6 mm RMS; no valve saturation.
+        assert m["position_error_max_m"] < 3e-3, (kind, m["position_error_max_m"])
+        assert m["valve_saturation_fraction"] == 0.0
+    # The lift and the descent excite the mass: measured 402.5 kg of 402.726 kg.
+    assert abs(m["mass_estimate_final_kg"] / 402.726 - 1.0) < 0.02

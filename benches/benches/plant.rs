@@ -11,7 +11,7 @@ use std::hint::black_box;
 fn plant(c: &mut Criterion) {
     let s = Scenario::load("paper").unwrap();
     let model = plant_model(&s).unwrap();
-    let state = model.rest_state(&start_pose(&s)).unwrap();
+    let state = model.rest_state(&start_pose(&s).unwrap()).unwrap();
     let x = state.to_vector();
     let mut commands = [[0.0; 7]; 2];
     commands[0][3] = 0.05;

@@ -141,8 +141,8 @@ def _scenario(name: str, sets: list[str]) -> Scenario:
 
 
 def _hold(result: Result) -> float:
-    """The run's hold at the start of the path (s), from the scenario it ran."""
-    return float(tomllib.loads(result.scenario_toml)["trajectory"]["hold"])
+    """When the run's path starts moving (s): the circle's hold, or the first waypoint."""
+    return result.scenario.motion_start
 
 
 def _run(scenario: Scenario, controller: str | None, out: Path, plots: bool) -> dict:

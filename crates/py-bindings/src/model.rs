@@ -3,6 +3,7 @@
 use crate::value_error;
 use dualarm_plant::model::{ArmSetup, Drive};
 use dualarm_sim::design_report::{ArmReport, DesignReport};
+use dualarm_sim::trajectory::Path;
 use dualarm_sim::{Scenario, arm_setup::left_arm};
 use dualarm_vdc_core::arm_model::{BODIES, CYLINDERS};
 use dualarm_vdc_core::{DOF, JointVector, Pose};
@@ -71,6 +72,15 @@ impl PyScenario {
     #[getter]
     fn seed(&self) -> u64 {
         self.inner.spec.sensors.seed
+    }
+
+    /// When the path's motion starts (s): the circle's `trajectory.hold`, or the first waypoint's
+    /// time. The metrics' step window is the half second after it.
+    #[getter]
+    fn motion_start(&self) -> PyResult<f64> {
+        Path::from_spec(&self.inner.spec.trajectory)
+            .map(|p| p.motion_start())
+            .map_err(value_error)
     }
 
     /// A copy with entries replaced by dotted keys (`{"object.mass": 480.0}`), validated again;

@@ -6,7 +6,7 @@ use dualarm_hydraulics::ActuatorState;
 use dualarm_plant::dynamics::Commands;
 use dualarm_plant::environment::{Environment, RigidPlant};
 use dualarm_plant::state::PlantState;
-use dualarm_sim::plant_setup::{plant_model, sensor_model, start_pose};
+use dualarm_sim::plant_setup::{plant_model, rest_state, sensor_model};
 use dualarm_vdc_core::{DOF, JointVector};
 use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::{IntoPyArray, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3};
@@ -35,15 +35,7 @@ impl PyPlant {
     fn new(py: Python<'_>, scenario: &PyScenario) -> PyResult<Self> {
         let s = scenario.inner();
         let model = plant_model(s).map_err(value_error)?;
-        let state = py
-            .detach(|| model.rest_state(&start_pose(s)))
-            .map_err(|u| {
-                PyValueError::new_err(format!(
-                    "arm.posture_deg: the start pose is out of reach of arm {} (IK error {:.3e})",
-                    u.arm + 1,
-                    u.failure.error
-                ))
-            })?;
+        let state = py.detach(|| rest_state(&model, s)).map_err(value_error)?;
         Ok(Self {
             inner: RigidPlant::with_sensors(model, &state, sensor_model(s)).map_err(plant_error)?,
         })

@@ -11,7 +11,7 @@ use crate::ScenarioError;
 use crate::arm_setup::left_arm;
 use crate::object::object_model;
 use crate::scenario::Scenario;
-use crate::trajectory::path_point;
+use crate::trajectory::Path;
 use dualarm_plant::model::ArmSetup;
 use dualarm_vdc_core::ik::{IkSettings, solve};
 use dualarm_vdc_core::internal_force::{Weight, grasp_wrenches, optimal_internal_wrench};
@@ -198,9 +198,10 @@ impl DesignReport {
         let mut report = DesignReport::default();
         let mut targets = [Vec::new(), Vec::new()];
         let mut shares = [Vec::new(), Vec::new()];
+        let path = Path::from_spec(&s.trajectory)?;
         for k in 0..samples {
             let t = s.trajectory.duration * k as f64 / (samples - 1).max(1) as f64;
-            let pose = Pose::new(Rotation3::identity(), path_point(&s.trajectory, t).position);
+            let pose = Pose::new(Rotation3::identity(), path.at(t).position);
             // At rest the net wrench on the object is its gravity term G_O (§1.3), in {O} axes.
             let f = object
                 .body

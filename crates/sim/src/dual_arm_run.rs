@@ -8,9 +8,9 @@ use crate::ScenarioError;
 use crate::closed_loop::{ClosedLoop, RunRecord};
 use crate::controller_setup::{arm_controller, initial_object, object_controller};
 use crate::metrics::{TrackingMetrics, tracking_metrics};
-use crate::plant_setup::{plant_model, sensor_model, start_pose};
-use crate::scenario::{ControllerKind, Scenario, TrajectorySpec};
-use crate::trajectory::path_point;
+use crate::plant_setup::{plant_model, rest_state, sensor_model};
+use crate::scenario::{ControllerKind, Scenario};
+use crate::trajectory::Path;
 use dualarm_plant::dynamics::PlantError;
 use dualarm_plant::environment::{Environment, RigidPlant};
 use dualarm_vdc_core::cooperative::{CmcController, CmcState, DualTick, PcController, PcState};
@@ -99,7 +99,8 @@ pub struct DualArmRun {
     plant: RigidPlant,
     control: Control,
     kind: ControllerKind,
-    trajectory: TrajectorySpec,
+    path: Path,
+    duration: f64,
     grasp_u: [Matrix6<f64>; 2],
     /// N of eq. (26) for the scenario's W_η: η_opt = N ^O F*.
     eta_opt_map: Matrix6<f64>,
@@ -121,16 +122,7 @@ impl DualArmRun {
             ));
         }
         let model = plant_model(scenario)?;
-        let state = model.rest_state(&start_pose(scenario)).map_err(|u| {
-            ScenarioError::new(
-                "trajectory.centre",
-                format!(
-                    "the path's start, held at the grasps, is out of reach of arm {} (IK error {:.3e})",
-                    u.arm + 1,
-                    u.failure.error
-                ),
-            )
-        })?;
+        let state = rest_state(&model, scenario)?;
         let dt = model.settings.control_period;
         let grasp = [model.object.grasp_left, model.object.grasp_right];
         let arms = model.arms.clone();
@@ -184,7 +176,8 @@ impl DualArmRun {
             plant,
             control,
             kind,
-            trajectory: s.trajectory.clone(),
+            path: Path::from_spec(&s.trajectory)?,
+            duration: s.trajectory.duration,
             grasp_u,
             eta_opt_map,
             object_mass,
@@ -212,7 +205,7 @@ impl DualArmRun {
 
     /// The ramp of the path's velocity step (s; 0 keeps the paper's step), for the report.
     pub fn ramp_in_s(&self) -> f64 {
-        self.trajectory.ramp_in_s
+        self.path.ramp_in_s()
     }
 
     /// The true object mass (kg).
@@ -223,7 +216,7 @@ impl DualArmRun {
     /// The metrics of the ticks run so far (the step window is the half second after the hold;
     /// the mass convergence window the last 2 s of the scenario).
     pub fn metrics(&self) -> Option<DualMetrics> {
-        let h = self.trajectory.hold;
+        let h = self.path.motion_start();
         let tracking = tracking_metrics(&self.record.log, (h, h + 0.5))?;
         let log = &self.record.log;
         let n = log.rows();
@@ -263,7 +256,7 @@ impl DualArmRun {
         let grasp_moment =
             max(&norms("wrist_wrenches", 3, None)).max(max(&norms("wrist_wrenches", 9, None)));
         let time = &log.channel("time").expect("declared").data;
-        let end = self.trajectory.duration;
+        let end = self.duration;
         let mut out = DualMetrics {
             tracking,
             internal_force_max_n: component_max("eta", 0, Some("eta_opt")),
@@ -312,7 +305,7 @@ impl ClosedLoop for DualArmRun {
         let t = self.plant.time();
         let m = self.plant.measurements();
         let ms = [m.arm(0), m.arm(1)];
-        let p = path_point(&self.trajectory, t);
+        let p = self.path.at(t);
         let desired = ObjectDesired {
             position: p.position,
             velocity: p.velocity,

@@ -5,9 +5,10 @@ use crate::arm_setup::left_arm;
 use crate::object::object_model;
 use crate::scenario::GraspKind;
 use crate::scenario::Scenario;
-use crate::trajectory::path_point;
+use crate::trajectory::Path;
 use dualarm_plant::model::{Grasp, PlantModel, PlantSettings};
 use dualarm_plant::sensors::SensorModel;
+use dualarm_plant::state::PlantState;
 use dualarm_vdc_core::Pose;
 use nalgebra::Rotation3;
 use std::f64::consts::PI;
@@ -38,12 +39,24 @@ pub fn plant_model(scenario: &Scenario) -> Result<PlantModel, ScenarioError> {
     })
 }
 
-/// {O}'s pose at the start of the path: its lowest point, aligned with the world.
-pub fn start_pose(scenario: &Scenario) -> Pose {
-    Pose::new(
-        Rotation3::identity(),
-        path_point(&scenario.spec.trajectory, 0.0).position,
-    )
+/// {O}'s pose at the start of the path (eq. 29: its lowest point), aligned with the world.
+pub fn start_pose(scenario: &Scenario) -> Result<Pose, ScenarioError> {
+    let path = Path::from_spec(&scenario.spec.trajectory)?;
+    Ok(Pose::new(Rotation3::identity(), path.at(0.0).position))
+}
+
+/// `model` at rest holding the object at the start of `scenario`'s path.
+pub fn rest_state(model: &PlantModel, scenario: &Scenario) -> Result<PlantState, ScenarioError> {
+    model.rest_state(&start_pose(scenario)?).map_err(|u| {
+        ScenarioError::new(
+            "trajectory.centre",
+            format!(
+                "the path's start, held at the grasps, is out of reach of arm {} (IK error {:.3e})",
+                u.arm + 1,
+                u.failure.error
+            ),
+        )
+    })
 }
 
 /// The sensors a scenario describes.

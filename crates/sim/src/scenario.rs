@@ -134,24 +134,45 @@ pub struct GraspSpec {
     pub damping: [f64; 6],
 }
 
-/// The path of {O}: the seed's eq. (29).
+/// Which path {O} follows.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq)]
+#[serde(rename_all = "lowercase")]
+pub enum TrajectoryKind {
+    /// The seed's eq. (29).
+    #[default]
+    Circle,
+    /// Rest-to-rest minimum-jerk moves through `waypoints`.
+    Waypoints,
+}
+
+/// The path of {O}: the seed's eq. (29) (the default), or waypoints.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct TrajectorySpec {
+    /// Circle or waypoints.
+    #[serde(default)]
+    pub kind: TrajectoryKind,
     /// Circle centre (m).
-    pub centre: [f64; 3],
+    #[serde(default)]
+    pub centre: Option<[f64; 3]>,
     /// Circle radius (m).
-    pub radius: f64,
+    #[serde(default)]
+    pub radius: Option<f64>,
     /// Period T (s).
-    pub period: f64,
+    #[serde(default)]
+    pub period: Option<f64>,
     /// Hold at the lowest point before the circle starts (s).
-    pub hold: f64,
+    #[serde(default)]
+    pub hold: Option<f64>,
     /// Length of the run (s).
     pub duration: f64,
     /// Ramp of the path's phase rate from 0 to 2π/T over this time after the hold (s); 0 keeps
     /// the paper's velocity step.
     #[serde(default)]
     pub ramp_in_s: f64,
+    /// Waypoints `[t, x, y, z]` of {O} (s, m, world axes), times strictly increasing.
+    #[serde(default)]
+    pub waypoints: Vec<[f64; 4]>,
 }
 
 /// Settings of the simulated plant.
@@ -614,23 +635,11 @@ impl Scenario {
         let s = &self.spec;
         finite("world.gravity", &s.world.gravity)?;
         let t = &s.trajectory;
-        finite("trajectory.centre", &t.centre)?;
-        for (key, v) in [
-            ("trajectory.radius", t.radius),
-            ("trajectory.period", t.period),
-            ("trajectory.duration", t.duration),
-        ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(ScenarioError::new(
-                    key,
-                    format!("must be finite and > 0, got {v}"),
-                ));
-            }
-        }
-        if !(t.hold.is_finite() && t.hold >= 0.0) {
+        crate::trajectory::Path::from_spec(t)?;
+        if !(t.duration.is_finite() && t.duration > 0.0) {
             return Err(ScenarioError::new(
-                "trajectory.hold",
-                "must be finite and >= 0",
+                "trajectory.duration",
+                format!("must be finite and > 0, got {}", t.duration),
             ));
         }
         let p = &s.plant;
@@ -691,12 +700,6 @@ impl Scenario {
             ("sensors.torque_bias", n.torque_bias),
         ] {
             finite(key, &[v])?;
-        }
-        if !(t.ramp_in_s.is_finite() && t.ramp_in_s >= 0.0) {
-            return Err(ScenarioError::new(
-                "trajectory.ramp_in_s",
-                "must be finite and >= 0",
-            ));
         }
         self.validate_controller()?;
         crate::object::object_model(&s.object)?;

@@ -11,8 +11,8 @@ use crate::controller_setup::arm_controller;
 use crate::metrics::{TrackingMetrics, tracking_metrics};
 use crate::object::object_model;
 use crate::plant_setup::{plant_model, sensor_model, start_pose};
-use crate::scenario::{Scenario, TrajectorySpec};
-use crate::trajectory::path_point;
+use crate::scenario::Scenario;
+use crate::trajectory::Path;
 use dualarm_plant::dynamics::PlantError;
 use dualarm_plant::single_arm::{SingleArmModel, SingleArmPlant};
 use dualarm_vdc_core::arm_controller::{ArmController, ArmControllerState, FlangeCommand};
@@ -50,7 +50,7 @@ pub struct SingleArmRun {
     plant: SingleArmPlant,
     controller: ArmController,
     state: ArmControllerState,
-    trajectory: TrajectorySpec,
+    path: Path,
     grasp: Pose,
     record: RunRecord,
     link_mass_nominal: f64,
@@ -81,7 +81,7 @@ impl SingleArmRun {
             payload,
             settings: dual.settings,
         };
-        let start = start_pose(scenario).compose(&grasp);
+        let start = start_pose(scenario)?.compose(&grasp);
         let rest = model.rest_state(&start).map_err(|f| {
             ScenarioError::new(
                 "trajectory.centre",
@@ -104,7 +104,7 @@ impl SingleArmRun {
             plant,
             controller,
             state,
-            trajectory: s.trajectory.clone(),
+            path: Path::from_spec(&s.trajectory)?,
             grasp,
             record: RunRecord::new(CHANNELS, s.trajectory.duration, dt)?,
         })
@@ -112,7 +112,7 @@ impl SingleArmRun {
 
     /// Desired flange pose and world twist at time `t`.
     fn desired(&self, t: f64) -> (Pose, Twist) {
-        let p = path_point(&self.trajectory, t);
+        let p = self.path.at(t);
         let object = Pose::new(nalgebra::Rotation3::identity(), p.position);
         // {O} does not rotate, so the flange moves with {O}'s velocity.
         let twist = Twist::new(p.velocity.x, p.velocity.y, p.velocity.z, 0.0, 0.0, 0.0);
@@ -127,7 +127,7 @@ impl SingleArmRun {
 
     /// The ramp of the path's velocity step (s; 0 keeps the paper's step), for the report.
     pub fn ramp_in_s(&self) -> f64 {
-        self.trajectory.ramp_in_s
+        self.path.ramp_in_s()
     }
 
     /// The payload's true mass.
@@ -153,7 +153,7 @@ impl SingleArmRun {
     /// The shared metrics of the ticks run so far, the step window being the half second after
     /// the hold.
     pub fn metrics(&self) -> Option<TrackingMetrics> {
-        let h = self.trajectory.hold;
+        let h = self.path.motion_start();
         tracking_metrics(&self.record.log, (h, h + 0.5))
     }
 }

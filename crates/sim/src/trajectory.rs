@@ -1,10 +1,13 @@
-//! The desired path of {O}: the seed's eq. (29).
+//! The desired path of {O}: the seed's eq. (29), or rest-to-rest moves through waypoints.
 //!
-//! x = c_x; y = r sin(2π(t − t_h)/T) + c_y; z = −r cos(2π(t − t_h)/T) + c_z for t ≥ t_h, and the
-//! lowest point (c_x, c_y, c_z − r) before: the path starts with a velocity step of 2πr/T at t_h,
-//! as in the paper. The orientation is constant (the start pose, aligned with the world).
+//! Eq. (29): x = c_x; y = r sin(2π(t − t_h)/T) + c_y; z = −r cos(2π(t − t_h)/T) + c_z for t ≥ t_h,
+//! and the lowest point (c_x, c_y, c_z − r) before: the path starts with a velocity step of 2πr/T
+//! at t_h, as in the paper. Waypoints: minimum-jerk segments that start and end at rest, so that
+//! ẋ_d and ẍ_d are continuous and analytic (the object controller's feedforward needs ẍ_d). The
+//! orientation is constant either way (the start pose, aligned with the world; ω_d = 0).
 
-use crate::scenario::TrajectorySpec;
+use crate::error::ScenarioError;
+use crate::scenario::{TrajectoryKind, TrajectorySpec};
 use nalgebra::Vector3;
 use std::f64::consts::PI;
 
@@ -19,31 +22,295 @@ pub struct PathPoint {
     pub acceleration: Vector3<f64>,
 }
 
-/// The path at time `t` (s).
-pub fn path_point(spec: &TrajectorySpec, t: f64) -> PathPoint {
-    let c = Vector3::from(spec.centre);
-    let r = spec.radius;
-    if t < spec.hold {
-        return PathPoint {
-            position: c - Vector3::new(0.0, 0.0, r),
+impl PathPoint {
+    fn at_rest(position: Vector3<f64>) -> Self {
+        Self {
+            position,
             velocity: Vector3::zeros(),
             acceleration: Vector3::zeros(),
-        };
+        }
     }
-    let w = 2.0 * PI / spec.period;
-    // The phase φ and its rates: φ̇ ramps linearly from 0 to ω over `ramp_in_s`, then stays.
-    let tau = t - spec.hold;
-    let ramp = spec.ramp_in_s;
-    let (phi, phi_d, phi_dd) = if tau < ramp {
-        (0.5 * w * tau * tau / ramp, w * tau / ramp, w / ramp)
+}
+
+/// Eq. (29)'s circle in the yOz plane.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Circle {
+    /// Centre (m).
+    pub centre: Vector3<f64>,
+    /// Radius (m).
+    pub radius: f64,
+    /// Period T (s).
+    pub period: f64,
+    /// Hold at the lowest point before the circle starts (s).
+    pub hold: f64,
+    /// Ramp of the phase rate from 0 to 2π/T after the hold (s); 0 is the paper's step.
+    pub ramp_in_s: f64,
+}
+
+/// A checked path.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Path {
+    /// Eq. (29).
+    Circle(Circle),
+    /// (time, position) pairs with strictly increasing times; at rest at each.
+    Waypoints(Vec<(f64, Vector3<f64>)>),
+}
+
+fn missing(key: &str) -> ScenarioError {
+    ScenarioError::new(key, "missing: kind = \"circle\" needs it")
+}
+
+fn positive(key: &str, v: Option<f64>) -> Result<f64, ScenarioError> {
+    let v = v.ok_or_else(|| missing(key))?;
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
     } else {
-        (w * (tau - 0.5 * ramp), w, 0.0)
-    };
-    let (s, co) = phi.sin_cos();
+        Err(ScenarioError::new(
+            key,
+            format!("must be finite and > 0, got {v}"),
+        ))
+    }
+}
+
+impl Path {
+    /// Checks the scenario's `[trajectory]` and builds its path. A circle needs `centre`,
+    /// `radius`, `period` and `hold`; waypoints need `waypoints` and ignore those (a file that
+    /// extends `paper` inherits them).
+    pub fn from_spec(spec: &TrajectorySpec) -> Result<Self, ScenarioError> {
+        if !(spec.ramp_in_s.is_finite() && spec.ramp_in_s >= 0.0) {
+            return Err(ScenarioError::new(
+                "trajectory.ramp_in_s",
+                "must be finite and >= 0",
+            ));
+        }
+        match spec.kind {
+            TrajectoryKind::Circle => {
+                if !spec.waypoints.is_empty() {
+                    return Err(ScenarioError::new(
+                        "trajectory.waypoints",
+                        "only used by kind = \"waypoints\"",
+                    ));
+                }
+                let centre = spec.centre.ok_or_else(|| missing("trajectory.centre"))?;
+                if !centre.iter().all(|c| c.is_finite()) {
+                    return Err(ScenarioError::new("trajectory.centre", "must be finite"));
+                }
+                let hold = spec.hold.ok_or_else(|| missing("trajectory.hold"))?;
+                if !(hold.is_finite() && hold >= 0.0) {
+                    return Err(ScenarioError::new(
+                        "trajectory.hold",
+                        "must be finite and >= 0",
+                    ));
+                }
+                Ok(Path::Circle(Circle {
+                    centre: Vector3::from(centre),
+                    radius: positive("trajectory.radius", spec.radius)?,
+                    period: positive("trajectory.period", spec.period)?,
+                    hold,
+                    ramp_in_s: spec.ramp_in_s,
+                }))
+            }
+            TrajectoryKind::Waypoints => {
+                let w = &spec.waypoints;
+                if w.len() < 2 {
+                    return Err(ScenarioError::new(
+                        "trajectory.waypoints",
+                        "needs at least two [t, x, y, z] points",
+                    ));
+                }
+                let mut points = Vec::with_capacity(w.len());
+                for (i, p) in w.iter().enumerate() {
+                    let key = format!("trajectory.waypoints[{i}]");
+                    if !p.iter().all(|v| v.is_finite()) {
+                        return Err(ScenarioError::new(key, "must be finite"));
+                    }
+                    let earlier = points.last().map_or(f64::NEG_INFINITY, |&(t, _)| t);
+                    if p[0] <= earlier || p[0] < 0.0 {
+                        return Err(ScenarioError::new(
+                            key,
+                            "times must be >= 0 and strictly increasing",
+                        ));
+                    }
+                    points.push((p[0], Vector3::new(p[1], p[2], p[3])));
+                }
+                Ok(Path::Waypoints(points))
+            }
+        }
+    }
+
+    /// When the motion starts (s): the circle's hold, or the first waypoint's time. The step
+    /// window of the metrics is the half second after it.
+    pub fn motion_start(&self) -> f64 {
+        match self {
+            Path::Circle(c) => c.hold,
+            Path::Waypoints(w) => w[0].0,
+        }
+    }
+
+    /// The phase ramp after the hold (s): the circle's `ramp_in_s`; waypoints start at rest.
+    pub fn ramp_in_s(&self) -> f64 {
+        match self {
+            Path::Circle(c) => c.ramp_in_s,
+            Path::Waypoints(_) => 0.0,
+        }
+    }
+
+    /// The path at time `t` (s).
+    pub fn at(&self, t: f64) -> PathPoint {
+        match self {
+            Path::Circle(c) => c.at(t),
+            Path::Waypoints(w) => waypoints_at(w, t),
+        }
+    }
+}
+
+impl Circle {
+    fn at(&self, t: f64) -> PathPoint {
+        let (c, r) = (self.centre, self.radius);
+        if t < self.hold {
+            return PathPoint::at_rest(c - Vector3::new(0.0, 0.0, r));
+        }
+        let w = 2.0 * PI / self.period;
+        // The phase φ and its rates: φ̇ ramps linearly from 0 to ω over `ramp_in_s`, then stays.
+        let tau = t - self.hold;
+        let ramp = self.ramp_in_s;
+        let (phi, phi_d, phi_dd) = if tau < ramp {
+            (0.5 * w * tau * tau / ramp, w * tau / ramp, w / ramp)
+        } else {
+            (w * (tau - 0.5 * ramp), w, 0.0)
+        };
+        let (s, co) = phi.sin_cos();
+        PathPoint {
+            position: c + Vector3::new(0.0, r * s, -r * co),
+            velocity: Vector3::new(0.0, r * co, r * s) * phi_d,
+            acceleration: Vector3::new(0.0, r * co, r * s) * phi_dd
+                + Vector3::new(0.0, -r * s, r * co) * (phi_d * phi_d),
+        }
+    }
+}
+
+/// Rest-to-rest minimum-jerk segments, s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ (Flash and Hogan): at rest at
+/// the first point before its time and at the last after its time.
+fn waypoints_at(w: &[(f64, Vector3<f64>)], t: f64) -> PathPoint {
+    let (first, last) = (w[0], w[w.len() - 1]);
+    if t <= first.0 {
+        return PathPoint::at_rest(first.1);
+    }
+    if t >= last.0 {
+        return PathPoint::at_rest(last.1);
+    }
+    // The segment [t_i, t_{i+1}) holding t: the first point later than t ends it.
+    let end = w.partition_point(|&(ti, _)| ti <= t);
+    let ((t0, p0), (t1, p1)) = (w[end - 1], w[end]);
+    let span = t1 - t0;
+    let tau = (t - t0) / span;
+    let (t2, t3) = (tau * tau, tau * tau * tau);
+    let s = t3 * (10.0 - 15.0 * tau + 6.0 * t2);
+    let s_d = 30.0 * t2 * (1.0 - tau) * (1.0 - tau) / span;
+    let s_dd = 60.0 * tau * (1.0 - tau) * (1.0 - 2.0 * tau) / (span * span);
+    let d = p1 - p0;
     PathPoint {
-        position: c + Vector3::new(0.0, r * s, -r * co),
-        velocity: Vector3::new(0.0, r * co, r * s) * phi_d,
-        acceleration: Vector3::new(0.0, r * co, r * s) * phi_dd
-            + Vector3::new(0.0, -r * s, r * co) * (phi_d * phi_d),
+        position: p0 + d * s,
+        velocity: d * s_d,
+        acceleration: d * s_dd,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spec(text: &str) -> TrajectorySpec {
+        toml::from_str(text).unwrap()
+    }
+
+    fn waypoints() -> Path {
+        Path::from_spec(&spec(
+            "kind = \"waypoints\"\nduration = 9.0\n\
+             waypoints = [[1.0, 0.0, 1.5, 1.05], [3.5, 0.0, 1.5, 1.35], [6.0, 0.1, 1.3, 1.35]]",
+        ))
+        .unwrap()
+    }
+
+    #[test]
+    fn waypoints_are_reached_at_rest_and_held_outside_their_times() {
+        let path = waypoints();
+        assert_eq!(path.motion_start(), 1.0);
+        for (t, x) in [(0.0, [0.0, 1.5, 1.05]), (1.0, [0.0, 1.5, 1.05])]
+            .into_iter()
+            .chain([
+                (3.5, [0.0, 1.5, 1.35]),
+                (6.0, [0.1, 1.3, 1.35]),
+                (9.0, [0.1, 1.3, 1.35]),
+            ])
+        {
+            let p = path.at(t);
+            assert!((p.position - Vector3::from(x)).norm() < 1e-15, "t = {t}");
+            assert!(
+                p.velocity.norm() < 1e-15 && p.acceleration.norm() < 1e-12,
+                "t = {t}"
+            );
+        }
+        // Halfway through a minimum-jerk segment: half the distance at 15/8 of the mean speed.
+        let mid = path.at(2.25);
+        assert!((mid.position.z - 1.2).abs() < 1e-15);
+        assert!((mid.velocity.z - 1.875 * 0.3 / 2.5).abs() < 1e-15);
+    }
+
+    #[test]
+    fn velocity_and_acceleration_are_the_derivatives_of_the_path() {
+        let path = waypoints();
+        let h = 1e-5;
+        let mut t: f64 = 0.7;
+        while t < 6.5 {
+            let (a, p, b) = (path.at(t - h), path.at(t), path.at(t + h));
+            let v = (b.position - a.position) / (2.0 * h);
+            let acc = (b.velocity - a.velocity) / (2.0 * h);
+            assert!(
+                (v - p.velocity).norm() < 1e-8,
+                "t = {t}: {v} vs {}",
+                p.velocity
+            );
+            assert!((acc - p.acceleration).norm() < 1e-6, "t = {t}");
+            t += 0.0937;
+        }
+    }
+
+    #[test]
+    fn bad_paths_are_refused_naming_the_key() {
+        for (text, key) in [
+            (
+                "kind = \"waypoints\"\nduration = 1.0\nwaypoints = [[0.0, 0.0, 0.0, 0.0]]",
+                "trajectory.waypoints",
+            ),
+            (
+                "kind = \"waypoints\"\nduration = 1.0\nwaypoints = [[1.0, 0, 0, 0], [1.0, 1, 0, 0]]",
+                "trajectory.waypoints[1]",
+            ),
+            (
+                "kind = \"waypoints\"\nduration = 1.0\nwaypoints = [[-1.0, 0, 0, 0], [1.0, 1, 0, 0]]",
+                "trajectory.waypoints[0]",
+            ),
+            (
+                "kind = \"waypoints\"\nduration = 1.0\nwaypoints = [[0.0, 0, 0, 0], [1.0, nan, 0, 0]]",
+                "trajectory.waypoints[1]",
+            ),
+            (
+                "duration = 1.0\nradius = 0.2\nperiod = 5.0\nhold = 1.0",
+                "trajectory.centre",
+            ),
+            (
+                "duration = 1.0\ncentre = [0, 0, 0]\nperiod = 5.0\nhold = 1.0",
+                "trajectory.radius",
+            ),
+            (
+                "duration = 1.0\ncentre = [0, 0, 0]\nradius = 0.2\nperiod = 5.0\nhold = 1.0\n\
+                 waypoints = [[0.0, 0, 0, 0], [1.0, 1, 0, 0]]",
+                "trajectory.waypoints",
+            ),
+        ] {
+            let e = Path::from_spec(&spec(text)).unwrap_err();
+            assert_eq!(e.key, key, "{text}: {e}");
+        }
     }
 }

@@ -5,7 +5,7 @@ use dualarm_sim::Scenario;
 use dualarm_sim::arm_setup::left_arm;
 use dualarm_sim::object::object_model;
 use dualarm_sim::plant_setup::start_pose;
-use dualarm_sim::trajectory::path_point;
+use dualarm_sim::trajectory::Path;
 use dualarm_vdc_core::ik::{IkSettings, pose_error, solve};
 use dualarm_vdc_core::joint_reference::{JointReference, RedundancySettings};
 use dualarm_vdc_core::{JointVector, Pose, Twist};
@@ -26,8 +26,9 @@ fn closed_loop_ik_keeps_the_flange_on_the_paper_path() {
     let s = Scenario::load("paper").unwrap();
     let arm = left_arm(&s.spec).unwrap();
     let grasp = object_model(&s.spec.object).unwrap().grasp_left;
+    let path = Path::from_spec(&s.spec.trajectory).unwrap();
     let target = |t: f64| {
-        let p = path_point(&s.spec.trajectory, t);
+        let p = path.at(t);
         (
             Pose::new(Rotation3::identity(), p.position).compose(&grasp),
             p.velocity,
@@ -70,7 +71,7 @@ fn twist_integration_moves_the_flange_by_the_twist() {
     let grasp = object_model(&s.spec.object).unwrap().grasp_left;
     let q0 = solve(
         &arm.model,
-        &start_pose(&s).compose(&grasp),
+        &start_pose(&s).unwrap().compose(&grasp),
         &arm.posture,
         &arm.posture,
         &IkSettings::default(),

@@ -14,7 +14,7 @@ const CLOSED: Commands = [[0.0; 7]; 2];
 fn paper() -> (PlantModel, PlantState) {
     let s = Scenario::load("paper").unwrap();
     let m = plant_model(&s).unwrap();
-    let x0 = m.rest_state(&start_pose(&s)).unwrap();
+    let x0 = m.rest_state(&start_pose(&s).unwrap()).unwrap();
     (m, x0)
 }
 
@@ -453,7 +453,7 @@ fn compliant_grasp_settles_carrying_the_weight() {
         m.grasp,
         dualarm_plant::model::Grasp::Compliant { .. }
     ));
-    let mut x = m.rest_state(&start_pose(&s)).unwrap().to_vector();
+    let mut x = m.rest_state(&start_pose(&s).unwrap()).unwrap().to_vector();
     for _ in 0..1500 {
         x = advance(&m, &x, &CLOSED, 1e-3, m.settings.substeps).unwrap();
     }

@@ -47,7 +47,7 @@ fn a_file_extends_paper_and_overrides_one_value() {
         [0.8, 0.4, 0.16],
         "the rest of the table is kept"
     );
-    assert_eq!(s.spec.trajectory.radius, 0.25);
+    assert_eq!(s.spec.trajectory.radius, Some(0.25));
 }
 
 #[test]

@@ -112,11 +112,12 @@ fn visit_ticks(
     dualarm_vdc_core::arm_controller::ArmController,
     dualarm_vdc_core::ArmModel,
 ) {
-    use dualarm_sim::trajectory::path_point;
+    use dualarm_sim::trajectory::Path;
     use dualarm_vdc_core::arm_controller::FlangeCommand;
     use dualarm_vdc_core::{Pose, Twist, Wrench};
 
     let run = SingleArmRun::new(scenario).unwrap();
+    let path = Path::from_spec(&scenario.spec.trajectory).unwrap();
     let controller = run.controller().clone();
     let mut state = *run.controller_state();
     let mut plant = run.plant().clone();
@@ -124,7 +125,7 @@ fn visit_ticks(
         .unwrap()
         .grasp_left;
     for k in 0..ticks {
-        let p = path_point(&scenario.spec.trajectory, k as f64 * 1e-3);
+        let p = path.at(k as f64 * 1e-3);
         let pose = Pose::new(nalgebra::Rotation3::identity(), p.position).compose(&grasp);
         let twist = Twist::new(p.velocity.x, p.velocity.y, p.velocity.z, 0.0, 0.0, 0.0);
         let m = plant.measurements();
