@@ -11,6 +11,7 @@ import pytest
 import dualarm
 from dualarm.cli import main
 from metric_keys import SHARED
+from reference import path_ref
 
 PER_RUN = SHARED | {
     "internal_force_max_n",
@@ -186,14 +187,18 @@ def test_run_many_runs_variants_in_parallel_and_matches_each_run_alone() -> None
         dualarm.run_many(variants, workers=0)
 
 
-WAYPOINTS = """
+WAYPOINT_LIST = [
+    [1.0, 0.0, 1.5, 1.05],
+    [4.0, 0.0, 1.5, 1.30],
+    [7.0, 0.0, 1.3, 1.30],
+    [10.0, 0.0, 1.5, 1.05],
+]
+WAYPOINTS = f"""
 extends = "paper"
 [trajectory]
 kind = "waypoints"
 duration = 11.0
-waypoints = [
-    [1.0, 0.0, 1.5, 1.05], [4.0, 0.0, 1.5, 1.30], [7.0, 0.0, 1.3, 1.30], [10.0, 0.0, 1.5, 1.05],
-]
+waypoints = {WAYPOINT_LIST}
 """
 
 
@@ -204,10 +209,12 @@ def test_a_waypoint_path_runs_under_both_controllers() -> None:
         result = dualarm.Simulator(scenario).run(controller=kind, progress=False)
         a, m = result.arrays, result.metrics()
         assert result.completed and len(a["time"]) == 11000
-        # The desired path passes the waypoints at their times and rests there.
-        for t, x in ((1.0, [0.0, 1.5, 1.05]), (4.0, [0.0, 1.5, 1.30]), (7.0, [0.0, 1.3, 1.30])):
-            k = int(round(t / 1e-3))
-            np.testing.assert_allclose(a["desired_object_position"][k], x, atol=1e-12)
+        # The logged desired path is the minimum-jerk reference, written here from its formula.
+        np.testing.assert_allclose(
+            a["desired_object_position"],
+            path_ref.minimum_jerk(WAYPOINT_LIST, a["time"]),
+            atol=1e-12,
+        )
         # Measured: 1.6 mm maximum under both, 0.6 mm RMS; no valve saturation.
         assert m["position_error_max_m"] < 3e-3, (kind, m["position_error_max_m"])
         assert m["valve_saturation_fraction"] == 0.0
