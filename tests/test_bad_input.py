@@ -1,11 +1,16 @@
-"""Every number of the built-in scenarios, set to a bad value: loading either fails with a
-ValueError that names the key (or the table holding it), or the run starts and advances. Nothing
-panics across the FFI boundary (a PanicException is a BaseException, not a ValueError) and nothing
-aborts the process."""
+"""Every number of the built-in scenarios (and of a waypoint path), set to a bad value: loading
+either fails with a ValueError that names the key (or a table holding it), or the scenario loads
+and then the plant, the design report and a run of each controller kind either start or fail
+with a ValueError that names a scenario key. A later failure may name another key than the one
+overridden: it is a consequence of the whole description (the path's start out of the arm's
+reach names the path; a singular rest state names the arms). Nothing panics across the FFI
+boundary (a PanicException is a BaseException, not a ValueError) and nothing aborts the process.
+"""
 
 from __future__ import annotations
 
 import math
+import re
 import tomllib
 from collections.abc import Iterator
 
@@ -21,7 +26,8 @@ def numeric_leaves(table: object, prefix: str = "") -> Iterator[tuple[str, objec
     if isinstance(table, dict):
         for key, value in table.items():
             yield from numeric_leaves(value, f"{prefix}.{key}" if prefix else key)
-    elif isinstance(table, list) and table and all(isinstance(x, dict) for x in table):
+    elif isinstance(table, list) and table and all(isinstance(x, (dict, list)) for x in table):
+        # Arrays of tables and arrays of rows (waypoints), entry by entry.
         for i, value in enumerate(table):
             yield from numeric_leaves(value, f"{prefix}[{i}]")
     elif isinstance(table, bool):
@@ -52,21 +58,34 @@ def bad_values(value: object) -> list[object]:
 
 
 def names_key(message: str, key: str) -> bool:
-    """The message names `key` or a table holding it below the top level (`object.grasp_left`
-    for `object.grasp_left.xyz`; `sensors` alone for `sensors.force_bias` is too vague)."""
+    """The message names `key`, a table holding it below the top level (`object.grasp_left` for
+    `object.grasp_left.xyz`; `sensors` alone for `sensors.force_bias` is too vague), or the array
+    holding an entry (`trajectory.waypoints` for `trajectory.waypoints[0]`)."""
     parts = key.split(".")
-    return any(
-        ".".join(parts[:n]) in message for n in range(len(parts), min(2, len(parts)) - 1, -1)
-    )
+    names = [".".join(parts[:n]) for n in range(len(parts), min(2, len(parts)) - 1, -1)]
+    names.append(re.sub(r"\[\d+\]$", "", key))
+    return any(name in message for name in names)
 
 
-@pytest.mark.parametrize("name", ["paper", "single-arm-circle"])
+KEY = re.compile(r"^[a-z_]+(\[\d+\])?\.[a-z_]")
+
+WAYPOINTS = {
+    "trajectory.kind": "waypoints",
+    "trajectory.waypoints": [[0.5, 0.0, 1.5, 1.05], [3.0, 0.0, 1.5, 1.2]],
+}
+
+
+@pytest.mark.parametrize("name", ["paper", "single-arm-circle", "waypoints"])
 def test_every_bad_number_is_a_named_value_error_or_a_run(name: str) -> None:
-    base = dualarm.Scenario.load(name)
+    if name == "waypoints":
+        base = dualarm.Scenario.load("paper").with_overrides(WAYPOINTS)
+    else:
+        base = dualarm.Scenario.load(name)
+    kinds = ["vdc"] if name == "single-arm-circle" else ["pc", "cmc"]
     leaves = list(numeric_leaves(tomllib.loads(base.to_toml())))
     assert len(leaves) > 150, "the walk missed most of the scenario"
     problems = []
-    rejected = ran = 0
+    rejected = started = 0
     for key, value in leaves:
         for bad in bad_values(value):
             try:
@@ -79,18 +98,25 @@ def test_every_bad_number_is_a_named_value_error_or_a_run(name: str) -> None:
             except BaseException as e:  # noqa: BLE001 - a panic is what this test looks for
                 problems.append(f"{key} = {bad}: load raised {type(e).__name__}: {e}")
                 continue
-            try:
-                run = _core.Run(scenario)
-                run.advance(30)
-                run.metrics()
-                ran += 1
-            except ValueError:
-                rejected += 1
-            except BaseException as e:  # noqa: BLE001
-                problems.append(f"{key} = {bad}: run raised {type(e).__name__}: {e}")
+            uses = {
+                "plant": lambda s=scenario: _core.Plant(s),
+                "design report": lambda s=scenario: s.design_report(samples=3),
+            }
+            for kind in kinds:
+                uses[kind] = lambda s=scenario, k=kind: _core.Run(s, k).advance(30)
+            for use, call in uses.items():
+                try:
+                    call()
+                    started += 1
+                except ValueError as e:
+                    if not KEY.match(str(e)):
+                        problems.append(f"{key} = {bad}: {use}: error names no key: {e}")
+                except BaseException as e:  # noqa: BLE001
+                    problems.append(f"{key} = {bad}: {use} raised {type(e).__name__}: {e}")
     assert not problems, "\n".join(problems)
     # Both branches are exercised: most bad numbers are refused, some are merely unusual.
-    assert rejected > 500 and ran > 50, (rejected, ran)
+    print(f"{name}: {rejected} refused on load, {started} uses started")
+    assert rejected > 500 and started > 200, (rejected, started)
 
 
 def test_an_absurdly_long_run_is_refused_naming_its_duration() -> None:
@@ -143,3 +169,17 @@ def test_a_path_out_of_reach_is_refused_naming_the_trajectory(name: str) -> None
     far = dualarm.Scenario.load(name).with_overrides({"trajectory.radius": 4.0})
     with pytest.raises(ValueError, match=r"^trajectory\.centre: the path's start.*out of reach"):
         _core.Run(far)
+
+
+def test_set_state_normalises_huge_and_tiny_quaternions_and_checks_the_time() -> None:
+    plant = _core.Plant(dualarm.Scenario.load("paper"))
+    state = plant.get_state()
+    for scale in (1e200, 1e-200):
+        state["object_quaternion"] = np.array([scale, scale, 0.0, 0.0])
+        plant.set_state(state)
+        h = np.sqrt(0.5)
+        np.testing.assert_allclose(plant.get_state()["object_quaternion"], [h, h, 0, 0], atol=1e-15)
+    for time, message in ((np.nan, "time: must be finite"), ("abc", "time: must be a number")):
+        state["time"] = time
+        with pytest.raises(ValueError, match=message):
+            plant.set_state(state)

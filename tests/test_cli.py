@@ -42,6 +42,11 @@ def test_bad_input_is_one_line_naming_the_key_and_exit_status_2(tmp_path, capsys
     assert "Traceback" not in err and not (tmp_path / "r").exists()
     assert main(["run", str(tmp_path / "missing.toml"), "--out", str(tmp_path / "m")]) == 2
     assert "missing.toml" in capsys.readouterr().err
+    for bad in ("object.mass", "object.mass=abc"):
+        assert main(["run", "paper", "--set", bad, "--out", str(tmp_path / "b")]) == 2
+        err = capsys.readouterr().err
+        assert err.startswith("dualarm run: error: ") and "object.mass" in err, err
+        assert err.count("\n") == 1, err
 
 
 def test_version(capsys):

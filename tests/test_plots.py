@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import subprocess
 import sys
 from pathlib import Path
 
@@ -33,6 +34,7 @@ def test_fig7_draws_both_runs_errors_in_mm_and_degrees(runs, tmp_path: Path) -> 
     for k in range(3):
         np.testing.assert_array_equal(position[2 * k], 1e3 * pc["position_error"][:, k])
         np.testing.assert_array_equal(position[2 * k + 1], 1e3 * cmc["position_error"][:, k])
+        np.testing.assert_array_equal(orientation[2 * k], pc["orientation_error_deg"][:, k])
         np.testing.assert_array_equal(orientation[2 * k + 1], cmc["orientation_error_deg"][:, k])
     # The shading follows the scenario's hold, not the paper's 2 s.
     hold_patch = fig.axes[0].patches[0]
@@ -61,14 +63,20 @@ def test_fig9_and_the_run_figure_draw_the_mass_estimates(runs, tmp_path: Path) -
     assert (tmp_path / "run.png").stat().st_size > 10_000
 
 
-def test_the_figures_leave_pyplot_and_the_backend_alone(runs) -> None:
-    import matplotlib
-
-    backend = matplotlib.get_backend()
-    had_pyplot = "matplotlib.pyplot" in sys.modules
-    plots.plot_dual_arm(runs["cmc"].arrays, 402.726, "cmc")
-    assert matplotlib.get_backend() == backend
-    assert ("matplotlib.pyplot" in sys.modules) == had_pyplot
+def test_the_figures_leave_pyplot_and_the_backend_alone() -> None:
+    # In a fresh interpreter: here pytest or matplotlib.get_backend() may import pyplot already.
+    script = """
+import sys
+import dualarm
+from dualarm import plots
+scenario = dualarm.Scenario.load("paper").with_overrides({"trajectory.duration": 0.05})
+result = dualarm.Simulator(scenario).run(controller="cmc", progress=False)
+plots.plot_dual_arm(result.arrays, 402.726, "cmc")
+plots.plot_fig7(result.arrays, result.arrays)
+assert "matplotlib.pyplot" not in sys.modules, "pyplot was imported"
+"""
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
 
 
 def test_cli_run_writes_a_figure_for_a_dual_arm_run(tmp_path: Path) -> None:

@@ -170,7 +170,7 @@ def test_ctrl_c_stops_a_run_and_keeps_what_was_computed() -> None:
     assert np.isfinite(result.metrics()["position_error_max_m"])
 
 
-def test_run_many_runs_variants_in_parallel_and_matches_each_run_alone() -> None:
+def test_run_many_matches_each_run_alone_and_keeps_the_order() -> None:
     base = dualarm.Scenario.load("paper").with_overrides({"trajectory.duration": 2.5})
     variants = [base.with_overrides({"object.mass": m}) for m in (300.0, 402.726, 500.0)]
     together = dualarm.run_many(variants, controller="cmc", workers=2)
@@ -220,3 +220,21 @@ def test_a_waypoint_path_runs_under_both_controllers() -> None:
         assert m["valve_saturation_fraction"] == 0.0
     # The lift and the descent excite the mass: measured 402.5 kg of 402.726 kg.
     assert abs(m["mass_estimate_final_kg"] / 402.726 - 1.0) < 0.02
+
+
+def test_ctrl_c_stops_run_many_and_keeps_what_was_computed() -> None:
+    import _thread
+    import threading
+
+    long = dualarm.Scenario.load("paper").with_overrides({"trajectory.duration": 60.0})
+    timer = threading.Timer(0.5, _thread.interrupt_main)
+    timer.start()
+    try:
+        results = dualarm.run_many([long, long, long], controller="cmc", workers=2)
+    finally:
+        timer.cancel()
+    assert len(results) == 3 and not any(r.completed for r in results)
+    ticks = [len(r.arrays["time"]) for r in results]
+    # The two runs in progress stop at their next chunk; the third never starts.
+    assert ticks[0] > 0 and ticks[1] > 0 and max(ticks) < 60000, ticks
+    assert ticks[2] == 0, ticks

@@ -135,7 +135,7 @@ def _scenario(name: str, sets: list[str]) -> Scenario:
     for item in sets:
         key, sep, value = item.partition("=")
         if not sep:
-            raise SystemExit(f"--set {item!r}: expected KEY=VALUE")
+            raise ValueError(f"--set {item!r}: expected KEY=VALUE")
         overrides[key.strip()] = _value(value.strip())
     return scenario.with_overrides(overrides) if overrides else scenario
 
@@ -309,7 +309,8 @@ def main(argv: list[str] | None = None) -> int:
         return _dispatch(args)
     except (ValueError, OSError) as e:
         # Bad input (a scenario key, a file): its message names it; a traceback would bury it.
-        print(f"dualarm {args.command}: error: {e}", file=sys.stderr)
+        # One line: the scenario errors quote the key again on a line of their own.
+        print(f"dualarm {args.command}: error: {' '.join(str(e).split())}", file=sys.stderr)
         return 2
 
 

@@ -136,7 +136,7 @@ def plot_fig7(
         ax[1].plot(cmc["time"], cmc["orientation_error_deg"][:, k], colors[k], ls=":")
     ax[0].set_ylabel("position error [mm]")
     ax[1].set_ylabel("orientation error [deg]")
-    ax[1].set_xlabel(f"time [s] (0-{hold:g} s hold, then the circle)")
+    ax[1].set_xlabel(f"time [s] (0-{hold:g} s hold, then the path)")
     ax[0].legend(fontsize=7, ncol=3)
     return _finish(fig, path, 120)
 

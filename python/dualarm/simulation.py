@@ -11,9 +11,10 @@ from __future__ import annotations
 import json
 import os
 import sys
+import threading
 import time
 from collections.abc import Iterable
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import ThreadPoolExecutor, wait
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -127,9 +128,16 @@ class Simulator:
     def __repr__(self) -> str:
         return f"Simulator({self.scenario!r})"
 
-    def run(self, controller: str | None = None, progress: bool = True) -> Result:
-        """Runs to the scenario's end, or to Ctrl-C or a plant failure (keeping what was
-        computed). `controller` overrides the scenario's ``controller.kind``."""
+    def run(
+        self,
+        controller: str | None = None,
+        progress: bool = True,
+        stop: threading.Event | None = None,
+    ) -> Result:
+        """Runs to the scenario's end, or to Ctrl-C, a set `stop` event or a plant failure
+        (keeping what was computed). `controller` overrides the scenario's ``controller.kind``.
+        `stop` ends the run between chunks from another thread, as Ctrl-C does from the main
+        thread."""
         loop = Run(self.scenario, controller)
         completed = True
         start = time.perf_counter()
@@ -137,6 +145,9 @@ class Simulator:
         label = f"{self.scenario.name} ({loop.controller})"
         try:
             while not loop.finished and loop.error is None:
+                if stop is not None and stop.is_set():
+                    completed = False
+                    break
                 if loop.advance(CHUNK) == 0:
                     break
                 if progress and time.perf_counter() - start > 1.0:
@@ -181,16 +192,23 @@ def run_many(
 ) -> list[Result]:
     """Runs every scenario, `workers` at a time (default: one per CPU), and returns their results
     in the order given. The runs share nothing and the loop releases the GIL, so threads run them
-    in parallel; each result is bit-identical to a run of its own. Ctrl-C cancels the runs not yet
-    started and waits for the ones in progress."""
+    in parallel; each result is bit-identical to a run of its own. Ctrl-C stops every run at its
+    next chunk and returns what was computed: the runs in progress partly, the ones not started
+    with no ticks (``completed`` false for both)."""
     jobs = [Simulator(s) for s in scenarios]
     if workers is None:
         workers = os.cpu_count() or 1
     if workers < 1:
         raise ValueError(f"workers: must be at least 1, got {workers}")
-    pool = ThreadPoolExecutor(max_workers=workers)
-    try:
-        futures = [pool.submit(job.run, controller, False) for job in jobs]
+    # Signals reach only the main thread: it relays Ctrl-C to the workers through `stop`.
+    stop = threading.Event()
+    with ThreadPoolExecutor(max_workers=workers) as pool:
+        futures = [pool.submit(job.run, controller, False, stop) for job in jobs]
+        pending = set(futures)
+        try:
+            # Waits in short slices: a wait without a timeout would hold Ctrl-C until it returns.
+            while pending:
+                _, pending = wait(pending, timeout=0.1)
+        except KeyboardInterrupt:
+            stop.set()
         return [f.result() for f in futures]
-    finally:
-        pool.shutdown(wait=True, cancel_futures=True)

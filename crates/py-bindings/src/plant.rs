@@ -6,7 +6,7 @@ use dualarm_hydraulics::ActuatorState;
 use dualarm_plant::dynamics::Commands;
 use dualarm_plant::environment::{Environment, RigidPlant};
 use dualarm_plant::state::PlantState;
-use dualarm_sim::plant_setup::{plant_model, rest_state, sensor_model};
+use dualarm_sim::plant_setup::rigid_plant;
 use dualarm_vdc_core::{DOF, JointVector};
 use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::{IntoPyArray, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3};
@@ -34,10 +34,8 @@ impl PyPlant {
     #[new]
     fn new(py: Python<'_>, scenario: &PyScenario) -> PyResult<Self> {
         let s = scenario.inner();
-        let model = plant_model(s).map_err(value_error)?;
-        let state = py.detach(|| rest_state(&model, s)).map_err(value_error)?;
         Ok(Self {
-            inner: RigidPlant::with_sensors(model, &state, sensor_model(s)).map_err(plant_error)?,
+            inner: py.detach(|| rigid_plant(s)).map_err(value_error)?,
         })
     }
 
@@ -167,9 +165,12 @@ impl PyPlant {
         let pos: PyReadonlyArray1<f64> = get("object_position")?.extract()?;
         let quat: PyReadonlyArray1<f64> = get("object_quaternion")?.extract()?;
         let tw: PyReadonlyArray1<f64> = get("object_twist")?.extract()?;
-        let time: f64 = get("time")
-            .and_then(|t| t.extract())
-            .unwrap_or(self.inner.time());
+        let time: f64 = match state.get_item("time")? {
+            Some(t) => t
+                .extract()
+                .map_err(|_| PyValueError::new_err("time: must be a number"))?,
+            None => self.inner.time(),
+        };
         let (q, qd, act) = (q.as_array(), qd.as_array(), act.as_array());
         for (key, shape, want) in [
             ("q", q.shape().to_vec(), vec![2, DOF]),
@@ -194,6 +195,8 @@ impl PyPlant {
             }
         }
         let (p, w, t) = (pos.as_slice()?, quat.as_slice()?, tw.as_slice()?);
+        // Scaled by its largest component, so that a tiny or huge quaternion normalises finitely.
+        let largest = w.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
         fn finite<'a>(mut v: impl Iterator<Item = &'a f64>) -> bool {
             v.all(|x| x.is_finite())
         }
@@ -205,9 +208,10 @@ impl PyPlant {
             ("object_twist", finite(t.iter()), "finite"),
             (
                 "object_quaternion",
-                finite(w.iter()) && w.iter().any(|v| *v != 0.0),
+                finite(w.iter()) && largest > 0.0,
                 "finite and not zero",
             ),
+            ("time", time.is_finite(), "finite"),
         ] {
             if !ok {
                 return Err(PyValueError::new_err(format!("{key}: must be {need}")));
@@ -227,7 +231,7 @@ impl PyPlant {
         }
         s.object.position = nalgebra::Vector3::from_column_slice(p);
         s.object.orientation = nalgebra::UnitQuaternion::from_quaternion(
-            nalgebra::Quaternion::new(w[0], w[1], w[2], w[3]),
+            nalgebra::Quaternion::new(w[0], w[1], w[2], w[3]) / largest,
         );
         s.object.twist = nalgebra::Vector6::from_column_slice(t);
         self.inner.set_state(&s, time).map_err(plant_error)

@@ -18,6 +18,10 @@ use dualarm_vdc_core::internal_force::{Weight, grasp_wrenches, optimal_internal_
 use dualarm_vdc_core::{DOF, JointVector, Pose, RigidBody, Wrench};
 use nalgebra::{Rotation3, Vector3};
 
+/// An IK error (m, rad) below which a sample counts as reached: the solver stops at 1e-12, and on
+/// a few samples stagnates between 1e-12 and 1e-10.
+const REACHED: f64 = 1e-9;
+
 /// One arm's figures along the path.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ArmReport {
@@ -128,6 +132,8 @@ fn summaries(setup: &ArmSetup, q: &JointVector, payload: &RigidBody) -> [Actuato
 
 fn track(
     setup: &ArmSetup,
+    path: &Path,
+    times: &[f64],
     targets: &[Pose],
     wrenches: &[[Wrench; 2]],
 ) -> Result<ArmReport, ScenarioError> {
@@ -144,16 +150,22 @@ fn track(
         let p = m.body_poses(&q);
         (p[3].translation - p[1].translation).norm() + (p[5].translation - p[3].translation).norm()
     };
-    for (target, shares) in targets.iter().zip(wrenches) {
-        q = solve(m, target, &q, &setup.posture, &settings).map_err(|f| {
-            ScenarioError::new(
-                "trajectory",
-                format!(
-                    "the path, held at the grasps, leaves the arm's reach (IK error {:.3e})",
-                    f.error
-                ),
-            )
-        })?;
+    for ((target, shares), t) in targets.iter().zip(wrenches).zip(times) {
+        q = match solve(m, target, &q, &setup.posture, &settings) {
+            Ok(q) => q,
+            // Stagnation a little above the solver's tolerance is a reached pose, not a miss.
+            Err(f) if f.error < REACHED => f.q,
+            Err(f) => {
+                return Err(ScenarioError::new(
+                    path.key(),
+                    format!(
+                        "at t = {t} s the path, held at the grasps, leaves the reach of the arm \
+                         as `arm` describes it (IK error {:.3e})",
+                        f.error
+                    ),
+                ));
+            }
+        };
         // Angular rows × 1 m: numerically the Jacobian itself, in metres throughout.
         r.min_singular_value
             .push(m.jacobian_world(&q).singular_values().min());
@@ -220,8 +232,9 @@ impl DesignReport {
             shares[1].push([half.1, best.1]);
             report.times.push(t);
         }
-        report.left = track(&left, &targets[0], &shares[0])?;
-        report.right = track(&right, &targets[1], &shares[1])?;
+        let times = report.times.clone();
+        report.left = track(&left, &path, &times, &targets[0], &shares[0])?;
+        report.right = track(&right, &path, &times, &targets[1], &shares[1])?;
         // Half the object, expressed in each flange frame (the flange coincides with {Ti}).
         let half = object.body.scaled(0.5);
         for (arm, setup, grasp) in [

@@ -8,7 +8,7 @@ use crate::ScenarioError;
 use crate::closed_loop::{ClosedLoop, RunRecord};
 use crate::controller_setup::{arm_controller, initial_object, object_controller};
 use crate::metrics::{TrackingMetrics, tracking_metrics};
-use crate::plant_setup::{plant_model, rest_state, sensor_model};
+use crate::plant_setup::rigid_plant;
 use crate::scenario::{ControllerKind, Scenario};
 use crate::trajectory::Path;
 use dualarm_plant::dynamics::PlantError;
@@ -121,15 +121,13 @@ impl DualArmRun {
                 "the dual-arm run needs \"pc\" or \"cmc\"; \"vdc\" runs one arm",
             ));
         }
-        let model = plant_model(scenario)?;
-        let state = rest_state(&model, scenario)?;
+        let plant = rigid_plant(scenario)?;
+        let model = plant.model();
         let dt = model.settings.control_period;
         let grasp = [model.object.grasp_left, model.object.grasp_right];
         let arms = model.arms.clone();
         let gravity = model.gravity();
         let object_mass = model.object.body.mass;
-        let plant = RigidPlant::with_sensors(model, &state, sensor_model(scenario))
-            .map_err(|e| ScenarioError::new("", format!("the start state is invalid: {e}")))?;
         let m = plant.measurements();
         let ms = [m.arm(0), m.arm(1)];
         let c = &s.controller;

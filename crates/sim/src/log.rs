@@ -24,6 +24,11 @@ impl Log {
     /// Declares channels `(name, width)` with room for `rows` ticks; `None` when that room cannot
     /// be allocated (a run too long for the machine's memory), instead of aborting the process.
     pub fn new(layout: &[(&'static str, usize)], rows: usize) -> Option<Self> {
+        // The whole log at once first: each channel alone may fit where all of them do not.
+        let width = layout.iter().map(|&(_, w)| w).sum::<usize>();
+        Vec::<f64>::new()
+            .try_reserve_exact(rows.checked_mul(width)?)
+            .ok()?;
         let mut channels = Vec::with_capacity(layout.len());
         for &(name, width) in layout {
             let mut data = Vec::new();

@@ -6,6 +6,8 @@ use crate::object::object_model;
 use crate::scenario::GraspKind;
 use crate::scenario::Scenario;
 use crate::trajectory::Path;
+use dualarm_plant::dynamics::PlantError;
+use dualarm_plant::environment::RigidPlant;
 use dualarm_plant::model::{Grasp, PlantModel, PlantSettings};
 use dualarm_plant::sensors::SensorModel;
 use dualarm_plant::state::PlantState;
@@ -47,16 +49,34 @@ pub fn start_pose(scenario: &Scenario) -> Result<Pose, ScenarioError> {
 
 /// `model` at rest holding the object at the start of `scenario`'s path.
 pub fn rest_state(model: &PlantModel, scenario: &Scenario) -> Result<PlantState, ScenarioError> {
+    let key = Path::from_spec(&scenario.spec.trajectory)?.start_key();
     model.rest_state(&start_pose(scenario)?).map_err(|u| {
         ScenarioError::new(
-            "trajectory.centre",
+            key,
             format!(
-                "the path's start, held at the grasps, is out of reach of arm {} (IK error {:.3e})",
+                "the path's start, held at the grasps, is out of reach of arm {} as `arm` \
+                 describes it (IK error {:.3e})",
                 u.arm + 1,
                 u.failure.error
             ),
         )
     })
+}
+
+/// Why a start state the scenario describes cannot be simulated, named for the arms: it is the
+/// arms' geometry and inertias at their rest posture that make the plant's equations singular.
+pub fn invalid_start(e: PlantError) -> ScenarioError {
+    ScenarioError::new(
+        "arm.joints",
+        format!("the arms' rest state at the path's start cannot be simulated: {e}"),
+    )
+}
+
+/// The dual-arm plant of `scenario`, at rest at the start of its path, with its sensors.
+pub fn rigid_plant(scenario: &Scenario) -> Result<RigidPlant, ScenarioError> {
+    let model = plant_model(scenario)?;
+    let state = rest_state(&model, scenario)?;
+    RigidPlant::with_sensors(model, &state, sensor_model(scenario)).map_err(invalid_start)
 }
 
 /// The sensors a scenario describes.

@@ -10,7 +10,7 @@ use crate::closed_loop::{ClosedLoop, RunRecord};
 use crate::controller_setup::arm_controller;
 use crate::metrics::{TrackingMetrics, tracking_metrics};
 use crate::object::object_model;
-use crate::plant_setup::{plant_model, sensor_model, start_pose};
+use crate::plant_setup::{invalid_start, plant_model, sensor_model, start_pose};
 use crate::scenario::Scenario;
 use crate::trajectory::Path;
 use dualarm_plant::dynamics::PlantError;
@@ -82,17 +82,19 @@ impl SingleArmRun {
             settings: dual.settings,
         };
         let start = start_pose(scenario)?.compose(&grasp);
+        let key = Path::from_spec(&s.trajectory)?.start_key();
         let rest = model.rest_state(&start).map_err(|f| {
             ScenarioError::new(
-                "trajectory.centre",
+                key,
                 format!(
-                    "the path's start, held at the grasp, is out of reach (IK error {:.3e})",
+                    "the path's start, held at the grasp, is out of reach of the arm as `arm` \
+                     describes it (IK error {:.3e})",
                     f.error
                 ),
             )
         })?;
-        let plant = SingleArmPlant::new(model, &rest, sensor_model(scenario))
-            .map_err(|e| ScenarioError::new("", format!("the start state is invalid: {e}")))?;
+        let plant =
+            SingleArmPlant::new(model, &rest, sensor_model(scenario)).map_err(invalid_start)?;
         let dt = dual.settings.control_period;
         let guess = payload.scaled(s.controller.uncertainty.inertia);
         let (controller, estimates) = arm_controller(&arm, Some(&guess), &s.controller, dt);

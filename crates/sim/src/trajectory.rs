@@ -74,17 +74,17 @@ fn positive(key: &str, v: Option<f64>) -> Result<f64, ScenarioError> {
 
 impl Path {
     /// Checks the scenario's `[trajectory]` and builds its path. A circle needs `centre`,
-    /// `radius`, `period` and `hold`; waypoints need `waypoints` and ignore those (a file that
-    /// extends `paper` inherits them).
+    /// `radius`, `period` and `hold` (and `ramp_in_s`, default 0); waypoints need `waypoints`
+    /// and ignore those (a file that extends `paper` inherits them).
     pub fn from_spec(spec: &TrajectorySpec) -> Result<Self, ScenarioError> {
-        if !(spec.ramp_in_s.is_finite() && spec.ramp_in_s >= 0.0) {
-            return Err(ScenarioError::new(
-                "trajectory.ramp_in_s",
-                "must be finite and >= 0",
-            ));
-        }
         match spec.kind {
             TrajectoryKind::Circle => {
+                if !(spec.ramp_in_s.is_finite() && spec.ramp_in_s >= 0.0) {
+                    return Err(ScenarioError::new(
+                        "trajectory.ramp_in_s",
+                        "must be finite and >= 0",
+                    ));
+                }
                 if !spec.waypoints.is_empty() {
                     return Err(ScenarioError::new(
                         "trajectory.waypoints",
@@ -144,6 +144,22 @@ impl Path {
         match self {
             Path::Circle(c) => c.hold,
             Path::Waypoints(w) => w[0].0,
+        }
+    }
+
+    /// The key that places the path's start: an error about reaching it names this.
+    pub fn start_key(&self) -> &'static str {
+        match self {
+            Path::Circle(_) => "trajectory.centre",
+            Path::Waypoints(_) => "trajectory.waypoints[0]",
+        }
+    }
+
+    /// The key that places the whole path.
+    pub fn key(&self) -> &'static str {
+        match self {
+            Path::Circle(_) => "trajectory.centre",
+            Path::Waypoints(_) => "trajectory.waypoints",
         }
     }
 
