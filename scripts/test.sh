@@ -18,6 +18,9 @@ cargo fmt --all --check
 step "cargo clippy (warnings denied)"
 cargo clippy --workspace --all-targets --locked -- -D warnings
 
+step "cargo doc (warnings denied: broken links in the API docs)"
+RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --workspace --exclude dualarm-py --locked
+
 step "cargo test"
 cargo test --locked
 
