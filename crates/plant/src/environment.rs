@@ -5,6 +5,7 @@ use crate::dynamics::{Commands, Dynamics, PlantError, PlantOutputs, derivative};
 use crate::model::PlantModel;
 use crate::sensors::{Measurements, NoiseSource, SensorModel, measure};
 use crate::state::{PlantState, StateVector};
+use dualarm_vdc_core::Wrench;
 
 /// What the closed loop needs of a dual-arm environment.
 pub trait Environment {
@@ -18,6 +19,9 @@ pub trait Environment {
     fn state(&self) -> PlantState;
     /// Replaces the state.
     fn set_state(&mut self, state: &PlantState, time: f64) -> Result<(), PlantError>;
+    /// The true wrench ^{Ti}F that arm i applies to the object, at {Ti}, in {Ti} axes (for
+    /// analysis and the metrics, never for the controller, which reads the wrist sensors).
+    fn grasp_wrenches(&self) -> [Wrench; 2];
 }
 
 /// The rigid closed chain of this crate.
@@ -119,6 +123,10 @@ impl Environment for RigidPlant {
 
     fn state(&self) -> PlantState {
         PlantState::from_vector(&self.x)
+    }
+
+    fn grasp_wrenches(&self) -> [Wrench; 2] {
+        self.outputs.grasp_wrenches
     }
 
     fn set_state(&mut self, state: &PlantState, time: f64) -> Result<(), PlantError> {

@@ -8,7 +8,7 @@ use crate::ScenarioError;
 use crate::closed_loop::{ClosedLoop, RunRecord};
 use crate::controller_setup::{arm_controller, initial_object, object_controller};
 use crate::metrics::{TrackingMetrics, tracking_metrics};
-use crate::plant_setup::rigid_plant;
+use crate::plant_setup::{plant_model, rigid_plant};
 use crate::scenario::{ControllerKind, Scenario};
 use crate::trajectory::Path;
 use dualarm_plant::dynamics::PlantError;
@@ -93,10 +93,11 @@ pub struct DualMetrics {
     pub payload_mass_estimate_final_kg: Option<f64>,
 }
 
-/// The dual-arm closed loop, advanced a chunk of ticks at a time.
+/// The dual-arm closed loop, advanced a chunk of ticks at a time, over any [`Environment`] (this
+/// crate's rigid plant unless another is given).
 #[derive(Clone, Debug)]
-pub struct DualArmRun {
-    plant: RigidPlant,
+pub struct DualArmRun<E = RigidPlant> {
+    plant: E,
     control: Control,
     kind: ControllerKind,
     path: Path,
@@ -111,8 +112,21 @@ pub struct DualArmRun {
 
 impl DualArmRun {
     /// The run a scenario describes, with the controller `kind` (the scenario's when `None`);
-    /// `pc` or `cmc`.
+    /// `pc` or `cmc`; the plant is the rigid closed chain at rest at the path's start.
     pub fn new(scenario: &Scenario, kind: Option<ControllerKind>) -> Result<Self, ScenarioError> {
+        Self::with_environment(scenario, kind, rigid_plant(scenario)?)
+    }
+}
+
+impl<E: Environment + Send> DualArmRun<E> {
+    /// The run a scenario describes over `plant`, which must hold the scenario's arms and object
+    /// at rest at the path's start (the controllers start from its first measurements). The
+    /// controllers' nominal models come from the scenario, never from the plant.
+    pub fn with_environment(
+        scenario: &Scenario,
+        kind: Option<ControllerKind>,
+        plant: E,
+    ) -> Result<Self, ScenarioError> {
         let s = &scenario.spec;
         let kind = kind.unwrap_or(s.controller.kind);
         if kind == ControllerKind::Vdc {
@@ -121,8 +135,7 @@ impl DualArmRun {
                 "the dual-arm run needs \"pc\" or \"cmc\"; \"vdc\" runs one arm",
             ));
         }
-        let plant = rigid_plant(scenario)?;
-        let model = plant.model();
+        let model = plant_model(scenario)?;
         let dt = model.settings.control_period;
         let grasp = [model.object.grasp_left, model.object.grasp_right];
         let arms = model.arms.clone();
@@ -197,7 +210,7 @@ impl DualArmRun {
     }
 
     /// The plant.
-    pub fn plant(&self) -> &RigidPlant {
+    pub fn plant(&self) -> &E {
         &self.plant
     }
 
@@ -298,7 +311,7 @@ impl DualArmRun {
     }
 }
 
-impl ClosedLoop for DualArmRun {
+impl<E: Environment + Send> ClosedLoop for DualArmRun<E> {
     fn tick(&mut self) -> Result<(), PlantError> {
         let t = self.plant.time();
         let m = self.plant.measurements();
@@ -315,7 +328,6 @@ impl ClosedLoop for DualArmRun {
             Control::Cmc(c, s) => c.tick(s, &ms, &desired),
         };
         let truth = self.plant.state();
-        let outputs = self.plant.outputs();
         let object = Pose::new(
             truth.object.orientation.to_rotation_matrix(),
             truth.object.position,
@@ -323,7 +335,7 @@ impl ClosedLoop for DualArmRun {
         let dp = desired.position - object.translation;
         let dr =
             rotation_vector(&(desired.rotation * object.rotation.inverse())).map(f64::to_degrees);
-        let [f1, f2] = outputs.grasp_wrenches;
+        let [f1, f2] = self.plant.grasp_wrenches();
         let (u1, u2) = (&self.grasp_u[0], &self.grasp_u[1]);
         let eta = internal_wrench(u1, u2, &f1, &f2);
         let net = net_wrench(u1, u2, &f1, &f2);
