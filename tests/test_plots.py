@@ -58,8 +58,10 @@ def test_fig9_and_the_run_figure_draw_the_mass_estimates(runs, tmp_path: Path) -
     drawn = lines(fig.axes[0])
     np.testing.assert_array_equal(drawn[0], cmc["mass_estimate"])
     assert drawn[1][0] == 402.726
-    one = plots.plot_dual_arm(pc, 402.726, "pc", tmp_path / "run.png")
+    one = runs["pc"].plot(tmp_path / "run.png")  # plot_dual_arm with the run's mass and hold
     np.testing.assert_array_equal(lines(one.axes[3])[0], pc["payload_mass_estimates"].sum(1))
+    assert lines(one.axes[3])[1][0] == 402.726
+    assert one.axes[0].patches[0].get_width() == pytest.approx(1.5)
     assert (tmp_path / "run.png").stat().st_size > 10_000
 
 

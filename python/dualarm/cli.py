@@ -8,15 +8,11 @@ import sys
 import time
 import tomllib
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 import numpy as np
 
 from dualarm._core import Scenario, __version__
 from dualarm.hydraulics import CylinderParams, CylinderRun, simulate_cylinder
-
-if TYPE_CHECKING:
-    from dualarm.simulation import Result
 
 
 def step_response(substeps: int = 20) -> tuple[CylinderRun, np.ndarray]:
@@ -140,11 +136,6 @@ def _scenario(name: str, sets: list[str]) -> Scenario:
     return scenario.with_overrides(overrides) if overrides else scenario
 
 
-def _hold(result: Result) -> float:
-    """When the run's path starts moving (s): the circle's hold, or the first waypoint."""
-    return result.scenario.motion_start
-
-
 def _run(scenario: Scenario, controller: str | None, out: Path, plots: bool) -> dict:
     from dualarm.simulation import Simulator
 
@@ -152,13 +143,7 @@ def _run(scenario: Scenario, controller: str | None, out: Path, plots: bool) -> 
     result.save(out / "run")
     (out / "metrics.json").write_text(json.dumps(result.metrics(), indent=2) + "\n")
     if plots:
-        from dualarm import plots as figures
-
-        mass, hold = float(result.summary["true_mass_kg"]), _hold(result)
-        if result.controller == "vdc":
-            figures.plot_single_arm(result.arrays, mass, out / "run.png", hold=hold)
-        else:
-            figures.plot_dual_arm(result.arrays, mass, result.controller, out / "run.png", hold)
+        result.plot(out / "run.png")
     if result.error:
         print(f"the plant failed: {result.error}; the log keeps what was computed")
     return result.metrics()
@@ -249,7 +234,7 @@ def _reproduce(out: Path, plots: bool) -> dict:
     if plots:
         from dualarm.plots import plot_fig7, plot_fig8, plot_fig9
 
-        hold = _hold(runs["cmc"])
+        hold = runs["cmc"].scenario.motion_start
         plot_fig7(runs["pc"].arrays, runs["cmc"].arrays, out / "fig7.png", hold)
         plot_fig8(runs["pc"].arrays, runs["cmc"].arrays, out / "fig8.png", hold)
         plot_fig9(runs["cmc"].arrays, float(cmc["true_mass_kg"]), out / "fig9.png", hold)

@@ -17,10 +17,14 @@ from collections.abc import Iterable
 from concurrent.futures import ThreadPoolExecutor, wait
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from dualarm._core import Run, Scenario, __git_revision__, __version__
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 #: Ticks per chunk between progress reports and signal checks (0.25 s of simulated time).
 CHUNK = 250
@@ -50,6 +54,16 @@ class Result:
     def scenario(self) -> Scenario:
         """The full scenario the run used."""
         return Scenario.from_toml(self.scenario_toml)
+
+    def plot(self, path: Path | str | None = None) -> Figure:
+        """The run's figure (:func:`dualarm.plots.plot_dual_arm` or ``plot_single_arm``), saved
+        to `path` when given; needs matplotlib (the ``plot`` extra)."""
+        from dualarm import plots
+
+        mass, hold = float(self.summary["true_mass_kg"]), self.scenario.motion_start
+        if self.controller == "vdc":
+            return plots.plot_single_arm(self.arrays, mass, path, hold=hold)
+        return plots.plot_dual_arm(self.arrays, mass, self.controller, path, hold=hold)
 
     def __repr__(self) -> str:
         return (
