@@ -3,20 +3,24 @@
 //! that nominal model.
 
 use crate::ScenarioError;
-use crate::scenario::{AdaptationSpec, ControllerSpec};
+use crate::plant_setup::plant_model;
+use crate::scenario::{AdaptationSpec, ControllerKind, ControllerSpec, Scenario};
 use dualarm_hydraulics::Actuator;
 use dualarm_hydraulics::friction::FRICTION_PARAMETERS;
 use dualarm_plant::model::ArmSetup;
 use dualarm_vdc_core::adaptation::Adaptation;
-use dualarm_vdc_core::arm_controller::{ArmController, ArmEstimates, FilterSettings};
+use dualarm_vdc_core::arm_controller::{
+    ArmController, ArmEstimates, ArmMeasurements, FilterSettings,
+};
 use dualarm_vdc_core::arm_model::BODIES;
+use dualarm_vdc_core::cooperative::{CmcController, CmcState, DualTick, PcController, PcState};
 use dualarm_vdc_core::hydraulic_control::{
     ActuatorAdaptation, ActuatorController, ActuatorEstimates, ActuatorGains, ActuatorGeometry,
     CylinderParameters, ValveParameters,
 };
 use dualarm_vdc_core::internal_force::Weight;
 use dualarm_vdc_core::joint_reference::RedundancySettings;
-use dualarm_vdc_core::object_controller::{ObjectController, ObjectGains};
+use dualarm_vdc_core::object_controller::{ObjectController, ObjectDesired, ObjectGains};
 use dualarm_vdc_core::regressor::Parameters;
 use dualarm_vdc_core::{ArmModel, DOF, JointVector, Pose, RigidBody};
 use nalgebra::{Matrix6, SVector, Vector3, Vector6};
@@ -245,4 +249,76 @@ pub fn object_controller(
         )
     })?;
     Ok((controller, theta))
+}
+
+/// The dual-arm controller a scenario describes, with its state: what a machine's control
+/// computer runs every period, sensor readings in, valve commands out. It is built from the
+/// scenario's models and gains alone and started from the first readings.
+// One per run, so the 3 kB between the variants costs nothing worth a box.
+#[allow(clippy::large_enum_variant)]
+#[derive(Clone, Debug)]
+pub enum DualArmController {
+    /// Separate position control: each arm's VDC with half the object as its payload.
+    Pc(PcController, PcState),
+    /// Compliance motion control of the object over both arms' VDC.
+    Cmc(CmcController, CmcState),
+}
+
+impl DualArmController {
+    /// The controller of `kind` (`pc` or `cmc`) for `scenario`, started from the first sensor
+    /// readings `first` of both arms.
+    pub fn from_scenario(
+        scenario: &Scenario,
+        kind: ControllerKind,
+        first: &[ArmMeasurements; 2],
+    ) -> Result<Self, ScenarioError> {
+        if kind == ControllerKind::Vdc {
+            return Err(ScenarioError::new(
+                "controller.kind",
+                "the dual-arm run needs \"pc\" or \"cmc\"; \"vdc\" runs one arm",
+            ));
+        }
+        let model = plant_model(scenario)?;
+        let dt = model.settings.control_period;
+        let grasp = [model.object.grasp_left, model.object.grasp_right];
+        let arms = &model.arms;
+        let c = &scenario.spec.controller;
+        Ok(match kind {
+            ControllerKind::Pc => {
+                // Half the controller's initial object estimate, centre of mass at {O}, in each
+                // flange frame {Ti}.
+                let half = initial_object(c).scaled(0.5);
+                let pairs = [0, 1].map(|i| {
+                    let payload = half.in_frame(grasp[i].rotation.matrix(), &grasp[i].translation);
+                    arm_controller(&arms[i], Some(&payload), c, dt)
+                });
+                let pc = PcController {
+                    arms: [pairs[0].0.clone(), pairs[1].0.clone()],
+                    grasp,
+                };
+                let state = pc.start(first, &[pairs[0].1, pairs[1].1]);
+                DualArmController::Pc(pc, state)
+            }
+            _ => {
+                let pairs = [0, 1].map(|i| arm_controller(&arms[i], None, c, dt));
+                let (object, theta) = object_controller(c, grasp, model.gravity(), dt)?;
+                let cmc = CmcController {
+                    arms: [pairs[0].0.clone(), pairs[1].0.clone()],
+                    object,
+                    arm_feedback: c.object.arm_feedback,
+                };
+                let state = cmc.start(first, &[pairs[0].1, pairs[1].1], theta);
+                DualArmController::Cmc(cmc, state)
+            }
+        })
+    }
+
+    /// One control period: both arms' readings and {O}'s desired motion in, valve commands (in
+    /// the returned tick) out. Allocates nothing.
+    pub fn tick(&mut self, m: &[ArmMeasurements; 2], desired: &ObjectDesired) -> DualTick {
+        match self {
+            DualArmController::Pc(c, s) => c.tick(s, m, desired),
+            DualArmController::Cmc(c, s) => c.tick(s, m, desired),
+        }
+    }
 }

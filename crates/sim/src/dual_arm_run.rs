@@ -6,14 +6,14 @@
 
 use crate::ScenarioError;
 use crate::closed_loop::{ClosedLoop, RunRecord};
-use crate::controller_setup::{arm_controller, initial_object, object_controller};
+use crate::controller_setup::DualArmController;
 use crate::metrics::{TrackingMetrics, tracking_metrics};
 use crate::plant_setup::{plant_model, rigid_plant};
 use crate::scenario::{ControllerKind, Scenario};
 use crate::trajectory::Path;
 use dualarm_plant::dynamics::PlantError;
 use dualarm_plant::environment::{Environment, RigidPlant};
-use dualarm_vdc_core::cooperative::{CmcController, CmcState, DualTick, PcController, PcState};
+use dualarm_vdc_core::cooperative::{CmcController, CmcState};
 use dualarm_vdc_core::internal_force::{Weight, internal_wrench, net_wrench, optimal_internal_map};
 use dualarm_vdc_core::object_controller::ObjectDesired;
 use dualarm_vdc_core::spatial::{quaternion_wxyz, rotation_vector};
@@ -50,14 +50,6 @@ pub const CHANNELS: &[(&str, usize)] = &[
     ("reference_residual", 2),
     ("object_twist", 6),
 ];
-
-// One per run, so the 3 kB between the variants costs nothing worth a box.
-#[allow(clippy::large_enum_variant)]
-#[derive(Clone, Debug)]
-enum Control {
-    Pc(PcController, PcState),
-    Cmc(CmcController, CmcState),
-}
 
 /// The metrics of a dual-arm run beyond the shared tracking metrics (issue 5's definitions).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -98,7 +90,7 @@ pub struct DualMetrics {
 #[derive(Clone, Debug)]
 pub struct DualArmRun<E = RigidPlant> {
     plant: E,
-    control: Control,
+    control: DualArmController,
     kind: ControllerKind,
     path: Path,
     duration: f64,
@@ -129,49 +121,14 @@ impl<E: Environment + Send> DualArmRun<E> {
     ) -> Result<Self, ScenarioError> {
         let s = &scenario.spec;
         let kind = kind.unwrap_or(s.controller.kind);
-        if kind == ControllerKind::Vdc {
-            return Err(ScenarioError::new(
-                "controller.kind",
-                "the dual-arm run needs \"pc\" or \"cmc\"; \"vdc\" runs one arm",
-            ));
-        }
+        let m = plant.measurements();
+        let control = DualArmController::from_scenario(scenario, kind, &[m.arm(0), m.arm(1)])?;
         let model = plant_model(scenario)?;
         let dt = model.settings.control_period;
         let grasp = [model.object.grasp_left, model.object.grasp_right];
-        let arms = model.arms.clone();
-        let gravity = model.gravity();
+        let arms = &model.arms;
         let object_mass = model.object.body.mass;
-        let m = plant.measurements();
-        let ms = [m.arm(0), m.arm(1)];
         let c = &s.controller;
-        let control = match kind {
-            ControllerKind::Pc => {
-                // Half the controller's initial object estimate, centre of mass at {O}, in each
-                // flange frame {Ti}.
-                let half = initial_object(c).scaled(0.5);
-                let pairs = [0, 1].map(|i| {
-                    let payload = half.in_frame(grasp[i].rotation.matrix(), &grasp[i].translation);
-                    arm_controller(&arms[i], Some(&payload), c, dt)
-                });
-                let pc = PcController {
-                    arms: [pairs[0].0.clone(), pairs[1].0.clone()],
-                    grasp,
-                };
-                let state = pc.start(&ms, &[pairs[0].1, pairs[1].1]);
-                Control::Pc(pc, state)
-            }
-            _ => {
-                let pairs = [0, 1].map(|i| arm_controller(&arms[i], None, c, dt));
-                let (object, theta) = object_controller(c, grasp, gravity, dt)?;
-                let cmc = CmcController {
-                    arms: [pairs[0].0.clone(), pairs[1].0.clone()],
-                    object,
-                    arm_feedback: c.object.arm_feedback,
-                };
-                let state = cmc.start(&ms, &[pairs[0].1, pairs[1].1], theta);
-                Control::Cmc(cmc, state)
-            }
-        };
         let nominal = c.uncertainty.inertia;
         let grasp_u = grasp.map(|g| g.u());
         let weight = Weight::from_diagonal(&SVector::<f64, 12>::from(c.object.weight));
@@ -199,8 +156,8 @@ impl<E: Environment + Send> DualArmRun<E> {
     /// The CMC controller and its current state (None for PC).
     pub fn cmc(&self) -> Option<(&CmcController, &CmcState)> {
         match &self.control {
-            Control::Cmc(c, s) => Some((c, s)),
-            Control::Pc(..) => None,
+            DualArmController::Cmc(c, s) => Some((c, s)),
+            DualArmController::Pc(..) => None,
         }
     }
 
@@ -323,10 +280,7 @@ impl<E: Environment + Send> ClosedLoop for DualArmRun<E> {
             acceleration: p.acceleration,
             rotation: Rotation3::identity(),
         };
-        let out: DualTick = match &mut self.control {
-            Control::Pc(c, s) => c.tick(s, &ms, &desired),
-            Control::Cmc(c, s) => c.tick(s, &ms, &desired),
-        };
+        let out = self.control.tick(&ms, &desired);
         let truth = self.plant.state();
         let object = Pose::new(
             truth.object.orientation.to_rotation_matrix(),
@@ -341,12 +295,12 @@ impl<E: Environment + Send> ClosedLoop for DualArmRun<E> {
         let net = net_wrench(u1, u2, &f1, &f2);
         let eta_opt = self.eta_opt_map * net;
         let (object_estimates, mass, payloads) = match &self.control {
-            Control::Pc(_, s) => (
+            DualArmController::Pc(_, s) => (
                 [f64::NAN; 13],
                 f64::NAN,
                 [0, 1].map(|i| s.arms[i].bodies[DOF - 1][0] - self.link_mass_nominal[i]),
             ),
-            Control::Cmc(_, s) => {
+            DualArmController::Cmc(_, s) => {
                 let mut th = [0.0; 13];
                 th.copy_from_slice(s.object.estimate.as_slice());
                 (th, s.object.estimate[0], [f64::NAN; 2])

@@ -1,0 +1,54 @@
+//! What a machine's control computer would run, without Python: the CMC controller built from a
+//! scenario file, started from the first sensor readings, then one tick per 1 ms period with fresh
+//! readings in and valve commands out. The simulated plant stands in for the machine's I/O here;
+//! the controller reads only its sensors.
+//!
+//! `cargo run --release -p dualarm-sim --example controller_at_1khz [SCENARIO]`
+
+use dualarm_plant::environment::Environment;
+use dualarm_sim::Scenario;
+use dualarm_sim::controller_setup::DualArmController;
+use dualarm_sim::plant_setup::rigid_plant;
+use dualarm_sim::scenario::ControllerKind;
+use dualarm_sim::trajectory::Path;
+use dualarm_vdc_core::object_controller::ObjectDesired;
+use nalgebra::Rotation3;
+use std::time::Instant;
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let name = std::env::args().nth(1).unwrap_or_else(|| "paper".into());
+    let scenario = Scenario::load(&name)?;
+    let path = Path::from_spec(&scenario.spec.trajectory)?;
+    let mut machine = rigid_plant(&scenario)?;
+    let first = machine.measurements();
+    let mut controller = DualArmController::from_scenario(
+        &scenario,
+        ControllerKind::Cmc,
+        &[first.arm(0), first.arm(1)],
+    )?;
+    let ticks = 3000;
+    let (mut worst_tick, mut largest_error) = (0.0_f64, 0.0_f64);
+    for k in 0..ticks {
+        let m = machine.measurements();
+        let p = path.at(k as f64 * 1e-3);
+        let desired = ObjectDesired {
+            position: p.position,
+            velocity: p.velocity,
+            acceleration: p.acceleration,
+            rotation: Rotation3::identity(),
+        };
+        let begin = Instant::now();
+        let out = controller.tick(&[m.arm(0), m.arm(1)], &desired);
+        worst_tick = worst_tick.max(begin.elapsed().as_secs_f64());
+        // The controller's own estimate of {O}, as the machine would know it.
+        largest_error = largest_error.max((desired.position - out.object_position).amax());
+        machine.step(&out.commands())?;
+    }
+    println!(
+        "{name}: {ticks} ticks of CMC; the controller's estimate of {{O}} stayed within {:.2} mm of \
+         the path; slowest tick {:.1} µs",
+        1e3 * largest_error,
+        1e6 * worst_tick
+    );
+    Ok(())
+}
