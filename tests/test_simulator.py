@@ -238,3 +238,15 @@ def test_ctrl_c_stops_run_many_and_keeps_what_was_computed() -> None:
     # The two runs in progress stop at their next chunk; the third never starts.
     assert ticks[0] > 0 and ticks[1] > 0 and max(ticks) < 60000, ticks
     assert ticks[2] == 0, ticks
+
+
+def test_under_a_compliant_grasp_cmc_holds_where_pc_rings_up() -> None:
+    # README "The grasp". Measured: CMC 5.5 mm, 314 N, no saturation; PC 87 mm, 7107 N, 11.5 %.
+    compliant = dualarm.Scenario.load("paper").with_overrides({"grasp.kind": "compliant"})
+    cmc = dualarm.Simulator(compliant).run(controller="cmc", progress=False).metrics()
+    pc = dualarm.Simulator(compliant).run(controller="pc", progress=False).metrics()
+    assert cmc["position_error_max_m"] < 8e-3 and cmc["valve_saturation_fraction"] == 0.0
+    assert cmc["internal_force_max_n"] < 500.0 and cmc["mass_converged"] is True
+    assert pc["position_error_max_m"] > 10 * cmc["position_error_max_m"]
+    assert pc["internal_force_max_n"] > 10 * cmc["internal_force_max_n"]
+    assert pc["valve_saturation_fraction"] > 0.05
