@@ -70,6 +70,16 @@ def plot_singular_values(report: dict, path: Path | str | None = None) -> Figure
     return _finish(fig, path, 110)
 
 
+def _tracking_errors(position: Any, orientation: Any, arrays: dict[str, np.ndarray]) -> None:
+    """The x, y, z components of one run's position (mm) and orientation (deg) errors."""
+    t = arrays["time"]
+    for k, name in enumerate("xyz"):
+        position.plot(t, 1e3 * arrays["position_error"][:, k], label=f"$e_{name}$")
+        orientation.plot(t, arrays["orientation_error_deg"][:, k], label=f"$\\phi_{name}$")
+    position.set_ylabel("position error [mm]")
+    orientation.set_ylabel("orientation error [deg]")
+
+
 def plot_single_arm(
     arrays: dict[str, np.ndarray],
     payload_mass: float,
@@ -83,11 +93,7 @@ def plot_single_arm(
     for a in ax:
         a.axvspan(0.0, hold, color="0.92", lw=0)
         a.axvspan(hold, hold + 0.5, color="0.82", lw=0)
-    for k, name in enumerate("xyz"):
-        ax[0].plot(t, 1e3 * arrays["position_error"][:, k], label=f"$e_{name}$")
-        ax[1].plot(t, arrays["orientation_error_deg"][:, k], label=f"$\\phi_{name}$")
-    ax[0].set_ylabel("position error [mm]")
-    ax[1].set_ylabel("orientation error [deg]")
+    _tracking_errors(ax[0], ax[1], arrays)
     for j in range(arrays["valve_commands"].shape[1]):
         ax[2].plot(t, arrays["valve_commands"][:, j], lw=0.8, label=f"J{j + 1}")
     ax[2].set_ylabel("valve command [-]")
@@ -194,11 +200,7 @@ def plot_dual_arm(
     t = arrays["time"]
     fig, ax = _figure(4, (7, 9))
     _shade(ax, hold, float(t[-1]))
-    for k, name in enumerate("xyz"):
-        ax[0].plot(t, 1e3 * arrays["position_error"][:, k], label=f"$e_{name}$")
-        ax[1].plot(t, arrays["orientation_error_deg"][:, k], label=f"$\\phi_{name}$")
-    ax[0].set_ylabel("position error [mm]")
-    ax[1].set_ylabel("orientation error [deg]")
+    _tracking_errors(ax[0], ax[1], arrays)
     f, m = _internal(arrays)
     ax[2].plot(t, f, "k", label="force [N]")
     ax[2].plot(t, m, "k", ls=":", label="moment [N m]")

@@ -7,7 +7,7 @@ use crate::plant_setup::plant_model;
 use crate::scenario::{AdaptationSpec, ControllerKind, ControllerSpec, Scenario};
 use dualarm_hydraulics::Actuator;
 use dualarm_hydraulics::friction::FRICTION_PARAMETERS;
-use dualarm_plant::model::ArmSetup;
+use dualarm_plant::model::{ArmSetup, PlantModel};
 use dualarm_vdc_core::adaptation::Adaptation;
 use dualarm_vdc_core::arm_controller::{
     ArmController, ArmEstimates, ArmMeasurements, FilterSettings,
@@ -272,17 +272,31 @@ impl DualArmController {
         kind: ControllerKind,
         first: &[ArmMeasurements; 2],
     ) -> Result<Self, ScenarioError> {
+        Self::from_model(
+            &plant_model(scenario)?,
+            &scenario.spec.controller,
+            kind,
+            first,
+        )
+    }
+
+    /// The same from the scenario's true model (`plant_model`), which the controller's nominal
+    /// model is derived from, and its controller settings `c`.
+    pub fn from_model(
+        model: &PlantModel,
+        c: &ControllerSpec,
+        kind: ControllerKind,
+        first: &[ArmMeasurements; 2],
+    ) -> Result<Self, ScenarioError> {
         if kind == ControllerKind::Vdc {
             return Err(ScenarioError::new(
                 "controller.kind",
                 "the dual-arm run needs \"pc\" or \"cmc\"; \"vdc\" runs one arm",
             ));
         }
-        let model = plant_model(scenario)?;
         let dt = model.settings.control_period;
         let grasp = [model.object.grasp_left, model.object.grasp_right];
         let arms = &model.arms;
-        let c = &scenario.spec.controller;
         Ok(match kind {
             ControllerKind::Pc => {
                 // Half the controller's initial object estimate, centre of mass at {O}, in each

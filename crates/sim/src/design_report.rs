@@ -232,9 +232,8 @@ impl DesignReport {
             shares[1].push([half.1, best.1]);
             report.times.push(t);
         }
-        let times = report.times.clone();
-        report.left = track(&left, &path, &times, &targets[0], &shares[0])?;
-        report.right = track(&right, &path, &times, &targets[1], &shares[1])?;
+        report.left = track(&left, &path, &report.times, &targets[0], &shares[0])?;
+        report.right = track(&right, &path, &report.times, &targets[1], &shares[1])?;
         // Half the object, expressed in each flange frame (the flange coincides with {Ti}).
         let half = object.body.scaled(0.5);
         for (arm, setup, grasp) in [

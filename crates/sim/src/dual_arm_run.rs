@@ -121,14 +121,14 @@ impl<E: Environment + Send> DualArmRun<E> {
     ) -> Result<Self, ScenarioError> {
         let s = &scenario.spec;
         let kind = kind.unwrap_or(s.controller.kind);
-        let m = plant.measurements();
-        let control = DualArmController::from_scenario(scenario, kind, &[m.arm(0), m.arm(1)])?;
         let model = plant_model(scenario)?;
+        let c = &s.controller;
+        let m = plant.measurements();
+        let control = DualArmController::from_model(&model, c, kind, &[m.arm(0), m.arm(1)])?;
         let dt = model.settings.control_period;
         let grasp = [model.object.grasp_left, model.object.grasp_right];
         let arms = &model.arms;
         let object_mass = model.object.body.mass;
-        let c = &s.controller;
         let nominal = c.uncertainty.inertia;
         let grasp_u = grasp.map(|g| g.u());
         let weight = Weight::from_diagonal(&SVector::<f64, 12>::from(c.object.weight));

@@ -12,7 +12,6 @@ use dualarm_plant::model::{Grasp, PlantModel, PlantSettings};
 use dualarm_plant::sensors::SensorModel;
 use dualarm_plant::state::PlantState;
 use dualarm_vdc_core::Pose;
-use nalgebra::Rotation3;
 use std::f64::consts::PI;
 
 /// The dual-arm environment of a scenario: the left arm, its mirror image, the object.
@@ -43,16 +42,15 @@ pub fn plant_model(scenario: &Scenario) -> Result<PlantModel, ScenarioError> {
 
 /// {O}'s pose at the start of the path (eq. 29: its lowest point), aligned with the world.
 pub fn start_pose(scenario: &Scenario) -> Result<Pose, ScenarioError> {
-    let path = Path::from_spec(&scenario.spec.trajectory)?;
-    Ok(Pose::new(Rotation3::identity(), path.at(0.0).position))
+    Ok(Path::from_spec(&scenario.spec.trajectory)?.start_pose())
 }
 
 /// `model` at rest holding the object at the start of `scenario`'s path.
 pub fn rest_state(model: &PlantModel, scenario: &Scenario) -> Result<PlantState, ScenarioError> {
-    let key = Path::from_spec(&scenario.spec.trajectory)?.start_key();
-    model.rest_state(&start_pose(scenario)?).map_err(|u| {
+    let path = Path::from_spec(&scenario.spec.trajectory)?;
+    model.rest_state(&path.start_pose()).map_err(|u| {
         ScenarioError::new(
-            key,
+            path.start_key(),
             format!(
                 "the path's start, held at the grasps, is out of reach of arm {} as `arm` \
                  describes it (IK error {:.3e})",

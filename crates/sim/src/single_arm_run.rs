@@ -9,8 +9,7 @@ use crate::ScenarioError;
 use crate::closed_loop::{ClosedLoop, RunRecord};
 use crate::controller_setup::arm_controller;
 use crate::metrics::{TrackingMetrics, tracking_metrics};
-use crate::object::object_model;
-use crate::plant_setup::{invalid_start, plant_model, sensor_model, start_pose};
+use crate::plant_setup::{invalid_start, plant_model, sensor_model};
 use crate::scenario::Scenario;
 use crate::trajectory::Path;
 use dualarm_plant::dynamics::PlantError;
@@ -68,10 +67,10 @@ impl SingleArmRun {
             .ok_or_else(|| ScenarioError::new("single_arm", "is required by kind \"vdc\""))?
             .payload_share;
         let dual = plant_model(scenario)?;
-        let object = object_model(&s.object)?;
-        let grasp = object.grasp_left;
+        let grasp = dual.object.grasp_left;
         // The share of the object about {O}, described in {T1} = the flange frame.
-        let payload = object
+        let payload = dual
+            .object
             .body
             .scaled(share)
             .in_frame(grasp.rotation.matrix(), &grasp.translation);
@@ -81,18 +80,19 @@ impl SingleArmRun {
             payload,
             settings: dual.settings,
         };
-        let start = start_pose(scenario)?.compose(&grasp);
-        let key = Path::from_spec(&s.trajectory)?.start_key();
-        let rest = model.rest_state(&start).map_err(|f| {
-            ScenarioError::new(
-                key,
-                format!(
-                    "the path's start, held at the grasp, is out of reach of the arm as `arm` \
+        let path = Path::from_spec(&s.trajectory)?;
+        let rest = model
+            .rest_state(&path.start_pose().compose(&grasp))
+            .map_err(|f| {
+                ScenarioError::new(
+                    path.start_key(),
+                    format!(
+                        "the path's start, held at the grasp, is out of reach of the arm as `arm` \
                      describes it (IK error {:.3e})",
-                    f.error
-                ),
-            )
-        })?;
+                        f.error
+                    ),
+                )
+            })?;
         let plant =
             SingleArmPlant::new(model, &rest, sensor_model(scenario)).map_err(invalid_start)?;
         let dt = dual.settings.control_period;
@@ -106,7 +106,7 @@ impl SingleArmRun {
             plant,
             controller,
             state,
-            path: Path::from_spec(&s.trajectory)?,
+            path,
             grasp,
             record: RunRecord::new(CHANNELS, s.trajectory.duration, dt)?,
         })

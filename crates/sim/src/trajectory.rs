@@ -8,7 +8,8 @@
 
 use crate::error::ScenarioError;
 use crate::scenario::{TrajectoryKind, TrajectorySpec};
-use nalgebra::Vector3;
+use dualarm_vdc_core::Pose;
+use nalgebra::{Rotation3, Vector3};
 use std::f64::consts::PI;
 
 /// Desired position, velocity and acceleration of {O} at one time (world axes).
@@ -145,6 +146,11 @@ impl Path {
             Path::Circle(c) => c.hold,
             Path::Waypoints(w) => w[0].0,
         }
+    }
+
+    /// {O}'s pose at the start (eq. 29: the circle's lowest point), aligned with the world.
+    pub fn start_pose(&self) -> Pose {
+        Pose::new(Rotation3::identity(), self.at(0.0).position)
     }
 
     /// The key that places the path's start: an error about reaching it names this.
