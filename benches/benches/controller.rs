@@ -3,12 +3,12 @@
 #![allow(missing_docs)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use dualarm_model::{Twist, Wrench};
 use dualarm_plant::environment::Environment;
 use dualarm_sim::Scenario;
 use dualarm_sim::closed_loop::ClosedLoop;
 use dualarm_sim::single_arm_run::SingleArmRun;
 use dualarm_vdc_core::arm_controller::FlangeCommand;
-use dualarm_vdc_core::{Twist, Wrench};
 use std::hint::black_box;
 
 fn controller(c: &mut Criterion) {

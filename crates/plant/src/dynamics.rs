@@ -14,15 +14,12 @@
 use crate::model::{ArmSetup, Grasp, PlantModel};
 use crate::state::{ARM_LEN, ArmState, PlantState, StateVector};
 use dualarm_hydraulics::{ActuatorForces, ActuatorState};
-use dualarm_vdc_core::arm_model::CYLINDERS;
-use dualarm_vdc_core::body_tree::force_cross;
-use dualarm_vdc_core::spatial::rotation_vector;
-use dualarm_vdc_core::triangle::TriangleState;
-use dualarm_vdc_core::{DOF, Jacobian, JointMatrix, JointVector, Pose, Twist, Wrench};
+use dualarm_model::arm_model::CYLINDERS;
+use dualarm_model::body_tree::force_cross;
+use dualarm_model::spatial::rotation_vector;
+use dualarm_model::triangle::TriangleState;
+use dualarm_model::{DOF, Jacobian, JointMatrix, JointVector, Pose, Twist, ValveCommands, Wrench};
 use nalgebra::{Matrix6, Quaternion, SMatrix, SVector, Vector6};
-
-/// Valve commands of both arms, one per joint, held over a control period.
-pub type Commands = [[f64; DOF]; 2];
 
 /// Everything a derivative evaluation computes besides the state rates.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -70,7 +67,7 @@ impl std::error::Error for PlantError {}
 pub fn derivative(
     model: &PlantModel,
     x: &StateVector,
-    commands: &Commands,
+    commands: &ValveCommands,
     stabilise: bool,
 ) -> Result<(StateVector, PlantOutputs), PlantError> {
     Dynamics::new(model)?.derivative(x, commands, stabilise)
@@ -123,7 +120,7 @@ impl<'a> Dynamics<'a> {
     pub fn derivative(
         &self,
         x: &StateVector,
-        commands: &Commands,
+        commands: &ValveCommands,
         stabilise: bool,
     ) -> Result<(StateVector, PlantOutputs), PlantError> {
         if !all_finite(x) {
@@ -251,7 +248,7 @@ impl<'a> Dynamics<'a> {
         &self,
         x: &StateVector,
         rates: &StateVector,
-        commands: &Commands,
+        commands: &ValveCommands,
     ) -> StateVector {
         let s = PlantState::from_vector(x);
         let mut dx = *rates;

@@ -1,11 +1,11 @@
 //! The plant behind a small interface: valve commands in, measurements out, state get and set.
 //! A second physics engine implements the same trait without touching the controller or the loop.
 
-use crate::dynamics::{Commands, Dynamics, PlantError, PlantOutputs, derivative};
+use crate::dynamics::{Dynamics, PlantError, PlantOutputs, derivative};
 use crate::model::PlantModel;
-use crate::sensors::{Measurements, NoiseSource, SensorModel, measure};
+use crate::sensors::{NoiseSource, SensorModel, measure};
 use crate::state::{PlantState, StateVector};
-use dualarm_vdc_core::Wrench;
+use dualarm_model::{Measurements, ValveCommands, Wrench};
 
 /// What the closed loop needs of a dual-arm environment.
 pub trait Environment {
@@ -14,7 +14,7 @@ pub trait Environment {
     /// The sensors at the current time.
     fn measurements(&self) -> Measurements;
     /// Holds `commands` over one control period.
-    fn step(&mut self, commands: &Commands) -> Result<(), PlantError>;
+    fn step(&mut self, commands: &ValveCommands) -> Result<(), PlantError>;
     /// The full true state (for analysis, never for the controller).
     fn state(&self) -> PlantState;
     /// Replaces the state.
@@ -34,7 +34,7 @@ pub struct RigidPlant {
     outputs: PlantOutputs,
     /// The state rates at `x` under `last_commands`, from the evaluation of `outputs`.
     rates: StateVector,
-    last_commands: Commands,
+    last_commands: ValveCommands,
     sensors: SensorModel,
     noise: NoiseSource,
     measured: Measurements,
@@ -106,7 +106,7 @@ impl Environment for RigidPlant {
         self.measured
     }
 
-    fn step(&mut self, commands: &Commands) -> Result<(), PlantError> {
+    fn step(&mut self, commands: &ValveCommands) -> Result<(), PlantError> {
         let s = &self.model.settings;
         let dynamics = Dynamics::new(&self.model)?;
         let k1 = dynamics.rates_under(&self.x, &self.rates, commands);

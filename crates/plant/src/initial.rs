@@ -9,9 +9,9 @@
 use crate::model::PlantModel;
 use crate::state::{ArmState, ObjectState, PlantState};
 use dualarm_hydraulics::ActuatorState;
-use dualarm_vdc_core::ik::{IkFailure, IkSettings, solve};
-use dualarm_vdc_core::internal_force::{Weight, grasp_wrenches, optimal_internal_wrench};
-use dualarm_vdc_core::{DOF, Pose, Twist};
+use dualarm_model::ik::{IkFailure, IkSettings, solve};
+use dualarm_model::internal_force::{Weight, grasp_wrenches, optimal_internal_wrench};
+use dualarm_model::{DOF, Pose, Twist};
 use nalgebra::UnitQuaternion;
 
 /// The start pose could not be reached by an arm.

@@ -3,9 +3,10 @@
 //! Mechanics, pressures, spools and friction states advance together in one state vector. After
 //! each step the object's quaternion is renormalised (a projection onto the unit sphere).
 
-use crate::dynamics::{Commands, Dynamics, PlantError, all_finite};
+use crate::dynamics::{Dynamics, PlantError, all_finite};
 use crate::model::PlantModel;
 use crate::state::{ARM_LEN, StateVector};
+use dualarm_model::ValveCommands;
 use nalgebra::SVector;
 
 impl Dynamics<'_> {
@@ -14,7 +15,7 @@ impl Dynamics<'_> {
         &self,
         x: &StateVector,
         k1: &StateVector,
-        commands: &Commands,
+        commands: &ValveCommands,
         h: f64,
     ) -> Result<StateVector, PlantError> {
         let mut y = rk4_from(
@@ -37,7 +38,7 @@ impl Dynamics<'_> {
     pub fn advance(
         &self,
         x: &StateVector,
-        commands: &Commands,
+        commands: &ValveCommands,
         period: f64,
         substeps: usize,
     ) -> Result<StateVector, PlantError> {
@@ -52,7 +53,7 @@ impl Dynamics<'_> {
         &self,
         x: &StateVector,
         k1: &StateVector,
-        commands: &Commands,
+        commands: &ValveCommands,
         period: f64,
         substeps: usize,
     ) -> Result<StateVector, PlantError> {
@@ -94,7 +95,7 @@ fn rk4_from<const N: usize>(
 pub fn advance(
     model: &PlantModel,
     x: &StateVector,
-    commands: &Commands,
+    commands: &ValveCommands,
     period: f64,
     substeps: usize,
 ) -> Result<StateVector, PlantError> {

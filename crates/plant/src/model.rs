@@ -2,10 +2,10 @@
 //! object, and the integrator settings. Built from a scenario by `dualarm-sim`.
 
 use dualarm_hydraulics::Actuator;
-use dualarm_vdc_core::arm_model::CYLINDERS;
-use dualarm_vdc_core::body_tree::Coordinate;
-use dualarm_vdc_core::triangle::TriangleState;
-use dualarm_vdc_core::{ArmModel, DOF, JointVector, Pose, RigidBody};
+use dualarm_model::arm_model::CYLINDERS;
+use dualarm_model::body_tree::Coordinate;
+use dualarm_model::triangle::TriangleState;
+use dualarm_model::{ArmModel, DOF, JointVector, Pose, RigidBody};
 use nalgebra::{Vector3, Vector6};
 
 /// How a joint's angle maps to its actuator's stroke.

@@ -4,21 +4,7 @@
 use crate::dynamics::PlantOutputs;
 use crate::model::PlantModel;
 use crate::state::PlantState;
-use dualarm_vdc_core::arm_controller::ArmMeasurements;
-use dualarm_vdc_core::{DOF, JointVector, Wrench};
-
-/// One sample of every sensor.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Measurements {
-    /// Joint encoders (rad).
-    pub q: [JointVector; 2],
-    /// Actuator strokes: cylinder stroke (m) or vane angle (rad), per joint.
-    pub strokes: [[f64; DOF]; 2],
-    /// Chamber pressures (p_a, p_b) per joint (Pa).
-    pub pressures: [[[f64; 2]; DOF]; 2],
-    /// Wrist force/torque sensors: ^{Ti}F, the wrench arm i applies to the object, in {Ti} axes.
-    pub wrist: [Wrench; 2],
-}
+use dualarm_model::{ArmMeasurements, DOF, Measurements};
 
 /// Reads every sensor at a state with its outputs (noise-free).
 pub fn measure(model: &PlantModel, s: &PlantState, out: &PlantOutputs) -> Measurements {
@@ -89,18 +75,6 @@ impl NoiseSource {
     }
 }
 
-impl Measurements {
-    /// The sensors of arm `i` (0 = left, 1 = right).
-    pub fn arm(&self, i: usize) -> ArmMeasurements {
-        ArmMeasurements {
-            q: self.q[i],
-            strokes: self.strokes[i],
-            pressures: self.pressures[i],
-            wrist: self.wrist[i],
-        }
-    }
-}
-
 impl SensorModel {
     /// Applies noise and bias to one arm's ideal measurements (encoders, strokes and pressures
     /// joint by joint, then the wrist's six components).
@@ -134,10 +108,7 @@ impl SensorModel {
         let mut m = *ideal;
         for i in 0..2 {
             let arm = self.corrupt_arm(&m.arm(i), noise);
-            m.q[i] = arm.q;
-            m.strokes[i] = arm.strokes;
-            m.pressures[i] = arm.pressures;
-            m.wrist[i] = arm.wrist;
+            m.set_arm(i, &arm);
         }
         m
     }

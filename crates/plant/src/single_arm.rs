@@ -13,9 +13,8 @@ use crate::model::{ArmSetup, PlantSettings};
 use crate::sensors::{NoiseSource, SensorModel};
 use crate::state::{ARM_LEN, ArmState};
 use dualarm_hydraulics::ActuatorForces;
-use dualarm_vdc_core::arm_controller::ArmMeasurements;
-use dualarm_vdc_core::ik::{IkFailure, IkSettings, solve};
-use dualarm_vdc_core::{ArmModel, DOF, JointVector, Pose, RigidBody, Wrench};
+use dualarm_model::ik::{IkFailure, IkSettings, solve};
+use dualarm_model::{ArmMeasurements, ArmModel, DOF, JointVector, Pose, RigidBody, Wrench};
 use nalgebra::SVector;
 
 /// The flat state of one arm: q, q̇ and the actuator states.

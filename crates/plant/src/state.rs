@@ -1,7 +1,7 @@
 //! The plant's state: both arms (joints and actuators) and the object, and its flat layout.
 
 use dualarm_hydraulics::ActuatorState;
-use dualarm_vdc_core::{DOF, JointVector, Twist};
+use dualarm_model::{DOF, JointVector, Twist};
 use nalgebra::{SVector, UnitQuaternion, Vector3};
 
 /// Scalars per arm: angles, rates, and seven actuator states.

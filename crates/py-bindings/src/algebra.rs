@@ -1,12 +1,12 @@
 //! Bindings of the controller's equations (`dualarm.vdc`): each Python function calls the very
 //! Rust function the controllers use, so that tests can check them against NumPy references.
 
+use dualarm_model::internal_force::{self, Weight};
+use dualarm_model::regressor::{Parameters, regressor};
+use dualarm_model::spatial::u_matrix;
+use dualarm_model::{RigidBody, Wrench};
 use dualarm_vdc_core::adaptation;
 use dualarm_vdc_core::hydraulic_control::{ActuatorGeometry, ValveParameters};
-use dualarm_vdc_core::internal_force::{self, Weight};
-use dualarm_vdc_core::regressor::{Parameters, regressor};
-use dualarm_vdc_core::spatial::u_matrix;
-use dualarm_vdc_core::{RigidBody, Wrench};
 use nalgebra::{Matrix3, Matrix6, SMatrix, Vector3};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArrayDyn};
@@ -250,10 +250,10 @@ pub(crate) fn object_controller_tick<'py>(
     measured: &Bound<'py, pyo3::types::PyDict>,
     desired: &Bound<'py, pyo3::types::PyDict>,
 ) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+    use dualarm_model::{Pose, Twist};
     use dualarm_vdc_core::object_controller::{
         ObjectController, ObjectDesired, ObjectGains, ObjectMeasured,
     };
-    use dualarm_vdc_core::{Pose, Twist};
     use nalgebra::{Rotation3, Vector6};
     let g = grasp.as_array();
     if g.shape() != [2, 4, 4] {

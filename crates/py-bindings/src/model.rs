@@ -1,12 +1,12 @@
 //! Bindings of scenarios and arm models (`dualarm.Scenario`, `dualarm.ArmModel`).
 
 use crate::value_error;
+use dualarm_model::arm_model::{BODIES, CYLINDERS};
+use dualarm_model::{DOF, JointVector, Pose};
 use dualarm_plant::model::{ArmSetup, Drive};
 use dualarm_sim::design_report::{ArmReport, DesignReport};
 use dualarm_sim::trajectory::Path;
 use dualarm_sim::{Scenario, arm_setup::left_arm};
-use dualarm_vdc_core::arm_model::{BODIES, CYLINDERS};
-use dualarm_vdc_core::{DOF, JointVector, Pose};
 use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3};
 use pyo3::exceptions::PyValueError;

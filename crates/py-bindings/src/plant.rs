@@ -3,11 +3,11 @@
 use crate::model::PyScenario;
 use crate::value_error;
 use dualarm_hydraulics::ActuatorState;
-use dualarm_plant::dynamics::Commands;
+use dualarm_model::ValveCommands;
+use dualarm_model::{DOF, JointVector};
 use dualarm_plant::environment::{Environment, RigidPlant};
 use dualarm_plant::state::PlantState;
 use dualarm_sim::plant_setup::rigid_plant;
-use dualarm_vdc_core::{DOF, JointVector};
 use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::{IntoPyArray, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3};
 use pyo3::exceptions::{PyKeyboardInterrupt, PyValueError};
@@ -67,7 +67,7 @@ impl PyPlant {
                 c.shape()
             )));
         }
-        let cmd: Commands = std::array::from_fn(|i| std::array::from_fn(|j| c[[i, j]]));
+        let cmd: ValveCommands = std::array::from_fn(|i| std::array::from_fn(|j| c[[i, j]]));
         let period = self.inner.model().settings.control_period;
         let d = duration.unwrap_or(period);
         let n = (d / period).round();

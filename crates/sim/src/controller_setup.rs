@@ -7,22 +7,20 @@ use crate::plant_setup::plant_model;
 use crate::scenario::{AdaptationSpec, ControllerKind, ControllerSpec, Scenario};
 use dualarm_hydraulics::Actuator;
 use dualarm_hydraulics::friction::FRICTION_PARAMETERS;
+use dualarm_model::arm_model::BODIES;
+use dualarm_model::internal_force::Weight;
+use dualarm_model::regressor::Parameters;
+use dualarm_model::{ArmMeasurements, ArmModel, DOF, JointVector, Pose, RigidBody};
 use dualarm_plant::model::{ArmSetup, PlantModel};
 use dualarm_vdc_core::adaptation::Adaptation;
-use dualarm_vdc_core::arm_controller::{
-    ArmController, ArmEstimates, ArmMeasurements, FilterSettings,
-};
-use dualarm_vdc_core::arm_model::BODIES;
+use dualarm_vdc_core::arm_controller::{ArmController, ArmEstimates, FilterSettings};
 use dualarm_vdc_core::cooperative::{CmcController, CmcState, DualTick, PcController, PcState};
 use dualarm_vdc_core::hydraulic_control::{
     ActuatorAdaptation, ActuatorController, ActuatorEstimates, ActuatorGains, ActuatorGeometry,
     CylinderParameters, ValveParameters,
 };
-use dualarm_vdc_core::internal_force::Weight;
 use dualarm_vdc_core::joint_reference::RedundancySettings;
 use dualarm_vdc_core::object_controller::{ObjectController, ObjectDesired, ObjectGains};
-use dualarm_vdc_core::regressor::Parameters;
-use dualarm_vdc_core::{ArmModel, DOF, JointVector, Pose, RigidBody};
 use nalgebra::{Matrix6, SVector, Vector3, Vector6};
 
 /// The arm model the controller believes: every link and cylinder body scaled by `factor`; the

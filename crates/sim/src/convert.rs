@@ -2,7 +2,7 @@
 
 use crate::error::{ScenarioError, finite};
 use crate::scenario::{BodySpec, PoseSpec};
-use dualarm_vdc_core::{Pose, RigidBody};
+use dualarm_model::{Pose, RigidBody};
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
 /// A pose from its scenario entry.

@@ -12,10 +12,10 @@ use crate::arm_setup::left_arm;
 use crate::object::object_model;
 use crate::scenario::Scenario;
 use crate::trajectory::Path;
+use dualarm_model::ik::{IkSettings, solve};
+use dualarm_model::internal_force::{Weight, grasp_wrenches, optimal_internal_wrench};
+use dualarm_model::{DOF, JointVector, Pose, RigidBody, Wrench};
 use dualarm_plant::model::ArmSetup;
-use dualarm_vdc_core::ik::{IkSettings, solve};
-use dualarm_vdc_core::internal_force::{Weight, grasp_wrenches, optimal_internal_wrench};
-use dualarm_vdc_core::{DOF, JointVector, Pose, RigidBody, Wrench};
 use nalgebra::{Rotation3, Vector3};
 
 /// An IK error (m, rad) below which a sample counts as reached: the solver stops at 1e-12, and on

@@ -11,13 +11,13 @@ use crate::metrics::{TrackingMetrics, tracking_metrics};
 use crate::plant_setup::{plant_model, rigid_plant};
 use crate::scenario::{ControllerKind, Scenario};
 use crate::trajectory::Path;
+use dualarm_model::internal_force::{Weight, internal_wrench, net_wrench, optimal_internal_map};
+use dualarm_model::spatial::{quaternion_wxyz, rotation_vector};
+use dualarm_model::{DOF, Pose};
 use dualarm_plant::dynamics::PlantError;
 use dualarm_plant::environment::{Environment, RigidPlant};
 use dualarm_vdc_core::cooperative::{CmcController, CmcState};
-use dualarm_vdc_core::internal_force::{Weight, internal_wrench, net_wrench, optimal_internal_map};
 use dualarm_vdc_core::object_controller::ObjectDesired;
-use dualarm_vdc_core::spatial::{quaternion_wxyz, rotation_vector};
-use dualarm_vdc_core::{DOF, Pose};
 use nalgebra::{Matrix6, Rotation3, SVector};
 
 /// The log's channels: (name, width).

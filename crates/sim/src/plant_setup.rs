@@ -6,12 +6,12 @@ use crate::object::object_model;
 use crate::scenario::GraspKind;
 use crate::scenario::Scenario;
 use crate::trajectory::Path;
+use dualarm_model::Pose;
 use dualarm_plant::dynamics::PlantError;
 use dualarm_plant::environment::RigidPlant;
 use dualarm_plant::model::{Grasp, PlantModel, PlantSettings};
 use dualarm_plant::sensors::SensorModel;
 use dualarm_plant::state::PlantState;
-use dualarm_vdc_core::Pose;
 use std::f64::consts::PI;
 
 /// The dual-arm environment of a scenario: the left arm, its mirror image, the object.

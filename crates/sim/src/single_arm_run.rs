@@ -12,13 +12,13 @@ use crate::metrics::{TrackingMetrics, tracking_metrics};
 use crate::plant_setup::{invalid_start, plant_model, sensor_model};
 use crate::scenario::Scenario;
 use crate::trajectory::Path;
+use dualarm_model::arm_model::BODIES;
+use dualarm_model::regressor::PARAMETERS;
+use dualarm_model::spatial::{quaternion_wxyz, rotation_vector};
+use dualarm_model::{DOF, Pose, Twist, Wrench};
 use dualarm_plant::dynamics::PlantError;
 use dualarm_plant::single_arm::{SingleArmModel, SingleArmPlant};
 use dualarm_vdc_core::arm_controller::{ArmController, ArmControllerState, FlangeCommand};
-use dualarm_vdc_core::arm_model::BODIES;
-use dualarm_vdc_core::regressor::PARAMETERS;
-use dualarm_vdc_core::spatial::{quaternion_wxyz, rotation_vector};
-use dualarm_vdc_core::{DOF, Pose, Twist, Wrench};
 
 /// The log's channels: (name, width).
 pub const CHANNELS: &[(&str, usize)] = &[

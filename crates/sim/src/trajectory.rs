@@ -8,7 +8,7 @@
 
 use crate::error::ScenarioError;
 use crate::scenario::{TrajectoryKind, TrajectorySpec};
-use dualarm_vdc_core::Pose;
+use dualarm_model::Pose;
 use nalgebra::{Rotation3, Vector3};
 use std::f64::consts::PI;
 

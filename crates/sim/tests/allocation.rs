@@ -1,11 +1,11 @@
 //! The controller tick and the whole closed-loop tick allocate nothing (a counting allocator).
 #![allow(missing_docs)]
 
+use dualarm_model::{Twist, Wrench};
 use dualarm_sim::Scenario;
 use dualarm_sim::closed_loop::ClosedLoop;
 use dualarm_sim::single_arm_run::SingleArmRun;
 use dualarm_vdc_core::arm_controller::FlangeCommand;
-use dualarm_vdc_core::{Twist, Wrench};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 

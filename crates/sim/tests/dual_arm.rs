@@ -2,13 +2,13 @@
 //! wrenches, determinism, allocation-free ticks.
 #![allow(missing_docs)]
 
+use dualarm_model::body_tree::force_cross;
+use dualarm_model::spatial::rotation_from_wxyz;
+use dualarm_model::{Twist, Wrench};
 use dualarm_sim::Scenario;
 use dualarm_sim::closed_loop::ClosedLoop;
 use dualarm_sim::dual_arm_run::{DualArmRun, DualMetrics};
 use dualarm_sim::scenario::ControllerKind;
-use dualarm_vdc_core::body_tree::force_cross;
-use dualarm_vdc_core::spatial::rotation_from_wxyz;
-use dualarm_vdc_core::{Twist, Wrench};
 use nalgebra::Vector3;
 
 fn run(kind: ControllerKind, ticks: usize) -> DualArmRun {

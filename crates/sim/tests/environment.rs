@@ -2,16 +2,17 @@
 //! forwards every call (as a second engine would implement them) it logs the same run, bit for bit.
 #![allow(missing_docs)]
 
-use dualarm_plant::dynamics::{Commands, PlantError};
+use dualarm_model::Measurements;
+use dualarm_model::ValveCommands;
+use dualarm_model::Wrench;
+use dualarm_plant::dynamics::PlantError;
 use dualarm_plant::environment::{Environment, RigidPlant};
-use dualarm_plant::sensors::Measurements;
 use dualarm_plant::state::PlantState;
 use dualarm_sim::Scenario;
 use dualarm_sim::closed_loop::ClosedLoop;
 use dualarm_sim::dual_arm_run::DualArmRun;
 use dualarm_sim::plant_setup::rigid_plant;
 use dualarm_sim::scenario::ControllerKind;
-use dualarm_vdc_core::Wrench;
 
 /// Forwards to the rigid plant and counts the periods stepped.
 struct Forwarding {
@@ -26,7 +27,7 @@ impl Environment for Forwarding {
     fn measurements(&self) -> Measurements {
         self.inner.measurements()
     }
-    fn step(&mut self, commands: &Commands) -> Result<(), PlantError> {
+    fn step(&mut self, commands: &ValveCommands) -> Result<(), PlantError> {
         self.steps += 1;
         self.inner.step(commands)
     }

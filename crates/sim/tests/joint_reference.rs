@@ -1,14 +1,14 @@
 //! Desired joint motion of the paper arm: closed-loop IK on the path, and twist integration.
 #![allow(missing_docs)]
 
+use dualarm_model::ik::{IkSettings, pose_error, solve};
+use dualarm_model::{JointVector, Pose, Twist};
 use dualarm_sim::Scenario;
 use dualarm_sim::arm_setup::left_arm;
 use dualarm_sim::object::object_model;
 use dualarm_sim::plant_setup::start_pose;
 use dualarm_sim::trajectory::Path;
-use dualarm_vdc_core::ik::{IkSettings, pose_error, solve};
 use dualarm_vdc_core::joint_reference::{JointReference, RedundancySettings};
-use dualarm_vdc_core::{JointVector, Pose, Twist};
 use nalgebra::{Rotation3, Vector3};
 
 fn settings() -> RedundancySettings {

@@ -1,15 +1,16 @@
 //! The dual-arm plant of the paper scenario: rest, physics from the logs, energy, convergence.
 #![allow(missing_docs)]
 
-use dualarm_plant::dynamics::{Commands, PlantOutputs, derivative};
+use dualarm_model::ValveCommands;
+use dualarm_model::internal_force::{Weight, grasp_wrenches, optimal_internal_wrench};
+use dualarm_plant::dynamics::{PlantOutputs, derivative};
 use dualarm_plant::integrator::advance;
 use dualarm_plant::model::PlantModel;
 use dualarm_plant::state::{PlantState, StateVector};
 use dualarm_sim::Scenario;
 use dualarm_sim::plant_setup::{plant_model, start_pose};
-use dualarm_vdc_core::internal_force::{Weight, grasp_wrenches, optimal_internal_wrench};
 
-const CLOSED: Commands = [[0.0; 7]; 2];
+const CLOSED: ValveCommands = [[0.0; 7]; 2];
 
 fn paper() -> (PlantModel, PlantState) {
     let s = Scenario::load("paper").unwrap();
@@ -245,7 +246,7 @@ fn energy_of_the_ringing_plant_is_conserved_without_friction_and_leakage() {
 
 #[test]
 fn kinetic_energy_of_the_free_mechanics_is_conserved() {
-    use dualarm_vdc_core::ik::damped_pseudo_inverse;
+    use dualarm_model::ik::damped_pseudo_inverse;
     let (mut m, s0) = paper();
     frictionless_and_tight(&mut m);
     m.set_gravity(nalgebra::Vector3::zeros());
@@ -259,7 +260,7 @@ fn kinetic_energy_of_the_free_mechanics_is_conserved() {
         }
     }
     // Seeded rates that satisfy the closure: an object twist, mapped to each arm, plus self-motion.
-    let v_o = dualarm_vdc_core::Twist::new(0.01, -0.006, 0.012, 0.015, -0.01, 0.006);
+    let v_o = dualarm_model::Twist::new(0.01, -0.006, 0.012, 0.015, -0.01, 0.006);
     s.object.twist = v_o;
     for (i, z) in [(0usize, 0.03), (1, -0.02)] {
         let j = m.arms[i].model.jacobian_flange(&s.arms[i].q);
@@ -267,7 +268,7 @@ fn kinetic_energy_of_the_free_mechanics_is_conserved() {
         let u = m.object.grasp(i).u();
         let null = nalgebra::SMatrix::<f64, 7, 7>::identity() - jp * j;
         let self_motion =
-            null * dualarm_vdc_core::JointVector::from_fn(|k, _| z * (k as f64 - 3.0) / 3.0);
+            null * dualarm_model::JointVector::from_fn(|k, _| z * (k as f64 - 3.0) / 3.0);
         s.arms[i].qd = jp * u.transpose() * v_o + self_motion;
         assert!(s.arms[i].qd.amax() <= 0.2, "rates at most 0.2 rad/s");
     }

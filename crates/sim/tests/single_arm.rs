@@ -93,11 +93,10 @@ fn valve_coefficients_adapt_towards_the_truth_in_the_arm() {
 /// One tick of single-arm-circle's loop, run outside `SingleArmRun` so that a test sees it all.
 struct Tick<'a> {
     k: usize,
-    m: dualarm_vdc_core::arm_controller::ArmMeasurements,
+    m: dualarm_model::ArmMeasurements,
     out: dualarm_vdc_core::arm_controller::ArmTick,
-    estimates_before:
-        [dualarm_vdc_core::regressor::Parameters; dualarm_vdc_core::arm_model::BODIES],
-    estimates_after: [dualarm_vdc_core::regressor::Parameters; dualarm_vdc_core::arm_model::BODIES],
+    estimates_before: [dualarm_model::regressor::Parameters; dualarm_model::arm_model::BODIES],
+    estimates_after: [dualarm_model::regressor::Parameters; dualarm_model::arm_model::BODIES],
     /// The plant before it applies this tick's commands.
     plant: &'a dualarm_plant::single_arm::SingleArmPlant,
 }
@@ -110,11 +109,11 @@ fn visit_ticks(
     mut visit: impl FnMut(&Tick),
 ) -> (
     dualarm_vdc_core::arm_controller::ArmController,
-    dualarm_vdc_core::ArmModel,
+    dualarm_model::ArmModel,
 ) {
+    use dualarm_model::{Pose, Twist, Wrench};
     use dualarm_sim::trajectory::Path;
     use dualarm_vdc_core::arm_controller::FlangeCommand;
-    use dualarm_vdc_core::{Pose, Twist, Wrench};
 
     let run = SingleArmRun::new(scenario).unwrap();
     let path = Path::from_spec(&scenario.spec.trajectory).unwrap();
@@ -157,7 +156,7 @@ fn visit_ticks(
 /// at all cuts inside the arm cancel.
 #[test]
 fn virtual_power_flows_cancel_along_a_closed_loop_run() {
-    use dualarm_vdc_core::arm_model::BODIES;
+    use dualarm_model::arm_model::BODIES;
 
     let (mut worst, mut scale) = (0.0_f64, 0.0_f64);
     visit_ticks(
@@ -276,9 +275,9 @@ impl std::fmt::Display for Stability {
 
 /// The terms of the accompanying functions of every body over 6 s of `scenario`'s loop.
 fn virtual_stability(scenario: &Scenario) -> Stability {
-    use dualarm_vdc_core::Twist;
-    use dualarm_vdc_core::arm_model::BODIES;
-    use dualarm_vdc_core::regressor::{Parameters, regressor};
+    use dualarm_model::Twist;
+    use dualarm_model::arm_model::BODIES;
+    use dualarm_model::regressor::{Parameters, regressor};
     use nalgebra::{Matrix6, Vector3};
 
     /// What one body's terms are at one tick.

@@ -14,30 +14,18 @@
 //! same measurements produce the same commands bit for bit.
 
 use crate::adaptation::Adaptation;
-use crate::arm_model::{ArmModel, BODIES};
 use crate::arm_vdc::{backward_recursion, required_net_forces};
-use crate::body_tree::{DOF, JointVector};
 use crate::filters::Biquad;
 use crate::hydraulic_control::{
     ActuatorController, ActuatorControllerState, ActuatorEstimates, ActuatorInputs,
 };
 use crate::joint_reference::{JointReference, RedundancySettings};
-use crate::regressor::Parameters;
-use crate::spatial::{Pose, Twist, Wrench};
+use dualarm_model::ArmMeasurements;
+use dualarm_model::arm_model::{ArmModel, BODIES};
+use dualarm_model::body_tree::{DOF, JointVector};
+use dualarm_model::regressor::Parameters;
+use dualarm_model::spatial::{Pose, Twist, Wrench};
 use nalgebra::Matrix6;
-
-/// One sample of one arm's sensors: what the controller is allowed to see.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct ArmMeasurements {
-    /// Joint encoders (rad).
-    pub q: JointVector,
-    /// Actuator strokes: cylinder stroke (m) or vane angle (rad), per joint.
-    pub strokes: [f64; DOF],
-    /// Chamber pressures (p_a, p_b) per joint (Pa).
-    pub pressures: [[f64; 2]; DOF],
-    /// Wrist force/torque sensor: the wrench the flange applies to what it holds, flange axes.
-    pub wrist: Wrench,
-}
 
 /// What the flange is asked to do this tick.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -139,7 +127,11 @@ pub struct ArmTick {
 }
 
 /// The stroke a joint's actuator moves and its lever dx/dq at `q`: a cylinder's l′ or 1.
-fn lever(model: &ArmModel, joint: usize, triangles: &[crate::triangle::TriangleState]) -> f64 {
+fn lever(
+    model: &ArmModel,
+    joint: usize,
+    triangles: &[dualarm_model::triangle::TriangleState],
+) -> f64 {
     model
         .cylinders
         .iter()

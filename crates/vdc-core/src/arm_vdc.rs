@@ -14,10 +14,10 @@
 //! flange is required to apply to its environment (zero for a free arm; the object-side required
 //! wrench of eq. 22 when grasping), in flange axes.
 
-use crate::arm_model::{ArmModel, BODIES, BodyKinematics};
-use crate::body_tree::{Axis, DOF, JointVector};
-use crate::regressor::{Parameters, regressor};
-use crate::spatial::{Twist, Wrench};
+use dualarm_model::arm_model::{ArmModel, BODIES, BodyKinematics};
+use dualarm_model::body_tree::{Axis, DOF, JointVector};
+use dualarm_model::regressor::{Parameters, regressor};
+use dualarm_model::spatial::{Twist, Wrench};
 use nalgebra::{Matrix6, Vector3};
 
 /// The required forces of one arm at one instant.

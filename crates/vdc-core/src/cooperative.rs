@@ -8,15 +8,16 @@
 //!   (eq. 22); the object's pose and twist come from the arms' forward kinematics.
 
 use crate::arm_controller::{
-    ArmController, ArmControllerState, ArmEstimates, ArmMeasurements, ArmTick, FlangeCommand,
+    ArmController, ArmControllerState, ArmEstimates, ArmTick, FlangeCommand,
 };
-use crate::body_tree::{DOF, Jacobian};
 use crate::object_controller::{
     ObjectController, ObjectControllerState, ObjectDesired, ObjectEstimate, ObjectMeasured,
     ObjectTick, object_from_flanges,
 };
-use crate::regressor::Parameters;
-use crate::spatial::{Pose, Twist, Wrench};
+use dualarm_model::ArmMeasurements;
+use dualarm_model::body_tree::{DOF, Jacobian};
+use dualarm_model::regressor::Parameters;
+use dualarm_model::spatial::{Pose, Twist, Wrench};
 use nalgebra::Vector3;
 
 /// What a dual-arm tick computed.
@@ -48,7 +49,7 @@ fn flanges(arms: &[ArmController; 2], m: &[ArmMeasurements; 2]) -> [(Pose, Jacob
 
 fn estimate_object(
     k: &[(Pose, Jacobian); 2],
-    qd: &[crate::JointVector; 2],
+    qd: &[dualarm_model::JointVector; 2],
     grasp: &[Pose; 2],
 ) -> ObjectEstimate {
     let flange = [k[0].0, k[1].0];
@@ -57,7 +58,7 @@ fn estimate_object(
 }
 
 fn quaternion(r: &nalgebra::Rotation3<f64>) -> [f64; 4] {
-    crate::spatial::quaternion_wxyz(r)
+    dualarm_model::spatial::quaternion_wxyz(r)
 }
 
 /// Separate position control: two arm controllers, unchanged.

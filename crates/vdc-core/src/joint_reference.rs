@@ -11,10 +11,10 @@
 //! μ² = μ_max² (1 − (σ_min/σ_0)²) when the smallest singular value σ_min falls below σ_0.
 //! Joint-level required rates follow as q̇_r = q̇_d + λ_q (q_d − q).
 
-use crate::arm_model::ArmModel;
-use crate::body_tree::{DOF, Jacobian, JointMatrix, JointVector};
-use crate::ik::{pose_error, regularised_pseudo_inverse};
-use crate::spatial::{Pose, Twist};
+use dualarm_model::arm_model::ArmModel;
+use dualarm_model::body_tree::{DOF, Jacobian, JointMatrix, JointVector};
+use dualarm_model::ik::{pose_error, regularised_pseudo_inverse};
+use dualarm_model::spatial::{Pose, Twist};
 use nalgebra::SMatrix;
 
 /// Settings of the redundancy resolution.

@@ -1,29 +1,22 @@
-//! The modelling core of virtual decomposition control (VDC): spatial algebra, rigid bodies and
-//! the arm model that both the simulated plant and the controllers build on.
+//! The controllers of virtual decomposition control (VDC) for hydraulic arms holding an object
+//! together: what a machine's control computer runs, built from the shared model
+//! (`dualarm-model`) and gains alone.
 //!
-//! Twists are [v; ω] and wrenches [f; m], each at its frame's origin and in its frame's axes
-//! (`vdc-notes.md` §1.1). This crate never depends on the plant.
+//! - [`arm_vdc`], [`arm_controller`]: the adaptive VDC of one arm (`docs/theory.md` §1.5–§1.7);
+//! - [`hydraulic_control`]: VDC of each valve-controlled actuator (§2.2–§2.3);
+//! - [`adaptation`], [`filters`], [`joint_reference`]: projection, signal filters, IK modes;
+//! - [`object_controller`]: compliance motion control of the held object (eqs. 14–28, §5);
+//! - [`cooperative`]: the dual-arm controllers, separate position control (PC) and CMC.
+//!
+//! This crate depends on the model and the hydraulic actuator definitions, never on a plant or the
+//! simulator: the controller sees sensor readings only.
 #![deny(missing_docs)]
 
 pub mod adaptation;
 pub mod arm_controller;
-pub mod arm_model;
 pub mod arm_vdc;
-pub mod body_tree;
 pub mod cooperative;
 pub mod filters;
 pub mod hydraulic_control;
-pub mod ik;
-pub mod internal_force;
 pub mod joint_reference;
 pub mod object_controller;
-pub mod regressor;
-pub mod rigid_body;
-pub mod spatial;
-pub mod triangle;
-pub mod urdf;
-
-pub use arm_model::{ArmModel, Cylinder, Link, ModelError};
-pub use body_tree::{DOF, Jacobian, JointMatrix, JointVector};
-pub use rigid_body::RigidBody;
-pub use spatial::{Pose, Twist, Wrench};

@@ -28,9 +28,9 @@
 
 use crate::adaptation::Adaptation;
 use crate::filters::Biquad;
-use crate::internal_force::{Weight, internal_wrench, optimal_internal_map};
-use crate::regressor::{Parameters, regressor};
-use crate::spatial::{Pose, Twist, Wrench, join, split};
+use dualarm_model::internal_force::{Weight, internal_wrench, optimal_internal_map};
+use dualarm_model::regressor::{Parameters, regressor};
+use dualarm_model::spatial::{Pose, Twist, Wrench, join, split};
 use nalgebra::{Matrix3, Matrix6, Rotation3, UnitQuaternion, Vector3, Vector6};
 
 /// The gains of Table I.

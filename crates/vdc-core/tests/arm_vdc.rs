@@ -3,11 +3,12 @@
 //! bodies included) gives the joint torques of the inverse dynamics (Σ Jᵀ(M a + C V + G)).
 #![allow(missing_docs)]
 
+#[path = "../../model/tests/common/mod.rs"]
 mod common;
 use common::{Rng, random_arm};
-use dualarm_vdc_core::arm_model::BODIES;
+use dualarm_model::arm_model::BODIES;
+use dualarm_model::{JointVector, Wrench};
 use dualarm_vdc_core::arm_vdc::{backward_recursion, required_net_forces};
-use dualarm_vdc_core::{JointVector, Wrench};
 use nalgebra::Matrix6;
 
 #[test]

@@ -1,10 +1,11 @@
 //! The object's pose and twist as the controller rebuilds them from the two flanges.
 #![allow(missing_docs)]
 
+#[path = "../../model/tests/common/mod.rs"]
 mod common;
 use common::Rng;
+use dualarm_model::{Pose, Twist};
 use dualarm_vdc_core::object_controller::{object_from_flanges, orientation_error};
-use dualarm_vdc_core::{Pose, Twist};
 use nalgebra::{Rotation3, Vector3};
 
 /// Flanges placed at {O} ∘ {Ti} and moving with ^{Ti}V = ^O U_Tiᵀ ^O V give back {O}'s pose and

@@ -2,9 +2,9 @@
 //! μ² = μ_max² (1 − (σ_min/σ_0)²) below, on Jacobians with chosen singular values.
 #![allow(missing_docs)]
 
-use dualarm_vdc_core::ik::regularised_pseudo_inverse;
+use dualarm_model::ik::regularised_pseudo_inverse;
+use dualarm_model::{Jacobian, JointVector};
 use dualarm_vdc_core::joint_reference::{RedundancySettings, weighted_pseudo_inverse};
-use dualarm_vdc_core::{Jacobian, JointVector};
 use nalgebra::{Matrix6, SMatrix, Vector6};
 
 /// J = U diag(σ) V₆ᵀ with orthonormal U (6 × 6) and V₆ (7 × 6) from QR of fixed matrices.

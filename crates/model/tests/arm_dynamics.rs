@@ -2,8 +2,8 @@
 //! inverse dynamics against the mass matrix, energy, and the closed triangle of each cylinder.
 #![allow(missing_docs)]
 
-use dualarm_vdc_core::arm_model::BODIES;
-use dualarm_vdc_core::{DOF, JointVector};
+use dualarm_model::arm_model::BODIES;
+use dualarm_model::{DOF, JointVector};
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
 mod common;

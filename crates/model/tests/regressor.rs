@@ -3,8 +3,8 @@
 
 mod common;
 use common::Rng;
-use dualarm_vdc_core::RigidBody;
-use dualarm_vdc_core::regressor::regressor;
+use dualarm_model::RigidBody;
+use dualarm_model::regressor::regressor;
 use nalgebra::Vector6;
 
 fn twist(rng: &mut Rng) -> Vector6<f64> {

@@ -1,10 +1,10 @@
 //! Random arms for the integration tests.
 #![allow(dead_code)]
 
-use dualarm_vdc_core::arm_model::CYLINDERS;
-use dualarm_vdc_core::spatial::Pose;
-use dualarm_vdc_core::triangle::Triangle;
-use dualarm_vdc_core::{ArmModel, Cylinder, JointVector, Link, RigidBody};
+use dualarm_model::arm_model::CYLINDERS;
+use dualarm_model::spatial::Pose;
+use dualarm_model::triangle::Triangle;
+use dualarm_model::{ArmModel, Cylinder, JointVector, Link, RigidBody};
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
 /// xorshift64*: deterministic random numbers without a dependency.

@@ -1,11 +1,11 @@
 //! The grasp-wrench decomposition (eqs. 6, 7, 12) and the internal-force optimum (eq. 26).
 #![allow(missing_docs)]
 
-use dualarm_vdc_core::internal_force::{
+use dualarm_model::internal_force::{
     Weight, grasp_wrenches, internal_wrench, net_wrench, optimal_internal_map,
     optimal_internal_wrench,
 };
-use dualarm_vdc_core::{Pose, Wrench};
+use dualarm_model::{Pose, Wrench};
 use nalgebra::{Rotation3, SVector, Vector3};
 
 fn grasp(angle: f64, x: f64) -> nalgebra::Matrix6<f64> {
