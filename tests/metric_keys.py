@@ -1,12 +1,14 @@
-"""The metric keys every run shares (issue 4's definitions), for the tests of each kind of run."""
+"""The metric keys of each kind of run, from the declarations the runs compute them with."""
 
-SHARED = frozenset(
-    {
-        "position_error_max_m",
-        "position_error_rms_m",
-        "orientation_error_max_deg",
-        "orientation_error_rms_deg",
-        "valve_saturation_fraction",
-        "wall_s",
-    }
-)
+import dualarm
+
+INFO = dualarm.metric_info()
+
+
+def reported_by(controller: str) -> frozenset[str]:
+    """The keys a run under `controller` reports."""
+    return frozenset(k for k, v in INFO.items() if controller in v["runs"])
+
+
+#: The keys every run reports, whatever its controller.
+SHARED = reported_by("vdc") & reported_by("pc") & reported_by("cmc")

@@ -48,6 +48,7 @@ def test_fig8_draws_the_norms_of_eta_minus_eta_opt(runs) -> None:
     for drawn_f, drawn_m, kind in zip(force, moment, ("pc", "cmc"), strict=True):
         a = runs[kind].arrays
         d = a["eta"] - a["eta_opt"]
+        np.testing.assert_array_equal(a["internal_wrench_excess"], d)
         np.testing.assert_allclose(drawn_f, np.sqrt((d[:, :3] ** 2).sum(1)), rtol=1e-14)
         np.testing.assert_allclose(drawn_m, np.sqrt((d[:, 3:] ** 2).sum(1)), rtol=1e-14)
 

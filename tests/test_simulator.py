@@ -10,10 +10,11 @@ import pytest
 
 import dualarm
 from dualarm.cli import main
-from metric_keys import SHARED
+from metric_keys import SHARED, reported_by
 from reference import path_ref
 
-PER_RUN = SHARED | {
+# The Table II metrics every dual-arm run reports, beside the shared ones.
+DUAL = {
     "internal_force_max_n",
     "internal_moment_max_nm",
     "internal_force_rms_n",
@@ -22,12 +23,16 @@ PER_RUN = SHARED | {
     "eta_moment_max_nm",
     "grasp_force_max_n",
     "grasp_moment_max_nm",
-    "mass_estimate_final_kg",
-    "mass_estimate_mean_last2s_kg",
-    "mass_estimate_error_pct",
-    "mass_converged",
-    "payload_mass_estimate_final_kg",
 }
+
+
+def test_the_declared_metric_keys_are_what_the_runs_need() -> None:
+    assert SHARED >= {"position_error_max_m", "position_error_rms_m", "valve_saturation_fraction"}
+    assert DUAL <= reported_by("pc") & reported_by("cmc")
+    assert "mass_converged" in reported_by("cmc") - reported_by("pc")
+    assert "payload_mass_estimate_final_kg" in reported_by("pc") - reported_by("cmc")
+    for key, info in dualarm.metric_info().items():
+        assert info["unit"] and info["definition"], key
 
 
 def test_overrides_apply_and_are_validated_naming_the_key() -> None:
@@ -79,9 +84,13 @@ def test_a_short_run_saves_and_loads(tmp_path: Path) -> None:
     result = dualarm.Simulator(s).run(controller="pc", progress=False)
     assert result.controller == "pc" and result.completed
     assert result.arrays["time"].shape == (300,)
-    assert result.arrays["wrist_wrenches"].shape == (300, 12)
-    assert PER_RUN <= result.metrics().keys()
-    assert result.metrics()["mass_estimate_final_kg"] is None
+    assert result.arrays["true_grasp_wrenches"].shape == (300, 12)
+    assert reported_by("pc") <= result.metrics().keys()
+    assert "mass_estimate_final_kg" not in result.metrics()
+    # Ideal sensors read the true wrenches exactly.
+    np.testing.assert_array_equal(
+        result.arrays["measured_wrist_wrenches"], result.arrays["true_grasp_wrenches"]
+    )
     # The shared `_max_` rule (largest absolute component) and RMS of the norm, from the arrays.
     d = result.arrays["eta"] - result.arrays["eta_opt"]
     m = result.metrics()
@@ -89,7 +98,7 @@ def test_a_short_run_saves_and_loads(tmp_path: Path) -> None:
     assert m["internal_moment_max_nm"] == pytest.approx(np.abs(d[:, 3:]).max(), rel=1e-12)
     rms = np.sqrt(np.mean(np.sum(d[:, :3] ** 2, axis=1)))
     assert m["internal_force_rms_n"] == pytest.approx(rms, rel=1e-12)
-    w = result.arrays["wrist_wrenches"].reshape(-1, 2, 6)
+    w = result.arrays["true_grasp_wrenches"].reshape(-1, 2, 6)
     assert m["grasp_force_max_n"] == pytest.approx(np.linalg.norm(w[:, :, :3], axis=2).max())
     result.save(tmp_path / "pc")
     back = dualarm.Result.load(tmp_path / "pc")
@@ -119,7 +128,7 @@ def test_cli_run_takes_a_controller_and_overrides(tmp_path: Path) -> None:
     )
     assert code == 0
     metrics = json.loads((out / "metrics.json").read_text())
-    assert PER_RUN <= metrics.keys()
+    assert reported_by("cmc") <= metrics.keys()
     meta = json.loads((out / "run.json").read_text())
     assert meta["controller"] == "cmc" and "mass = 420.0" in meta["scenario"]
     assert metrics["true_mass_kg"] == 420.0
@@ -250,3 +259,34 @@ def test_under_a_compliant_grasp_cmc_holds_where_pc_rings_up() -> None:
     assert pc["position_error_max_m"] > 10 * cmc["position_error_max_m"]
     assert pc["internal_force_max_n"] > 10 * cmc["internal_force_max_n"]
     assert pc["valve_saturation_fraction"] > 0.05
+
+
+def test_a_result_saved_before_the_log_split_still_loads(tmp_path: Path) -> None:
+    s = dualarm.Scenario.load("paper").with_overrides({"trajectory.duration": 0.05})
+    result = dualarm.Simulator(s).run(controller="cmc", progress=False)
+    result.save(tmp_path / "new")
+    old = dict(result.arrays)
+    old["wrist_wrenches"] = old.pop("true_grasp_wrenches")
+    del old["internal_wrench_excess"], old["measured_wrist_wrenches"]
+    np.savez_compressed(tmp_path / "old.npz", **old)
+    (tmp_path / "old.json").write_text((tmp_path / "new.json").read_text())
+    back = dualarm.Result.load(tmp_path / "old")
+    np.testing.assert_array_equal(
+        back.arrays["true_grasp_wrenches"], result.arrays["true_grasp_wrenches"]
+    )
+    np.testing.assert_array_equal(
+        back.arrays["internal_wrench_excess"], result.arrays["internal_wrench_excess"]
+    )
+
+
+def test_channels_are_declared_with_shape_unit_and_meaning() -> None:
+    info = dualarm.channel_info()
+    assert info["true_grasp_wrenches"]["shape"] == [2, 6]
+    assert info["pressures"]["runs"] == ["vdc", "pc", "cmc"]
+    s = dualarm.Scenario.load("paper").with_overrides({"trajectory.duration": 0.01})
+    run = dualarm._core.Run(s, "cmc")
+    run.advance(10)
+    arrays = run.log_arrays()
+    for name, (shape, unit, description) in run.channel_info().items():
+        assert arrays[name].shape == (10, int(np.prod(shape))), name
+        assert unit and description and name in info, name

@@ -42,16 +42,45 @@ fn controller(c: &mut Criterion) {
 /// The tick `dualarm reproduce` runs (both arms and the object, with all adaptation, IK and
 /// actuator control) and a whole 12 s run of `paper` under CMC, plant in its default configuration.
 fn dual(c: &mut Criterion) {
+    use dualarm_sim::controllers::Machine;
     use dualarm_sim::dual_arm_run::DualArmRun;
-    use dualarm_sim::scenario::ControllerKind;
+    use dualarm_sim::plant_setup::rigid_plant;
+    use dualarm_sim::trajectory::Path;
+    use dualarm_vdc_core::cmc::Cmc;
+    use dualarm_vdc_core::object_controller::ObjectDesired;
     let scenario = Scenario::load("paper").unwrap();
-    let mut run = DualArmRun::new(&scenario, Some(ControllerKind::Cmc)).unwrap();
-    run.advance(3000);
-    let (controller, start) = run.cmc().expect("a CMC run");
-    let (controller, start) = (controller.clone(), *start);
-    let m = run.plant().measurements();
+    // CMC 3 s into the circle, driven as `DualArmRun` drives it.
+    let machine = Machine::of(&scenario).unwrap();
+    let mut plant = rigid_plant(&scenario).unwrap();
+    let path = Path::from_spec(&scenario.spec.trajectory).unwrap();
+    let first = plant.measurements();
+    let gains = &scenario.spec.controller;
+    let mut cmc = Cmc::new(
+        &machine.arms,
+        machine.grasp,
+        gains,
+        machine.dt,
+        &[first.arm(0), first.arm(1)],
+    )
+    .unwrap();
+    for _ in 0..3000 {
+        let m = plant.measurements();
+        let p = path.at(plant.time());
+        let desired = ObjectDesired {
+            position: p.position,
+            velocity: p.velocity,
+            acceleration: p.acceleration,
+            rotation: nalgebra::Rotation3::identity(),
+        };
+        let out = cmc
+            .controller
+            .tick(&mut cmc.state, &[m.arm(0), m.arm(1)], &desired);
+        plant.step(&out.commands()).unwrap();
+    }
+    let (controller, start) = (cmc.controller, cmc.state);
+    let m = plant.measurements();
     let ms = [m.arm(0), m.arm(1)];
-    let desired = dualarm_vdc_core::object_controller::ObjectDesired {
+    let desired = ObjectDesired {
         position: nalgebra::Vector3::new(0.0, 1.6, 1.1),
         velocity: nalgebra::Vector3::new(0.0, 0.1, 0.12),
         acceleration: nalgebra::Vector3::new(0.0, -0.1, 0.05),
@@ -65,7 +94,7 @@ fn dual(c: &mut Criterion) {
     group.sample_size(10);
     group.bench_function("12 s CMC closed loop (plant, controller, log)", |b| {
         b.iter(|| {
-            let mut r = DualArmRun::new(&scenario, Some(ControllerKind::Cmc)).unwrap();
+            let mut r = DualArmRun::new(&scenario, Some("cmc")).unwrap();
             r.advance(usize::MAX)
         })
     });

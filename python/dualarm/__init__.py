@@ -1,7 +1,15 @@
 """dualarm: simulation and virtual decomposition control of hydraulic dual-arm manipulators."""
 
 from dualarm import hydraulics, simulation, vdc
-from dualarm._core import ArmModel, Plant, Scenario, __version__
+from dualarm._core import (
+    ArmModel,
+    Plant,
+    Scenario,
+    __version__,
+    channel_info,
+    controllers,
+    metric_info,
+)
 from dualarm.hydraulics import CylinderParams, CylinderRun, simulate_cylinder
 from dualarm.simulation import Result, Simulator, run_many
 
@@ -14,7 +22,10 @@ __all__ = [
     "Scenario",
     "Simulator",
     "__version__",
+    "channel_info",
+    "controllers",
     "hydraulics",
+    "metric_info",
     "run_many",
     "simulate_cylinder",
     "simulation",

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from dualarm._core import Scenario, __version__
+from dualarm._core import Scenario, __version__, controllers
 from dualarm.hydraulics import CylinderParams, CylinderRun, simulate_cylinder
 
 
@@ -272,7 +272,7 @@ def main(argv: list[str] | None = None) -> int:
     run.add_argument("scenario", help="a built-in scenario name or a TOML file")
     run.add_argument(
         "--controller",
-        choices=("vdc", "pc", "cmc"),
+        choices=tuple(controllers()),
         default=None,
         help="overrides the scenario's controller.kind",
     )

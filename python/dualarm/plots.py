@@ -115,7 +115,7 @@ def _shade(ax: Any, hold: float, end: float) -> None:
 
 def _internal(arrays: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
     """‖force‖ and ‖moment‖ of η − η_opt per tick."""
-    d = arrays["eta"] - arrays["eta_opt"]
+    d = arrays["internal_wrench_excess"]
     return np.linalg.norm(d[:, :3], axis=1), np.linalg.norm(d[:, 3:], axis=1)
 
 

@@ -98,6 +98,11 @@ class Result:
         meta = json.loads(path.with_suffix(".json").read_text())
         with np.load(path.with_suffix(".npz")) as data:
             arrays = {k: data[k] for k in data.files}
+        # Files written before the log split the true grasp wrenches from the sensors' readings.
+        if "wrist_wrenches" in arrays:
+            arrays["true_grasp_wrenches"] = arrays.pop("wrist_wrenches")
+        if "internal_wrench_excess" not in arrays and "eta_opt" in arrays:
+            arrays["internal_wrench_excess"] = arrays["eta"] - arrays["eta_opt"]
         return cls(
             scenario_toml=meta["scenario"],
             scenario_name=meta["scenario_name"],

@@ -9,6 +9,7 @@
 //!   algorithms as functions of (model, q, q̇, q̈);
 //! - [`ik`], [`urdf`]: inverse kinematics and the URDF export;
 //! - [`internal_force`]: the grasp-wrench algebra of the paper's eqs. (6)–(7), (12), (24)–(27);
+//! - [`machine`]: each arm with its joints' actuators, and the held object with its grasps;
 //! - [`io`]: what a machine and its controller exchange every period (sensor readings in, valve
 //!   commands out).
 //!
@@ -20,6 +21,7 @@ pub mod body_tree;
 pub mod ik;
 pub mod internal_force;
 pub mod io;
+pub mod machine;
 pub mod regressor;
 pub mod rigid_body;
 pub mod spatial;

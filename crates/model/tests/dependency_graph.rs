@@ -11,7 +11,11 @@ const CRATES: &[(&str, &str, &[&str])] = &[
         include_str!("../../hydraulics/Cargo.toml"),
         &[],
     ),
-    ("dualarm-model", include_str!("../Cargo.toml"), &[]),
+    (
+        "dualarm-model",
+        include_str!("../Cargo.toml"),
+        &["dualarm-hydraulics"],
+    ),
     (
         "dualarm-vdc-core",
         include_str!("../../vdc-core/Cargo.toml"),

@@ -11,11 +11,12 @@
 //! what the wrist sensor measures. The multipliers are unique while both Jacobians have full rank.
 //! With a compliant grasp there is no closure: F_i = K e_i + D ė_i from the wrist springs.
 
-use crate::model::{ArmSetup, Grasp, PlantModel};
+use crate::model::{Grasp, PlantModel};
 use crate::state::{ARM_LEN, ArmState, PlantState, StateVector};
 use dualarm_hydraulics::{ActuatorForces, ActuatorState};
 use dualarm_model::arm_model::CYLINDERS;
 use dualarm_model::body_tree::force_cross;
+use dualarm_model::machine::ArmSetup;
 use dualarm_model::spatial::rotation_vector;
 use dualarm_model::triangle::TriangleState;
 use dualarm_model::{DOF, Jacobian, JointMatrix, JointVector, Pose, Twist, ValveCommands, Wrench};

@@ -9,11 +9,12 @@
 
 use crate::dynamics::{Factor, PlantError, actuator_torques, all_finite};
 use crate::integrator::rk4;
-use crate::model::{ArmSetup, PlantSettings};
+use crate::model::PlantSettings;
 use crate::sensors::{NoiseSource, SensorModel};
 use crate::state::{ARM_LEN, ArmState};
 use dualarm_hydraulics::ActuatorForces;
 use dualarm_model::ik::{IkFailure, IkSettings, solve};
+use dualarm_model::machine::ArmSetup;
 use dualarm_model::{ArmMeasurements, ArmModel, DOF, JointVector, Pose, RigidBody, Wrench};
 use nalgebra::SVector;
 

@@ -2,6 +2,7 @@
 //! converts arguments, maps errors to `ValueError` and releases the GIL around long runs.
 
 mod algebra;
+mod catalogue;
 mod hydraulics;
 mod model;
 mod plant;
@@ -41,6 +42,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     ] {
         m.add_function(f)?;
     }
+    m.add_function(wrap_pyfunction!(catalogue::metric_info, m)?)?;
+    m.add_function(wrap_pyfunction!(catalogue::channel_info, m)?)?;
+    m.add_function(wrap_pyfunction!(catalogue::controllers, m)?)?;
     m.add_function(wrap_pyfunction!(hydraulics::nu, m)?)?;
     m.add_function(wrap_pyfunction!(hydraulics::flow_coefficient, m)?)?;
     m.add_function(wrap_pyfunction!(hydraulics::cylinder_derivative, m)?)?;

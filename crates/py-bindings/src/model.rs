@@ -2,8 +2,8 @@
 
 use crate::value_error;
 use dualarm_model::arm_model::{BODIES, CYLINDERS};
+use dualarm_model::machine::{ArmSetup, Drive};
 use dualarm_model::{DOF, JointVector, Pose};
-use dualarm_plant::model::{ArmSetup, Drive};
 use dualarm_sim::design_report::{ArmReport, DesignReport};
 use dualarm_sim::trajectory::Path;
 use dualarm_sim::{Scenario, arm_setup::left_arm};
@@ -64,8 +64,8 @@ impl PyScenario {
 
     /// The controller kind the scenario names (`controller.kind`).
     #[getter]
-    fn controller_kind(&self) -> &'static str {
-        self.inner.spec.controller.kind.name()
+    fn controller_kind(&self) -> &str {
+        &self.inner.spec.controller.kind
     }
 
     /// The sensors' noise seed (`sensors.seed`).

@@ -1,5 +1,5 @@
-//! What a machine's control computer would run, without Python: the CMC controller built from a
-//! scenario file, started from the first sensor readings, then one tick per 1 ms period with fresh
+//! What a machine's control computer would run, without Python: the CMC controller of
+//! `dualarm-vdc-core`, built from a scenario file's machine description and gains, started from the first sensor readings, then one tick per 1 ms period with fresh
 //! readings in and valve commands out. The simulated plant stands in for the machine's I/O here;
 //! the controller reads only its sensors.
 //!
@@ -7,10 +7,11 @@
 
 use dualarm_plant::environment::Environment;
 use dualarm_sim::Scenario;
-use dualarm_sim::controller_setup::DualArmController;
+use dualarm_sim::controllers::Machine;
 use dualarm_sim::plant_setup::rigid_plant;
-use dualarm_sim::scenario::ControllerKind;
 use dualarm_sim::trajectory::Path;
+use dualarm_vdc_core::cmc::Cmc;
+use dualarm_vdc_core::dual_arm::DualArmController;
 use dualarm_vdc_core::object_controller::ObjectDesired;
 use nalgebra::Rotation3;
 use std::time::Instant;
@@ -21,9 +22,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let path = Path::from_spec(&scenario.spec.trajectory)?;
     let mut machine = rigid_plant(&scenario)?;
     let first = machine.measurements();
-    let mut controller = DualArmController::from_scenario(
-        &scenario,
-        ControllerKind::Cmc,
+    // The controller knows the machine's description and its gains, nothing of the plant.
+    let arms = Machine::of(&scenario)?;
+    let mut controller = Cmc::new(
+        &arms.arms,
+        arms.grasp,
+        &scenario.spec.controller,
+        arms.dt,
         &[first.arm(0), first.arm(1)],
     )?;
     let ticks = 3000;

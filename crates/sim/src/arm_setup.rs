@@ -9,9 +9,9 @@ use crate::error::{ScenarioError, finite};
 use crate::scenario::{JointSpec, ScenarioSpec};
 use dualarm_hydraulics::{Actuator, CylinderParams, RotaryParams};
 use dualarm_model::arm_model::CYLINDERS;
+use dualarm_model::machine::{ArmSetup, Drive, JointActuator};
 use dualarm_model::triangle::Triangle;
 use dualarm_model::{ArmModel, Cylinder, DOF, JointVector, Link};
-use dualarm_plant::model::{ArmSetup, Drive, JointActuator};
 use nalgebra::Vector3;
 use std::collections::BTreeMap;
 

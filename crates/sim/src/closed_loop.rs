@@ -2,7 +2,8 @@
 //! that stopped it, and advancing it a chunk of ticks at a time.
 
 use crate::error::ScenarioError;
-use crate::log::Log;
+use crate::log::{Log, LogLayout};
+use crate::metrics::Metrics;
 use dualarm_plant::dynamics::PlantError;
 use std::time::Instant;
 
@@ -23,7 +24,7 @@ impl RunRecord {
     /// A record for a run of `duration` seconds at `control_period`, the log's channels `layout`
     /// preallocated for all of its ticks.
     pub fn new(
-        layout: &[(&'static str, usize)],
+        layout: LogLayout,
         duration: f64,
         control_period: f64,
     ) -> Result<Self, ScenarioError> {
@@ -37,8 +38,8 @@ impl RunRecord {
             ));
         }
         let ticks = ticks as usize;
+        let width = layout.width();
         let log = Log::new(layout, ticks).ok_or_else(|| {
-            let width: usize = layout.iter().map(|&(_, w)| w).sum();
             ScenarioError::new(
                 "trajectory.duration",
                 format!(
@@ -66,6 +67,15 @@ pub trait ClosedLoop: Send {
 
     /// The run's bookkeeping, to update.
     fn record_mut(&mut self) -> &mut RunRecord;
+
+    /// The controller's name (`vdc`, or a name of the dual-arm registry).
+    fn controller_name(&self) -> &'static str;
+
+    /// The true mass of what the controller estimates: the payload (vdc) or the object (kg).
+    fn true_mass(&self) -> f64;
+
+    /// The metrics of the ticks run so far; `None` before the first tick.
+    fn metrics(&self) -> Option<Metrics>;
 
     /// Runs up to `n` more ticks; stops early at the end or at a plant failure (kept in
     /// [`ClosedLoop::error`]; the log keeps the ticks before it). Returns the ticks run.
@@ -112,18 +122,33 @@ pub trait ClosedLoop: Send {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::log::{Channel, ChannelSpec};
+
+    const TIME: ChannelSpec = ChannelSpec {
+        name: "time",
+        shape: &[1],
+        unit: "s",
+        description: "test",
+    };
+
+    fn time_only() -> (LogLayout, Channel) {
+        let mut layout = LogLayout::new();
+        let time = layout.add(&TIME);
+        (layout, time)
+    }
 
     /// A loop whose plant fails in the period after `fail_at` rows, as a real tick does: the row
     /// of that period is logged before the plant step that fails.
     struct Failing {
         record: RunRecord,
+        time: Channel,
         fail_at: usize,
     }
 
     impl ClosedLoop for Failing {
         fn tick(&mut self) -> Result<(), PlantError> {
             let row = self.record.log.rows();
-            self.record.log.push(0, &[row as f64]);
+            self.record.log.push(self.time, &[row as f64]);
             self.record.log.end_row();
             if row == self.fail_at {
                 Err(PlantError::NonFinite)
@@ -137,12 +162,23 @@ mod tests {
         fn record_mut(&mut self) -> &mut RunRecord {
             &mut self.record
         }
+        fn controller_name(&self) -> &'static str {
+            "test"
+        }
+        fn true_mass(&self) -> f64 {
+            0.0
+        }
+        fn metrics(&self) -> Option<Metrics> {
+            None
+        }
     }
 
     #[test]
     fn a_plant_failure_stops_the_run_and_keeps_the_log_before_it() {
+        let (layout, time) = time_only();
         let mut run = Failing {
-            record: RunRecord::new(&[("time", 1)], 1.0, 0.1).unwrap(),
+            record: RunRecord::new(layout, 1.0, 0.1).unwrap(),
+            time,
             fail_at: 4,
         };
         assert_eq!(run.total_ticks(), 10);
@@ -155,15 +191,12 @@ mod tests {
         assert_eq!(run.error(), Some(PlantError::NonFinite));
         assert_eq!(run.advance(10), 0, "a failed run does not go on");
         assert!(!run.finished());
-        assert_eq!(
-            run.log().channel("time").unwrap().data,
-            [0.0, 1.0, 2.0, 3.0, 4.0]
-        );
+        assert_eq!(run.log().series(time), [0.0, 1.0, 2.0, 3.0, 4.0]);
     }
 
     #[test]
     fn a_run_shorter_than_one_period_is_refused_naming_the_duration() {
-        let e = RunRecord::new(&[("time", 1)], 0.04, 0.1).unwrap_err();
+        let e = RunRecord::new(time_only().0, 0.04, 0.1).unwrap_err();
         assert_eq!(e.key, "trajectory.duration");
     }
 }

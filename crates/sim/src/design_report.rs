@@ -14,8 +14,8 @@ use crate::scenario::Scenario;
 use crate::trajectory::Path;
 use dualarm_model::ik::{IkSettings, solve};
 use dualarm_model::internal_force::{Weight, grasp_wrenches, optimal_internal_wrench};
+use dualarm_model::machine::ArmSetup;
 use dualarm_model::{DOF, JointVector, Pose, RigidBody, Wrench};
-use dualarm_plant::model::ArmSetup;
 use nalgebra::{Rotation3, Vector3};
 
 /// An IK error (m, rad) below which a sample counts as reached: the solver stops at 1e-12, and on
@@ -112,7 +112,7 @@ fn summaries(setup: &ArmSetup, q: &JointVector, payload: &RigidBody) -> [Actuato
         let k = c.hydraulic_stiffness(p, p, x) * lever * lever;
         let cylinder = matches!(
             setup.actuators[j].drive,
-            dualarm_plant::model::Drive::Cylinder { .. }
+            dualarm_model::machine::Drive::Cylinder { .. }
         );
         let bore = |area: f64| (4.0 * area / std::f64::consts::PI).sqrt();
         ActuatorSummary {

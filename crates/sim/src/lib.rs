@@ -3,8 +3,9 @@
 #![deny(missing_docs)]
 
 pub mod arm_setup;
+pub mod catalogue;
 pub mod closed_loop;
-pub mod controller_setup;
+pub mod controllers;
 pub mod convert;
 pub mod design_report;
 pub mod dual_arm_run;

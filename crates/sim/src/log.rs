@@ -1,53 +1,121 @@
-//! A run's log: named channels of fixed width, one row per control tick, preallocated for the
-//! whole run so that logging a tick allocates nothing.
+//! A run's log: channels declared once (name, shape, unit, meaning), one row per control tick,
+//! preallocated for the whole run so that logging a tick allocates nothing.
+//!
+//! A run declares its channels in a [`LogLayout`], which hands back a [`Channel`] handle per
+//! declaration; the run writes and reads through the handles, and every reader outside the run
+//! (Python, the saved files) finds a channel by its declared name.
 
-/// One logged signal: `width` numbers per tick, row after row.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Channel {
-    /// Name (the key in the saved npz).
+/// The declaration of one logged signal.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ChannelSpec {
+    /// Name: the key in the saved npz and in `Result.arrays`.
     pub name: &'static str,
+    /// The numbers of one tick, as an array shape (row-major); their product is the width.
+    pub shape: &'static [usize],
+    /// Unit of every number ("1" for dimensionless, several joined by ", " when mixed).
+    pub unit: &'static str,
+    /// What it holds, in one line.
+    pub description: &'static str,
+}
+
+impl ChannelSpec {
     /// Numbers per tick.
-    pub width: usize,
-    /// Row-major data, `rows × width`.
-    pub data: Vec<f64>,
+    pub const fn width(&self) -> usize {
+        let mut w = 1;
+        let mut k = 0;
+        while k < self.shape.len() {
+            w *= self.shape[k];
+            k += 1;
+        }
+        w
+    }
+}
+
+/// A declared channel of one log: where its numbers go.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Channel {
+    index: usize,
+    width: usize,
+}
+
+impl Channel {
+    /// Numbers per tick.
+    pub fn width(&self) -> usize {
+        self.width
+    }
+}
+
+/// The channels of a run, in the order declared.
+#[derive(Clone, Debug, Default)]
+pub struct LogLayout {
+    specs: Vec<&'static ChannelSpec>,
+}
+
+impl LogLayout {
+    /// An empty layout.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Declares `spec`; its handle writes and reads it. Names are unique within a layout.
+    pub fn add(&mut self, spec: &'static ChannelSpec) -> Channel {
+        assert!(
+            self.specs.iter().all(|s| s.name != spec.name),
+            "log channel {} declared twice",
+            spec.name
+        );
+        self.specs.push(spec);
+        Channel {
+            index: self.specs.len() - 1,
+            width: spec.width(),
+        }
+    }
+
+    /// Numbers per tick over every channel.
+    pub fn width(&self) -> usize {
+        self.specs.iter().map(|s| s.width()).sum()
+    }
 }
 
 /// All channels of a run.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Log {
-    /// The channels, in the order they were declared.
-    pub channels: Vec<Channel>,
+    specs: Vec<&'static ChannelSpec>,
+    data: Vec<Vec<f64>>,
     rows: usize,
 }
 
 impl Log {
-    /// Declares channels `(name, width)` with room for `rows` ticks; `None` when that room cannot
-    /// be allocated (a run too long for the machine's memory), instead of aborting the process.
-    pub fn new(layout: &[(&'static str, usize)], rows: usize) -> Option<Self> {
+    /// The channels of `layout` with room for `rows` ticks; `None` when that room cannot be
+    /// allocated (a run too long for the machine's memory), instead of aborting the process.
+    pub fn new(layout: LogLayout, rows: usize) -> Option<Self> {
         // The whole log at once first: each channel alone may fit where all of them do not.
-        let width = layout.iter().map(|&(_, w)| w).sum::<usize>();
         Vec::<f64>::new()
-            .try_reserve_exact(rows.checked_mul(width)?)
+            .try_reserve_exact(rows.checked_mul(layout.width())?)
             .ok()?;
-        let mut channels = Vec::with_capacity(layout.len());
-        for &(name, width) in layout {
-            let mut data = Vec::new();
-            data.try_reserve_exact(rows.checked_mul(width)?).ok()?;
-            channels.push(Channel { name, width, data });
+        let mut data = Vec::with_capacity(layout.specs.len());
+        for s in &layout.specs {
+            let mut d = Vec::new();
+            d.try_reserve_exact(rows.checked_mul(s.width())?).ok()?;
+            data.push(d);
         }
-        Some(Self { channels, rows: 0 })
+        Some(Self {
+            specs: layout.specs,
+            data,
+            rows: 0,
+        })
     }
 
-    /// Appends `values` to channel `index`; a row may be pushed in parts.
-    pub fn push(&mut self, index: usize, values: &[f64]) {
-        self.channels[index].data.extend_from_slice(values);
+    /// Appends `values` to `channel`; a row may be written in parts.
+    pub fn push(&mut self, channel: Channel, values: &[f64]) {
+        self.data[channel.index].extend_from_slice(values);
     }
 
     /// Marks the end of a tick's row: every channel must hold exactly one more row.
     pub fn end_row(&mut self) {
         self.rows += 1;
-        for c in &self.channels {
-            debug_assert_eq!(c.data.len(), self.rows * c.width, "channel {}", c.name);
+        for (s, d) in self.specs.iter().zip(&self.data) {
+            debug_assert_eq!(d.len(), self.rows * s.width(), "channel {}", s.name);
         }
     }
 
@@ -56,14 +124,131 @@ impl Log {
         self.rows
     }
 
-    /// The channel called `name`.
-    pub fn channel(&self, name: &str) -> Option<&Channel> {
-        self.channels.iter().find(|c| c.name == name)
+    /// Every row of `channel`, row after row (`rows × width` numbers).
+    pub fn series(&self, channel: Channel) -> &[f64] {
+        &self.data[channel.index]
     }
 
-    /// Row `row` of channel `name`.
-    pub fn row(&self, name: &str, row: usize) -> Option<&[f64]> {
-        self.channel(name)
-            .map(|c| &c.data[row * c.width..(row + 1) * c.width])
+    /// Each row of `channel` as a slice of its width.
+    pub fn row_slices(&self, channel: Channel) -> std::slice::ChunksExact<'_, f64> {
+        self.data[channel.index].chunks_exact(channel.width)
+    }
+
+    /// Row `row` of `channel`.
+    pub fn row(&self, channel: Channel, row: usize) -> &[f64] {
+        &self.data[channel.index][row * channel.width..(row + 1) * channel.width]
+    }
+
+    /// Row `row` of the channel called `name`, for readers outside the run that declared it.
+    pub fn row_by_name(&self, name: &str, row: usize) -> Option<&[f64]> {
+        let (spec, data) = self.find(name)?;
+        let w = spec.width();
+        data.get(row * w..(row + 1) * w)
+    }
+
+    /// The declarations and data of every channel, in the order declared.
+    pub fn channels(&self) -> impl Iterator<Item = (&'static ChannelSpec, &[f64])> {
+        self.specs
+            .iter()
+            .copied()
+            .zip(self.data.iter().map(Vec::as_slice))
+    }
+
+    /// The declaration and data of the channel called `name`.
+    pub fn find(&self, name: &str) -> Option<(&'static ChannelSpec, &[f64])> {
+        self.channels().find(|(s, _)| s.name == name)
+    }
+}
+
+/// Declares a run's channels once: `field: "name", [shape], "unit", "description";` per channel.
+/// Expands to a module `channel` of [`ChannelSpec`] constants, a private `Channels` struct of
+/// their handles with `Channels::declare(&mut LogLayout)`, and `CHANNELS`, the list in order.
+macro_rules! declare_channels {
+    ($($field:ident: $name:literal, [$($dim:literal),+], $unit:literal, $description:literal;)+) => {
+        /// The channels this run logs (its controller may add its own).
+        pub mod channel {
+            use $crate::log::ChannelSpec;
+            $(
+                #[doc = $description]
+                #[allow(non_upper_case_globals)]
+                pub const $field: ChannelSpec = ChannelSpec {
+                    name: $name,
+                    shape: &[$($dim),+],
+                    unit: $unit,
+                    description: $description,
+                };
+            )+
+        }
+
+        /// Handles of [`channel`] in one run's log.
+        #[derive(Clone, Copy, Debug)]
+        struct Channels {
+            $($field: $crate::log::Channel,)+
+        }
+
+        impl Channels {
+            fn declare(layout: &mut $crate::log::LogLayout) -> Self {
+                Self { $($field: layout.add(&channel::$field),)+ }
+            }
+        }
+
+        /// Every channel of [`channel`], in the order logged.
+        pub const CHANNELS: &[&$crate::log::ChannelSpec] = &[$(&channel::$field),+];
+    };
+}
+
+pub(crate) use declare_channels;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const A: ChannelSpec = ChannelSpec {
+        name: "a",
+        shape: &[2, 3],
+        unit: "m",
+        description: "test",
+    };
+    const B: ChannelSpec = ChannelSpec {
+        name: "b",
+        shape: &[1],
+        unit: "s",
+        description: "test",
+    };
+
+    #[test]
+    fn handles_write_and_read_their_own_channel() {
+        let mut layout = LogLayout::new();
+        let (a, b) = (layout.add(&A), layout.add(&B));
+        assert_eq!((a.width(), b.width(), layout.width()), (6, 1, 7));
+        let mut log = Log::new(layout, 2).unwrap();
+        for k in 0..2 {
+            let x = k as f64;
+            log.push(b, &[x]);
+            log.push(a, &[x, x + 1.0, x + 2.0]);
+            log.push(a, &[x + 3.0, x + 4.0, x + 5.0]);
+            log.end_row();
+        }
+        assert_eq!(log.rows(), 2);
+        assert_eq!(log.series(b), [0.0, 1.0]);
+        assert_eq!(log.row(a, 1), [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]);
+        assert_eq!(log.row_slices(a).count(), 2);
+        assert_eq!(log.find("b").unwrap().1, [0.0, 1.0]);
+        assert!(log.find("c").is_none());
+    }
+
+    #[test]
+    #[should_panic(expected = "declared twice")]
+    fn a_name_is_declared_once() {
+        let mut layout = LogLayout::new();
+        layout.add(&A);
+        layout.add(&A);
+    }
+
+    #[test]
+    fn a_log_too_large_to_allocate_is_refused() {
+        let mut layout = LogLayout::new();
+        layout.add(&A);
+        assert!(Log::new(layout, usize::MAX / 2).is_none());
     }
 }

@@ -1,31 +1,160 @@
-//! The metrics every run reports (issue 4's definitions, shared by every later run).
+//! The metrics of a run, each declared once (key, unit, definition): the runs compute them from
+//! their logs, and the Python dict, `dualarm.metric_info()` and the tests read the declarations.
 //!
+//! Rules every run shares:
 //! - position error: the components of x_d − x in world axes, from the plant's true pose;
 //! - orientation error: the rotation vector of R_d Rᵀ in world axes, in degrees;
 //! - each `_max_` value: the maximum over the run of the largest absolute x, y, z component;
 //! - each `_rms_` value: the RMS over the run of the Euclidean norm;
 //! - valve saturation: the share of (valve, tick) pairs with |command| ≥ 1 before the clip.
 
-use crate::log::Log;
+use crate::log::{Channel, Log};
+use dualarm_model::COMMAND_RANGE;
 
-/// The shared metrics of a run that tracks a pose.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct TrackingMetrics {
-    /// Largest absolute component of the position error over the run (m).
-    pub position_error_max_m: f64,
-    /// RMS of the position error's norm (m).
-    pub position_error_rms_m: f64,
-    /// Largest absolute component of the orientation error (degrees).
-    pub orientation_error_max_deg: f64,
-    /// RMS of the orientation error's norm (degrees).
-    pub orientation_error_rms_deg: f64,
-    /// Share of (valve, tick) pairs saturated before the clip.
-    pub valve_saturation_fraction: f64,
-    /// Largest absolute position error component inside the step window (m).
-    pub position_error_step_window_max_m: f64,
-    /// Largest absolute position error component outside it (m).
-    pub position_error_max_excl_step_m: f64,
+/// The declaration of one metric.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct MetricSpec {
+    /// The key in `metrics.json` and in the Python dict.
+    pub key: &'static str,
+    /// Its unit ("1" for a share or a flag).
+    pub unit: &'static str,
+    /// What it measures, in one or two lines.
+    pub definition: &'static str,
 }
+
+/// A metric's value.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum MetricValue {
+    /// A number in the declared unit.
+    Number(f64),
+    /// A yes/no result.
+    Flag(bool),
+    /// Not defined for this run (no tick in its window, for instance).
+    Missing,
+}
+
+/// The metrics of one run, in the order computed.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Metrics {
+    entries: Vec<(&'static MetricSpec, MetricValue)>,
+}
+
+impl Metrics {
+    /// Records `value` for `spec`.
+    pub fn set(&mut self, spec: &'static MetricSpec, value: MetricValue) {
+        self.entries.push((spec, value));
+    }
+
+    /// Records a number.
+    pub fn number(&mut self, spec: &'static MetricSpec, value: f64) {
+        self.set(spec, MetricValue::Number(value));
+    }
+
+    /// The value of `key`, if the run reports it.
+    pub fn get(&self, key: &str) -> Option<MetricValue> {
+        self.entries
+            .iter()
+            .find(|(s, _)| s.key == key)
+            .map(|(_, v)| *v)
+    }
+
+    /// The flag `key`; `None` when the run does not report it as a flag.
+    pub fn flag(&self, key: &str) -> Option<bool> {
+        match self.get(key) {
+            Some(MetricValue::Flag(b)) => Some(b),
+            _ => None,
+        }
+    }
+
+    /// Every metric with its declaration.
+    pub fn iter(&self) -> impl Iterator<Item = (&'static MetricSpec, MetricValue)> + '_ {
+        self.entries.iter().copied()
+    }
+}
+
+impl std::ops::Index<&str> for Metrics {
+    type Output = f64;
+
+    /// The number `key`; panics when the run does not report it as a number (for tests).
+    fn index(&self, key: &str) -> &f64 {
+        match self.entries.iter().find(|(s, _)| s.key == key) {
+            Some((_, MetricValue::Number(x))) => x,
+            other => panic!("metric {key}: not a number in this run ({other:?})"),
+        }
+    }
+}
+
+macro_rules! metric {
+    ($name:ident, $key:literal, $unit:literal, $definition:literal) => {
+        #[doc = $definition]
+        pub const $name: MetricSpec = MetricSpec {
+            key: $key,
+            unit: $unit,
+            definition: $definition,
+        };
+    };
+}
+
+metric!(
+    POSITION_ERROR_MAX,
+    "position_error_max_m",
+    "m",
+    "Largest absolute x, y or z component of the position error over the run."
+);
+metric!(
+    POSITION_ERROR_RMS,
+    "position_error_rms_m",
+    "m",
+    "RMS over the run of the position error's Euclidean norm."
+);
+metric!(
+    ORIENTATION_ERROR_MAX,
+    "orientation_error_max_deg",
+    "deg",
+    "Largest absolute component of the orientation error's rotation vector over the run."
+);
+metric!(
+    ORIENTATION_ERROR_RMS,
+    "orientation_error_rms_deg",
+    "deg",
+    "RMS over the run of the orientation error's norm."
+);
+metric!(
+    VALVE_SATURATION,
+    "valve_saturation_fraction",
+    "1",
+    "Share of (valve, tick) pairs whose command reached the valve's range before the clip."
+);
+metric!(
+    WALL,
+    "wall_s",
+    "s",
+    "Wall-clock time spent advancing the closed loop (varies from run to run)."
+);
+metric!(
+    POSITION_ERROR_STEP_WINDOW_MAX,
+    "position_error_step_window_max_m",
+    "m",
+    "Largest absolute position error component in the half second after the motion starts."
+);
+metric!(
+    POSITION_ERROR_MAX_EXCL_STEP,
+    "position_error_max_excl_step_m",
+    "m",
+    "Largest absolute position error component outside that step window."
+);
+
+/// The metrics every run reports, in their order.
+pub const TRACKING: &[&MetricSpec] = &[
+    &POSITION_ERROR_MAX,
+    &POSITION_ERROR_RMS,
+    &ORIENTATION_ERROR_MAX,
+    &ORIENTATION_ERROR_RMS,
+    &VALVE_SATURATION,
+    &WALL,
+    &POSITION_ERROR_STEP_WINDOW_MAX,
+    &POSITION_ERROR_MAX_EXCL_STEP,
+];
 
 fn max_abs(row: &[f64]) -> f64 {
     row.iter().fold(0.0_f64, |m, v| m.max(v.abs()))
@@ -35,46 +164,60 @@ fn norm_squared(row: &[f64]) -> f64 {
     row.iter().map(|v| v * v).sum()
 }
 
-/// The metrics of a log with channels `time`, `position_error` (3), `orientation_error_deg` (3)
-/// and `valve_commands_unsaturated`, the step window being [`window.0`, `window.1`) s.
-pub fn tracking_metrics(log: &Log, window: (f64, f64)) -> Option<TrackingMetrics> {
+/// The channels the tracking metrics read.
+#[derive(Clone, Copy, Debug)]
+pub struct TrackingChannels {
+    /// Time (s).
+    pub time: Channel,
+    /// Position error, 3 components (m).
+    pub position_error: Channel,
+    /// Orientation error, 3 components (deg).
+    pub orientation_error: Channel,
+    /// Valve commands before the clip.
+    pub unsaturated_commands: Channel,
+}
+
+/// Records the [`TRACKING`] metrics of `log` into `out`, the step window being
+/// [`window.0`, `window.1`) s; false (nothing recorded) before the first row.
+pub fn tracking_metrics(
+    log: &Log,
+    ch: &TrackingChannels,
+    window: (f64, f64),
+    wall_s: f64,
+    out: &mut Metrics,
+) -> bool {
     let n = log.rows();
-    let time = &log.channel("time")?.data;
-    let pos = log.channel("position_error")?;
-    let rot = log.channel("orientation_error_deg")?;
-    let valves = log.channel("valve_commands_unsaturated")?;
     if n == 0 {
-        return None;
+        return false;
     }
-    let mut m = TrackingMetrics {
-        position_error_max_m: 0.0,
-        position_error_rms_m: 0.0,
-        orientation_error_max_deg: 0.0,
-        orientation_error_rms_deg: 0.0,
-        valve_saturation_fraction: 0.0,
-        position_error_step_window_max_m: 0.0,
-        position_error_max_excl_step_m: 0.0,
-    };
+    let (mut max, mut step_max, mut other_max, mut rot_max) = (0.0_f64, 0.0_f64, 0.0_f64, 0.0_f64);
     let (mut p2, mut r2) = (0.0, 0.0);
-    for ((t, p), r) in time
+    for ((t, p), r) in log
+        .series(ch.time)
         .iter()
-        .zip(pos.data.chunks_exact(3))
-        .zip(rot.data.chunks_exact(3))
+        .zip(log.row_slices(ch.position_error))
+        .zip(log.row_slices(ch.orientation_error))
     {
         let e = max_abs(p);
-        m.position_error_max_m = m.position_error_max_m.max(e);
+        max = max.max(e);
         if *t >= window.0 && *t < window.1 {
-            m.position_error_step_window_max_m = m.position_error_step_window_max_m.max(e);
+            step_max = step_max.max(e);
         } else {
-            m.position_error_max_excl_step_m = m.position_error_max_excl_step_m.max(e);
+            other_max = other_max.max(e);
         }
-        m.orientation_error_max_deg = m.orientation_error_max_deg.max(max_abs(r));
+        rot_max = rot_max.max(max_abs(r));
         p2 += norm_squared(p);
         r2 += norm_squared(r);
     }
-    m.position_error_rms_m = (p2 / n as f64).sqrt();
-    m.orientation_error_rms_deg = (r2 / n as f64).sqrt();
-    let saturated = valves.data.iter().filter(|u| u.abs() >= 1.0).count();
-    m.valve_saturation_fraction = saturated as f64 / valves.data.len() as f64;
-    Some(m)
+    let valves = log.series(ch.unsaturated_commands);
+    let saturated = valves.iter().filter(|u| u.abs() >= COMMAND_RANGE).count();
+    out.number(&POSITION_ERROR_MAX, max);
+    out.number(&POSITION_ERROR_RMS, (p2 / n as f64).sqrt());
+    out.number(&ORIENTATION_ERROR_MAX, rot_max);
+    out.number(&ORIENTATION_ERROR_RMS, (r2 / n as f64).sqrt());
+    out.number(&VALVE_SATURATION, saturated as f64 / valves.len() as f64);
+    out.number(&WALL, wall_s);
+    out.number(&POSITION_ERROR_STEP_WINDOW_MAX, step_max);
+    out.number(&POSITION_ERROR_MAX_EXCL_STEP, other_max);
+    true
 }

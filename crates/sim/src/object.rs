@@ -4,7 +4,7 @@ use crate::convert;
 use crate::error::{ScenarioError, finite};
 use crate::scenario::ObjectSpec;
 use dualarm_model::internal_force::{Weight, optimal_internal_map};
-use dualarm_plant::model::ObjectModel;
+use dualarm_model::machine::ObjectModel;
 
 /// Builds and checks the object.
 pub fn object_model(o: &ObjectSpec) -> Result<ObjectModel, ScenarioError> {

@@ -7,8 +7,8 @@
 
 use crate::ScenarioError;
 use crate::closed_loop::{ClosedLoop, RunRecord};
-use crate::controller_setup::arm_controller;
-use crate::metrics::{TrackingMetrics, tracking_metrics};
+use crate::dual_arm_run::metric::RAMP_IN;
+use crate::metrics::{MetricSpec, Metrics, TrackingChannels, tracking_metrics};
 use crate::plant_setup::{invalid_start, plant_model, sensor_model};
 use crate::scenario::Scenario;
 use crate::trajectory::Path;
@@ -19,29 +19,36 @@ use dualarm_model::{DOF, Pose, Twist, Wrench};
 use dualarm_plant::dynamics::PlantError;
 use dualarm_plant::single_arm::{SingleArmModel, SingleArmPlant};
 use dualarm_vdc_core::arm_controller::{ArmController, ArmControllerState, FlangeCommand};
+use dualarm_vdc_core::nominal::arm_controller;
 
-/// The log's channels: (name, width).
-pub const CHANNELS: &[(&str, usize)] = &[
-    ("time", 1),
-    ("desired_flange_position", 3),
-    ("desired_flange_quaternion", 4),
-    ("flange_position", 3),
-    ("flange_quaternion", 4),
-    ("position_error", 3),
-    ("orientation_error_deg", 3),
-    ("joint_angles", DOF),
-    ("desired_joint_angles", DOF),
-    ("strokes", DOF),
-    ("pressures", 2 * DOF),
-    ("valve_commands", DOF),
-    ("valve_commands_unsaturated", DOF),
-    ("reference_residual", 1),
-    ("body_estimates", BODIES * PARAMETERS),
-    ("friction_estimates", DOF * 7),
-    ("cylinder_estimates", DOF * 4),
-    ("valve_estimates", DOF * 4),
-    ("payload_mass_estimate", 1),
-];
+crate::log::declare_channels! {
+    time: "time", [1], "s", "Simulated time at the start of the period.";
+    desired_flange_position: "desired_flange_position", [3], "m", "The desired flange position, world axes.";
+    desired_flange_quaternion: "desired_flange_quaternion", [4], "1", "The desired flange orientation (w, x, y, z).";
+    flange_position: "flange_position", [3], "m", "The true flange position, world axes.";
+    flange_quaternion: "flange_quaternion", [4], "1", "The true flange orientation (w, x, y, z).";
+    position_error: "position_error", [3], "m", "Desired minus true flange position, world axes.";
+    orientation_error: "orientation_error_deg", [3], "deg", "Rotation vector of R_d Rᵀ of the flange, world axes.";
+    joint_angles: "joint_angles", [7], "rad", "The true joint angles q.";
+    desired_joint_angles: "desired_joint_angles", [7], "rad", "q_d of the joint reference.";
+    strokes: "strokes", [7], "m, rad", "Measured strokes (cylinders, m) and vane angles (rad).";
+    pressures: "pressures", [7, 2], "Pa", "Measured chamber pressures (p_a, p_b) per joint.";
+    valve_commands: "valve_commands", [7], "1", "Valve commands after the clip to the valve's range.";
+    valve_commands_unsaturated: "valve_commands_unsaturated", [7], "1", "Valve commands before the clip.";
+    reference_residual: "reference_residual", [1], "1", "The joint reference's residual (IK task error norm).";
+    body_estimates: "body_estimates", [13, 13], "kg, kg·m, kg·m²", "θ̂ of every body (7 links, then barrel and rod of each cylinder), 13 parameters each.";
+    friction_estimates: "friction_estimates", [7, 7], "mixed", "Each actuator's friction estimates.";
+    cylinder_estimates: "cylinder_estimates", [7, 4], "mixed", "Each actuator's [1/β, A_a, A_b, c_l] estimates.";
+    valve_estimates: "valve_estimates", [7, 4], "mixed", "Each actuator's valve flow coefficient estimates.";
+    payload_mass_estimate: "payload_mass_estimate", [1], "kg", "The last body's mass estimate less the link's nominal mass.";
+}
+
+/// The payload estimate metric of the single-arm run.
+pub const PAYLOAD_MASS_FINAL: MetricSpec = MetricSpec {
+    key: "payload_mass_estimate_final_kg",
+    unit: "kg",
+    definition: "The payload mass estimate at the end of the run.",
+};
 
 /// The single-arm closed loop, advanced a chunk of ticks at a time.
 #[derive(Clone, Debug)]
@@ -51,6 +58,7 @@ pub struct SingleArmRun {
     state: ArmControllerState,
     path: Path,
     grasp: Pose,
+    ch: Channels,
     record: RunRecord,
     link_mass_nominal: f64,
     payload_mass: f64,
@@ -99,7 +107,10 @@ impl SingleArmRun {
         let guess = payload.scaled(s.controller.uncertainty.inertia);
         let (controller, estimates) = arm_controller(&arm, Some(&guess), &s.controller, dt);
         let state = controller.start(&plant.measurements(), &estimates);
+        let mut layout = crate::log::LogLayout::new();
+        let ch = Channels::declare(&mut layout);
         Ok(Self {
+            ch,
             link_mass_nominal: s.controller.uncertainty.inertia
                 * arm.model.links[DOF - 1].body.mass,
             payload_mass: payload.mass,
@@ -108,7 +119,7 @@ impl SingleArmRun {
             state,
             path,
             grasp,
-            record: RunRecord::new(CHANNELS, s.trajectory.duration, dt)?,
+            record: RunRecord::new(layout, s.trajectory.duration, dt)?,
         })
     }
 
@@ -152,11 +163,25 @@ impl SingleArmRun {
         &self.plant
     }
 
-    /// The shared metrics of the ticks run so far, the step window being the half second after
-    /// the hold.
-    pub fn metrics(&self) -> Option<TrackingMetrics> {
+    /// The metrics of the ticks run so far, the step window being the half second after the
+    /// hold; `None` before the first tick.
+    pub fn metrics(&self) -> Option<Metrics> {
         let h = self.path.motion_start();
-        tracking_metrics(&self.record.log, (h, h + 0.5))
+        let ch = &self.ch;
+        let tracking = TrackingChannels {
+            time: ch.time,
+            position_error: ch.position_error,
+            orientation_error: ch.orientation_error,
+            unsaturated_commands: ch.valve_commands_unsaturated,
+        };
+        let mut out = Metrics::default();
+        let log = &self.record.log;
+        if !tracking_metrics(log, &tracking, (h, h + 0.5), self.record.wall_s, &mut out) {
+            return None;
+        }
+        out.number(&PAYLOAD_MASS_FINAL, self.payload_mass_estimate());
+        out.number(&RAMP_IN, self.ramp_in_s());
+        Some(out)
     }
 }
 
@@ -176,30 +201,34 @@ impl ClosedLoop for SingleArmRun {
         let dp = pose.translation - flange.translation;
         let dr = rotation_vector(&(pose.rotation * flange.rotation.inverse())).map(f64::to_degrees);
         let payload_mass = self.payload_mass_estimate();
+        let ch = self.ch;
         let log = &mut self.record.log;
-        log.push(0, &[t]);
-        log.push(1, pose.translation.as_slice());
-        log.push(2, &quaternion_wxyz(&pose.rotation));
-        log.push(3, flange.translation.as_slice());
-        log.push(4, &quaternion_wxyz(&flange.rotation));
-        log.push(5, dp.as_slice());
-        log.push(6, dr.as_slice());
-        log.push(7, truth.q.as_slice());
-        log.push(8, out.desired_angles.as_slice());
-        log.push(9, &m.strokes);
-        log.push(10, m.pressures.as_flattened());
-        log.push(11, &out.commands);
-        log.push(12, &out.commands_unsaturated);
-        log.push(13, &[out.reference_residual]);
+        log.push(ch.time, &[t]);
+        log.push(ch.desired_flange_position, pose.translation.as_slice());
+        log.push(
+            ch.desired_flange_quaternion,
+            &quaternion_wxyz(&pose.rotation),
+        );
+        log.push(ch.flange_position, flange.translation.as_slice());
+        log.push(ch.flange_quaternion, &quaternion_wxyz(&flange.rotation));
+        log.push(ch.position_error, dp.as_slice());
+        log.push(ch.orientation_error, dr.as_slice());
+        log.push(ch.joint_angles, truth.q.as_slice());
+        log.push(ch.desired_joint_angles, out.desired_angles.as_slice());
+        log.push(ch.strokes, &m.strokes);
+        log.push(ch.pressures, m.pressures.as_flattened());
+        log.push(ch.valve_commands, &out.commands);
+        log.push(ch.valve_commands_unsaturated, &out.commands_unsaturated);
+        log.push(ch.reference_residual, &[out.reference_residual]);
         for b in &self.state.bodies {
-            log.push(14, b.as_slice());
+            log.push(ch.body_estimates, b.as_slice());
         }
         for a in &self.state.actuators {
-            log.push(15, a.estimates.friction.as_slice());
-            log.push(16, a.estimates.cylinder.as_slice());
-            log.push(17, a.estimates.valve.as_slice());
+            log.push(ch.friction_estimates, a.estimates.friction.as_slice());
+            log.push(ch.cylinder_estimates, a.estimates.cylinder.as_slice());
+            log.push(ch.valve_estimates, a.estimates.valve.as_slice());
         }
-        log.push(18, &[payload_mass]);
+        log.push(ch.payload_mass_estimate, &[payload_mass]);
         log.end_row();
         self.plant.step(&out.commands)
     }
@@ -211,4 +240,17 @@ impl ClosedLoop for SingleArmRun {
     fn record_mut(&mut self) -> &mut RunRecord {
         &mut self.record
     }
+    fn controller_name(&self) -> &'static str {
+        "vdc"
+    }
+
+    fn true_mass(&self) -> f64 {
+        self.payload_mass
+    }
+
+    fn metrics(&self) -> Option<Metrics> {
+        SingleArmRun::metrics(self)
+    }
 }
+
+const _: () = assert!(channel::body_estimates.width() == BODIES * PARAMETERS);

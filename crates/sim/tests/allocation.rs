@@ -77,9 +77,8 @@ fn ticks_do_not_allocate() {
 #[test]
 fn dual_arm_ticks_do_not_allocate() {
     use dualarm_sim::dual_arm_run::DualArmRun;
-    use dualarm_sim::scenario::ControllerKind;
     let scenario = Scenario::load("paper").unwrap();
-    for kind in [ControllerKind::Pc, ControllerKind::Cmc] {
+    for kind in ["pc", "cmc"] {
         let mut run = DualArmRun::new(&scenario, Some(kind)).unwrap();
         run.advance(1900);
         let before = allocations();

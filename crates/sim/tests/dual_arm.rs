@@ -7,11 +7,11 @@ use dualarm_model::spatial::rotation_from_wxyz;
 use dualarm_model::{Twist, Wrench};
 use dualarm_sim::Scenario;
 use dualarm_sim::closed_loop::ClosedLoop;
-use dualarm_sim::dual_arm_run::{DualArmRun, DualMetrics};
-use dualarm_sim::scenario::ControllerKind;
+use dualarm_sim::dual_arm_run::DualArmRun;
+use dualarm_sim::metrics::Metrics;
 use nalgebra::Vector3;
 
-fn run(kind: ControllerKind, ticks: usize) -> DualArmRun {
+fn run(kind: &str, ticks: usize) -> DualArmRun {
     let scenario = Scenario::load("paper").unwrap();
     let mut r = DualArmRun::new(&scenario, Some(kind)).unwrap();
     r.advance(ticks);
@@ -19,14 +19,14 @@ fn run(kind: ControllerKind, ticks: usize) -> DualArmRun {
     r
 }
 
-fn metrics(r: &DualArmRun) -> DualMetrics {
+fn metrics(r: &DualArmRun) -> Metrics {
     r.metrics().unwrap()
 }
 
 /// A whole CMC run of `paper` with the TOML `overrides` on top.
 fn cmc_run(overrides: &str) -> DualArmRun {
     let scenario = Scenario::from_toml(&format!("extends = \"paper\"\n{overrides}"), None).unwrap();
-    let mut r = DualArmRun::new(&scenario, Some(ControllerKind::Cmc)).unwrap();
+    let mut r = DualArmRun::new(&scenario, Some("cmc")).unwrap();
     r.advance(usize::MAX);
     assert!(r.finished(), "{overrides}: {:?}", r.error());
     r
@@ -39,28 +39,31 @@ fn cmc_run(overrides: &str) -> DualArmRun {
 /// within 1.5 % of the truth for every t in [10, 12] s.
 #[test]
 fn cmc_beats_pc_and_identifies_the_mass() {
-    let pc = run(ControllerKind::Pc, usize::MAX);
-    let cmc = run(ControllerKind::Cmc, usize::MAX);
+    let pc = run("pc", usize::MAX);
+    let cmc = run("cmc", usize::MAX);
     assert!(pc.finished() && cmc.finished());
     let (p, c) = (metrics(&pc), metrics(&cmc));
     println!("PC  {p:#?}\nCMC {c:#?}");
-    let (pt, ct) = (p.tracking, c.tracking);
+    let (pt, ct) = (&p, &c);
     // Measured: 0.188 / 0.215 deg max, 0.035 / 0.051 deg RMS.
-    assert!(ct.orientation_error_max_deg < 0.95 * pt.orientation_error_max_deg);
-    assert!(ct.orientation_error_rms_deg < 0.8 * pt.orientation_error_rms_deg);
+    assert!(ct["orientation_error_max_deg"] < 0.95 * pt["orientation_error_max_deg"]);
+    assert!(ct["orientation_error_rms_deg"] < 0.8 * pt["orientation_error_rms_deg"]);
     // Measured: 41.1 / 77.8 N RMS; 354 / 909 N·m max, 82 / 474 N·m RMS.
-    assert!(c.internal_force_rms_n < 0.6 * p.internal_force_rms_n);
-    assert!(c.internal_moment_max_nm < 0.5 * p.internal_moment_max_nm);
-    assert!(c.internal_moment_rms_nm < 0.25 * p.internal_moment_rms_nm);
+    assert!(c["internal_force_rms_n"] < 0.6 * p["internal_force_rms_n"]);
+    assert!(c["internal_moment_max_nm"] < 0.5 * p["internal_moment_max_nm"]);
+    assert!(c["internal_moment_rms_nm"] < 0.25 * p["internal_moment_rms_nm"]);
     // Measured: 1.64 / 1.63 mm outside the step window, 0.85 / 0.80 mm RMS.
     for t in [pt, ct] {
-        assert!(t.position_error_max_excl_step_m < 2e-3);
-        assert!(t.position_error_rms_m < 1e-3);
-        assert_eq!(t.valve_saturation_fraction, 0.0);
+        assert!(t["position_error_max_excl_step_m"] < 2e-3);
+        assert!(t["position_error_rms_m"] < 1e-3);
+        assert_eq!(t["valve_saturation_fraction"], 0.0);
     }
-    assert!(p.mass_estimate_final_kg.is_none() && c.payload_mass_estimate_final_kg.is_none());
-    assert_eq!(c.mass_converged, Some(true));
-    let m = c.mass_estimate_final_kg.unwrap();
+    assert!(
+        p.get("mass_estimate_final_kg").is_none()
+            && c.get("payload_mass_estimate_final_kg").is_none()
+    );
+    assert_eq!(c.flag("mass_converged"), Some(true));
+    let m = c["mass_estimate_final_kg"];
     assert!((m / 402.726 - 1.0).abs() < 0.015, "{m}");
 }
 
@@ -69,7 +72,7 @@ fn cmc_beats_pc_and_identifies_the_mass() {
 #[test]
 fn without_the_arm_feedback_the_mass_is_not_identified() {
     let r = cmc_run("[controller.object]\narm_feedback = false\n");
-    let m = metrics(&r).mass_estimate_final_kg.unwrap();
+    let m = metrics(&r)["mass_estimate_final_kg"];
     println!("mass estimate at 12 s without the arm feedback: {m:.2} kg");
     // Measured: 324.3 kg from 322.2 kg.
     assert!(m > 322.1808 && m < 340.0, "{m}");
@@ -81,25 +84,16 @@ fn paper_run_is_converged_in_the_integrator_step() {
     let metrics_at = |h: f64| metrics(&cmc_run(&format!("[plant]\nintegrator_step = {h:e}\n")));
     let (a, b) = (metrics_at(5e-4), metrics_at(2.5e-4));
     let pairs = [
+        (a["position_error_max_m"], b["position_error_max_m"]),
+        (a["position_error_rms_m"], b["position_error_rms_m"]),
         (
-            a.tracking.position_error_max_m,
-            b.tracking.position_error_max_m,
+            a["orientation_error_max_deg"],
+            b["orientation_error_max_deg"],
         ),
-        (
-            a.tracking.position_error_rms_m,
-            b.tracking.position_error_rms_m,
-        ),
-        (
-            a.tracking.orientation_error_max_deg,
-            b.tracking.orientation_error_max_deg,
-        ),
-        (a.internal_force_max_n, b.internal_force_max_n),
-        (a.internal_force_rms_n, b.internal_force_rms_n),
-        (a.internal_moment_max_nm, b.internal_moment_max_nm),
-        (
-            a.mass_estimate_final_kg.unwrap(),
-            b.mass_estimate_final_kg.unwrap(),
-        ),
+        (a["internal_force_max_n"], b["internal_force_max_n"]),
+        (a["internal_force_rms_n"], b["internal_force_rms_n"]),
+        (a["internal_moment_max_nm"], b["internal_moment_max_nm"]),
+        (a["mass_estimate_final_kg"], b["mass_estimate_final_kg"]),
     ];
     let worst = pairs
         .iter()
@@ -113,7 +107,7 @@ fn paper_run_is_converged_in_the_integrator_step() {
 /// gravity wrench M V̇ + V ×* M V + G, with V̇ from central differences of the logged true twists.
 #[test]
 fn logged_wrenches_obey_newton_euler_of_the_object() {
-    let r = run(ControllerKind::Cmc, 3000);
+    let r = run("cmc", 3000);
     let scenario = Scenario::load("paper").unwrap();
     let object = dualarm_sim::object::object_model(&scenario.spec.object).unwrap();
     let (u1, u2) = (object.grasp_left.u(), object.grasp_right.u());
@@ -124,14 +118,14 @@ fn logged_wrenches_obey_newton_euler_of_the_object() {
     let mut worst: f64 = 0.0;
     let mut scale: f64 = 0.0;
     for k in 1..log.rows() - 1 {
-        let v = |k: usize| Twist::from_column_slice(log.row("object_twist", k).unwrap());
+        let v = |k: usize| Twist::from_column_slice(log.row_by_name("object_twist", k).unwrap());
         let vdot = (v(k + 1) - v(k - 1)) / (2.0 * dt);
-        let q = log.row("object_quaternion", k).unwrap();
+        let q = log.row_by_name("object_quaternion", k).unwrap();
         let rot = rotation_from_wxyz([q[0], q[1], q[2], q[3]]);
         let g_up = rot.inverse() * (-g);
         let inertial =
             m_o * vdot + force_cross(&v(k), &(m_o * v(k))) + object.body.gravity_wrench(&g_up);
-        let w = log.row("wrist_wrenches", k).unwrap();
+        let w = log.row_by_name("true_grasp_wrenches", k).unwrap();
         let f = u1 * Wrench::from_column_slice(&w[..6]) + u2 * Wrench::from_column_slice(&w[6..]);
         worst = worst.max((f - inertial).norm());
         scale = scale.max(f.norm());
@@ -144,15 +138,12 @@ fn logged_wrenches_obey_newton_euler_of_the_object() {
 
 #[test]
 fn two_runs_are_bit_identical() {
-    let a = run(ControllerKind::Cmc, 2500);
-    let b = run(ControllerKind::Cmc, 2500);
-    for (x, y) in a.log().channels.iter().zip(&b.log().channels) {
+    let a = run("cmc", 2500);
+    let b = run("cmc", 2500);
+    for ((x, dx), (y, dy)) in a.log().channels().zip(b.log().channels()) {
         assert_eq!(x.name, y.name);
         assert!(
-            x.data
-                .iter()
-                .zip(&y.data)
-                .all(|(p, q)| p.to_bits() == q.to_bits()),
+            dx.iter().zip(dy).all(|(p, q)| p.to_bits() == q.to_bits()),
             "channel {} differs",
             x.name
         );
@@ -161,7 +152,7 @@ fn two_runs_are_bit_identical() {
 
 fn cmc_mass(overrides: &str) -> (f64, f64, f64) {
     let r = cmc_run(overrides);
-    let m = r.log().channel("mass_estimate").unwrap().data.clone();
+    let m = r.log().find("mass_estimate").unwrap().1.to_vec();
     (m[0], m[m.len() - 1], r.object_mass())
 }
 

@@ -12,7 +12,6 @@ use dualarm_sim::Scenario;
 use dualarm_sim::closed_loop::ClosedLoop;
 use dualarm_sim::dual_arm_run::DualArmRun;
 use dualarm_sim::plant_setup::rigid_plant;
-use dualarm_sim::scenario::ControllerKind;
 
 /// Forwards to the rigid plant and counts the periods stepped.
 struct Forwarding {
@@ -45,7 +44,7 @@ impl Environment for Forwarding {
 #[test]
 fn a_run_over_another_environment_logs_the_same_run() {
     let scenario = Scenario::load("paper").unwrap();
-    for kind in [ControllerKind::Pc, ControllerKind::Cmc] {
+    for kind in ["pc", "cmc"] {
         let mut ours = DualArmRun::new(&scenario, Some(kind)).unwrap();
         let plant = Forwarding {
             inner: rigid_plant(&scenario).unwrap(),
@@ -56,11 +55,14 @@ fn a_run_over_another_environment_logs_the_same_run() {
         assert_eq!(ours.advance(2300), 2300);
         assert_eq!(theirs.advance(2300), 2300);
         assert_eq!(theirs.plant().steps, 2300);
-        for (a, b) in ours.log().channels.iter().zip(&theirs.log().channels) {
-            // Bit for bit, NaN included (PC logs no object estimate).
+        for ((a, da), (b, db)) in ours.log().channels().zip(theirs.log().channels()) {
+            assert_eq!(a.name, b.name);
             let bits = |c: &[f64]| c.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
-            assert_eq!(bits(&a.data), bits(&b.data), "{kind:?}: {}", a.name);
+            assert_eq!(bits(da), bits(db), "{kind:?}: {}", a.name);
         }
-        assert_eq!(ours.log().channels.len(), theirs.log().channels.len());
+        assert_eq!(
+            ours.log().channels().count(),
+            theirs.log().channels().count()
+        );
     }
 }

@@ -1,7 +1,7 @@
 //! Loading scenarios: the built-in one, extension, and errors that name the key.
 #![allow(missing_docs)]
 
-use dualarm_plant::model::Drive;
+use dualarm_model::machine::Drive;
 use dualarm_sim::{Scenario, arm_setup::left_arm};
 
 #[test]

@@ -29,25 +29,25 @@ fn single_arm_circle_tracks_and_identifies_the_payload() {
         r.payload_mass()
     );
     assert!(
-        m.position_error_rms_m < 0.9e-3,
+        m["position_error_rms_m"] < 0.9e-3,
         "{}",
-        m.position_error_rms_m
+        m["position_error_rms_m"]
     );
     assert!(
-        m.position_error_max_excl_step_m < 2.5e-3,
+        m["position_error_max_excl_step_m"] < 2.5e-3,
         "{}",
-        m.position_error_max_excl_step_m
+        m["position_error_max_excl_step_m"]
     );
-    assert!(m.position_error_step_window_max_m < 5e-3);
-    assert!(m.orientation_error_max_deg < 0.35);
+    assert!(m["position_error_step_window_max_m"] < 5e-3);
+    assert!(m["orientation_error_max_deg"] < 0.35);
     assert!(
         error < 0.04,
         "payload estimate off by {:.1} %",
         100.0 * error
     );
-    assert!(m.valve_saturation_fraction < 0.01);
+    assert!(m["valve_saturation_fraction"] < 0.01);
     // The estimate moved from its 0.9 x nominal start towards the truth.
-    let start = r.log().row("payload_mass_estimate", 0).unwrap()[0];
+    let start = r.log().row_by_name("payload_mass_estimate", 0).unwrap()[0];
     assert!(start < 0.9 * r.payload_mass() + 1e-6 && payload > start + 10.0);
 }
 
@@ -59,7 +59,7 @@ fn valve_coefficients_adapt_towards_the_truth_in_the_arm() {
     let r = run("[controller.uncertainty]\nvalve_flow = 1.25\n");
     let s = r.controller_state();
     let log = r.log();
-    let first = log.row("valve_estimates", 0).unwrap();
+    let first = log.row_by_name("valve_estimates", 0).unwrap();
     let cylinders: Vec<usize> = r
         .controller()
         .model

@@ -6,7 +6,11 @@
 //! - [`hydraulic_control`]: VDC of each valve-controlled actuator (§2.2–§2.3);
 //! - [`adaptation`], [`filters`], [`joint_reference`]: projection, signal filters, IK modes;
 //! - [`object_controller`]: compliance motion control of the held object (eqs. 14–28, §5);
-//! - [`cooperative`]: the dual-arm controllers, separate position control (PC) and CMC.
+//! - [`dual_arm`]: the contract every dual-arm controller keeps ([`dual_arm::DualArmController`]),
+//!   and its two implementations, [`pc`] (separate position control) and [`cmc`] (compliance
+//!   motion control);
+//! - [`gains`], [`nominal`]: a scenario's controller table, and the controllers it builds from
+//!   the machine's description (`dualarm-model`) alone.
 //!
 //! This crate depends on the model and the hydraulic actuator definitions, never on a plant or the
 //! simulator: the controller sees sensor readings only.
@@ -15,8 +19,12 @@
 pub mod adaptation;
 pub mod arm_controller;
 pub mod arm_vdc;
-pub mod cooperative;
+pub mod cmc;
+pub mod dual_arm;
 pub mod filters;
+pub mod gains;
 pub mod hydraulic_control;
 pub mod joint_reference;
+pub mod nominal;
 pub mod object_controller;
+pub mod pc;

@@ -1,27 +1,42 @@
-//! The controller a scenario describes: one arm's VDC built on a nominal model, the truth scaled by
-//! the scenario's uncertainty factors (areas and geometry exact), with adaptation bounds set around
-//! that nominal model.
+//! The controllers a machine's description and a set of gains describe: one arm's VDC on a
+//! nominal model (the true model scaled by the gains' uncertainty factors; areas and geometry
+//! exact), adaptation bounds set around that nominal model (never around the truth), and the
+//! object controller with its initial estimate.
 
-use crate::ScenarioError;
-use crate::plant_setup::plant_model;
-use crate::scenario::{AdaptationSpec, ControllerKind, ControllerSpec, Scenario};
+use crate::adaptation::Adaptation;
+use crate::arm_controller::{ArmController, ArmEstimates, FilterSettings};
+use crate::gains::{AdaptationSpec, ControllerSpec};
+use crate::hydraulic_control::{
+    ActuatorAdaptation, ActuatorController, ActuatorEstimates, ActuatorGains, ActuatorGeometry,
+    CylinderParameters, ValveParameters,
+};
+use crate::joint_reference::RedundancySettings;
+use crate::object_controller::{ObjectController, ObjectGains};
 use dualarm_hydraulics::Actuator;
 use dualarm_hydraulics::friction::FRICTION_PARAMETERS;
 use dualarm_model::arm_model::BODIES;
 use dualarm_model::internal_force::Weight;
+use dualarm_model::machine::ArmSetup;
 use dualarm_model::regressor::Parameters;
-use dualarm_model::{ArmMeasurements, ArmModel, DOF, JointVector, Pose, RigidBody};
-use dualarm_plant::model::{ArmSetup, PlantModel};
-use dualarm_vdc_core::adaptation::Adaptation;
-use dualarm_vdc_core::arm_controller::{ArmController, ArmEstimates, FilterSettings};
-use dualarm_vdc_core::cooperative::{CmcController, CmcState, DualTick, PcController, PcState};
-use dualarm_vdc_core::hydraulic_control::{
-    ActuatorAdaptation, ActuatorController, ActuatorEstimates, ActuatorGains, ActuatorGeometry,
-    CylinderParameters, ValveParameters,
-};
-use dualarm_vdc_core::joint_reference::RedundancySettings;
-use dualarm_vdc_core::object_controller::{ObjectController, ObjectDesired, ObjectGains};
+use dualarm_model::{ArmModel, DOF, JointVector, Pose, RigidBody};
 use nalgebra::{Matrix6, SVector, Vector3, Vector6};
+
+/// Gains that describe no controller, with the dotted scenario key at fault.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct GainsError {
+    /// The key, as a scenario file spells it.
+    pub key: &'static str,
+    /// What is wrong.
+    pub message: &'static str,
+}
+
+impl std::fmt::Display for GainsError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}: {}", self.key, self.message)
+    }
+}
+
+impl std::error::Error for GainsError {}
 
 /// The arm model the controller believes: every link and cylinder body scaled by `factor`; the
 /// last link carries the controller's estimate `payload` (a body in the flange frame) as it is.
@@ -214,7 +229,7 @@ pub fn object_controller(
     grasp: [Pose; 2],
     gravity: Vector3<f64>,
     dt: f64,
-) -> Result<(ObjectController, Parameters), ScenarioError> {
+) -> Result<(ObjectController, Parameters), GainsError> {
     let o = &spec.object;
     let theta = initial_object(spec).parameters();
     let gains = ObjectGains {
@@ -240,97 +255,9 @@ pub fn object_controller(
         spec.filters.damping,
         dt,
     )
-    .ok_or_else(|| {
-        ScenarioError::new(
-            "controller.object.weight",
-            "W_eta must be symmetric positive definite",
-        )
+    .ok_or(GainsError {
+        key: "controller.object.weight",
+        message: "W_eta must be symmetric positive definite",
     })?;
     Ok((controller, theta))
-}
-
-/// The dual-arm controller a scenario describes, with its state: what a machine's control
-/// computer runs every period, sensor readings in, valve commands out. It is built from the
-/// scenario's models and gains alone and started from the first readings.
-// One per run, so the 3 kB between the variants costs nothing worth a box.
-#[allow(clippy::large_enum_variant)]
-#[derive(Clone, Debug)]
-pub enum DualArmController {
-    /// Separate position control: each arm's VDC with half the object as its payload.
-    Pc(PcController, PcState),
-    /// Compliance motion control of the object over both arms' VDC.
-    Cmc(CmcController, CmcState),
-}
-
-impl DualArmController {
-    /// The controller of `kind` (`pc` or `cmc`) for `scenario`, started from the first sensor
-    /// readings `first` of both arms.
-    pub fn from_scenario(
-        scenario: &Scenario,
-        kind: ControllerKind,
-        first: &[ArmMeasurements; 2],
-    ) -> Result<Self, ScenarioError> {
-        Self::from_model(
-            &plant_model(scenario)?,
-            &scenario.spec.controller,
-            kind,
-            first,
-        )
-    }
-
-    /// The same from the scenario's true model (`plant_model`), which the controller's nominal
-    /// model is derived from, and its controller settings `c`.
-    pub fn from_model(
-        model: &PlantModel,
-        c: &ControllerSpec,
-        kind: ControllerKind,
-        first: &[ArmMeasurements; 2],
-    ) -> Result<Self, ScenarioError> {
-        if kind == ControllerKind::Vdc {
-            return Err(ScenarioError::new(
-                "controller.kind",
-                "the dual-arm run needs \"pc\" or \"cmc\"; \"vdc\" runs one arm",
-            ));
-        }
-        let dt = model.settings.control_period;
-        let grasp = [model.object.grasp_left, model.object.grasp_right];
-        let arms = &model.arms;
-        Ok(match kind {
-            ControllerKind::Pc => {
-                // Half the controller's initial object estimate, centre of mass at {O}, in each
-                // flange frame {Ti}.
-                let half = initial_object(c).scaled(0.5);
-                let pairs = [0, 1].map(|i| {
-                    let payload = half.in_frame(grasp[i].rotation.matrix(), &grasp[i].translation);
-                    arm_controller(&arms[i], Some(&payload), c, dt)
-                });
-                let pc = PcController {
-                    arms: [pairs[0].0.clone(), pairs[1].0.clone()],
-                    grasp,
-                };
-                let state = pc.start(first, &[pairs[0].1, pairs[1].1]);
-                DualArmController::Pc(pc, state)
-            }
-            _ => {
-                let pairs = [0, 1].map(|i| arm_controller(&arms[i], None, c, dt));
-                let (object, theta) = object_controller(c, grasp, model.gravity(), dt)?;
-                let cmc = CmcController {
-                    arms: [pairs[0].0.clone(), pairs[1].0.clone()],
-                    object,
-                    arm_feedback: c.object.arm_feedback,
-                };
-                let state = cmc.start(first, &[pairs[0].1, pairs[1].1], theta);
-                DualArmController::Cmc(cmc, state)
-            }
-        })
-    }
-
-    /// One control period: both arms' readings and {O}'s desired motion in, valve commands (in
-    /// the returned tick) out. Allocates nothing.
-    pub fn tick(&mut self, m: &[ArmMeasurements; 2], desired: &ObjectDesired) -> DualTick {
-        match self {
-            DualArmController::Pc(c, s) => c.tick(s, m, desired),
-            DualArmController::Cmc(c, s) => c.tick(s, m, desired),
-        }
-    }
 }

@@ -1,0 +1,49 @@
+//! Bindings of what a user looks up without running: metrics, log channels and controllers.
+
+use dualarm_sim::catalogue;
+use dualarm_sim::controllers::REGISTRY;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+/// Every metric a run can report: key -> {"unit", "definition", "runs"}.
+#[pyfunction]
+pub(crate) fn metric_info(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    let d = PyDict::new(py);
+    for l in catalogue::metrics() {
+        let e = PyDict::new(py);
+        e.set_item("unit", l.spec.unit)?;
+        e.set_item("definition", l.spec.definition)?;
+        e.set_item("runs", l.runs)?;
+        d.set_item(l.spec.key, e)?;
+    }
+    Ok(d)
+}
+
+/// Every log channel a run can write: name -> {"shape", "unit", "description", "runs"}.
+#[pyfunction]
+pub(crate) fn channel_info(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    let d = PyDict::new(py);
+    for l in catalogue::channels() {
+        let e = PyDict::new(py);
+        e.set_item("shape", l.spec.shape.to_vec())?;
+        e.set_item("unit", l.spec.unit)?;
+        e.set_item("description", l.spec.description)?;
+        e.set_item("runs", l.runs)?;
+        d.set_item(l.spec.name, e)?;
+    }
+    Ok(d)
+}
+
+/// Every controller a run can use: name -> one line (`vdc` runs one arm; the others both).
+#[pyfunction]
+pub(crate) fn controllers(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item(
+        "vdc",
+        "adaptive VDC of one arm carrying a payload (scenarios with a single_arm table)",
+    )?;
+    for e in REGISTRY {
+        d.set_item(e.name, e.description)?;
+    }
+    Ok(d)
+}

@@ -1,0 +1,151 @@
+//! The dual-arm controllers a scenario can name, behind one contract ([`Controller`]) and one
+//! registry ([`REGISTRY`]): a new controller is one file in this folder and one line below.
+//!
+//! A controller here is a machine's controller (a [`DualArmController`] of `dualarm-vdc-core`,
+//! built from the machine's description and the scenario's gains alone) plus what a simulated run
+//! records of it: the log channels and the metrics it declares.
+
+mod cmc;
+mod pc;
+
+use crate::ScenarioError;
+use crate::log::{Channel, ChannelSpec, Log};
+use crate::metrics::{MetricSpec, Metrics};
+use crate::plant_setup::plant_model;
+use crate::scenario::Scenario;
+use dualarm_model::machine::ArmSetup;
+use dualarm_model::{ArmMeasurements, Pose};
+use dualarm_vdc_core::dual_arm::{DualArmController, DualTick};
+use dualarm_vdc_core::gains::ControllerSpec;
+use dualarm_vdc_core::nominal::GainsError;
+use dualarm_vdc_core::object_controller::ObjectDesired;
+
+/// What a controller is built from: the machine's description, the scenario's gains, and the
+/// first sensor readings. Never the plant's state.
+#[derive(Clone, Copy, Debug)]
+pub struct ControllerSetup<'a> {
+    /// Arm 1 (left) and arm 2 (right) with their actuators, as the scenario describes them.
+    pub arms: &'a [ArmSetup; 2],
+    /// {T1} and {T2} in {O}.
+    pub grasp: [Pose; 2],
+    /// The scenario's `[controller]` table.
+    pub gains: &'a ControllerSpec,
+    /// Control period (s).
+    pub dt: f64,
+    /// Both arms' first readings.
+    pub first: [ArmMeasurements; 2],
+}
+
+/// What a scenario tells its controllers about the machine: both arms with their actuators, the
+/// grasps and the control period. Built from the scenario alone, never from a plant.
+#[derive(Clone, Debug)]
+pub struct Machine {
+    /// Arm 1 (left) and arm 2 (right).
+    pub arms: [ArmSetup; 2],
+    /// {T1} and {T2} in {O}.
+    pub grasp: [Pose; 2],
+    /// Control period (s).
+    pub dt: f64,
+}
+
+impl Machine {
+    /// The machine `scenario` describes.
+    pub fn of(scenario: &Scenario) -> Result<Self, ScenarioError> {
+        let model = plant_model(scenario)?;
+        Ok(Self {
+            grasp: [model.object.grasp_left, model.object.grasp_right],
+            dt: model.settings.control_period,
+            arms: model.arms,
+        })
+    }
+
+    /// The set-up of a controller with `gains`, started from the readings `first`.
+    pub fn setup<'a>(
+        &'a self,
+        gains: &'a ControllerSpec,
+        first: [ArmMeasurements; 2],
+    ) -> ControllerSetup<'a> {
+        ControllerSetup {
+            arms: &self.arms,
+            grasp: self.grasp,
+            gains,
+            dt: self.dt,
+            first,
+        }
+    }
+}
+
+/// Facts of a run that a controller's metrics may use besides its log.
+#[derive(Clone, Copy, Debug)]
+pub struct RunFacts {
+    /// The scenario's duration (s).
+    pub duration: f64,
+    /// Whether every tick of it ran.
+    pub finished: bool,
+    /// The object's true mass (kg), to score an estimate against.
+    pub object_mass: f64,
+    /// The run's time channel (s).
+    pub time: Channel,
+}
+
+/// A dual-arm controller in a simulated run.
+pub trait Controller: Send + Sync {
+    /// The machine's controller: one period, readings in, valve commands out; no allocation.
+    fn control(&mut self) -> &mut dyn DualArmController;
+
+    /// Writes this tick's values of its channels (after [`DualArmController::tick`]); `channels`
+    /// are the handles of its [`Entry::channels`], in their order.
+    fn log(&self, channels: &[Channel], log: &mut Log);
+
+    /// Records its metrics (those of its [`Entry::metrics`]) from the log.
+    fn metrics(&self, channels: &[Channel], log: &Log, run: &RunFacts, out: &mut Metrics);
+
+    /// One period (the machine's controller's tick).
+    fn tick(&mut self, m: &[ArmMeasurements; 2], desired: &ObjectDesired) -> DualTick {
+        self.control().tick(m, desired)
+    }
+}
+
+/// A registered controller.
+pub struct Entry {
+    /// The name a scenario's `controller.kind` (or `--controller`) selects it by.
+    pub name: &'static str,
+    /// One line for listings.
+    pub description: &'static str,
+    /// The channels it logs beyond the run's own.
+    pub channels: &'static [&'static ChannelSpec],
+    /// The metrics it reports beyond the run's own.
+    pub metrics: &'static [&'static MetricSpec],
+    /// Builds it, started from the first readings.
+    pub build: fn(&ControllerSetup<'_>) -> Result<Box<dyn Controller>, GainsError>,
+}
+
+/// Every dual-arm controller a scenario can name.
+pub const REGISTRY: &[Entry] = &[pc::ENTRY, cmc::ENTRY];
+
+/// The controller called `name`; the error names `controller.kind` and the known names.
+pub fn entry(name: &str) -> Result<&'static Entry, ScenarioError> {
+    REGISTRY.iter().find(|e| e.name == name).ok_or_else(|| {
+        let known: Vec<&str> = REGISTRY.iter().map(|e| e.name).collect();
+        let hint = if name == "vdc" {
+            "; \"vdc\" runs one arm (the single-arm-circle scenario)"
+        } else {
+            ""
+        };
+        ScenarioError::new(
+            "controller.kind",
+            format!(
+                "the dual-arm run has no controller {name:?} (known: {}){hint}",
+                known.join(", ")
+            ),
+        )
+    })
+}
+
+/// Builds the controller called `name` for `setup`.
+pub fn build(
+    name: &str,
+    setup: &ControllerSetup<'_>,
+) -> Result<Box<dyn Controller>, ScenarioError> {
+    (entry(name)?.build)(setup).map_err(|e| ScenarioError::new(e.key, e.message))
+}

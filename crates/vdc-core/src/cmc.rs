@@ -1,0 +1,137 @@
+//! Compliance motion control (CMC) of the held object, the paper's method: the object controller
+//! gives each arm its required flange twist (eq. 17), integrated by IK mode (ii), and its required
+//! tip wrench (eq. 22); the object's pose and twist come from the arms' forward kinematics.
+
+use crate::arm_controller::{ArmController, ArmControllerState, ArmEstimates, FlangeCommand};
+use crate::dual_arm::{DualArmController, DualTick, estimate_object, flanges, quaternion};
+use crate::gains::ControllerSpec;
+use crate::nominal::{GainsError, arm_controller, object_controller};
+use crate::object_controller::{
+    ObjectController, ObjectControllerState, ObjectDesired, ObjectMeasured,
+};
+use dualarm_model::ArmMeasurements;
+use dualarm_model::machine::ArmSetup;
+use dualarm_model::regressor::Parameters;
+use dualarm_model::spatial::{Pose, Twist};
+
+/// Compliance motion control: the object controller over two arm controllers.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CmcController {
+    /// Arm 1 (left) and arm 2 (right), without the object in their last bodies.
+    pub arms: [ArmController; 2],
+    /// The object level.
+    pub object: ObjectController,
+    /// Whether the object's required velocity includes the arms' joint-level feedback c̄
+    /// ([`crate::object_controller`]); false is eq. (14) literally.
+    pub arm_feedback: bool,
+}
+
+/// CMC's memory.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CmcState {
+    /// Each arm's state.
+    pub arms: [ArmControllerState; 2],
+    /// The object controller's state.
+    pub object: ObjectControllerState,
+}
+
+impl CmcController {
+    /// The state at the first measurements, with θ̂_O(0) = `object_estimate`.
+    pub fn start(
+        &self,
+        m: &[ArmMeasurements; 2],
+        estimates: &[ArmEstimates; 2],
+        object_estimate: Parameters,
+    ) -> CmcState {
+        CmcState {
+            arms: [0, 1].map(|i| self.arms[i].start(&m[i], &estimates[i])),
+            object: self.object.start(object_estimate),
+        }
+    }
+
+    /// One control period towards the desired object motion.
+    pub fn tick(
+        &self,
+        state: &mut CmcState,
+        m: &[ArmMeasurements; 2],
+        desired: &ObjectDesired,
+    ) -> DualTick {
+        let qd = [0, 1].map(|i| self.arms[i].joint_rates(&mut state.arms[i], &m[i]));
+        let k = flanges(&self.arms, m);
+        let o = estimate_object(&k, &qd, &self.object.grasp);
+        let arm_feedback = if self.arm_feedback {
+            // c_i = λ J_i(q_i)(q_d,i − q_i) with the q_d this tick's q̇_r will use, moved to {O}.
+            let c = [0, 1].map(|i| {
+                let a = &self.arms[i];
+                let flange = k[i].1 * ((state.arms[i].reference.q - m[i].q) * a.joint_gain);
+                self.object.twist_to_object(i, &flange)
+            });
+            (c[0] + c[1]) * 0.5
+        } else {
+            Twist::zeros()
+        };
+        let measured = ObjectMeasured {
+            position: o.position,
+            rotation: o.rotation,
+            twist: o.twist,
+            wrist: [m[0].wrist, m[1].wrist],
+            arm_feedback,
+        };
+        let object = self.object.tick(&mut state.object, &measured, desired);
+        let mut out = DualTick {
+            object,
+            object_position: o.position,
+            object_quaternion: quaternion(&o.rotation),
+            disagreement: (o.disagreement_m, o.disagreement_rad),
+            ..DualTick::default()
+        };
+        for i in 0..2 {
+            out.arms[i] = self.arms[i].control(
+                &mut state.arms[i],
+                &m[i],
+                &qd[i],
+                &FlangeCommand::Twist(object.required_flange_twists[i]),
+                &object.required_grasp_wrenches[i],
+            );
+        }
+        out
+    }
+}
+
+/// CMC started: what a machine runs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Cmc {
+    /// The constant description.
+    pub controller: CmcController,
+    /// Its memory.
+    pub state: CmcState,
+}
+
+impl Cmc {
+    /// CMC for the arms `arms` holding the object at the grasps `grasp` ({T1}, {T2} in {O}), with
+    /// `gains` and control period `dt`, started from the first readings `first` with θ̂_O(0) the
+    /// gains' initial object estimate.
+    pub fn new(
+        arms: &[ArmSetup; 2],
+        grasp: [Pose; 2],
+        gains: &ControllerSpec,
+        dt: f64,
+        first: &[ArmMeasurements; 2],
+    ) -> Result<Self, GainsError> {
+        let [a, b] = [0, 1].map(|i| arm_controller(&arms[i], None, gains, dt));
+        let (object, theta) = object_controller(gains, grasp, arms[0].model.gravity, dt)?;
+        let controller = CmcController {
+            arms: [a.0, b.0],
+            object,
+            arm_feedback: gains.object.arm_feedback,
+        };
+        let state = controller.start(first, &[a.1, b.1], theta);
+        Ok(Self { controller, state })
+    }
+}
+
+impl DualArmController for Cmc {
+    fn tick(&mut self, m: &[ArmMeasurements; 2], desired: &ObjectDesired) -> DualTick {
+        self.controller.tick(&mut self.state, m, desired)
+    }
+}

@@ -1,0 +1,66 @@
+//! What every dual-arm controller shares: the contract a machine's control computer runs every
+//! period ([`DualArmController`]: sensor readings in, valve commands out), the tick it returns, and
+//! the object's pose and twist from both arms' forward kinematics.
+//!
+//! The controllers: [`crate::pc`] (separate position control, the baseline) and [`crate::cmc`]
+//! (compliance motion control of the held object, the paper's method).
+
+use crate::arm_controller::{ArmController, ArmTick};
+use crate::object_controller::{ObjectDesired, ObjectEstimate, ObjectTick, object_from_flanges};
+use dualarm_model::body_tree::Jacobian;
+use dualarm_model::spatial::Pose;
+use dualarm_model::{ArmMeasurements, JointVector, ValveCommands};
+use nalgebra::Vector3;
+
+/// A started dual-arm controller: its constant description and its state together, ticked once
+/// per control period. Implementations allocate nothing in [`DualArmController::tick`], so that a
+/// machine can run them at 1 kHz.
+pub trait DualArmController: Send + Sync + std::fmt::Debug {
+    /// One control period: both arms' readings (arm 1 first) and {O}'s desired motion in; the
+    /// valve commands and what the controller computed on the way out.
+    fn tick(&mut self, m: &[ArmMeasurements; 2], desired: &ObjectDesired) -> DualTick;
+}
+
+/// What a dual-arm tick computed.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct DualTick {
+    /// Each arm's tick (its valve commands among them).
+    pub arms: [ArmTick; 2],
+    /// The object controller's tick (CMC only; zeros for PC).
+    pub object: ObjectTick,
+    /// The controller's estimate of {O}: position and (w, x, y, z) quaternion.
+    pub object_position: Vector3<f64>,
+    /// Its orientation as a unit quaternion (w, x, y, z).
+    pub object_quaternion: [f64; 4],
+    /// Disagreement of the two arms' estimates of {O}: distance (m) and angle (rad).
+    pub disagreement: (f64, f64),
+}
+
+impl DualTick {
+    /// Both arms' valve commands.
+    pub fn commands(&self) -> ValveCommands {
+        [self.arms[0].commands, self.arms[1].commands]
+    }
+}
+
+/// Each arm's flange pose and flange-axes Jacobian at the measured angles.
+pub(crate) fn flanges(
+    arms: &[ArmController; 2],
+    m: &[ArmMeasurements; 2],
+) -> [(Pose, Jacobian); 2] {
+    [0, 1].map(|i| arms[i].model.flange_kinematics(&m[i].q))
+}
+
+pub(crate) fn estimate_object(
+    k: &[(Pose, Jacobian); 2],
+    qd: &[JointVector; 2],
+    grasp: &[Pose; 2],
+) -> ObjectEstimate {
+    let flange = [k[0].0, k[1].0];
+    let twist = [0, 1].map(|i| k[i].1 * qd[i]);
+    object_from_flanges(&flange, &twist, grasp)
+}
+
+pub(crate) fn quaternion(r: &nalgebra::Rotation3<f64>) -> [f64; 4] {
+    dualarm_model::spatial::quaternion_wxyz(r)
+}

@@ -1,0 +1,154 @@
+//! A controller's gains, filters, adaptation and the factors of its nominal model, as a
+//! scenario's `[controller]` table writes them (units in each field's documentation). Plain data:
+//! [`crate::nominal`] builds the controllers from these and the machine's description.
+
+use serde::Deserialize;
+
+/// The nominal model the controller believes: the true model scaled by these factors.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct UncertaintySpec {
+    /// Every link's and cylinder body's 13 inertial parameters (and a payload's).
+    pub inertia: f64,
+    /// Bulk modulus β.
+    pub bulk_modulus: f64,
+    /// Valve flow coefficients.
+    pub valve_flow: f64,
+    /// Internal leakage coefficient.
+    pub leakage: f64,
+    /// Friction parameters, alternating over the seven (×first, ×second, ×first, ...).
+    pub friction: [f64; 2],
+}
+
+/// Gains and filters of one arm's VDC.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ArmControlSpec {
+    /// λ of q̇_r = q̇_d + λ (q_d − q) (1/s).
+    pub joint_gain: f64,
+    /// K_b of every body: [linear (N·s/m), angular (N·m·s/rad)], diagonal.
+    pub body_gain: [f64; 2],
+    /// Pose feedback gain of IK mode (i) (1/s).
+    pub pose_gain: f64,
+    /// Null-space pull towards the start posture (1/s).
+    pub posture_gain: f64,
+    /// IK joint weights (larger moves a joint less).
+    pub joint_weights: [f64; 7],
+    /// Smallest Jacobian singular value below which the IK is damped (m).
+    pub damping_threshold: f64,
+    /// Largest IK damping (m).
+    pub damping_max: f64,
+    /// Valve feedback gain on the stroke-rate error, per joint (k_x).
+    pub rate_gains: [f64; 7],
+    /// Valve feedback gain on the force error, per joint (k_f).
+    pub force_gains: [f64; 7],
+}
+
+/// Cut-offs of the controller's filters.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct FilterSpec {
+    /// Filtered derivative of encoders and strokes (Hz).
+    pub rate_cutoff_hz: f64,
+    /// Low-pass of the pressures (Hz).
+    pub pressure_cutoff_hz: f64,
+    /// Filtered derivative of the required body twists (Hz).
+    pub required_rate_cutoff_hz: f64,
+    /// Filtered derivative of the required pressure force (Hz).
+    pub force_rate_cutoff_hz: f64,
+    /// Damping ratio of every second-order filter.
+    pub damping: f64,
+}
+
+/// Adaptation gains ρ and bounds (as factors of the nominal estimate, never of the truth).
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct AdaptationSpec {
+    /// ρ of every body's 13 inertial parameters.
+    pub inertia_gain: f64,
+    /// Bounds of the inertial parameters: nominal × [low, high].
+    pub inertia_bounds: [f64; 2],
+    /// ρ of the friction parameters, per joint.
+    pub friction_gains: [f64; 7],
+    /// Bounds of the friction parameters: nominal × [low, high].
+    pub friction_bounds: [f64; 2],
+    /// ρ of 1/β (Pa⁻² s⁻¹ scale: with PET's 1e-17 it is frozen).
+    pub bulk_modulus_gain: f64,
+    /// Bounds of 1/β: nominal × [low, high].
+    pub bulk_modulus_bounds: [f64; 2],
+    /// ρ of the leakage coefficient.
+    pub leakage_gain: f64,
+    /// Bounds of the leakage coefficient: nominal × [low, high].
+    pub leakage_bounds: [f64; 2],
+    /// ρ of the valve flow coefficients, per joint.
+    pub valve_gains: [f64; 7],
+    /// Bounds of the valve flow coefficients: nominal × [low, high].
+    pub valve_bounds: [f64; 2],
+}
+
+/// The object controller (the seed's Table I) and its adaptation.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ObjectControlSpec {
+    /// k_x of eq. (16) (1/s).
+    pub position_gain: f64,
+    /// k_ω of eq. (16) (1/s).
+    pub orientation_gain: f64,
+    /// A_fη (diagonal) of eq. (17).
+    pub internal_force_gain: [f64; 6],
+    /// C_fη (diagonal) of eqs. (18)–(19) (1/s).
+    pub internal_filter: [f64; 6],
+    /// K_O (diagonal) of eq. (21).
+    pub velocity_gain: [f64; 6],
+    /// W_η (diagonal) of eqs. (26)–(27).
+    pub weight: [f64; 12],
+    /// ρ_O of each of the 13 parameters (the order of θ: mass, first moments, second moments,
+    /// products, central inertias).
+    pub adaptation_gain: [f64; 13],
+    /// Bounds of the mass and the central inertias: initial estimate × [low, high].
+    pub adaptation_bounds: [f64; 2],
+    /// How far the centre of mass may sit from {O} in each axis (m), for the bounds of the first
+    /// and second moments.
+    pub com_bound_m: f64,
+    /// Whether eq. (21) and the adaptation use the velocity the arms are asked for, eq. (14)'s
+    /// ^O V_r plus the arms' joint-level feedback (true, the default), or eq. (14) literally.
+    #[serde(default = "yes")]
+    pub arm_feedback: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+/// The controller's initial estimate of the object (CMC's θ̂_O(0); PC's payloads are half of it).
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ObjectInitialSpec {
+    /// Mass (kg).
+    pub mass: f64,
+    /// Centre of mass in {O} (m).
+    pub com: [f64; 3],
+    /// Inertia about the centre of mass, [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] (kg·m²).
+    pub inertia: [f64; 6],
+}
+
+/// The controller of a run.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ControllerSpec {
+    /// The controller's name: `vdc` (one arm), or a dual-arm controller of the simulator's
+    /// registry (`pc`, `cmc`).
+    pub kind: String,
+    /// The nominal model's factors.
+    pub uncertainty: UncertaintySpec,
+    /// Each arm's VDC.
+    pub arm: ArmControlSpec,
+    /// Filters.
+    pub filters: FilterSpec,
+    /// Adaptation.
+    pub adaptation: AdaptationSpec,
+    /// The object controller.
+    pub object: ObjectControlSpec,
+    /// The initial estimate of the object.
+    pub object_initial: ObjectInitialSpec,
+}

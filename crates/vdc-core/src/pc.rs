@@ -1,0 +1,117 @@
+//! Separate position control (PC), the baseline of the dual-arm experiment: each arm tracks the
+//! desired object pose composed with its constant grasp transform by IK mode (i), with half the
+//! controller's object estimate in its last body; no object loop, no internal-force feedback.
+
+use crate::arm_controller::{ArmController, ArmControllerState, ArmEstimates, FlangeCommand};
+use crate::dual_arm::{DualArmController, DualTick, estimate_object, flanges, quaternion};
+use crate::gains::ControllerSpec;
+use crate::nominal::{arm_controller, initial_object};
+use crate::object_controller::ObjectDesired;
+use dualarm_model::ArmMeasurements;
+use dualarm_model::machine::ArmSetup;
+use dualarm_model::spatial::{Pose, Twist, Wrench};
+
+/// Separate position control: two arm controllers, unchanged.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PcController {
+    /// Arm 1 (left) and arm 2 (right).
+    pub arms: [ArmController; 2],
+    /// {T1} and {T2} in {O}.
+    pub grasp: [Pose; 2],
+}
+
+/// The PC baseline's memory.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PcState {
+    /// Each arm's state.
+    pub arms: [ArmControllerState; 2],
+}
+
+impl PcController {
+    /// The state at the first measurements.
+    pub fn start(&self, m: &[ArmMeasurements; 2], estimates: &[ArmEstimates; 2]) -> PcState {
+        PcState {
+            arms: [0, 1].map(|i| self.arms[i].start(&m[i], &estimates[i])),
+        }
+    }
+
+    /// One control period towards the desired object motion.
+    pub fn tick(
+        &self,
+        state: &mut PcState,
+        m: &[ArmMeasurements; 2],
+        desired: &ObjectDesired,
+    ) -> DualTick {
+        let qd = [0, 1].map(|i| self.arms[i].joint_rates(&mut state.arms[i], &m[i]));
+        let o = estimate_object(&flanges(&self.arms, m), &qd, &self.grasp);
+        let target = Pose::new(desired.rotation, desired.position);
+        let mut out = DualTick {
+            object_position: o.position,
+            object_quaternion: quaternion(&o.rotation),
+            disagreement: (o.disagreement_m, o.disagreement_rad),
+            ..DualTick::default()
+        };
+        for i in 0..2 {
+            // ω_d = 0: every point of the object, the grasps among them, moves with ẋ_d.
+            let command = FlangeCommand::Pose {
+                pose: target.compose(&self.grasp[i]),
+                twist: Twist::new(
+                    desired.velocity.x,
+                    desired.velocity.y,
+                    desired.velocity.z,
+                    0.0,
+                    0.0,
+                    0.0,
+                ),
+            };
+            out.arms[i] = self.arms[i].control(
+                &mut state.arms[i],
+                &m[i],
+                &qd[i],
+                &command,
+                &Wrench::zeros(),
+            );
+        }
+        out
+    }
+}
+
+/// PC started: what a machine runs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Pc {
+    /// The constant description.
+    pub controller: PcController,
+    /// Its memory.
+    pub state: PcState,
+}
+
+impl Pc {
+    /// PC for the arms `arms` holding the object at the grasps `grasp` ({T1}, {T2} in {O}), with
+    /// `gains` and control period `dt`, started from the first readings `first`. Each arm carries
+    /// half the gains' initial object estimate, centre of mass at {O}, in its flange frame {Ti}.
+    pub fn new(
+        arms: &[ArmSetup; 2],
+        grasp: [Pose; 2],
+        gains: &ControllerSpec,
+        dt: f64,
+        first: &[ArmMeasurements; 2],
+    ) -> Self {
+        let half = initial_object(gains).scaled(0.5);
+        let [a, b] = [0, 1].map(|i| {
+            let payload = half.in_frame(grasp[i].rotation.matrix(), &grasp[i].translation);
+            arm_controller(&arms[i], Some(&payload), gains, dt)
+        });
+        let controller = PcController {
+            arms: [a.0, b.0],
+            grasp,
+        };
+        let state = controller.start(first, &[a.1, b.1]);
+        Self { controller, state }
+    }
+}
+
+impl DualArmController for Pc {
+    fn tick(&mut self, m: &[ArmMeasurements; 2], desired: &ObjectDesired) -> DualTick {
+        self.controller.tick(&mut self.state, m, desired)
+    }
+}
