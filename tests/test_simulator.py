@@ -153,7 +153,7 @@ def test_reproduce_writes_table_ii_and_the_reductions(tmp_path: Path) -> None:
     for key in ["orientation_error_max_deg", "internal_moment_max_nm"]:
         assert cmc[key] < pc[key], key
     assert cmc["internal_force_rms_n"] < 0.6 * pc["internal_force_rms_n"]
-    assert cmc["mass_converged"] is True and pc["mass_converged"] is None
+    assert cmc["mass_converged"] is True and "mass_converged" not in pc
     paper = summary["paper"]
     assert paper["cmc_position_error_max_m_as_read"] == 0.547e-3
     assert paper["table_ii_as_printed"]["cmc"]["position_error_max_m"] == 0.547e-4

@@ -5,6 +5,7 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use dualarm_model::{Twist, Wrench};
 use dualarm_plant::environment::Environment;
+use dualarm_plant::single_arm::ArmEnvironment;
 use dualarm_sim::Scenario;
 use dualarm_sim::closed_loop::ClosedLoop;
 use dualarm_sim::single_arm_run::SingleArmRun;

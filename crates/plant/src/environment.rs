@@ -1,27 +1,133 @@
-//! The plant behind a small interface: valve commands in, measurements out, state get and set.
-//! A second physics engine implements the same trait without touching the controller or the loop.
+//! The environment contract every engine keeps: valve commands in, sensor readings out, and for
+//! analysis the truth in engine-neutral named fields (never a solver's state vector), a state to
+//! start from and named parameters that can change mid-run. The exact plant of this crate
+//! ([`RigidPlant`]) keeps it; a second engine (`crates/plant-<engine>`) or a fault that wraps an
+//! environment keeps it too, and the closed loop and the controllers need nothing else.
 
 use crate::dynamics::{Dynamics, PlantError, PlantOutputs, derivative};
 use crate::model::PlantModel;
 use crate::sensors::{NoiseSource, SensorModel, measure};
-use crate::state::{PlantState, StateVector};
-use dualarm_model::{Measurements, ValveCommands, Wrench};
+use crate::state::{ArmState, ObjectState, PlantState, StateVector};
+use dualarm_hydraulics::valve::Edges;
+use dualarm_model::{DOF, Measurements, RigidBody, ValveCommands, Wrench};
+
+/// What an environment knows that its sensors do not tell: for analysis and metrics, never for a
+/// controller.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Truth {
+    /// Each arm's joint angles, rates and actuator states (arm 1 = left first).
+    pub arms: [ArmState; 2],
+    /// The object's pose and twist.
+    pub object: ObjectState,
+    /// ^{Ti}F: the wrench arm i applies to the object at {Ti}, in {Ti} axes, [f; m].
+    pub grasp_wrenches: [Wrench; 2],
+}
+
+impl Truth {
+    /// The state part of the truth (what [`Environment::set_state`] takes).
+    pub fn state(&self) -> PlantState {
+        PlantState {
+            arms: self.arms,
+            object: self.object,
+        }
+    }
+}
+
+/// A named physical parameter of the environment that can change mid-run (a fault, a second
+/// load). Every engine implements each of them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Parameter {
+    /// The supply pressure p_S of every valve of both arms (Pa, absolute).
+    SupplyPressure(f64),
+    /// The flow gain of one valve: its four edges' flow coefficients at `factor` × the values the
+    /// environment was built with (1 restores them).
+    ValveFlowGain {
+        /// 0 = left, 1 = right.
+        arm: usize,
+        /// 0..7.
+        joint: usize,
+        /// Factor on the built coefficients (≥ 0).
+        factor: f64,
+    },
+    /// The held object's mass, centre of mass and inertia, described in {O}.
+    Object(RigidBody),
+}
 
 /// What the closed loop needs of a dual-arm environment.
-pub trait Environment {
+pub trait Environment: Send + Sync {
     /// Simulated time (s).
     fn time(&self) -> f64;
+    /// The period over which [`Environment::step`] holds its commands (s).
+    fn control_period(&self) -> f64;
     /// The sensors at the current time.
     fn measurements(&self) -> Measurements;
     /// Holds `commands` over one control period.
     fn step(&mut self, commands: &ValveCommands) -> Result<(), PlantError>;
-    /// The full true state (for analysis, never for the controller).
-    fn state(&self) -> PlantState;
-    /// Replaces the state.
+    /// The truth at the current time.
+    fn truth(&self) -> Truth;
+    /// Replaces the state (checked: an error names the field at fault) and the time.
     fn set_state(&mut self, state: &PlantState, time: f64) -> Result<(), PlantError>;
-    /// The true wrench ^{Ti}F that arm i applies to the object, at {Ti}, in {Ti} axes (for
-    /// analysis and the metrics, never for the controller, which reads the wrist sensors).
-    fn grasp_wrenches(&self) -> [Wrench; 2];
+    /// Changes a named parameter from now on (checked: an error names it).
+    fn set_parameter(&mut self, parameter: Parameter) -> Result<(), PlantError>;
+    /// The engine itself, for what only it offers (the exact plant's closure residuals, say).
+    fn as_any(&self) -> &dyn std::any::Any;
+}
+
+impl<E: Environment + ?Sized + 'static> Environment for Box<E> {
+    fn time(&self) -> f64 {
+        (**self).time()
+    }
+    fn control_period(&self) -> f64 {
+        (**self).control_period()
+    }
+    fn measurements(&self) -> Measurements {
+        (**self).measurements()
+    }
+    fn step(&mut self, commands: &ValveCommands) -> Result<(), PlantError> {
+        (**self).step(commands)
+    }
+    fn truth(&self) -> Truth {
+        (**self).truth()
+    }
+    fn set_state(&mut self, state: &PlantState, time: f64) -> Result<(), PlantError> {
+        (**self).set_state(state, time)
+    }
+    fn set_parameter(&mut self, parameter: Parameter) -> Result<(), PlantError> {
+        (**self).set_parameter(parameter)
+    }
+    fn as_any(&self) -> &dyn std::any::Any {
+        (**self).as_any()
+    }
+}
+
+/// Checks a parameter against what any engine can take, naming it.
+pub fn check_parameter(parameter: &Parameter) -> Result<(), PlantError> {
+    let invalid = |field, requirement| Err(PlantError::InvalidInput { field, requirement });
+    match *parameter {
+        Parameter::SupplyPressure(p) if !(p.is_finite() && p > 0.0) => {
+            invalid("supply_pressure", "finite and > 0")
+        }
+        Parameter::ValveFlowGain { arm, joint, .. } if arm > 1 || joint >= DOF => {
+            invalid("valve_flow_gain", "for an arm 0..2 and a joint 0..7")
+        }
+        Parameter::ValveFlowGain { factor, .. } if !(factor.is_finite() && factor >= 0.0) => {
+            invalid("valve_flow_gain", "finite and >= 0")
+        }
+        Parameter::Object(b)
+            if !(b.mass.is_finite()
+                && b.mass > 0.0
+                && b.com.iter().all(|x| x.is_finite())
+                && b.inertia.iter().all(|x| x.is_finite())
+                && b.inertia == b.inertia.transpose()
+                && b.inertia.cholesky().is_some()) =>
+        {
+            invalid(
+                "object",
+                "a finite mass > 0 and a symmetric positive definite inertia",
+            )
+        }
+        _ => Ok(()),
+    }
 }
 
 /// The rigid closed chain of this crate.
@@ -38,6 +144,8 @@ pub struct RigidPlant {
     sensors: SensorModel,
     noise: NoiseSource,
     measured: Measurements,
+    /// Each valve's flow coefficients as built, which [`Parameter::ValveFlowGain`] scales.
+    built_flows: [[Edges; DOF]; 2],
 }
 
 impl RigidPlant {
@@ -57,7 +165,9 @@ impl RigidPlant {
         let (rates, outputs) = derivative(&model, &x, &closed, true)?;
         let mut noise = NoiseSource::new(sensors.seed);
         let measured = sensors.corrupt(&measure(&model, state, &outputs), &mut noise);
+        let built_flows = [0, 1].map(|i| model.arms[i].actuators.map(|a| a.model.valve.flow));
         Ok(Self {
+            built_flows,
             model,
             x,
             start_time: 0.0,
@@ -102,6 +212,10 @@ impl Environment for RigidPlant {
         self.start_time + self.steps as f64 * self.model.settings.control_period
     }
 
+    fn control_period(&self) -> f64 {
+        self.model.settings.control_period
+    }
+
     fn measurements(&self) -> Measurements {
         self.measured
     }
@@ -121,15 +235,23 @@ impl Environment for RigidPlant {
         Ok(())
     }
 
-    fn state(&self) -> PlantState {
-        PlantState::from_vector(&self.x)
-    }
-
-    fn grasp_wrenches(&self) -> [Wrench; 2] {
-        self.outputs.grasp_wrenches
+    fn truth(&self) -> Truth {
+        let s = PlantState::from_vector(&self.x);
+        Truth {
+            arms: s.arms,
+            object: s.object,
+            grasp_wrenches: self.outputs.grasp_wrenches,
+        }
     }
 
     fn set_state(&mut self, state: &PlantState, time: f64) -> Result<(), PlantError> {
+        state.check()?;
+        if !time.is_finite() {
+            return Err(PlantError::InvalidInput {
+                field: "time",
+                requirement: "finite",
+            });
+        }
         let x = state.to_vector();
         let (rates, outputs) = derivative(&self.model, &x, &self.last_commands, true)?;
         self.x = x;
@@ -139,5 +261,47 @@ impl Environment for RigidPlant {
         self.steps = 0;
         self.sample();
         Ok(())
+    }
+
+    fn set_parameter(&mut self, parameter: Parameter) -> Result<(), PlantError> {
+        check_parameter(&parameter)?;
+        match parameter {
+            Parameter::SupplyPressure(p) => {
+                for arm in &self.model.arms {
+                    for a in &arm.actuators {
+                        if p <= a.model.supply.return_pressure {
+                            return Err(PlantError::InvalidInput {
+                                field: "supply_pressure",
+                                requirement: "above the return pressure",
+                            });
+                        }
+                    }
+                }
+                for arm in &mut self.model.arms {
+                    for a in &mut arm.actuators {
+                        a.model.supply.supply_pressure = p;
+                    }
+                }
+            }
+            Parameter::ValveFlowGain { arm, joint, factor } => {
+                let e = self.built_flows[arm][joint];
+                self.model.arms[arm].actuators[joint].model.valve.flow = Edges {
+                    p1: factor * e.p1,
+                    n1: factor * e.n1,
+                    p2: factor * e.p2,
+                    n2: factor * e.n2,
+                };
+            }
+            Parameter::Object(body) => self.model.object.body = body,
+        }
+        // The rates and outputs of the current state follow the new parameters.
+        let (rates, outputs) = derivative(&self.model, &self.x, &self.last_commands, true)?;
+        self.rates = rates;
+        self.outputs = outputs;
+        Ok(())
+    }
+
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
     }
 }

@@ -8,11 +8,13 @@
 //! ```
 
 use crate::dynamics::{Factor, PlantError, actuator_torques, all_finite};
+use crate::environment::{Parameter, check_parameter};
 use crate::integrator::rk4;
 use crate::model::PlantSettings;
 use crate::sensors::{NoiseSource, SensorModel};
 use crate::state::{ARM_LEN, ArmState};
 use dualarm_hydraulics::ActuatorForces;
+use dualarm_hydraulics::valve::Edges;
 use dualarm_model::ik::{IkFailure, IkSettings, solve};
 use dualarm_model::machine::ArmSetup;
 use dualarm_model::{ArmMeasurements, ArmModel, DOF, JointVector, Pose, RigidBody, Wrench};
@@ -85,11 +87,14 @@ pub struct SingleArmPlant {
     model: SingleArmModel,
     loaded: ArmModel,
     x: ArmStateVector,
+    start_time: f64,
     steps: u64,
     outputs: SingleArmOutputs,
     sensors: SensorModel,
     noise: NoiseSource,
     measured: ArmMeasurements,
+    /// Each valve's flow coefficients as built, which [`Parameter::ValveFlowGain`] scales.
+    built_flows: [Edges; DOF],
 }
 
 impl SingleArmPlant {
@@ -102,11 +107,14 @@ impl SingleArmPlant {
         let mut x = ArmStateVector::zeros();
         state.write(x.as_mut_slice());
         let loaded = model.loaded_arm();
+        let built_flows = model.arm.actuators.map(|a| a.model.valve.flow);
         let mut plant = Self {
+            built_flows,
             noise: NoiseSource::new(sensors.seed),
             model,
             loaded,
             x,
+            start_time: 0.0,
             steps: 0,
             outputs: SingleArmOutputs::default(),
             sensors,
@@ -161,31 +169,6 @@ impl SingleArmPlant {
         self.measured = self.sensors.corrupt_arm(&ideal, &mut self.noise);
     }
 
-    /// Holds `commands` over one control period.
-    pub fn step(&mut self, commands: &[f64; DOF]) -> Result<(), PlantError> {
-        let s = &self.model.settings;
-        let h = s.control_period / s.substeps as f64;
-        let mut x = self.x;
-        for _ in 0..s.substeps {
-            x = rk4(|y| self.derivative(y, commands).map(|(d, _)| d), &x, h)?;
-        }
-        self.outputs = self.derivative(&x, commands)?.1;
-        self.x = x;
-        self.steps += 1;
-        self.sample();
-        Ok(())
-    }
-
-    /// Simulated time (s), counted in periods.
-    pub fn time(&self) -> f64 {
-        self.steps as f64 * self.model.settings.control_period
-    }
-
-    /// The sensors at the current time.
-    pub fn measurements(&self) -> ArmMeasurements {
-        self.measured
-    }
-
     /// The true state (for analysis, never for the controller).
     pub fn state(&self) -> ArmState {
         ArmState::read(self.x.as_slice())
@@ -209,5 +192,137 @@ impl SingleArmPlant {
     /// The true flange pose.
     pub fn flange_pose(&self) -> Pose {
         self.loaded.flange_pose(&self.state().q)
+    }
+}
+
+/// The truth of the single-arm environment (for analysis, never for the controller).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ArmTruth {
+    /// Joint angles, rates and actuator states.
+    pub arm: ArmState,
+    /// The flange's pose in the world.
+    pub flange: Pose,
+    /// The wrench the flange applies to the payload, flange axes.
+    pub wrist: Wrench,
+}
+
+/// The single-arm sibling of [`Environment`]: the same contract for one arm and its payload.
+/// [`Parameter::ValveFlowGain`] takes arm 0, and [`Parameter::Object`] is the payload, described
+/// in the flange frame.
+pub trait ArmEnvironment: Send + Sync {
+    /// Simulated time (s).
+    fn time(&self) -> f64;
+    /// The period over which [`ArmEnvironment::step`] holds its commands (s).
+    fn control_period(&self) -> f64;
+    /// The sensors at the current time.
+    fn measurements(&self) -> ArmMeasurements;
+    /// Holds `commands` over one control period.
+    fn step(&mut self, commands: &[f64; DOF]) -> Result<(), PlantError>;
+    /// The truth at the current time.
+    fn truth(&self) -> ArmTruth;
+    /// Replaces the state (checked, naming the field) and the time.
+    fn set_state(&mut self, state: &ArmState, time: f64) -> Result<(), PlantError>;
+    /// Changes a named parameter from now on (checked, naming it).
+    fn set_parameter(&mut self, parameter: Parameter) -> Result<(), PlantError>;
+}
+
+impl ArmEnvironment for SingleArmPlant {
+    fn time(&self) -> f64 {
+        // Counted in periods, so that 12 000 steps do not accumulate rounding.
+        self.start_time + self.steps as f64 * self.model.settings.control_period
+    }
+
+    fn control_period(&self) -> f64 {
+        self.model.settings.control_period
+    }
+
+    fn measurements(&self) -> ArmMeasurements {
+        self.measured
+    }
+
+    fn step(&mut self, commands: &[f64; DOF]) -> Result<(), PlantError> {
+        let s = &self.model.settings;
+        let h = s.control_period / s.substeps as f64;
+        let mut x = self.x;
+        for _ in 0..s.substeps {
+            x = rk4(|y| self.derivative(y, commands).map(|(d, _)| d), &x, h)?;
+        }
+        self.outputs = self.derivative(&x, commands)?.1;
+        self.x = x;
+        self.steps += 1;
+        self.sample();
+        Ok(())
+    }
+
+    fn truth(&self) -> ArmTruth {
+        ArmTruth {
+            arm: self.state(),
+            flange: self.flange_pose(),
+            wrist: self.outputs.wrist,
+        }
+    }
+
+    fn set_state(&mut self, state: &ArmState, time: f64) -> Result<(), PlantError> {
+        let mut x = ArmStateVector::zeros();
+        state.write(x.as_mut_slice());
+        if !all_finite(&x) {
+            return Err(PlantError::InvalidInput {
+                field: "state",
+                requirement: "finite",
+            });
+        }
+        if !time.is_finite() {
+            return Err(PlantError::InvalidInput {
+                field: "time",
+                requirement: "finite",
+            });
+        }
+        self.outputs = self.derivative(&x, &[0.0; DOF])?.1;
+        self.x = x;
+        self.start_time = time;
+        self.steps = 0;
+        self.sample();
+        Ok(())
+    }
+
+    fn set_parameter(&mut self, parameter: Parameter) -> Result<(), PlantError> {
+        check_parameter(&parameter)?;
+        let actuators = &mut self.model.arm.actuators;
+        match parameter {
+            Parameter::SupplyPressure(p) => {
+                if actuators
+                    .iter()
+                    .any(|a| p <= a.model.supply.return_pressure)
+                {
+                    return Err(PlantError::InvalidInput {
+                        field: "supply_pressure",
+                        requirement: "above the return pressure",
+                    });
+                }
+                for a in actuators.iter_mut() {
+                    a.model.supply.supply_pressure = p;
+                }
+            }
+            Parameter::ValveFlowGain { arm, joint, factor } => {
+                if arm != 0 {
+                    return Err(PlantError::InvalidInput {
+                        field: "valve_flow_gain",
+                        requirement: "for arm 0 (the single arm)",
+                    });
+                }
+                let e = self.built_flows[joint];
+                actuators[joint].model.valve.flow = Edges {
+                    p1: factor * e.p1,
+                    n1: factor * e.n1,
+                    p2: factor * e.p2,
+                    n2: factor * e.n2,
+                };
+            }
+            Parameter::Object(body) => {
+                self.model.payload = body;
+                self.loaded = self.model.loaded_arm();
+            }
+        }
+        Ok(())
     }
 }

@@ -1,5 +1,6 @@
 //! The plant's state: both arms (joints and actuators) and the object, and its flat layout.
 
+use crate::dynamics::PlantError;
 use dualarm_hydraulics::ActuatorState;
 use dualarm_model::{DOF, JointVector, Twist};
 use nalgebra::{SVector, UnitQuaternion, Vector3};
@@ -62,6 +63,37 @@ pub struct ObjectState {
     pub twist: Twist,
 }
 
+/// The raw numbers of a state as a caller writes them (Python, a file): per arm the joint angles,
+/// rates and actuator states; the object's position, quaternion (w, x, y, z) at any non-zero
+/// scale, and twist in {O} axes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RawState {
+    /// Joint angles (rad), arm 1 then arm 2.
+    pub q: [[f64; DOF]; 2],
+    /// Joint rates (rad/s).
+    pub qd: [[f64; DOF]; 2],
+    /// Each actuator's state in the layout of `ActuatorState::to_array`.
+    pub actuators: [[[f64; ActuatorState::LEN]; DOF]; 2],
+    /// Position of {O} (m).
+    pub object_position: [f64; 3],
+    /// Orientation of {O}, (w, x, y, z), any non-zero scale.
+    pub object_quaternion: [f64; 4],
+    /// Twist of {O} in {O} axes, [v; ω].
+    pub object_twist: [f64; 6],
+}
+
+fn all_finite<'a>(mut v: impl Iterator<Item = &'a f64>) -> bool {
+    v.all(|x| x.is_finite())
+}
+
+fn require(ok: bool, field: &'static str, requirement: &'static str) -> Result<(), PlantError> {
+    if ok {
+        Ok(())
+    } else {
+        Err(PlantError::InvalidInput { field, requirement })
+    }
+}
+
 /// The whole plant state.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PlantState {
@@ -72,6 +104,72 @@ pub struct PlantState {
 }
 
 impl PlantState {
+    /// The state `raw` describes, its quaternion normalised; an error names the first field that
+    /// is not finite (or a zero quaternion).
+    pub fn from_raw(raw: &RawState) -> Result<Self, PlantError> {
+        require(all_finite(raw.q.as_flattened().iter()), "q", "finite")?;
+        require(all_finite(raw.qd.as_flattened().iter()), "qd", "finite")?;
+        require(
+            all_finite(raw.actuators.as_flattened().as_flattened().iter()),
+            "actuators",
+            "finite",
+        )?;
+        require(
+            all_finite(raw.object_position.iter()),
+            "object_position",
+            "finite",
+        )?;
+        require(
+            all_finite(raw.object_twist.iter()),
+            "object_twist",
+            "finite",
+        )?;
+        let w = raw.object_quaternion;
+        // Scaled by its largest component, so that a tiny or huge quaternion normalises finitely.
+        let largest = w.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        require(
+            all_finite(w.iter()) && largest > 0.0,
+            "object_quaternion",
+            "finite and not zero",
+        )?;
+        let arm = |i: usize| ArmState {
+            q: JointVector::from(raw.q[i]),
+            qd: JointVector::from(raw.qd[i]),
+            actuators: raw.actuators[i].map(|a| ActuatorState::from_array(&a)),
+        };
+        Ok(PlantState {
+            arms: [arm(0), arm(1)],
+            object: ObjectState {
+                position: Vector3::from(raw.object_position),
+                orientation: UnitQuaternion::from_quaternion(
+                    nalgebra::Quaternion::new(w[0], w[1], w[2], w[3]) / largest,
+                ),
+                twist: Twist::from(raw.object_twist),
+            },
+        })
+    }
+
+    /// Checks that every number of the state is finite, naming the first field that is not.
+    pub fn check(&self) -> Result<(), PlantError> {
+        for a in &self.arms {
+            require(all_finite(a.q.iter()), "q", "finite")?;
+            require(all_finite(a.qd.iter()), "qd", "finite")?;
+            require(
+                a.actuators.iter().all(|x| all_finite(x.to_array().iter())),
+                "actuators",
+                "finite",
+            )?;
+        }
+        let o = &self.object;
+        require(all_finite(o.position.iter()), "object_position", "finite")?;
+        require(
+            all_finite(o.orientation.coords.iter()),
+            "object_quaternion",
+            "finite",
+        )?;
+        require(all_finite(o.twist.iter()), "object_twist", "finite")
+    }
+
     /// The flat layout: per arm q, q̇ and the actuator states; then the object's position,
     /// quaternion (w, x, y, z) and twist.
     pub fn to_vector(&self) -> StateVector {

@@ -3,11 +3,12 @@
 use crate::model::PyScenario;
 use crate::value_error;
 use dualarm_hydraulics::ActuatorState;
+use dualarm_model::DOF;
 use dualarm_model::ValveCommands;
-use dualarm_model::{DOF, JointVector};
+use dualarm_plant::dynamics::PlantError;
 use dualarm_plant::environment::{Environment, RigidPlant};
-use dualarm_plant::state::PlantState;
-use dualarm_sim::plant_setup::rigid_plant;
+use dualarm_plant::state::{PlantState, RawState};
+use dualarm_sim::plant_setup::environment;
 use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::{IntoPyArray, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3};
 use pyo3::exceptions::{PyKeyboardInterrupt, PyValueError};
@@ -17,15 +18,19 @@ use pyo3::types::PyDict;
 /// The simulated dual-arm environment (Python class `Plant`).
 #[pyclass(name = "Plant", module = "dualarm._core")]
 pub(crate) struct PyPlant {
-    inner: RigidPlant,
+    inner: Box<dyn Environment>,
 }
 
 fn rows<const N: usize>(a: &[[f64; N]; 2]) -> Array2<f64> {
     Array2::from_shape_fn((2, N), |(i, j)| a[i][j])
 }
 
-fn plant_error(e: impl std::fmt::Display) -> PyErr {
-    pyo3::exceptions::PyRuntimeError::new_err(e.to_string())
+/// Bad input is a `ValueError` naming the field; a failure of the dynamics a `RuntimeError`.
+fn plant_error(e: PlantError) -> PyErr {
+    match e {
+        PlantError::InvalidInput { .. } => PyValueError::new_err(e.to_string()),
+        _ => pyo3::exceptions::PyRuntimeError::new_err(e.to_string()),
+    }
 }
 
 #[pymethods]
@@ -35,7 +40,7 @@ impl PyPlant {
     fn new(py: Python<'_>, scenario: &PyScenario) -> PyResult<Self> {
         let s = scenario.inner();
         Ok(Self {
-            inner: py.detach(|| rigid_plant(s)).map_err(value_error)?,
+            inner: py.detach(|| environment(s)).map_err(value_error)?,
         })
     }
 
@@ -48,7 +53,7 @@ impl PyPlant {
     /// Control period (s): commands are held over it.
     #[getter]
     fn control_period(&self) -> f64 {
-        self.inner.model().settings.control_period
+        self.inner.control_period()
     }
 
     /// Holds valve `commands` (shape (2, 7): arm, joint) for `duration` seconds (a whole number of
@@ -68,7 +73,7 @@ impl PyPlant {
             )));
         }
         let cmd: ValveCommands = std::array::from_fn(|i| std::array::from_fn(|j| c[[i, j]]));
-        let period = self.inner.model().settings.control_period;
+        let period = self.inner.control_period();
         let d = duration.unwrap_or(period);
         let n = (d / period).round();
         if !(n >= 1.0 && (n * period - d).abs() <= 1e-9 * d.max(period)) {
@@ -118,7 +123,7 @@ impl PyPlant {
     /// position, spool velocity, spool reference, bristle, filtered speed), the object's position,
     /// quaternion (w, x, y, z) and twist (in {O} axes).
     fn get_state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let s = self.inner.state();
+        let s = self.inner.truth();
         let d = PyDict::new(py);
         d.set_item(
             "q",
@@ -194,56 +199,36 @@ impl PyPlant {
                 )));
             }
         }
-        let (p, w, t) = (pos.as_slice()?, quat.as_slice()?, tw.as_slice()?);
-        // Scaled by its largest component, so that a tiny or huge quaternion normalises finitely.
-        let largest = w.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-        fn finite<'a>(mut v: impl Iterator<Item = &'a f64>) -> bool {
-            v.all(|x| x.is_finite())
-        }
-        for (key, ok, need) in [
-            ("q", finite(q.iter()), "finite"),
-            ("qd", finite(qd.iter()), "finite"),
-            ("actuators", finite(act.iter()), "finite"),
-            ("object_position", finite(p.iter()), "finite"),
-            ("object_twist", finite(t.iter()), "finite"),
-            (
-                "object_quaternion",
-                finite(w.iter()) && largest > 0.0,
-                "finite and not zero",
-            ),
-            ("time", time.is_finite(), "finite"),
-        ] {
-            if !ok {
-                return Err(PyValueError::new_err(format!("{key}: must be {need}")));
-            }
-        }
-        let mut s: PlantState = self.inner.state();
-        for i in 0..2 {
-            s.arms[i].q = JointVector::from_fn(|j, _| q[[i, j]]);
-            s.arms[i].qd = JointVector::from_fn(|j, _| qd[[i, j]]);
-            for j in 0..DOF {
-                let mut a = [0.0; ActuatorState::LEN];
-                for (k, v) in a.iter_mut().enumerate() {
-                    *v = act[[i, j, k]];
-                }
-                s.arms[i].actuators[j] = ActuatorState::from_array(&a);
-            }
-        }
-        s.object.position = nalgebra::Vector3::from_column_slice(p);
-        s.object.orientation = nalgebra::UnitQuaternion::from_quaternion(
-            nalgebra::Quaternion::new(w[0], w[1], w[2], w[3]) / largest,
-        );
-        s.object.twist = nalgebra::Vector6::from_column_slice(t);
+        let vector =
+            |a: &PyReadonlyArray1<f64>| -> PyResult<Vec<f64>> { Ok(a.as_slice()?.to_vec()) };
+        let raw = RawState {
+            q: std::array::from_fn(|i| std::array::from_fn(|j| q[[i, j]])),
+            qd: std::array::from_fn(|i| std::array::from_fn(|j| qd[[i, j]])),
+            actuators: std::array::from_fn(|i| {
+                std::array::from_fn(|j| std::array::from_fn(|k| act[[i, j, k]]))
+            }),
+            object_position: vector(&pos)?.try_into().expect("shape checked"),
+            object_quaternion: vector(&quat)?.try_into().expect("shape checked"),
+            object_twist: vector(&tw)?.try_into().expect("shape checked"),
+        };
+        let s = PlantState::from_raw(&raw).map_err(plant_error)?;
         self.inner.set_state(&s, time).map_err(plant_error)
     }
 
     /// Analysis outputs: the true grasp wrenches (2, 6), joint torques (2, 7), closure errors at
     /// position, velocity and acceleration level (each (2, 6)), and the object's pose.
     fn true_outputs<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let o = self.inner.outputs();
         let d = PyDict::new(py);
         let six = |v: &[nalgebra::Vector6<f64>; 2]| Array2::from_shape_fn((2, 6), |(i, k)| v[i][k]);
-        d.set_item("grasp_wrenches", six(&o.grasp_wrenches).into_pyarray(py))?;
+        d.set_item(
+            "grasp_wrenches",
+            six(&self.inner.truth().grasp_wrenches).into_pyarray(py),
+        )?;
+        // The closure residuals and joint torques are the exact engine's own outputs.
+        let Some(exact) = self.inner.as_any().downcast_ref::<RigidPlant>() else {
+            return Ok(d);
+        };
+        let o = exact.outputs();
         d.set_item("closure_error", six(&o.closure_error).into_pyarray(py))?;
         d.set_item(
             "closure_rate_error",

@@ -9,14 +9,14 @@ use crate::closed_loop::{ClosedLoop, RunRecord};
 use crate::controllers::{self, Controller, Machine, RunFacts};
 use crate::log::{Channel, LogLayout};
 use crate::metrics::{MetricSpec, Metrics, TrackingChannels, tracking_metrics};
-use crate::plant_setup::{plant_model, rigid_plant};
+use crate::plant_setup::{environment, plant_model};
 use crate::scenario::Scenario;
 use crate::trajectory::Path;
 use dualarm_model::internal_force::{Weight, internal_wrench, net_wrench, optimal_internal_map};
 use dualarm_model::spatial::{quaternion_wxyz, rotation_vector};
 use dualarm_model::{DOF, Pose};
 use dualarm_plant::dynamics::PlantError;
-use dualarm_plant::environment::{Environment, RigidPlant};
+use dualarm_plant::environment::Environment;
 use dualarm_vdc_core::object_controller::ObjectDesired;
 use nalgebra::{Matrix6, Rotation3, SVector};
 
@@ -134,8 +134,8 @@ pub mod metric {
 }
 
 /// The dual-arm closed loop, advanced a chunk of ticks at a time, over any [`Environment`] (this
-/// crate's rigid plant unless another is given).
-pub struct DualArmRun<E = RigidPlant> {
+/// scenario's engine unless another is given).
+pub struct DualArmRun<E = Box<dyn Environment>> {
     plant: E,
     control: Box<dyn Controller>,
     kind: &'static str,
@@ -153,10 +153,10 @@ pub struct DualArmRun<E = RigidPlant> {
 
 impl DualArmRun {
     /// The run a scenario describes, with the controller `kind` (the scenario's `controller.kind`
-    /// when `None`; a name of [`controllers::REGISTRY`]); the plant is the rigid closed chain at
+    /// when `None`; a name of [`controllers::REGISTRY`]) over the engine `plant.engine` names, at
     /// rest at the path's start.
     pub fn new(scenario: &Scenario, kind: Option<&str>) -> Result<Self, ScenarioError> {
-        Self::with_environment(scenario, kind, rigid_plant(scenario)?)
+        Self::with_environment(scenario, kind, environment(scenario)?)
     }
 }
 
@@ -322,7 +322,7 @@ impl<E: Environment + Send + Sync> ClosedLoop for DualArmRun<E> {
             rotation: Rotation3::identity(),
         };
         let out = self.control.tick(&ms, &desired);
-        let truth = self.plant.state();
+        let truth = self.plant.truth();
         let object = Pose::new(
             truth.object.orientation.to_rotation_matrix(),
             truth.object.position,
@@ -330,7 +330,7 @@ impl<E: Environment + Send + Sync> ClosedLoop for DualArmRun<E> {
         let dp = desired.position - object.translation;
         let dr =
             rotation_vector(&(desired.rotation * object.rotation.inverse())).map(f64::to_degrees);
-        let [f1, f2] = self.plant.grasp_wrenches();
+        let [f1, f2] = truth.grasp_wrenches;
         let (u1, u2) = (&self.grasp_u[0], &self.grasp_u[1]);
         let eta = internal_wrench(u1, u2, &f1, &f2);
         let net = net_wrench(u1, u2, &f1, &f2);

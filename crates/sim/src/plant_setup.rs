@@ -8,7 +8,7 @@ use crate::scenario::Scenario;
 use crate::trajectory::Path;
 use dualarm_model::Pose;
 use dualarm_plant::dynamics::PlantError;
-use dualarm_plant::environment::RigidPlant;
+use dualarm_plant::environment::{Environment, RigidPlant};
 use dualarm_plant::model::{Grasp, PlantModel, PlantSettings};
 use dualarm_plant::sensors::SensorModel;
 use dualarm_plant::state::PlantState;
@@ -75,6 +75,33 @@ pub fn rigid_plant(scenario: &Scenario) -> Result<RigidPlant, ScenarioError> {
     let model = plant_model(scenario)?;
     let state = rest_state(&model, scenario)?;
     RigidPlant::with_sensors(model, &state, sensor_model(scenario)).map_err(invalid_start)
+}
+
+/// Builds an engine's environment for a scenario, at rest at the path's start.
+pub type EngineBuilder = fn(&Scenario) -> Result<Box<dyn Environment>, ScenarioError>;
+
+/// The engines a scenario's `plant.engine` can name: a new engine is one crate and one line here.
+pub const ENGINES: &[(&str, EngineBuilder)] = &[("exact", |s| Ok(Box::new(rigid_plant(s)?)))];
+
+/// The names of [`ENGINES`].
+pub fn engine_names() -> Vec<&'static str> {
+    ENGINES.iter().map(|(name, _)| *name).collect()
+}
+
+/// The dual-arm environment of a scenario on the engine its `plant.engine` names, at rest at the
+/// path's start.
+pub fn environment(scenario: &Scenario) -> Result<Box<dyn Environment>, ScenarioError> {
+    let name = scenario.spec.plant.engine.as_str();
+    let (_, build) = ENGINES.iter().find(|(n, _)| *n == name).ok_or_else(|| {
+        ScenarioError::new(
+            "plant.engine",
+            format!(
+                "unknown engine {name:?} (known: {})",
+                engine_names().join(", ")
+            ),
+        )
+    })?;
+    build(scenario)
 }
 
 /// The sensors a scenario describes.

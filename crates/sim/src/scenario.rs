@@ -193,6 +193,13 @@ pub struct PlantSpec {
     pub baumgarte_damping: f64,
     /// Initial pressures: the chamber against the load at this fraction of the supply pressure.
     pub low_side_fraction: f64,
+    /// The physics engine (`plant_setup::ENGINES`): "exact", the closed chain of `dualarm-plant`.
+    #[serde(default = "exact")]
+    pub engine: String,
+}
+
+fn exact() -> String {
+    "exact".into()
 }
 
 /// Sensor noise (standard deviations) and biases; zero means ideal.
@@ -667,6 +674,20 @@ impl Scenario {
                 inertia: c.object_initial.inertia,
             },
         )?;
+        let engines = crate::plant_setup::engine_names();
+        if !engines.contains(&s.plant.engine.as_str()) {
+            return Err(ScenarioError::new(
+                "plant.engine",
+                format!(
+                    "unknown engine {:?} (known: {})",
+                    s.plant.engine,
+                    engines.join(", ")
+                ),
+            ));
+        }
+        if c.kind != "vdc" {
+            crate::controllers::entry(&c.kind)?;
+        }
         if s.single_arm.is_none() && c.kind == "vdc" {
             return Err(ScenarioError::new(
                 "single_arm",

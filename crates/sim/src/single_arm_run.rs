@@ -17,7 +17,7 @@ use dualarm_model::regressor::PARAMETERS;
 use dualarm_model::spatial::{quaternion_wxyz, rotation_vector};
 use dualarm_model::{DOF, Pose, Twist, Wrench};
 use dualarm_plant::dynamics::PlantError;
-use dualarm_plant::single_arm::{SingleArmModel, SingleArmPlant};
+use dualarm_plant::single_arm::{ArmEnvironment, SingleArmModel, SingleArmPlant};
 use dualarm_vdc_core::arm_controller::{ArmController, ArmControllerState, FlangeCommand};
 use dualarm_vdc_core::nominal::arm_controller;
 

@@ -2,6 +2,7 @@
 #![allow(missing_docs)]
 
 use dualarm_model::{Twist, Wrench};
+use dualarm_plant::single_arm::ArmEnvironment;
 use dualarm_sim::Scenario;
 use dualarm_sim::closed_loop::ClosedLoop;
 use dualarm_sim::single_arm_run::SingleArmRun;

@@ -4,9 +4,8 @@
 
 use dualarm_model::Measurements;
 use dualarm_model::ValveCommands;
-use dualarm_model::Wrench;
 use dualarm_plant::dynamics::PlantError;
-use dualarm_plant::environment::{Environment, RigidPlant};
+use dualarm_plant::environment::{Environment, Parameter, RigidPlant, Truth};
 use dualarm_plant::state::PlantState;
 use dualarm_sim::Scenario;
 use dualarm_sim::closed_loop::ClosedLoop;
@@ -30,14 +29,20 @@ impl Environment for Forwarding {
         self.steps += 1;
         self.inner.step(commands)
     }
-    fn state(&self) -> PlantState {
-        self.inner.state()
+    fn control_period(&self) -> f64 {
+        self.inner.control_period()
+    }
+    fn truth(&self) -> Truth {
+        self.inner.truth()
     }
     fn set_state(&mut self, state: &PlantState, time: f64) -> Result<(), PlantError> {
         self.inner.set_state(state, time)
     }
-    fn grasp_wrenches(&self) -> [Wrench; 2] {
-        self.inner.grasp_wrenches()
+    fn set_parameter(&mut self, parameter: Parameter) -> Result<(), PlantError> {
+        self.inner.set_parameter(parameter)
+    }
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
     }
 }
 
@@ -65,4 +70,114 @@ fn a_run_over_another_environment_logs_the_same_run() {
             theirs.log().channels().count()
         );
     }
+}
+
+/// Every joint's valve fully open for `ms` periods; the joint angles' largest change (rad).
+fn travel(plant: &mut dyn Environment, ms: usize) -> f64 {
+    let q0 = plant.truth().arms.map(|a| a.q);
+    for _ in 0..ms {
+        plant.step(&[[1.0; 7]; 2]).unwrap();
+    }
+    let q1 = plant.truth().arms.map(|a| a.q);
+    (0..2).map(|i| (q1[i] - q0[i]).amax()).fold(0.0, f64::max)
+}
+
+#[test]
+fn a_valve_without_flow_gain_moves_nothing() {
+    let scenario = Scenario::load("paper").unwrap();
+    let mut open = rigid_plant(&scenario).unwrap();
+    let mut shut = rigid_plant(&scenario).unwrap();
+    for arm in 0..2 {
+        for joint in 0..7 {
+            shut.set_parameter(Parameter::ValveFlowGain {
+                arm,
+                joint,
+                factor: 0.0,
+            })
+            .unwrap();
+        }
+    }
+    let (a, b) = (travel(&mut open, 50), travel(&mut shut, 50));
+    println!("50 ms with every valve open: {a:.3e} rad, with no flow gain {b:.3e} rad");
+    assert!(a > 1e-3 && b < 1e-2 * a, "{a} {b}");
+}
+
+#[test]
+fn a_heavier_object_sinks_further_on_the_oil_columns() {
+    let scenario = Scenario::load("paper").unwrap();
+    let mut plant = rigid_plant(&scenario).unwrap();
+    let mut heavy = rigid_plant(&scenario).unwrap();
+    let body = plant.model().object.body;
+    heavy
+        .set_parameter(Parameter::Object(body.scaled(2.0)))
+        .unwrap();
+    assert_eq!(heavy.model().object.body.mass, 2.0 * body.mass);
+    for _ in 0..200 {
+        plant.step(&[[0.0; 7]; 2]).unwrap();
+        heavy.step(&[[0.0; 7]; 2]).unwrap();
+    }
+    let z = |p: &RigidPlant| p.truth().object.position.z;
+    println!(
+        "z after 0.2 s, valves closed: {:.6} m, twice the mass {:.6} m",
+        z(&plant),
+        z(&heavy)
+    );
+    assert!(z(&heavy) < z(&plant) - 1e-5);
+}
+
+#[test]
+fn parameters_and_states_are_checked_naming_the_field() {
+    let scenario = Scenario::load("paper").unwrap();
+    let mut plant = rigid_plant(&scenario).unwrap();
+    let field = |e: PlantError| match e {
+        PlantError::InvalidInput { field, .. } => field,
+        other => panic!("{other:?}"),
+    };
+    for (p, name) in [
+        (Parameter::SupplyPressure(f64::NAN), "supply_pressure"),
+        (Parameter::SupplyPressure(1.0), "supply_pressure"),
+        (
+            Parameter::ValveFlowGain {
+                arm: 2,
+                joint: 0,
+                factor: 1.0,
+            },
+            "valve_flow_gain",
+        ),
+        (
+            Parameter::ValveFlowGain {
+                arm: 0,
+                joint: 0,
+                factor: -1.0,
+            },
+            "valve_flow_gain",
+        ),
+        (
+            Parameter::Object(plant.model().object.body.scaled(-1.0)),
+            "object",
+        ),
+    ] {
+        assert_eq!(field(plant.set_parameter(p).unwrap_err()), name, "{p:?}");
+    }
+    plant
+        .set_parameter(Parameter::SupplyPressure(150e5))
+        .unwrap();
+    assert!(
+        plant.model().arms[1].actuators[6]
+            .model
+            .supply
+            .supply_pressure
+            == 150e5,
+        "every valve of both arms"
+    );
+    let mut s = plant.truth().state();
+    s.arms[1].qd[3] = f64::NAN;
+    assert_eq!(field(plant.set_state(&s, 0.0).unwrap_err()), "qd");
+    let s = plant.truth().state();
+    assert_eq!(
+        field(plant.set_state(&s, f64::INFINITY).unwrap_err()),
+        "time"
+    );
+    plant.set_state(&s, 1.0).unwrap();
+    assert_eq!(plant.time(), 1.0);
 }

@@ -498,7 +498,7 @@ fn reused_first_stage_is_bit_identical_to_a_fresh_one() {
         x = advance(&m, &x, &cmd, 1e-3, m.settings.substeps).unwrap();
         // Through the same PlantState round trip (it renormalises the quaternion).
         let x = &PlantState::from_vector(&x).to_vector();
-        let y = plant.state().to_vector();
+        let y = plant.truth().state().to_vector();
         assert!(
             x.iter()
                 .zip(y.iter())

@@ -1,6 +1,7 @@
 //! The single-arm VDC experiment (issue 4): closed-loop tracking, adaptation, goals.
 #![allow(missing_docs)]
 
+use dualarm_plant::single_arm::ArmEnvironment;
 use dualarm_sim::Scenario;
 use dualarm_sim::closed_loop::ClosedLoop;
 use dualarm_sim::single_arm_run::SingleArmRun;

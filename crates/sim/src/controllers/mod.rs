@@ -135,7 +135,7 @@ pub fn entry(name: &str) -> Result<&'static Entry, ScenarioError> {
         ScenarioError::new(
             "controller.kind",
             format!(
-                "the dual-arm run has no controller {name:?} (known: {}){hint}",
+                "unknown controller {name:?}: \"vdc\" (one arm) or a dual-arm one ({}){hint}",
                 known.join(", ")
             ),
         )
