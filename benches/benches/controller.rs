@@ -45,7 +45,7 @@ fn controller(c: &mut Criterion) {
 fn dual(c: &mut Criterion) {
     use dualarm_sim::controllers::Machine;
     use dualarm_sim::dual_arm_run::DualArmRun;
-    use dualarm_sim::plant_setup::rigid_plant;
+    use dualarm_sim::setup::plant::rigid_plant;
     use dualarm_sim::trajectory::Path;
     use dualarm_vdc_core::cmc::Cmc;
     use dualarm_vdc_core::object_controller::ObjectDesired;

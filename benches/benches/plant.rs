@@ -5,7 +5,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use dualarm_plant::dynamics::{Dynamics, derivative};
 use dualarm_plant::environment::{Environment, RigidPlant};
 use dualarm_sim::Scenario;
-use dualarm_sim::plant_setup::{plant_model, start_pose};
+use dualarm_sim::setup::plant::{plant_model, start_pose};
 use std::hint::black_box;
 
 fn plant(c: &mut Criterion) {

@@ -9,6 +9,7 @@ from dualarm._core import (
     channel_info,
     controllers,
     metric_info,
+    scenario_keys,
 )
 from dualarm.hydraulics import CylinderParams, CylinderRun, simulate_cylinder
 from dualarm.simulation import Result, Simulator, run_many
@@ -27,6 +28,7 @@ __all__ = [
     "hydraulics",
     "metric_info",
     "run_many",
+    "scenario_keys",
     "simulate_cylinder",
     "simulation",
     "vdc",

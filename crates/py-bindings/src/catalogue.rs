@@ -47,3 +47,21 @@ pub(crate) fn controllers(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     }
     Ok(d)
 }
+
+/// Every scenario key: a list of {"key", "type", "unit", "default", "range", "meaning"}.
+#[pyfunction]
+pub(crate) fn scenario_keys(py: Python<'_>) -> PyResult<Vec<Bound<'_, PyDict>>> {
+    dualarm_sim::scenario::keys::KEYS
+        .iter()
+        .map(|k| {
+            let e = PyDict::new(py);
+            e.set_item("key", k.path)?;
+            e.set_item("type", k.kind)?;
+            e.set_item("unit", k.unit)?;
+            e.set_item("default", k.default)?;
+            e.set_item("range", k.range.describe())?;
+            e.set_item("meaning", k.meaning)?;
+            Ok(e)
+        })
+        .collect()
+}

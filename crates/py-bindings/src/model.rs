@@ -6,7 +6,7 @@ use dualarm_model::machine::{ArmSetup, Drive};
 use dualarm_model::{DOF, JointVector, Pose};
 use dualarm_sim::design_report::{ArmReport, DesignReport};
 use dualarm_sim::trajectory::Path;
-use dualarm_sim::{Scenario, arm_setup::left_arm};
+use dualarm_sim::{Scenario, setup::arm::left_arm};
 use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3};
 use pyo3::exceptions::PyValueError;

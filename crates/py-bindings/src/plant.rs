@@ -8,7 +8,7 @@ use dualarm_model::ValveCommands;
 use dualarm_plant::dynamics::PlantError;
 use dualarm_plant::environment::{Environment, RigidPlant};
 use dualarm_plant::state::{PlantState, RawState};
-use dualarm_sim::plant_setup::environment;
+use dualarm_sim::setup::plant::environment;
 use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::{IntoPyArray, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3};
 use pyo3::exceptions::{PyKeyboardInterrupt, PyValueError};

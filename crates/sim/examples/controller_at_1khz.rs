@@ -8,7 +8,7 @@
 use dualarm_plant::environment::Environment;
 use dualarm_sim::Scenario;
 use dualarm_sim::controllers::Machine;
-use dualarm_sim::plant_setup::rigid_plant;
+use dualarm_sim::setup::plant::rigid_plant;
 use dualarm_sim::trajectory::Path;
 use dualarm_vdc_core::cmc::Cmc;
 use dualarm_vdc_core::dual_arm::DualArmController;

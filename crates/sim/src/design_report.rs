@@ -8,9 +8,9 @@
 //! the net wrench at {O}, and the minimum-contact-force share of eq. (26) (W = I).
 
 use crate::ScenarioError;
-use crate::arm_setup::left_arm;
-use crate::object::object_model;
 use crate::scenario::Scenario;
+use crate::setup::arm::left_arm;
+use crate::setup::object::object_model;
 use crate::trajectory::Path;
 use dualarm_model::ik::{IkSettings, solve};
 use dualarm_model::internal_force::{Weight, grasp_wrenches, optimal_internal_wrench};

@@ -1,20 +1,25 @@
-//! Scenarios of the dual-arm experiment: parsing and validation of scenario files (TOML) into the
-//! models they describe. Every error names the dotted key of the entry at fault.
+//! The simulator of the dual-arm experiment: scenario files, the set-up they describe, the
+//! controller registry, the closed loop over any environment, its typed log and metrics.
+//!
+//! - [`scenario`]: TOML files, their keys and their validation (every error names the key);
+//! - [`setup`]: the arm, the object and the plant (on the engine `plant.engine` names);
+//! - [`controllers`]: the dual-arm controllers a scenario can name, behind one contract;
+//! - [`trajectory`]: the path of {O};
+//! - [`closed_loop`], [`dual_arm_run`], [`single_arm_run`]: the runs;
+//! - [`log`], [`metrics`], [`catalogue`]: declared channels and metrics, and their listing;
+//! - [`design_report`]: kinematic and static sizing along a scenario's path.
 #![deny(missing_docs)]
 
-pub mod arm_setup;
 pub mod catalogue;
 pub mod closed_loop;
 pub mod controllers;
-pub mod convert;
 pub mod design_report;
 pub mod dual_arm_run;
 mod error;
 pub mod log;
 pub mod metrics;
-pub mod object;
-pub mod plant_setup;
 pub mod scenario;
+pub mod setup;
 pub mod single_arm_run;
 pub mod trajectory;
 

@@ -109,7 +109,7 @@ fn paper_run_is_converged_in_the_integrator_step() {
 fn logged_wrenches_obey_newton_euler_of_the_object() {
     let r = run("cmc", 3000);
     let scenario = Scenario::load("paper").unwrap();
-    let object = dualarm_sim::object::object_model(&scenario.spec.object).unwrap();
+    let object = dualarm_sim::setup::object::object_model(&scenario.spec.object).unwrap();
     let (u1, u2) = (object.grasp_left.u(), object.grasp_right.u());
     let m_o = object.body.mass_matrix();
     let g = Vector3::from(scenario.spec.world.gravity);

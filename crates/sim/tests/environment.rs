@@ -10,7 +10,7 @@ use dualarm_plant::state::PlantState;
 use dualarm_sim::Scenario;
 use dualarm_sim::closed_loop::ClosedLoop;
 use dualarm_sim::dual_arm_run::DualArmRun;
-use dualarm_sim::plant_setup::rigid_plant;
+use dualarm_sim::setup::plant::rigid_plant;
 
 /// Forwards to the rigid plant and counts the periods stepped.
 struct Forwarding {

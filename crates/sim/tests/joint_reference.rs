@@ -4,9 +4,9 @@
 use dualarm_model::ik::{IkSettings, pose_error, solve};
 use dualarm_model::{JointVector, Pose, Twist};
 use dualarm_sim::Scenario;
-use dualarm_sim::arm_setup::left_arm;
-use dualarm_sim::object::object_model;
-use dualarm_sim::plant_setup::start_pose;
+use dualarm_sim::setup::arm::left_arm;
+use dualarm_sim::setup::object::object_model;
+use dualarm_sim::setup::plant::start_pose;
 use dualarm_sim::trajectory::Path;
 use dualarm_vdc_core::joint_reference::{JointReference, RedundancySettings};
 use nalgebra::{Rotation3, Vector3};

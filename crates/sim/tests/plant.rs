@@ -8,7 +8,7 @@ use dualarm_plant::integrator::advance;
 use dualarm_plant::model::PlantModel;
 use dualarm_plant::state::{PlantState, StateVector};
 use dualarm_sim::Scenario;
-use dualarm_sim::plant_setup::{plant_model, start_pose};
+use dualarm_sim::setup::plant::{plant_model, start_pose};
 
 const CLOSED: ValveCommands = [[0.0; 7]; 2];
 

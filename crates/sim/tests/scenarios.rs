@@ -2,7 +2,7 @@
 #![allow(missing_docs)]
 
 use dualarm_model::machine::Drive;
-use dualarm_sim::{Scenario, arm_setup::left_arm};
+use dualarm_sim::{Scenario, setup::arm::left_arm};
 
 #[test]
 fn the_paper_scenario_loads_and_describes_seven_joints_three_cylinders() {
@@ -148,4 +148,101 @@ fn overrides_create_an_optional_table_and_name_a_misspelt_one() {
         println!("{key}: {e}");
         assert!(e.contains(named), "{key}: {e}");
     }
+}
+
+/// The dotted leaf keys of a table: tables descend, an array of tables descends as `[i]`, and
+/// keys declared as a whole table (a pose, a body) stop there.
+fn leaf_keys(prefix: &str, table: &toml::Table, declared: &[&str], out: &mut Vec<String>) {
+    for (k, v) in table {
+        let path = if prefix.is_empty() {
+            k.clone()
+        } else {
+            format!("{prefix}.{k}")
+        };
+        match v {
+            toml::Value::Table(t) if !declared.contains(&path.as_str()) => {
+                leaf_keys(&path, t, declared, out)
+            }
+            toml::Value::Array(a) if a.iter().all(|x| x.is_table()) && !a.is_empty() => {
+                for x in a {
+                    leaf_keys(&format!("{path}[i]"), x.as_table().unwrap(), declared, out);
+                }
+            }
+            _ => out.push(path),
+        }
+    }
+}
+
+#[test]
+fn every_key_of_the_built_in_scenarios_is_declared_and_every_declaration_is_used() {
+    use dualarm_sim::scenario::keys::KEYS;
+    let declared: Vec<&str> = KEYS.iter().map(|k| k.path).collect();
+    let mut seen = Vec::new();
+    for name in Scenario::builtin_names() {
+        leaf_keys(
+            "",
+            &Scenario::load(name).unwrap().table,
+            &declared,
+            &mut seen,
+        );
+    }
+    seen.sort();
+    seen.dedup();
+    for k in &seen {
+        assert!(
+            declared.contains(&k.as_str()),
+            "{k} is read but not declared"
+        );
+    }
+    // Declared keys absent from every built-in are the ones with a default or optional ones.
+    for k in KEYS {
+        let optional =
+            k.default.is_some() || k.path.starts_with("arm.joints[i].") || k.path == "grasp.kind";
+        assert!(
+            optional || seen.iter().any(|s| s == k.path),
+            "{} is never used",
+            k.path
+        );
+        assert!(!k.meaning.is_empty(), "{}", k.path);
+    }
+}
+
+#[test]
+fn declared_ranges_are_checked_naming_the_key() {
+    use dualarm_sim::scenario::keys::{KEYS, Range};
+    let paper = Scenario::load("paper").unwrap();
+    let mut checked = 0;
+    for k in KEYS {
+        let bad = match k.range {
+            Range::Positive | Range::BelowNyquist | Range::OpenUnit => -1.0,
+            Range::NonNegative => -1.0,
+            Range::Finite => f64::NAN,
+            Range::Bounds => 2.0,
+            Range::Other(_) => continue,
+        };
+        let current = {
+            let mut v = &toml::Value::Table(paper.table.clone());
+            for p in k.path.split('.') {
+                match v.as_table().and_then(|t| t.get(p)) {
+                    Some(x) => v = x,
+                    None => break,
+                }
+            }
+            v.clone()
+        };
+        let replaced = match current {
+            toml::Value::Array(a) => {
+                toml::Value::Array(a.iter().map(|_| toml::Value::Float(bad)).collect())
+            }
+            toml::Value::Float(_) | toml::Value::Integer(_) => toml::Value::Float(bad),
+            _ => continue,
+        };
+        let e = paper
+            .with_overrides(&[(k.path.to_string(), replaced)])
+            .unwrap_err();
+        assert_eq!(e.key, k.path, "{e}");
+        checked += 1;
+    }
+    // 57 of the declared ranges are numeric keys of `paper`.
+    assert!(checked >= 57, "only {checked} ranges checked");
 }

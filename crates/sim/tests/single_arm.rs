@@ -121,7 +121,7 @@ fn visit_ticks(
     let controller = run.controller().clone();
     let mut state = *run.controller_state();
     let mut plant = run.plant().clone();
-    let grasp = dualarm_sim::object::object_model(&scenario.spec.object)
+    let grasp = dualarm_sim::setup::object::object_model(&scenario.spec.object)
         .unwrap()
         .grasp_left;
     for k in 0..ticks {

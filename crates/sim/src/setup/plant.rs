@@ -1,10 +1,10 @@
 //! The plant a scenario describes.
 
 use crate::ScenarioError;
-use crate::arm_setup::left_arm;
-use crate::object::object_model;
 use crate::scenario::GraspKind;
 use crate::scenario::Scenario;
+use crate::setup::arm::left_arm;
+use crate::setup::object::object_model;
 use crate::trajectory::Path;
 use dualarm_model::Pose;
 use dualarm_plant::dynamics::PlantError;

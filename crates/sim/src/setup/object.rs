@@ -1,14 +1,14 @@
 //! The held object and its grasp frames {T1}, {T2}.
 
-use crate::convert;
 use crate::error::{ScenarioError, finite};
 use crate::scenario::ObjectSpec;
+use crate::setup::body;
 use dualarm_model::internal_force::{Weight, optimal_internal_map};
 use dualarm_model::machine::ObjectModel;
 
 /// Builds and checks the object.
 pub fn object_model(o: &ObjectSpec) -> Result<ObjectModel, ScenarioError> {
-    let body = convert::body(
+    let body = body::body(
         "object",
         &crate::scenario::BodySpec {
             mass: o.mass,
@@ -20,7 +20,7 @@ pub fn object_model(o: &ObjectSpec) -> Result<ObjectModel, ScenarioError> {
     if o.size.iter().any(|s| *s <= 0.0) {
         return Err(ScenarioError::new("object.size", "every edge must be > 0"));
     }
-    let left = convert::pose("object.grasp_left", &o.grasp_left)?;
+    let left = body::pose("object.grasp_left", &o.grasp_left)?;
     let model = ObjectModel {
         body,
         grasp_left: left,

@@ -4,9 +4,9 @@
 //! the pins and the limits (x = l(q) − l_0 ∈ [0, stroke]), so they cannot disagree with the
 //! geometry. A rotary joint's vane is centred on the joint's zero: θ = q + range/2 ∈ [0, range].
 
-use crate::convert;
 use crate::error::{ScenarioError, finite};
 use crate::scenario::{JointSpec, ScenarioSpec};
+use crate::setup::body;
 use dualarm_hydraulics::{Actuator, CylinderParams, RotaryParams};
 use dualarm_model::arm_model::CYLINDERS;
 use dualarm_model::machine::{ArmSetup, Drive, JointActuator};
@@ -101,8 +101,8 @@ pub fn left_arm(spec: &ScenarioSpec) -> Result<ArmSetup, ScenarioError> {
             ));
         }
         links.push(Link {
-            placement: convert::pose(&format!("{key}.placement"), &js.placement)?,
-            body: convert::body(&format!("{key}.link"), &js.link)?,
+            placement: body::pose(&format!("{key}.placement"), &js.placement)?,
+            body: body::body(&format!("{key}.link"), &js.link)?,
             lower: lo,
             upper: hi,
         });
@@ -145,8 +145,8 @@ pub fn left_arm(spec: &ScenarioSpec) -> Result<ArmSetup, ScenarioError> {
                     joint: j,
                     triangle,
                     length_at_zero_stroke: l0,
-                    barrel: convert::body(&format!("{ckey}.barrel"), &c.barrel)?,
-                    rod: convert::body(&format!("{ckey}.rod"), &c.rod)?,
+                    barrel: body::body(&format!("{ckey}.barrel"), &c.barrel)?,
+                    rod: body::body(&format!("{ckey}.rod"), &c.rod)?,
                 });
                 JointActuator {
                     drive: Drive::Cylinder { index },
@@ -171,9 +171,9 @@ pub fn left_arm(spec: &ScenarioSpec) -> Result<ArmSetup, ScenarioError> {
     let cylinder_joints = cylinders.map(|c| c.joint);
     let gravity = Vector3::from(spec.world.gravity);
     let model = ArmModel::new(
-        convert::pose("arm.base", &arm.base)?,
+        body::pose("arm.base", &arm.base)?,
         links.try_into().expect("seven links"),
-        convert::pose("arm.flange", &arm.flange)?,
+        body::pose("arm.flange", &arm.flange)?,
         cylinders,
         gravity,
     )

@@ -1,0 +1,867 @@
+//! Every key of a scenario file, declared once: its type, unit, default, allowed range and
+//! meaning. The validation checks the ranges from this table, and `dualarm.scenario_keys()` (and
+//! the generated scenario reference) list it; a test keeps it equal to the keys serde reads.
+
+use crate::error::ScenarioError;
+
+/// What values a key allows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Range {
+    /// Any finite number (every entry of an array).
+    Finite,
+    /// Finite and > 0.
+    Positive,
+    /// Finite and ≥ 0.
+    NonNegative,
+    /// In the open interval (0, 1).
+    OpenUnit,
+    /// `[low, high]` with 0 ≤ low ≤ 1 ≤ high: bounds as factors around a nominal value.
+    Bounds,
+    /// A frequency in (0, f_N) Hz, f_N = 0.5 / `plant.control_period` (the Nyquist frequency).
+    BelowNyquist,
+    /// Checked where the value is used; the text says by what or what is allowed.
+    Other(&'static str),
+}
+
+impl Range {
+    /// The range as the scenario reference states it.
+    pub fn describe(&self) -> String {
+        match self {
+            Range::Finite => "finite".into(),
+            Range::Positive => "> 0".into(),
+            Range::NonNegative => ">= 0".into(),
+            Range::OpenUnit => "in (0, 1)".into(),
+            Range::Bounds => "[low, high], 0 <= low <= 1 <= high".into(),
+            Range::BelowNyquist => "in (0, 0.5 / plant.control_period) Hz".into(),
+            Range::Other(what) => format!("checked by {what}"),
+        }
+    }
+}
+
+/// The declaration of one key.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Key {
+    /// The dotted key (`arm.joints[i].…` for every joint i).
+    pub path: &'static str,
+    /// Its TOML type.
+    pub kind: &'static str,
+    /// Its unit ("1" for dimensionless, "" for text and flags).
+    pub unit: &'static str,
+    /// The value taken when the key is absent; `None` when it is required (or optional with no
+    /// value, as a circle's keys on a waypoint path).
+    pub default: Option<&'static str>,
+    /// The values it allows.
+    pub range: Range,
+    /// What it means, in one line.
+    pub meaning: &'static str,
+}
+
+const fn key(
+    path: &'static str,
+    kind: &'static str,
+    unit: &'static str,
+    default: Option<&'static str>,
+    range: Range,
+    meaning: &'static str,
+) -> Key {
+    Key {
+        path,
+        kind,
+        unit,
+        default,
+        range,
+        meaning,
+    }
+}
+
+use Range::*;
+
+/// Every key, in the order of a scenario file.
+pub const KEYS: &[Key] = &[
+    key(
+        "world.gravity",
+        "3 numbers",
+        "m/s²",
+        None,
+        Finite,
+        "Gravitational acceleration in world axes (m/s²).",
+    ),
+    key(
+        "object.mass",
+        "number",
+        "kg",
+        None,
+        Other("the object model"),
+        "Mass (kg).",
+    ),
+    key(
+        "object.size",
+        "3 numbers",
+        "m",
+        None,
+        Other("the object model"),
+        "Box edges x, y, z (m).",
+    ),
+    key(
+        "object.inertia",
+        "6 numbers",
+        "kg·m²",
+        None,
+        Other("the object model"),
+        "Inertia about the centre of mass, [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] (kg·m²).",
+    ),
+    key(
+        "object.com",
+        "3 numbers",
+        "m",
+        Some("[0, 0, 0]"),
+        Other("the object model"),
+        "Centre of mass in {O} (m); {O} stays at the box's centroid, where the grasps are defined.",
+    ),
+    key(
+        "object.grasp_left",
+        "table {xyz, rpy_deg}",
+        "m, deg",
+        None,
+        Other("the object model"),
+        "Pose of {T1} (the left grasp) in {O}; {T2} is its mirror image.",
+    ),
+    key(
+        "grasp.kind",
+        "text",
+        "",
+        None,
+        Other("\"rigid\" or \"compliant\""),
+        "Rigid or compliant.",
+    ),
+    key(
+        "grasp.stiffness",
+        "6 numbers",
+        "N/m, N·m/rad",
+        None,
+        Positive,
+        "Compliant grasp: stiffness of each wrist's spring on [position; rotation] in {Ti} axes (N/m, N·m/rad).",
+    ),
+    key(
+        "grasp.damping",
+        "6 numbers",
+        "N·s/m, N·m·s/rad",
+        None,
+        Positive,
+        "Compliant grasp: damping of each wrist (N·s/m, N·m·s/rad).",
+    ),
+    key(
+        "trajectory.kind",
+        "text",
+        "",
+        Some("\"circle\""),
+        Other("the path"),
+        "Circle or waypoints.",
+    ),
+    key(
+        "trajectory.centre",
+        "3 numbers",
+        "m",
+        None,
+        Other("the path"),
+        "Circle centre (m).",
+    ),
+    key(
+        "trajectory.radius",
+        "number",
+        "m",
+        None,
+        Other("the path"),
+        "Circle radius (m).",
+    ),
+    key(
+        "trajectory.period",
+        "number",
+        "s",
+        None,
+        Other("the path"),
+        "Period T (s).",
+    ),
+    key(
+        "trajectory.hold",
+        "number",
+        "s",
+        None,
+        Other("the path"),
+        "Hold at the lowest point before the circle starts (s).",
+    ),
+    key(
+        "trajectory.duration",
+        "number",
+        "s",
+        None,
+        Positive,
+        "Length of the run (s).",
+    ),
+    key(
+        "trajectory.ramp_in_s",
+        "number",
+        "s",
+        Some("0"),
+        Other("the path"),
+        "Ramp of the path's phase rate from 0 to 2π/T over this time after the hold (s); 0 keeps the paper's velocity step.",
+    ),
+    key(
+        "trajectory.waypoints",
+        "array of [t, x, y, z]",
+        "s, m",
+        Some("[]"),
+        Other("the path"),
+        "Waypoints `[t, x, y, z]` of {O} (s, m, world axes), times strictly increasing.",
+    ),
+    key(
+        "plant.control_period",
+        "number",
+        "s",
+        None,
+        Positive,
+        "Control period: the valve commands are held over it (s).",
+    ),
+    key(
+        "plant.integrator_step",
+        "number",
+        "s",
+        None,
+        Positive,
+        "Fixed RK4 step of the plant integrator (s); a whole number of steps per control period.",
+    ),
+    key(
+        "plant.baumgarte_frequency_hz",
+        "number",
+        "Hz",
+        None,
+        Positive,
+        "Natural frequency of the Baumgarte stabilisation of the closure (Hz).",
+    ),
+    key(
+        "plant.baumgarte_damping",
+        "number",
+        "1",
+        None,
+        Positive,
+        "Damping ratio of the Baumgarte stabilisation.",
+    ),
+    key(
+        "plant.low_side_fraction",
+        "number",
+        "1",
+        None,
+        OpenUnit,
+        "Initial pressures: the chamber against the load at this fraction of the supply pressure.",
+    ),
+    key(
+        "plant.engine",
+        "text",
+        "",
+        Some("\"exact\""),
+        Other("a name of the engine table"),
+        "The physics engine (`plant_setup::ENGINES`): \"exact\", the closed chain of `dualarm-plant`.",
+    ),
+    key(
+        "sensors.seed",
+        "integer",
+        "",
+        None,
+        Other("any integer ≥ 0"),
+        "Seed of the noise generator.",
+    ),
+    key(
+        "sensors.encoder_noise",
+        "number",
+        "rad",
+        None,
+        NonNegative,
+        "Encoder noise and bias (rad).",
+    ),
+    key(
+        "sensors.encoder_bias",
+        "number",
+        "rad",
+        None,
+        Finite,
+        "Encoder bias (rad).",
+    ),
+    key(
+        "sensors.stroke_noise",
+        "number",
+        "m or rad",
+        None,
+        NonNegative,
+        "Stroke noise (m, or rad for vanes).",
+    ),
+    key(
+        "sensors.stroke_bias",
+        "number",
+        "m or rad",
+        None,
+        Finite,
+        "Stroke bias.",
+    ),
+    key(
+        "sensors.pressure_noise",
+        "number",
+        "Pa",
+        None,
+        NonNegative,
+        "Pressure noise (Pa).",
+    ),
+    key(
+        "sensors.pressure_bias",
+        "number",
+        "Pa",
+        None,
+        Finite,
+        "Pressure bias (Pa).",
+    ),
+    key(
+        "sensors.force_noise",
+        "number",
+        "N",
+        None,
+        NonNegative,
+        "Wrist force noise (N).",
+    ),
+    key(
+        "sensors.force_bias",
+        "number",
+        "N",
+        None,
+        Finite,
+        "Wrist force bias (N).",
+    ),
+    key(
+        "sensors.torque_noise",
+        "number",
+        "N·m",
+        None,
+        NonNegative,
+        "Wrist torque noise (N·m).",
+    ),
+    key(
+        "sensors.torque_bias",
+        "number",
+        "N·m",
+        None,
+        Finite,
+        "Wrist torque bias (N·m).",
+    ),
+    key(
+        "controller.kind",
+        "text",
+        "",
+        None,
+        Other("\"vdc\" or a name of the controller registry"),
+        "The controller's name: `vdc` (one arm), or a dual-arm controller of the simulator's registry (`pc`, `cmc`).",
+    ),
+    key(
+        "controller.uncertainty.inertia",
+        "number",
+        "1",
+        None,
+        Positive,
+        "Every link's and cylinder body's 13 inertial parameters (and a payload's).",
+    ),
+    key(
+        "controller.uncertainty.bulk_modulus",
+        "number",
+        "1",
+        None,
+        Positive,
+        "Bulk modulus β.",
+    ),
+    key(
+        "controller.uncertainty.valve_flow",
+        "number",
+        "1",
+        None,
+        Positive,
+        "Valve flow coefficients.",
+    ),
+    key(
+        "controller.uncertainty.leakage",
+        "number",
+        "1",
+        None,
+        NonNegative,
+        "Internal leakage coefficient.",
+    ),
+    key(
+        "controller.uncertainty.friction",
+        "2 numbers",
+        "1",
+        None,
+        Positive,
+        "Friction parameters, alternating over the seven (×first, ×second, ×first, ...).",
+    ),
+    key(
+        "controller.arm.joint_gain",
+        "number",
+        "1/s",
+        None,
+        Positive,
+        "λ of q̇_r = q̇_d + λ (q_d − q) (1/s).",
+    ),
+    key(
+        "controller.arm.body_gain",
+        "2 numbers",
+        "N·s/m, N·m·s/rad",
+        None,
+        Positive,
+        "K_b of every body: [linear (N·s/m), angular (N·m·s/rad)], diagonal.",
+    ),
+    key(
+        "controller.arm.pose_gain",
+        "number",
+        "1/s",
+        None,
+        Positive,
+        "Pose feedback gain of IK mode (i) (1/s).",
+    ),
+    key(
+        "controller.arm.posture_gain",
+        "number",
+        "1/s",
+        None,
+        NonNegative,
+        "Null-space pull towards the start posture (1/s).",
+    ),
+    key(
+        "controller.arm.joint_weights",
+        "7 numbers",
+        "1",
+        None,
+        Positive,
+        "IK joint weights (larger moves a joint less).",
+    ),
+    key(
+        "controller.arm.damping_threshold",
+        "number",
+        "m",
+        None,
+        NonNegative,
+        "Smallest Jacobian singular value below which the IK is damped (m).",
+    ),
+    key(
+        "controller.arm.damping_max",
+        "number",
+        "m",
+        None,
+        NonNegative,
+        "Largest IK damping (m).",
+    ),
+    key(
+        "controller.arm.rate_gains",
+        "7 numbers",
+        "1/(m/s)",
+        None,
+        NonNegative,
+        "Valve feedback gain on the stroke-rate error, per joint (k_x).",
+    ),
+    key(
+        "controller.arm.force_gains",
+        "7 numbers",
+        "1/N",
+        None,
+        NonNegative,
+        "Valve feedback gain on the force error, per joint (k_f).",
+    ),
+    key(
+        "controller.filters.rate_cutoff_hz",
+        "number",
+        "Hz",
+        None,
+        BelowNyquist,
+        "Filtered derivative of encoders and strokes (Hz).",
+    ),
+    key(
+        "controller.filters.pressure_cutoff_hz",
+        "number",
+        "Hz",
+        None,
+        BelowNyquist,
+        "Low-pass of the pressures (Hz).",
+    ),
+    key(
+        "controller.filters.required_rate_cutoff_hz",
+        "number",
+        "Hz",
+        None,
+        BelowNyquist,
+        "Filtered derivative of the required body twists (Hz).",
+    ),
+    key(
+        "controller.filters.force_rate_cutoff_hz",
+        "number",
+        "Hz",
+        None,
+        BelowNyquist,
+        "Filtered derivative of the required pressure force (Hz).",
+    ),
+    key(
+        "controller.filters.damping",
+        "number",
+        "1",
+        None,
+        Positive,
+        "Damping ratio of every second-order filter.",
+    ),
+    key(
+        "controller.adaptation.inertia_gain",
+        "number",
+        "1",
+        None,
+        NonNegative,
+        "ρ of every body's 13 inertial parameters.",
+    ),
+    key(
+        "controller.adaptation.inertia_bounds",
+        "2 numbers",
+        "1",
+        None,
+        Bounds,
+        "Bounds of the inertial parameters: nominal × [low, high].",
+    ),
+    key(
+        "controller.adaptation.friction_gains",
+        "7 numbers",
+        "1",
+        None,
+        NonNegative,
+        "ρ of the friction parameters, per joint.",
+    ),
+    key(
+        "controller.adaptation.friction_bounds",
+        "2 numbers",
+        "1",
+        None,
+        Bounds,
+        "Bounds of the friction parameters: nominal × [low, high].",
+    ),
+    key(
+        "controller.adaptation.bulk_modulus_gain",
+        "number",
+        "1",
+        None,
+        NonNegative,
+        "ρ of 1/β (Pa⁻² s⁻¹ scale: with PET's 1e-17 it is frozen).",
+    ),
+    key(
+        "controller.adaptation.bulk_modulus_bounds",
+        "2 numbers",
+        "1",
+        None,
+        Bounds,
+        "Bounds of 1/β: nominal × [low, high].",
+    ),
+    key(
+        "controller.adaptation.leakage_gain",
+        "number",
+        "1",
+        None,
+        NonNegative,
+        "ρ of the leakage coefficient.",
+    ),
+    key(
+        "controller.adaptation.leakage_bounds",
+        "2 numbers",
+        "1",
+        None,
+        Bounds,
+        "Bounds of the leakage coefficient: nominal × [low, high].",
+    ),
+    key(
+        "controller.adaptation.valve_gains",
+        "7 numbers",
+        "1",
+        None,
+        NonNegative,
+        "ρ of the valve flow coefficients, per joint.",
+    ),
+    key(
+        "controller.adaptation.valve_bounds",
+        "2 numbers",
+        "1",
+        None,
+        Bounds,
+        "Bounds of the valve flow coefficients: nominal × [low, high].",
+    ),
+    key(
+        "controller.object.position_gain",
+        "number",
+        "1/s",
+        None,
+        Positive,
+        "k_x of eq. (16) (1/s).",
+    ),
+    key(
+        "controller.object.orientation_gain",
+        "number",
+        "1/s",
+        None,
+        Positive,
+        "k_ω of eq. (16) (1/s).",
+    ),
+    key(
+        "controller.object.internal_force_gain",
+        "6 numbers",
+        "1",
+        None,
+        NonNegative,
+        "A_fη (diagonal) of eq. (17).",
+    ),
+    key(
+        "controller.object.internal_filter",
+        "6 numbers",
+        "1/s",
+        None,
+        Positive,
+        "C_fη (diagonal) of eqs. (18)–(19) (1/s).",
+    ),
+    key(
+        "controller.object.velocity_gain",
+        "6 numbers",
+        "N·s/m, N·m·s/rad",
+        None,
+        Positive,
+        "K_O (diagonal) of eq. (21).",
+    ),
+    key(
+        "controller.object.weight",
+        "12 numbers",
+        "1",
+        None,
+        Positive,
+        "W_η (diagonal) of eqs. (26)–(27).",
+    ),
+    key(
+        "controller.object.adaptation_gain",
+        "13 numbers",
+        "1",
+        None,
+        NonNegative,
+        "ρ_O of each of the 13 parameters (the order of θ: mass, first moments, second moments, products, central inertias).",
+    ),
+    key(
+        "controller.object.adaptation_bounds",
+        "2 numbers",
+        "1",
+        None,
+        Bounds,
+        "Bounds of the mass and the central inertias: initial estimate × [low, high].",
+    ),
+    key(
+        "controller.object.com_bound_m",
+        "number",
+        "m",
+        None,
+        NonNegative,
+        "How far the centre of mass may sit from {O} in each axis (m), for the bounds of the first and second moments.",
+    ),
+    key(
+        "controller.object.arm_feedback",
+        "true/false",
+        "",
+        Some("true"),
+        Other("true or false"),
+        "Whether eq. (21) and the adaptation use the velocity the arms are asked for, eq. (14)'s ^O V_r plus the arms' joint-level feedback (true, the default), or eq. (14) literally.",
+    ),
+    key(
+        "controller.object_initial.mass",
+        "number",
+        "kg",
+        None,
+        Other("a body: mass > 0, inertia positive definite"),
+        "Mass (kg).",
+    ),
+    key(
+        "controller.object_initial.com",
+        "3 numbers",
+        "m",
+        None,
+        Other("a body: mass > 0, inertia positive definite"),
+        "Centre of mass in {O} (m).",
+    ),
+    key(
+        "controller.object_initial.inertia",
+        "6 numbers",
+        "kg·m²",
+        None,
+        Other("a body: mass > 0, inertia positive definite"),
+        "Inertia about the centre of mass, [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] (kg·m²).",
+    ),
+    key(
+        "single_arm.payload_share",
+        "number",
+        "1",
+        None,
+        NonNegative,
+        "Share of the object's mass and inertia the flange carries (centre of mass at {O}).",
+    ),
+    key(
+        "meta.name",
+        "text",
+        "",
+        None,
+        Other("any text"),
+        "Short name.",
+    ),
+    key(
+        "meta.description",
+        "text",
+        "",
+        None,
+        Other("any text"),
+        "One-line description.",
+    ),
+    key(
+        "arm.base",
+        "table {xyz, rpy_deg}",
+        "m, deg",
+        None,
+        Other("the arm model"),
+        "Base frame of the left arm in the world (the right arm is its mirror image in x = 0).",
+    ),
+    key(
+        "arm.flange",
+        "table {xyz, rpy_deg}",
+        "m, deg",
+        None,
+        Other("the arm model"),
+        "Flange frame in the last link's frame.",
+    ),
+    key(
+        "arm.posture_deg",
+        "7 numbers",
+        "deg",
+        None,
+        Other("the arm model"),
+        "Start posture for inverse kinematics.",
+    ),
+    key(
+        "arm.joints[i].name",
+        "text",
+        "",
+        None,
+        Other("the arm model"),
+        "Human-readable name of joint i (seven joints, from the base out).",
+    ),
+    key(
+        "arm.joints[i].placement",
+        "table {xyz, rpy_deg}",
+        "m, deg",
+        None,
+        Other("the arm model"),
+        "Joint frame before its rotation, in the previous link's frame.",
+    ),
+    key(
+        "arm.joints[i].limits_deg",
+        "2 numbers",
+        "deg",
+        None,
+        Other("the arm model"),
+        "Joint limits; for a cylinder joint, the angles of its end stops.",
+    ),
+    key(
+        "arm.joints[i].link",
+        "table {mass, com, inertia}",
+        "kg, m, kg·m²",
+        None,
+        Other("the arm model"),
+        "The link the joint moves, in its frame.",
+    ),
+    key(
+        "arm.joints[i].rotary",
+        "table",
+        "",
+        None,
+        Other("the arm model"),
+        "Geometry of a vane actuator driving the joint (displacement, ...).",
+    ),
+    key(
+        "arm.joints[i].cylinder",
+        "table {barrel_pin, rod_pin, barrel, rod, hydraulics}",
+        "m, kg",
+        None,
+        Other("the arm model"),
+        "The cylinder closed chain driving the joint.",
+    ),
+    key(
+        "arm.joints[i].hydraulics",
+        "table",
+        "",
+        None,
+        Other("the arm model"),
+        "Circuit parameters of a rotary actuator that differ from the defaults.",
+    ),
+];
+
+/// The value at a dotted key without indices, if present.
+fn lookup<'a>(table: &'a toml::Table, path: &str) -> Option<&'a toml::Value> {
+    let mut parts = path.split('.');
+    let mut value = table.get(parts.next()?)?;
+    for p in parts {
+        value = value.as_table()?.get(p)?;
+    }
+    Some(value)
+}
+
+/// The numbers of a value: itself, or an array's entries (integers read as numbers).
+fn numbers(value: &toml::Value) -> Vec<f64> {
+    match value {
+        toml::Value::Float(x) => vec![*x],
+        toml::Value::Integer(i) => vec![*i as f64],
+        toml::Value::Array(a) => a.iter().flat_map(numbers).collect(),
+        _ => Vec::new(),
+    }
+}
+
+/// Checks every key with a numeric range in `table` (a merged scenario whose shape serde has
+/// accepted); the error names the key and states the range.
+pub fn check_ranges(table: &toml::Table, control_period: f64) -> Result<(), ScenarioError> {
+    let nyquist = 0.5 / control_period;
+    for k in KEYS {
+        let Some(value) = lookup(table, k.path) else {
+            continue;
+        };
+        let v = numbers(value);
+        let ok = |f: &dyn Fn(f64) -> bool| v.iter().all(|x| x.is_finite() && f(*x));
+        let pass = match k.range {
+            Finite => ok(&|_| true),
+            Positive => ok(&|x| x > 0.0),
+            NonNegative => ok(&|x| x >= 0.0),
+            OpenUnit => ok(&|x| x > 0.0 && x < 1.0),
+            Bounds => v.len() == 2 && ok(&|_| true) && 0.0 <= v[0] && v[0] <= 1.0 && v[1] >= 1.0,
+            BelowNyquist => ok(&|x| x > 0.0 && x < nyquist),
+            Other(_) => true,
+        };
+        if !pass {
+            let need = match k.range {
+                BelowNyquist => format!(
+                    "in (0, {nyquist}) Hz, below the Nyquist frequency of plant.control_period"
+                ),
+                Bounds => "[low, high] with 0 <= low <= 1 <= high: the nominal lies inside".into(),
+                r => match r {
+                    Finite => "finite".into(),
+                    _ => format!("finite and {}", r.describe()),
+                },
+            };
+            let got = if v.len() == 1 {
+                format!(", got {}", v[0])
+            } else {
+                String::new()
+            };
+            let what = if v.len() > 1 && k.range != Bounds {
+                "every entry must be"
+            } else {
+                "must be"
+            };
+            return Err(ScenarioError::new(k.path, format!("{what} {need}{got}")));
+        }
+    }
+    Ok(())
+}

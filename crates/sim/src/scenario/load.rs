@@ -1,0 +1,185 @@
+//! Loading: built-in names and files, `extends` resolved recursively, dotted overrides.
+
+use super::{BUILTIN, Scenario, ScenarioSpec};
+use crate::error::ScenarioError;
+use std::path::{Path, PathBuf};
+
+fn parse(text: &str, origin: &str) -> Result<toml::Table, ScenarioError> {
+    text.parse::<toml::Table>()
+        .map_err(|e| ScenarioError::new("", format!("{origin}: {}", e.message())))
+}
+
+/// Merges `over` into `base`: tables key by key, anything else replaced.
+fn merge(base: &mut toml::Table, over: toml::Table) {
+    for (k, v) in over {
+        match (base.get_mut(&k), v) {
+            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge(b, o),
+            (_, v) => {
+                base.insert(k, v);
+            }
+        }
+    }
+}
+
+/// Sets `key` (dotted, with `[i]` array indices) in `table` to `value`.
+fn set_dotted(table: &mut toml::Table, key: &str, value: toml::Value) -> Result<(), ScenarioError> {
+    let segments: Vec<&str> = key.split('.').collect();
+    if segments.iter().any(|s| s.is_empty()) {
+        return Err(ScenarioError::new(key, "is not a dotted key"));
+    }
+    set_in(table, &segments, key, value)
+}
+
+fn set_in(
+    table: &mut toml::Table,
+    segments: &[&str],
+    key: &str,
+    value: toml::Value,
+) -> Result<(), ScenarioError> {
+    let bad = |why: String| ScenarioError::new(key, why);
+    let (segment, rest) = segments.split_first().expect("at least one segment");
+    let (name, index) = match segment.split_once('[') {
+        Some((name, i)) => {
+            let i = i
+                .strip_suffix(']')
+                .and_then(|i| i.parse::<usize>().ok())
+                .ok_or_else(|| bad("has a malformed [index]".into()))?;
+            (name, Some(i))
+        }
+        None => (*segment, None),
+    };
+    if rest.is_empty() && index.is_none() {
+        table.insert(name.to_owned(), value);
+        return Ok(());
+    }
+    // An optional table the file leaves out (a joint's `hydraulics`, say) is created, so that a
+    // key inside it can be set; a misspelt name then fails validation, naming the key.
+    if index.is_none() && !table.contains_key(name) {
+        table.insert(name.to_owned(), toml::Value::Table(toml::Table::new()));
+    }
+    let child = table
+        .get_mut(name)
+        .ok_or_else(|| bad(format!("no entry {name:?} to descend into")))?;
+    let child = match index {
+        Some(i) => {
+            let a = child
+                .as_array_mut()
+                .ok_or_else(|| bad(format!("{name:?} is not an array")))?;
+            let len = a.len();
+            let slot = a
+                .get_mut(i)
+                .ok_or_else(|| bad(format!("index {i} is out of range (length {len})")))?;
+            if rest.is_empty() {
+                *slot = value;
+                return Ok(());
+            }
+            slot
+        }
+        None => child,
+    };
+    let t = child
+        .as_table_mut()
+        .ok_or_else(|| bad(format!("{segment:?} is not a table")))?;
+    set_in(t, rest, key, value)
+}
+
+impl Scenario {
+    /// A built-in scenario by name, or a TOML file by path (anything ending in `.toml`).
+    pub fn load(name_or_path: &str) -> Result<Self, ScenarioError> {
+        if name_or_path.ends_with(".toml") {
+            Self::from_path(Path::new(name_or_path))
+        } else {
+            Self::from_table(Self::builtin_table(name_or_path)?)
+        }
+    }
+
+    /// The names of the built-in scenarios.
+    pub fn builtin_names() -> Vec<&'static str> {
+        BUILTIN.iter().map(|(n, _)| *n).collect()
+    }
+
+    fn builtin_table(name: &str) -> Result<toml::Table, ScenarioError> {
+        let text = BUILTIN
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, t)| *t)
+            .ok_or_else(|| {
+                ScenarioError::new(
+                    "",
+                    format!(
+                        "no built-in scenario {name:?} (built-in: {})",
+                        Self::builtin_names().join(", ")
+                    ),
+                )
+            })?;
+        Self::resolve(parse(text, name)?, None)
+    }
+
+    /// Loads a scenario file.
+    pub fn from_path(path: &Path) -> Result<Self, ScenarioError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| ScenarioError::new("", format!("{}: {e}", path.display())))?;
+        let table = parse(&text, &path.display().to_string())?;
+        Self::from_table(Self::resolve(table, path.parent())?)
+    }
+
+    /// Loads a scenario from TOML text; a relative `extends` path is taken from `dir`.
+    pub fn from_toml(text: &str, dir: Option<&Path>) -> Result<Self, ScenarioError> {
+        Self::from_table(Self::resolve(parse(text, "scenario")?, dir)?)
+    }
+
+    /// Applies `extends` recursively.
+    fn resolve(mut table: toml::Table, dir: Option<&Path>) -> Result<toml::Table, ScenarioError> {
+        let Some(base) = table.remove("extends") else {
+            return Ok(table);
+        };
+        let base = base
+            .as_str()
+            .ok_or_else(|| ScenarioError::new("extends", "must be a scenario name or path"))?
+            .to_owned();
+        let mut merged = if base.ends_with(".toml") {
+            let path: PathBuf = dir.map_or_else(|| PathBuf::from(&base), |d| d.join(&base));
+            let text = std::fs::read_to_string(&path)
+                .map_err(|e| ScenarioError::new("extends", format!("{}: {e}", path.display())))?;
+            Self::resolve(parse(&text, &path.display().to_string())?, path.parent())?
+        } else {
+            Self::builtin_table(&base)?
+        };
+        merge(&mut merged, table);
+        Ok(merged)
+    }
+
+    /// Validates a merged table.
+    pub fn from_table(table: toml::Table) -> Result<Self, ScenarioError> {
+        let spec: ScenarioSpec =
+            serde_path_to_error::deserialize(toml::Value::Table(table.clone())).map_err(|e| {
+                let key = e.path().to_string();
+                ScenarioError::new(
+                    if key == "." { String::new() } else { key },
+                    e.into_inner().to_string(),
+                )
+            })?;
+        let scenario = Self { table, spec };
+        scenario.validate()?;
+        Ok(scenario)
+    }
+
+    /// This scenario with entries replaced by dotted keys (`object.mass`,
+    /// `arm.joints[1].link.mass`), validated again as a whole. A key whose parent does not exist
+    /// is refused naming it; an unknown last segment is refused by the validation.
+    pub fn with_overrides(
+        &self,
+        overrides: &[(String, toml::Value)],
+    ) -> Result<Self, ScenarioError> {
+        let mut table = self.table.clone();
+        for (key, value) in overrides {
+            set_dotted(&mut table, key, value.clone())?;
+        }
+        Self::from_table(table)
+    }
+
+    /// The scenario as TOML text.
+    pub fn to_toml(&self) -> String {
+        toml::to_string(&self.table).unwrap_or_default()
+    }
+}

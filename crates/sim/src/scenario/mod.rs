@@ -1,0 +1,39 @@
+//! Scenario files: TOML, validated on load, with errors that name the dotted key.
+//!
+//! - [`spec`]: the typed tables;
+//! - [`keys`]: every key's type, unit, default, allowed range and meaning, declared once; the
+//!   validation and the scenario reference derive from it;
+//! - `load`: built-in names and files, `extends` and dotted overrides;
+//! - `validate`: the checks on a merged table.
+//!
+//! A file may start with `extends = "paper"` (a built-in name, or a path relative to the file):
+//! its tables are merged over the base's, key by key; arrays and values replace the base's.
+//! The merged table is kept, so that a run can save the exact scenario it ran.
+
+pub mod keys;
+mod load;
+pub mod spec;
+mod validate;
+
+pub use spec::*;
+
+/// The built-in scenarios: (name, TOML text). The files ship inside the Python package.
+pub const BUILTIN: &[(&str, &str)] = &[
+    (
+        "paper",
+        include_str!("../../../../python/dualarm/scenarios/paper.toml"),
+    ),
+    (
+        "single-arm-circle",
+        include_str!("../../../../python/dualarm/scenarios/single-arm-circle.toml"),
+    ),
+];
+
+/// A loaded, validated scenario.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scenario {
+    /// The merged TOML table (after `extends`), as it was validated.
+    pub table: toml::Table,
+    /// The typed contents.
+    pub spec: ScenarioSpec,
+}

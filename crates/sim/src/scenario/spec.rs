@@ -1,0 +1,266 @@
+//! The typed contents of a scenario file: one struct per table, as serde reads them. The units,
+//! allowed ranges and meaning of every key are declared in [`super::keys`].
+
+pub use dualarm_vdc_core::gains::{
+    AdaptationSpec, ArmControlSpec, ControllerSpec, FilterSpec, ObjectControlSpec,
+    ObjectInitialSpec, UncertaintySpec,
+};
+use serde::Deserialize;
+use std::collections::BTreeMap;
+
+/// A pose: translation and URDF roll-pitch-yaw angles (R = Rz(yaw) Ry(pitch) Rx(roll)).
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PoseSpec {
+    /// Translation (m).
+    pub xyz: [f64; 3],
+    /// Roll, pitch, yaw (degrees).
+    pub rpy_deg: [f64; 3],
+}
+
+/// Inertial parameters of a body in its frame.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct BodySpec {
+    /// Mass (kg).
+    pub mass: f64,
+    /// Centre of mass in the body frame (m).
+    pub com: [f64; 3],
+    /// Inertia about the centre of mass, [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] (kg·m²).
+    pub inertia: [f64; 6],
+}
+
+/// The barrel and rod of a cylinder-driven joint.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct CylinderSpec {
+    /// Barrel pin in the joint frame before its rotation (m).
+    pub barrel_pin: [f64; 3],
+    /// Rod pin in the joint's link frame (m).
+    pub rod_pin: [f64; 3],
+    /// Barrel body (origin at the barrel pin, x towards the rod pin).
+    pub barrel: BodySpec,
+    /// Rod body (origin at the rod pin, axes as the barrel's).
+    pub rod: BodySpec,
+    /// `CylinderParams` fields that differ from the defaults (the stroke follows from the limits).
+    #[serde(default)]
+    pub hydraulics: BTreeMap<String, f64>,
+}
+
+/// One joint, its link and its actuator.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct JointSpec {
+    /// Human-readable name.
+    pub name: String,
+    /// Joint frame before its rotation, in the previous link's frame.
+    pub placement: PoseSpec,
+    /// Joint limits (degrees); for a cylinder joint, the angles of its end stops.
+    pub limits_deg: [f64; 2],
+    /// The link the joint moves.
+    pub link: BodySpec,
+    /// `RotaryGeometry` fields of a vane actuator driving the joint.
+    pub rotary: Option<BTreeMap<String, f64>>,
+    /// The cylinder closed chain driving the joint.
+    pub cylinder: Option<CylinderSpec>,
+    /// `CircuitParams` fields of a rotary actuator that differ from the defaults.
+    pub hydraulics: Option<BTreeMap<String, f64>>,
+}
+
+/// The left arm (arm 1); the right arm is its mirror image.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ArmSpec {
+    /// Base frame in the world.
+    pub base: PoseSpec,
+    /// Flange frame in the last link's frame.
+    pub flange: PoseSpec,
+    /// Start posture for inverse kinematics (degrees).
+    pub posture_deg: [f64; 7],
+    /// The seven joints, from the base out.
+    pub joints: Vec<JointSpec>,
+}
+
+/// The held object.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ObjectSpec {
+    /// Mass (kg).
+    pub mass: f64,
+    /// Box edges x, y, z (m).
+    pub size: [f64; 3],
+    /// Inertia about the centre of mass, [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] (kg·m²).
+    pub inertia: [f64; 6],
+    /// Centre of mass in {O} (m); {O} stays at the box's centroid, where the grasps are defined.
+    #[serde(default)]
+    pub com: [f64; 3],
+    /// Pose of {T1} (the left grasp) in {O}; {T2} is its mirror image.
+    pub grasp_left: PoseSpec,
+}
+
+/// How the flanges hold the object.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[serde(rename_all = "lowercase")]
+pub enum GraspKind {
+    /// Welded: a holonomic closure.
+    Rigid,
+    /// A 6-DoF spring–damper per wrist.
+    Compliant,
+}
+
+/// The grasp model.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct GraspSpec {
+    /// Rigid or compliant.
+    pub kind: GraspKind,
+    /// Compliant grasp: stiffness of each wrist's spring on [position; rotation] in {Ti} axes
+    /// (N/m, N·m/rad).
+    pub stiffness: [f64; 6],
+    /// Compliant grasp: damping of each wrist (N·s/m, N·m·s/rad).
+    pub damping: [f64; 6],
+}
+
+/// Which path {O} follows.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq)]
+#[serde(rename_all = "lowercase")]
+pub enum TrajectoryKind {
+    /// The seed's eq. (29).
+    #[default]
+    Circle,
+    /// Rest-to-rest minimum-jerk moves through `waypoints`.
+    Waypoints,
+}
+
+/// The path of {O}: the seed's eq. (29) (the default), or waypoints.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct TrajectorySpec {
+    /// Circle or waypoints.
+    #[serde(default)]
+    pub kind: TrajectoryKind,
+    /// Circle centre (m).
+    #[serde(default)]
+    pub centre: Option<[f64; 3]>,
+    /// Circle radius (m).
+    #[serde(default)]
+    pub radius: Option<f64>,
+    /// Period T (s).
+    #[serde(default)]
+    pub period: Option<f64>,
+    /// Hold at the lowest point before the circle starts (s).
+    #[serde(default)]
+    pub hold: Option<f64>,
+    /// Length of the run (s).
+    pub duration: f64,
+    /// Ramp of the path's phase rate from 0 to 2π/T over this time after the hold (s); 0 keeps
+    /// the paper's velocity step.
+    #[serde(default)]
+    pub ramp_in_s: f64,
+    /// Waypoints `[t, x, y, z]` of {O} (s, m, world axes), times strictly increasing.
+    #[serde(default)]
+    pub waypoints: Vec<[f64; 4]>,
+}
+
+/// Settings of the simulated plant.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PlantSpec {
+    /// Control period: the valve commands are held over it (s).
+    pub control_period: f64,
+    /// Fixed RK4 step of the plant integrator (s); a whole number of steps per control period.
+    pub integrator_step: f64,
+    /// Natural frequency of the Baumgarte stabilisation of the closure (Hz).
+    pub baumgarte_frequency_hz: f64,
+    /// Damping ratio of the Baumgarte stabilisation.
+    pub baumgarte_damping: f64,
+    /// Initial pressures: the chamber against the load at this fraction of the supply pressure.
+    pub low_side_fraction: f64,
+    /// The physics engine (`plant_setup::ENGINES`): "exact", the closed chain of `dualarm-plant`.
+    #[serde(default = "exact")]
+    pub engine: String,
+}
+
+fn exact() -> String {
+    "exact".into()
+}
+
+/// Sensor noise (standard deviations) and biases; zero means ideal.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SensorSpec {
+    /// Seed of the noise generator.
+    pub seed: u64,
+    /// Encoder noise and bias (rad).
+    pub encoder_noise: f64,
+    /// Encoder bias (rad).
+    pub encoder_bias: f64,
+    /// Stroke noise (m, or rad for vanes).
+    pub stroke_noise: f64,
+    /// Stroke bias.
+    pub stroke_bias: f64,
+    /// Pressure noise (Pa).
+    pub pressure_noise: f64,
+    /// Pressure bias (Pa).
+    pub pressure_bias: f64,
+    /// Wrist force noise (N).
+    pub force_noise: f64,
+    /// Wrist force bias (N).
+    pub force_bias: f64,
+    /// Wrist torque noise (N·m).
+    pub torque_noise: f64,
+    /// Wrist torque bias (N·m).
+    pub torque_bias: f64,
+}
+
+/// The single-arm experiment: the left arm alone with part of the object welded to its flange.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SingleArmSpec {
+    /// Share of the object's mass and inertia the flange carries (centre of mass at {O}).
+    pub payload_share: f64,
+}
+
+/// Free-form description of a scenario.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Meta {
+    /// Short name.
+    pub name: String,
+    /// One-line description.
+    pub description: String,
+}
+
+/// World settings.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct World {
+    /// Gravitational acceleration in world axes (m/s²).
+    pub gravity: [f64; 3],
+}
+
+/// Every table of a scenario file.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioSpec {
+    /// Name and description.
+    pub meta: Meta,
+    /// Gravity.
+    pub world: World,
+    /// The arm.
+    pub arm: ArmSpec,
+    /// The object.
+    pub object: ObjectSpec,
+    /// The grasp.
+    pub grasp: GraspSpec,
+    /// The path.
+    pub trajectory: TrajectorySpec,
+    /// The simulated plant.
+    pub plant: PlantSpec,
+    /// The sensors.
+    pub sensors: SensorSpec,
+    /// The controller.
+    pub controller: ControllerSpec,
+    /// The single-arm experiment (needed by `controller.kind = "vdc"`).
+    pub single_arm: Option<SingleArmSpec>,
+}
