@@ -1,6 +1,6 @@
 """Compare ``dualarm.vdc.object_controller_tick`` with the reference ``reference/object_ref.py``.
 
-The reference is written from the seed paper's eqs. (1)-(28) and vdc-notes.md §0, §1.2-§1.5, §5.
+The reference is written from the seed paper's eqs. (1)-(28) and docs/theory.md §0, §1.2-§1.5, §5.
 Sections:
 
 1. Ω/Φ identities of eqs. (8), (9), (11) (reference only).
@@ -8,7 +8,7 @@ Sections:
 3. η_d of eq. (27) against a brute-force constrained least-squares (KKT) solve.
 4. Every returned key against the reference (relative 1e-9, floor scaled by the term sizes).
 5. The regressor identity Y θ = M V̇_r + C(ω) V_r + G for the library and for the reference.
-6. Physics sanity: static hold of a box gripped at ±a along x with W = I (notes §5.2).
+6. Physics sanity: static hold of a box gripped at ±a along x with W = I (docs/theory.md §5.2).
 
 Tolerance: |got − want| ≤ REL (|want| + scale), with ``scale`` the magnitude of the terms that
 were summed (``object_ref.tick_scales``), so a cancelling sum is judged against its terms.
@@ -169,7 +169,7 @@ def replace(inp: ref.TickInputs, **changes: object) -> ref.TickInputs:
 
 
 # =============================================================================================
-# 1. Ω / Φ identities (eqs. (4), (8), (9), (11); notes §5.1)
+# 1. Ω / Φ identities (eqs. (4), (8), (9), (11); docs/theory.md §5.1)
 # =============================================================================================
 
 
@@ -361,7 +361,7 @@ def test_regressor_identity(seed: int) -> None:
     assert_scaled(y_ref @ theta_ref, want, scale, what="reference Y θ")
     y_scale = float(np.abs(y_ref).max() + 1.0)
     assert_scaled(y_lib, y_ref, y_scale, what="Y entries")
-    # M symmetric, C skew-symmetric (notes §1.3)
+    # M symmetric, C skew-symmetric (docs/theory.md §1.3)
     assert_scaled(mm, mm.T, float(np.abs(mm).max()), rel=1e-14, what="M sym")
     assert_scaled(cc, -cc.T, float(np.abs(cc).max()), rel=1e-14, what="C skew")
 
@@ -390,7 +390,7 @@ def test_newton_euler_check_of_mcg(seed: int) -> None:
 
 
 # =============================================================================================
-# 6. physics sanity: static hold of a box gripped at ±a along x (notes §5.2)
+# 6. physics sanity: static hold of a box gripped at ±a along x (docs/theory.md §5.2)
 # =============================================================================================
 
 

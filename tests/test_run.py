@@ -38,7 +38,7 @@ def test_run_writes_the_log_and_the_shared_metric_keys(cli_run: Path) -> None:
         assert log[name].shape[0] == 12000
     assert log["pressures"].shape == (12000, 14)
     assert log["body_estimates"].shape == (12000, 169)
-    # The goals of issue 4 (README): 0.83 mm RMS, 1.9 mm maximum outside the step window.
+    # The single arm's goals (docs/results.md): 0.83 mm RMS, 1.9 mm maximum outside the step window.
     assert metrics["position_error_rms_m"] < 1e-3
     assert metrics["position_error_max_excl_step_m"] < 3e-3
     assert abs(metrics["payload_mass_estimate_final_kg"] / 201.363 - 1.0) < 0.05

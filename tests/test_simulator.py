@@ -1,4 +1,5 @@
-"""The Python surface of issue 5: Scenario overrides, Simulator, Result, run --set, reproduce."""
+"""The Python surface of the dual-arm runs: Scenario overrides, Simulator, Result, run --set,
+reproduce."""
 
 from __future__ import annotations
 
@@ -147,9 +148,9 @@ def test_reproduce_writes_table_ii_and_the_reductions(tmp_path: Path) -> None:
         ("internal_moment", "internal_moment_max_nm"),
     ]:
         assert summary["reduction_pct"][name] == pytest.approx(100 * (1 - cmc[key] / pc[key]))
-    # What this implementation achieves (README): CMC lower on the orientation and internal-moment
-    # maxima and on the internal-force RMS; not on position (the velocity step) or the
-    # internal-force maximum (Coulomb friction at a joint reversal).
+    # What this implementation achieves (docs/results.md): CMC lower on the orientation and
+    # internal-moment maxima and on the internal-force RMS; not on position (the velocity step) or
+    # the internal-force maximum (Coulomb friction at a joint reversal).
     for key in ["orientation_error_max_deg", "internal_moment_max_nm"]:
         assert cmc[key] < pc[key], key
     assert cmc["internal_force_rms_n"] < 0.6 * pc["internal_force_rms_n"]
@@ -250,7 +251,8 @@ def test_ctrl_c_stops_run_many_and_keeps_what_was_computed() -> None:
 
 
 def test_under_a_compliant_grasp_cmc_holds_where_pc_rings_up() -> None:
-    # README "The grasp". Measured: CMC 5.5 mm, 314 N, no saturation; PC 87 mm, 7107 N, 11.5 %.
+    # docs/results.md, "The compliant grasp variant". Measured: CMC 5.5 mm, 314 N, no saturation;
+    # PC 87 mm, 7107 N, 11.5 %.
     compliant = dualarm.Scenario.load("paper").with_overrides({"grasp.kind": "compliant"})
     cmc = dualarm.Simulator(compliant).run(controller="cmc", progress=False).metrics()
     pc = dualarm.Simulator(compliant).run(controller="pc", progress=False).metrics()

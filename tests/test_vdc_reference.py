@@ -1,6 +1,6 @@
 """Compare ``dualarm.vdc`` with the independent NumPy reference in ``reference/vdc_ref.py``.
 
-Sections follow vdc-notes.md: §1.2 U matrix, §1.3/§1.4 rigid-body regressor and parameters,
+Sections follow docs/theory.md: §1.2 U matrix, §1.3/§1.4 rigid-body regressor and parameters,
 §1.5 projection, §0 eqs. (6)-(12), (23)-(28) grasp algebra, §2.2 actuator regressors and the
 inverse valve map, and the argument checks.
 
@@ -189,12 +189,12 @@ def test_regressor_matches_analytic_derivation(seed):
 
 @FAST
 @given(SEEDS)
-def test_regressor_matches_notes_table(seed):
+def test_regressor_matches_the_tabulated_entries(seed):
     rng = np.random.default_rng(seed)
     signals = random_signals(rng)
     got = lib_regressor(*signals)
     want = ref.body_regressor_table(*signals)
-    assert_scaled(got, want, signal_scale(*signals), what="Y vs vdc-notes §1.4 table")
+    assert_scaled(got, want, signal_scale(*signals), what="Y vs vdc-docs/theory.md §1.4 table")
 
 
 @pytest.mark.parametrize("seed", range(5))
@@ -221,7 +221,7 @@ def test_regressor_sparsity():
     structural = np.zeros((6, 13), dtype=bool)
     for _ in range(20):
         structural |= ref.body_regressor_table(*random_signals(rng)) != 0.0
-    assert structural.sum() == 42  # the notes' table lists 42 non-zero entries
+    assert structural.sum() == 42  # the theory page's table lists 42 non-zero entries
     assert not structural[:3, 4:].any()
     for _ in range(20):
         got = lib_regressor(*random_signals(rng))
@@ -499,7 +499,7 @@ def test_optimal_internal_wrench_box_example():
     got = vdc.optimal_internal_wrench(u1, u2, f_net, np.eye(12))
     want = np.array([0.0, 0.0, 0.0, 0.0, a * mass * g / 2.0, 0.0])
     assert_scaled(got, want, 1e-3 * mass * g, rel=1e-12, what="box η_d")
-    assert abs(want[4] - 790.2) < 0.1  # the notes' 790 N·m
+    assert abs(want[4] - 790.2) < 0.1  # the theory page's 790 N·m
     ft = vdc.grasp_wrenches(u1, u2, f_net, list(got))
     assert_scaled(ft, [[0, 0, mass * g / 2, 0, 0, 0]] * 2, mass * g, what="pure forces")
 

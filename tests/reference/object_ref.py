@@ -1,6 +1,6 @@
 """Independent NumPy reference of one tick of the object controller of compliance motion control.
 
-Written from the seed paper (eqs. (1)-(28)) and vdc-notes.md (§0, §1.2-§1.5, §5) alone, not
+Written from the seed paper (eqs. (1)-(28)) and docs/theory.md (§0, §1.2-§1.5, §5) alone, not
 from the Rust code. Conventions:
 
 * twists are [v; ω] and wrenches [f; m], each at its frame's origin and in its frame's axes;
@@ -11,7 +11,7 @@ from the Rust code. Conventions:
   m r_y r_z − I_yz, I_xx, I_yy, I_zz] with I the central inertia (matrix elements, I_xy = I[0, 1]);
 * g_up is "gravity up" in body axes (the negative of the gravitational acceleration).
 
-The object regressor Y_O is built here from the rigid-body equations (notes §1.3) alone:
+The object regressor Y_O is built here from the rigid-body equations (docs/theory.md §1.3) alone:
 M V̇_r + C(ω) V_r + G is rewritten as an explicitly linear function L(θ) of the 13 parameters
 (``wrench_from_theta``) and Y[:, k] = L(e_k). The derivation: with h = m r, the inertia about the
 origin I_o = I_c − m (r×)² has the entries
@@ -20,7 +20,7 @@ origin I_o = I_c − m (r×)² has the entries
 and the lower-right block of C, −m (r×)(ω×)(r×) + I_c (ω×) + (ω×) I_c, equals
 I_o (ω×) + (ω×) I_o − m|r|² (ω×) with m|r|² = θ4 + θ5 + θ6 (use r×ω×r× = −(ω·r) r×,
 I_c = I_o + P − tr(P) E with P = m r rᵀ, and A(ω×) + (ω×)A = ((tr A) E − A) ω)× for symmetric A).
-``rigid_body_mcg`` keeps the notes' form with (m, r, I_c) so the two can be compared.
+``rigid_body_mcg`` keeps the theory page's form with (m, r, I_c) so the two can be compared.
 """
 
 from __future__ import annotations
@@ -31,7 +31,7 @@ import numpy as np
 import numpy.typing as npt
 
 # The spatial algebra, the body parameters and M, C, G are the issue-4 reference's (written from
-# the same notes); what is new here is the object level.
+# the same equations); what is new here is the object level.
 from reference.vdc_ref import rigid_body_mcg, skew, u_inverse
 from reference.vdc_ref import u_transform as u_matrix
 
@@ -55,7 +55,7 @@ KEYS: tuple[str, ...] = (
 
 
 # ---------------------------------------------------------------------------------------------
-# spatial algebra (notes §1.2) and the grasp matrices (eqs. (3), (4), (8), (9), (11))
+# spatial algebra (docs/theory.md §1.2) and the grasp matrices (eqs. (3), (4), (8), (9), (11))
 # ---------------------------------------------------------------------------------------------
 
 
@@ -162,7 +162,7 @@ def axis_angle(axis: npt.ArrayLike, angle: float) -> FloatArray:
 
 
 # ---------------------------------------------------------------------------------------------
-# rigid-body dynamics (notes §1.3) and the 13-parameter regressor (notes §1.4)
+# rigid-body dynamics (docs/theory.md §1.3) and the 13-parameter regressor (docs/theory.md §1.4)
 # ---------------------------------------------------------------------------------------------
 
 
@@ -175,7 +175,7 @@ def newton_euler_wrench(
     omega: npt.ArrayLike,
     g_up: npt.ArrayLike,
 ) -> FloatArray:
-    """M V̇_r + C(ω) V_r + G (notes §1.3-1.4, eq. (20))."""
+    """M V̇_r + C(ω) V_r + G (docs/theory.md §1.3-1.4, eq. (20))."""
     mm, cc, gg = rigid_body_mcg(mass, com, inertia, omega, g_up)
     return mm @ np.asarray(dvr, dtype=float) + cc @ np.asarray(vr, dtype=float) + gg
 
@@ -347,7 +347,7 @@ def object_controller_tick(inp: TickInputs) -> dict[str, FloatArray]:
     eta_f_next = inp.eta_filtered + inp.dt * c_f * (eta - inp.eta_filtered)
     eta_d_f_next = inp.eta_desired_filtered + inp.dt * c_f * (eta_d - inp.eta_desired_filtered)
 
-    # notes §1.5 / §5.4
+    # docs/theory.md §1.5 / §5.4
     s = y.T @ e
     theta_next = projection_step(inp.estimate, s, rho, lower, upper, inp.dt)
 

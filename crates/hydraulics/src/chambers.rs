@@ -1,13 +1,13 @@
 //! The two oil chambers of a double-acting actuator: volumes, pressure dynamics, pressure force.
 //!
-//! Chamber A is the piston side, x ∈ [0, s_p] the stroke (notes §2.1, PET `sbChamberAPressure`,
+//! Chamber A is the piston side, x ∈ [0, s_p] the stroke (docs/theory.md §2.1, PET `sbChamberAPressure`,
 //! `sbChamberBPressure`, `sbLeakageFlow`), with the cavitation and relief limits inside the balance:
 //! ```text
 //! ṗ_a = β_eff(p_a) (Q_a − A_a ẋ − Q_L − Q_ra) / (V_0a + A_a x)
 //! ṗ_b = β_eff(p_b) (Q_b + A_b ẋ + Q_L − Q_rb) / (V_0b + A_b (s_p − x))
 //! Q_L = c_l (p_a − p_b),   f_p = A_a p_a − A_b p_b
 //! ```
-//! A vane-type rotary actuator is the same with A_a = A_b = D (m³/rad), x the angle (notes §2.3).
+//! A vane-type rotary actuator is the same with A_a = A_b = D (m³/rad), x the angle (docs/theory.md §2.3).
 
 use crate::fluid::Fluid;
 use crate::relief::ReliefValve;

@@ -1,4 +1,4 @@
-//! Actuator friction in the linear-in-parameters form of Zhu & Piedboeuf (notes §2.1).
+//! Actuator friction in the linear-in-parameters form of Zhu & Piedboeuf (docs/theory.md §2.1).
 //!
 //! The friction force is `f_f = Y_f θ_f`, with the same regressor in the plant and in the
 //! controller (which adapts θ_f), so the two share one definition of the friction family:

@@ -8,7 +8,7 @@
 //! Every model is a plain function of (state, input, parameters) with no integrator inside
 //! ([`Actuator::derivative`]), so that a multibody plant can integrate the hydraulic states in
 //! its own state vector; [`loaded_cylinder`] runs one cylinder on its own with [`integrate`].
-//! Equations and sources: `vdc-notes.md` §2.1 and the literature it cites (module docs).
+//! Equations and sources: `docs/theory.md` §2.1 and the literature it cites (module docs).
 #![deny(missing_docs)]
 
 pub mod actuator;

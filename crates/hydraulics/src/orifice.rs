@@ -1,6 +1,6 @@
 //! Turbulent orifice flow through one metering edge of a valve.
 //!
-//! The square-root law `Q = c · u · ν(Δp)` (notes §2.1, after Zhu & Piedboeuf 2004 and
+//! The square-root law `Q = c · u · ν(Δp)` (docs/theory.md §2.1, after Zhu & Piedboeuf 2004 and
 //! Lampinen, Koivumäki & Mattila 2019) has an infinite derivative at Δp = 0, which a closing
 //! valve or a balanced chamber reaches. Below a transition pressure Δp_tr the root is replaced by a
 //! cubic that matches its value and slope at ±Δp_tr, so ν is C¹ everywhere and finite in slope.

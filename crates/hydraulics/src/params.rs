@@ -5,7 +5,7 @@
 //! [`RotaryParams::actuator`] derive the model (areas, flow coefficients, ...) from them.
 //!
 //! Sources: PET = `petrovicrgoran/HydraulicManipulatorVDC`, the HIAB XS 031 heavy-duty lab crane
-//! (notes §2.4). "Design" marks a value chosen here, with its rationale.
+//! (docs/theory.md §2.4). "Design" marks a value chosen here, with its rationale.
 
 use crate::actuator::Actuator;
 use crate::chambers::Chambers;
@@ -475,7 +475,7 @@ impl RotaryParams {
         self.circuit.validate()
     }
 
-    /// The actuator model, with A_a = A_b = D and the angle as stroke (notes §2.3).
+    /// The actuator model, with A_a = A_b = D and the angle as stroke (docs/theory.md §2.3).
     pub fn actuator(&self) -> Actuator {
         let g = &self.geometry;
         self.circuit.actuator(

@@ -3,8 +3,8 @@
 //! Each body hangs from its parent through a fixed placement and a one-axis joint: a rotation about
 //! the body's z axis or a translation along its x axis. The joint coordinate c is a function of one
 //! arm joint angle q_k: c = q_k for a link, and for the bodies of a cylinder closed chain the
-//! triangle's barrel angle ψ(q_k) and cylinder length l(q_k) (notes §1.7). The velocity recursion of
-//! notes §1.6 then covers open and closed chains alike:
+//! triangle's barrel angle ψ(q_k) and cylinder length l(q_k) (docs/theory.md §1.7). The velocity recursion of
+//! docs/theory.md §1.6 then covers open and closed chains alike:
 //! ```text
 //! ^B V = ^A U_Bᵀ ^A V + s c′ q̇_k
 //! ^B a = ^A U_Bᵀ ^A a + s (c′ q̈_k + c″ q̇_k²) + (^B V ×) s c′ q̇_k

@@ -1,4 +1,4 @@
-//! The linear parametrisation of rigid-body dynamics: Y θ = M V̇_r + C(ω) V_r + G (notes §1.4).
+//! The linear parametrisation of rigid-body dynamics: Y θ = M V̇_r + C(ω) V_r + G (docs/theory.md §1.4).
 //!
 //! θ holds 13 inertial parameters of a body in its frame {A} (Zhu 2010, eqs. A.43–A.55):
 //! `[m, m r_x, m r_y, m r_z, m r_x², m r_y², m r_z², m r_x r_y − I_xy, m r_x r_z − I_xz,
@@ -61,7 +61,7 @@ impl RigidBody {
     }
 }
 
-/// Y(V_r, V̇_r, ω, g) of notes §1.4, entry for entry.
+/// Y(V_r, V̇_r, ω, g) of docs/theory.md §1.4, entry for entry.
 pub fn regressor(vr: &Twist, dvr: &Twist, omega: &Vector3<f64>, g: &Vector3<f64>) -> Regressor {
     let (vrx, vry, vrz, wrx, wry, wrz) = (vr[0], vr[1], vr[2], vr[3], vr[4], vr[5]);
     let (ax, ay, az, dwx, dwy, dwz) = (dvr[0], dvr[1], dvr[2], dvr[3], dvr[4], dvr[5]);

@@ -1,4 +1,4 @@
-//! Rigid-body dynamics in a body frame (notes §1.3).
+//! Rigid-body dynamics in a body frame (docs/theory.md §1.3).
 //!
 //! For a body with mass m, centre of mass r and central inertia I (both in a body-fixed frame {A}):
 //! ```text

@@ -1,4 +1,4 @@
-//! Spatial algebra: twists, wrenches and the force/velocity transformation U (notes §1.1–§1.2).
+//! Spatial algebra: twists, wrenches and the force/velocity transformation U (docs/theory.md §1.1–§1.2).
 //!
 //! A twist ^A V = [v; ω] is the linear velocity of {A}'s origin and the angular velocity, both in
 //! {A} axes; a wrench ^A F = [f; m] is the force and the moment about {A}'s origin, in {A} axes.

@@ -1,4 +1,4 @@
-//! The triangle closed chain of a cylinder-driven revolute joint (the paper's CC1–CC3, notes §1.7).
+//! The triangle closed chain of a cylinder-driven revolute joint (the paper's CC1–CC3, docs/theory.md §1.7).
 //!
 //! The barrel is pinned to the inboard link at a, the rod to the outboard link at b; the joint
 //! rotates about z. In the joint's frame before its rotation (fixed to the inboard link), with

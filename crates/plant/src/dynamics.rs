@@ -1,4 +1,4 @@
-//! The equations of motion of the rigid closed chain with its hydraulics (notes §7).
+//! The equations of motion of the rigid closed chain with its hydraulics (docs/theory.md §7).
 //!
 //! ```text
 //! arm i:   M_i q̈_i + h_i = τ_i − J_iᵀ F_i           τ_i from the actuators (f · dx/dq, vane torque)
@@ -188,7 +188,7 @@ impl<'a> Dynamics<'a> {
             out.closure_error[i] = e;
             out.closure_rate_error[i] = edot;
             dx.fixed_rows_mut::<DOF>(i * ARM_LEN).copy_from(&st.qd);
-            let factor = Factor::new(t.mass).ok_or(PlantError::SingularClosure)?;
+            let factor = Cholesky::new(t.mass).ok_or(PlantError::SingularClosure)?;
             let mut rhs = JointMatrix::zeros();
             rhs.fixed_columns_mut::<6>(0)
                 .copy_from(&t.jacobian.transpose());
@@ -220,7 +220,7 @@ impl<'a> Dynamics<'a> {
                             - p.baumgarte;
                     rhs.fixed_rows_mut::<6>(6 * i).copy_from(&r);
                 }
-                let a = Factor::new(a).ok_or(PlantError::SingularClosure)?;
+                let a = Cholesky::new(a).ok_or(PlantError::SingularClosure)?;
                 let f = a.back(&a.forward(&rhs));
                 [
                     f.fixed_rows::<6>(0).into_owned(),
@@ -314,7 +314,7 @@ pub(crate) fn all_finite<const N: usize>(x: &SVector<f64, N>) -> bool {
 /// One arm's share of the closure solve.
 struct ArmPart {
     /// M = L Lᵀ.
-    factor: Factor<DOF>,
+    factor: Cholesky<DOF>,
     /// [B y] = L⁻¹ [Jᵀ (τ − h)].
     solved: JointMatrix,
     /// Flange Jacobian J.
@@ -329,12 +329,12 @@ struct ArmPart {
 /// for the substitutions. nalgebra factors; the substitutions are fixed-size loops that multiply
 /// by the stored reciprocals, where nalgebra's solver walks dynamic views and divides in series:
 /// the 12 × 12 solve takes less than half the time.
-pub(crate) struct Factor<const N: usize> {
+pub(crate) struct Cholesky<const N: usize> {
     l: SMatrix<f64, N, N>,
     inv_diag: SVector<f64, N>,
 }
 
-impl<const N: usize> Factor<N> {
+impl<const N: usize> Cholesky<N> {
     /// The factor of `a`, or `None` if `a` is not positive definite.
     pub(crate) fn new(a: SMatrix<f64, N, N>) -> Option<Self> {
         let l = a.cholesky()?.unpack_dirty();

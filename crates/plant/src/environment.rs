@@ -9,6 +9,7 @@ use crate::model::PlantModel;
 use crate::sensors::{NoiseSource, SensorModel, measure};
 use crate::state::{ArmState, ObjectState, PlantState, StateVector};
 use dualarm_hydraulics::valve::Edges;
+use dualarm_model::machine::JointActuator;
 use dualarm_model::{DOF, Measurements, RigidBody, ValveCommands, Wrench};
 
 /// What an environment knows that its sensors do not tell: for analysis and metrics, never for a
@@ -46,7 +47,7 @@ pub enum Parameter {
         arm: usize,
         /// 0..7.
         joint: usize,
-        /// Factor on the built coefficients (≥ 0).
+        /// Cholesky on the built coefficients (≥ 0).
         factor: f64,
     },
     /// The held object's mass, centre of mass and inertia, described in {O}.
@@ -98,6 +99,43 @@ impl<E: Environment + ?Sized + 'static> Environment for Box<E> {
     fn as_any(&self) -> &dyn std::any::Any {
         (**self).as_any()
     }
+}
+
+/// Applies an actuator parameter (supply pressure, or the flow gain of joint `joint`'s valve) to
+/// one arm's `actuators`, whose valves were built with the flow coefficients `built`; other
+/// parameters are left to the caller. Checked first: nothing changes when it is refused.
+pub fn set_actuator_parameter(
+    actuators: &mut [JointActuator; DOF],
+    built: &[Edges; DOF],
+    parameter: &Parameter,
+) -> Result<(), PlantError> {
+    match *parameter {
+        Parameter::SupplyPressure(p) => {
+            if actuators
+                .iter()
+                .any(|a| p <= a.model.supply.return_pressure)
+            {
+                return Err(PlantError::InvalidInput {
+                    field: "supply_pressure",
+                    requirement: "above the return pressure",
+                });
+            }
+            for a in actuators.iter_mut() {
+                a.model.supply.supply_pressure = p;
+            }
+        }
+        Parameter::ValveFlowGain { joint, factor, .. } => {
+            let e = built[joint];
+            actuators[joint].model.valve.flow = Edges {
+                p1: factor * e.p1,
+                n1: factor * e.n1,
+                p2: factor * e.p2,
+                n2: factor * e.n2,
+            };
+        }
+        Parameter::Object(_) => {}
+    }
+    Ok(())
 }
 
 /// Checks a parameter against what any engine can take, naming it.
@@ -266,32 +304,17 @@ impl Environment for RigidPlant {
     fn set_parameter(&mut self, parameter: Parameter) -> Result<(), PlantError> {
         check_parameter(&parameter)?;
         match parameter {
-            Parameter::SupplyPressure(p) => {
-                for arm in &self.model.arms {
-                    for a in &arm.actuators {
-                        if p <= a.model.supply.return_pressure {
-                            return Err(PlantError::InvalidInput {
-                                field: "supply_pressure",
-                                requirement: "above the return pressure",
-                            });
-                        }
-                    }
-                }
-                for arm in &mut self.model.arms {
-                    for a in &mut arm.actuators {
-                        a.model.supply.supply_pressure = p;
-                    }
+            Parameter::SupplyPressure(_) => {
+                // Both arms share one supply (their return pressures are the same hardware).
+                for (arm, built) in self.model.arms.iter_mut().zip(&self.built_flows) {
+                    set_actuator_parameter(&mut arm.actuators, built, &parameter)?;
                 }
             }
-            Parameter::ValveFlowGain { arm, joint, factor } => {
-                let e = self.built_flows[arm][joint];
-                self.model.arms[arm].actuators[joint].model.valve.flow = Edges {
-                    p1: factor * e.p1,
-                    n1: factor * e.n1,
-                    p2: factor * e.p2,
-                    n2: factor * e.n2,
-                };
-            }
+            Parameter::ValveFlowGain { arm, .. } => set_actuator_parameter(
+                &mut self.model.arms[arm].actuators,
+                &self.built_flows[arm],
+                &parameter,
+            )?,
             Parameter::Object(body) => self.model.object.body = body,
         }
         // The rates and outputs of the current state follow the new parameters.

@@ -1,6 +1,6 @@
 //! The dual-arm environment (the seed's Fig. 5): two 7-DoF hydraulic arms whose flanges are welded
 //! to one object, simulated exactly. Valve commands in; encoders, strokes, pressures and the wrist
-//! wrenches out. Closure equations: `vdc-notes.md` §7.
+//! wrenches out. Closure equations: `docs/theory.md` §7.
 #![deny(missing_docs)]
 
 pub mod dynamics;

@@ -7,8 +7,8 @@
 //! ^F F_wrist = M_P V̇_F + C_P(ω_F) V_F + G_P
 //! ```
 
-use crate::dynamics::{Factor, PlantError, actuator_torques, all_finite};
-use crate::environment::{Parameter, check_parameter};
+use crate::dynamics::{Cholesky, PlantError, actuator_torques, all_finite};
+use crate::environment::{Parameter, check_parameter, set_actuator_parameter};
 use crate::integrator::rk4;
 use crate::model::PlantSettings;
 use crate::sensors::{NoiseSource, SensorModel};
@@ -146,7 +146,7 @@ impl SingleArmPlant {
             &mut dx.as_mut_slice()[2 * DOF..],
             &mut out.actuator_forces,
         );
-        let factor = Factor::new(t.mass).ok_or(PlantError::SingularClosure)?;
+        let factor = Cholesky::new(t.mass).ok_or(PlantError::SingularClosure)?;
         let qdd = factor.back(&factor.forward(&(tau - t.bias)));
         dx.fixed_rows_mut::<DOF>(0).copy_from(&st.qd);
         dx.fixed_rows_mut::<DOF>(DOF).copy_from(&qdd);
@@ -206,7 +206,7 @@ pub struct ArmTruth {
     pub wrist: Wrench,
 }
 
-/// The single-arm sibling of [`Environment`]: the same contract for one arm and its payload.
+/// The single-arm sibling of [`Environment`](crate::environment::Environment): the same contract for one arm and its payload.
 /// [`Parameter::ValveFlowGain`] takes arm 0, and [`Parameter::Object`] is the payload, described
 /// in the flange frame.
 pub trait ArmEnvironment: Send + Sync {
@@ -287,42 +287,19 @@ impl ArmEnvironment for SingleArmPlant {
 
     fn set_parameter(&mut self, parameter: Parameter) -> Result<(), PlantError> {
         check_parameter(&parameter)?;
-        let actuators = &mut self.model.arm.actuators;
         match parameter {
-            Parameter::SupplyPressure(p) => {
-                if actuators
-                    .iter()
-                    .any(|a| p <= a.model.supply.return_pressure)
-                {
-                    return Err(PlantError::InvalidInput {
-                        field: "supply_pressure",
-                        requirement: "above the return pressure",
-                    });
-                }
-                for a in actuators.iter_mut() {
-                    a.model.supply.supply_pressure = p;
-                }
-            }
-            Parameter::ValveFlowGain { arm, joint, factor } => {
-                if arm != 0 {
-                    return Err(PlantError::InvalidInput {
-                        field: "valve_flow_gain",
-                        requirement: "for arm 0 (the single arm)",
-                    });
-                }
-                let e = self.built_flows[joint];
-                actuators[joint].model.valve.flow = Edges {
-                    p1: factor * e.p1,
-                    n1: factor * e.n1,
-                    p2: factor * e.p2,
-                    n2: factor * e.n2,
-                };
-            }
+            Parameter::ValveFlowGain { arm, .. } if arm != 0 => Err(PlantError::InvalidInput {
+                field: "valve_flow_gain",
+                requirement: "for arm 0 (the single arm)",
+            }),
             Parameter::Object(body) => {
                 self.model.payload = body;
                 self.loaded = self.model.loaded_arm();
+                Ok(())
+            }
+            _ => {
+                set_actuator_parameter(&mut self.model.arm.actuators, &self.built_flows, &parameter)
             }
         }
-        Ok(())
     }
 }

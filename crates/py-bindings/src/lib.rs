@@ -1,12 +1,12 @@
 //! Thin PyO3 bindings: module `dualarm._core`. All logic lives in the library crates; this layer
 //! converts arguments, maps errors to `ValueError` and releases the GIL around long runs.
 
-mod algebra;
 mod catalogue;
 mod hydraulics;
 mod model;
 mod plant;
 mod run;
+mod vdc;
 
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -28,17 +28,17 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<plant::PyPlant>()?;
     m.add_class::<run::PyRun>()?;
     for f in [
-        wrap_pyfunction!(algebra::u_transform, m)?,
-        wrap_pyfunction!(algebra::body_regressor, m)?,
-        wrap_pyfunction!(algebra::body_parameters, m)?,
-        wrap_pyfunction!(algebra::projection, m)?,
-        wrap_pyfunction!(algebra::internal_wrench, m)?,
-        wrap_pyfunction!(algebra::grasp_wrenches, m)?,
-        wrap_pyfunction!(algebra::optimal_internal_wrench, m)?,
-        wrap_pyfunction!(algebra::cylinder_regressor, m)?,
-        wrap_pyfunction!(algebra::valve_regressor, m)?,
-        wrap_pyfunction!(algebra::inverse_valve_map, m)?,
-        wrap_pyfunction!(algebra::object_controller_tick, m)?,
+        wrap_pyfunction!(vdc::u_transform, m)?,
+        wrap_pyfunction!(vdc::body_regressor, m)?,
+        wrap_pyfunction!(vdc::body_parameters, m)?,
+        wrap_pyfunction!(vdc::projection, m)?,
+        wrap_pyfunction!(vdc::internal_wrench, m)?,
+        wrap_pyfunction!(vdc::grasp_wrenches, m)?,
+        wrap_pyfunction!(vdc::optimal_internal_wrench, m)?,
+        wrap_pyfunction!(vdc::cylinder_regressor, m)?,
+        wrap_pyfunction!(vdc::valve_regressor, m)?,
+        wrap_pyfunction!(vdc::inverse_valve_map, m)?,
+        wrap_pyfunction!(vdc::object_controller_tick, m)?,
     ] {
         m.add_function(f)?;
     }

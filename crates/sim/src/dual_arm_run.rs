@@ -53,67 +53,56 @@ crate::log::declare_channels! {
 pub mod metric {
     use crate::metrics::MetricSpec;
 
-    macro_rules! metric {
-        ($name:ident, $key:literal, $unit:literal, $definition:literal) => {
-            #[doc = $definition]
-            pub const $name: MetricSpec = MetricSpec {
-                key: $key,
-                unit: $unit,
-                definition: $definition,
-            };
-        };
-    }
-
-    metric!(
-        INTERNAL_FORCE_MAX,
+    crate::metrics::declare_metric!(
+        pub INTERNAL_FORCE_MAX,
         "internal_force_max_n",
         "N",
         "Largest absolute force component of η − η_opt over the run (Table II's internal force)."
     );
-    metric!(
-        INTERNAL_MOMENT_MAX,
+    crate::metrics::declare_metric!(
+        pub INTERNAL_MOMENT_MAX,
         "internal_moment_max_nm",
         "N·m",
         "Largest absolute moment component of η − η_opt (Table II's internal moment)."
     );
-    metric!(
-        INTERNAL_FORCE_RMS,
+    crate::metrics::declare_metric!(
+        pub INTERNAL_FORCE_RMS,
         "internal_force_rms_n",
         "N",
         "RMS of the norm of η − η_opt's force part."
     );
-    metric!(
-        INTERNAL_MOMENT_RMS,
+    crate::metrics::declare_metric!(
+        pub INTERNAL_MOMENT_RMS,
         "internal_moment_rms_nm",
         "N·m",
         "RMS of the norm of η − η_opt's moment part."
     );
-    metric!(
-        ETA_FORCE_MAX,
+    crate::metrics::declare_metric!(
+        pub ETA_FORCE_MAX,
         "eta_force_max_n",
         "N",
         "Largest absolute force component of η (eq. 12 literally)."
     );
-    metric!(
-        ETA_MOMENT_MAX,
+    crate::metrics::declare_metric!(
+        pub ETA_MOMENT_MAX,
         "eta_moment_max_nm",
         "N·m",
         "Largest absolute moment component of η."
     );
-    metric!(
-        GRASP_FORCE_MAX,
+    crate::metrics::declare_metric!(
+        pub GRASP_FORCE_MAX,
         "grasp_force_max_n",
         "N",
         "Largest true grasp force magnitude over both arms."
     );
-    metric!(
-        GRASP_MOMENT_MAX,
+    crate::metrics::declare_metric!(
+        pub GRASP_MOMENT_MAX,
         "grasp_moment_max_nm",
         "N·m",
         "Largest true grasp moment magnitude over both arms."
     );
-    metric!(
-        RAMP_IN,
+    crate::metrics::declare_metric!(
+        pub RAMP_IN,
         "ramp_in_s",
         "s",
         "The ramp of the path's velocity step (0: the paper's step)."

@@ -84,61 +84,64 @@ impl std::ops::Index<&str> for Metrics {
     }
 }
 
-macro_rules! metric {
-    ($name:ident, $key:literal, $unit:literal, $definition:literal) => {
+/// Declares a metric once: `declare_metric!(NAME, "key", "unit", "definition");` is a
+/// [`MetricSpec`] constant documented by its definition.
+macro_rules! declare_metric {
+    ($vis:vis $name:ident, $key:literal, $unit:literal, $definition:literal) => {
         #[doc = $definition]
-        pub const $name: MetricSpec = MetricSpec {
+        $vis const $name: $crate::metrics::MetricSpec = $crate::metrics::MetricSpec {
             key: $key,
             unit: $unit,
             definition: $definition,
         };
     };
 }
+pub(crate) use declare_metric;
 
-metric!(
-    POSITION_ERROR_MAX,
+declare_metric!(
+    pub POSITION_ERROR_MAX,
     "position_error_max_m",
     "m",
     "Largest absolute x, y or z component of the position error over the run."
 );
-metric!(
-    POSITION_ERROR_RMS,
+declare_metric!(
+    pub POSITION_ERROR_RMS,
     "position_error_rms_m",
     "m",
     "RMS over the run of the position error's Euclidean norm."
 );
-metric!(
-    ORIENTATION_ERROR_MAX,
+declare_metric!(
+    pub ORIENTATION_ERROR_MAX,
     "orientation_error_max_deg",
     "deg",
     "Largest absolute component of the orientation error's rotation vector over the run."
 );
-metric!(
-    ORIENTATION_ERROR_RMS,
+declare_metric!(
+    pub ORIENTATION_ERROR_RMS,
     "orientation_error_rms_deg",
     "deg",
     "RMS over the run of the orientation error's norm."
 );
-metric!(
-    VALVE_SATURATION,
+declare_metric!(
+    pub VALVE_SATURATION,
     "valve_saturation_fraction",
     "1",
     "Share of (valve, tick) pairs whose command reached the valve's range before the clip."
 );
-metric!(
-    WALL,
+declare_metric!(
+    pub WALL,
     "wall_s",
     "s",
     "Wall-clock time spent advancing the closed loop (varies from run to run)."
 );
-metric!(
-    POSITION_ERROR_STEP_WINDOW_MAX,
+declare_metric!(
+    pub POSITION_ERROR_STEP_WINDOW_MAX,
     "position_error_step_window_max_m",
     "m",
     "Largest absolute position error component in the half second after the motion starts."
 );
-metric!(
-    POSITION_ERROR_MAX_EXCL_STEP,
+declare_metric!(
+    pub POSITION_ERROR_MAX_EXCL_STEP,
     "position_error_max_excl_step_m",
     "m",
     "Largest absolute position error component outside that step window."

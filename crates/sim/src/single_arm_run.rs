@@ -8,7 +8,7 @@
 use crate::ScenarioError;
 use crate::closed_loop::{ClosedLoop, RunRecord};
 use crate::dual_arm_run::metric::RAMP_IN;
-use crate::metrics::{MetricSpec, Metrics, TrackingChannels, tracking_metrics};
+use crate::metrics::{Metrics, TrackingChannels, tracking_metrics};
 use crate::scenario::Scenario;
 use crate::setup::plant::{invalid_start, plant_model, sensor_model};
 use crate::trajectory::Path;
@@ -43,12 +43,7 @@ crate::log::declare_channels! {
     payload_mass_estimate: "payload_mass_estimate", [1], "kg", "The last body's mass estimate less the link's nominal mass.";
 }
 
-/// The payload estimate metric of the single-arm run.
-pub const PAYLOAD_MASS_FINAL: MetricSpec = MetricSpec {
-    key: "payload_mass_estimate_final_kg",
-    unit: "kg",
-    definition: "The payload mass estimate at the end of the run.",
-};
+crate::metrics::declare_metric!(pub PAYLOAD_MASS_FINAL, "payload_mass_estimate_final_kg", "kg", "The payload mass estimate at the end of the run.");
 
 /// The single-arm closed loop, advanced a chunk of ticks at a time.
 #[derive(Clone, Debug)]

@@ -1,4 +1,4 @@
-//! The dual-arm experiment (issue 5): PC against CMC on `paper`, the physics of the logged
+//! The dual-arm experiment: PC against CMC on `paper`, the physics of the logged
 //! wrenches, determinism, allocation-free ticks.
 #![allow(missing_docs)]
 
@@ -35,7 +35,7 @@ fn cmc_run(overrides: &str) -> DualArmRun {
 /// CMC against PC on the paper's experiment, asserted at what this implementation achieves:
 /// CMC lower on the maximum and the RMS of orientation and internal moment and on the RMS of the
 /// internal force; not on position (the velocity step: both arms' maxima sit in its window, both
-/// are 1.6 mm outside it) nor on the internal-force maximum (README). The object's mass converges:
+/// are 1.6 mm outside it) nor on the internal-force maximum (docs/results.md). The object's mass converges:
 /// within 1.5 % of the truth for every t in [10, 12] s.
 #[test]
 fn cmc_beats_pc_and_identifies_the_mass() {
@@ -68,7 +68,7 @@ fn cmc_beats_pc_and_identifies_the_mass() {
 }
 
 /// Eq. (14) literally (`controller.object.arm_feedback = false`): the arms' integral of q_d − q
-/// removes the object's velocity error and θ̂_O barely moves from its 80 % start (README).
+/// removes the object's velocity error and θ̂_O barely moves from its 80 % start (docs/results.md, "The mass estimate").
 #[test]
 fn without_the_arm_feedback_the_mass_is_not_identified() {
     let r = cmc_run("[controller.object]\narm_feedback = false\n");
@@ -159,7 +159,7 @@ fn cmc_mass(overrides: &str) -> (f64, f64, f64) {
 /// The same object-adaptation gains from initial guesses of 50 % and 150 % and for a 250 kg and a
 /// 600 kg object (centre of mass 5 cm off {O}): the mass estimate covers at least three quarters
 /// of the way to the truth in 12 s and ends within 7 % of it, but only the default case settles
-/// inside 1.5 % (README: 201 -> 390, 604 -> 426, 322 -> 265 for 250 kg, 322 -> 584 for 600 kg).
+/// inside 1.5 % (docs/results.md: 201 -> 390, 604 -> 426, 322 -> 265 for 250 kg, 322 -> 584 for 600 kg).
 #[test]
 fn object_mass_estimates_converge_towards_the_truth() {
     for overrides in [

@@ -1,4 +1,4 @@
-//! The single-arm VDC experiment (issue 4): closed-loop tracking, adaptation, goals.
+//! The single-arm VDC experiment: closed-loop tracking, adaptation, goals.
 #![allow(missing_docs)]
 
 use dualarm_plant::single_arm::ArmEnvironment;
@@ -16,7 +16,7 @@ fn run(text: &str) -> SingleArmRun {
     r
 }
 
-/// Issue 4's goals, asserted with a margin: RMS position error 0.83 mm measured (goal 1 mm), the
+/// The single arm's goals, asserted with a margin: RMS position error 0.83 mm measured (goal 1 mm), the
 /// maximum outside the velocity step 1.92 mm (goal 3 mm), the step window's 4.01 mm (reported),
 /// payload estimate within 2.9 % (goal 5 %), no saturation (goal < 1 %).
 #[test]
@@ -86,7 +86,7 @@ fn valve_coefficients_adapt_towards_the_truth_in_the_arm() {
         }
     }
     // Measured: 9 of the cylinders' 12 edges; the vanes' estimates move by less than 2 % with
-    // their scenario gains (README, "Adaptation").
+    // their scenario gains (docs/results.md, "Adaptation").
     println!("cylinder edges at least halfway: {halfway} of 12");
     assert!(halfway >= 9, "{halfway}");
 }
@@ -149,7 +149,7 @@ fn visit_ticks(
     (controller, plant.loaded_arm().clone())
 }
 
-/// Virtual power flows along a real closed-loop run (notes §1.8): at every tick, with the
+/// Virtual power flows along a real closed-loop run (docs/theory.md §1.8): at every tick, with the
 /// controller's required twists V_r,b = J_b q̇_r and required net forces F*_r,b, and the plant's
 /// true twists V_b, accelerations and inertias (net forces F*_b = M V̇ + C V + G), the bodies' net
 /// virtual powers Σ_b (V_r,b − V_b)ᵀ (F*_r,b − F*_b) equal the joints' (q̇_r − q̇)ᵀ (τ_r − τ), with
@@ -189,7 +189,7 @@ fn virtual_power_flows_cancel_along_a_closed_loop_run() {
     assert!(worst < 1e-8 * scale, "{worst} of {scale}");
 }
 
-/// Virtual stability of every rigid body along a real closed-loop run (notes §1.5). With
+/// Virtual stability of every rigid body along a real closed-loop run (docs/theory.md §1.5). With
 /// e = V_r − V from the plant's true twists, θ̃ = θ − θ̂ against the true parameters and
 /// ν = ½ eᵀ M e + ½ Σ θ̃²/ρ, the ideal law gives ν̇ = −eᵀ K e + p with p = eᵀ (F*_r − F*), the net
 /// virtual power at the body's cuts. The sampled law runs on filtered rates (e_m = V_r − V_m) and a

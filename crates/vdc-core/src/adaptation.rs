@@ -1,4 +1,4 @@
-//! Projection-based parameter adaptation (notes §1.5).
+//! Projection-based parameter adaptation (docs/theory.md §1.5).
 //!
 //! Per parameter γ, with s_γ the adaptation signal (for a rigid body s = Yᵀ (V_r − V)):
 //! ```text
@@ -12,7 +12,7 @@
 
 use nalgebra::SVector;
 
-/// The projection function P of notes §1.5 for one parameter.
+/// The projection function P of docs/theory.md §1.5 for one parameter.
 pub fn projection(s: f64, rho: f64, lower: f64, upper: f64, estimate: f64) -> f64 {
     if (estimate <= lower && s <= 0.0) || (estimate >= upper && s >= 0.0) {
         0.0

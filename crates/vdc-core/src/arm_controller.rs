@@ -1,5 +1,5 @@
 //! The adaptive VDC controller of one hydraulic arm, one 1 ms tick at a time (the seed's Fig. 5
-//! for one arm; notes §1.5–§1.7 and §2.2, with the cascade of §2.2 per joint).
+//! for one arm; docs/theory.md §1.5–§1.7 and §2.2, with the cascade of §2.2 per joint).
 //!
 //! ```text
 //! measurements ─ filters ─► q, q̇, x, ẋ, p_a, p_b
@@ -14,12 +14,12 @@
 //! same measurements produce the same commands bit for bit.
 
 use crate::adaptation::Adaptation;
-use crate::arm_vdc::{backward_recursion, required_net_forces};
 use crate::filters::Biquad;
 use crate::hydraulic_control::{
     ActuatorController, ActuatorControllerState, ActuatorEstimates, ActuatorInputs,
 };
 use crate::joint_reference::{JointReference, RedundancySettings};
+use crate::virtual_decomposition::{backward_recursion, required_net_forces};
 use dualarm_model::ArmMeasurements;
 use dualarm_model::arm_model::{ArmModel, BODIES};
 use dualarm_model::body_tree::{DOF, JointVector};

@@ -1,4 +1,4 @@
-//! Discrete filters of measured signals (notes §1.6 and §6): the controller differentiates encoders
+//! Discrete filters of measured signals (docs/theory.md §1.6 and §6): the controller differentiates encoders
 //! and strokes itself.
 //!
 //! A second-order low-pass `ω_c²/(s² + 2ζω_c s + ω_c²)` and its filtered derivative

@@ -1,4 +1,4 @@
-//! VDC of a valve-controlled actuator (notes §2.2): the cylinder and valve regressors and the exact
+//! VDC of a valve-controlled actuator (docs/theory.md §2.2): the cylinder and valve regressors and the exact
 //! inverse valve map. A vane actuator is the same with A_a = A_b = D and the angle as stroke (§2.3).
 //!
 //! With x the stroke, s_p its length, V_0 the dead volumes and ν the regularised root:
@@ -157,7 +157,7 @@ pub struct ActuatorAdaptation {
     pub friction: Adaptation<FRICTION_PARAMETERS>,
     /// θ_d, with s = Y_dᵀ (f_pr − f_p).
     pub cylinder: Adaptation<4>,
-    /// θ_v, with s = −Y_vᵀ (f_pr − f_p): the opposite sign of θ_d's (notes §2.2, derived from the
+    /// θ_v, with s = −Y_vᵀ (f_pr − f_p): the opposite sign of θ_d's (docs/theory.md §2.2, derived from the
     /// Lyapunov function; more flow than modelled makes f_p overshoot, and ĉ must then grow).
     pub valve: Adaptation<4>,
 }
@@ -229,7 +229,7 @@ impl ActuatorController {
         }
     }
 
-    /// One control period of length `dt`: the valve command (notes §2.2, steps 6–8 of the cascade).
+    /// One control period of length `dt`: the valve command (docs/theory.md §2.2, steps 6–8 of the cascade).
     pub fn tick(
         &self,
         state: &mut ActuatorControllerState,

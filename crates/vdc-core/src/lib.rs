@@ -2,7 +2,7 @@
 //! together: what a machine's control computer runs, built from the shared model
 //! (`dualarm-model`) and gains alone.
 //!
-//! - [`arm_vdc`], [`arm_controller`]: the adaptive VDC of one arm (`docs/theory.md` §1.5–§1.7);
+//! - [`virtual_decomposition`], [`arm_controller`]: the adaptive VDC of one arm (`docs/theory.md` §1.5–§1.7);
 //! - [`hydraulic_control`]: VDC of each valve-controlled actuator (§2.2–§2.3);
 //! - [`adaptation`], [`filters`], [`joint_reference`]: projection, signal filters, IK modes;
 //! - [`object_controller`]: compliance motion control of the held object (eqs. 14–28, §5);
@@ -18,7 +18,6 @@
 
 pub mod adaptation;
 pub mod arm_controller;
-pub mod arm_vdc;
 pub mod cmc;
 pub mod dual_arm;
 pub mod filters;
@@ -28,3 +27,4 @@ pub mod joint_reference;
 pub mod nominal;
 pub mod object_controller;
 pub mod pc;
+pub mod virtual_decomposition;

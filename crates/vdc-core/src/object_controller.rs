@@ -1,4 +1,4 @@
-//! Compliance motion control of the held object (the seed's eqs. 14–28; notes §0 and §5).
+//! Compliance motion control of the held object (the seed's eqs. 14–28; docs/theory.md §0 and §5).
 //!
 //! ```text
 //! (14) ^O V_r = ^O V_d + E
@@ -23,7 +23,7 @@
 //! (they add c_i themselves). The mean is the net-motion part: the half-difference of the c_i is an
 //! internal motion, like eq. (17)'s squeeze term, and its flow against the internal-wrench error
 //! is left uncancelled. Without c̄ the arms' integral of q_d − q removes ^O V_r − ^O V at rest and
-//! θ̂_O loses its signal (README). c̄ is not differentiated into d/dt ^O V_r: it carries the arms'
+//! θ̂_O loses its signal (docs/results.md, "The mass estimate"). c̄ is not differentiated into d/dt ^O V_r: it carries the arms'
 //! joint errors, which the object's mass would multiply into the required wrench.
 
 use crate::adaptation::Adaptation;

@@ -1,4 +1,4 @@
-//! Hydraulic VDC of one vertical cylinder lifting a mass: the actuator controller of notes §2.2 in a
+//! Hydraulic VDC of one vertical cylinder lifting a mass: the actuator controller of docs/theory.md §2.2 in a
 //! closed loop with the hydraulics crate's plant, from sensors only (stroke and pressures).
 #![allow(missing_docs)]
 

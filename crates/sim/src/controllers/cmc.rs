@@ -3,7 +3,7 @@
 
 use super::{Controller, ControllerSetup, Entry, RunFacts};
 use crate::log::{Channel, ChannelSpec, Log};
-use crate::metrics::{MetricSpec, MetricValue, Metrics};
+use crate::metrics::{MetricValue, Metrics};
 use dualarm_vdc_core::cmc::Cmc;
 use dualarm_vdc_core::dual_arm::DualArmController;
 use dualarm_vdc_core::nominal::GainsError;
@@ -35,26 +35,30 @@ const MASS_ESTIMATE: ChannelSpec = ChannelSpec {
     description: "m̂_O, the first of θ̂_O",
 };
 
-const MASS_FINAL: MetricSpec = MetricSpec {
-    key: "mass_estimate_final_kg",
-    unit: "kg",
-    definition: "m̂_O at the end of the run.",
-};
-const MASS_MEAN_LAST_2S: MetricSpec = MetricSpec {
-    key: "mass_estimate_mean_last2s_kg",
-    unit: "kg",
-    definition: "Mean of m̂_O over the scenario's last 2 s.",
-};
-const MASS_ERROR: MetricSpec = MetricSpec {
-    key: "mass_estimate_error_pct",
-    unit: "%",
-    definition: "(m̂_O at the end − m) / m, in percent, m the object's true mass.",
-};
-const MASS_CONVERGED: MetricSpec = MetricSpec {
-    key: "mass_converged",
-    unit: "1",
-    definition: "Whether the run finished with |m̂_O − m| / m ≤ 1.5 % at every tick of its last 2 s.",
-};
+crate::metrics::declare_metric!(
+    MASS_FINAL,
+    "mass_estimate_final_kg",
+    "kg",
+    "m̂_O at the end of the run."
+);
+crate::metrics::declare_metric!(
+    MASS_MEAN_LAST_2S,
+    "mass_estimate_mean_last2s_kg",
+    "kg",
+    "Mean of m̂_O over the scenario's last 2 s."
+);
+crate::metrics::declare_metric!(
+    MASS_ERROR,
+    "mass_estimate_error_pct",
+    "%",
+    "(m̂_O at the end − m) / m, in percent, m the object's true mass."
+);
+crate::metrics::declare_metric!(
+    MASS_CONVERGED,
+    "mass_converged",
+    "1",
+    "Whether the run finished with |m̂_O − m| / m ≤ 1.5 % at every tick of its last 2 s."
+);
 
 struct CmcRun {
     cmc: Cmc,

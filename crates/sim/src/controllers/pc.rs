@@ -4,7 +4,7 @@
 
 use super::{Controller, ControllerSetup, Entry, RunFacts};
 use crate::log::{Channel, ChannelSpec, Log};
-use crate::metrics::{MetricSpec, Metrics};
+use crate::metrics::Metrics;
 use dualarm_model::DOF;
 use dualarm_vdc_core::dual_arm::DualArmController;
 use dualarm_vdc_core::nominal::GainsError;
@@ -26,11 +26,12 @@ const PAYLOAD_MASS: ChannelSpec = ChannelSpec {
     description: "each arm's estimate of the payload mass in its last body (the link's nominal mass taken off)",
 };
 
-const PAYLOAD_MASS_FINAL: MetricSpec = MetricSpec {
-    key: "payload_mass_estimate_final_kg",
-    unit: "kg",
-    definition: "The two arms' payload mass estimates summed at the end of the run.",
-};
+crate::metrics::declare_metric!(
+    PAYLOAD_MASS_FINAL,
+    "payload_mass_estimate_final_kg",
+    "kg",
+    "The two arms' payload mass estimates summed at the end of the run."
+);
 
 struct PcRun {
     pc: Pc,

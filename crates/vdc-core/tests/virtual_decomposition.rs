@@ -8,7 +8,7 @@ mod common;
 use common::{Rng, random_arm};
 use dualarm_model::arm_model::BODIES;
 use dualarm_model::{JointVector, Wrench};
-use dualarm_vdc_core::arm_vdc::{backward_recursion, required_net_forces};
+use dualarm_vdc_core::virtual_decomposition::{backward_recursion, required_net_forces};
 use nalgebra::Matrix6;
 
 #[test]
@@ -94,7 +94,7 @@ fn one_pass_velocities_match_the_body_jacobians() {
     }
 }
 
-/// Virtual power flows (notes §1.8): for any required and actual motions (V_r = J q̇_r, V = J q̇)
+/// Virtual power flows (docs/theory.md §1.8): for any required and actual motions (V_r = J q̇_r, V = J q̇)
 /// and any required and actual net forces, the flows at all cuts sum to zero: the bodies' net
 /// virtual powers Σ_b (V_r,b − V_b)ᵀ (F*_r,b − F*_b) equal what the joints and the tip pass on,
 /// (q̇_r − q̇)ᵀ (τ_r − τ) + (V_r,F − V_F)ᵀ (F_r,tip − F_tip), with τ and the tip's share from the

@@ -63,7 +63,7 @@ pub(crate) fn u_transform<'py>(
     Ok(out2(py, &u_matrix(&r, &t)))
 }
 
-/// The 6 × 13 regressor Y(V_r, V̇_r, ω, g_up) of notes §1.4.
+/// The 6 × 13 regressor Y(V_r, V̇_r, ω, g_up) of docs/theory.md §1.4.
 #[pyfunction]
 pub(crate) fn body_regressor<'py>(
     py: Python<'py>,
@@ -98,7 +98,7 @@ pub(crate) fn body_parameters<'py>(
     Ok(out1(py, &theta))
 }
 
-/// The projection function P(s, ρ, θ⁻, θ⁺, θ̂) of notes §1.5.
+/// The projection function P(s, ρ, θ⁻, θ⁺, θ̂) of docs/theory.md §1.5.
 #[pyfunction]
 pub(crate) fn projection(s: f64, rho: f64, lower: f64, upper: f64, estimate: f64) -> f64 {
     adaptation::projection(s, rho, lower, upper, estimate)
@@ -185,7 +185,7 @@ fn actuator(g: &[f64]) -> PyResult<ActuatorGeometry> {
     })
 }
 
-/// Y_d of notes §2.2 at (x, ẋ, p_a, p_b, ḟ); `geometry` = (A_a, A_b, s_p, V_0a, V_0b, p_S, p_R, Δp_tr).
+/// Y_d of docs/theory.md §2.2 at (x, ẋ, p_a, p_b, ḟ); `geometry` = (A_a, A_b, s_p, V_0a, V_0b, p_S, p_R, Δp_tr).
 #[pyfunction]
 pub(crate) fn cylinder_regressor<'py>(
     py: Python<'py>,
@@ -200,7 +200,7 @@ pub(crate) fn cylinder_regressor<'py>(
     Ok(out1(py, &g.cylinder_regressor(x, xdot, pa, pb, force_rate)))
 }
 
-/// Y_v(u) of notes §2.2.
+/// Y_v(u) of docs/theory.md §2.2.
 #[pyfunction]
 pub(crate) fn valve_regressor<'py>(
     py: Python<'py>,
@@ -214,7 +214,7 @@ pub(crate) fn valve_regressor<'py>(
     Ok(out1(py, &g.valve_regressor(x, pa, pb, u)))
 }
 
-/// The valve command u with Y_v(u) θ̂_v = u_fr (notes §2.2).
+/// The valve command u with Y_v(u) θ̂_v = u_fr (docs/theory.md §2.2).
 #[pyfunction]
 pub(crate) fn inverse_valve_map(
     geometry: Vec<f64>,

@@ -1,4 +1,4 @@
-//! The virtual decomposition of one arm (notes §1.5–§1.7): required net forces of every rigid body,
+//! The virtual decomposition of one arm (docs/theory.md §1.5–§1.7): required net forces of every rigid body,
 //! the backward recursion of the required forces from the tip to the base, and the required joint
 //! torques and actuator forces.
 //!
