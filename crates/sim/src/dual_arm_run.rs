@@ -164,7 +164,8 @@ impl<E: Environment + Send + Sync> DualArmRun<E> {
         let model = plant_model(scenario)?;
         let machine = Machine::of(scenario)?;
         let m = plant.measurements();
-        let control = controllers::build(entry.name, &machine.setup(c, [m.arm(0), m.arm(1)]))?;
+        let own = scenario.controller_tables.get(entry.name);
+        let control = controllers::build(entry.name, &machine.setup(c, own, [m.arm(0), m.arm(1)]))?;
         let grasp = machine.grasp;
         let dt = machine.dt;
         let grasp_u = grasp.map(|g| g.u());

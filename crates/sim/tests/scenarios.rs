@@ -196,8 +196,10 @@ fn every_key_of_the_built_in_scenarios_is_declared_and_every_declaration_is_used
     }
     // Declared keys absent from every built-in are the ones with a default or optional ones.
     for k in KEYS {
-        let optional =
-            k.default.is_some() || k.path.starts_with("arm.joints[i].") || k.path == "grasp.kind";
+        let optional = k.default.is_some()
+            || k.path.starts_with("arm.joints[i].")
+            || k.path.contains('<')
+            || k.path == "grasp.kind";
         assert!(
             optional || seen.iter().any(|s| s == k.path),
             "{} is never used",
@@ -245,4 +247,22 @@ fn declared_ranges_are_checked_naming_the_key() {
     }
     // 57 of the declared ranges are numeric keys of `paper`.
     assert!(checked >= 57, "only {checked} ranges checked");
+}
+
+#[test]
+fn a_registered_controller_has_a_table_of_its_own_and_others_are_unknown() {
+    let load = |extra: &str| Scenario::from_toml(&format!("extends = \"paper\"\n{extra}"), None);
+    // An empty table of a registered controller is its own, and kept for it.
+    let s = load("[controller.cmc]\n").unwrap();
+    assert!(s.controller_tables["cmc"].is_empty());
+    assert!(s.to_toml().contains("[controller.cmc]"));
+    // PC and CMC read the shared tables, so a gain in their own table is refused, naming it.
+    let e = load("[controller.pc]\nposition_gain = 1.0\n").unwrap_err();
+    assert_eq!(e.key, "controller.pc", "{e}");
+    // A name no controller registered is an unknown field of [controller].
+    let e = load("[controller.lqr]\ngain = 1.0\n").unwrap_err();
+    assert!(
+        e.key == "controller.lqr" && e.message.contains("unknown field"),
+        "{e}"
+    );
 }

@@ -19,6 +19,7 @@ pub const ENTRY: Entry = Entry {
         &MASS_ERROR,
         &MASS_CONVERGED,
     ],
+    check_table: super::no_own_table,
     build,
 };
 

@@ -30,6 +30,8 @@ pub struct ControllerSetup<'a> {
     pub grasp: [Pose; 2],
     /// The scenario's `[controller]` table.
     pub gains: &'a ControllerSpec,
+    /// The controller's own table `[controller.<name>]`, if the scenario has one.
+    pub own: Option<&'a toml::Table>,
     /// Control period (s).
     pub dt: f64,
     /// Both arms' first readings.
@@ -63,12 +65,14 @@ impl Machine {
     pub fn setup<'a>(
         &'a self,
         gains: &'a ControllerSpec,
+        own: Option<&'a toml::Table>,
         first: [ArmMeasurements; 2],
     ) -> ControllerSetup<'a> {
         ControllerSetup {
             arms: &self.arms,
             grasp: self.grasp,
             gains,
+            own,
             dt: self.dt,
             first,
         }
@@ -116,8 +120,24 @@ pub struct Entry {
     pub channels: &'static [&'static ChannelSpec],
     /// The metrics it reports beyond the run's own.
     pub metrics: &'static [&'static MetricSpec],
+    /// Checks its own table `[controller.<name>]` when a scenario has one (the error's key is
+    /// relative to that table).
+    pub check_table: fn(&toml::Table) -> Result<(), GainsError>,
     /// Builds it, started from the first readings.
     pub build: fn(&ControllerSetup<'_>) -> Result<Box<dyn Controller>, GainsError>,
+}
+
+/// The `check_table` of a controller whose gains all live in the shared tables: its own table
+/// must be absent or empty.
+pub fn no_own_table(own: &toml::Table) -> Result<(), GainsError> {
+    match own.keys().next() {
+        None => Ok(()),
+        Some(_) => Err(GainsError {
+            key: "",
+            message: "this controller reads its gains from the shared tables (controller.arm, \
+                      controller.filters, controller.adaptation, controller.object, ...), not its own",
+        }),
+    }
 }
 
 /// Every dual-arm controller a scenario can name.

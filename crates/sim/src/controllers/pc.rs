@@ -16,6 +16,7 @@ pub const ENTRY: Entry = Entry {
     description: "separate position control: each arm's adaptive VDC with half the object as payload",
     channels: &[&PAYLOAD_MASS],
     metrics: &[&PAYLOAD_MASS_FINAL],
+    check_table: super::no_own_table,
     build,
 };
 

@@ -359,6 +359,14 @@ pub const KEYS: &[Key] = &[
         "The controller's name: `vdc` (one arm), or a dual-arm controller of the simulator's registry (`pc`, `cmc`).",
     ),
     key(
+        "controller.<name>",
+        "table",
+        "",
+        None,
+        Other("that controller"),
+        "The own gains of the registered controller <name>; pc and cmc read the shared tables and take none.",
+    ),
+    key(
         "controller.uncertainty.inertia",
         "number",
         "1",

@@ -2,6 +2,7 @@
 
 use super::{BUILTIN, Scenario, ScenarioSpec};
 use crate::error::ScenarioError;
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 fn parse(text: &str, origin: &str) -> Result<toml::Table, ScenarioError> {
@@ -151,15 +152,35 @@ impl Scenario {
 
     /// Validates a merged table.
     pub fn from_table(table: toml::Table) -> Result<Self, ScenarioError> {
-        let spec: ScenarioSpec =
-            serde_path_to_error::deserialize(toml::Value::Table(table.clone())).map_err(|e| {
+        // A registered controller's own table is its controller's to read; the rest is typed.
+        let mut typed = table.clone();
+        let mut controller_tables = BTreeMap::new();
+        if let Some(toml::Value::Table(c)) = typed.get_mut("controller") {
+            for e in crate::controllers::REGISTRY {
+                if let Some(own) = c.remove(e.name) {
+                    let toml::Value::Table(own) = own else {
+                        return Err(ScenarioError::new(
+                            format!("controller.{}", e.name),
+                            "must be a table of the controller's own gains",
+                        ));
+                    };
+                    controller_tables.insert(e.name.to_owned(), own);
+                }
+            }
+        }
+        let spec: ScenarioSpec = serde_path_to_error::deserialize(toml::Value::Table(typed))
+            .map_err(|e| {
                 let key = e.path().to_string();
                 ScenarioError::new(
                     if key == "." { String::new() } else { key },
                     e.into_inner().to_string(),
                 )
             })?;
-        let scenario = Self { table, spec };
+        let scenario = Self {
+            table,
+            spec,
+            controller_tables,
+        };
         scenario.validate()?;
         Ok(scenario)
     }

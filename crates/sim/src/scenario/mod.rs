@@ -16,6 +16,7 @@ pub mod spec;
 mod validate;
 
 pub use spec::*;
+use std::collections::BTreeMap;
 
 /// The built-in scenarios: (name, TOML text). The files ship inside the Python package.
 pub const BUILTIN: &[(&str, &str)] = &[
@@ -36,4 +37,8 @@ pub struct Scenario {
     pub table: toml::Table,
     /// The typed contents.
     pub spec: ScenarioSpec,
+    /// The tables `[controller.<name>]` of registered controllers: each controller's own gains,
+    /// read by that controller (the shared tables `controller.arm`, `controller.object`, ... are
+    /// typed in `spec`).
+    pub controller_tables: BTreeMap<String, toml::Table>,
 }

@@ -63,6 +63,15 @@ impl Scenario {
         } else {
             crate::controllers::entry(&c.kind)?;
         }
+        for (name, own) in &self.controller_tables {
+            (crate::controllers::entry(name)?.check_table)(own).map_err(|e| {
+                let key = match e.key {
+                    "" => format!("controller.{name}"),
+                    k => format!("controller.{name}.{k}"),
+                };
+                ScenarioError::new(key, e.message)
+            })?;
+        }
         crate::trajectory::Path::from_spec(&s.trajectory)?;
         crate::setup::object::object_model(&s.object)?;
         crate::setup::arm::left_arm(s)?;
