@@ -28,10 +28,15 @@ DUAL = {
 
 
 def test_the_declared_metric_keys_are_what_the_runs_need() -> None:
-    assert SHARED >= {"position_error_max_m", "position_error_rms_m", "valve_saturation_fraction"}
-    assert DUAL <= reported_by("pc") & reported_by("cmc")
-    assert "mass_converged" in reported_by("cmc") - reported_by("pc")
-    assert "payload_mass_estimate_final_kg" in reported_by("pc") - reported_by("cmc")
+    assert reported_by("vdc") & reported_by("pc") & reported_by("cmc") == SHARED
+    assert reported_by("pc") - SHARED == DUAL | {"payload_mass_estimate_final_kg"}
+    assert reported_by("cmc") - SHARED == DUAL | {
+        "mass_estimate_final_kg",
+        "mass_estimate_mean_last2s_kg",
+        "mass_estimate_error_pct",
+        "mass_converged",
+    }
+    assert reported_by("vdc") - SHARED == {"payload_mass_estimate_final_kg"}
     for key, info in dualarm.metric_info().items():
         assert info["unit"] and info["definition"], key
 
@@ -283,12 +288,25 @@ def test_a_result_saved_before_the_log_split_still_loads(tmp_path: Path) -> None
 
 def test_channels_are_declared_with_shape_unit_and_meaning() -> None:
     info = dualarm.channel_info()
-    assert info["true_grasp_wrenches"]["shape"] == [2, 6]
-    assert info["pressures"]["runs"] == ["vdc", "pc", "cmc"]
+    assert info["true_grasp_wrenches"] == [
+        {
+            "shape": [2, 6],
+            "unit": "N, N·m",
+            "description": info["true_grasp_wrenches"][0]["description"],
+            "runs": ["pc", "cmc"],
+        }
+    ]
+    assert [(d["shape"], d["runs"]) for d in info["pressures"]] == [
+        ([7, 2], ["vdc"]),
+        ([2, 7, 2], ["pc", "cmc"]),
+    ]
     s = dualarm.Scenario.load("paper").with_overrides({"trajectory.duration": 0.01})
     run = dualarm._core.Run(s, "cmc")
     run.advance(10)
     arrays = run.log_arrays()
     for name, (shape, unit, description) in run.channel_info().items():
         assert arrays[name].shape == (10, int(np.prod(shape))), name
-        assert unit and description and name in info, name
+        assert unit and description, name
+        assert {"shape": shape, "unit": unit, "description": description} in [
+            {k: d[k] for k in ("shape", "unit", "description")} for d in info[name]
+        ], name

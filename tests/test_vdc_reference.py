@@ -194,7 +194,7 @@ def test_regressor_matches_the_tabulated_entries(seed):
     signals = random_signals(rng)
     got = lib_regressor(*signals)
     want = ref.body_regressor_table(*signals)
-    assert_scaled(got, want, signal_scale(*signals), what="Y vs vdc-docs/theory.md §1.4 table")
+    assert_scaled(got, want, signal_scale(*signals), what="Y vs the entry-by-entry table")
 
 
 @pytest.mark.parametrize("seed", range(5))
@@ -221,7 +221,7 @@ def test_regressor_sparsity():
     structural = np.zeros((6, 13), dtype=bool)
     for _ in range(20):
         structural |= ref.body_regressor_table(*random_signals(rng)) != 0.0
-    assert structural.sum() == 42  # the theory page's table lists 42 non-zero entries
+    assert structural.sum() == 42  # the entry-by-entry table lists 42 non-zero entries
     assert not structural[:3, 4:].any()
     for _ in range(20):
         got = lib_regressor(*random_signals(rng))

@@ -195,8 +195,8 @@ def plot_dual_arm(
     hold: float = 2.0,
 ) -> Figure:
     """One dual-arm run: {O}'s position and orientation errors, the internal force and moment
-    beyond the minimum-contact share, and the mass estimate (CMC: θ̂_O's; PC: the two arms'
-    payload estimates summed)."""
+    beyond the minimum-contact share, and the mass estimate the controller logs, if any (CMC:
+    θ̂_O's; PC: the two arms' payload estimates summed); `controller` labels the figure."""
     t = arrays["time"]
     fig, ax = _figure(4, (7, 9))
     _shade(ax, hold, float(t[-1]))
@@ -205,10 +205,11 @@ def plot_dual_arm(
     ax[2].plot(t, f, "k", label="force [N]")
     ax[2].plot(t, m, "k", ls=":", label="moment [N m]")
     ax[2].set_ylabel(r"$\|\eta - \eta_{opt}\|$")
-    mass = (
-        arrays["mass_estimate"] if controller == "cmc" else arrays["payload_mass_estimates"].sum(1)
-    )
-    ax[3].plot(t, mass, label="estimate" if controller == "cmc" else "payload estimates summed")
+    # Whichever mass estimate the run's controller logs (CMC: θ̂_O's; PC: its arms' payloads).
+    if "mass_estimate" in arrays:
+        ax[3].plot(t, arrays["mass_estimate"], label="estimate")
+    elif "payload_mass_estimates" in arrays:
+        ax[3].plot(t, arrays["payload_mass_estimates"].sum(1), label="payload estimates summed")
     ax[3].axhline(true_mass, color="k", ls="--", lw=0.8, label=f"true {true_mass:.3f} kg")
     ax[3].set_ylabel("object mass [kg]")
     ax[3].set_xlabel("time [s]")

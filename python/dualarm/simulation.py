@@ -47,7 +47,7 @@ class Result:
     estimates: dict[str, dict[str, list[float]]] = field(default_factory=dict)
 
     def metrics(self) -> dict[str, float | int | bool | None]:
-        """The run's metrics (the keys of the issue's definitions)."""
+        """The run's metrics (the keys of their definitions: dualarm.metric_info())."""
         return dict(self.summary)
 
     @property

@@ -1,6 +1,6 @@
 """Independent NumPy reference of the arm's kinematics and rigid-body dynamics.
 
-Written from the conventions of the test brief, not from the Rust code:
+Written from the conventions of docs/theory.md, not from the Rust code:
 
 * link frame i: ``L_i = L_{i-1} P_i Rz(q_i)`` with ``L_{-1}`` the base pose; flange ``L_6 F``;
 * cylinder k drives joint ``j = cylinder_joints[k]``; its barrel pin ``a`` is fixed in the

@@ -1,6 +1,6 @@
 """Independent NumPy reference of the valve-controlled cylinder model.
 
-Written from the equations in the test brief (and docs/theory.md §2.1), not from the Rust code.
+Written from the equations of docs/theory.md §2.1, not from the Rust code.
 Every function takes plain floats or NumPy arrays and uses only NumPy, so the reference can be
 read against the equations line by line. ``cylinder_derivative_ref`` also returns, per output,
 a *scale*: the sum of the absolute values of the terms that were added up, so a comparison can

@@ -30,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-# The spatial algebra, the body parameters and M, C, G are the issue-4 reference's (written from
+# The spatial algebra, the body parameters and M, C, G are the arm reference's (written from
 # the same equations); what is new here is the object level.
 from reference.vdc_ref import rigid_body_mcg, skew, u_inverse
 from reference.vdc_ref import u_transform as u_matrix

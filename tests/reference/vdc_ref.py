@@ -1,14 +1,14 @@
 """Independent NumPy reference of the VDC control equations.
 
-Written from the equations in docs/theory.md (§0 eqs. (1)-(28), §1.2-§1.5, §2.2) and the test
-brief, not from the Rust code. Conventions: twists are [v; ω], wrenches are [f; m]; ^A U_B
+Written from the equations in docs/theory.md (§0 eqs. (1)-(28), §1.2-§1.5, §2.2), not from the
+Rust code. Conventions: twists are [v; ω], wrenches are [f; m]; ^A U_B
 moves a wrench from {B} to {A} (^A F = U ^B F) and a twist from {A} to {B} (^B V = Uᵀ ^A V).
 
 The rigid-body regressor is built here in two independent ways:
 
 * ``body_regressor_ref``: Y[:, k] = L(e_k), where L(θ) is the Newton-Euler wrench written as
   an explicitly linear function of the 13 parameters (derivation in ``wrench_from_theta``);
-* ``body_regressor_table``: the entry-by-entry table of docs/theory.md §1.4, transcribed.
+* ``body_regressor_table``: an entry-by-entry table of Y, written out on its own.
 
 Both are compared with the library and with ``rigid_body_mcg`` (M, C, G of §1.3).
 """
@@ -158,7 +158,7 @@ def body_regressor_ref(vr, dvr, omega, g_up):
 
 
 def body_regressor_table(vr, dvr, omega, g_up):
-    """The non-zero entries of Y as tabulated in docs/theory.md §1.4 (1-based there)."""
+    """The non-zero entries of Y as tabulated entry by entry (1-based indices)."""
     vrx, vry, vrz, wrx, wry, wrz = np.asarray(vr, dtype=float)
     ax, ay, az, dwx, dwy, dwz = np.asarray(dvr, dtype=float)
     wx, wy, wz = np.asarray(omega, dtype=float)

@@ -5,8 +5,8 @@
 use crate::body_tree::{DOF, JointVector};
 use crate::spatial::Wrench;
 
-/// Valve commands are normalised spool openings: ±`COMMAND_RANGE` is a fully open valve, and a
-/// controller's command is clipped to this range before it reaches the valve.
+/// Valve commands are normalised spool openings: ±`COMMAND_RANGE` is a fully open valve. The
+/// actuator controller clips its command to this range, and the valve model saturates there.
 pub const COMMAND_RANGE: f64 = 1.0;
 
 /// One sample of one arm's sensors.

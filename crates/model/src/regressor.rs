@@ -61,7 +61,7 @@ impl RigidBody {
     }
 }
 
-/// Y(V_r, V̇_r, ω, g) of docs/theory.md §1.4, entry for entry.
+/// Y(V_r, V̇_r, ω, g) of docs/theory.md §1.4, written out entry by entry.
 pub fn regressor(vr: &Twist, dvr: &Twist, omega: &Vector3<f64>, g: &Vector3<f64>) -> Regressor {
     let (vrx, vry, vrz, wrx, wry, wrz) = (vr[0], vr[1], vr[2], vr[3], vr[4], vr[5]);
     let (ax, ay, az, dwx, dwy, dwz) = (dvr[0], dvr[1], dvr[2], dvr[3], dvr[4], dvr[5]);

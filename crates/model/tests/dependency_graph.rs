@@ -90,3 +90,30 @@ fn the_manifest_reader_finds_the_dependencies() {
     let bad = "[package]\nname = \"x\"\n[dev-dependencies]\ndualarm-sim.workspace = true\n";
     assert_eq!(workspace_dependencies(bad), ["dualarm-sim"]);
 }
+
+#[test]
+fn every_library_crate_of_the_workspace_is_checked() {
+    // A new crate (a second engine, say) must be added above, or its edges go unchecked.
+    let workspace = include_str!("../../../Cargo.toml");
+    let members = workspace
+        .lines()
+        .find(|l| l.starts_with("members"))
+        .expect("a members list");
+    let listed: Vec<&str> = CRATES.iter().map(|(name, _, _)| *name).collect();
+    let mut seen = 0;
+    for path in members.split('"').filter(|p| p.starts_with("crates/")) {
+        let dir = path.trim_start_matches("crates/");
+        if dir == "py-bindings" {
+            // The bindings sit on top of everything and are not imported by any crate.
+            continue;
+        }
+        let name = format!("dualarm-{dir}");
+        assert!(listed.contains(&name.as_str()), "{name} is not in CRATES");
+        seen += 1;
+    }
+    assert_eq!(
+        seen,
+        CRATES.len(),
+        "every listed crate is a workspace member"
+    );
+}

@@ -47,7 +47,7 @@ pub enum Parameter {
         arm: usize,
         /// 0..7.
         joint: usize,
-        /// Cholesky on the built coefficients (≥ 0).
+        /// Factor on the built coefficients (≥ 0).
         factor: f64,
     },
     /// The held object's mass, centre of mass and inertia, described in {O}.
@@ -305,9 +305,13 @@ impl Environment for RigidPlant {
         check_parameter(&parameter)?;
         match parameter {
             Parameter::SupplyPressure(_) => {
-                // Both arms share one supply (their return pressures are the same hardware).
-                for (arm, built) in self.model.arms.iter_mut().zip(&self.built_flows) {
-                    set_actuator_parameter(&mut arm.actuators, built, &parameter)?;
+                // Both arms share one supply: set on copies, so that a refusal changes nothing.
+                let mut actuators = [0, 1].map(|i| self.model.arms[i].actuators);
+                for (a, built) in actuators.iter_mut().zip(&self.built_flows) {
+                    set_actuator_parameter(a, built, &parameter)?;
+                }
+                for (arm, a) in self.model.arms.iter_mut().zip(actuators) {
+                    arm.actuators = a;
                 }
             }
             Parameter::ValveFlowGain { arm, .. } => set_actuator_parameter(

@@ -263,14 +263,9 @@ impl ArmEnvironment for SingleArmPlant {
     }
 
     fn set_state(&mut self, state: &ArmState, time: f64) -> Result<(), PlantError> {
+        state.check()?;
         let mut x = ArmStateVector::zeros();
         state.write(x.as_mut_slice());
-        if !all_finite(&x) {
-            return Err(PlantError::InvalidInput {
-                field: "state",
-                requirement: "finite",
-            });
-        }
         if !time.is_finite() {
             return Err(PlantError::InvalidInput {
                 field: "time",
@@ -300,6 +295,9 @@ impl ArmEnvironment for SingleArmPlant {
             _ => {
                 set_actuator_parameter(&mut self.model.arm.actuators, &self.built_flows, &parameter)
             }
-        }
+        }?;
+        // The outputs of the current state (the wrist wrench among them) follow the parameters.
+        self.outputs = self.derivative(&self.x, &[0.0; DOF])?.1;
+        Ok(())
     }
 }

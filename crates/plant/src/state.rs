@@ -27,6 +27,20 @@ pub struct ArmState {
 }
 
 impl ArmState {
+    /// Checks that every number is finite, naming the first field (`q`, `qd`, `actuators`) that
+    /// is not.
+    pub fn check(&self) -> Result<(), PlantError> {
+        require(all_finite(self.q.iter()), "q", "finite")?;
+        require(all_finite(self.qd.iter()), "qd", "finite")?;
+        require(
+            self.actuators
+                .iter()
+                .all(|x| all_finite(x.to_array().iter())),
+            "actuators",
+            "finite",
+        )
+    }
+
     /// Writes the arm's layout (q, q̇, then each actuator's state) into `out` (`ARM_LEN` long).
     pub fn write(&self, out: &mut [f64]) {
         out[..DOF].copy_from_slice(self.q.as_slice());
@@ -152,13 +166,7 @@ impl PlantState {
     /// Checks that every number of the state is finite, naming the first field that is not.
     pub fn check(&self) -> Result<(), PlantError> {
         for a in &self.arms {
-            require(all_finite(a.q.iter()), "q", "finite")?;
-            require(all_finite(a.qd.iter()), "qd", "finite")?;
-            require(
-                a.actuators.iter().all(|x| all_finite(x.to_array().iter())),
-                "actuators",
-                "finite",
-            )?;
+            a.check()?;
         }
         let o = &self.object;
         require(all_finite(o.position.iter()), "object_position", "finite")?;

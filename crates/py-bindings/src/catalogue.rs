@@ -19,7 +19,8 @@ pub(crate) fn metric_info(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     Ok(d)
 }
 
-/// Every log channel a run can write: name -> {"shape", "unit", "description", "runs"}.
+/// Every log channel a run can write: name -> a list of its declarations, each
+/// {"shape", "unit", "description", "runs"} (one arm's runs and both arms' shape some alike).
 #[pyfunction]
 pub(crate) fn channel_info(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     let d = PyDict::new(py);
@@ -29,7 +30,11 @@ pub(crate) fn channel_info(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
         e.set_item("unit", l.spec.unit)?;
         e.set_item("description", l.spec.description)?;
         e.set_item("runs", l.runs)?;
-        d.set_item(l.spec.name, e)?;
+        if let Some(list) = d.get_item(l.spec.name)? {
+            list.call_method1("append", (e,))?;
+        } else {
+            d.set_item(l.spec.name, vec![e])?;
+        }
     }
     Ok(d)
 }

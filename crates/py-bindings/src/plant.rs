@@ -215,8 +215,9 @@ impl PyPlant {
         self.inner.set_state(&s, time).map_err(plant_error)
     }
 
-    /// Analysis outputs: the true grasp wrenches (2, 6), joint torques (2, 7), closure errors at
-    /// position, velocity and acceleration level (each (2, 6)), and the object's pose.
+    /// Analysis outputs: the true grasp wrenches (2, 6) from any engine; from the exact engine also
+    /// the joint torques (2, 7) and the closure errors at position, velocity and acceleration level
+    /// (each (2, 6)).
     fn true_outputs<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
         let six = |v: &[nalgebra::Vector6<f64>; 2]| Array2::from_shape_fn((2, 6), |(i, k)| v[i][k]);

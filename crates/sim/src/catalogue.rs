@@ -5,21 +5,24 @@
 use crate::controllers::REGISTRY;
 use crate::dual_arm_run::{CHANNELS as DUAL_CHANNELS, metric as dual};
 use crate::log::ChannelSpec;
+use crate::metrics::PAYLOAD_MASS_FINAL;
 use crate::metrics::{MetricSpec, TRACKING};
-use crate::single_arm_run::{CHANNELS as SINGLE_CHANNELS, PAYLOAD_MASS_FINAL};
+use crate::single_arm_run::CHANNELS as SINGLE_CHANNELS;
 
-/// A declaration and the runs that report it (`vdc` and the dual-arm registry's names).
+/// A declaration and the runs that report it (`vdc` and the dual-arm registry's names). Runs that
+/// declare the same name alike share an entry; a name declared differently (the single arm's
+/// `pressures` has one arm's shape) has one entry per declaration.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Listed<T: 'static> {
-    /// The declaration (the first one, where several runs declare the same key).
+    /// The declaration.
     pub spec: &'static T,
     /// The controllers whose runs report it.
     pub runs: Vec<&'static str>,
 }
 
-fn add<T>(out: &mut Vec<Listed<T>>, key: fn(&T) -> &str, specs: &[&'static T], run: &'static str) {
+fn add<T: PartialEq>(out: &mut Vec<Listed<T>>, specs: &[&'static T], run: &'static str) {
     for s in specs {
-        match out.iter_mut().find(|l| key(l.spec) == key(s)) {
+        match out.iter_mut().find(|l| l.spec == *s) {
             Some(l) if !l.runs.contains(&run) => l.runs.push(run),
             Some(_) => {}
             None => out.push(Listed {
@@ -30,16 +33,15 @@ fn add<T>(out: &mut Vec<Listed<T>>, key: fn(&T) -> &str, specs: &[&'static T], r
     }
 }
 
-/// Every metric, in the order runs report them.
+/// Every metric, in the order runs report them; a key has one declaration.
 pub fn metrics() -> Vec<Listed<MetricSpec>> {
     let mut out = Vec::new();
-    let key: fn(&MetricSpec) -> &str = |m| m.key;
-    add(&mut out, key, TRACKING, "vdc");
-    add(&mut out, key, &[&PAYLOAD_MASS_FINAL, &dual::RAMP_IN], "vdc");
+    add(&mut out, TRACKING, "vdc");
+    add(&mut out, &[&PAYLOAD_MASS_FINAL, &dual::RAMP_IN], "vdc");
     for e in REGISTRY {
-        add(&mut out, key, TRACKING, e.name);
-        add(&mut out, key, dual::ALL, e.name);
-        add(&mut out, key, e.metrics, e.name);
+        add(&mut out, TRACKING, e.name);
+        add(&mut out, dual::ALL, e.name);
+        add(&mut out, e.metrics, e.name);
     }
     out
 }
@@ -47,11 +49,10 @@ pub fn metrics() -> Vec<Listed<MetricSpec>> {
 /// Every log channel, in the order runs log them.
 pub fn channels() -> Vec<Listed<ChannelSpec>> {
     let mut out = Vec::new();
-    let key: fn(&ChannelSpec) -> &str = |c| c.name;
-    add(&mut out, key, SINGLE_CHANNELS, "vdc");
+    add(&mut out, SINGLE_CHANNELS, "vdc");
     for e in REGISTRY {
-        add(&mut out, key, DUAL_CHANNELS, e.name);
-        add(&mut out, key, e.channels, e.name);
+        add(&mut out, DUAL_CHANNELS, e.name);
+        add(&mut out, e.channels, e.name);
     }
     out
 }
@@ -68,12 +69,28 @@ mod tests {
         assert_eq!(find("payload_mass_estimate_final_kg").runs, ["vdc", "pc"]);
         assert_eq!(find("mass_converged").runs, ["cmc"]);
         let mut keys: Vec<_> = m.iter().map(|l| l.spec.key).collect();
+        keys.sort();
         keys.dedup();
-        assert_eq!(keys.len(), m.len());
+        assert_eq!(
+            keys.len(),
+            m.len(),
+            "a metric key declared twice, differently"
+        );
         let c = channels();
-        let find = |k: &str| c.iter().find(|l| l.spec.name == k).unwrap();
-        assert_eq!(find("time").runs, ["vdc", "pc", "cmc"]);
-        assert_eq!(find("mass_estimate").runs, ["cmc"]);
-        assert_eq!(find("true_grasp_wrenches").spec.shape, [2, 6]);
+        let find = |k: &str| -> Vec<_> { c.iter().filter(|l| l.spec.name == k).collect() };
+        assert_eq!(find("time")[0].runs, ["vdc", "pc", "cmc"]);
+        assert_eq!(find("mass_estimate")[0].runs, ["cmc"]);
+        assert_eq!(find("true_grasp_wrenches")[0].spec.shape, [2, 6]);
+        // One arm's pressures and both arms' are two declarations of one name.
+        let p = find("pressures");
+        assert_eq!(p.len(), 2);
+        assert_eq!(
+            (p[0].spec.shape, &p[0].runs[..]),
+            (&[7, 2][..], &["vdc"][..])
+        );
+        assert_eq!(
+            (p[1].spec.shape, &p[1].runs[..]),
+            (&[2, 7, 2][..], &["pc", "cmc"][..])
+        );
     }
 }

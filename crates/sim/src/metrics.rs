@@ -147,6 +147,13 @@ declare_metric!(
     "Largest absolute position error component outside that step window."
 );
 
+declare_metric!(
+    pub PAYLOAD_MASS_FINAL,
+    "payload_mass_estimate_final_kg",
+    "kg",
+    "The payload mass estimate at the end of the run (PC: both arms' half payloads summed)."
+);
+
 /// The metrics every run reports, in their order.
 pub const TRACKING: &[&MetricSpec] = &[
     &POSITION_ERROR_MAX,

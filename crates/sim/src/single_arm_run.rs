@@ -8,7 +8,7 @@
 use crate::ScenarioError;
 use crate::closed_loop::{ClosedLoop, RunRecord};
 use crate::dual_arm_run::metric::RAMP_IN;
-use crate::metrics::{Metrics, TrackingChannels, tracking_metrics};
+use crate::metrics::{Metrics, PAYLOAD_MASS_FINAL, TrackingChannels, tracking_metrics};
 use crate::scenario::Scenario;
 use crate::setup::plant::{invalid_start, plant_model, sensor_model};
 use crate::trajectory::Path;
@@ -42,8 +42,6 @@ crate::log::declare_channels! {
     valve_estimates: "valve_estimates", [7, 4], "mixed", "Each actuator's valve flow coefficient estimates.";
     payload_mass_estimate: "payload_mass_estimate", [1], "kg", "The last body's mass estimate less the link's nominal mass.";
 }
-
-crate::metrics::declare_metric!(pub PAYLOAD_MASS_FINAL, "payload_mass_estimate_final_kg", "kg", "The payload mass estimate at the end of the run.");
 
 /// The single-arm closed loop, advanced a chunk of ticks at a time.
 #[derive(Clone, Debug)]

@@ -212,41 +212,44 @@ fn every_key_of_the_built_in_scenarios_is_declared_and_every_declaration_is_used
 #[test]
 fn declared_ranges_are_checked_naming_the_key() {
     use dualarm_sim::scenario::keys::{KEYS, Range};
-    let paper = Scenario::load("paper").unwrap();
-    let mut checked = 0;
-    for k in KEYS {
-        let bad = match k.range {
-            Range::Positive | Range::BelowNyquist | Range::OpenUnit => -1.0,
-            Range::NonNegative => -1.0,
-            Range::Finite => f64::NAN,
-            Range::Bounds => 2.0,
-            Range::Other(_) => continue,
-        };
-        let current = {
-            let mut v = &toml::Value::Table(paper.table.clone());
+    let mut unchecked: Vec<&str> = KEYS
+        .iter()
+        .filter(|k| !matches!(k.range, Range::Other(_)))
+        .map(|k| k.path)
+        .collect();
+    for name in Scenario::builtin_names() {
+        let base = Scenario::load(name).unwrap();
+        for k in KEYS {
+            let bad = match k.range {
+                Range::Positive | Range::BelowNyquist | Range::OpenUnit | Range::NonNegative => {
+                    -1.0
+                }
+                Range::Finite => f64::NAN,
+                Range::Bounds => 2.0,
+                Range::Other(_) => continue,
+            };
+            let mut v = &toml::Value::Table(base.table.clone());
             for p in k.path.split('.') {
                 match v.as_table().and_then(|t| t.get(p)) {
                     Some(x) => v = x,
                     None => break,
                 }
             }
-            v.clone()
-        };
-        let replaced = match current {
-            toml::Value::Array(a) => {
-                toml::Value::Array(a.iter().map(|_| toml::Value::Float(bad)).collect())
-            }
-            toml::Value::Float(_) | toml::Value::Integer(_) => toml::Value::Float(bad),
-            _ => continue,
-        };
-        let e = paper
-            .with_overrides(&[(k.path.to_string(), replaced)])
-            .unwrap_err();
-        assert_eq!(e.key, k.path, "{e}");
-        checked += 1;
+            let replaced = match v {
+                toml::Value::Array(a) => {
+                    toml::Value::Array(a.iter().map(|_| toml::Value::Float(bad)).collect())
+                }
+                toml::Value::Float(_) | toml::Value::Integer(_) => toml::Value::Float(bad),
+                _ => continue,
+            };
+            let e = base
+                .with_overrides(&[(k.path.to_string(), replaced)])
+                .unwrap_err();
+            assert_eq!(e.key, k.path, "{name}: {e}");
+            unchecked.retain(|p| *p != k.path);
+        }
     }
-    // 57 of the declared ranges are numeric keys of `paper`.
-    assert!(checked >= 57, "only {checked} ranges checked");
+    assert!(unchecked.is_empty(), "ranges never tried: {unchecked:?}");
 }
 
 #[test]

@@ -196,7 +196,7 @@ fn virtual_power_flows_cancel_along_a_closed_loop_run() {
 /// filtered d/dt V_r (its regressor Y^f instead of Y), updates θ̂ by Euler steps and projects:
 ///   ν̇ = −eᵀ K e + p + Δ + P + Q,  Δ = eᵀ K (e − e_m) + θ̃ᵀ Y^fᵀ (e − e_m) + eᵀ (Y − Y^f) θ,
 ///   P = θ̃ᵀ (Y^fᵀ e_m − ρ⁻¹ dθ̂/dt) ≤ 0 (the projection),  Q = ½ Σ (Δθ̂)²/(ρ Δt) ≥ 0 (the Euler step),
-/// so the inequality holds up to the filter terms Δ and the O(Δt) term Q. Checked per body
+/// so the virtual-stability inequality holds up to the filter terms Δ and the O(Δt) term Q. Checked per body
 /// and period (the velocity step at 2 s excluded): the kinetic part, d/dt ½ eᵀ M e = eᵀ (Y θ − F*)
 /// written as −eᵀ K e + p + Δ − θ̃ᵀ Y^fᵀ e_m (which holds only if F*_r = Y^f θ̂ + K e_m and Y θ is the
 /// body's M V̇_r + C V_r + G), by the trapezoid rule with d/dt V_r by central differences, to a

@@ -19,6 +19,7 @@ use crate::filters::Biquad;
 use dualarm_hydraulics::Actuator;
 use dualarm_hydraulics::friction::{FRICTION_PARAMETERS, FrictionShape, FrictionState};
 use dualarm_hydraulics::orifice::nu;
+use dualarm_model::COMMAND_RANGE;
 use nalgebra::SVector;
 
 /// What the controller knows exactly of an actuator: its geometry and the supply pressures.
@@ -229,7 +230,7 @@ impl ActuatorController {
         }
     }
 
-    /// One control period of length `dt`: the valve command (docs/theory.md §2.2, steps 6–8 of the cascade).
+    /// One control period of length `dt`: the valve command (docs/theory.md §2.2, steps 1–4).
     pub fn tick(
         &self,
         state: &mut ActuatorControllerState,
@@ -264,7 +265,7 @@ impl ActuatorController {
         state.friction.bristle += dt * rates.bristle;
         state.friction.speed += dt * rates.speed;
         ActuatorOutputs {
-            command: u.clamp(-1.0, 1.0),
+            command: u.clamp(-COMMAND_RANGE, COMMAND_RANGE),
             command_unsaturated: u,
             force_pressure_required: f_pr,
             force_pressure: f_p,

@@ -147,18 +147,18 @@ pub const REGISTRY: &[Entry] = &[pc::ENTRY, cmc::ENTRY];
 pub fn entry(name: &str) -> Result<&'static Entry, ScenarioError> {
     REGISTRY.iter().find(|e| e.name == name).ok_or_else(|| {
         let known: Vec<&str> = REGISTRY.iter().map(|e| e.name).collect();
-        let hint = if name == "vdc" {
-            "; \"vdc\" runs one arm (the single-arm-circle scenario)"
-        } else {
-            ""
-        };
-        ScenarioError::new(
-            "controller.kind",
+        let message = if name == "vdc" {
             format!(
-                "unknown controller {name:?}: \"vdc\" (one arm) or a dual-arm one ({}){hint}",
+                "\"vdc\" runs one arm (the single-arm-circle scenario); a dual-arm run takes {}",
                 known.join(", ")
-            ),
-        )
+            )
+        } else {
+            format!(
+                "unknown controller {name:?}: \"vdc\" (one arm) or a dual-arm one ({})",
+                known.join(", ")
+            )
+        };
+        ScenarioError::new("controller.kind", message)
     })
 }
 

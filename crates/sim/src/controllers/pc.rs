@@ -4,7 +4,7 @@
 
 use super::{Controller, ControllerSetup, Entry, RunFacts};
 use crate::log::{Channel, ChannelSpec, Log};
-use crate::metrics::Metrics;
+use crate::metrics::{Metrics, PAYLOAD_MASS_FINAL};
 use dualarm_model::DOF;
 use dualarm_vdc_core::dual_arm::DualArmController;
 use dualarm_vdc_core::nominal::GainsError;
@@ -26,13 +26,6 @@ const PAYLOAD_MASS: ChannelSpec = ChannelSpec {
     unit: "kg",
     description: "each arm's estimate of the payload mass in its last body (the link's nominal mass taken off)",
 };
-
-crate::metrics::declare_metric!(
-    PAYLOAD_MASS_FINAL,
-    "payload_mass_estimate_final_kg",
-    "kg",
-    "The two arms' payload mass estimates summed at the end of the run."
-);
 
 struct PcRun {
     pc: Pc,

@@ -1,6 +1,7 @@
-//! Every key of a scenario file, declared once: its type, unit, default, allowed range and
-//! meaning. The validation checks the ranges from this table, and `dualarm.scenario_keys()` (and
-//! the generated scenario reference) list it; a test keeps it equal to the keys serde reads.
+//! Every key of a scenario file with its type, unit, default, allowed range and meaning. The
+//! validation checks the ranges from this table and `dualarm.scenario_keys()` lists it; a test
+//! keeps it equal to the keys the built-in scenarios use. (The serde structs of [`super::spec`]
+//! give each key its Rust type; this table is where its range and unit are stated.)
 
 use crate::error::ScenarioError;
 
@@ -33,7 +34,7 @@ impl Range {
             Range::OpenUnit => "in (0, 1)".into(),
             Range::Bounds => "[low, high], 0 <= low <= 1 <= high".into(),
             Range::BelowNyquist => "in (0, 0.5 / plant.control_period) Hz".into(),
-            Range::Other(what) => format!("checked by {what}"),
+            Range::Other(what) => (*what).into(),
         }
     }
 }
@@ -91,7 +92,7 @@ pub const KEYS: &[Key] = &[
         "number",
         "kg",
         None,
-        Other("the object model"),
+        Other("checked by the object model"),
         "Mass (kg).",
     ),
     key(
@@ -99,7 +100,7 @@ pub const KEYS: &[Key] = &[
         "3 numbers",
         "m",
         None,
-        Other("the object model"),
+        Other("checked by the object model"),
         "Box edges x, y, z (m).",
     ),
     key(
@@ -107,7 +108,7 @@ pub const KEYS: &[Key] = &[
         "6 numbers",
         "kg·m²",
         None,
-        Other("the object model"),
+        Other("checked by the object model"),
         "Inertia about the centre of mass, [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] (kg·m²).",
     ),
     key(
@@ -115,7 +116,7 @@ pub const KEYS: &[Key] = &[
         "3 numbers",
         "m",
         Some("[0, 0, 0]"),
-        Other("the object model"),
+        Other("checked by the object model"),
         "Centre of mass in {O} (m); {O} stays at the box's centroid, where the grasps are defined.",
     ),
     key(
@@ -123,7 +124,7 @@ pub const KEYS: &[Key] = &[
         "table {xyz, rpy_deg}",
         "m, deg",
         None,
-        Other("the object model"),
+        Other("checked by the object model"),
         "Pose of {T1} (the left grasp) in {O}; {T2} is its mirror image.",
     ),
     key(
@@ -155,7 +156,7 @@ pub const KEYS: &[Key] = &[
         "text",
         "",
         Some("\"circle\""),
-        Other("the path"),
+        Other("checked by the path"),
         "Circle or waypoints.",
     ),
     key(
@@ -163,7 +164,7 @@ pub const KEYS: &[Key] = &[
         "3 numbers",
         "m",
         None,
-        Other("the path"),
+        Other("checked by the path"),
         "Circle centre (m).",
     ),
     key(
@@ -171,7 +172,7 @@ pub const KEYS: &[Key] = &[
         "number",
         "m",
         None,
-        Other("the path"),
+        Other("checked by the path"),
         "Circle radius (m).",
     ),
     key(
@@ -179,7 +180,7 @@ pub const KEYS: &[Key] = &[
         "number",
         "s",
         None,
-        Other("the path"),
+        Other("checked by the path"),
         "Period T (s).",
     ),
     key(
@@ -187,7 +188,7 @@ pub const KEYS: &[Key] = &[
         "number",
         "s",
         None,
-        Other("the path"),
+        Other("checked by the path"),
         "Hold at the lowest point before the circle starts (s).",
     ),
     key(
@@ -203,7 +204,7 @@ pub const KEYS: &[Key] = &[
         "number",
         "s",
         Some("0"),
-        Other("the path"),
+        Other("checked by the path"),
         "Ramp of the path's phase rate from 0 to 2π/T over this time after the hold (s); 0 keeps the paper's velocity step.",
     ),
     key(
@@ -211,7 +212,7 @@ pub const KEYS: &[Key] = &[
         "array of [t, x, y, z]",
         "s, m",
         Some("[]"),
-        Other("the path"),
+        Other("checked by the path"),
         "Waypoints `[t, x, y, z]` of {O} (s, m, world axes), times strictly increasing.",
     ),
     key(
@@ -259,8 +260,8 @@ pub const KEYS: &[Key] = &[
         "text",
         "",
         Some("\"exact\""),
-        Other("a name of the engine table"),
-        "The physics engine (`plant_setup::ENGINES`): \"exact\", the closed chain of `dualarm-plant`.",
+        Other("a name of setup::plant::ENGINES"),
+        "The physics engine (`setup::plant::ENGINES`): \"exact\", the closed chain of `dualarm-plant`.",
     ),
     key(
         "sensors.seed",
@@ -276,7 +277,7 @@ pub const KEYS: &[Key] = &[
         "rad",
         None,
         NonNegative,
-        "Encoder noise and bias (rad).",
+        "Encoder noise (rad).",
     ),
     key(
         "sensors.encoder_bias",
@@ -363,7 +364,7 @@ pub const KEYS: &[Key] = &[
         "table",
         "",
         None,
-        Other("that controller"),
+        Other("checked by that controller"),
         "The own gains of the registered controller <name>; pc and cmc read the shared tables and take none.",
     ),
     key(
@@ -465,7 +466,7 @@ pub const KEYS: &[Key] = &[
     key(
         "controller.arm.rate_gains",
         "7 numbers",
-        "1/(m/s)",
+        "m",
         None,
         NonNegative,
         "Valve feedback gain on the stroke-rate error, per joint (k_x).",
@@ -473,7 +474,7 @@ pub const KEYS: &[Key] = &[
     key(
         "controller.arm.force_gains",
         "7 numbers",
-        "1/N",
+        "m²/(N·s)",
         None,
         NonNegative,
         "Valve feedback gain on the force error, per joint (k_f).",
@@ -731,7 +732,7 @@ pub const KEYS: &[Key] = &[
         "table {xyz, rpy_deg}",
         "m, deg",
         None,
-        Other("the arm model"),
+        Other("checked by the arm model"),
         "Base frame of the left arm in the world (the right arm is its mirror image in x = 0).",
     ),
     key(
@@ -739,7 +740,7 @@ pub const KEYS: &[Key] = &[
         "table {xyz, rpy_deg}",
         "m, deg",
         None,
-        Other("the arm model"),
+        Other("checked by the arm model"),
         "Flange frame in the last link's frame.",
     ),
     key(
@@ -747,7 +748,7 @@ pub const KEYS: &[Key] = &[
         "7 numbers",
         "deg",
         None,
-        Other("the arm model"),
+        Other("checked by the arm model"),
         "Start posture for inverse kinematics.",
     ),
     key(
@@ -755,7 +756,7 @@ pub const KEYS: &[Key] = &[
         "text",
         "",
         None,
-        Other("the arm model"),
+        Other("checked by the arm model"),
         "Human-readable name of joint i (seven joints, from the base out).",
     ),
     key(
@@ -763,7 +764,7 @@ pub const KEYS: &[Key] = &[
         "table {xyz, rpy_deg}",
         "m, deg",
         None,
-        Other("the arm model"),
+        Other("checked by the arm model"),
         "Joint frame before its rotation, in the previous link's frame.",
     ),
     key(
@@ -771,7 +772,7 @@ pub const KEYS: &[Key] = &[
         "2 numbers",
         "deg",
         None,
-        Other("the arm model"),
+        Other("checked by the arm model"),
         "Joint limits; for a cylinder joint, the angles of its end stops.",
     ),
     key(
@@ -779,7 +780,7 @@ pub const KEYS: &[Key] = &[
         "table {mass, com, inertia}",
         "kg, m, kg·m²",
         None,
-        Other("the arm model"),
+        Other("checked by the arm model"),
         "The link the joint moves, in its frame.",
     ),
     key(
@@ -787,7 +788,7 @@ pub const KEYS: &[Key] = &[
         "table",
         "",
         None,
-        Other("the arm model"),
+        Other("checked by the arm model"),
         "Geometry of a vane actuator driving the joint (displacement, ...).",
     ),
     key(
@@ -795,7 +796,7 @@ pub const KEYS: &[Key] = &[
         "table {barrel_pin, rod_pin, barrel, rod, hydraulics}",
         "m, kg",
         None,
-        Other("the arm model"),
+        Other("checked by the arm model"),
         "The cylinder closed chain driving the joint.",
     ),
     key(
@@ -803,7 +804,7 @@ pub const KEYS: &[Key] = &[
         "table",
         "",
         None,
-        Other("the arm model"),
+        Other("checked by the arm model"),
         "Circuit parameters of a rotary actuator that differ from the defaults.",
     ),
 ];

@@ -1,8 +1,8 @@
 //! Scenario files: TOML, validated on load, with errors that name the dotted key.
 //!
 //! - [`spec`]: the typed tables;
-//! - [`keys`]: every key's type, unit, default, allowed range and meaning, declared once; the
-//!   validation and the scenario reference derive from it;
+//! - [`keys`]: every key's type, unit, default, allowed range and meaning; the validation checks
+//!   the ranges from it and `dualarm.scenario_keys()` lists it;
 //! - `load`: built-in names and files, `extends` and dotted overrides;
 //! - `validate`: the checks on a merged table.
 //!

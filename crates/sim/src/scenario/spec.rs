@@ -176,7 +176,7 @@ pub struct PlantSpec {
     pub baumgarte_damping: f64,
     /// Initial pressures: the chamber against the load at this fraction of the supply pressure.
     pub low_side_fraction: f64,
-    /// The physics engine (`plant_setup::ENGINES`): "exact", the closed chain of `dualarm-plant`.
+    /// The physics engine (`setup::plant::ENGINES`): "exact", the closed chain of `dualarm-plant`.
     #[serde(default = "exact")]
     pub engine: String,
 }
@@ -191,7 +191,7 @@ fn exact() -> String {
 pub struct SensorSpec {
     /// Seed of the noise generator.
     pub seed: u64,
-    /// Encoder noise and bias (rad).
+    /// Encoder noise (rad).
     pub encoder_noise: f64,
     /// Encoder bias (rad).
     pub encoder_bias: f64,

@@ -19,17 +19,7 @@ impl Scenario {
                 "must divide plant.control_period a whole number of times",
             ));
         }
-        let engines = crate::setup::plant::engine_names();
-        if !engines.contains(&p.engine.as_str()) {
-            return Err(ScenarioError::new(
-                "plant.engine",
-                format!(
-                    "unknown engine {:?} (known: {})",
-                    p.engine,
-                    engines.join(", ")
-                ),
-            ));
-        }
+        crate::setup::plant::engine(&p.engine)?;
         let c = &s.controller;
         // Eqs. (18)–(19) run as forward-Euler filters: C_fη Δt < 1 keeps them monotone.
         if c.object

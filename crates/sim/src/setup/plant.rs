@@ -83,25 +83,25 @@ pub type EngineBuilder = fn(&Scenario) -> Result<Box<dyn Environment>, ScenarioE
 /// The engines a scenario's `plant.engine` can name: a new engine is one crate and one line here.
 pub const ENGINES: &[(&str, EngineBuilder)] = &[("exact", |s| Ok(Box::new(rigid_plant(s)?)))];
 
-/// The names of [`ENGINES`].
-pub fn engine_names() -> Vec<&'static str> {
-    ENGINES.iter().map(|(name, _)| *name).collect()
+/// The builder of the engine called `name`; the error names `plant.engine` and the known names.
+pub fn engine(name: &str) -> Result<EngineBuilder, ScenarioError> {
+    ENGINES
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, build)| *build)
+        .ok_or_else(|| {
+            let known: Vec<&str> = ENGINES.iter().map(|(n, _)| *n).collect();
+            ScenarioError::new(
+                "plant.engine",
+                format!("unknown engine {name:?} (known: {})", known.join(", ")),
+            )
+        })
 }
 
 /// The dual-arm environment of a scenario on the engine its `plant.engine` names, at rest at the
 /// path's start.
 pub fn environment(scenario: &Scenario) -> Result<Box<dyn Environment>, ScenarioError> {
-    let name = scenario.spec.plant.engine.as_str();
-    let (_, build) = ENGINES.iter().find(|(n, _)| *n == name).ok_or_else(|| {
-        ScenarioError::new(
-            "plant.engine",
-            format!(
-                "unknown engine {name:?} (known: {})",
-                engine_names().join(", ")
-            ),
-        )
-    })?;
-    build(scenario)
+    engine(&scenario.spec.plant.engine)?(scenario)
 }
 
 /// The sensors a scenario describes.
