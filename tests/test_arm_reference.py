@@ -130,7 +130,7 @@ def fd_twist(f, q, direction, h):
 
 
 # --------------------------------------------------------------------------------------------
-# 0. The description is what the brief says, and the reference itself is consistent
+# 0. The description is what docs/model.md says, and the reference itself is consistent
 
 
 def test_description_shapes_and_pins(arm):
