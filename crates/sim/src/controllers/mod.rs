@@ -1,5 +1,6 @@
 //! The dual-arm controllers a scenario can name, behind one contract ([`Controller`]) and one
-//! registry ([`REGISTRY`]): a new controller is one file in this folder and one line below.
+//! registry ([`REGISTRY`]): a new controller is one file in this folder, its `mod` line and its
+//! line in `REGISTRY` below.
 //!
 //! A controller here is a machine's controller (a [`DualArmController`] of `dualarm-vdc-core`,
 //! built from the machine's description and the scenario's gains alone) plus what a simulated run
