@@ -8,7 +8,7 @@ use crate::ScenarioError;
 use crate::closed_loop::{ClosedLoop, RunRecord};
 use crate::controllers::{self, Controller, Machine, RunFacts};
 use crate::log::{Channel, LogLayout};
-use crate::metrics::{MetricSpec, Metrics, TrackingChannels, tracking_metrics};
+use crate::metrics::{Metrics, TrackingChannels, tracking_metrics};
 use crate::scenario::Scenario;
 use crate::setup::plant::{environment, plant_model};
 use crate::trajectory::Path;
@@ -162,7 +162,8 @@ impl<E: Environment + Send + Sync> DualArmRun<E> {
         let c = &s.controller;
         let entry = controllers::entry(kind.unwrap_or(&c.kind))?;
         let model = plant_model(scenario)?;
-        let machine = Machine::of(scenario)?;
+        let object_mass = model.object.body.mass;
+        let machine = Machine::from_model(model);
         let m = plant.measurements();
         let own = scenario.controller_tables.get(entry.name);
         let control = controllers::build(entry.name, &machine.setup(c, own, [m.arm(0), m.arm(1)]))?;
@@ -188,7 +189,7 @@ impl<E: Environment + Send + Sync> DualArmRun<E> {
             duration: s.trajectory.duration,
             grasp_u,
             eta_opt_map,
-            object_mass: model.object.body.mass,
+            object_mass,
             ch,
             controller_channels,
             record: RunRecord::new(layout, s.trajectory.duration, dt)?,
@@ -253,40 +254,21 @@ impl<E: Environment + Send + Sync> DualArmRun<E> {
         let rms = |v: &[f64]| (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();
         let excess = ch.internal_wrench_excess;
         let wrenches = ch.true_grasp_wrenches;
-        let put = |out: &mut Metrics, spec: &'static MetricSpec, v: f64| out.number(spec, v);
-        put(
-            &mut out,
-            &metric::INTERNAL_FORCE_MAX,
-            component_max(excess, 0),
-        );
-        put(
-            &mut out,
-            &metric::INTERNAL_MOMENT_MAX,
-            component_max(excess, 3),
-        );
-        put(
-            &mut out,
-            &metric::INTERNAL_FORCE_RMS,
-            rms(&norms(excess, 0)),
-        );
-        put(
-            &mut out,
-            &metric::INTERNAL_MOMENT_RMS,
-            rms(&norms(excess, 3)),
-        );
-        put(&mut out, &metric::ETA_FORCE_MAX, component_max(ch.eta, 0));
-        put(&mut out, &metric::ETA_MOMENT_MAX, component_max(ch.eta, 3));
-        put(
-            &mut out,
+        out.number(&metric::INTERNAL_FORCE_MAX, component_max(excess, 0));
+        out.number(&metric::INTERNAL_MOMENT_MAX, component_max(excess, 3));
+        out.number(&metric::INTERNAL_FORCE_RMS, rms(&norms(excess, 0)));
+        out.number(&metric::INTERNAL_MOMENT_RMS, rms(&norms(excess, 3)));
+        out.number(&metric::ETA_FORCE_MAX, component_max(ch.eta, 0));
+        out.number(&metric::ETA_MOMENT_MAX, component_max(ch.eta, 3));
+        out.number(
             &metric::GRASP_FORCE_MAX,
             max(&norms(wrenches, 0)).max(max(&norms(wrenches, 6))),
         );
-        put(
-            &mut out,
+        out.number(
             &metric::GRASP_MOMENT_MAX,
             max(&norms(wrenches, 3)).max(max(&norms(wrenches, 9))),
         );
-        put(&mut out, &metric::RAMP_IN, self.ramp_in_s());
+        out.number(&metric::RAMP_IN, self.ramp_in_s());
         let facts = RunFacts {
             duration: self.duration,
             finished: self.finished(),

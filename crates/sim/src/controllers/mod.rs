@@ -16,6 +16,7 @@ use crate::scenario::Scenario;
 use crate::setup::plant::plant_model;
 use dualarm_model::machine::ArmSetup;
 use dualarm_model::{ArmMeasurements, Pose};
+use dualarm_plant::model::PlantModel;
 use dualarm_vdc_core::dual_arm::{DualArmController, DualTick};
 use dualarm_vdc_core::gains::ControllerSpec;
 use dualarm_vdc_core::nominal::GainsError;
@@ -54,12 +55,17 @@ pub struct Machine {
 impl Machine {
     /// The machine `scenario` describes.
     pub fn of(scenario: &Scenario) -> Result<Self, ScenarioError> {
-        let model = plant_model(scenario)?;
-        Ok(Self {
+        Ok(Self::from_model(plant_model(scenario)?))
+    }
+
+    /// The machine of a plant model already built from the scenario (its arms, grasps and
+    /// period; the object's inertial parameters stay behind).
+    pub fn from_model(model: PlantModel) -> Self {
+        Self {
             grasp: [model.object.grasp_left, model.object.grasp_right],
             dt: model.settings.control_period,
             arms: model.arms,
-        })
+        }
     }
 
     /// The set-up of a controller with `gains`, started from the readings `first`.
