@@ -16,6 +16,9 @@ SHARED = frozenset(
         "wall_s",
         "position_error_step_window_max_m",
         "position_error_max_excl_step_m",
+        "orientation_error_max_excl_step_deg",
+        "position_error_z_mean_hold_m",
+        "position_error_z_mean_motion_m",
         "ramp_in_s",
     }
 )

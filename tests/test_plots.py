@@ -20,11 +20,14 @@ def runs() -> dict[str, dualarm.Result]:
     scenario = dualarm.Scenario.load("paper").with_overrides(
         {"trajectory.duration": 3.0, "trajectory.hold": 1.5}
     )
-    return {k: dualarm.Simulator(scenario).run(controller=k, progress=False) for k in ("pc", "cmc")}
+    kinds = ("pc", "pc-adaptive", "cmc")
+    return {k: dualarm.Simulator(scenario).run(controller=k, progress=False) for k in kinds}
 
 
 def lines(ax: object) -> list[np.ndarray]:
-    return [np.asarray(line.get_ydata()) for line in ax.get_lines()]  # type: ignore[attr-defined]
+    """The data drawn on `ax`, without the velocity step's marker."""
+    drawn = ax.get_lines()  # type: ignore[attr-defined]
+    return [np.asarray(line.get_ydata()) for line in drawn if line.get_gid() != "velocity step"]
 
 
 def test_fig7_draws_both_runs_errors_in_mm_and_degrees(runs, tmp_path: Path) -> None:
@@ -39,6 +42,12 @@ def test_fig7_draws_both_runs_errors_in_mm_and_degrees(runs, tmp_path: Path) -> 
     # The shading follows the scenario's hold, not the paper's 2 s.
     hold_patch = fig.axes[0].patches[0]
     assert hold_patch.get_x() == 0.0 and hold_patch.get_width() == pytest.approx(1.5)
+    # As the paper draws them: PC solid, CMC dashed, the velocity step marked at the hold's end.
+    drawn = fig.axes[0].get_lines()
+    step = [line for line in drawn if line.get_gid() == "velocity step"]
+    assert len(step) == 1 and list(step[0].get_xdata()) == [1.5, 1.5]
+    styles = [line.get_linestyle() for line in drawn if line.get_gid() != "velocity step"]
+    assert styles == ["-", "--"] * 3
     assert (tmp_path / "fig7.png").stat().st_size > 10_000
 
 
@@ -54,13 +63,14 @@ def test_fig8_draws_the_norms_of_eta_minus_eta_opt(runs) -> None:
 
 
 def test_fig9_and_the_run_figure_draw_the_mass_estimates(runs, tmp_path: Path) -> None:
-    cmc, pc = runs["cmc"].arrays, runs["pc"].arrays
+    cmc = runs["cmc"].arrays
     fig = plots.plot_fig9(cmc, 402.726)
     drawn = lines(fig.axes[0])
     np.testing.assert_array_equal(drawn[0], cmc["mass_estimate"])
     assert drawn[1][0] == 402.726
-    one = runs["pc"].plot(tmp_path / "run.png")  # plot_dual_arm with the run's mass and hold
-    np.testing.assert_array_equal(lines(one.axes[3])[0], pc["payload_mass_estimates"].sum(1))
+    adaptive = runs["pc-adaptive"].arrays
+    one = runs["pc-adaptive"].plot(tmp_path / "run.png")  # plot_dual_arm: the run's mass and hold
+    np.testing.assert_array_equal(lines(one.axes[3])[0], adaptive["payload_mass_estimates"].sum(1))
     assert lines(one.axes[3])[1][0] == 402.726
     assert one.axes[0].patches[0].get_width() == pytest.approx(1.5)
     assert (tmp_path / "run.png").stat().st_size > 10_000

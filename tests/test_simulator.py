@@ -18,6 +18,8 @@ from reference import path_ref
 DUAL = {
     "internal_force_max_n",
     "internal_moment_max_nm",
+    "internal_force_max_excl_step_n",
+    "internal_moment_max_excl_step_nm",
     "internal_force_rms_n",
     "internal_moment_rms_nm",
     "eta_force_max_n",
@@ -29,7 +31,8 @@ DUAL = {
 
 def test_the_declared_metric_keys_are_what_the_runs_need() -> None:
     assert reported_by("vdc") & reported_by("pc") & reported_by("cmc") == SHARED
-    assert reported_by("pc") - SHARED == DUAL | {"payload_mass_estimate_final_kg"}
+    assert reported_by("pc") - SHARED == DUAL
+    assert reported_by("pc-adaptive") - SHARED == DUAL | {"payload_mass_estimate_final_kg"}
     assert reported_by("cmc") - SHARED == DUAL | {
         "mass_estimate_final_kg",
         "mass_estimate_mean_last2s_kg",
@@ -144,8 +147,11 @@ def test_reproduce_writes_table_ii_and_the_reductions(tmp_path: Path) -> None:
     out = tmp_path / "repro"
     assert main(["reproduce", "--out", str(out), "--no-plots"]) == 0
     summary = json.loads((out / "metrics.json").read_text())
-    assert {"pc", "cmc", "reduction_pct", "paper", "wall_s"} <= summary.keys()
-    pc, cmc = summary["pc"], summary["cmc"]
+    runs = {"pc", "pc_adaptive", "pc_no_model", "cmc"}
+    assert runs | {"reduction_pct", "table_ii", "paper", "wall_s", "variants"} <= summary.keys()
+    assert summary["variants"]["pc_adaptive"]["controller"] == "pc-adaptive"
+    assert summary["variants"]["pc_no_model"]["overrides"] == {"controller.pc.payload": "none"}
+    pc, adaptive, cmc = summary["pc"], summary["pc_adaptive"], summary["cmc"]
     for name, key in [
         ("position", "position_error_max_m"),
         ("orientation", "orientation_error_max_deg"),
@@ -153,17 +159,38 @@ def test_reproduce_writes_table_ii_and_the_reductions(tmp_path: Path) -> None:
         ("internal_moment", "internal_moment_max_nm"),
     ]:
         assert summary["reduction_pct"][name] == pytest.approx(100 * (1 - cmc[key] / pc[key]))
-    # What this implementation achieves (docs/results.md): CMC lower on the orientation and
-    # internal-moment maxima and on the internal-force RMS; not on position (the velocity step) or
-    # the internal-force maximum (Coulomb friction at a joint reversal).
-    for key in ["orientation_error_max_deg", "internal_moment_max_nm"]:
-        assert cmc[key] < pc[key], key
-    assert cmc["internal_force_rms_n"] < 0.6 * pc["internal_force_rms_n"]
+        assert summary["reduction_pct_vs_pc_adaptive"][name] == pytest.approx(
+            100 * (1 - cmc[key] / adaptive[key])
+        )
+    # What this implementation achieves against both baselines (docs/results.md).
+    for base in (pc, adaptive):
+        for key in [
+            "internal_moment_max_nm",
+            "internal_moment_rms_nm",
+            "orientation_error_rms_deg",
+        ]:
+            assert cmc[key] < base[key], key
+        assert cmc["internal_force_rms_n"] < 0.7 * base["internal_force_rms_n"]
+    # The paper's PC does not learn the object: it sags on the hold more than CMC does; with no
+    # object model at all the sag is several times larger.
+    assert pc["position_error_z_mean_hold_m"] > 1.5 * cmc["position_error_z_mean_hold_m"]
+    no_model = summary["pc_no_model"]
+    assert no_model["position_error_max_m"] > 3 * pc["position_error_max_m"]
     assert cmc["mass_converged"] is True and "mass_converged" not in pc
+    assert (
+        "payload_mass_estimate_final_kg" in adaptive and "payload_mass_estimate_final_kg" not in pc
+    )
+    rows = {r["metric"]: r for r in summary["table_ii"]}
+    row = rows["internal_moment_max_nm"]
+    assert row["cmc"] == cmc["internal_moment_max_nm"] and row["paper_reduction_pct"] == 89.4
+    assert rows["position_error_max_m"]["pc"] == pytest.approx(1e3 * pc["position_error_max_m"])
+    table = (out / "table_ii.md").read_text()
+    assert "| position, max | mm |" in table and "PC-adaptive" in table
     paper = summary["paper"]
     assert paper["cmc_position_error_max_m_as_read"] == 0.547e-3
     assert paper["table_ii_as_printed"]["cmc"]["position_error_max_m"] == 0.547e-4
     assert (out / "pc.npz").exists() and (out / "cmc.json").exists()
+    assert (out / "pc_adaptive.npz").exists() and (out / "pc_no_model.json").exists()
 
 
 def test_ctrl_c_stops_a_run_and_keeps_what_was_computed() -> None:
@@ -255,12 +282,13 @@ def test_ctrl_c_stops_run_many_and_keeps_what_was_computed() -> None:
     assert ticks[2] == 0, ticks
 
 
-def test_under_a_compliant_grasp_cmc_holds_where_pc_rings_up() -> None:
-    # docs/results.md, "The compliant grasp variant". Measured: CMC 5.5 mm, 314 N, no saturation;
-    # PC 87 mm, 7107 N, 11.5 %.
+def test_under_a_compliant_grasp_cmc_holds_where_the_adaptive_pc_rings_up() -> None:
+    # docs/results.md, "The compliant grasp variant": the ring-up is the adaptive PC's, whose
+    # payload estimates chase the grasp's oscillation. Measured: CMC 4.0 mm, no saturation;
+    # PC-adaptive 87 mm, 7107 N, 11.5 %.
     compliant = dualarm.Scenario.load("paper").with_overrides({"grasp.kind": "compliant"})
     cmc = dualarm.Simulator(compliant).run(controller="cmc", progress=False).metrics()
-    pc = dualarm.Simulator(compliant).run(controller="pc", progress=False).metrics()
+    pc = dualarm.Simulator(compliant).run(controller="pc-adaptive", progress=False).metrics()
     assert cmc["position_error_max_m"] < 8e-3 and cmc["valve_saturation_fraction"] == 0.0
     assert cmc["internal_force_max_n"] < 500.0 and cmc["mass_converged"] is True
     assert pc["position_error_max_m"] > 10 * cmc["position_error_max_m"]
@@ -293,12 +321,12 @@ def test_channels_are_declared_with_shape_unit_and_meaning() -> None:
             "shape": [2, 6],
             "unit": "N, N·m",
             "description": info["true_grasp_wrenches"][0]["description"],
-            "runs": ["pc", "cmc"],
+            "runs": ["pc", "pc-adaptive", "cmc"],
         }
     ]
     assert [(d["shape"], d["runs"]) for d in info["pressures"]] == [
         ([7, 2], ["vdc"]),
-        ([2, 7, 2], ["pc", "cmc"]),
+        ([2, 7, 2], ["pc", "pc-adaptive", "cmc"]),
     ]
     s = dualarm.Scenario.load("paper").with_overrides({"trajectory.duration": 0.01})
     run = dualarm._core.Run(s, "cmc")

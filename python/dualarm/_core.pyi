@@ -218,4 +218,5 @@ def object_controller_tick(
     eta_desired_filtered: list[float],
     measured: dict[str, list[float]],
     desired: dict[str, list[float]],
+    analytic_feedforward: bool = True,
 ) -> dict[str, npt.NDArray[np.float64]]: ...

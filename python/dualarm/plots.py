@@ -107,10 +107,11 @@ def plot_single_arm(
 
 
 def _shade(ax: Any, hold: float, end: float) -> None:
-    """The hold and the motion after it."""
+    """The hold shaded, the velocity step at its end marked, and the step window after it."""
     for a in np.atleast_1d(ax):
         a.axvspan(0.0, hold, color="0.93", lw=0)
-        a.axvspan(hold, end, color="0.97", lw=0)
+        a.axvspan(hold, min(hold + 0.5, end), color="0.97", lw=0)
+        a.axvline(hold, color="0.4", lw=0.8, ls="-.", gid="velocity step")
 
 
 def _internal(arrays: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
@@ -125,7 +126,8 @@ def plot_fig7(
     path: Path | str | None = None,
     hold: float = 2.0,
 ) -> Figure:
-    """The paper's Fig. 7: position and orientation errors of {O}, PC solid, CMC dotted."""
+    """The paper's Fig. 7: position and orientation errors of {O}, PC solid, CMC dashed; the
+    hold shaded, the velocity step marked (dash-dot) and the half-second step window after it."""
     fig, ax = _figure(2, (7, 6))
     _shade(ax, hold, float(pc["time"][-1]))
     colors = ("C0", "C1", "C2")
@@ -135,14 +137,14 @@ def plot_fig7(
             cmc["time"],
             1e3 * cmc["position_error"][:, k],
             colors[k],
-            ls=":",
+            ls="--",
             label=f"CMC $e_{name}$",
         )
         ax[1].plot(pc["time"], pc["orientation_error_deg"][:, k], colors[k])
-        ax[1].plot(cmc["time"], cmc["orientation_error_deg"][:, k], colors[k], ls=":")
+        ax[1].plot(cmc["time"], cmc["orientation_error_deg"][:, k], colors[k], ls="--")
     ax[0].set_ylabel("position error [mm]")
     ax[1].set_ylabel("orientation error [deg]")
-    ax[1].set_xlabel(f"time [s] (0-{hold:g} s hold, then the path)")
+    ax[1].set_xlabel(f"time [s] (0-{hold:g} s hold, velocity step at {hold:g} s, then the path)")
     ax[0].legend(fontsize=7, ncol=3)
     return _finish(fig, path, 120)
 
@@ -156,7 +158,7 @@ def plot_fig8(
     """The paper's Fig. 8: internal force and moment beyond the minimum-contact share."""
     fig, ax = _figure(2, (7, 6))
     _shade(ax, hold, float(pc["time"][-1]))
-    for arrays, style, label in ((pc, "-", "PC"), (cmc, ":", "CMC")):
+    for arrays, style, label in ((pc, "-", "PC"), (cmc, "--", "CMC")):
         f, m = _internal(arrays)
         ax[0].plot(arrays["time"], f, "k", ls=style, label=label)
         ax[1].plot(arrays["time"], m, "k", ls=style, label=label)

@@ -204,14 +204,19 @@ impl ArmModel {
         })
     }
 
-    /// This arm with `payload` (inertial parameters in the flange frame) welded to its last link.
-    pub fn with_payload(&self, payload: &RigidBody) -> ArmModel {
+    /// `payload` (inertial parameters in the flange frame) described in the last link's frame.
+    pub fn payload_in_last_link(&self, payload: &RigidBody) -> RigidBody {
         // in_frame takes the new frame's pose in the current one: the link's pose in the flange.
         let link_in_flange = self.flange.inverse();
-        let payload = payload.in_frame(
+        payload.in_frame(
             link_in_flange.rotation.matrix(),
             &link_in_flange.translation,
-        );
+        )
+    }
+
+    /// This arm with `payload` (inertial parameters in the flange frame) welded to its last link.
+    pub fn with_payload(&self, payload: &RigidBody) -> ArmModel {
+        let payload = self.payload_in_last_link(payload);
         let mut links = self.links;
         links[DOF - 1].body = links[DOF - 1].body.combined(&payload);
         ArmModel::new(self.base, links, self.flange, self.cylinders, self.gravity)

@@ -233,7 +233,10 @@ pub(crate) fn inverse_valve_map(
 /// mid-run, with every input explicit. `grasp` is (2, 4, 4): the poses of {T1} and {T2} in {O};
 /// `gains` holds k_x, k_ω; `diagonals` (4, 6) holds A_fη, C_fη, K_O and W_η's first six, with
 /// `weight` the full (12, 12) W_η; `adaptation` (3, 13) holds ρ, lower and upper bounds.
+/// `analytic_feedforward` picks eq. (20)'s form (`controller.object.analytic_feedforward`): from
+/// a resumed state the filtered derivative's first output is zero, the analytic one is not.
 #[pyfunction]
+#[pyo3(signature = (grasp, gains, diagonals, weight, adaptation, gravity, dt, estimate, eta_filtered, eta_desired_filtered, measured, desired, analytic_feedforward = true))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn object_controller_tick<'py>(
     py: Python<'py>,
@@ -249,10 +252,11 @@ pub(crate) fn object_controller_tick<'py>(
     eta_desired_filtered: Vec<f64>,
     measured: &Bound<'py, pyo3::types::PyDict>,
     desired: &Bound<'py, pyo3::types::PyDict>,
+    analytic_feedforward: bool,
 ) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
     use dualarm_model::{Pose, Twist};
     use dualarm_vdc_core::object_controller::{
-        ObjectController, ObjectDesired, ObjectGains, ObjectMeasured,
+        ObjectController, ObjectDesired, ObjectGains, ObjectMeasured, RequiredRate,
     };
     use nalgebra::{Rotation3, Vector6};
     let g = grasp.as_array();
@@ -286,6 +290,11 @@ pub(crate) fn object_controller_tick<'py>(
             upper: a.row(2).transpose(),
         },
         vec_n::<3>("gravity", &gravity)?,
+        if analytic_feedforward {
+            RequiredRate::AnalyticFeedforward
+        } else {
+            RequiredRate::Filtered
+        },
         8.0,
         1.0,
         dt,

@@ -65,8 +65,14 @@ mod tests {
     fn keys_are_listed_once_with_every_run_that_reports_them() {
         let m = metrics();
         let find = |k: &str| m.iter().find(|l| l.spec.key == k).unwrap();
-        assert_eq!(find("position_error_max_m").runs, ["vdc", "pc", "cmc"]);
-        assert_eq!(find("payload_mass_estimate_final_kg").runs, ["vdc", "pc"]);
+        assert_eq!(
+            find("position_error_max_m").runs,
+            ["vdc", "pc", "pc-adaptive", "cmc"]
+        );
+        assert_eq!(
+            find("payload_mass_estimate_final_kg").runs,
+            ["vdc", "pc-adaptive"]
+        );
         assert_eq!(find("mass_converged").runs, ["cmc"]);
         let mut keys: Vec<_> = m.iter().map(|l| l.spec.key).collect();
         keys.sort();
@@ -78,7 +84,7 @@ mod tests {
         );
         let c = channels();
         let find = |k: &str| -> Vec<_> { c.iter().filter(|l| l.spec.name == k).collect() };
-        assert_eq!(find("time")[0].runs, ["vdc", "pc", "cmc"]);
+        assert_eq!(find("time")[0].runs, ["vdc", "pc", "pc-adaptive", "cmc"]);
         assert_eq!(find("mass_estimate")[0].runs, ["cmc"]);
         assert_eq!(find("true_grasp_wrenches")[0].spec.shape, [2, 6]);
         // One arm's pressures and both arms' are two declarations of one name.
@@ -90,7 +96,7 @@ mod tests {
         );
         assert_eq!(
             (p[1].spec.shape, &p[1].runs[..]),
-            (&[2, 7, 2][..], &["pc", "cmc"][..])
+            (&[2, 7, 2][..], &["pc", "pc-adaptive", "cmc"][..])
         );
     }
 }

@@ -66,6 +66,18 @@ pub mod metric {
         "Largest absolute moment component of η − η_opt (Table II's internal moment)."
     );
     crate::metrics::declare_metric!(
+        pub INTERNAL_FORCE_MAX_EXCL_STEP,
+        "internal_force_max_excl_step_n",
+        "N",
+        "Largest absolute force component of η − η_opt outside the step window."
+    );
+    crate::metrics::declare_metric!(
+        pub INTERNAL_MOMENT_MAX_EXCL_STEP,
+        "internal_moment_max_excl_step_nm",
+        "N·m",
+        "Largest absolute moment component of η − η_opt outside the step window."
+    );
+    crate::metrics::declare_metric!(
         pub INTERNAL_FORCE_RMS,
         "internal_force_rms_n",
         "N",
@@ -112,6 +124,8 @@ pub mod metric {
     pub const ALL: &[&MetricSpec] = &[
         &INTERNAL_FORCE_MAX,
         &INTERNAL_MOMENT_MAX,
+        &INTERNAL_FORCE_MAX_EXCL_STEP,
+        &INTERNAL_MOMENT_MAX_EXCL_STEP,
         &INTERNAL_FORCE_RMS,
         &INTERNAL_MOMENT_RMS,
         &ETA_FORCE_MAX,
@@ -251,11 +265,28 @@ impl<E: Environment + Send + Sync> DualArmRun<E> {
                 .map(|v| v.abs())
                 .fold(0.0, f64::max)
         };
+        let outside_step = |c: Channel, offset: usize| -> f64 {
+            log.series(ch.time)
+                .iter()
+                .zip(log.row_slices(c))
+                .filter(|(t, _)| **t < h || **t >= h + 0.5)
+                .flat_map(|(_, r)| r[offset..offset + 3].iter())
+                .map(|v| v.abs())
+                .fold(0.0, f64::max)
+        };
         let rms = |v: &[f64]| (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();
         let excess = ch.internal_wrench_excess;
         let wrenches = ch.true_grasp_wrenches;
         out.number(&metric::INTERNAL_FORCE_MAX, component_max(excess, 0));
         out.number(&metric::INTERNAL_MOMENT_MAX, component_max(excess, 3));
+        out.number(
+            &metric::INTERNAL_FORCE_MAX_EXCL_STEP,
+            outside_step(excess, 0),
+        );
+        out.number(
+            &metric::INTERNAL_MOMENT_MAX_EXCL_STEP,
+            outside_step(excess, 3),
+        );
         out.number(&metric::INTERNAL_FORCE_RMS, rms(&norms(excess, 0)));
         out.number(&metric::INTERNAL_MOMENT_RMS, rms(&norms(excess, 3)));
         out.number(&metric::ETA_FORCE_MAX, component_max(ch.eta, 0));

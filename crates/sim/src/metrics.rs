@@ -148,6 +148,25 @@ declare_metric!(
 );
 
 declare_metric!(
+    ORIENTATION_ERROR_MAX_EXCL_STEP,
+    "orientation_error_max_excl_step_deg",
+    "deg",
+    "Largest absolute orientation error component outside the step window."
+);
+declare_metric!(
+    POSITION_Z_MEAN_HOLD,
+    "position_error_z_mean_hold_m",
+    "m",
+    "Mean z component of x_d − x over the last second of the hold, before the motion starts (positive: below the path)."
+);
+declare_metric!(
+    POSITION_Z_MEAN_MOTION,
+    "position_error_z_mean_motion_m",
+    "m",
+    "Mean z component of x_d − x from the end of the step window to the end of the run (positive: below the path)."
+);
+
+declare_metric!(
     pub PAYLOAD_MASS_FINAL,
     "payload_mass_estimate_final_kg",
     "kg",
@@ -164,6 +183,9 @@ pub const TRACKING: &[&MetricSpec] = &[
     &WALL,
     &POSITION_ERROR_STEP_WINDOW_MAX,
     &POSITION_ERROR_MAX_EXCL_STEP,
+    &ORIENTATION_ERROR_MAX_EXCL_STEP,
+    &POSITION_Z_MEAN_HOLD,
+    &POSITION_Z_MEAN_MOTION,
 ];
 
 fn max_abs(row: &[f64]) -> f64 {
@@ -201,7 +223,10 @@ pub fn tracking_metrics(
         return false;
     }
     let (mut max, mut step_max, mut other_max, mut rot_max) = (0.0_f64, 0.0_f64, 0.0_f64, 0.0_f64);
+    let mut rot_other_max = 0.0_f64;
     let (mut p2, mut r2) = (0.0, 0.0);
+    // Sums and counts of the z error over the hold's last second and after the step window.
+    let (mut hold, mut motion) = ((0.0, 0_usize), (0.0, 0_usize));
     for ((t, p), r) in log
         .series(ch.time)
         .iter()
@@ -214,6 +239,12 @@ pub fn tracking_metrics(
             step_max = step_max.max(e);
         } else {
             other_max = other_max.max(e);
+            rot_other_max = rot_other_max.max(max_abs(r));
+        }
+        if *t >= window.0 - 1.0 && *t < window.0 {
+            hold = (hold.0 + p[2], hold.1 + 1);
+        } else if *t >= window.1 {
+            motion = (motion.0 + p[2], motion.1 + 1);
         }
         rot_max = rot_max.max(max_abs(r));
         p2 += norm_squared(p);
@@ -229,5 +260,12 @@ pub fn tracking_metrics(
     out.number(&WALL, wall_s);
     out.number(&POSITION_ERROR_STEP_WINDOW_MAX, step_max);
     out.number(&POSITION_ERROR_MAX_EXCL_STEP, other_max);
+    out.number(&ORIENTATION_ERROR_MAX_EXCL_STEP, rot_other_max);
+    let mean = |(sum, n): (f64, usize)| match n {
+        0 => MetricValue::Missing,
+        _ => MetricValue::Number(sum / n as f64),
+    };
+    out.set(&POSITION_Z_MEAN_HOLD, mean(hold));
+    out.set(&POSITION_Z_MEAN_MOTION, mean(motion));
     true
 }

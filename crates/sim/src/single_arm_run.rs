@@ -19,7 +19,7 @@ use dualarm_model::{DOF, Pose, Twist, Wrench};
 use dualarm_plant::dynamics::PlantError;
 use dualarm_plant::single_arm::{ArmEnvironment, SingleArmModel, SingleArmPlant};
 use dualarm_vdc_core::arm_controller::{ArmController, ArmControllerState, FlangeCommand};
-use dualarm_vdc_core::nominal::arm_controller;
+use dualarm_vdc_core::nominal::{Payload, arm_controller};
 
 crate::log::declare_channels! {
     time: "time", [1], "s", "Simulated time at the start of the period.";
@@ -98,7 +98,8 @@ impl SingleArmRun {
             SingleArmPlant::new(model, &rest, sensor_model(scenario)).map_err(invalid_start)?;
         let dt = dual.settings.control_period;
         let guess = payload.scaled(s.controller.uncertainty.inertia);
-        let (controller, estimates) = arm_controller(&arm, Some(&guess), &s.controller, dt);
+        let (controller, estimates) =
+            arm_controller(&arm, Payload::Adapted(&guess), &s.controller, dt);
         let state = controller.start(&plant.measurements(), &estimates);
         let mut layout = crate::log::LogLayout::new();
         let ch = Channels::declare(&mut layout);

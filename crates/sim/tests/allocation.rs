@@ -79,7 +79,7 @@ fn ticks_do_not_allocate() {
 fn dual_arm_ticks_do_not_allocate() {
     use dualarm_sim::dual_arm_run::DualArmRun;
     let scenario = Scenario::load("paper").unwrap();
-    for kind in ["pc", "cmc"] {
+    for kind in dualarm_sim::controllers::REGISTRY.iter().map(|e| e.name) {
         let mut run = DualArmRun::new(&scenario, Some(kind)).unwrap();
         run.advance(1900);
         let before = allocations();

@@ -49,7 +49,7 @@ impl Environment for Forwarding {
 #[test]
 fn a_run_over_another_environment_logs_the_same_run() {
     let scenario = Scenario::load("paper").unwrap();
-    for kind in ["pc", "cmc"] {
+    for kind in dualarm_sim::controllers::REGISTRY.iter().map(|e| e.name) {
         let mut ours = DualArmRun::new(&scenario, Some(kind)).unwrap();
         let plant = Forwarding {
             inner: rigid_plant(&scenario).unwrap(),

@@ -67,6 +67,11 @@ pub struct ArmController {
     pub body_gains: [Matrix6<f64>; BODIES],
     /// Adaptation gains and bounds of every body's 13 parameters.
     pub body_adaptation: [Adaptation<13>; BODIES],
+    /// The parameters (last link's frame) of a payload the last body carries and the controller
+    /// holds fixed while that link's own estimate adapts: Y θ̂ of the last body becomes
+    /// Y (θ̂_link + θ_payload), and its adaptation signal moves θ̂_link only. The paper's PC carries
+    /// half its object estimate this way (the object is unknown to it); `None` otherwise.
+    pub fixed_payload: Option<Parameters>,
     /// λ of q̇_r = q̇_d + λ (q_d − q) (1/s).
     pub joint_gain: f64,
     /// Redundancy resolution of the IK.
@@ -219,12 +224,22 @@ impl ArmController {
                 required_rate[b][k] = state.required_rate[b][k].step(required[b][k]);
             }
         }
+        let with_payload;
+        let estimates = match &self.fixed_payload {
+            Some(p) => {
+                let mut t = state.bodies;
+                t[DOF - 1] += p;
+                with_payload = t;
+                &with_payload
+            }
+            None => &state.bodies,
+        };
         let (net, signals) = required_net_forces(
             &self.model,
             &motion,
             &required,
             &required_rate,
-            &state.bodies,
+            estimates,
             &self.body_gains,
         );
         for ((adaptation, estimate), s) in self

@@ -5,7 +5,7 @@
 use crate::arm_controller::{ArmController, ArmControllerState, ArmEstimates, FlangeCommand};
 use crate::dual_arm::{DualArmController, DualTick, estimate_object, flanges, quaternion};
 use crate::gains::ControllerSpec;
-use crate::nominal::{GainsError, arm_controller, object_controller};
+use crate::nominal::{GainsError, Payload, arm_controller, object_controller};
 use crate::object_controller::{
     ObjectController, ObjectControllerState, ObjectDesired, ObjectMeasured,
 };
@@ -118,7 +118,7 @@ impl Cmc {
         dt: f64,
         first: &[ArmMeasurements; 2],
     ) -> Result<Self, GainsError> {
-        let [a, b] = [0, 1].map(|i| arm_controller(&arms[i], None, gains, dt));
+        let [a, b] = [0, 1].map(|i| arm_controller(&arms[i], Payload::None, gains, dt));
         let (object, theta) = object_controller(gains, grasp, arms[0].model.gravity, dt)?;
         let controller = CmcController {
             arms: [a.0, b.0],

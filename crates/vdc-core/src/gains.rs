@@ -114,6 +114,11 @@ pub struct ObjectControlSpec {
     /// ^O V_r plus the arms' joint-level feedback (true, the default), or eq. (14) literally.
     #[serde(default = "yes")]
     pub arm_feedback: bool,
+    /// Whether d/dt ^O V_r of eq. (20) forms the desired motion's part analytically and filters
+    /// E alone (true), or is the filtered derivative of the whole required velocity, as every arm
+    /// body's (false, the default).
+    #[serde(default)]
+    pub analytic_feedforward: bool,
 }
 
 fn yes() -> bool {

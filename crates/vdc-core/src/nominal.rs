@@ -11,7 +11,7 @@ use crate::hydraulic_control::{
     CylinderParameters, ValveParameters,
 };
 use crate::joint_reference::RedundancySettings;
-use crate::object_controller::{ObjectController, ObjectGains};
+use crate::object_controller::{ObjectController, ObjectGains, RequiredRate};
 use dualarm_hydraulics::Actuator;
 use dualarm_hydraulics::friction::FRICTION_PARAMETERS;
 use dualarm_model::arm_model::BODIES;
@@ -124,15 +124,35 @@ fn actuator_controller(
     (controller, estimates)
 }
 
-/// One arm's controller and its initial estimates, for the true arm `arm` whose flange carries a
-/// payload the controller estimates as `payload` (flange frame), with control period `dt`.
+/// What an arm's controller believes its flange carries (a body in the flange frame).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Payload<'a> {
+    /// Nothing: the flange's load reaches it as the required tip wrench (CMC), or not at all.
+    None,
+    /// This body, welded into the last link's estimate and adapted with it.
+    Adapted(&'a RigidBody),
+    /// This body, held fixed while the last link's own parameters adapt
+    /// ([`ArmController::fixed_payload`]).
+    Fixed(&'a RigidBody),
+}
+
+/// One arm's controller and its initial estimates, for the true arm `arm` whose flange carries
+/// `payload` as the controller believes it, with control period `dt`.
 pub fn arm_controller(
     arm: &ArmSetup,
-    payload: Option<&RigidBody>,
+    payload: Payload<'_>,
     spec: &ControllerSpec,
     dt: f64,
 ) -> (ArmController, ArmEstimates) {
-    let model = nominal_arm(&arm.model, payload, spec.uncertainty.inertia);
+    let adapted = match payload {
+        Payload::Adapted(p) => Some(p),
+        Payload::None | Payload::Fixed(_) => None,
+    };
+    let model = nominal_arm(&arm.model, adapted, spec.uncertainty.inertia);
+    let fixed_payload = match payload {
+        Payload::Fixed(p) => Some(model.payload_in_last_link(p).parameters()),
+        Payload::None | Payload::Adapted(_) => None,
+    };
     let bodies: [_; BODIES] = std::array::from_fn(|b| model.bodies()[b].inertia.parameters());
     let pairs: [_; DOF] =
         std::array::from_fn(|j| actuator_controller(&arm.actuators[j].model, j, spec));
@@ -151,6 +171,7 @@ pub fn arm_controller(
         actuators: pairs.map(|p| p.0),
         body_gains: [Matrix6::from_diagonal(&k); BODIES],
         body_adaptation: bodies.map(|t| bounded(&t, d.inertia_bounds, d.inertia_gain)),
+        fixed_payload,
         joint_gain: a.joint_gain,
         redundancy: RedundancySettings {
             weights: JointVector::from(a.joint_weights),
@@ -251,6 +272,11 @@ pub fn object_controller(
             &Parameters::from(o.adaptation_gain),
         ),
         gravity,
+        if o.analytic_feedforward {
+            RequiredRate::AnalyticFeedforward
+        } else {
+            RequiredRate::Filtered
+        },
         spec.filters.required_rate_cutoff_hz,
         spec.filters.damping,
         dt,

@@ -10,9 +10,12 @@
 //! (22) ^{Ti}F_r = ^{Ti}U_O (½ ^O F*_r ± η_d)
 //! (27) η_d = N ^O F*_r,  N from eq. (26)'s least squares on the unit wrenches
 //! ```
-//! d/dt ^O V_r: the feedforward part analytically, with the rotating-frame term
-//! d/dt(^O R_W ẋ_d) = ^O R_W ẍ_d − ^O ω × ^O R_W ẋ_d; the feedback part E through a filtered
-//! derivative. ^O ω is the measured angular velocity of {O}.
+//! d/dt ^O V_r of eq. (20) ([`RequiredRate`]): by default the filtered derivative of the whole
+//! required velocity the regressor uses, ^O V_r + c̄ (below), with the filter every body of the
+//! arms differentiates its own V_r with. It keeps the impulse of a velocity step (eq. 29 starts
+//! the circle from rest with ẏ_d ≠ 0), which every arm body sees, so the object's required
+//! wrench and the arms' agree at the step. The alternative forms the feedforward part analytically,
+//! ^O R_W ẍ_d − ^O ω × ^O R_W ẋ_d (^O ω measured), and filters E alone: it drops the impulse.
 //!
 //! The arms' joint-level feedback. Each arm realises q̇_r = q̇_d + λ (q_d − q), so at its grasp
 //! cut it is asked for eq. (17)'s ^{Ti}V_r (up to the IK's residual and J(q) ≠ J(q_d)) plus
@@ -23,8 +26,11 @@
 //! (they add c_i themselves). The mean is the net-motion part: the half-difference of the c_i is an
 //! internal motion, like eq. (17)'s squeeze term, and its flow against the internal-wrench error
 //! is left uncancelled. Without c̄ the arms' integral of q_d − q removes ^O V_r − ^O V at rest and
-//! θ̂_O loses its signal (docs/results.md, "The mass estimate"). c̄ is not differentiated into d/dt ^O V_r: it carries the arms'
-//! joint errors, which the object's mass would multiply into the required wrench.
+//! θ̂_O loses its signal (docs/results.md, "The mass estimate"). With the filtered d/dt ^O V_r,
+//! c̄ is differentiated with the rest, as each arm body differentiates a V_r that contains its
+//! joint feedback: the regressor's V_r and V̇_r are then one signal and its derivative. On
+//! `paper` this gives CMC 4.16 mm maximum position error (4.60 mm when c̄ is left out of the
+//! derivative, 5.51 mm analytic); docs/results.md has the rest.
 
 use crate::adaptation::Adaptation;
 use crate::filters::Biquad;
@@ -77,6 +83,15 @@ pub struct ObjectDesired {
     pub rotation: Rotation3<f64>,
 }
 
+/// How the object controller forms d/dt ^O V_r (eq. 20).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RequiredRate {
+    /// The filtered derivative of ^O V_r + c̄, as every arm body differentiates its V_r.
+    Filtered,
+    /// ^O R_W ẍ_d − ^O ω × ^O R_W ẋ_d analytically, plus the filtered derivative of E.
+    AnalyticFeedforward,
+}
+
 /// The constant description of the object controller.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ObjectController {
@@ -88,10 +103,12 @@ pub struct ObjectController {
     pub adaptation: Adaptation<13>,
     /// World gravity (m/s²).
     pub gravity: Vector3<f64>,
-    /// Cut-off of the filtered derivative of E (Hz) and its damping ratio.
-    pub feedback_rate_cutoff_hz: f64,
+    /// How d/dt ^O V_r is formed.
+    pub required_rate: RequiredRate,
+    /// Cut-off of its filtered derivative (Hz).
+    pub rate_cutoff_hz: f64,
     /// Damping ratio of that filter.
-    pub feedback_rate_damping: f64,
+    pub rate_damping: f64,
     /// Control period (s).
     pub dt: f64,
     u: [Matrix6<f64>; 2],
@@ -108,7 +125,7 @@ pub struct ObjectControllerState {
     pub eta_filtered: Wrench,
     /// η̃_d: the filtered desired internal wrench (eq. 18).
     pub eta_desired_filtered: Wrench,
-    feedback_rate: [Biquad; 6],
+    rate_filter: [Biquad; 6],
     started: bool,
 }
 
@@ -154,8 +171,9 @@ impl ObjectController {
         weight: &Weight,
         adaptation: Adaptation<13>,
         gravity: Vector3<f64>,
-        feedback_rate_cutoff_hz: f64,
-        feedback_rate_damping: f64,
+        required_rate: RequiredRate,
+        rate_cutoff_hz: f64,
+        rate_damping: f64,
         dt: f64,
     ) -> Option<Self> {
         let u = grasp.map(|g| g.u());
@@ -167,8 +185,9 @@ impl ObjectController {
             gains,
             adaptation,
             gravity,
-            feedback_rate_cutoff_hz,
-            feedback_rate_damping,
+            required_rate,
+            rate_cutoff_hz,
+            rate_damping,
             dt,
             u,
             u_inverse,
@@ -197,17 +216,13 @@ impl ObjectController {
             estimate,
             eta_filtered: Wrench::zeros(),
             eta_desired_filtered: Wrench::zeros(),
-            feedback_rate: [Biquad::derivative(
-                self.feedback_rate_cutoff_hz,
-                self.feedback_rate_damping,
-                self.dt,
-            ); 6],
+            rate_filter: [Biquad::derivative(self.rate_cutoff_hz, self.rate_damping, self.dt); 6],
             started: false,
         }
     }
 
-    /// A state in mid-run: estimate θ̂_O and filter states η̃, η̃_d given; the derivative filter of
-    /// E starts at the next tick's input.
+    /// A state in mid-run: estimate θ̂_O and filter states η̃, η̃_d given; the derivative filter
+    /// of d/dt ^O V_r starts at the next tick's input.
     pub fn resume(
         &self,
         estimate: Parameters,
@@ -241,12 +256,16 @@ impl ObjectController {
         );
         let asked = join(&velocity_d, &Vector3::zeros()) + e;
         let required = asked + measured.arm_feedback;
-        let feedforward_rate = join(
-            &(to_o * desired.acceleration - omega.cross(&velocity_d)),
-            &Vector3::zeros(),
-        );
-        let e_rate = Twist::from_fn(|k, _| state.feedback_rate[k].step(e[k]));
-        let required_rate = feedforward_rate + e_rate;
+        let required_rate = match self.required_rate {
+            RequiredRate::Filtered => Twist::from_fn(|k, _| state.rate_filter[k].step(required[k])),
+            RequiredRate::AnalyticFeedforward => {
+                let feedforward = join(
+                    &(to_o * desired.acceleration - omega.cross(&velocity_d)),
+                    &Vector3::zeros(),
+                );
+                feedforward + Twist::from_fn(|k, _| state.rate_filter[k].step(e[k]))
+            }
+        };
         let error = required - v;
         let g_up = to_o * (-self.gravity);
         let y = regressor(&required, &required_rate, &omega, &g_up);

@@ -1,11 +1,14 @@
 //! Separate position control (PC), the baseline of the dual-arm experiment: each arm tracks the
-//! desired object pose composed with its constant grasp transform by IK mode (i), with half the
-//! controller's object estimate in its last body; no object loop, no internal-force feedback.
+//! desired object pose composed with its constant grasp transform by IK mode (i); no object loop,
+//! no internal-force feedback. What each arm believes it carries is [`PcPayload`]: the paper's PC
+//! (§3.1–3.2 of the seed) holds half the controller's initial object estimate fixed in each last
+//! body, since the object is unknown to it, while the links' own parameters adapt as the single
+//! arm's do.
 
 use crate::arm_controller::{ArmController, ArmControllerState, ArmEstimates, FlangeCommand};
 use crate::dual_arm::{DualArmController, DualTick, estimate_object, flanges, quaternion};
 use crate::gains::ControllerSpec;
-use crate::nominal::{arm_controller, initial_object};
+use crate::nominal::{Payload, arm_controller, initial_object};
 use crate::object_controller::ObjectDesired;
 use dualarm_model::ArmMeasurements;
 use dualarm_model::machine::ArmSetup;
@@ -85,21 +88,40 @@ pub struct Pc {
     pub state: PcState,
 }
 
+/// What each arm of a PC carries in its last body.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PcPayload {
+    /// Half the initial object estimate, held fixed: the paper's PC.
+    Fixed,
+    /// Half the initial object estimate, adapted with the last link: a baseline stronger than the
+    /// paper's, which learns the object through each arm's own adaptation.
+    Adapted,
+    /// No object model at all: the object reaches each arm only through its feedback.
+    None,
+}
+
 impl Pc {
     /// PC for the arms `arms` holding the object at the grasps `grasp` ({T1}, {T2} in {O}), with
     /// `gains` and control period `dt`, started from the first readings `first`. Each arm carries
-    /// half the gains' initial object estimate, centre of mass at {O}, in its flange frame {Ti}.
+    /// half the gains' initial object estimate (centre of mass at its place in {O}) in its flange
+    /// frame {Ti}, as `payload` says.
     pub fn new(
         arms: &[ArmSetup; 2],
         grasp: [Pose; 2],
         gains: &ControllerSpec,
+        payload: PcPayload,
         dt: f64,
         first: &[ArmMeasurements; 2],
     ) -> Self {
         let half = initial_object(gains).scaled(0.5);
         let [a, b] = [0, 1].map(|i| {
-            let payload = half.in_frame(grasp[i].rotation.matrix(), &grasp[i].translation);
-            arm_controller(&arms[i], Some(&payload), gains, dt)
+            let body = half.in_frame(grasp[i].rotation.matrix(), &grasp[i].translation);
+            let carried = match payload {
+                PcPayload::Fixed => Payload::Fixed(&body),
+                PcPayload::Adapted => Payload::Adapted(&body),
+                PcPayload::None => Payload::None,
+            };
+            arm_controller(&arms[i], carried, gains, dt)
         });
         let controller = PcController {
             arms: [a.0, b.0],

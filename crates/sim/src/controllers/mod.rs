@@ -148,7 +148,7 @@ pub fn no_own_table(own: &toml::Table) -> Result<(), GainsError> {
 }
 
 /// Every dual-arm controller a scenario can name.
-pub const REGISTRY: &[Entry] = &[pc::ENTRY, cmc::ENTRY];
+pub const REGISTRY: &[Entry] = &[pc::PAPER, pc::ADAPTIVE, cmc::ENTRY];
 
 /// The controller called `name`; the error names `controller.kind` and the known names.
 pub fn entry(name: &str) -> Result<&'static Entry, ScenarioError> {

@@ -1,6 +1,10 @@
-//! Separate position control (`pc`): each arm's VDC tracks the object's desired pose composed with
-//! its grasp, carrying half the object estimate as its payload, which it adapts
-//! (`dualarm_vdc_core::pc`). Logs and scores that payload estimate.
+//! Separate position control (`dualarm_vdc_core::pc`), two registry lines:
+//!
+//! - `pc`, the paper's baseline: each arm's adaptive VDC with half the initial object estimate
+//!   held fixed in its last body. Its own table `[controller.pc]` may say `payload = "none"`: the
+//!   PC with no object model at all.
+//! - `pc-adaptive`, a baseline stronger than the paper's: the same arms adapting their half
+//!   payloads. Logs and scores those payload estimates.
 
 use super::{Controller, ControllerSetup, Entry, RunFacts};
 use crate::log::{Channel, ChannelSpec, Log};
@@ -8,16 +12,29 @@ use crate::metrics::{Metrics, PAYLOAD_MASS_FINAL};
 use dualarm_model::DOF;
 use dualarm_vdc_core::dual_arm::DualArmController;
 use dualarm_vdc_core::nominal::GainsError;
-use dualarm_vdc_core::pc::Pc;
+use dualarm_vdc_core::pc::{Pc, PcPayload};
 
-/// The registry's line.
-pub const ENTRY: Entry = Entry {
+/// The paper's PC.
+pub const PAPER: Entry = Entry {
     name: "pc",
-    description: "separate position control: each arm's adaptive VDC with half the object as payload",
+    description: "separate position control as the paper's baseline: each arm's adaptive VDC with \
+                  half the initial object estimate held fixed ([controller.pc] payload = \"none\": \
+                  no object model)",
+    channels: &[],
+    metrics: &[],
+    check_table,
+    build: build_paper,
+};
+
+/// PC whose arms adapt their payloads.
+pub const ADAPTIVE: Entry = Entry {
+    name: "pc-adaptive",
+    description: "separate position control stronger than the paper's: each arm adapts its half \
+                  of the object as payload",
     channels: &[&PAYLOAD_MASS],
     metrics: &[&PAYLOAD_MASS_FINAL],
     check_table: super::no_own_table,
-    build,
+    build: build_adaptive,
 };
 
 const PAYLOAD_MASS: ChannelSpec = ChannelSpec {
@@ -27,18 +44,51 @@ const PAYLOAD_MASS: ChannelSpec = ChannelSpec {
     description: "each arm's estimate of the payload mass in its last body (the link's nominal mass taken off)",
 };
 
+/// `[controller.pc] payload`: what each arm of the paper's PC carries.
+fn payload(own: Option<&toml::Table>) -> Result<PcPayload, GainsError> {
+    match own.and_then(|t| t.get("payload")) {
+        None => Ok(PcPayload::Fixed),
+        Some(toml::Value::String(s)) if s == "half-estimate" => Ok(PcPayload::Fixed),
+        Some(toml::Value::String(s)) if s == "none" => Ok(PcPayload::None),
+        Some(_) => Err(GainsError {
+            key: "payload",
+            message: "must be \"half-estimate\" (half the initial object estimate, held fixed; \
+                      the default) or \"none\" (no object model)",
+        }),
+    }
+}
+
+fn check_table(own: &toml::Table) -> Result<(), GainsError> {
+    if own.keys().any(|k| k != "payload") {
+        return Err(GainsError {
+            key: "",
+            message: "the paper's PC has one key of its own, payload (\"half-estimate\" or \
+                      \"none\"); its gains live in the shared tables",
+        });
+    }
+    payload(Some(own)).map(|_| ())
+}
+
 struct PcRun {
     pc: Pc,
     /// Each arm's last-link mass in the nominal model, before the payload is added (kg).
     link_mass_nominal: [f64; 2],
 }
 
-fn build(s: &ControllerSetup<'_>) -> Result<Box<dyn Controller>, GainsError> {
+fn build(s: &ControllerSetup<'_>, payload: PcPayload) -> Box<dyn Controller> {
     let nominal = s.gains.uncertainty.inertia;
-    Ok(Box::new(PcRun {
-        pc: Pc::new(s.arms, s.grasp, s.gains, s.dt, &s.first),
+    Box::new(PcRun {
+        pc: Pc::new(s.arms, s.grasp, s.gains, payload, s.dt, &s.first),
         link_mass_nominal: [0, 1].map(|i| nominal * s.arms[i].model.links[DOF - 1].body.mass),
-    }))
+    })
+}
+
+fn build_paper(s: &ControllerSetup<'_>) -> Result<Box<dyn Controller>, GainsError> {
+    Ok(build(s, payload(s.own)?))
+}
+
+fn build_adaptive(s: &ControllerSetup<'_>) -> Result<Box<dyn Controller>, GainsError> {
+    Ok(build(s, PcPayload::Adapted))
 }
 
 impl Controller for PcRun {
@@ -47,13 +97,18 @@ impl Controller for PcRun {
     }
 
     fn log(&self, channels: &[Channel], log: &mut Log) {
-        let s = &self.pc.state;
-        let p = [0, 1].map(|i| s.arms[i].bodies[DOF - 1][0] - self.link_mass_nominal[i]);
-        log.push(channels[0], &p);
+        // The paper's PC declares no channels: its payload does not change.
+        if let Some(&channel) = channels.first() {
+            let s = &self.pc.state;
+            let p = [0, 1].map(|i| s.arms[i].bodies[DOF - 1][0] - self.link_mass_nominal[i]);
+            log.push(channel, &p);
+        }
     }
 
     fn metrics(&self, channels: &[Channel], log: &Log, _run: &RunFacts, out: &mut Metrics) {
-        let p = log.row(channels[0], log.rows() - 1);
-        out.number(&PAYLOAD_MASS_FINAL, p[0] + p[1]);
+        if let Some(&channel) = channels.first() {
+            let p = log.row(channel, log.rows() - 1);
+            out.number(&PAYLOAD_MASS_FINAL, p[0] + p[1]);
+        }
     }
 }

@@ -680,6 +680,14 @@ pub const KEYS: &[Key] = &[
         "Whether eq. (21) and the adaptation use the velocity the arms are asked for, eq. (14)'s ^O V_r plus the arms' joint-level feedback (true, the default), or eq. (14) literally.",
     ),
     key(
+        "controller.object.analytic_feedforward",
+        "true/false",
+        "",
+        Some("false"),
+        Other("true or false"),
+        "Whether d/dt ^O V_r of eq. (20) forms the desired motion's part analytically and filters E alone (true), or is the filtered derivative of the whole required velocity ^O V_r + c̄, as every arm body's (false, the default).",
+    ),
+    key(
         "controller.object_initial.mass",
         "number",
         "kg",
