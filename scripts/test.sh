@@ -10,7 +10,7 @@ step() { printf '\n==> %s\n' "$*"; }
 step "python environment ($VENV)"
 [ -x "$VENV/bin/python" ] || python3 -m venv "$VENV"
 "$VENV/bin/python" -m pip install --quiet --upgrade pip
-"$VENV/bin/python" -m pip install --quiet "maturin>=1.9,<2" numpy pytest hypothesis matplotlib ruff
+"$VENV/bin/python" -m pip install --quiet "maturin>=1.9,<2" numpy tqdm pytest hypothesis matplotlib ruff
 
 step "cargo fmt --check"
 cargo fmt --all --check

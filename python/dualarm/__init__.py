@@ -11,11 +11,13 @@ from dualarm._core import (
     metric_info,
     scenario_keys,
 )
+from dualarm.comparison import Comparison, compare, variants
 from dualarm.hydraulics import CylinderParams, CylinderRun, simulate_cylinder
 from dualarm.simulation import Result, Simulator, run_many
 
 __all__ = [
     "ArmModel",
+    "Comparison",
     "CylinderParams",
     "CylinderRun",
     "Plant",
@@ -24,6 +26,7 @@ __all__ = [
     "Simulator",
     "__version__",
     "channel_info",
+    "compare",
     "controllers",
     "hydraulics",
     "metric_info",
@@ -31,5 +34,6 @@ __all__ = [
     "scenario_keys",
     "simulate_cylinder",
     "simulation",
+    "variants",
     "vdc",
 ]

@@ -149,84 +149,53 @@ def _run(scenario: Scenario, controller: str | None, out: Path, plots: bool) -> 
     return result.metrics()
 
 
-#: Table II of the seed paper as printed, our reading of its typo, and the reductions its text
-#: states (its 54.1 % is 54.0 % from the table).
-PAPER = {
-    "table_ii_as_printed": {
-        "pc": {
-            "position_error_max_m": 2.71e-3,
-            "orientation_error_max_deg": 4.11e-4,
-            "internal_force_max_n": 115.81,
-            "internal_moment_max_nm": 279.28,
-        },
-        "cmc": {
-            "position_error_max_m": 0.547e-4,
-            "orientation_error_max_deg": 1.89e-4,
-            "internal_force_max_n": 41.81,
-            "internal_moment_max_nm": 29.60,
-        },
-    },
-    "cmc_position_error_max_m_as_read": 0.547e-3,
-    "typo_note": (
-        "only 0.547e-3 m gives the text's 79.8 % against 2.71e-3 m; the exponent is an inference "
-        "(0.547e-4 against 2.71e-4 would give it too)"
-    ),
-    "reduction_pct_as_stated": {
-        "position": 79.8,
-        "orientation": 54.1,
-        "internal_force": 63.9,
-        "internal_moment": 89.4,
-    },
-}
-
-REDUCTION_KEYS = {
-    "position": "position_error_max_m",
-    "orientation": "orientation_error_max_deg",
-    "internal_force": "internal_force_max_n",
-    "internal_moment": "internal_moment_max_nm",
-}
-
-
 def _reproduce(out: Path, plots: bool) -> dict:
+    from dualarm import table_ii
     from dualarm.simulation import Simulator
 
     start = time.perf_counter()
-    sim = Simulator("paper")
+    base = Scenario.load("paper")
     runs = {}
-    for kind in ("pc", "cmc"):
-        runs[kind] = sim.run(controller=kind)
-        runs[kind].save(out / kind)
-        if not runs[kind].completed:
+    for v in table_ii.VARIANTS:
+        scenario = base.with_overrides(v.overrides) if v.overrides else base
+        runs[v.key] = Simulator(scenario).run(controller=v.controller)
+        runs[v.key].save(out / v.key)
+        if not runs[v.key].completed:
             # Ctrl-C or a plant failure: keep the partial log, compare nothing.
-            why = runs[kind].error or "interrupted"
-            print(f"the {kind} run stopped early ({why}); its partial log is in {out}/")
+            why = runs[v.key].error or "interrupted"
+            print(f"the {v.label} run stopped early ({why}); its partial log is in {out}/")
             (out / "metrics.json").write_text(
-                json.dumps({kind: runs[kind].metrics(), "completed": False}, indent=2) + "\n"
+                json.dumps({v.key: runs[v.key].metrics(), "completed": False}, indent=2) + "\n"
             )
             return {"completed": False}
-    pc, cmc = (runs[k].metrics() for k in ("pc", "cmc"))
-    reduction = {name: 100.0 * (1.0 - cmc[key] / pc[key]) for name, key in REDUCTION_KEYS.items()}
+    metrics = {key: run.metrics() for key, run in runs.items()}
+    table = table_ii.rows(metrics)
+    true_mass = float(metrics["cmc"]["true_mass_kg"])
+    reduction = {
+        baseline: {
+            name: table_ii.reduction(metrics[baseline][key], metrics["cmc"][key])
+            for name, key in table_ii.REDUCTION_KEYS.items()
+        }
+        for baseline in ("pc", "pc_adaptive")
+    }
     summary = {
-        "pc": pc,
-        "cmc": cmc,
-        "reduction_pct": reduction,
-        "paper": PAPER,
+        **metrics,
+        "variants": {
+            v.key: {"controller": v.controller, "overrides": v.overrides, "label": v.label}
+            for v in table_ii.VARIANTS
+        },
+        "reduction_pct": reduction["pc"],
+        "reduction_pct_vs_pc_adaptive": reduction["pc_adaptive"],
+        "table_ii": table,
+        "paper": table_ii.PAPER,
+        "completed": True,
         "wall_s": time.perf_counter() - start,
     }
     (out / "metrics.json").write_text(json.dumps(summary, indent=2) + "\n")
-    paper_pc = PAPER["table_ii_as_printed"]["pc"]
-    paper_cmc = dict(PAPER["table_ii_as_printed"]["cmc"])
-    paper_cmc["position_error_max_m"] = PAPER["cmc_position_error_max_m_as_read"]
-    print(
-        f"{'Table II (max)':<26} {'PC':>10} {'CMC':>10} {'reduction':>10}"
-        "   paper: PC, CMC, reduction"
-    )
-    for name, key in REDUCTION_KEYS.items():
-        stated = PAPER["reduction_pct_as_stated"][name]
-        print(
-            f"{key:<26} {pc[key]:>10.4g} {cmc[key]:>10.4g} {reduction[name]:>9.1f}%"
-            f"   {paper_pc[key]:.4g}, {paper_cmc[key]:.4g}, {stated:.1f}%"
-        )
+    text = table_ii.markdown(table, true_mass)
+    (out / "table_ii.md").write_text(text)
+    print(text)
+    cmc = metrics["cmc"]
     print(
         f"mass estimate at 12 s: {cmc['mass_estimate_final_kg']:.2f} kg "
         f"({cmc['mass_estimate_error_pct']:+.2f} %), converged: {cmc['mass_converged']}"
@@ -237,7 +206,7 @@ def _reproduce(out: Path, plots: bool) -> dict:
         hold = runs["cmc"].scenario.motion_start
         plot_fig7(runs["pc"].arrays, runs["cmc"].arrays, out / "fig7.png", hold)
         plot_fig8(runs["pc"].arrays, runs["cmc"].arrays, out / "fig8.png", hold)
-        plot_fig9(runs["cmc"].arrays, float(cmc["true_mass_kg"]), out / "fig9.png", hold)
+        plot_fig9(runs["cmc"].arrays, true_mass, out / "fig9.png", hold)
     return summary
 
 
@@ -248,6 +217,19 @@ def _new_folder(stem: str) -> Path:
         k += 1
         out = Path(f"{stem}-{k}")
     return out
+
+
+def _compare(out: Path, workers: int | None, duration: float | None, plots: bool) -> None:
+    from dualarm.comparison import compare
+
+    result = compare(workers=workers, duration=duration)
+    out.mkdir(parents=True, exist_ok=True)
+    result.to_csv(out / "compare.csv")
+    result.summary_csv(out / "compare-summary.csv")
+    (out / "compare.md").write_text(result.to_markdown())
+    if plots:
+        result.plot(out / "compare.png")
+    print(result.summary_markdown(), end="")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -289,6 +271,15 @@ def main(argv: list[str] | None = None) -> int:
     reproduce = sub.add_parser("reproduce", help="the paper's experiment: PC and CMC, Table II")
     reproduce.add_argument("--out", type=Path, default=None)
     reproduce.add_argument("--no-plots", action="store_true")
+    comp = sub.add_parser(
+        "compare", help="PC against CMC over a built-in set of object variants, in parallel"
+    )
+    comp.add_argument("--out", type=Path, default=None, help="output folder (default: a new one)")
+    comp.add_argument("--workers", type=int, default=None, help="parallel runs (default: CPUs)")
+    comp.add_argument(
+        "--duration", type=float, default=None, help="each run's length in s (default 12)"
+    )
+    comp.add_argument("--no-plots", action="store_true")
     args = parser.parse_args(argv)
     try:
         return _dispatch(args)
@@ -319,6 +310,10 @@ def _dispatch(args: argparse.Namespace) -> int:
     elif args.command == "reproduce":
         out = args.out or _new_folder("dualarm-reproduce")
         _reproduce(out, plots=not args.no_plots)
+        print(f"wrote {out}/")
+    elif args.command == "compare":
+        out = args.out or _new_folder("dualarm-compare")
+        _compare(out, args.workers, args.duration, plots=not args.no_plots)
         print(f"wrote {out}/")
     return 0
 

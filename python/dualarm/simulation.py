@@ -13,7 +13,7 @@ import os
 import sys
 import threading
 import time
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from concurrent.futures import ThreadPoolExecutor, wait
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -208,12 +208,17 @@ def run_many(
     scenarios: Iterable[Scenario | str],
     controller: str | None = None,
     workers: int | None = None,
+    on_done: Callable[[int], None] | None = None,
 ) -> list[Result]:
     """Runs every scenario, `workers` at a time (default: one per CPU), and returns their results
     in the order given. The runs share nothing and the loop releases the GIL, so threads run them
     in parallel; each result is bit-identical to a run of its own. Ctrl-C stops every run at its
     next chunk and returns what was computed: the runs in progress partly, the ones not started
-    with no ticks (``completed`` false for both)."""
+    with no ticks (``completed`` false for both).
+
+    `on_done`, when given, is called in the calling thread with the index (in the order given) of
+    each run as it finishes, once per run, in the order they finish (for a progress bar); after
+    Ctrl-C it is not called again. An exception it raises stops the other runs and propagates."""
     jobs = [Simulator(s) for s in scenarios]
     if workers is None:
         workers = os.cpu_count() or 1
@@ -223,11 +228,18 @@ def run_many(
     stop = threading.Event()
     with ThreadPoolExecutor(max_workers=workers) as pool:
         futures = [pool.submit(job.run, controller, False, stop) for job in jobs]
+        index = {f: i for i, f in enumerate(futures)}
         pending = set(futures)
         try:
             # Waits in short slices: a wait without a timeout would hold Ctrl-C until it returns.
             while pending:
-                _, pending = wait(pending, timeout=0.1)
+                done, pending = wait(pending, timeout=0.1)
+                if on_done is not None:
+                    for i in sorted(index[f] for f in done):
+                        on_done(i)
         except KeyboardInterrupt:
             stop.set()
+        except BaseException:
+            stop.set()
+            raise
         return [f.result() for f in futures]
