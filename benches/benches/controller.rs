@@ -67,12 +67,7 @@ fn dual(c: &mut Criterion) {
     for _ in 0..3000 {
         let m = plant.measurements();
         let p = path.at(plant.time());
-        let desired = ObjectDesired {
-            position: p.position,
-            velocity: p.velocity,
-            acceleration: p.acceleration,
-            rotation: nalgebra::Rotation3::identity(),
-        };
+        let desired = p.desired();
         let out = cmc
             .controller
             .tick(&mut cmc.state, &[m.arm(0), m.arm(1)], &desired);
@@ -85,7 +80,7 @@ fn dual(c: &mut Criterion) {
         position: nalgebra::Vector3::new(0.0, 1.6, 1.1),
         velocity: nalgebra::Vector3::new(0.0, 0.1, 0.12),
         acceleration: nalgebra::Vector3::new(0.0, -0.1, 0.05),
-        rotation: nalgebra::Rotation3::identity(),
+        ..ObjectDesired::at_rest(nalgebra::Vector3::zeros(), nalgebra::Rotation3::identity())
     };
     c.bench_function("CMC tick (object level, both arms' VDC, IK mode ii)", |b| {
         let mut state = start;

@@ -333,6 +333,15 @@ pub(crate) fn object_controller_tick<'py>(
         velocity: vec_n::<3>("velocity", &get(desired, "velocity")?)?,
         acceleration: vec_n::<3>("acceleration", &get(desired, "acceleration")?)?,
         rotation: rotation(get(desired, "rotation")?, "rotation")?,
+        // Optional: the orientation held (ω_d = 0) when the caller leaves them out.
+        angular_velocity: match desired.get_item("angular_velocity")? {
+            Some(v) => vec_n::<3>("angular_velocity", &v.extract::<Vec<f64>>()?)?,
+            None => Vector3::zeros(),
+        },
+        angular_acceleration: match desired.get_item("angular_acceleration")? {
+            Some(v) => vec_n::<3>("angular_acceleration", &v.extract::<Vec<f64>>()?)?,
+            None => Vector3::zeros(),
+        },
     };
     let mut state = controller.resume(
         vec_n::<13>("estimate", &estimate)?,

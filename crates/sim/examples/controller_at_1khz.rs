@@ -12,8 +12,6 @@ use dualarm_sim::setup::plant::rigid_plant;
 use dualarm_sim::trajectory::Path;
 use dualarm_vdc_core::cmc::Cmc;
 use dualarm_vdc_core::dual_arm::DualArmController;
-use dualarm_vdc_core::object_controller::ObjectDesired;
-use nalgebra::Rotation3;
 use std::time::Instant;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -36,12 +34,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for k in 0..ticks {
         let m = machine.measurements();
         let p = path.at(k as f64 * 1e-3);
-        let desired = ObjectDesired {
-            position: p.position,
-            velocity: p.velocity,
-            acceleration: p.acceleration,
-            rotation: Rotation3::identity(),
-        };
+        let desired = p.desired();
         let begin = Instant::now();
         let out = controller.tick(&[m.arm(0), m.arm(1)], &desired);
         worst_tick = worst_tick.max(begin.elapsed().as_secs_f64());

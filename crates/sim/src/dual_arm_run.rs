@@ -17,8 +17,7 @@ use dualarm_model::spatial::{quaternion_wxyz, rotation_vector};
 use dualarm_model::{DOF, Pose};
 use dualarm_plant::dynamics::PlantError;
 use dualarm_plant::environment::Environment;
-use dualarm_vdc_core::object_controller::ObjectDesired;
-use nalgebra::{Matrix6, Rotation3, SVector};
+use nalgebra::{Matrix6, SVector};
 
 crate::log::declare_channels! {
     time: "time", [1], "s", "Simulated time at the start of the period.";
@@ -318,12 +317,7 @@ impl<E: Environment + Send + Sync> ClosedLoop for DualArmRun<E> {
         let m = self.plant.measurements();
         let ms = [m.arm(0), m.arm(1)];
         let p = self.path.at(t);
-        let desired = ObjectDesired {
-            position: p.position,
-            velocity: p.velocity,
-            acceleration: p.acceleration,
-            rotation: Rotation3::identity(),
-        };
+        let desired = p.desired();
         let out = self.control.tick(&ms, &desired);
         let truth = self.plant.truth();
         let object = Pose::new(

@@ -2,17 +2,23 @@
 //!
 //! Eq. (29): x = c_x; y = r sin(2π(t − t_h)/T) + c_y; z = −r cos(2π(t − t_h)/T) + c_z for t ≥ t_h,
 //! and the lowest point (c_x, c_y, c_z − r) before: the path starts with a velocity step of 2πr/T
-//! at t_h, as in the paper. Waypoints: minimum-jerk segments that start and end at rest, so that
-//! ẋ_d and ẍ_d are continuous and analytic (the object controller's feedforward needs ẍ_d). The
-//! orientation is constant either way (the start pose, aligned with the world; ω_d = 0).
+//! at t_h, as in the paper; the orientation is the world's throughout (ω_d = 0). Waypoints:
+//! minimum-jerk segments that start and end at rest, so that ẋ_d and ẍ_d are continuous and
+//! analytic (the object controller's feedforward needs ẍ_d). A waypoint may carry an orientation
+//! (roll, pitch, yaw in degrees, the `rpy_deg` convention): each segment turns about the fixed
+//! axis of the relative rotation R_0ᵀ R_1 with the same minimum-jerk profile,
+//! R(t) = R_0 exp(s(τ) φ), φ the rotation vector of R_0ᵀ R_1, so that ω_d = ṡ R_0 φ and
+//! ω̇_d = s̈ R_0 φ (world axes) are continuous and zero at every waypoint.
 
 use crate::error::ScenarioError;
 use crate::scenario::{TrajectoryKind, TrajectorySpec};
 use dualarm_model::Pose;
+use dualarm_model::spatial::rotation_vector;
+use dualarm_vdc_core::object_controller::ObjectDesired;
 use nalgebra::{Rotation3, Vector3};
 use std::f64::consts::PI;
 
-/// Desired position, velocity and acceleration of {O} at one time (world axes).
+/// Desired motion of {O} at one time (world axes).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PathPoint {
     /// x_d (m).
@@ -21,16 +27,50 @@ pub struct PathPoint {
     pub velocity: Vector3<f64>,
     /// ẍ_d (m/s²).
     pub acceleration: Vector3<f64>,
+    /// ^W R_D.
+    pub rotation: Rotation3<f64>,
+    /// ω_d (rad/s).
+    pub angular_velocity: Vector3<f64>,
+    /// ω̇_d (rad/s²).
+    pub angular_acceleration: Vector3<f64>,
 }
 
 impl PathPoint {
-    fn at_rest(position: Vector3<f64>) -> Self {
+    fn at_rest(position: Vector3<f64>, rotation: Rotation3<f64>) -> Self {
         Self {
             position,
             velocity: Vector3::zeros(),
             acceleration: Vector3::zeros(),
+            rotation,
+            angular_velocity: Vector3::zeros(),
+            angular_acceleration: Vector3::zeros(),
         }
     }
+}
+
+impl PathPoint {
+    /// What the object controller is asked for at this point.
+    pub fn desired(&self) -> ObjectDesired {
+        ObjectDesired {
+            position: self.position,
+            velocity: self.velocity,
+            acceleration: self.acceleration,
+            rotation: self.rotation,
+            angular_velocity: self.angular_velocity,
+            angular_acceleration: self.angular_acceleration,
+        }
+    }
+}
+
+/// A pose {O} passes through at rest.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Waypoint {
+    /// When (s).
+    pub time: f64,
+    /// Where (m).
+    pub position: Vector3<f64>,
+    /// ^W R_D there (the world's when the waypoint gives no orientation).
+    pub rotation: Rotation3<f64>,
 }
 
 /// Eq. (29)'s circle in the yOz plane.
@@ -53,8 +93,8 @@ pub struct Circle {
 pub enum Path {
     /// Eq. (29).
     Circle(Circle),
-    /// (time, position) pairs with strictly increasing times; at rest at each.
-    Waypoints(Vec<(f64, Vector3<f64>)>),
+    /// Waypoints with strictly increasing times; at rest at each.
+    Waypoints(Vec<Waypoint>),
 }
 
 fn missing(key: &str) -> ScenarioError {
@@ -116,23 +156,46 @@ impl Path {
                 if w.len() < 2 {
                     return Err(ScenarioError::new(
                         "trajectory.waypoints",
-                        "needs at least two [t, x, y, z] points",
+                        "needs at least two [t, x, y, z] (or [t, x, y, z, roll, pitch, yaw]) points",
                     ));
                 }
-                let mut points = Vec::with_capacity(w.len());
+                let width = w[0].len();
+                let mut points: Vec<Waypoint> = Vec::with_capacity(w.len());
                 for (i, p) in w.iter().enumerate() {
                     let key = format!("trajectory.waypoints[{i}]");
+                    if !(p.len() == 4 || p.len() == 7) || p.len() != width {
+                        return Err(ScenarioError::new(
+                            key,
+                            format!(
+                                "every point is [t, x, y, z] or every point is [t, x, y, z, \
+                                 roll, pitch, yaw] (degrees); the first has {width} entries, \
+                                 this one {}",
+                                p.len()
+                            ),
+                        ));
+                    }
                     if !p.iter().all(|v| v.is_finite()) {
                         return Err(ScenarioError::new(key, "must be finite"));
                     }
-                    let earlier = points.last().map_or(f64::NEG_INFINITY, |&(t, _)| t);
+                    let earlier = points.last().map_or(f64::NEG_INFINITY, |w| w.time);
                     if p[0] <= earlier || p[0] < 0.0 {
                         return Err(ScenarioError::new(
                             key,
                             "times must be >= 0 and strictly increasing",
                         ));
                     }
-                    points.push((p[0], Vector3::new(p[1], p[2], p[3])));
+                    let rotation = match p.len() {
+                        7 => {
+                            let [r, pi, y] = [p[4], p[5], p[6]].map(f64::to_radians);
+                            Rotation3::from_euler_angles(r, pi, y)
+                        }
+                        _ => Rotation3::identity(),
+                    };
+                    points.push(Waypoint {
+                        time: p[0],
+                        position: Vector3::new(p[1], p[2], p[3]),
+                        rotation,
+                    });
                 }
                 Ok(Path::Waypoints(points))
             }
@@ -144,13 +207,14 @@ impl Path {
     pub fn motion_start(&self) -> f64 {
         match self {
             Path::Circle(c) => c.hold,
-            Path::Waypoints(w) => w[0].0,
+            Path::Waypoints(w) => w[0].time,
         }
     }
 
-    /// {O}'s pose at the start (eq. 29: the circle's lowest point), aligned with the world.
+    /// {O}'s pose at the start (eq. 29: the circle's lowest point, aligned with the world).
     pub fn start_pose(&self) -> Pose {
-        Pose::new(Rotation3::identity(), self.at(0.0).position)
+        let p = self.at(0.0);
+        Pose::new(p.rotation, p.position)
     }
 
     /// The key that places the path's start: an error about reaching it names this.
@@ -190,7 +254,7 @@ impl Circle {
     fn at(&self, t: f64) -> PathPoint {
         let (c, r) = (self.centre, self.radius);
         if t < self.hold {
-            return PathPoint::at_rest(c - Vector3::new(0.0, 0.0, r));
+            return PathPoint::at_rest(c - Vector3::new(0.0, 0.0, r), Rotation3::identity());
         }
         let w = 2.0 * PI / self.period;
         // The phase φ and its rates: φ̇ ramps linearly from 0 to ω over `ramp_in_s`, then stays.
@@ -207,34 +271,42 @@ impl Circle {
             velocity: Vector3::new(0.0, r * co, r * s) * phi_d,
             acceleration: Vector3::new(0.0, r * co, r * s) * phi_dd
                 + Vector3::new(0.0, -r * s, r * co) * (phi_d * phi_d),
+            ..PathPoint::at_rest(Vector3::zeros(), Rotation3::identity())
         }
     }
 }
 
-/// Rest-to-rest minimum-jerk segments, s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ (Flash and Hogan): at rest at
-/// the first point before its time and at the last after its time.
-fn waypoints_at(w: &[(f64, Vector3<f64>)], t: f64) -> PathPoint {
+/// Rest-to-rest minimum-jerk segments, s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ (Flash and Hogan), in position
+/// and in the rotation vector of each segment's relative rotation: at rest at the first point
+/// before its time and at the last after its time.
+fn waypoints_at(w: &[Waypoint], t: f64) -> PathPoint {
     let (first, last) = (w[0], w[w.len() - 1]);
-    if t <= first.0 {
-        return PathPoint::at_rest(first.1);
+    if t <= first.time {
+        return PathPoint::at_rest(first.position, first.rotation);
     }
-    if t >= last.0 {
-        return PathPoint::at_rest(last.1);
+    if t >= last.time {
+        return PathPoint::at_rest(last.position, last.rotation);
     }
     // The segment [t_i, t_{i+1}) holding t: the first point later than t ends it.
-    let end = w.partition_point(|&(ti, _)| ti <= t);
-    let ((t0, p0), (t1, p1)) = (w[end - 1], w[end]);
-    let span = t1 - t0;
-    let tau = (t - t0) / span;
+    let end = w.partition_point(|p| p.time <= t);
+    let (a, b) = (w[end - 1], w[end]);
+    let span = b.time - a.time;
+    let tau = (t - a.time) / span;
     let (t2, t3) = (tau * tau, tau * tau * tau);
     let s = t3 * (10.0 - 15.0 * tau + 6.0 * t2);
     let s_d = 30.0 * t2 * (1.0 - tau) * (1.0 - tau) / span;
     let s_dd = 60.0 * tau * (1.0 - tau) * (1.0 - 2.0 * tau) / (span * span);
-    let d = p1 - p0;
+    let d = b.position - a.position;
+    // φ in R_0's axes; the axis is fixed during the segment, so in the world it is R_0 φ.
+    let phi = rotation_vector(&(a.rotation.inverse() * b.rotation));
+    let axis = a.rotation * phi;
     PathPoint {
-        position: p0 + d * s,
+        position: a.position + d * s,
         velocity: d * s_d,
         acceleration: d * s_dd,
+        rotation: a.rotation * Rotation3::from_scaled_axis(phi * s),
+        angular_velocity: axis * s_d,
+        angular_acceleration: axis * s_dd,
     }
 }
 
@@ -298,6 +370,52 @@ mod tests {
         }
     }
 
+    fn turning() -> Path {
+        Path::from_spec(&spec(
+            "kind = \"waypoints\"\nduration = 9.0\nwaypoints = [\
+             [1.0, 0.0, 1.5, 1.05, 0, 0, 0], [3.5, 0.0, 1.6, 1.05, 15, 0, 0], \
+             [6.0, 0.1, 1.5, 1.1, -15, 10, 30]]",
+        ))
+        .unwrap()
+    }
+
+    #[test]
+    fn orientations_are_reached_at_rest_and_turn_with_continuous_rates() {
+        let path = turning();
+        let rpy = |r: f64, p: f64, y: f64| {
+            Rotation3::from_euler_angles(r.to_radians(), p.to_radians(), y.to_radians())
+        };
+        for (t, r) in [
+            (0.0, rpy(0.0, 0.0, 0.0)),
+            (3.5, rpy(15.0, 0.0, 0.0)),
+            (9.0, rpy(-15.0, 10.0, 30.0)),
+        ] {
+            let p = path.at(t);
+            assert!(p.rotation.angle_to(&r) < 1e-12, "t = {t}");
+            assert!(p.angular_velocity.norm() < 1e-15, "t = {t}");
+        }
+        // Halfway through the first turn: half of 15° about x.
+        let mid = path.at(2.25);
+        assert!(mid.rotation.angle_to(&rpy(7.5, 0.0, 0.0)) < 1e-12);
+        // ω_d and ω̇_d are the derivatives of R_d (world axes), by central differences.
+        let h = 1e-5;
+        let mut t: f64 = 0.9;
+        while t < 6.2 {
+            let (a, p, b) = (path.at(t - h), path.at(t), path.at(t + h));
+            let w = rotation_vector(&(b.rotation * a.rotation.inverse())) / (2.0 * h);
+            let dw = (b.angular_velocity - a.angular_velocity) / (2.0 * h);
+            assert!(
+                (w - p.angular_velocity).norm() < 1e-8,
+                "t = {t}: {w} vs {}",
+                p.angular_velocity
+            );
+            assert!((dw - p.angular_acceleration).norm() < 1e-6, "t = {t}");
+            t += 0.0937;
+        }
+        // A position-only path keeps the world's orientation.
+        assert_eq!(waypoints().at(2.0).rotation, Rotation3::identity());
+    }
+
     #[test]
     fn bad_paths_are_refused_naming_the_key() {
         for (text, key) in [
@@ -316,6 +434,14 @@ mod tests {
             (
                 "kind = \"waypoints\"\nduration = 1.0\nwaypoints = [[0.0, 0, 0, 0], [1.0, nan, 0, 0]]",
                 "trajectory.waypoints[1]",
+            ),
+            (
+                "kind = \"waypoints\"\nduration = 1.0\nwaypoints = [[0.0, 0, 0, 0], [1.0, 1, 0, 0, 5, 0, 0]]",
+                "trajectory.waypoints[1]",
+            ),
+            (
+                "kind = \"waypoints\"\nduration = 1.0\nwaypoints = [[0.0, 0, 0, 0, 0], [1.0, 1, 0, 0, 5]]",
+                "trajectory.waypoints[0]",
             ),
             (
                 "duration = 1.0\nradius = 0.2\nperiod = 5.0\nhold = 1.0",

@@ -26,12 +26,7 @@ fn paper() -> (Scenario, Machine, ControllerSpec) {
 fn hold(scenario: &Scenario, pc: &mut Pc, seconds: f64) {
     let mut plant = environment(scenario).unwrap();
     let start = plant.truth().object;
-    let desired = ObjectDesired {
-        position: start.position,
-        velocity: Vector3::zeros(),
-        acceleration: Vector3::zeros(),
-        rotation: start.orientation.to_rotation_matrix(),
-    };
+    let desired = ObjectDesired::at_rest(start.position, start.orientation.to_rotation_matrix());
     while plant.time() < seconds {
         let m = plant.measurements();
         let tick = pc.tick(&[m.arm(0), m.arm(1)], &desired);
@@ -112,10 +107,8 @@ fn eq_20_differentiates_the_whole_required_velocity_through_the_step() {
     let step = 0.157;
     // At rest at the desired pose; ẏ_d steps from 0 to 0.157 m/s at tick 100.
     let at = |k: usize| ObjectDesired {
-        position: Vector3::zeros(),
         velocity: Vector3::new(0.0, if k >= 100 { step } else { 0.0 }, 0.0),
-        acceleration: Vector3::zeros(),
-        rotation: Rotation3::identity(),
+        ..ObjectDesired::at_rest(Vector3::zeros(), Rotation3::identity())
     };
     let measured = ObjectMeasured {
         position: Vector3::zeros(),

@@ -2,7 +2,7 @@
 //!
 //! ```text
 //! (14) ^O V_r = ^O V_d + E
-//! (15) ^O V_d = [^O R_W ẋ_d; ^O R_W ω_d]                      ω_d = 0: the orientation is held
+//! (15) ^O V_d = [^O R_W ẋ_d; ^O R_W ω_d]
 //! (16) E = [k_x ^O R_W (x_d − x); k_ω μ]                       μ: vector part of q(^O R_D), w ≥ 0
 //! (17) ^{Ti}V_r = ^O U_Tiᵀ (^O V_r ± ½ A_fη (η̃_d − η̃))        + for T1, − for T2
 //! (18) dη̃_d/dt = C_fη (η_d − η̃_d),  (19) dη̃/dt = C_fη (η − η̃)
@@ -15,7 +15,8 @@
 //! arms differentiates its own V_r with. It keeps the impulse of a velocity step (eq. 29 starts
 //! the circle from rest with ẏ_d ≠ 0), which every arm body sees, so the object's required
 //! wrench and the arms' agree at the step. The alternative forms the feedforward part analytically,
-//! ^O R_W ẍ_d − ^O ω × ^O R_W ẋ_d (^O ω measured), and filters E alone: it drops the impulse.
+//! [^O R_W ẍ_d − ^O ω × ^O R_W ẋ_d; ^O R_W ω̇_d − ^O ω × ^O R_W ω_d] (^O ω measured), and filters
+//! E alone: it drops the impulse.
 //!
 //! The arms' joint-level feedback. Each arm realises q̇_r = q̇_d + λ (q_d − q), so at its grasp
 //! cut it is asked for eq. (17)'s ^{Ti}V_r (up to the IK's residual and J(q) ≠ J(q_d)) plus
@@ -70,7 +71,7 @@ pub struct ObjectMeasured {
     pub arm_feedback: Twist,
 }
 
-/// The desired motion of {O} (world axes); the desired orientation is held (ω_d = 0).
+/// The desired motion of {O} (world axes).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ObjectDesired {
     /// x_d (m).
@@ -81,6 +82,24 @@ pub struct ObjectDesired {
     pub acceleration: Vector3<f64>,
     /// ^W R_D.
     pub rotation: Rotation3<f64>,
+    /// ω_d (rad/s).
+    pub angular_velocity: Vector3<f64>,
+    /// ω̇_d (rad/s²).
+    pub angular_acceleration: Vector3<f64>,
+}
+
+impl ObjectDesired {
+    /// At rest at `position` and `rotation`.
+    pub fn at_rest(position: Vector3<f64>, rotation: Rotation3<f64>) -> Self {
+        Self {
+            position,
+            velocity: Vector3::zeros(),
+            acceleration: Vector3::zeros(),
+            rotation,
+            angular_velocity: Vector3::zeros(),
+            angular_acceleration: Vector3::zeros(),
+        }
+    }
 }
 
 /// How the object controller forms d/dt ^O V_r (eq. 20).
@@ -249,19 +268,20 @@ impl ObjectController {
         let v = measured.twist;
         let (_, omega) = split(&v);
         let velocity_d = to_o * desired.velocity;
+        let omega_d = to_o * desired.angular_velocity;
         let mu = orientation_error(&measured.rotation, &desired.rotation);
         let e = join(
             &(to_o * (desired.position - measured.position) * g.position),
             &(mu * g.orientation),
         );
-        let asked = join(&velocity_d, &Vector3::zeros()) + e;
+        let asked = join(&velocity_d, &omega_d) + e;
         let required = asked + measured.arm_feedback;
         let required_rate = match self.required_rate {
             RequiredRate::Filtered => Twist::from_fn(|k, _| state.rate_filter[k].step(required[k])),
             RequiredRate::AnalyticFeedforward => {
                 let feedforward = join(
                     &(to_o * desired.acceleration - omega.cross(&velocity_d)),
-                    &Vector3::zeros(),
+                    &(to_o * desired.angular_acceleration - omega.cross(&omega_d)),
                 );
                 feedforward + Twist::from_fn(|k, _| state.rate_filter[k].step(e[k]))
             }

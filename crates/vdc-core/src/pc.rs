@@ -12,7 +12,7 @@ use crate::nominal::{Payload, arm_controller, initial_object};
 use crate::object_controller::ObjectDesired;
 use dualarm_model::ArmMeasurements;
 use dualarm_model::machine::ArmSetup;
-use dualarm_model::spatial::{Pose, Twist, Wrench};
+use dualarm_model::spatial::{Pose, Wrench, join};
 
 /// Separate position control: two arm controllers, unchanged.
 #[derive(Clone, Debug, PartialEq)]
@@ -55,17 +55,13 @@ impl PcController {
             ..DualTick::default()
         };
         for i in 0..2 {
-            // ω_d = 0: every point of the object, the grasps among them, moves with ẋ_d.
+            // The grasp moves with the object: v_i = ẋ_d + ω_d × (R_d p_i), ω_i = ω_d.
+            let pose = target.compose(&self.grasp[i]);
+            let lever = pose.translation - desired.position;
+            let w = desired.angular_velocity;
             let command = FlangeCommand::Pose {
-                pose: target.compose(&self.grasp[i]),
-                twist: Twist::new(
-                    desired.velocity.x,
-                    desired.velocity.y,
-                    desired.velocity.z,
-                    0.0,
-                    0.0,
-                    0.0,
-                ),
+                pose,
+                twist: join(&(desired.velocity + w.cross(&lever)), &w),
             };
             out.arms[i] = self.arms[i].control(
                 &mut state.arms[i],

@@ -209,11 +209,11 @@ pub const KEYS: &[Key] = &[
     ),
     key(
         "trajectory.waypoints",
-        "array of [t, x, y, z]",
-        "s, m",
+        "array of [t, x, y, z] or of [t, x, y, z, roll, pitch, yaw]",
+        "s, m, deg",
         Some("[]"),
         Other("checked by the path"),
-        "Waypoints `[t, x, y, z]` of {O} (s, m, world axes), times strictly increasing.",
+        "Waypoints of {O}: `[t, x, y, z]` (s, m, world axes) or, all of them, `[t, x, y, z, roll, pitch, yaw]` (degrees, the rpy_deg convention); times strictly increasing; minimum-jerk in position and in the rotation vector between them.",
     ),
     key(
         "plant.control_period",

@@ -157,9 +157,11 @@ pub struct TrajectorySpec {
     /// the paper's velocity step.
     #[serde(default)]
     pub ramp_in_s: f64,
-    /// Waypoints `[t, x, y, z]` of {O} (s, m, world axes), times strictly increasing.
+    /// Waypoints of {O}, `[t, x, y, z]` (s, m, world axes) or, all of them,
+    /// `[t, x, y, z, roll, pitch, yaw]` (degrees, the `rpy_deg` convention); times strictly
+    /// increasing.
     #[serde(default)]
-    pub waypoints: Vec<[f64; 4]>,
+    pub waypoints: Vec<Vec<f64>>,
 }
 
 /// Settings of the simulated plant.
