@@ -66,8 +66,7 @@ fn dual(c: &mut Criterion) {
     .unwrap();
     for _ in 0..3000 {
         let m = plant.measurements();
-        let p = path.at(plant.time());
-        let desired = p.desired();
+        let desired = path.at(plant.time());
         let out = cmc
             .controller
             .tick(&mut cmc.state, &[m.arm(0), m.arm(1)], &desired);

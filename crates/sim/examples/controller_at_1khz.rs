@@ -33,8 +33,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (mut worst_tick, mut largest_error) = (0.0_f64, 0.0_f64);
     for k in 0..ticks {
         let m = machine.measurements();
-        let p = path.at(k as f64 * 1e-3);
-        let desired = p.desired();
+        let desired = path.at(k as f64 * 1e-3);
         let begin = Instant::now();
         let out = controller.tick(&[m.arm(0), m.arm(1)], &desired);
         worst_tick = worst_tick.max(begin.elapsed().as_secs_f64());

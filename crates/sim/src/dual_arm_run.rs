@@ -316,8 +316,7 @@ impl<E: Environment + Send + Sync> ClosedLoop for DualArmRun<E> {
         let t = self.plant.time();
         let m = self.plant.measurements();
         let ms = [m.arm(0), m.arm(1)];
-        let p = self.path.at(t);
-        let desired = p.desired();
+        let desired = self.path.at(t);
         let out = self.control.tick(&ms, &desired);
         let truth = self.plant.truth();
         let object = Pose::new(

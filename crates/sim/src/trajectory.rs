@@ -18,49 +18,8 @@ use dualarm_vdc_core::object_controller::ObjectDesired;
 use nalgebra::{Rotation3, Vector3};
 use std::f64::consts::PI;
 
-/// Desired motion of {O} at one time (world axes).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PathPoint {
-    /// x_d (m).
-    pub position: Vector3<f64>,
-    /// ẋ_d (m/s).
-    pub velocity: Vector3<f64>,
-    /// ẍ_d (m/s²).
-    pub acceleration: Vector3<f64>,
-    /// ^W R_D.
-    pub rotation: Rotation3<f64>,
-    /// ω_d (rad/s).
-    pub angular_velocity: Vector3<f64>,
-    /// ω̇_d (rad/s²).
-    pub angular_acceleration: Vector3<f64>,
-}
-
-impl PathPoint {
-    fn at_rest(position: Vector3<f64>, rotation: Rotation3<f64>) -> Self {
-        Self {
-            position,
-            velocity: Vector3::zeros(),
-            acceleration: Vector3::zeros(),
-            rotation,
-            angular_velocity: Vector3::zeros(),
-            angular_acceleration: Vector3::zeros(),
-        }
-    }
-}
-
-impl PathPoint {
-    /// What the object controller is asked for at this point.
-    pub fn desired(&self) -> ObjectDesired {
-        ObjectDesired {
-            position: self.position,
-            velocity: self.velocity,
-            acceleration: self.acceleration,
-            rotation: self.rotation,
-            angular_velocity: self.angular_velocity,
-            angular_acceleration: self.angular_acceleration,
-        }
-    }
-}
+/// Desired motion of {O} at one time (world axes): what the object controller is asked for.
+pub type PathPoint = ObjectDesired;
 
 /// A pose {O} passes through at rest.
 #[derive(Clone, Copy, Debug, PartialEq)]
