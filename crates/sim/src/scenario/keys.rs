@@ -480,6 +480,14 @@ pub const KEYS: &[Key] = &[
         "Valve feedback gain on the force error, per joint (k_f).",
     ),
     key(
+        "controller.arm.friction_compensation",
+        "text",
+        "",
+        Some("\"required\""),
+        Other("\"required\" or \"measured\""),
+        "The signals the friction compensation Y_f θ̂_f is evaluated on: the required rate ẋ_r and force f_cr (friction feedforward, the default), or the filtered measured rate ẋ and pressure force f_p (PET's wiring).",
+    ),
+    key(
         "controller.filters.rate_cutoff_hz",
         "number",
         "Hz",
