@@ -109,6 +109,8 @@ def random_inputs(rng: np.random.Generator, identity_weight: bool = False) -> re
         desired_velocity=rng.normal(size=3) * 0.5,
         desired_acceleration=rng.normal(size=3),
         desired_rotation=rot_o @ ref.axis_angle(rng.normal(size=3), rng.uniform(0.0, 2.5)),
+        desired_angular_velocity=rng.normal(size=3) * 0.3,
+        desired_angular_acceleration=rng.normal(size=3),
     )
     # Bounds: per parameter wide, at the lower bound, at the upper bound, or so tight that
     # the step is clipped. The step size comes from the reference s = Yᵀ(V_r − V).
@@ -132,7 +134,7 @@ def random_inputs(rng: np.random.Generator, identity_weight: bool = False) -> re
 
 
 def call_library(
-    inp: ref.TickInputs, pass_arm_feedback: bool = True
+    inp: ref.TickInputs, pass_arm_feedback: bool = True, analytic_feedforward: bool = True
 ) -> dict[str, npt.NDArray[np.float64]]:
     measured = {
         "position": inp.position.tolist(),
@@ -159,7 +161,10 @@ def call_library(
             "velocity": inp.desired_velocity.tolist(),
             "acceleration": inp.desired_acceleration.tolist(),
             "rotation": inp.desired_rotation.ravel().tolist(),
+            "angular_velocity": inp.desired_angular_velocity.tolist(),
+            "angular_acceleration": inp.desired_angular_acceleration.tolist(),
         },
+        analytic_feedforward,
     )
     return {k: np.asarray(v, dtype=float) for k, v in out.items()}
 
@@ -325,10 +330,15 @@ def test_required_twist_known_value() -> None:
         desired_position=np.array([0.1, 0.0, 0.0]),
         desired_velocity=np.array([0.0, 0.2, 0.0]),
         desired_rotation=ref.axis_angle([0.0, 0.0, 1.0], phi),
+        desired_angular_velocity=np.zeros(3),
     )
     want = np.array([kx * 0.1, 0.2, 0.0, 0.0, 0.0, kw * np.sin(phi / 2)])
     assert_scaled(call_library(inp)["required_twist"], want, 1.0, what="V_r")
     assert_scaled(ref.required_twist(inp), want, 1.0, what="reference V_r")
+    # Eq. (15) turning: ^O R_W ω_d joins the angular part ({O} aligned with the world here).
+    turning = replace(inp, desired_angular_velocity=np.array([0.0, 0.0, 0.5]))
+    want[5] += 0.5
+    assert_scaled(call_library(turning)["required_twist"], want, 1.0, what="V_r with ω_d")
 
 
 # =============================================================================================
@@ -412,6 +422,8 @@ def static_hold_inputs(rng: np.random.Generator, a: float, theta: np.ndarray) ->
         desired_velocity=np.zeros(3),
         desired_acceleration=np.zeros(3),
         desired_rotation=np.eye(3),
+        desired_angular_velocity=np.zeros(3),
+        desired_angular_acceleration=np.zeros(3),
     )
 
 
@@ -463,3 +475,18 @@ def test_arm_feedback_may_be_left_out_and_then_is_zero() -> None:
         np.testing.assert_array_equal(without[key], value, err_msg=key)
     moved = call_library(replace(inp, arm_feedback=np.full(6, 0.01)))
     assert not np.array_equal(moved["required_net_wrench"], with_zeros["required_net_wrench"])
+
+
+def test_the_filtered_required_rate_starts_at_zero_and_feeds_the_same_tick() -> None:
+    """Eq. (20)'s default form, the filtered derivative of the whole required velocity, is zero on
+    a resumed state's first tick (the filter starts at its input); every output is then the
+    reference's with that zero rate, and the net wrench differs from the analytic form's."""
+    for seed in range(5):
+        inp = random_inputs(np.random.default_rng(seed), True)
+        got = call_library(inp, analytic_feedforward=False)
+        want = ref.object_controller_tick(inp, required_rate=np.zeros(6))
+        scales = ref.tick_scales(inp)
+        for key in ref.KEYS:
+            assert_scaled(got[key], want[key], scales[key], what=key)
+        analytic = call_library(inp)
+        assert not np.allclose(analytic["required_net_wrench"], got["required_net_wrench"])

@@ -25,7 +25,7 @@ I_c = I_o + P − tr(P) E with P = m r rᵀ, and A(ω×) + (ω×)A = ((tr A) E �
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import numpy.typing as npt
@@ -293,23 +293,29 @@ class TickInputs:
     desired_velocity: FloatArray  # ẋ_d
     desired_acceleration: FloatArray  # ẍ_d
     desired_rotation: FloatArray  # ^W R_D (3, 3)
+    desired_angular_velocity: FloatArray = field(default_factory=lambda: np.zeros(3))  # ω_d
+    desired_angular_acceleration: FloatArray = field(default_factory=lambda: np.zeros(3))  # ω̇_d
 
 
 def required_twist(inp: TickInputs) -> FloatArray:
-    """(14)-(16) with ω_d = 0; μ from q(^O R_D), ^O R_D = ^W R_Oᵀ ^W R_D, scalar part ≥ 0."""
+    """(14)-(16); μ from q(^O R_D), ^O R_D = ^W R_Oᵀ ^W R_D, scalar part ≥ 0."""
     r_ow = inp.rotation.T
     k_x, k_w = inp.gains
     mu = quaternion_from_rotation(r_ow @ inp.desired_rotation)[1:]
     v = r_ow @ inp.desired_velocity + k_x * r_ow @ (inp.desired_position - inp.position)
-    return np.concatenate([v, k_w * mu])
+    return np.concatenate([v, r_ow @ inp.desired_angular_velocity + k_w * mu])
 
 
 def required_twist_rate(inp: TickInputs) -> FloatArray:
-    """d/dt ^O V_r on the first tick: [^O R_W ẍ_d − ^O ω × ^O R_W ẋ_d; 0]."""
+    """d/dt ^O V_r on the first tick, its analytic form (the feedback part's filtered derivative
+    starts at zero): [^O R_W ẍ_d − ^O ω × ^O R_W ẋ_d; ^O R_W ω̇_d − ^O ω × ^O R_W ω_d]."""
     r_ow = inp.rotation.T
     omega = inp.twist[3:]
     a = r_ow @ inp.desired_acceleration - np.cross(omega, r_ow @ inp.desired_velocity)
-    return np.concatenate([a, np.zeros(3)])
+    alpha = r_ow @ inp.desired_angular_acceleration - np.cross(
+        omega, r_ow @ inp.desired_angular_velocity
+    )
+    return np.concatenate([a, alpha])
 
 
 def gravity_up_in_object(inp: TickInputs) -> FloatArray:
@@ -317,14 +323,17 @@ def gravity_up_in_object(inp: TickInputs) -> FloatArray:
     return inp.rotation.T @ (-inp.gravity)
 
 
-def object_controller_tick(inp: TickInputs) -> dict[str, FloatArray]:
-    """One tick of the object controller: eqs. (12), (14)-(22), (27), the filters and θ̂_O."""
+def object_controller_tick(
+    inp: TickInputs, required_rate: FloatArray | None = None
+) -> dict[str, FloatArray]:
+    """One tick of the object controller: eqs. (12), (14)-(22), (27), the filters and θ̂_O; eq.
+    (20)'s d/dt ^O V_r is `required_rate` when given, else its analytic first-tick form."""
     u1, u2 = grasp_u(inp.grasp)
     a_f, c_f, k_o = inp.diagonals[0], inp.diagonals[1], inp.diagonals[2]
     rho, lower, upper = inp.adaptation
 
     v_r = required_twist(inp)
-    dv_r = required_twist_rate(inp)
+    dv_r = required_twist_rate(inp) if required_rate is None else required_rate
 
     # (17): V_Tr = ^O U_Tᵀ [Hᵀ V_r + Φᵀ A_fη (η̃_d − η̃)]
     correction = a_f * (inp.eta_desired_filtered - inp.eta_filtered)

@@ -42,25 +42,23 @@ pub struct ArmControlSpec {
     pub rate_gains: [f64; 7],
     /// Valve feedback gain on the force error, per joint (k_f).
     pub force_gains: [f64; 7],
-    /// The signals the friction compensation f_pr = f_cr + Y_f θ̂_f is evaluated on (docs/theory.md §2.2);
+    /// The rate the friction compensation's internal states integrate (docs/theory.md §2.2);
     /// absent: `required`.
     #[serde(default)]
-    pub friction_compensation: FrictionSignals,
+    pub friction_states: FrictionStates,
 }
 
-/// The signals the friction compensation Y_f θ̂_f (and its adaptation signal Y_fᵀ (ẋ_r − ẋ)) is
-/// evaluated on: the controller's friction states z and ṽ integrate that rate, S(±v) and the viscous
-/// terms take it, and the static terms S(±f) L φ_f(f) take that force.
+/// The rate the controller's copy of the friction states (bristle deflection z, low-passed speed
+/// ṽ) integrates: they set the Coulomb part's direction and the sliding factor 1 − L of Y_f θ̂_f.
 #[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
-pub enum FrictionSignals {
-    /// The required rate ẋ_r and force f_cr: friction feedforward on the reference (the default). No
-    /// path from the measured rate or pressure force back into f_pr, so the compensation cannot form
-    /// a delayed relay with the rate filter and the spool near zero velocity.
+pub enum FrictionStates {
+    /// The required rate ẋ_r (the default): the Coulomb part turns with the reference, with no
+    /// lag, so it cannot form a delayed relay with the rate filter and the spool at a reversal.
     #[default]
     Required,
-    /// The filtered measured rate ẋ and the measured pressure force f_p (PET's wiring; limit-cycles at
-    /// 26–29 Hz at the paper scenario's joint reversals).
+    /// The filtered measured rate ẋ (PET's wiring; limit-cycles at 26–29 Hz at the paper
+    /// scenario's joint reversals).
     Measured,
 }
 

@@ -14,16 +14,17 @@
 //! `u_fr = Y_d θ̂_d + k_x (ẋ_r − ẋ) + k_f (f_pr − f_p)` and the valve command the u with
 //! Y_v(u) θ̂_v = u_fr, solved in closed form on either side of u = 0.
 //!
-//! The friction compensation Y_f θ̂_f is evaluated on the required signals by default
-//! ([`FrictionSignals::Required`]: the controller's friction states z, ṽ and the viscous term on ẋ_r,
-//! the static term on f_cr), a friction feedforward with no path from the measured rate or force back
-//! into f_pr; PET's wiring on the filtered measured ẋ and f_p ([`FrictionSignals::Measured`]) closes a
-//! delayed loop through the 24 Hz rate filter and the 30 Hz spool that limit-cycles at 26–29 Hz near
-//! zero velocity (docs/theory.md §2.2).
+//! The controller's copy of the friction states (bristle deflection z and low-passed speed ṽ,
+//! which set the Coulomb part's direction and the sliding factor of Y_f θ̂_f) integrates the
+//! required rate ẋ_r by default ([`FrictionStates::Required`]); the viscous and static terms take
+//! the measured ẋ and f_p. On the filtered measured rate ([`FrictionStates::Measured`], PET's
+//! wiring) the Coulomb part flips one filter and spool lag after each reversal and pushes the
+//! joint back: a delayed relay that limit-cycles at 26–29 Hz near zero velocity
+//! (docs/theory.md §2.2).
 
 use crate::adaptation::Adaptation;
 use crate::filters::Biquad;
-pub use crate::gains::FrictionSignals;
+pub use crate::gains::FrictionStates;
 use dualarm_hydraulics::Actuator;
 use dualarm_hydraulics::friction::{FRICTION_PARAMETERS, FrictionShape, FrictionState};
 use dualarm_hydraulics::orifice::nu;
@@ -184,8 +185,8 @@ pub struct ActuatorController {
     pub adaptation: ActuatorAdaptation,
     /// Cut-off of the filtered derivative of f_pr (Hz; PET: 8 Hz).
     pub force_rate_cutoff_hz: f64,
-    /// The signals the friction compensation Y_f θ̂_f is evaluated on.
-    pub friction_signals: FrictionSignals,
+    /// The rate the controller's friction states integrate.
+    pub friction_states: FrictionStates,
 }
 
 /// The controller's own dynamic state for one actuator.
@@ -194,7 +195,7 @@ pub struct ActuatorControllerState {
     /// Current estimates.
     pub estimates: ActuatorEstimates,
     /// The controller's copy of the friction states, integrated from the rate that
-    /// [`ActuatorController::friction_signals`] names (ẋ_r by default, else the filtered ẋ).
+    /// [`ActuatorController::friction_states`] names (ẋ_r by default, else the filtered ẋ).
     pub friction: FrictionState,
     /// Filtered derivative of the required force, ḟ_pr.
     pub force_rate: Biquad,
@@ -228,8 +229,6 @@ pub struct ActuatorOutputs {
     pub force_pressure_required: f64,
     /// Measured pressure-induced force f_p.
     pub force_pressure: f64,
-    /// The friction compensation Y_f θ̂_f.
-    pub friction_compensation: f64,
 }
 
 impl ActuatorController {
@@ -254,19 +253,12 @@ impl ActuatorController {
         let (x, xdot, pa, pb) = (input.x, input.xdot, input.pa, input.pb);
         let est = &mut state.estimates;
         let f_p = g.area_a * pa - g.area_b * pb;
-        // The rate and force the friction regressor sees; the adaptation signal below uses the same
-        // Y_f, so it adapts the compensation that is applied.
-        let (friction_rate, friction_force) = match self.friction_signals {
-            FrictionSignals::Required => (input.xdot_required, input.force_required),
-            FrictionSignals::Measured => (xdot, f_p),
-        };
         let y_f = SVector::<f64, FRICTION_PARAMETERS>::from(self.friction_shape.regressor(
             &state.friction,
-            friction_rate,
-            friction_force,
+            xdot,
+            f_p,
         ));
-        let compensation = y_f.dot(&est.friction);
-        let f_pr = input.force_required + compensation;
+        let f_pr = input.force_required + y_f.dot(&est.friction);
         let f_pr_rate = state.force_rate.step(f_pr);
         let y_d = g.cylinder_regressor(x, xdot, pa, pb, f_pr_rate);
         let rate_error = input.xdot_required - xdot;
@@ -281,9 +273,13 @@ impl ActuatorController {
         a.cylinder
             .update(&mut est.cylinder, &(y_d * force_error), dt);
         a.valve.update(&mut est.valve, &(-y_v * force_error), dt);
+        let states_rate = match self.friction_states {
+            FrictionStates::Required => input.xdot_required,
+            FrictionStates::Measured => xdot,
+        };
         let rates = self
             .friction_shape
-            .state_rates(&state.friction, friction_rate);
+            .state_rates(&state.friction, states_rate);
         state.friction.bristle += dt * rates.bristle;
         state.friction.speed += dt * rates.speed;
         ActuatorOutputs {
@@ -291,7 +287,6 @@ impl ActuatorController {
             command_unsaturated: u,
             force_pressure_required: f_pr,
             force_pressure: f_p,
-            friction_compensation: compensation,
         }
     }
 }

@@ -120,7 +120,7 @@ fn actuator_controller(
             valve: bounded(&estimates.valve, d.valve_bounds, d.valve_gains[joint]),
         },
         force_rate_cutoff_hz: spec.filters.force_rate_cutoff_hz,
-        friction_signals: spec.arm.friction_compensation,
+        friction_states: spec.arm.friction_states,
     };
     (controller, estimates)
 }

@@ -81,7 +81,7 @@ fn run(valve_truth_scale: f64, seconds: f64) -> Run {
             valve: Adaptation::around(&est.valve, 0.5, 2.0, SVector::repeat(2e-14)),
         },
         force_rate_cutoff_hz: 8.0,
-        friction_signals: dualarm_vdc_core::hydraulic_control::FrictionSignals::Measured,
+        friction_states: dualarm_vdc_core::hydraulic_control::FrictionStates::Measured,
     };
     let mut cs = controller.start(est, DT);
     let (mut rate_filter, mut pa_filter, mut pb_filter) = (

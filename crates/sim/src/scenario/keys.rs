@@ -480,12 +480,12 @@ pub const KEYS: &[Key] = &[
         "Valve feedback gain on the force error, per joint (k_f).",
     ),
     key(
-        "controller.arm.friction_compensation",
+        "controller.arm.friction_states",
         "text",
         "",
         Some("\"required\""),
         Other("\"required\" or \"measured\""),
-        "The signals the friction compensation Y_f θ̂_f is evaluated on: the required rate ẋ_r and force f_cr (friction feedforward, the default), or the filtered measured rate ẋ and pressure force f_p (PET's wiring).",
+        "The rate the friction compensation's bristle and speed states integrate: the required rate ẋ_r (the default), or the filtered measured rate ẋ (PET's wiring, which limit-cycles at 26–29 Hz at joint reversals).",
     ),
     key(
         "controller.filters.rate_cutoff_hz",
