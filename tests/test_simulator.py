@@ -258,10 +258,10 @@ def test_a_waypoint_path_runs_under_both_controllers() -> None:
             path_ref.minimum_jerk(WAYPOINT_LIST, a["time"]),
             atol=1e-12,
         )
-        # Measured: 1.6 mm maximum under both, 0.6 mm RMS; no valve saturation.
+        # Measured: 1.82 mm (PC) and 0.86 mm (CMC) maximum, 0.88 and 0.53 mm RMS; no saturation.
         assert m["position_error_max_m"] < 3e-3, (kind, m["position_error_max_m"])
         assert m["valve_saturation_fraction"] == 0.0
-    # The lift and the descent excite the mass: measured 402.5 kg of 402.726 kg.
+    # The lift and the descent excite the mass: measured 395.6 kg of 402.726 kg.
     assert abs(m["mass_estimate_final_kg"] / 402.726 - 1.0) < 0.02
 
 
