@@ -12,6 +12,7 @@ from dualarm._core import (
     scenario_keys,
 )
 from dualarm.comparison import Comparison, compare, variants
+from dualarm.errors import Error, ResultFileError
 from dualarm.hydraulics import CylinderParams, CylinderRun, simulate_cylinder
 from dualarm.simulation import Result, Simulator, run_many
 
@@ -20,8 +21,10 @@ __all__ = [
     "Comparison",
     "CylinderParams",
     "CylinderRun",
+    "Error",
     "Plant",
     "Result",
+    "ResultFileError",
     "Scenario",
     "Simulator",
     "__version__",

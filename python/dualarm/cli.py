@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import time
 import tomllib
@@ -13,6 +14,7 @@ import numpy as np
 
 from dualarm._core import Scenario, __version__, controllers
 from dualarm.hydraulics import CylinderParams, CylinderRun, simulate_cylinder
+from dualarm.simulation import Result
 
 
 def step_response(substeps: int = 20) -> tuple[CylinderRun, np.ndarray]:
@@ -136,20 +138,35 @@ def _scenario(name: str, sets: list[str]) -> Scenario:
     return scenario.with_overrides(overrides) if overrides else scenario
 
 
-def _run(scenario: Scenario, controller: str | None, out: Path, plots: bool) -> dict:
+#: Exit statuses: bad input, a run that stopped early (a plant failure), Ctrl-C (128 + SIGINT).
+BAD_INPUT, STOPPED, INTERRUPTED = 2, 1, 130
+
+
+def _stopped(result: Result) -> int:
+    """Says why a run stopped early and returns its exit status (0 if it did not)."""
+    if result.completed:
+        return 0
+    t = float(result.arrays["time"][-1]) if len(result.arrays["time"]) else 0.0
+    if result.error:
+        print(f"the run stopped at t = {t:.3f} s: {result.error}; the log keeps what was computed")
+        return STOPPED
+    print(f"interrupted at t = {t:.3f} s; the log keeps what was computed")
+    return INTERRUPTED
+
+
+def _run(scenario: Scenario, controller: str | None, out: Path, plots: bool) -> tuple[dict, int]:
     from dualarm.simulation import Simulator
 
     result = Simulator(scenario).run(controller=controller)
-    result.save(out / "run")
-    (out / "metrics.json").write_text(json.dumps(result.metrics(), indent=2) + "\n")
-    if plots:
+    result.save(out / "run", overwrite=True)
+    metrics = {**result.metrics(), "completed": result.completed, "error": result.error}
+    (out / "metrics.json").write_text(json.dumps(metrics, indent=2) + "\n")
+    if plots and len(result.arrays["time"]):
         result.plot(out / "run.png")
-    if result.error:
-        print(f"the plant failed: {result.error}; the log keeps what was computed")
-    return result.metrics()
+    return metrics, _stopped(result)
 
 
-def _reproduce(out: Path, plots: bool) -> dict:
+def _reproduce(out: Path, plots: bool) -> tuple[dict, int]:
     from dualarm import table_ii
     from dualarm.simulation import Simulator
 
@@ -159,15 +176,14 @@ def _reproduce(out: Path, plots: bool) -> dict:
     for v in table_ii.VARIANTS:
         scenario = base.with_overrides(v.overrides) if v.overrides else base
         runs[v.key] = Simulator(scenario).run(controller=v.controller)
-        runs[v.key].save(out / v.key)
+        runs[v.key].save(out / v.key, overwrite=True)
         if not runs[v.key].completed:
             # Ctrl-C or a plant failure: keep the partial log, compare nothing.
-            why = runs[v.key].error or "interrupted"
-            print(f"the {v.label} run stopped early ({why}); its partial log is in {out}/")
+            print(f"the {v.label} run did not finish; its partial log is in {out}/")
             (out / "metrics.json").write_text(
                 json.dumps({v.key: runs[v.key].metrics(), "completed": False}, indent=2) + "\n"
             )
-            return {"completed": False}
+            return {"completed": False}, _stopped(runs[v.key])
     metrics = {key: run.metrics() for key, run in runs.items()}
     table = table_ii.rows(metrics)
     true_mass = float(metrics["cmc"]["true_mass_kg"])
@@ -207,7 +223,7 @@ def _reproduce(out: Path, plots: bool) -> dict:
         plot_fig7(runs["pc"].arrays, runs["cmc"].arrays, out / "fig7.png", hold)
         plot_fig8(runs["pc"].arrays, runs["cmc"].arrays, out / "fig8.png", hold)
         plot_fig9(runs["cmc"].arrays, true_mass, out / "fig9.png", hold)
-    return summary
+    return summary, 0
 
 
 def _new_folder(stem: str) -> Path:
@@ -216,6 +232,22 @@ def _new_folder(stem: str) -> Path:
     while out.exists():
         k += 1
         out = Path(f"{stem}-{k}")
+    return out
+
+
+def _output_folder(out: Path | None, stem: str, force: bool) -> Path:
+    """The folder a command writes into, checked before any work: a new one by default; an
+    existing one only if empty or with `force` (its files are then replaced, never written
+    through a symlink)."""
+    if out is None:
+        out = _new_folder(stem)
+    if out.exists() and not out.is_dir():
+        raise OSError(f"--out {out}: exists and is not a folder")
+    if out.is_dir() and any(out.iterdir()) and not force:
+        raise OSError(f"--out {out}: exists and is not empty; --force replaces its files")
+    out.mkdir(parents=True, exist_ok=True)
+    if not os.access(out, os.W_OK):
+        raise OSError(f"--out {out}: not writable")
     return out
 
 
@@ -269,7 +301,7 @@ def main(argv: list[str] | None = None) -> int:
     run.add_argument("--out", type=Path, default=None, help="output folder (default: a new one)")
     run.add_argument("--no-plots", action="store_true")
     reproduce = sub.add_parser("reproduce", help="the paper's experiment: PC and CMC, Table II")
-    reproduce.add_argument("--out", type=Path, default=None)
+    reproduce.add_argument("--out", type=Path, default=None, help="output folder (default: new)")
     reproduce.add_argument("--no-plots", action="store_true")
     comp = sub.add_parser(
         "compare", help="PC against CMC over a built-in set of object variants, in parallel"
@@ -280,6 +312,10 @@ def main(argv: list[str] | None = None) -> int:
         "--duration", type=float, default=None, help="each run's length in s (default 12)"
     )
     comp.add_argument("--no-plots", action="store_true")
+    for command in (run, reproduce, comp):
+        command.add_argument(
+            "--force", action="store_true", help="write into an --out folder that is not empty"
+        )
     args = parser.parse_args(argv)
     try:
         return _dispatch(args)
@@ -287,7 +323,7 @@ def main(argv: list[str] | None = None) -> int:
         # Bad input (a scenario key, a file): its message names it; a traceback would bury it.
         # One line: the scenario errors quote the key again on a line of their own.
         print(f"dualarm {args.command}: error: {' '.join(str(e).split())}", file=sys.stderr)
-        return 2
+        return BAD_INPUT
 
 
 def _dispatch(args: argparse.Namespace) -> int:
@@ -300,19 +336,20 @@ def _dispatch(args: argparse.Namespace) -> int:
         _design_report(args.scenario, args.out, plots=not args.no_plots)
         print(f"wrote {args.out}/")
     elif args.command == "run":
-        out = args.out or _new_folder(f"dualarm-run-{Path(args.scenario).stem}")
-        metrics = _run(
-            _scenario(args.scenario, args.set), args.controller, out, plots=not args.no_plots
-        )
+        scenario = _scenario(args.scenario, args.set)
+        out = _output_folder(args.out, f"dualarm-run-{Path(args.scenario).stem}", args.force)
+        metrics, status = _run(scenario, args.controller, out, plots=not args.no_plots)
         for key, value in metrics.items():
             print(f"{key:>34}: {value:.6g}" if isinstance(value, float) else f"{key:>34}: {value}")
         print(f"wrote {out}/")
+        return status
     elif args.command == "reproduce":
-        out = args.out or _new_folder("dualarm-reproduce")
-        _reproduce(out, plots=not args.no_plots)
+        out = _output_folder(args.out, "dualarm-reproduce", args.force)
+        _, status = _reproduce(out, plots=not args.no_plots)
         print(f"wrote {out}/")
+        return status
     elif args.command == "compare":
-        out = args.out or _new_folder("dualarm-compare")
+        out = _output_folder(args.out, "dualarm-compare", args.force)
         _compare(out, args.workers, args.duration, plots=not args.no_plots)
         print(f"wrote {out}/")
     return 0

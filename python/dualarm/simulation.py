@@ -11,8 +11,10 @@ from __future__ import annotations
 import json
 import os
 import sys
+import tempfile
 import threading
 import time
+import zipfile
 from collections.abc import Callable, Iterable
 from concurrent.futures import ThreadPoolExecutor, wait
 from dataclasses import dataclass, field
@@ -22,6 +24,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from dualarm._core import Run, Scenario, __git_revision__, __version__
+from dualarm.errors import ResultFileError
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -72,11 +75,18 @@ class Result:
             f"position_error_max_m={self.summary.get('position_error_max_m')!r})"
         )
 
-    def save(self, path: Path | str) -> None:
-        """Writes ``path.npz`` (the arrays) and ``path.json`` (metrics and provenance)."""
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        np.savez_compressed(path.with_suffix(".npz"), **self.arrays)
+    def save(self, path: Path | str, overwrite: bool = False) -> None:
+        """Writes ``path.npz`` (the arrays) and ``path.json`` (metrics and provenance); a path
+        ending in ``.npz`` or ``.json`` names the pair too, and any other suffix is kept
+        (``exp.1`` writes ``exp.1.npz``). An existing file is replaced only with `overwrite`,
+        and then by an atomic rename: never written through, so a symlink there is replaced, not
+        followed. Raises :class:`~dualarm.errors.ResultFileError` naming the file."""
+        npz, meta_file = _result_files(path)
+        if not overwrite:
+            for f in (npz, meta_file):
+                if f.exists() or f.is_symlink():
+                    raise ResultFileError(f"{f}: exists; save(..., overwrite=True) replaces it")
+        npz.parent.mkdir(parents=True, exist_ok=True)
         meta = {
             "scenario_name": self.scenario_name,
             "controller": self.controller,
@@ -89,15 +99,33 @@ class Result:
             "estimates": self.estimates,
             "scenario": self.scenario_toml,
         }
-        path.with_suffix(".json").write_text(json.dumps(meta, indent=2) + "\n")
+        _write_atomically(npz, lambda f: np.savez_compressed(f, **self.arrays))
+        text = (json.dumps(meta, indent=2) + "\n").encode()
+        _write_atomically(meta_file, lambda f: f.write(text))
 
     @classmethod
     def load(cls, path: Path | str) -> Result:
-        """Reads what :meth:`save` wrote."""
-        path = Path(path)
-        meta = json.loads(path.with_suffix(".json").read_text())
-        with np.load(path.with_suffix(".npz")) as data:
-            arrays = {k: data[k] for k in data.files}
+        """Reads what :meth:`save` wrote (the same path, with or without ``.npz``/``.json``).
+        A file that is missing, damaged or not a result raises
+        :class:`~dualarm.errors.ResultFileError` naming it, as does a scenario in it that no
+        longer loads."""
+        npz, meta_file = _result_files(path)
+        try:
+            meta = json.loads(meta_file.read_text())
+            keys = ("scenario", "scenario_name", "controller", "metrics", "completed", "error")
+            missing = [k for k in keys if k not in meta] if isinstance(meta, dict) else keys
+            if missing:
+                raise ResultFileError(f"{meta_file}: not a dualarm result (no {missing[0]!r})")
+            Scenario.from_toml(meta["scenario"])
+        except (OSError, UnicodeDecodeError, json.JSONDecodeError, TypeError, ValueError) as e:
+            if isinstance(e, ResultFileError):
+                raise
+            raise ResultFileError(f"{meta_file}: {' '.join(str(e).split())}") from e
+        try:
+            with np.load(npz) as data:
+                arrays = {k: data[k] for k in data.files}
+        except (OSError, EOFError, ValueError, zipfile.BadZipFile) as e:
+            raise ResultFileError(f"{npz}: {' '.join(str(e).split())}") from e
         # Files written before the log split the true grasp wrenches from the sensors' readings.
         if "wrist_wrenches" in arrays:
             arrays["true_grasp_wrenches"] = arrays.pop("wrist_wrenches")
@@ -116,6 +144,28 @@ class Result:
             git_revision=meta["git_revision"],
             estimates=meta["estimates"],
         )
+
+
+def _result_files(path: Path | str) -> tuple[Path, Path]:
+    """The ``.npz`` and ``.json`` of a result's path: its own ``.npz``/``.json`` suffix replaced,
+    any other suffix kept."""
+    path = Path(path)
+    if path.suffix in (".npz", ".json"):
+        path = path.with_suffix("")
+    return Path(f"{path}.npz"), Path(f"{path}.json")
+
+
+def _write_atomically(target: Path, write: Callable) -> None:
+    """Writes a temporary file beside `target` with `write(file)`, then renames it over `target`:
+    a reader never sees half a file, and a symlink at `target` is replaced, not written through."""
+    fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".part")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            write(f)
+        os.replace(tmp, target)
+    except BaseException:
+        os.unlink(tmp)
+        raise
 
 
 def _estimate_report(run: Run, arrays: dict[str, np.ndarray]) -> dict:

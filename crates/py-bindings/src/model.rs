@@ -449,9 +449,22 @@ impl PyArmModel {
     }
 }
 
-/// A Python value as a TOML value: bool, int, float, str, and lists or dicts of them.
+/// How deep a Python value may nest lists and dicts (a scenario needs four levels).
+const MAX_DEPTH: usize = 64;
+
+/// A Python value as a TOML value: bool, int, float, str, and lists or dicts of them, nested at
+/// most [`MAX_DEPTH`] deep (which also stops a list or dict that contains itself).
 fn to_toml(v: &Bound<'_, PyAny>) -> Result<toml::Value, String> {
+    to_toml_at(v, 0)
+}
+
+fn to_toml_at(v: &Bound<'_, PyAny>, depth: usize) -> Result<toml::Value, String> {
     use pyo3::types::{PyBool, PyFloat, PyInt, PyList, PyString, PyTuple};
+    if depth > MAX_DEPTH {
+        return Err(format!(
+            "nests lists or dicts deeper than {MAX_DEPTH} levels (one that contains itself?)"
+        ));
+    }
     let text = |e: PyErr| e.to_string();
     if v.is_instance_of::<PyBool>() {
         return Ok(toml::Value::Boolean(v.extract::<bool>().map_err(text)?));
@@ -467,20 +480,23 @@ fn to_toml(v: &Bound<'_, PyAny>) -> Result<toml::Value, String> {
     }
     if !v.is_instance_of::<PyList>() && v.hasattr("tolist").map_err(text)? {
         // numpy scalars and arrays: their Python equivalents (int, float, bool, nested lists).
-        return to_toml(&v.call_method0("tolist").map_err(text)?);
+        return to_toml_at(&v.call_method0("tolist").map_err(text)?, depth);
     }
     if v.is_instance_of::<PyList>() || v.is_instance_of::<PyTuple>() {
         let items: Vec<Bound<'_, PyAny>> = v.extract().map_err(text)?;
         return items
             .iter()
-            .map(to_toml)
+            .map(|x| to_toml_at(x, depth + 1))
             .collect::<Result<_, _>>()
             .map(toml::Value::Array);
     }
     if let Ok(d) = v.cast::<PyDict>() {
         let mut t = toml::Table::new();
         for (k, x) in d.iter() {
-            t.insert(k.extract::<String>().map_err(text)?, to_toml(&x)?);
+            t.insert(
+                k.extract::<String>().map_err(text)?,
+                to_toml_at(&x, depth + 1)?,
+            );
         }
         return Ok(toml::Value::Table(t));
     }

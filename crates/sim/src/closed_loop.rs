@@ -7,6 +7,19 @@ use crate::metrics::Metrics;
 use dualarm_plant::dynamics::PlantError;
 use std::time::Instant;
 
+/// The loop's own check of what the controller hands the valves: a non-finite command (before
+/// the clip, which would hide an infinite one) stops the run, the row that shows it logged.
+pub(crate) fn finite_commands(unsaturated: &[f64]) -> Result<(), PlantError> {
+    if unsaturated.iter().all(|u| u.is_finite()) {
+        Ok(())
+    } else {
+        Err(PlantError::InvalidInput {
+            field: "valve_commands_unsaturated",
+            requirement: "finite: the controller's command overflowed (a gain or an estimate too large?)",
+        })
+    }
+}
+
 /// The bookkeeping of a run.
 #[derive(Clone, Debug)]
 pub struct RunRecord {

@@ -391,6 +391,9 @@ impl<E: Environment + Send + Sync> ClosedLoop for DualArmRun<E> {
         log.push(ch.object_twist, truth.object.twist.as_slice());
         self.control.log(&self.controller_channels, log);
         log.end_row();
+        for arm in &out.arms {
+            crate::closed_loop::finite_commands(&arm.commands_unsaturated)?;
+        }
         self.plant.step(&out.commands())
     }
 

@@ -224,6 +224,7 @@ impl ClosedLoop for SingleArmRun {
         }
         log.push(ch.payload_mass_estimate, &[payload_mass]);
         log.end_row();
+        crate::closed_loop::finite_commands(&out.commands_unsaturated)?;
         self.plant.step(&out.commands)
     }
 

@@ -269,3 +269,93 @@ fn a_registered_controller_has_a_table_of_its_own_and_others_are_unknown() {
         "{e}"
     );
 }
+
+/// A fresh folder under the system's temporary directory.
+fn scratch(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("dualarm-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn a_file_that_extends_itself_or_a_cycle_of_files_is_refused_naming_the_chain() {
+    let dir = scratch("cycle");
+    std::fs::write(dir.join("self.toml"), "extends = \"self.toml\"\n").unwrap();
+    std::fs::write(dir.join("m1.toml"), "extends = \"m2.toml\"\n").unwrap();
+    std::fs::write(
+        dir.join("m2.toml"),
+        "extends = \"m1.toml\"\n[object]\nmass = 1.0\n",
+    )
+    .unwrap();
+    let e = Scenario::from_path(&dir.join("self.toml")).unwrap_err();
+    assert_eq!(e.key, "extends");
+    assert!(
+        e.message.starts_with("a cycle: ") && e.message.contains("self.toml → "),
+        "{e}"
+    );
+    let e = Scenario::load(dir.join("m1.toml").to_str().unwrap()).unwrap_err();
+    assert!(
+        e.message.contains("m1.toml → ") && e.message.contains("m2.toml → "),
+        "{e}"
+    );
+    // From text, the chain starts at the first file named.
+    let e = Scenario::from_toml("extends = \"m1.toml\"\n", Some(&dir)).unwrap_err();
+    assert!(e.message.starts_with("a cycle: "), "{e}");
+    // A chain of distinct files ending in a built-in loads.
+    std::fs::write(
+        dir.join("a.toml"),
+        "extends = \"paper\"\n[object]\nmass = 410.0\n",
+    )
+    .unwrap();
+    std::fs::write(dir.join("b.toml"), "extends = \"a.toml\"\n").unwrap();
+    assert_eq!(
+        Scenario::from_path(&dir.join("b.toml"))
+            .unwrap()
+            .spec
+            .object
+            .mass,
+        410.0
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn toml_syntax_errors_and_non_utf8_files_say_where() {
+    let e = Scenario::from_toml("extends = \"paper\"\n[object]\nmass = [1,\n", None).unwrap_err();
+    assert!(e.message.starts_with("scenario (line 3, column"), "{e}");
+    let dir = scratch("utf8");
+    let path = dir.join("bad.toml");
+    std::fs::write(&path, b"extends = \"paper\"\n# caf\xe9\n").unwrap();
+    let e = Scenario::from_path(&path).unwrap_err();
+    assert!(
+        e.message.ends_with("(line 2, column 6): not UTF-8 text"),
+        "{e}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn integrator_steps_that_would_never_finish_a_tick_are_refused() {
+    for (edit, key) in [
+        (
+            "[plant]\nintegrator_step = 1e-300\n",
+            "plant.integrator_step",
+        ),
+        (
+            "[plant]\nintegrator_step = 5e-324\n",
+            "plant.integrator_step",
+        ),
+        ("[plant]\nintegrator_step = 1e-8\n", "plant.integrator_step"),
+        ("[plant]\nintegrator_step = 2e-3\n", "plant.integrator_step"),
+        (
+            "[plant]\ncontrol_period = 5e-6\nintegrator_step = 5e-6\n",
+            "plant.control_period",
+        ),
+    ] {
+        let e = paper_with(edit).unwrap_err();
+        assert_eq!(e.key, key, "{edit}: {e}");
+    }
+    // The bound itself is allowed: 10 000 steps of 0.1 µs per 1 ms period.
+    assert!(paper_with("[plant]\nintegrator_step = 1e-7\n").is_ok());
+}

@@ -221,7 +221,7 @@ pub const KEYS: &[Key] = &[
         "s",
         None,
         Positive,
-        "Control period: the valve commands are held over it (s).",
+        "Control period: the valve commands are held over it (s); within [1e-5, 0.1] s.",
     ),
     key(
         "plant.integrator_step",
@@ -229,7 +229,7 @@ pub const KEYS: &[Key] = &[
         "s",
         None,
         Positive,
-        "Fixed RK4 step of the plant integrator (s); a whole number of steps per control period.",
+        "Fixed RK4 step of the plant integrator (s); a whole number of steps per control period, from 1 to 10 000.",
     ),
     key(
         "plant.baumgarte_frequency_hz",

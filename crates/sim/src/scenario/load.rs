@@ -5,9 +5,48 @@ use crate::error::ScenarioError;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+/// Line and column (both from 1) of byte `offset` in `text`.
+fn line_column(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text.as_bytes()[..offset.min(text.len())];
+    let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
+    let start = before
+        .iter()
+        .rposition(|&b| b == b'\n')
+        .map_or(0, |i| i + 1);
+    let column = String::from_utf8_lossy(&before[start..]).chars().count() + 1;
+    (line, column)
+}
+
 fn parse(text: &str, origin: &str) -> Result<toml::Table, ScenarioError> {
-    text.parse::<toml::Table>()
-        .map_err(|e| ScenarioError::new("", format!("{origin}: {}", e.message())))
+    text.parse::<toml::Table>().map_err(|e| {
+        let place = e.span().map_or(String::new(), |s| {
+            let (line, column) = line_column(text, s.start);
+            format!(" (line {line}, column {column})")
+        });
+        ScenarioError::new("", format!("{origin}{place}: {}", e.message().trim_end()))
+    })
+}
+
+/// The text of a scenario file; a file that is not UTF-8 is refused at the first bad byte.
+fn read(path: &Path) -> Result<String, String> {
+    let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    String::from_utf8(bytes).map_err(|e| {
+        let valid = e.utf8_error().valid_up_to();
+        let text = String::from_utf8_lossy(&e.as_bytes()[..valid]);
+        let (line, column) = line_column(&text, valid);
+        format!(
+            "{} (line {line}, column {column}): not UTF-8 text",
+            path.display()
+        )
+    })
+}
+
+/// How many files an `extends` chain may pass through.
+const EXTENDS_DEPTH: usize = 32;
+
+/// A file as the cycle check compares it: its canonical path when it exists.
+fn identity(path: &Path) -> PathBuf {
+    path.canonicalize().unwrap_or_else(|_| path.to_path_buf())
 }
 
 /// Merges `over` into `base`: tables key by key, anything else replaced.
@@ -113,24 +152,33 @@ impl Scenario {
                     ),
                 )
             })?;
-        Self::resolve(parse(text, name)?, None)
+        Self::resolve(parse(text, name)?, None, &mut Vec::new())
     }
 
     /// Loads a scenario file.
     pub fn from_path(path: &Path) -> Result<Self, ScenarioError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| ScenarioError::new("", format!("{}: {e}", path.display())))?;
+        let text = read(path).map_err(|e| ScenarioError::new("", e))?;
         let table = parse(&text, &path.display().to_string())?;
-        Self::from_table(Self::resolve(table, path.parent())?)
+        let mut chain = vec![identity(path)];
+        Self::from_table(Self::resolve(table, path.parent(), &mut chain)?)
     }
 
     /// Loads a scenario from TOML text; a relative `extends` path is taken from `dir`.
     pub fn from_toml(text: &str, dir: Option<&Path>) -> Result<Self, ScenarioError> {
-        Self::from_table(Self::resolve(parse(text, "scenario")?, dir)?)
+        Self::from_table(Self::resolve(
+            parse(text, "scenario")?,
+            dir,
+            &mut Vec::new(),
+        )?)
     }
 
-    /// Applies `extends` recursively.
-    fn resolve(mut table: toml::Table, dir: Option<&Path>) -> Result<toml::Table, ScenarioError> {
+    /// Applies `extends` recursively; `chain` holds the files on the way here, so that a file
+    /// that extends itself, directly or through others, is refused naming the cycle.
+    fn resolve(
+        mut table: toml::Table,
+        dir: Option<&Path>,
+        chain: &mut Vec<PathBuf>,
+    ) -> Result<toml::Table, ScenarioError> {
         let Some(base) = table.remove("extends") else {
             return Ok(table);
         };
@@ -140,9 +188,32 @@ impl Scenario {
             .to_owned();
         let mut merged = if base.ends_with(".toml") {
             let path: PathBuf = dir.map_or_else(|| PathBuf::from(&base), |d| d.join(&base));
-            let text = std::fs::read_to_string(&path)
-                .map_err(|e| ScenarioError::new("extends", format!("{}: {e}", path.display())))?;
-            Self::resolve(parse(&text, &path.display().to_string())?, path.parent())?
+            let id = identity(&path);
+            if chain.contains(&id) || chain.len() >= EXTENDS_DEPTH {
+                let names: Vec<String> = chain
+                    .iter()
+                    .chain(std::iter::once(&id))
+                    .map(|p| p.display().to_string())
+                    .collect();
+                let why = if chain.contains(&id) {
+                    "a cycle"
+                } else {
+                    "a chain longer than 32 files"
+                };
+                return Err(ScenarioError::new(
+                    "extends",
+                    format!("{why}: {}", names.join(" → ")),
+                ));
+            }
+            let text = read(&path).map_err(|e| ScenarioError::new("extends", e))?;
+            chain.push(id);
+            let resolved = Self::resolve(
+                parse(&text, &path.display().to_string())?,
+                path.parent(),
+                chain,
+            )?;
+            chain.pop();
+            resolved
         } else {
             Self::builtin_table(&base)?
         };

@@ -6,13 +6,41 @@ use super::keys::check_ranges;
 use super::{BodySpec, Scenario};
 use crate::error::ScenarioError;
 
+/// The shortest control period a scenario may ask for (s).
+pub const MIN_CONTROL_PERIOD: f64 = 1e-5;
+/// The longest (s).
+pub const MAX_CONTROL_PERIOD: f64 = 0.1;
+/// The most integrator steps per control period.
+pub const MAX_SUBSTEPS: usize = 10_000;
+
 impl Scenario {
     /// Checks beyond the file's shape.
     pub(super) fn validate(&self) -> Result<(), ScenarioError> {
         let s = &self.spec;
         let p = &s.plant;
         check_ranges(&self.table, p.control_period)?;
+        // Bounds that keep a tick finite in time: a control period the plant's sensors and the
+        // controller's filters can run at, and at most MAX_SUBSTEPS integrator steps per tick.
+        if !(MIN_CONTROL_PERIOD..=MAX_CONTROL_PERIOD).contains(&p.control_period) {
+            return Err(ScenarioError::new(
+                "plant.control_period",
+                format!(
+                    "must be within [{MIN_CONTROL_PERIOD:e}, {MAX_CONTROL_PERIOD}] s, got {}",
+                    p.control_period
+                ),
+            ));
+        }
         let ratio = p.control_period / p.integrator_step;
+        if !(1.0 - 1e-9..=MAX_SUBSTEPS as f64).contains(&ratio) {
+            return Err(ScenarioError::new(
+                "plant.integrator_step",
+                format!(
+                    "must be at most plant.control_period and at least 1/{MAX_SUBSTEPS} of it, got \
+                     {} s for a {} s period",
+                    p.integrator_step, p.control_period
+                ),
+            ));
+        }
         if (ratio - ratio.round()).abs() > 1e-9 * ratio {
             return Err(ScenarioError::new(
                 "plant.integrator_step",

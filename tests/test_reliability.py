@@ -1,0 +1,160 @@
+"""Inputs that used to crash, hang or mislead, each with the clear error or status it gets now."""
+
+from __future__ import annotations
+
+import _thread
+import json
+import os
+import threading
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import dualarm
+from dualarm.cli import main
+
+
+def test_a_cycle_of_extends_is_a_value_error_naming_the_chain(tmp_path: Path) -> None:
+    (tmp_path / "self.toml").write_text('extends = "self.toml"\n')
+    (tmp_path / "m1.toml").write_text('extends = "m2.toml"\n')
+    (tmp_path / "m2.toml").write_text('extends = "m1.toml"\n')
+    with pytest.raises(ValueError, match=r"extends: a cycle: .*self\.toml → .*self\.toml"):
+        dualarm.Scenario.load(str(tmp_path / "self.toml"))
+    with pytest.raises(ValueError, match=r"a cycle: .*m1\.toml → .*m2\.toml → .*m1\.toml"):
+        dualarm.Scenario.load(str(tmp_path / "m1.toml"))
+    assert main(["run", str(tmp_path / "m1.toml"), "--out", str(tmp_path / "o")]) == 2
+    assert not (tmp_path / "o").exists()  # refused before anything was written
+
+
+def test_python_values_that_nest_without_end_are_refused() -> None:
+    base = dualarm.Scenario.load("paper")
+    circular: dict = {}
+    circular["a"] = circular
+    with pytest.raises(ValueError, match="object.mass.*deeper than 64"):
+        base.with_overrides({"object.mass": circular})
+    deep: list = [1.0]
+    for _ in range(10_000):
+        deep = [deep]
+    with pytest.raises(ValueError, match="deeper than 64"):
+        base.with_overrides({"object.mass": deep})
+
+
+@pytest.mark.parametrize("step", [1e-300, 5e-324, 1e-8])
+def test_an_integrator_step_that_would_never_finish_a_tick_is_refused(step: float) -> None:
+    with pytest.raises(ValueError, match="plant.integrator_step"):
+        dualarm.Scenario.load("paper").with_overrides({"plant.integrator_step": step})
+
+
+def test_a_toml_syntax_error_says_where() -> None:
+    with pytest.raises(ValueError, match=r"line 3, column"):
+        dualarm.Scenario.from_toml('extends = "paper"\n[object]\nmass = [1,\n')
+
+
+def short_result() -> dualarm.Result:
+    s = dualarm.Scenario.load("paper").with_overrides({"trajectory.duration": 0.02})
+    return dualarm.Simulator(s).run(controller="cmc", progress=False)
+
+
+def test_save_keeps_a_suffix_it_did_not_add_and_refuses_to_overwrite(tmp_path: Path) -> None:
+    a, b = short_result(), short_result()
+    b.summary["marker"] = 2.0
+    a.save(tmp_path / "exp.1")
+    b.save(tmp_path / "exp.2")
+    assert (tmp_path / "exp.1.npz").exists() and (tmp_path / "exp.2.json").exists()
+    assert "marker" not in dualarm.Result.load(tmp_path / "exp.1").metrics()
+    assert dualarm.Result.load(tmp_path / "exp.2.json").metrics()["marker"] == 2.0
+    with pytest.raises(dualarm.ResultFileError, match=r"exp\.1\.npz: exists"):
+        b.save(tmp_path / "exp.1")
+    b.save(tmp_path / "exp.1", overwrite=True)
+    assert dualarm.Result.load(tmp_path / "exp.1").metrics()["marker"] == 2.0
+    # No temporary file is left behind.
+    assert sorted(p.name for p in tmp_path.iterdir()) == [
+        "exp.1.json",
+        "exp.1.npz",
+        "exp.2.json",
+        "exp.2.npz",
+    ]
+
+
+def test_save_replaces_a_symlink_instead_of_writing_through_it(tmp_path: Path) -> None:
+    target = tmp_path / "precious.txt"
+    target.write_text("keep me")
+    (tmp_path / "run.npz").symlink_to(target)
+    short_result().save(tmp_path / "run", overwrite=True)
+    assert target.read_text() == "keep me"
+    assert not (tmp_path / "run.npz").is_symlink()
+
+
+@pytest.mark.parametrize(
+    "damage",
+    ["truncated npz", "empty json", "not json", "no metrics", "json list", "broken scenario"],
+)
+def test_loading_a_damaged_result_names_the_file(tmp_path: Path, damage: str) -> None:
+    short_result().save(tmp_path / "r")
+    npz, meta = tmp_path / "r.npz", tmp_path / "r.json"
+    data = json.loads(meta.read_text())
+    if damage == "truncated npz":
+        npz.write_bytes(npz.read_bytes()[:100])
+        bad = npz
+    elif damage == "empty json":
+        meta.write_text("")
+        bad = meta
+    elif damage == "not json":
+        meta.write_text("{oops")
+        bad = meta
+    elif damage == "no metrics":
+        del data["metrics"]
+        meta.write_text(json.dumps(data))
+        bad = meta
+    elif damage == "json list":
+        meta.write_text("[1, 2]")
+        bad = meta
+    else:
+        data["scenario"] = data["scenario"].replace("mass = 402.726", "mass = -1.0")
+        meta.write_text(json.dumps(data))
+        bad = meta
+    with pytest.raises(dualarm.ResultFileError, match=str(bad.name)):
+        dualarm.Result.load(tmp_path / "r")
+
+
+def test_a_non_finite_valve_command_stops_the_run_and_says_so() -> None:
+    gains = [1.0e-4, 1e308, 6.0e-5, 3.0e-3, 4.0e-5, 2.0e-3, 5.0e-5]
+    s = dualarm.Scenario.load("paper").with_overrides(
+        {"controller.arm.rate_gains": gains, "trajectory.duration": 0.5}
+    )
+    result = dualarm.Simulator(s).run(controller="cmc", progress=False)
+    assert not result.completed
+    assert result.error is not None and result.error.startswith("valve_commands_unsaturated")
+    assert len(result.arrays["time"]) > 0
+
+
+def test_the_cli_checks_out_before_the_run(tmp_path: Path, capsys) -> None:
+    busy = tmp_path / "busy"
+    busy.mkdir()
+    (busy / "old.txt").write_text("x")
+    args = ["run", "paper", "--set", "trajectory.duration=0.05", "--no-plots", "--out", str(busy)]
+    assert main(args) == 2
+    assert "--force" in capsys.readouterr().err
+    assert sorted(os.listdir(busy)) == ["old.txt"]
+    assert main([*args, "--force"]) == 0
+    assert json.loads((busy / "metrics.json").read_text())["completed"] is True
+    file_out = tmp_path / "a-file"
+    file_out.write_text("")
+    assert main(["reproduce", "--no-plots", "--out", str(file_out)]) == 2
+
+
+def test_ctrl_c_in_the_cli_exits_130_and_records_an_incomplete_run(tmp_path: Path, capsys) -> None:
+    out = tmp_path / "run"
+    timer = threading.Timer(1.5, _thread.interrupt_main)
+    timer.start()
+    try:
+        status = main(["run", "paper", "--set", "trajectory.duration=120", "--out", str(out)])
+    finally:
+        timer.cancel()
+    assert status == 130
+    assert "interrupted at t = " in capsys.readouterr().out
+    metrics = json.loads((out / "metrics.json").read_text())
+    assert metrics["completed"] is False
+    log = np.load(out / "run.npz")
+    assert 0 < len(log["time"]) < 120_000
