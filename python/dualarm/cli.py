@@ -264,6 +264,19 @@ def _compare(out: Path, workers: int | None, duration: float | None, plots: bool
     print(result.summary_markdown(), end="")
 
 
+def _faults(out: Path, workers: int | None, plots: bool) -> None:
+    from dualarm import faults
+
+    outcomes = faults.study(workers=workers)
+    text = faults.markdown(outcomes)
+    (out / "faults.md").write_text(text)
+    rows = [o.__dict__ for o in outcomes]
+    (out / "faults.json").write_text(json.dumps(rows, indent=2) + "\n")
+    if plots:
+        faults.plot(outcomes, str(out / "faults.png"))
+    print(text, end="")
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``dualarm`` command."""
     parser = argparse.ArgumentParser(
@@ -312,7 +325,13 @@ def main(argv: list[str] | None = None) -> int:
         "--duration", type=float, default=None, help="each run's length in s (default 12)"
     )
     comp.add_argument("--no-plots", action="store_true")
-    for command in (run, reproduce, comp):
+    flt = sub.add_parser(
+        "faults", help="the built-in faults on paper under PC and CMC, against fault-free runs"
+    )
+    flt.add_argument("--out", type=Path, default=None, help="output folder (default: a new one)")
+    flt.add_argument("--workers", type=int, default=None, help="parallel runs (default: CPUs)")
+    flt.add_argument("--no-plots", action="store_true")
+    for command in (run, reproduce, comp, flt):
         command.add_argument(
             "--force", action="store_true", help="write into an --out folder that is not empty"
         )
@@ -351,6 +370,10 @@ def _dispatch(args: argparse.Namespace) -> int:
     elif args.command == "compare":
         out = _output_folder(args.out, "dualarm-compare", args.force)
         _compare(out, args.workers, args.duration, plots=not args.no_plots)
+        print(f"wrote {out}/")
+    elif args.command == "faults":
+        out = _output_folder(args.out, "dualarm-faults", args.force)
+        _faults(out, args.workers, plots=not args.no_plots)
         print(f"wrote {out}/")
     return 0
 

@@ -70,3 +70,9 @@ pub(crate) fn scenario_keys(py: Python<'_>) -> PyResult<Vec<Bound<'_, PyDict>>> 
         })
         .collect()
 }
+
+/// The built-in fault cases: a list of (name, the TOML of one `[[faults]]` entry).
+#[pyfunction]
+pub(crate) fn fault_cases() -> Vec<(&'static str, &'static str)> {
+    dualarm_sim::faults::CASES.to_vec()
+}

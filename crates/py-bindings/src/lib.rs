@@ -46,6 +46,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(catalogue::channel_info, m)?)?;
     m.add_function(wrap_pyfunction!(catalogue::controllers, m)?)?;
     m.add_function(wrap_pyfunction!(catalogue::scenario_keys, m)?)?;
+    m.add_function(wrap_pyfunction!(catalogue::fault_cases, m)?)?;
     m.add_function(wrap_pyfunction!(hydraulics::nu, m)?)?;
     m.add_function(wrap_pyfunction!(hydraulics::flow_coefficient, m)?)?;
     m.add_function(wrap_pyfunction!(hydraulics::cylinder_derivative, m)?)?;

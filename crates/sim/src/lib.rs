@@ -5,6 +5,7 @@
 //! - [`setup`]: the arm, the object and the plant (on the engine `plant.engine` names);
 //! - [`controllers`]: the dual-arm controllers a scenario can name, behind one contract;
 //! - [`trajectory`]: the path of {O};
+//! - [`faults`]: a scenario's `[[faults]]`, around any environment;
 //! - [`closed_loop`], [`dual_arm_run`], [`single_arm_run`]: the runs;
 //! - [`log`], [`metrics`], [`catalogue`]: declared channels and metrics, and their listing;
 //! - [`design_report`]: kinematic and static sizing along a scenario's path.
@@ -16,6 +17,7 @@ pub mod controllers;
 pub mod design_report;
 pub mod dual_arm_run;
 mod error;
+pub mod faults;
 pub mod log;
 pub mod metrics;
 pub mod scenario;

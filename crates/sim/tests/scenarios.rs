@@ -198,6 +198,7 @@ fn every_key_of_the_built_in_scenarios_is_declared_and_every_declaration_is_used
     for k in KEYS {
         let optional = k.default.is_some()
             || k.path.starts_with("arm.joints[i].")
+            || k.path.starts_with("faults[i].")
             || k.path.contains('<')
             || k.path == "grasp.kind";
         assert!(

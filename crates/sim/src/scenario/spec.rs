@@ -265,4 +265,7 @@ pub struct ScenarioSpec {
     pub controller: ControllerSpec,
     /// The single-arm experiment (needed by `controller.kind = "vdc"`).
     pub single_arm: Option<SingleArmSpec>,
+    /// Faults injected into the environment (`[[faults]]`; [`crate::faults`]).
+    #[serde(default)]
+    pub faults: Vec<crate::faults::FaultSpec>,
 }

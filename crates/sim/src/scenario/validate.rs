@@ -48,6 +48,7 @@ impl Scenario {
             ));
         }
         crate::setup::plant::engine(&p.engine)?;
+        crate::faults::check(&s.faults)?;
         let c = &s.controller;
         // Eqs. (18)–(19) run as forward-Euler filters: C_fη Δt < 1 keeps them monotone.
         if c.object

@@ -101,7 +101,21 @@ pub fn engine(name: &str) -> Result<EngineBuilder, ScenarioError> {
 /// The dual-arm environment of a scenario on the engine its `plant.engine` names, at rest at the
 /// path's start.
 pub fn environment(scenario: &Scenario) -> Result<Box<dyn Environment>, ScenarioError> {
-    engine(&scenario.spec.plant.engine)?(scenario)
+    let inner = engine(&scenario.spec.plant.engine)?(scenario)?;
+    let faults = crate::faults::check(&scenario.spec.faults)?;
+    if faults.is_empty() {
+        return Ok(inner);
+    }
+    // The wrapper restores and ramps from what the engine was built with.
+    let model = plant_model(scenario)?;
+    let supply = model.arms[0].actuators[0].model.supply.supply_pressure;
+    Ok(Box::new(crate::faults::Faulty::new(
+        inner,
+        faults,
+        scenario.spec.sensors.seed,
+        supply,
+        model.object.body,
+    )))
 }
 
 /// The sensors a scenario describes.

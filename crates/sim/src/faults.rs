@@ -1,0 +1,421 @@
+//! Faults of a scenario's `[[faults]]`, applied by a wrapper around any [`Environment`]: through
+//! its measurements and its named parameters only, so that every engine gets them and the
+//! controller is never told.
+//!
+//! Each fault has a `kind`, a `start` (s) and a `duration` (s); most also name an `arm` (1 or 2)
+//! and a `joint` (1 to 7), and a `size` in the units of its kind:
+//!
+//! | kind | what happens in [start, start + duration) | size |
+//! |---|---|---|
+//! | `encoder_noise`, `stroke_noise`, `pressure_noise`, `wrist_noise` | extra white noise on that sensor of one arm (both without `arm`) | standard deviation (rad, m or rad, Pa, N and N·m) |
+//! | `encoder_bias`, `pressure_bias` | a step on one joint's reading (both chambers for pressure) | rad, Pa |
+//! | `wrist_bias` | a step on one wrist's force z | N |
+//! | `encoder_freeze`, `stroke_freeze` | one joint's reading held at its value at `start` | — |
+//! | `wrist_dropout` | one wrist sensor reads zero | — |
+//! | `valve_flow_drop` | one valve's flow coefficients × `size` | factor |
+//! | `valve_stuck` | one valve held at its last command before `start` | — |
+//! | `supply_drop` | the supply pressure ramps to `size` over `duration` and stays there | Pa |
+//! | `mass_added` | `size` more mass at the object's centre of mass from `start` on (`duration` unused) | kg |
+
+use crate::ScenarioError;
+use dualarm_model::{DOF, Measurements, RigidBody, ValveCommands};
+use dualarm_plant::dynamics::PlantError;
+use dualarm_plant::environment::{Environment, Parameter, Truth};
+use dualarm_plant::state::PlantState;
+use serde::Deserialize;
+
+/// One `[[faults]]` entry as the scenario writes it.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct FaultSpec {
+    /// What goes wrong (the module's table).
+    pub kind: String,
+    /// When it starts (s).
+    pub start: f64,
+    /// How long it lasts (s).
+    pub duration: f64,
+    /// The arm: 1 (left) or 2 (right).
+    #[serde(default)]
+    pub arm: Option<usize>,
+    /// The joint, 1 to 7.
+    #[serde(default)]
+    pub joint: Option<usize>,
+    /// Its size, in the units of its kind.
+    #[serde(default)]
+    pub size: Option<f64>,
+}
+
+/// The kinds, and what each needs: (name, needs an arm, needs a joint, needs a size).
+pub const KINDS: &[(&str, bool, bool, bool)] = &[
+    ("encoder_noise", false, false, true),
+    ("stroke_noise", false, false, true),
+    ("pressure_noise", false, false, true),
+    ("wrist_noise", false, false, true),
+    ("encoder_bias", true, true, true),
+    ("pressure_bias", true, true, true),
+    ("wrist_bias", true, false, true),
+    ("encoder_freeze", true, true, false),
+    ("stroke_freeze", true, true, false),
+    ("wrist_dropout", true, false, false),
+    ("valve_flow_drop", true, true, true),
+    ("valve_stuck", true, true, false),
+    ("supply_drop", false, false, true),
+    ("mass_added", false, false, true),
+];
+
+/// A checked fault.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Fault {
+    /// Index into [`KINDS`].
+    kind: usize,
+    start: f64,
+    end: f64,
+    /// The arms it touches (0-based).
+    arms: [bool; 2],
+    /// 0-based joint.
+    joint: usize,
+    size: f64,
+}
+
+impl Fault {
+    /// The kind's name.
+    pub fn kind(&self) -> &'static str {
+        KINDS[self.kind].0
+    }
+
+    /// When it starts and ends (s).
+    pub fn window(&self) -> (f64, f64) {
+        (self.start, self.end)
+    }
+
+    fn active(&self, t: f64) -> bool {
+        t >= self.start && t < self.end
+    }
+}
+
+/// Checks a scenario's faults, naming `faults[i].field` at fault.
+pub fn check(specs: &[FaultSpec]) -> Result<Vec<Fault>, ScenarioError> {
+    specs
+        .iter()
+        .enumerate()
+        .map(|(i, f)| {
+            let key = |field: &str| format!("faults[{i}].{field}");
+            let kind = KINDS.iter().position(|k| k.0 == f.kind).ok_or_else(|| {
+                let known: Vec<&str> = KINDS.iter().map(|k| k.0).collect();
+                ScenarioError::new(
+                    key("kind"),
+                    format!("unknown fault {:?} (known: {})", f.kind, known.join(", ")),
+                )
+            })?;
+            let (_, needs_arm, needs_joint, needs_size) = KINDS[kind];
+            if !(f.start.is_finite() && f.start >= 0.0) {
+                return Err(ScenarioError::new(key("start"), "must be finite and >= 0"));
+            }
+            if !(f.duration.is_finite() && f.duration > 0.0) {
+                return Err(ScenarioError::new(
+                    key("duration"),
+                    "must be finite and > 0",
+                ));
+            }
+            let arms = match f.arm {
+                Some(a @ 1..=2) => [a == 1, a == 2],
+                Some(_) => return Err(ScenarioError::new(key("arm"), "must be 1 or 2")),
+                None if needs_arm => {
+                    return Err(ScenarioError::new(key("arm"), "is required by this kind"));
+                }
+                None => [true, true],
+            };
+            let joint = match f.joint {
+                Some(j @ 1..=DOF) => j - 1,
+                Some(_) => return Err(ScenarioError::new(key("joint"), "must be 1 to 7")),
+                None if needs_joint => {
+                    return Err(ScenarioError::new(key("joint"), "is required by this kind"));
+                }
+                None => 0,
+            };
+            let size = match f.size {
+                Some(s) if s.is_finite() => s,
+                Some(_) => return Err(ScenarioError::new(key("size"), "must be finite")),
+                None if needs_size => {
+                    return Err(ScenarioError::new(key("size"), "is required by this kind"));
+                }
+                None => 0.0,
+            };
+            let positive = matches!(f.kind.as_str(), "supply_drop" | "mass_added")
+                || f.kind.ends_with("_noise")
+                || f.kind == "valve_flow_drop";
+            if positive && size < 0.0 {
+                return Err(ScenarioError::new(
+                    key("size"),
+                    "must be >= 0 for this kind",
+                ));
+            }
+            let end = if f.kind == "mass_added" {
+                f64::INFINITY
+            } else {
+                f.start + f.duration
+            };
+            Ok(Fault {
+                kind,
+                start: f.start,
+                end,
+                arms,
+                joint,
+                size,
+            })
+        })
+        .collect()
+}
+
+/// A deterministic standard normal number for (`seed`, `tick`, `channel`): SplitMix64 and the
+/// Box–Muller transform, so that a reading can be corrupted without state.
+fn gaussian(seed: u64, tick: u64, channel: u64) -> f64 {
+    let mix = |mut z: u64| {
+        z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    };
+    let a = mix(seed ^ mix(tick.wrapping_mul(0x1000_0000_01B3) ^ channel));
+    let b = mix(a);
+    let u1 = ((a >> 11) as f64 + 0.5) / (1u64 << 53) as f64;
+    let u2 = (b >> 11) as f64 / (1u64 << 53) as f64;
+    (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+}
+
+/// An environment with faults: the wrapped one's physics, its sensors and parameters changed in
+/// each fault's window.
+pub struct Faulty<E> {
+    inner: E,
+    faults: Vec<Fault>,
+    seed: u64,
+    /// The supply pressure and the object the environment was built with.
+    supply: f64,
+    object: RigidBody,
+    /// Readings held by a freeze, taken at its start: (encoder, stroke) per fault.
+    held: Vec<Option<(f64, f64)>>,
+    /// The commands of the last tick, for a stuck valve.
+    last: ValveCommands,
+    stuck: Vec<Option<f64>>,
+    /// Which parameter faults have been applied, and restored.
+    applied: Vec<bool>,
+}
+
+impl<E: Environment> Faulty<E> {
+    /// `inner` with `faults`; `supply` and `object` are what it was built with, `seed` the
+    /// scenario's.
+    pub fn new(inner: E, faults: Vec<Fault>, seed: u64, supply: f64, object: RigidBody) -> Self {
+        let n = faults.len();
+        Self {
+            inner,
+            faults,
+            seed,
+            supply,
+            object,
+            held: vec![None; n],
+            last: [[0.0; DOF]; 2],
+            stuck: vec![None; n],
+            applied: vec![false; n],
+        }
+    }
+
+    fn tick(&self) -> u64 {
+        (self.inner.time() / self.inner.control_period()).round() as u64
+    }
+
+    /// Applies, updates and restores the parameter faults at the current time.
+    fn parameters(&mut self) -> Result<(), PlantError> {
+        let t = self.inner.time();
+        for (i, f) in self.faults.iter().enumerate() {
+            let arm = if f.arms[0] { 0 } else { 1 };
+            match f.kind() {
+                "valve_flow_drop" if f.active(t) && !self.applied[i] => {
+                    self.inner.set_parameter(Parameter::ValveFlowGain {
+                        arm,
+                        joint: f.joint,
+                        factor: f.size,
+                    })?;
+                    self.applied[i] = true;
+                }
+                "valve_flow_drop" if !f.active(t) && self.applied[i] => {
+                    self.inner.set_parameter(Parameter::ValveFlowGain {
+                        arm,
+                        joint: f.joint,
+                        factor: 1.0,
+                    })?;
+                    self.applied[i] = false;
+                }
+                "supply_drop" if t >= f.start => {
+                    let s = ((t - f.start) / (f.end - f.start)).min(1.0);
+                    let p = self.supply + (f.size - self.supply) * s;
+                    self.inner.set_parameter(Parameter::SupplyPressure(p))?;
+                }
+                "mass_added" if t >= f.start && !self.applied[i] => {
+                    let mut body = self.object;
+                    body.mass += f.size;
+                    self.inner.set_parameter(Parameter::Object(body))?;
+                    self.applied[i] = true;
+                }
+                _ => {}
+            }
+        }
+        Ok(())
+    }
+}
+
+impl<E: Environment> Environment for Faulty<E> {
+    fn time(&self) -> f64 {
+        self.inner.time()
+    }
+
+    fn control_period(&self) -> f64 {
+        self.inner.control_period()
+    }
+
+    fn measurements(&self) -> Measurements {
+        let mut m = self.inner.measurements();
+        let t = self.inner.time();
+        let tick = self.tick();
+        for (i, f) in self.faults.iter().enumerate() {
+            if !f.active(t) {
+                continue;
+            }
+            let noise = |channel: u64| f.size * gaussian(self.seed ^ i as u64, tick, channel);
+            for arm in (0..2).filter(|&a| f.arms[a]) {
+                let c = 1000 * arm as u64;
+                let j = f.joint;
+                match f.kind() {
+                    "encoder_noise" => (0..DOF).for_each(|k| m.q[arm][k] += noise(c + k as u64)),
+                    "stroke_noise" => {
+                        (0..DOF).for_each(|k| m.strokes[arm][k] += noise(c + 10 + k as u64))
+                    }
+                    "pressure_noise" => (0..DOF).for_each(|k| {
+                        m.pressures[arm][k][0] += noise(c + 20 + 2 * k as u64);
+                        m.pressures[arm][k][1] += noise(c + 21 + 2 * k as u64);
+                    }),
+                    "wrist_noise" => {
+                        (0..6).for_each(|k| m.wrist[arm][k] += noise(c + 40 + k as u64))
+                    }
+                    "encoder_bias" => m.q[arm][j] += f.size,
+                    "pressure_bias" => {
+                        m.pressures[arm][j][0] += f.size;
+                        m.pressures[arm][j][1] += f.size;
+                    }
+                    "wrist_bias" => m.wrist[arm][2] += f.size,
+                    "encoder_freeze" | "stroke_freeze" => {
+                        if let Some((q, x)) = self.held[i] {
+                            if f.kind() == "encoder_freeze" {
+                                m.q[arm][j] = q;
+                            } else {
+                                m.strokes[arm][j] = x;
+                            }
+                        }
+                    }
+                    "wrist_dropout" => m.wrist[arm] = Default::default(),
+                    _ => {}
+                }
+            }
+        }
+        m
+    }
+
+    fn step(&mut self, commands: &ValveCommands) -> Result<(), PlantError> {
+        let t = self.inner.time();
+        let mut applied = *commands;
+        let reading = self.inner.measurements();
+        for (i, f) in self.faults.iter().enumerate() {
+            let arm = if f.arms[0] { 0 } else { 1 };
+            let active = f.active(t);
+            match f.kind() {
+                "valve_stuck" if active => {
+                    let held = *self.stuck[i].get_or_insert(self.last[arm][f.joint]);
+                    applied[arm][f.joint] = held;
+                }
+                "encoder_freeze" | "stroke_freeze" if active && self.held[i].is_none() => {
+                    self.held[i] = Some((reading.q[arm][f.joint], reading.strokes[arm][f.joint]));
+                }
+                _ => {}
+            }
+        }
+        self.last = applied;
+        self.inner.step(&applied)?;
+        self.parameters()
+    }
+
+    fn truth(&self) -> Truth {
+        self.inner.truth()
+    }
+
+    fn set_state(&mut self, state: &PlantState, time: f64) -> Result<(), PlantError> {
+        self.inner.set_state(state, time)
+    }
+
+    fn set_parameter(&mut self, parameter: Parameter) -> Result<(), PlantError> {
+        self.inner.set_parameter(parameter)
+    }
+
+    fn as_any(&self) -> &dyn std::any::Any {
+        self.inner.as_any()
+    }
+}
+
+/// The built-in fault cases `dualarm faults` and the tests run on `paper`: (name, one
+/// `[[faults]]` entry), each starting at 4 s, mid-circle.
+pub const CASES: &[(&str, &str)] = &[
+    (
+        "encoder noise burst",
+        "kind = \"encoder_noise\"\nstart = 4.0\nduration = 0.5\nsize = 1e-4",
+    ),
+    (
+        "pressure noise burst",
+        "kind = \"pressure_noise\"\nstart = 4.0\nduration = 0.5\nsize = 5e5",
+    ),
+    (
+        "wrist noise burst",
+        "kind = \"wrist_noise\"\nstart = 4.0\nduration = 0.5\nsize = 200.0",
+    ),
+    (
+        "encoder bias step",
+        "kind = \"encoder_bias\"\nstart = 4.0\nduration = 1.0\narm = 1\njoint = 2\nsize = 1e-3",
+    ),
+    (
+        "wrist bias step",
+        "kind = \"wrist_bias\"\nstart = 4.0\nduration = 1.0\narm = 1\nsize = 300.0",
+    ),
+    (
+        "stroke sensor frozen",
+        "kind = \"stroke_freeze\"\nstart = 4.0\nduration = 0.1\narm = 1\njoint = 2",
+    ),
+    (
+        "encoder frozen",
+        "kind = \"encoder_freeze\"\nstart = 4.0\nduration = 0.1\narm = 1\njoint = 2",
+    ),
+    (
+        "wrist sensor dropout",
+        "kind = \"wrist_dropout\"\nstart = 4.0\nduration = 0.2\narm = 1",
+    ),
+    (
+        "valve flow -30 %",
+        "kind = \"valve_flow_drop\"\nstart = 4.0\nduration = 2.0\narm = 1\njoint = 2\nsize = 0.7",
+    ),
+    (
+        "valve stuck",
+        "kind = \"valve_stuck\"\nstart = 4.0\nduration = 0.2\narm = 1\njoint = 2",
+    ),
+    (
+        "supply to 150 bar",
+        "kind = \"supply_drop\"\nstart = 4.0\nduration = 0.5\nsize = 1.5e7",
+    ),
+    (
+        "50 kg added",
+        "kind = \"mass_added\"\nstart = 4.0\nduration = 1.0\nsize = 50.0",
+    ),
+];
+
+/// The scenario `base` (a built-in name) with fault case `entry` ([`CASES`]).
+pub fn case_scenario(base: &str, entry: &str) -> Result<crate::Scenario, ScenarioError> {
+    crate::Scenario::from_toml(
+        &format!("extends = \"{base}\"\n[[faults]]\n{entry}\n"),
+        None,
+    )
+}

@@ -1,0 +1,158 @@
+//! The built-in faults on `paper` under PC and CMC: every run completes, and the peaks and the
+//! recovery are bounded against the fault-free run.
+#![allow(missing_docs)]
+
+use dualarm_sim::Scenario;
+use dualarm_sim::closed_loop::ClosedLoop;
+use dualarm_sim::dual_arm_run::DualArmRun;
+use dualarm_sim::faults::{CASES, case_scenario, check};
+
+struct Outcome {
+    finished: bool,
+    peak_error: f64,
+    peak_force: f64,
+    /// RMS of the position error norm over each 1 s window [k, k + 1) s.
+    windows: Vec<f64>,
+}
+
+fn outcome(scenario: &Scenario, kind: &str) -> Outcome {
+    let mut r = DualArmRun::new(scenario, Some(kind)).unwrap();
+    r.advance(usize::MAX);
+    let log = r.log();
+    let e = log.find("position_error").unwrap().1;
+    let f = log.find("internal_wrench_excess").unwrap().1;
+    let n = log.rows();
+    let norm = |k: usize| (e[3 * k].powi(2) + e[3 * k + 1].powi(2) + e[3 * k + 2].powi(2)).sqrt();
+    let windows = (0..n / 1000)
+        .map(|w| {
+            ((w * 1000..(w + 1) * 1000)
+                .map(|k| norm(k).powi(2))
+                .sum::<f64>()
+                / 1000.0)
+                .sqrt()
+        })
+        .collect();
+    Outcome {
+        finished: r.finished(),
+        peak_error: (0..n).map(norm).fold(0.0, f64::max),
+        peak_force: (0..n)
+            .flat_map(|k| f[6 * k..6 * k + 3].iter())
+            .fold(0.0_f64, |m, x| m.max(x.abs())),
+        windows,
+    }
+}
+
+/// The (controller, case) pairs that do not meet the bounds, with what was measured (their
+/// peaks and the worst 1 s RMS against the fault-free run's, docs/results.md, "Faults"): an
+/// encoder frozen for 100 ms drives the joint's reference through a jump whose adaptation stays;
+/// a supply that stays at 150 bar and a mass that stays are permanent; CMC's valve estimates
+/// follow the drop and return slowly; a wrist force bias shifts CMC's internal-force loop.
+const NOT_RECOVERED: &[(&str, &str)] = &[
+    ("pc", "encoder frozen"),     // 3.15x peak error, 4.28x force, 3.38x RMS
+    ("cmc", "encoder frozen"),    // 4.02x, 3.56x, 3.78x
+    ("pc", "supply to 150 bar"),  // 1.76x, 1.61x, 3.05x
+    ("cmc", "supply to 150 bar"), // 1.09x, 1.00x, 15.5x
+    ("pc", "50 kg added"),        // 1.00x, 1.00x, 2.31x
+    ("cmc", "50 kg added"),       // 1.00x, 1.00x, 1.45x
+    ("cmc", "valve flow -30 %"),  // 1.04x, 1.26x, 1.71x
+    ("cmc", "wrist bias step"),   // 1.00x, 1.00x, 1.31x
+];
+
+#[test]
+fn every_built_in_fault_is_survived_by_pc_and_cmc() {
+    let base = Scenario::load("paper").unwrap();
+    for kind in ["pc", "cmc"] {
+        let clean = outcome(&base, kind);
+        for (name, entry) in CASES {
+            let s = case_scenario("paper", entry).unwrap();
+            let fault = check(&s.spec.faults).unwrap()[0];
+            // An added mass stays: its recovery is judged from 2 s after it arrives.
+            let (start, end) = fault.window();
+            let end = if end.is_finite() { end } else { start };
+            let o = outcome(&s, kind);
+            let first = (end + 2.0).ceil() as usize;
+            let worst = (first..o.windows.len())
+                .map(|w| o.windows[w] / clean.windows[w])
+                .fold(0.0, f64::max);
+            println!(
+                "{kind:3} {name:22} finished {} peak error {:.2} mm ({:.2}x), peak internal force {:.0} N ({:.2}x), worst 1 s RMS after {first} s {:.2}x",
+                o.finished,
+                1e3 * o.peak_error,
+                o.peak_error / clean.peak_error,
+                o.peak_force,
+                o.peak_force / clean.peak_force,
+                worst
+            );
+            assert!(o.finished, "{kind} {name}");
+            if !NOT_RECOVERED.contains(&(kind, name)) {
+                assert!(o.peak_error <= 3.0 * clean.peak_error, "{kind} {name}");
+                assert!(o.peak_force <= 2.0 * clean.peak_force, "{kind} {name}");
+                assert!(worst <= 1.2, "{kind} {name}: {worst}");
+            }
+        }
+    }
+}
+
+#[test]
+fn faults_are_checked_naming_the_entry_and_field() {
+    for (entry, key) in [
+        (
+            "kind = \"gremlin\"\nstart = 1.0\nduration = 1.0",
+            "faults[0].kind",
+        ),
+        (
+            "kind = \"valve_stuck\"\nstart = 1.0\nduration = 1.0\njoint = 2",
+            "faults[0].arm",
+        ),
+        (
+            "kind = \"valve_stuck\"\nstart = 1.0\nduration = 1.0\narm = 3\njoint = 2",
+            "faults[0].arm",
+        ),
+        (
+            "kind = \"valve_stuck\"\nstart = 1.0\nduration = 1.0\narm = 1\njoint = 8",
+            "faults[0].joint",
+        ),
+        (
+            "kind = \"encoder_noise\"\nstart = 1.0\nduration = 1.0",
+            "faults[0].size",
+        ),
+        (
+            "kind = \"encoder_noise\"\nstart = 1.0\nduration = 1.0\nsize = -1.0",
+            "faults[0].size",
+        ),
+        (
+            "kind = \"encoder_noise\"\nstart = -1.0\nduration = 1.0\nsize = 1.0",
+            "faults[0].start",
+        ),
+        (
+            "kind = \"encoder_noise\"\nstart = 1.0\nduration = 0.0\nsize = 1.0",
+            "faults[0].duration",
+        ),
+    ] {
+        let e = case_scenario("paper", entry).unwrap_err();
+        assert_eq!(e.key, key, "{entry}: {e}");
+    }
+}
+
+#[test]
+fn sensor_faults_change_the_readings_in_their_window_only() {
+    use dualarm_sim::setup::plant::environment;
+    let s = case_scenario(
+        "paper",
+        "kind = \"wrist_dropout\"\nstart = 0.01\nduration = 0.01\narm = 2",
+    )
+    .unwrap();
+    let mut plant = environment(&s).unwrap();
+    let hold = [[0.0; 7]; 2];
+    let mut seen = Vec::new();
+    for _ in 0..30 {
+        let m = plant.measurements();
+        seen.push((plant.time(), m.wrist[0].norm(), m.wrist[1].norm()));
+        plant.step(&hold).unwrap();
+    }
+    for (t, left, right) in seen {
+        assert!(left > 1000.0, "the other wrist reads on at {t}");
+        let inside = (0.01 - 1e-9..0.02 - 1e-9).contains(&t);
+        assert_eq!(right == 0.0, inside, "t = {t}: {right}");
+    }
+}

@@ -1,0 +1,154 @@
+"""The built-in faults on a scenario, under PC and CMC, against the fault-free runs.
+
+``dualarm.faults.study()`` (and ``dualarm faults``) runs every case of ``fault_cases()`` (a sensor
+noise burst or bias, a frozen sensor, a wrist dropout, a valve losing 30 % of its flow or stuck,
+the supply dropping to 150 bar, 50 kg added to the object; the scenario's ``[[faults]]`` entries,
+applied around the environment so that the controller is never told) and reports for each the
+peak position error and the peak internal force against the fault-free run's, and the recovery
+time: from the fault's end (an added mass: its arrival), the time after which every 1 s window's
+RMS position error is within 1.2 × the fault-free run's in the same window.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass
+
+import numpy as np
+
+from dualarm._core import Scenario, fault_cases
+from dualarm.simulation import Result, run_many
+
+#: A window's RMS counts as recovered within this factor of the fault-free run's.
+RECOVERY_FACTOR = 1.2
+
+
+@dataclass(frozen=True)
+class FaultOutcome:
+    """One fault case under one controller."""
+
+    case: str
+    controller: str
+    completed: bool
+    peak_error_m: float
+    peak_error_ratio: float
+    peak_internal_force_n: float
+    peak_internal_force_ratio: float
+    #: Seconds from the fault's end until every later 1 s window is recovered; None if never.
+    recovery_s: float | None
+
+
+def _windows(result: Result) -> np.ndarray:
+    e = np.linalg.norm(result.arrays["position_error"], axis=1)
+    n = len(e) // 1000
+    return np.sqrt((e[: 1000 * n] ** 2).reshape(n, 1000).mean(axis=1))
+
+
+def _peaks(result: Result) -> tuple[float, float]:
+    e = np.linalg.norm(result.arrays["position_error"], axis=1).max()
+    f = np.abs(result.arrays["internal_wrench_excess"][:, :3]).max()
+    return float(e), float(f)
+
+
+def _recovery(windows: np.ndarray, clean: np.ndarray, end: float) -> float | None:
+    """Seconds after `end` from which every window is within the factor of the clean run's."""
+    ok = windows <= RECOVERY_FACTOR * clean
+    first = int(np.ceil(end))
+    for w in range(first, len(windows)):
+        if ok[w:].all():
+            return max(0.0, w - end)
+    return None
+
+
+def study(
+    base: str = "paper", controllers: tuple[str, ...] = ("pc", "cmc"), workers: int | None = None
+) -> list[FaultOutcome]:
+    """Runs every built-in fault case on `base` under each controller, and the fault-free runs."""
+    cases = fault_cases()
+    scenarios = [Scenario.load(base)] + [
+        Scenario.from_toml(f'extends = "{base}"\n[[faults]]\n{entry}\n') for _, entry in cases
+    ]
+    out = []
+    for controller in controllers:
+        results = run_many(scenarios, controller=controller, workers=workers)
+        clean = results[0]
+        clean_peaks, clean_windows = _peaks(clean), _windows(clean)
+        for (name, entry), r in zip(cases, results[1:], strict=True):
+            fault = tomllib.loads(entry)
+            end = (
+                fault["start"]
+                if fault["kind"] == "mass_added"
+                else fault["start"] + fault["duration"]
+            )
+            peaks = _peaks(r)
+            out.append(
+                FaultOutcome(
+                    case=name,
+                    controller=controller,
+                    completed=r.completed,
+                    peak_error_m=peaks[0],
+                    peak_error_ratio=peaks[0] / clean_peaks[0],
+                    peak_internal_force_n=peaks[1],
+                    peak_internal_force_ratio=peaks[1] / clean_peaks[1],
+                    recovery_s=_recovery(_windows(r), clean_windows, end),
+                )
+            )
+    return out
+
+
+def markdown(outcomes: list[FaultOutcome]) -> str:
+    """The table ``dualarm faults`` prints: fault | PC | CMC, each its peak error, peak internal
+    force (with their ratios to the fault-free run's) and recovery time."""
+    controllers = list(dict.fromkeys(o.controller for o in outcomes))
+    cases = list(dict.fromkeys(o.case for o in outcomes))
+    by = {(o.case, o.controller): o for o in outcomes}
+    head = " | ".join(
+        f"{c.upper()}: peak error, peak internal force, recovery" for c in controllers
+    )
+    lines = [f"| fault | {head} |", "|---|" + "---|" * len(controllers)]
+    for case in cases:
+        cells = []
+        for c in controllers:
+            o = by[case, c]
+            rec = "not within 1.2× by the end" if o.recovery_s is None else f"{o.recovery_s:.1f} s"
+            done = "" if o.completed else " (stopped)"
+            cells.append(
+                f"{1e3 * o.peak_error_m:.2f} mm ({o.peak_error_ratio:.2f}×), "
+                f"{o.peak_internal_force_n:.0f} N ({o.peak_internal_force_ratio:.2f}×), {rec}{done}"
+            )
+        lines.append(f"| {case} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def plot(outcomes: list[FaultOutcome], path: str | None = None):  # noqa: ANN201 (a Figure)
+    """Peak position error and peak internal force of every case against the fault-free run's,
+    one bar per controller; the bounds 3× and 2× dashed."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib.figure import Figure
+
+    controllers = list(dict.fromkeys(o.controller for o in outcomes))
+    cases = list(dict.fromkeys(o.case for o in outcomes))
+    by = {(o.case, o.controller): o for o in outcomes}
+    fig = Figure(figsize=(10, 5.5))
+    axes = fig.subplots(1, 2, sharey=True)
+    y = np.arange(len(cases))
+    height = 0.8 / len(controllers)
+    for ax, field, bound, label in (
+        (axes[0], "peak_error_ratio", 3.0, "peak position error / fault-free"),
+        (axes[1], "peak_internal_force_ratio", 2.0, "peak internal force / fault-free"),
+    ):
+        for k, c in enumerate(controllers):
+            values = [getattr(by[case, c], field) for case in cases]
+            ax.barh(y + k * height, values, height, label=c.upper())
+        ax.axvline(1.0, color="k", lw=0.6)
+        ax.axvline(bound, color="k", ls="--", lw=0.8)
+        ax.set_xlabel(label)
+    axes[0].set_yticks(y + 0.4 - height / 2, cases)
+    axes[0].invert_yaxis()
+    axes[0].legend()
+    fig.tight_layout()
+    if path is not None:
+        fig.savefig(path, dpi=110)
+    return fig
