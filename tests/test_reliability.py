@@ -158,3 +158,23 @@ def test_ctrl_c_in_the_cli_exits_130_and_records_an_incomplete_run(tmp_path: Pat
     assert metrics["completed"] is False
     log = np.load(out / "run.npz")
     assert 0 < len(log["time"]) < 120_000
+
+
+def test_a_run_that_goes_wrong_without_stopping_warns(tmp_path: Path, capsys) -> None:
+    heavy = dualarm.Scenario.load("paper").with_overrides(
+        {"object.mass": 4000.0, "trajectory.duration": 1.0}
+    )
+    result = dualarm.Simulator(heavy).run(controller="cmc", progress=False)
+    assert result.completed
+    # Measured: 34.9 % saturated; θ̂_O's mass at its upper bound, 4 × the 322.18 kg guess.
+    assert any(w.startswith("the valves saturated in") for w in result.warnings)
+    assert any("mass estimate ended on its upper bound (1288.72 kg" in w for w in result.warnings)
+    result.save(tmp_path / "heavy")
+    assert dualarm.Result.load(tmp_path / "heavy").warnings == result.warnings
+    calm = dualarm.Scenario.load("paper").with_overrides({"trajectory.duration": 1.0})
+    assert dualarm.Simulator(calm).run(controller="cmc", progress=False).warnings == []
+    out = tmp_path / "cli"
+    args = ["run", "paper", "--no-plots", "--out", str(out), "--set", "object.mass=4000"]
+    assert main([*args, "--set", "trajectory.duration=1.0"]) == 0
+    assert "warning: the valves saturated" in capsys.readouterr().out
+    assert len(json.loads((out / "metrics.json").read_text())["warnings"]) == 2

@@ -159,8 +159,15 @@ def _run(scenario: Scenario, controller: str | None, out: Path, plots: bool) -> 
 
     result = Simulator(scenario).run(controller=controller)
     result.save(out / "run", overwrite=True)
-    metrics = {**result.metrics(), "completed": result.completed, "error": result.error}
+    metrics = {
+        **result.metrics(),
+        "completed": result.completed,
+        "error": result.error,
+        "warnings": result.warnings,
+    }
     (out / "metrics.json").write_text(json.dumps(metrics, indent=2) + "\n")
+    for w in result.warnings:
+        print(f"warning: {w}")
     if plots and len(result.arrays["time"]):
         result.plot(out / "run.png")
     return metrics, _stopped(result)

@@ -48,6 +48,8 @@ class Result:
     version: str = __version__
     git_revision: str = __git_revision__
     estimates: dict[str, dict[str, list[float]]] = field(default_factory=dict)
+    #: What went wrong without stopping the run, one sentence each.
+    warnings: list[str] = field(default_factory=list)
 
     def metrics(self) -> dict[str, float | int | bool | None]:
         """The run's metrics (the keys of their definitions: dualarm.metric_info())."""
@@ -97,6 +99,7 @@ class Result:
             "git_revision": self.git_revision,
             "metrics": self.summary,
             "estimates": self.estimates,
+            "warnings": self.warnings,
             "scenario": self.scenario_toml,
         }
         _write_atomically(npz, lambda f: np.savez_compressed(f, **self.arrays))
@@ -143,6 +146,7 @@ class Result:
             version=meta["version"],
             git_revision=meta["git_revision"],
             estimates=meta["estimates"],
+            warnings=meta.get("warnings", []),
         )
 
 
@@ -246,6 +250,7 @@ class Simulator:
             error=loop.error,
             seed=self.scenario.seed,
             estimates=estimates,
+            warnings=loop.warnings(),
         )
 
 

@@ -147,6 +147,11 @@ impl PyRun {
         self.inner.true_mass()
     }
 
+    /// What went wrong without stopping the run, one sentence each.
+    fn warnings(&self) -> Vec<String> {
+        self.inner.warnings()
+    }
+
     /// Every logged channel as an array of shape (ticks, width).
     fn log_arrays<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);

@@ -3,7 +3,7 @@
 
 use crate::error::ScenarioError;
 use crate::log::{Log, LogLayout};
-use crate::metrics::Metrics;
+use crate::metrics::{MetricValue, Metrics};
 use dualarm_plant::dynamics::PlantError;
 use std::time::Instant;
 
@@ -18,6 +18,24 @@ pub(crate) fn finite_commands(unsaturated: &[f64]) -> Result<(), PlantError> {
             requirement: "finite: the controller's command overflowed (a gain or an estimate too large?)",
         })
     }
+}
+
+/// The share of saturated valve-ticks above which a run warns.
+pub const SATURATION_WARNING: f64 = 0.01;
+
+/// The warning a run's valve saturation deserves, if any.
+pub(crate) fn saturation_warning(metrics: Option<&Metrics>) -> Option<String> {
+    let MetricValue::Number(share) = metrics?.get("valve_saturation_fraction")? else {
+        return None;
+    };
+    (share > SATURATION_WARNING).then(|| {
+        format!(
+            "the valves saturated in {:.1} % of the valve-ticks (more than {:.0} %): the \
+             commands asked for more flow than the valves give, and the tracking shows it",
+            100.0 * share,
+            100.0 * SATURATION_WARNING
+        )
+    })
 }
 
 /// The bookkeeping of a run.
@@ -89,6 +107,14 @@ pub trait ClosedLoop: Send {
 
     /// The metrics of the ticks run so far; `None` before the first tick.
     fn metrics(&self) -> Option<Metrics>;
+
+    /// What went wrong without stopping the run, one sentence each: the valves saturated in more
+    /// than [`SATURATION_WARNING`] of the valve-ticks, an adapted estimate resting on a bound.
+    fn warnings(&self) -> Vec<String> {
+        saturation_warning(self.metrics().as_ref())
+            .into_iter()
+            .collect()
+    }
 
     /// Runs up to `n` more ticks; stops early at the end or at a plant failure (kept in
     /// [`ClosedLoop::error`]; the log keeps the ticks before it). Returns the ticks run.

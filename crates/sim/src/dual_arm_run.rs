@@ -408,6 +408,14 @@ impl<E: Environment + Send + Sync> ClosedLoop for DualArmRun<E> {
         self.kind
     }
 
+    fn warnings(&self) -> Vec<String> {
+        let mut out: Vec<String> = crate::closed_loop::saturation_warning(self.metrics().as_ref())
+            .into_iter()
+            .collect();
+        out.extend(self.control.warnings());
+        out
+    }
+
     fn true_mass(&self) -> f64 {
         self.object_mass
     }

@@ -76,6 +76,23 @@ impl Controller for CmcRun {
         &mut self.cmc
     }
 
+    fn warnings(&self) -> Vec<String> {
+        let a = &self.cmc.controller.object.adaptation;
+        let m = self.cmc.state.object.estimate[0];
+        let side = if m <= a.lower[0] {
+            "lower"
+        } else if m >= a.upper[0] {
+            "upper"
+        } else {
+            return Vec::new();
+        };
+        vec![format!(
+            "the object's mass estimate ended on its {side} bound ({m:.2} kg, bounds {:.2}–{:.2} kg): \
+             the truth may lie outside controller.object.adaptation_bounds × the initial guess",
+            a.lower[0], a.upper[0]
+        )]
+    }
+
     fn log(&self, channels: &[Channel], log: &mut Log) {
         let estimate = &self.cmc.state.object.estimate;
         log.push(channels[0], estimate.as_slice());

@@ -111,6 +111,12 @@ pub trait Controller: Send + Sync {
     /// Records its metrics (those of its [`Entry::metrics`]) from the log.
     fn metrics(&self, channels: &[Channel], log: &Log, run: &RunFacts, out: &mut Metrics);
 
+    /// What went wrong without stopping the run (an estimate resting on a bound), one sentence
+    /// each.
+    fn warnings(&self) -> Vec<String> {
+        Vec::new()
+    }
+
     /// One period (the machine's controller's tick).
     fn tick(&mut self, m: &[ArmMeasurements; 2], desired: &ObjectDesired) -> DualTick {
         self.control().tick(m, desired)
