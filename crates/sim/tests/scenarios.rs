@@ -360,3 +360,20 @@ fn integrator_steps_that_would_never_finish_a_tick_are_refused() {
     // The bound itself is allowed: 10 000 steps of 0.1 µs per 1 ms period.
     assert!(paper_with("[plant]\nintegrator_step = 1e-7\n").is_ok());
 }
+
+#[test]
+fn a_derived_error_names_the_keys_it_came_from() {
+    let e = Scenario::load("paper")
+        .unwrap()
+        .with_overrides(&[(
+            "arm.joints[3].cylinder.barrel_pin".to_string(),
+            toml::Value::Array(vec![
+                toml::Value::Float(0.0),
+                toml::Value::Float(-1e30),
+                toml::Value::Float(0.0),
+            ]),
+        )])
+        .unwrap_err();
+    assert!(e.key.starts_with("arm.joints[3].cylinder"), "{e}");
+    assert!(!e.key.contains("hydraulics"), "{e}");
+}

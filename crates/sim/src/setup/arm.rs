@@ -138,7 +138,22 @@ pub fn left_arm(spec: &ScenarioSpec) -> Result<ArmSetup, ScenarioError> {
                 let params = CylinderParams::default()
                     .with(apply(&c.hydraulics).chain([("stroke", stroke)]))
                     .map_err(|e| {
-                        ScenarioError::new(params_key(j, "cylinder.hydraulics", &e.field), e.reason)
+                        if e.field == "stroke" {
+                            // Derived, not set: name what the user wrote that led to it.
+                            ScenarioError::new(
+                                ckey.clone(),
+                                format!(
+                                    "the stroke that its barrel_pin and rod_pin give over \
+                                     {key}.limits_deg: {}",
+                                    e.reason
+                                ),
+                            )
+                        } else {
+                            ScenarioError::new(
+                                params_key(j, "cylinder.hydraulics", &e.field),
+                                e.reason,
+                            )
+                        }
                     })?;
                 let index = cylinders.len();
                 cylinders.push(Cylinder {
