@@ -178,3 +178,14 @@ def test_a_run_that_goes_wrong_without_stopping_warns(tmp_path: Path, capsys) ->
     assert main([*args, "--set", "trajectory.duration=1.0"]) == 0
     assert "warning: the valves saturated" in capsys.readouterr().out
     assert len(json.loads((out / "metrics.json").read_text())["warnings"]) == 2
+
+
+def test_scenario_errors_are_value_errors_of_the_package_family() -> None:
+    with pytest.raises(dualarm.ScenarioError, match=r"^object\.mass: ") as caught:
+        dualarm.Scenario.load("paper").with_overrides({"object.mass": -1.0})
+    assert isinstance(caught.value, ValueError) and isinstance(caught.value, dualarm.Error)
+    for bad in (lambda: dualarm.Scenario.load("nope"), lambda: dualarm.Simulator("nope")):
+        with pytest.raises(dualarm.ScenarioError):
+            bad()
+    with pytest.raises(TypeError):
+        dualarm.Scenario.from_toml(b'extends = "paper"')  # a Python value of the wrong type

@@ -12,7 +12,7 @@ from dualarm._core import (
     scenario_keys,
 )
 from dualarm.comparison import Comparison, compare, variants
-from dualarm.errors import Error, ResultFileError
+from dualarm.errors import Error, ResultFileError, ScenarioError
 from dualarm.hydraulics import CylinderParams, CylinderRun, simulate_cylinder
 from dualarm.simulation import Result, Simulator, run_many
 
@@ -26,6 +26,7 @@ __all__ = [
     "Result",
     "ResultFileError",
     "Scenario",
+    "ScenarioError",
     "Simulator",
     "__version__",
     "channel_info",

@@ -9,3 +9,7 @@ class Error(Exception):
 
 class ResultFileError(Error, ValueError):
     """A result file that cannot be written or read; the message names the file."""
+
+
+class ScenarioError(Error, ValueError):
+    """A scenario that does not load or build; the message starts with the dotted key at fault."""

@@ -16,6 +16,18 @@ pub(crate) fn value_error(e: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(e.to_string())
 }
 
+/// A scenario that does not load, as `dualarm.errors.ScenarioError`: a `ValueError` whose message
+/// starts with the dotted key, and a `dualarm.Error`.
+pub(crate) fn scenario_error(e: impl std::fmt::Display) -> PyErr {
+    let message = e.to_string();
+    Python::attach(|py| {
+        py.import("dualarm.errors")
+            .and_then(|m| m.getattr("ScenarioError"))
+            .and_then(|class| class.call1((message.clone(),)))
+            .map_or_else(|_| PyValueError::new_err(message), PyErr::from_value)
+    })
+}
+
 /// The `dualarm._core` extension module.
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -1,6 +1,6 @@
 //! Bindings of scenarios and arm models (`dualarm.Scenario`, `dualarm.ArmModel`).
 
-use crate::value_error;
+use crate::scenario_error;
 use dualarm_model::arm_model::{BODIES, CYLINDERS};
 use dualarm_model::machine::{ArmSetup, Drive};
 use dualarm_model::{DOF, JointVector, Pose};
@@ -33,7 +33,7 @@ impl PyScenario {
     fn load(py: Python<'_>, name_or_path: &str) -> PyResult<Self> {
         let inner = py
             .detach(|| Scenario::load(name_or_path))
-            .map_err(value_error)?;
+            .map_err(scenario_error)?;
         Ok(Self { inner })
     }
 
@@ -41,7 +41,7 @@ impl PyScenario {
     #[staticmethod]
     fn from_toml(text: &str) -> PyResult<Self> {
         Ok(Self {
-            inner: Scenario::from_toml(text, None).map_err(value_error)?,
+            inner: Scenario::from_toml(text, None).map_err(scenario_error)?,
         })
     }
 
@@ -80,7 +80,7 @@ impl PyScenario {
     fn motion_start(&self) -> PyResult<f64> {
         Path::from_spec(&self.inner.spec.trajectory)
             .map(|p| p.motion_start())
-            .map_err(value_error)
+            .map_err(scenario_error)
     }
 
     /// A copy with entries replaced by dotted keys (`{"object.mass": 480.0}`), validated again;
@@ -89,11 +89,11 @@ impl PyScenario {
         let mut pairs = Vec::with_capacity(overrides.len());
         for (k, v) in overrides.iter() {
             let key: String = k.extract()?;
-            let value = to_toml(&v).map_err(|why| value_error(format!("{key}: {why}")))?;
+            let value = to_toml(&v).map_err(|why| scenario_error(format!("{key}: {why}")))?;
             pairs.push((key, value));
         }
         Ok(Self {
-            inner: self.inner.with_overrides(&pairs).map_err(value_error)?,
+            inner: self.inner.with_overrides(&pairs).map_err(scenario_error)?,
         })
     }
 
@@ -105,7 +105,7 @@ impl PyScenario {
         }
         let r = py
             .detach(|| DesignReport::run(&self.inner, samples))
-            .map_err(value_error)?;
+            .map_err(scenario_error)?;
         let out = PyDict::new(py);
         out.set_item("times", r.times.clone().into_pyarray(py))?;
         out.set_item("min_contact_grasp_moment", r.min_contact_grasp_moment)?;
@@ -201,7 +201,7 @@ impl PyArmModel {
     #[staticmethod]
     #[pyo3(signature = (name_or_path, arm = "left"))]
     fn load(name_or_path: &str, arm: &str) -> PyResult<Self> {
-        let scenario = Scenario::load(name_or_path).map_err(value_error)?;
+        let scenario = Scenario::load(name_or_path).map_err(scenario_error)?;
         Self::build(&scenario, arm)
     }
 
@@ -434,7 +434,7 @@ impl PyArmModel {
 
 impl PyArmModel {
     fn build(scenario: &Scenario, arm: &str) -> PyResult<Self> {
-        let left = left_arm(&scenario.spec).map_err(value_error)?;
+        let left = left_arm(&scenario.spec).map_err(scenario_error)?;
         match arm {
             "left" => Ok(Self {
                 setup: left,

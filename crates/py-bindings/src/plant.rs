@@ -1,7 +1,7 @@
 //! Bindings of the dual-arm environment (`dualarm.Plant`).
 
 use crate::model::PyScenario;
-use crate::value_error;
+use crate::scenario_error;
 use dualarm_hydraulics::ActuatorState;
 use dualarm_model::DOF;
 use dualarm_model::ValveCommands;
@@ -40,7 +40,7 @@ impl PyPlant {
     fn new(py: Python<'_>, scenario: &PyScenario) -> PyResult<Self> {
         let s = scenario.inner();
         Ok(Self {
-            inner: py.detach(|| environment(s)).map_err(value_error)?,
+            inner: py.detach(|| environment(s)).map_err(scenario_error)?,
         })
     }
 

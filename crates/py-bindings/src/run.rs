@@ -3,7 +3,7 @@
 //! shows progress and handles Ctrl-C.
 
 use crate::model::PyScenario;
-use crate::value_error;
+use crate::{scenario_error, value_error};
 use dualarm_sim::ScenarioError;
 use dualarm_sim::closed_loop::ClosedLoop;
 use dualarm_sim::dual_arm_run::DualArmRun;
@@ -96,7 +96,7 @@ impl PyRun {
                 }
             })
         })
-        .map_err(value_error)
+        .map_err(scenario_error)
     }
 
     /// The controller in effect.
