@@ -189,3 +189,20 @@ def test_scenario_errors_are_value_errors_of_the_package_family() -> None:
             bad()
     with pytest.raises(TypeError):
         dualarm.Scenario.from_toml(b'extends = "paper"')  # a Python value of the wrong type
+
+
+def test_actuator_estimates_resting_on_a_bound_are_warned_of() -> None:
+    # The valves 70 % weaker than the controller believes: its valve estimates run to their
+    # bounds (measured: 21 of 28, and 19 of the 49 friction estimates).
+    s = dualarm.Scenario.load("single-arm-circle").with_overrides(
+        {"controller.uncertainty.valve_flow": 0.3, "trajectory.duration": 3.0}
+    )
+    warnings = dualarm.Simulator(s).run(progress=False).warnings
+    assert any(
+        w.endswith(
+            "valve estimates ended on a bound of their adaptation: the truth may lie outside it"
+        )
+        for w in warnings
+    )
+    # The shipped run ends with none on a bound (one friction estimate touches one at 3 s).
+    assert dualarm.Simulator("single-arm-circle").run(progress=False).warnings == []

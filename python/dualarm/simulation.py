@@ -150,6 +150,20 @@ class Result:
         )
 
 
+def _bound_warnings(estimates: dict) -> list[str]:
+    """A warning for every actuator estimate kind (friction, cylinder, valve) with entries
+    resting on a bound at the end. The body parameters are left out: many of them legitimately
+    end on their bounds, where the projection holds them."""
+    out = []
+    for name, e in estimates.items():
+        if name != "body_estimates" and e["on_bound"]:
+            out.append(
+                f"{len(e['on_bound'])} of the {len(e['final'])} {name.replace('_', ' ')} ended on "
+                "a bound of their adaptation: the truth may lie outside it"
+            )
+    return out
+
+
 def _result_files(path: Path | str) -> tuple[Path, Path]:
     """The ``.npz`` and ``.json`` of a result's path: its own ``.npz``/``.json`` suffix replaced,
     any other suffix kept."""
@@ -250,7 +264,7 @@ class Simulator:
             error=loop.error,
             seed=self.scenario.seed,
             estimates=estimates,
-            warnings=loop.warnings(),
+            warnings=loop.warnings() + _bound_warnings(estimates),
         )
 
 
