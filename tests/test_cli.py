@@ -2,6 +2,7 @@
 line of error, not a traceback."""
 
 import json
+from pathlib import Path
 
 import pytest
 
@@ -54,3 +55,30 @@ def test_version(capsys):
         main(["--version"])
     assert exit_.value.code == 0
     assert capsys.readouterr().out.strip() == f"dualarm {dualarm.__version__}"
+
+
+def test_discovery_commands_list_scenarios_keys_and_metrics(capsys) -> None:
+    import dualarm
+    from dualarm.cli import scenario_reference
+
+    assert main(["scenarios"]) == 0
+    out = capsys.readouterr().out
+    for name in dualarm.Scenario.builtin_names():
+        assert f"{name} " in out and dualarm.Scenario.load(name).description in out
+    assert main(["keys"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert len(lines) == len(dualarm.scenario_keys())
+    assert lines[1].startswith("object.mass [kg]: number")
+    assert main(["metrics"]) == 0
+    assert len(capsys.readouterr().out.splitlines()) == len(dualarm.metric_info())
+    # The committed reference is what the declarations generate: the docs cannot drift.
+    committed = Path(__file__).resolve().parent.parent / "docs" / "scenario-reference.md"
+    assert committed.read_text() == scenario_reference()
+
+
+def test_a_controller_the_scenario_does_not_describe_is_an_error_naming_the_fix(capsys) -> None:
+    assert main(["run", "single-arm-circle", "--controller", "cmc", "--no-plots"]) == 2
+    err = capsys.readouterr().err
+    assert "controller.kind" in err and '"vdc"' in err
+    assert main(["run", "paper", "--controller", "vdc", "--no-plots"]) == 2
+    assert "single-arm-circle" in capsys.readouterr().err

@@ -57,6 +57,12 @@ impl PyScenario {
         self.inner.spec.meta.name.clone()
     }
 
+    /// Its one-line description (`meta.description`).
+    #[getter]
+    fn description(&self) -> String {
+        self.inner.spec.meta.description.clone()
+    }
+
     /// The merged scenario as TOML text.
     fn to_toml(&self) -> String {
         self.inner.to_toml()

@@ -174,6 +174,17 @@ impl<E: Environment + Send + Sync> DualArmRun<E> {
         let s = &scenario.spec;
         let c = &s.controller;
         let entry = controllers::entry(kind.unwrap_or(&c.kind))?;
+        if s.single_arm.is_some() {
+            // A single-arm scenario run as a dual-arm one would silently drop its one arm's set-up.
+            return Err(ScenarioError::new(
+                "controller.kind",
+                format!(
+                    "{:?} is a dual-arm controller, and this scenario describes one arm (its \
+                     [single_arm] table): run it with \"vdc\", or a dual-arm scenario (paper) with {:?}",
+                    entry.name, entry.name
+                ),
+            ));
+        }
         let model = plant_model(scenario)?;
         let object_mass = model.object.body.mass;
         let machine = Machine::from_model(model);

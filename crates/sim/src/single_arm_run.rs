@@ -65,7 +65,13 @@ impl SingleArmRun {
         let share = s
             .single_arm
             .as_ref()
-            .ok_or_else(|| ScenarioError::new("single_arm", "is required by kind \"vdc\""))?
+            .ok_or_else(|| {
+                ScenarioError::new(
+                    "single_arm",
+                    "is required by kind \"vdc\" (one arm): run the built-in single-arm-circle, or \
+                     add a [single_arm] table; a dual-arm scenario takes pc, pc-adaptive or cmc",
+                )
+            })?
             .payload_share;
         let dual = plant_model(scenario)?;
         let grasp = dual.object.grasp_left;
