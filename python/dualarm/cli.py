@@ -297,7 +297,7 @@ def scenario_reference() -> str:
     return "\n".join(lines) + "\n"
 
 
-def _faults(out: Path, workers: int | None, plots: bool) -> None:
+def _faults(out: Path, workers: int | None, plots: bool) -> int:
     from dualarm import faults
 
     outcomes = faults.study(workers=workers)
@@ -308,6 +308,10 @@ def _faults(out: Path, workers: int | None, plots: bool) -> None:
     if plots:
         faults.plot(outcomes, str(out / "faults.png"))
     print(text, end="")
+    if any(o.interrupted for o in outcomes):
+        print("interrupted: the runs not finished are marked (stopped)", file=sys.stderr)
+        return INTERRUPTED
+    return STOPPED if any(not o.completed for o in outcomes) else 0
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -424,8 +428,9 @@ def _dispatch(args: argparse.Namespace) -> int:
             print(f"{key} [{m['unit']}] ({', '.join(m['runs'])}): {m['definition']}")
     elif args.command == "faults":
         out = _output_folder(args.out, "dualarm-faults", args.force)
-        _faults(out, args.workers, plots=not args.no_plots)
+        status = _faults(out, args.workers, plots=not args.no_plots)
         print(f"wrote {out}/")
+        return status
     return 0
 
 

@@ -4,9 +4,11 @@
 noise burst or bias, a frozen sensor, a wrist dropout, a valve losing 30 % of its flow or stuck,
 the supply dropping to 150 bar, 50 kg added to the object; the scenario's ``[[faults]]`` entries,
 applied around the environment so that the controller is never told) and reports for each the
-peak position error and the peak internal force against the fault-free run's, and the recovery
-time: from the fault's end (an added mass: its arrival), the time after which every 1 s window's
-RMS position error is within 1.2 × the fault-free run's in the same window.
+peak position error and the peak internal force from the fault's start on, against the
+fault-free run's over the same time, and the recovery time: from the fault's end (an added mass:
+its arrival), the time after which every 1 s window's RMS position error is within 1.2 × the
+fault-free run's in the same window. A case is within the bounds of ``crates/sim/tests/faults.rs``
+when the peaks stay within 3 × and 2 × and it recovers within 2 s.
 """
 
 from __future__ import annotations
@@ -30,6 +32,8 @@ class FaultOutcome:
     case: str
     controller: str
     completed: bool
+    #: Whether the run was stopped by Ctrl-C (not completed, and no error).
+    interrupted: bool
     peak_error_m: float
     peak_error_ratio: float
     peak_internal_force_n: float
@@ -39,20 +43,32 @@ class FaultOutcome:
 
 
 def _windows(result: Result) -> np.ndarray:
+    """RMS of the position error's norm over each whole second of the run."""
+    t = result.arrays["time"]
+    if len(t) < 2:
+        return np.zeros(0)
+    per = round(1.0 / (t[1] - t[0]))
     e = np.linalg.norm(result.arrays["position_error"], axis=1)
-    n = len(e) // 1000
-    return np.sqrt((e[: 1000 * n] ** 2).reshape(n, 1000).mean(axis=1))
+    n = len(e) // per
+    return np.sqrt((e[: per * n] ** 2).reshape(n, per).mean(axis=1))
 
 
-def _peaks(result: Result) -> tuple[float, float]:
-    e = np.linalg.norm(result.arrays["position_error"], axis=1).max()
-    f = np.abs(result.arrays["internal_wrench_excess"][:, :3]).max()
+def _peaks(result: Result, start: float) -> tuple[float, float]:
+    """Peak position error norm and internal force component from `start` on (0 if none)."""
+    after = result.arrays["time"] >= start
+    if not after.any():
+        return 0.0, 0.0
+    e = np.linalg.norm(result.arrays["position_error"][after], axis=1).max()
+    f = np.abs(result.arrays["internal_wrench_excess"][after, :3]).max()
     return float(e), float(f)
 
 
 def _recovery(windows: np.ndarray, clean: np.ndarray, end: float) -> float | None:
-    """Seconds after `end` from which every window is within the factor of the clean run's."""
-    ok = windows <= RECOVERY_FACTOR * clean
+    """Seconds after `end` from which every window is within the factor of the clean run's;
+    None if that never happens, or the run ended before the fault-free one did."""
+    if len(windows) < len(clean):
+        return None
+    ok = windows[: len(clean)] <= RECOVERY_FACTOR * clean
     first = int(np.ceil(end))
     for w in range(first, len(windows)):
         if ok[w:].all():
@@ -71,21 +87,18 @@ def study(
     out = []
     for controller in controllers:
         results = run_many(scenarios, controller=controller, workers=workers)
-        clean = results[0]
-        clean_peaks, clean_windows = _peaks(clean), _windows(clean)
+        clean, clean_windows = results[0], _windows(results[0])
         for (name, entry), r in zip(cases, results[1:], strict=True):
             fault = tomllib.loads(entry)
-            end = (
-                fault["start"]
-                if fault["kind"] == "mass_added"
-                else fault["start"] + fault["duration"]
-            )
-            peaks = _peaks(r)
+            start = fault["start"]
+            end = start if fault["kind"] == "mass_added" else start + fault["duration"]
+            peaks, clean_peaks = _peaks(r, start), _peaks(clean, start)
             out.append(
                 FaultOutcome(
                     case=name,
                     controller=controller,
                     completed=r.completed,
+                    interrupted=not r.completed and r.error is None,
                     peak_error_m=peaks[0],
                     peak_error_ratio=peaks[0] / clean_peaks[0],
                     peak_internal_force_n=peaks[1],

@@ -142,10 +142,10 @@ class Result:
             summary=meta["metrics"],
             completed=meta["completed"],
             error=meta["error"],
-            seed=meta["seed"],
-            version=meta["version"],
-            git_revision=meta["git_revision"],
-            estimates=meta["estimates"],
+            seed=meta.get("seed", 0),
+            version=meta.get("version", ""),
+            git_revision=meta.get("git_revision", ""),
+            estimates=meta.get("estimates", {}),
             warnings=meta.get("warnings", []),
         )
 
@@ -180,6 +180,10 @@ def _write_atomically(target: Path, write: Callable) -> None:
     try:
         with os.fdopen(fd, "wb") as f:
             write(f)
+        # mkstemp creates the file for its owner only; a result file takes the usual permissions.
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
         os.replace(tmp, target)
     except BaseException:
         os.unlink(tmp)

@@ -62,6 +62,13 @@ impl SingleArmRun {
     /// `controller.kind`: the caller chose `vdc`.
     pub fn new(scenario: &Scenario) -> Result<Self, ScenarioError> {
         let s = &scenario.spec;
+        if !s.faults.is_empty() {
+            // The faults wrap the dual-arm environment contract; refused rather than ignored.
+            return Err(ScenarioError::new(
+                "faults",
+                "are applied to dual-arm runs (pc, pc-adaptive, cmc); the single-arm run takes none",
+            ));
+        }
         let share = s
             .single_arm
             .as_ref()

@@ -9,19 +9,21 @@ use dualarm_sim::faults::{CASES, case_scenario, check};
 
 struct Outcome {
     finished: bool,
+    /// Peaks of the position error norm and of the internal force from `from` s on.
     peak_error: f64,
     peak_force: f64,
     /// RMS of the position error norm over each 1 s window [k, k + 1) s.
     windows: Vec<f64>,
 }
 
-fn outcome(scenario: &Scenario, kind: &str) -> Outcome {
+fn outcome(scenario: &Scenario, kind: &str, from: f64) -> Outcome {
     let mut r = DualArmRun::new(scenario, Some(kind)).unwrap();
     r.advance(usize::MAX);
     let log = r.log();
     let e = log.find("position_error").unwrap().1;
     let f = log.find("internal_wrench_excess").unwrap().1;
     let n = log.rows();
+    let first = ((from * 1000.0).round() as usize).min(n);
     let norm = |k: usize| (e[3 * k].powi(2) + e[3 * k + 1].powi(2) + e[3 * k + 2].powi(2)).sqrt();
     let windows = (0..n / 1000)
         .map(|w| {
@@ -34,42 +36,49 @@ fn outcome(scenario: &Scenario, kind: &str) -> Outcome {
         .collect();
     Outcome {
         finished: r.finished(),
-        peak_error: (0..n).map(norm).fold(0.0, f64::max),
-        peak_force: (0..n)
+        peak_error: (first..n).map(norm).fold(0.0, f64::max),
+        peak_force: (first..n)
             .flat_map(|k| f[6 * k..6 * k + 3].iter())
             .fold(0.0_f64, |m, x| m.max(x.abs())),
         windows,
     }
 }
 
-/// The (controller, case) pairs that do not meet the bounds, with what was measured (their
-/// peaks and the worst 1 s RMS against the fault-free run's, docs/results.md, "Faults"): an
-/// encoder frozen for 100 ms drives the joint's reference through a jump whose adaptation stays;
-/// a supply that stays at 150 bar and a mass that stays are permanent; CMC's valve estimates
-/// follow the drop and return slowly; a wrist force bias shifts CMC's internal-force loop.
-const NOT_RECOVERED: &[(&str, &str)] = &[
-    ("pc", "encoder frozen"),     // 3.15x peak error, 4.28x force, 3.38x RMS
-    ("cmc", "encoder frozen"),    // 4.02x, 3.56x, 3.78x
-    ("pc", "supply to 150 bar"),  // 1.76x, 1.61x, 3.05x
-    ("cmc", "supply to 150 bar"), // 1.09x, 1.00x, 15.5x
-    ("pc", "50 kg added"),        // 1.00x, 1.00x, 2.31x
-    ("cmc", "50 kg added"),       // 1.00x, 1.00x, 1.45x
-    ("cmc", "valve flow -30 %"),  // 1.04x, 1.26x, 1.71x
-    ("cmc", "wrist bias step"),   // 1.00x, 1.00x, 1.31x
+/// The (controller, case) pairs outside the bounds, with what was measured (peak error and peak
+/// internal force from 4 s on, and the worst 1 s RMS from 2 s after the fault, each against the
+/// fault-free run's; docs/results.md, "Faults"). A frozen encoder drives the joint's reference
+/// through a jump whose adaptation stays; a frozen stroke and a valve's flow loss spike the
+/// force loop; a supply that stays at 150 bar and a mass that stays are permanent; a wrist force
+/// bias shifts CMC's internal-force loop.
+const OUT_OF_BOUNDS: &[(&str, &str)] = &[
+    ("pc", "stroke sensor frozen"), // 2.54x peak error, 2.17x force, 1.01x RMS
+    ("cmc", "stroke sensor frozen"), // 3.14x, 3.11x, 1.08x
+    ("pc", "encoder frozen"),       // 6.76x, 6.77x, 3.38x
+    ("cmc", "encoder frozen"),      // 14.2x, 7.46x, 3.78x
+    ("pc", "valve flow -30 %"),     // 3.57x, 2.08x, 1.06x
+    ("cmc", "valve flow -30 %"),    // 3.67x, 2.64x, 1.71x
+    ("pc", "supply to 150 bar"),    // 3.79x, 2.54x, 3.05x
+    ("cmc", "supply to 150 bar"),   // 3.85x, 1.05x, 15.5x
+    ("pc", "50 kg added"),          // 1.89x, 1.13x, 2.31x
+    ("cmc", "50 kg added"),         // 1.67x, 0.92x, 1.45x
+    ("cmc", "wrist bias step"),     // 0.98x, 1.57x, 1.31x
 ];
 
 #[test]
 fn every_built_in_fault_is_survived_by_pc_and_cmc() {
     let base = Scenario::load("paper").unwrap();
+    let mut mismatches = Vec::new();
     for kind in ["pc", "cmc"] {
-        let clean = outcome(&base, kind);
+        // Every case starts at 4 s: the peaks compare from there on, past the velocity step.
+        let clean = outcome(&base, kind, 4.0);
         for (name, entry) in CASES {
             let s = case_scenario("paper", entry).unwrap();
             let fault = check(&s.spec.faults).unwrap()[0];
+            assert_eq!(fault.window().0, 4.0);
             // An added mass stays: its recovery is judged from 2 s after it arrives.
             let (start, end) = fault.window();
             let end = if end.is_finite() { end } else { start };
-            let o = outcome(&s, kind);
+            let o = outcome(&s, kind, 4.0);
             let first = (end + 2.0).ceil() as usize;
             let worst = (first..o.windows.len())
                 .map(|w| o.windows[w] / clean.windows[w])
@@ -84,13 +93,18 @@ fn every_built_in_fault_is_survived_by_pc_and_cmc() {
                 worst
             );
             assert!(o.finished, "{kind} {name}");
-            if !NOT_RECOVERED.contains(&(kind, name)) {
-                assert!(o.peak_error <= 3.0 * clean.peak_error, "{kind} {name}");
-                assert!(o.peak_force <= 2.0 * clean.peak_force, "{kind} {name}");
-                assert!(worst <= 1.2, "{kind} {name}: {worst}");
+            let within = o.peak_error <= 3.0 * clean.peak_error
+                && o.peak_force <= 2.0 * clean.peak_force
+                && worst <= 1.2;
+            if within == OUT_OF_BOUNDS.contains(&(kind, *name)) {
+                mismatches.push(format!("{kind} {name}: within the bounds = {within}"));
             }
         }
     }
+    assert!(
+        mismatches.is_empty(),
+        "OUT_OF_BOUNDS is out of date: {mismatches:#?}"
+    );
 }
 
 #[test]
@@ -155,4 +169,17 @@ fn sensor_faults_change_the_readings_in_their_window_only() {
         let inside = (0.01 - 1e-9..0.02 - 1e-9).contains(&t);
         assert_eq!(right == 0.0, inside, "t = {t}: {right}");
     }
+}
+
+#[test]
+fn a_single_arm_run_refuses_faults_instead_of_ignoring_them() {
+    let s = case_scenario(
+        "single-arm-circle",
+        "kind = \"encoder_noise\"\nstart = 1.0\nduration = 1.0\nsize = 1e-4",
+    )
+    .unwrap();
+    let e = dualarm_sim::single_arm_run::SingleArmRun::new(&s)
+        .err()
+        .unwrap();
+    assert_eq!(e.key, "faults");
 }

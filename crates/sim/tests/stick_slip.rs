@@ -94,5 +94,11 @@ fn friction_states_on_the_required_rate_remove_the_28_hz_cycle() {
         );
         assert!(after.band_share < 0.05, "{kind}");
         assert!(after.band_share < 0.4 * before.band_share, "{kind}");
+        // The reversal goal (at most 2 within 100 ms) is not met: a break-away event at 9.5 s
+        // remains (docs/results.md). The fix does not add reversals.
+        assert!(
+            after.reversals_per_100ms <= before.reversals_per_100ms,
+            "{kind}"
+        );
     }
 }

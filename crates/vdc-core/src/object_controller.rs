@@ -30,8 +30,8 @@
 //! θ̂_O loses its signal (docs/results.md, "The mass estimate"). With the filtered d/dt ^O V_r,
 //! c̄ is differentiated with the rest, as each arm body differentiates a V_r that contains its
 //! joint feedback: the regressor's V_r and V̇_r are then one signal and its derivative. On
-//! `paper` this gives CMC 4.16 mm maximum position error (4.60 mm when c̄ is left out of the
-//! derivative, 5.51 mm analytic); docs/results.md has the rest.
+//! `paper` this gives CMC 3.54 mm maximum position error (4.01 mm analytic); docs/results.md has
+//! the rest.
 
 use crate::adaptation::Adaptation;
 use crate::filters::Biquad;
