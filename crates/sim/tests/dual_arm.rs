@@ -91,7 +91,7 @@ fn without_the_arm_feedback_the_mass_is_not_identified() {
     let r = cmc_run("[controller.object]\narm_feedback = false\n");
     let m = metrics(&r)["mass_estimate_final_kg"];
     println!("mass estimate at 12 s without the arm feedback: {m:.2} kg");
-    // Measured: 324.3 kg from 322.2 kg.
+    // Measured: 326.0 kg from 322.2 kg.
     assert!(m > 322.1808 && m < 340.0, "{m}");
 }
 
