@@ -245,10 +245,12 @@ impl<E: Environment> Faulty<E> {
                     })?;
                     self.applied[i] = false;
                 }
-                "supply_drop" if t >= f.start => {
+                // Ramped every tick until it reaches its end value, which then stays.
+                "supply_drop" if t >= f.start && !self.applied[i] => {
                     let s = ((t - f.start) / (f.end - f.start)).min(1.0);
                     let p = self.supply + (f.size - self.supply) * s;
                     self.inner.set_parameter(Parameter::SupplyPressure(p))?;
+                    self.applied[i] = s >= 1.0;
                 }
                 "mass_added" if t >= f.start && !self.applied[i] => {
                     let mut body = self.object;
@@ -322,7 +324,6 @@ impl<E: Environment> Environment for Faulty<E> {
     fn step(&mut self, commands: &ValveCommands) -> Result<(), PlantError> {
         let t = self.inner.time();
         let mut applied = *commands;
-        let reading = self.inner.measurements();
         for (i, f) in self.faults.iter().enumerate() {
             let arm = if f.arms[0] { 0 } else { 1 };
             let active = f.active(t);
@@ -332,7 +333,9 @@ impl<E: Environment> Environment for Faulty<E> {
                     applied[arm][f.joint] = held;
                 }
                 "encoder_freeze" | "stroke_freeze" if active && self.held[i].is_none() => {
-                    self.held[i] = Some((reading.q[arm][f.joint], reading.strokes[arm][f.joint]));
+                    // The reading it freezes at, taken once, at its first tick.
+                    let r = self.inner.measurements();
+                    self.held[i] = Some((r.q[arm][f.joint], r.strokes[arm][f.joint]));
                 }
                 _ => {}
             }
