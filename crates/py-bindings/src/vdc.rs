@@ -37,6 +37,17 @@ fn vec_n<const N: usize>(name: &str, v: &[f64]) -> PyResult<nalgebra::SVector<f6
     Ok(nalgebra::SVector::<f64, N>::from_column_slice(v))
 }
 
+/// The vector `key` of `dict`, or zeros when the caller leaves it out.
+fn optional_vec<const N: usize>(
+    dict: &Bound<'_, pyo3::types::PyDict>,
+    key: &str,
+) -> PyResult<nalgebra::SVector<f64, N>> {
+    match dict.get_item(key)? {
+        Some(v) => vec_n::<N>(key, &v.extract::<Vec<f64>>()?),
+        None => Ok(nalgebra::SVector::zeros()),
+    }
+}
+
 fn out2<'py, const R: usize, const C: usize>(
     py: Python<'py>,
     m: &SMatrix<f64, R, C>,
@@ -323,10 +334,7 @@ pub(crate) fn object_controller_tick<'py>(
             Twist::from_column_slice(&wrist.as_slice()[6..]),
         ],
         // Optional: eq. (14) literally when the caller leaves it out.
-        arm_feedback: match measured.get_item("arm_feedback")? {
-            Some(v) => vec_n::<6>("arm_feedback", &v.extract::<Vec<f64>>()?)?,
-            None => Twist::zeros(),
-        },
+        arm_feedback: optional_vec::<6>(measured, "arm_feedback")?,
     };
     let dd = ObjectDesired {
         position: vec_n::<3>("position", &get(desired, "position")?)?,
@@ -334,14 +342,8 @@ pub(crate) fn object_controller_tick<'py>(
         acceleration: vec_n::<3>("acceleration", &get(desired, "acceleration")?)?,
         rotation: rotation(get(desired, "rotation")?, "rotation")?,
         // Optional: the orientation held (ω_d = 0) when the caller leaves them out.
-        angular_velocity: match desired.get_item("angular_velocity")? {
-            Some(v) => vec_n::<3>("angular_velocity", &v.extract::<Vec<f64>>()?)?,
-            None => Vector3::zeros(),
-        },
-        angular_acceleration: match desired.get_item("angular_acceleration")? {
-            Some(v) => vec_n::<3>("angular_acceleration", &v.extract::<Vec<f64>>()?)?,
-            None => Vector3::zeros(),
-        },
+        angular_velocity: optional_vec::<3>(desired, "angular_velocity")?,
+        angular_acceleration: optional_vec::<3>(desired, "angular_acceleration")?,
     };
     let mut state = controller.resume(
         vec_n::<13>("estimate", &estimate)?,

@@ -8,7 +8,7 @@ use crate::ScenarioError;
 use crate::closed_loop::{ClosedLoop, RunRecord};
 use crate::controllers::{self, Controller, Machine, RunFacts};
 use crate::log::{Channel, LogLayout};
-use crate::metrics::{Metrics, TrackingChannels, tracking_metrics};
+use crate::metrics::{Metrics, TrackingChannels, step_window, tracking_metrics};
 use crate::scenario::Scenario;
 use crate::setup::plant::{environment, plant_model};
 use crate::trajectory::Path;
@@ -246,14 +246,14 @@ impl<E: Environment + Send + Sync> DualArmRun<E> {
         let log = &self.record.log;
         let ch = &self.ch;
         let mut out = Metrics::default();
-        let h = self.path.motion_start();
+        let window = step_window(self.path.motion_start());
         let tracking = TrackingChannels {
             time: ch.time,
             position_error: ch.position_error,
             orientation_error: ch.orientation_error,
             unsaturated_commands: ch.valve_commands_unsaturated,
         };
-        if !tracking_metrics(log, &tracking, (h, h + 0.5), self.record.wall_s, &mut out) {
+        if !tracking_metrics(log, &tracking, window, self.record.wall_s, &mut out) {
             return None;
         }
         let norms = |c: Channel, offset: usize| -> Vec<f64> {
@@ -268,21 +268,20 @@ impl<E: Environment + Send + Sync> DualArmRun<E> {
                 .collect()
         };
         let max = |v: &[f64]| v.iter().fold(0.0_f64, |m, x| m.max(*x));
-        // The shared `_max_` rule: the largest absolute x, y, z component over the run.
-        let component_max = |c: Channel, offset: usize| -> f64 {
-            log.row_slices(c)
-                .flat_map(|r| r[offset..offset + 3].iter())
-                .map(|v| v.abs())
-                .fold(0.0, f64::max)
-        };
-        let outside_step = |c: Channel, offset: usize| -> f64 {
+        // The shared `_max_` rule: the largest absolute x, y, z component over the ticks `keep`
+        // admits.
+        let component_max_where = |c: Channel, offset: usize, keep: &dyn Fn(f64) -> bool| -> f64 {
             log.series(ch.time)
                 .iter()
                 .zip(log.row_slices(c))
-                .filter(|(t, _)| **t < h || **t >= h + 0.5)
+                .filter(|(t, _)| keep(**t))
                 .flat_map(|(_, r)| r[offset..offset + 3].iter())
                 .map(|v| v.abs())
                 .fold(0.0, f64::max)
+        };
+        let component_max = |c: Channel, offset: usize| component_max_where(c, offset, &|_| true);
+        let outside_step = |c: Channel, offset: usize| {
+            component_max_where(c, offset, &|t| t < window.0 || t >= window.1)
         };
         let rms = |v: &[f64]| (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();
         let excess = ch.internal_wrench_excess;

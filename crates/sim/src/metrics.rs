@@ -196,6 +196,12 @@ fn norm_squared(row: &[f64]) -> f64 {
     row.iter().map(|v| v * v).sum()
 }
 
+/// The step window of a path whose motion starts at `motion_start` (s): the half second after
+/// it, [start, start + 0.5), where the velocity step's transient sits.
+pub fn step_window(motion_start: f64) -> (f64, f64) {
+    (motion_start, motion_start + 0.5)
+}
+
 /// The channels the tracking metrics read.
 #[derive(Clone, Copy, Debug)]
 pub struct TrackingChannels {

@@ -8,7 +8,9 @@
 use crate::ScenarioError;
 use crate::closed_loop::{ClosedLoop, RunRecord};
 use crate::dual_arm_run::metric::RAMP_IN;
-use crate::metrics::{Metrics, PAYLOAD_MASS_FINAL, TrackingChannels, tracking_metrics};
+use crate::metrics::{
+    Metrics, PAYLOAD_MASS_FINAL, TrackingChannels, step_window, tracking_metrics,
+};
 use crate::scenario::Scenario;
 use crate::setup::plant::{invalid_start, plant_model, sensor_model};
 use crate::trajectory::Path;
@@ -183,7 +185,7 @@ impl SingleArmRun {
         };
         let mut out = Metrics::default();
         let log = &self.record.log;
-        if !tracking_metrics(log, &tracking, (h, h + 0.5), self.record.wall_s, &mut out) {
+        if !tracking_metrics(log, &tracking, step_window(h), self.record.wall_s, &mut out) {
             return None;
         }
         out.number(&PAYLOAD_MASS_FINAL, self.payload_mass_estimate());
