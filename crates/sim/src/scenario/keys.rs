@@ -874,7 +874,7 @@ pub const KEYS: &[Key] = &[
 ];
 
 /// The value at a dotted key without indices, if present.
-fn lookup<'a>(table: &'a toml::Table, path: &str) -> Option<&'a toml::Value> {
+pub(super) fn lookup<'a>(table: &'a toml::Table, path: &str) -> Option<&'a toml::Value> {
     let mut parts = path.split('.');
     let mut value = table.get(parts.next()?)?;
     for p in parts {

@@ -123,13 +123,24 @@ fn set_in(
     set_in(t, rest, key, value)
 }
 
+/// The texts a scenario was merged from, base first: (where it came from, its TOML text).
+pub(super) type Sources = Vec<(String, String)>;
+
 impl Scenario {
     /// A built-in scenario by name, or a TOML file by path (anything ending in `.toml`).
     pub fn load(name_or_path: &str) -> Result<Self, ScenarioError> {
+        Self::from_table(Self::resolved_table(name_or_path, &mut Sources::new())?)
+    }
+
+    /// The merged table of a built-in name or a file, with the texts it came from.
+    pub(super) fn resolved_table(
+        name_or_path: &str,
+        sources: &mut Sources,
+    ) -> Result<toml::Table, ScenarioError> {
         if name_or_path.ends_with(".toml") {
-            Self::from_path(Path::new(name_or_path))
+            Self::file_table(Path::new(name_or_path), sources)
         } else {
-            Self::from_table(Self::builtin_table(name_or_path)?)
+            Self::builtin_table(name_or_path, sources)
         }
     }
 
@@ -138,7 +149,7 @@ impl Scenario {
         BUILTIN.iter().map(|(n, _)| *n).collect()
     }
 
-    fn builtin_table(name: &str) -> Result<toml::Table, ScenarioError> {
+    fn builtin_table(name: &str, sources: &mut Sources) -> Result<toml::Table, ScenarioError> {
         let text = BUILTIN
             .iter()
             .find(|(n, _)| *n == name)
@@ -152,15 +163,24 @@ impl Scenario {
                     ),
                 )
             })?;
-        Self::resolve(parse(text, name)?, None, &mut Vec::new())
+        let table = Self::resolve(parse(text, name)?, None, &mut Vec::new(), sources)?;
+        sources.push((format!("built-in {name:?}"), text.to_owned()));
+        Ok(table)
     }
 
     /// Loads a scenario file.
     pub fn from_path(path: &Path) -> Result<Self, ScenarioError> {
+        Self::from_table(Self::file_table(path, &mut Sources::new())?)
+    }
+
+    fn file_table(path: &Path, sources: &mut Sources) -> Result<toml::Table, ScenarioError> {
         let text = read(path).map_err(|e| ScenarioError::new("", e))?;
-        let table = parse(&text, &path.display().to_string())?;
+        let origin = path.display().to_string();
+        let table = parse(&text, &origin)?;
         let mut chain = vec![identity(path)];
-        Self::from_table(Self::resolve(table, path.parent(), &mut chain)?)
+        let table = Self::resolve(table, path.parent(), &mut chain, sources)?;
+        sources.push((origin, text));
+        Ok(table)
     }
 
     /// Loads a scenario from TOML text; a relative `extends` path is taken from `dir`.
@@ -169,15 +189,18 @@ impl Scenario {
             parse(text, "scenario")?,
             dir,
             &mut Vec::new(),
+            &mut Sources::new(),
         )?)
     }
 
     /// Applies `extends` recursively; `chain` holds the files on the way here, so that a file
-    /// that extends itself, directly or through others, is refused naming the cycle.
+    /// that extends itself, directly or through others, is refused naming the cycle. The bases'
+    /// texts are appended to `sources`, base first.
     fn resolve(
         mut table: toml::Table,
         dir: Option<&Path>,
         chain: &mut Vec<PathBuf>,
+        sources: &mut Sources,
     ) -> Result<toml::Table, ScenarioError> {
         let Some(base) = table.remove("extends") else {
             return Ok(table);
@@ -207,15 +230,13 @@ impl Scenario {
             }
             let text = read(&path).map_err(|e| ScenarioError::new("extends", e))?;
             chain.push(id);
-            let resolved = Self::resolve(
-                parse(&text, &path.display().to_string())?,
-                path.parent(),
-                chain,
-            )?;
+            let origin = path.display().to_string();
+            let resolved = Self::resolve(parse(&text, &origin)?, path.parent(), chain, sources)?;
             chain.pop();
+            sources.push((origin, text));
             resolved
         } else {
-            Self::builtin_table(&base)?
+            Self::builtin_table(&base, sources)?
         };
         merge(&mut merged, table);
         Ok(merged)

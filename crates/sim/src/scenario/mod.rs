@@ -4,7 +4,8 @@
 //! - [`keys`]: every key's type, unit, default, allowed range and meaning; the validation checks
 //!   the ranges from it and `dualarm.scenario_keys()` lists it;
 //! - `load`: built-in names and files, `extends` and dotted overrides;
-//! - `validate`: the checks on a merged table.
+//! - `validate`: the checks on a merged table;
+//! - [`show`]: the resolved scenario as TOML annotated with units and the files' comments.
 //!
 //! A file may start with `extends = "paper"` (a built-in name, or a path relative to the file):
 //! its tables are merged over the base's, key by key; arrays and values replace the base's.
@@ -12,6 +13,7 @@
 
 pub mod keys;
 mod load;
+pub mod show;
 pub mod spec;
 mod validate;
 
