@@ -76,9 +76,43 @@ def test_discovery_commands_list_scenarios_keys_and_metrics(capsys) -> None:
     assert committed.read_text() == scenario_reference()
 
 
-def test_a_controller_the_scenario_does_not_describe_is_an_error_naming_the_fix(capsys) -> None:
+def test_a_controller_the_scenario_does_not_describe_is_an_error_naming_the_fix(
+    capsys, tmp_path, monkeypatch
+) -> None:
+    monkeypatch.chdir(tmp_path)
     assert main(["run", "single-arm-circle", "--controller", "cmc", "--no-plots"]) == 2
     err = capsys.readouterr().err
     assert "controller.kind" in err and '"vdc"' in err
     assert main(["run", "paper", "--controller", "vdc", "--no-plots"]) == 2
     assert "single-arm-circle" in capsys.readouterr().err
+    # The default output folders it made before the error are gone again.
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_show_prints_the_resolved_scenario_with_units_sources_and_overrides(capsys) -> None:
+    import tomllib
+
+    assert main(["show", "paper", "--set", "object.mass=480", "--set", "plant.engine=exact"]) == 0
+    text = capsys.readouterr().out
+    mass = next(line for line in text.splitlines() if line.startswith("mass = 480"))
+    assert mass.endswith("# kg · set by override (object.mass)"), mass
+    period = next(line for line in text.splitlines() if line.startswith("period = "))
+    assert period.endswith("# s · [P] T = 10 s"), period
+    # It is the scenario: it loads back equal to the one the overrides make.
+    expected = dualarm.Scenario.load("paper").with_overrides(
+        {"object.mass": 480, "plant.engine": "exact"}
+    )
+    shown = dualarm.Scenario.from_toml(text)
+    assert tomllib.loads(shown.to_toml()) == tomllib.loads(expected.to_toml())
+    assert main(["show", "paper", "--set", "object.mass=-1"]) == 2
+    assert "object.mass" in capsys.readouterr().err
+
+
+def test_keys_of_a_scenario_give_each_keys_value(capsys) -> None:
+    assert main(["keys", "paper"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert len(lines) == len(dualarm.scenario_keys())
+    assert lines[1].startswith("object.mass = 402.726 [kg]: number")
+    # A key the scenario leaves out shows its default only.
+    engine = next(line for line in lines if line.startswith("plant.engine"))
+    assert engine.startswith("plant.engine: ") and 'default "exact"' in engine

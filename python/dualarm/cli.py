@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import logging
 import os
 import sys
 import time
@@ -127,19 +128,38 @@ def _value(text: str) -> object:
         return text
 
 
-def _scenario(name: str, sets: list[str]) -> Scenario:
-    scenario = Scenario.load(name)
+def _overrides(sets: list[str]) -> dict[str, object]:
     overrides = {}
     for item in sets:
         key, sep, value = item.partition("=")
         if not sep:
             raise ValueError(f"--set {item!r}: expected KEY=VALUE")
         overrides[key.strip()] = _value(value.strip())
+    return overrides
+
+
+def _scenario(name: str, sets: list[str]) -> Scenario:
+    scenario = Scenario.load(name)
+    overrides = _overrides(sets)
     return scenario.with_overrides(overrides) if overrides else scenario
 
 
-#: Exit statuses: bad input, a run that stopped early (a plant failure), Ctrl-C (128 + SIGINT).
-BAD_INPUT, STOPPED, INTERRUPTED = 2, 1, 130
+def _key_values(scenario: Scenario) -> dict[str, object]:
+    """The scenario's value of every declared key without an index (absent keys left out)."""
+    table = tomllib.loads(scenario.to_toml())
+    values = {}
+    for k in scenario_keys():
+        node: object = table
+        for part in k["key"].split("."):
+            node = node.get(part) if isinstance(node, dict) else None
+        if node is not None and "[" not in k["key"]:
+            values[k["key"]] = node
+    return values
+
+
+#: Exit statuses: bad input, a run that stopped early (a plant failure), Ctrl-C (128 + SIGINT),
+#: a closed output pipe (128 + SIGPIPE).
+BAD_INPUT, STOPPED, INTERRUPTED, BROKEN_PIPE = 2, 1, 130, 141
 
 
 def _stopped(result: Result) -> int:
@@ -180,9 +200,10 @@ def _reproduce(out: Path, plots: bool) -> tuple[dict, int]:
     start = time.perf_counter()
     base = Scenario.load("paper")
     runs = {}
-    for v in table_ii.VARIANTS:
+    for k, v in enumerate(table_ii.VARIANTS, start=1):
         scenario = base.with_overrides(v.overrides) if v.overrides else base
-        runs[v.key] = Simulator(scenario).run(controller=v.controller)
+        label = f"{v.label} {k}/{len(table_ii.VARIANTS)}"
+        runs[v.key] = Simulator(scenario).run(controller=v.controller, label=label)
         runs[v.key].save(out / v.key, overwrite=True)
         if not runs[v.key].completed:
             # Ctrl-C or a plant failure: keep the partial log, compare nothing.
@@ -242,12 +263,18 @@ def _new_folder(stem: str) -> Path:
     return out
 
 
+#: The output folders this command created: removed again if it fails before writing to them.
+_created: list[Path] = []
+
+
 def _output_folder(out: Path | None, stem: str, force: bool) -> Path:
     """The folder a command writes into, checked before any work: a new one by default; an
     existing one only if empty or with `force` (its files are then replaced, never written
     through a symlink)."""
     if out is None:
         out = _new_folder(stem)
+    if not out.exists():
+        _created.append(out)
     if out.exists() and not out.is_dir():
         raise OSError(f"--out {out}: exists and is not a folder")
     if out.is_dir() and any(out.iterdir()) and not force:
@@ -322,6 +349,9 @@ def main(argv: list[str] | None = None) -> int:
         "manipulators carrying an object together.",
     )
     parser.add_argument("--version", action="version", version=f"dualarm {__version__}")
+    parser.add_argument(
+        "-v", "--verbose", action="store_true", help="log each run's progress to stderr"
+    )
     sub = parser.add_subparsers(dest="command", required=True)
     demo = sub.add_parser("demo", help="hydraulic demo: step response of a crane cylinder")
     demo.add_argument("--out", type=Path, default=Path("dualarm-demo"))
@@ -369,7 +399,15 @@ def main(argv: list[str] | None = None) -> int:
     flt.add_argument("--workers", type=int, default=None, help="parallel runs (default: CPUs)")
     flt.add_argument("--no-plots", action="store_true")
     sub.add_parser("scenarios", help="the built-in scenarios, each with its description")
+    show = sub.add_parser(
+        "show", help="a scenario resolved (extends, --set) as TOML with units and sources"
+    )
+    show.add_argument("scenario", help="a built-in name or a .toml file")
+    show.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     keys = sub.add_parser("keys", help="every scenario key: type, unit, default, range, meaning")
+    keys.add_argument(
+        "scenario", nargs="?", default=None, help="also each key's value in this scenario"
+    )
     keys.add_argument("--markdown", action="store_true", help="as docs/scenario-reference.md")
     sub.add_parser("metrics", help="every metric: unit, the runs that report it, definition")
     for command in (run, reproduce, comp, flt):
@@ -377,12 +415,23 @@ def main(argv: list[str] | None = None) -> int:
             "--force", action="store_true", help="write into an --out folder that is not empty"
         )
     args = parser.parse_args(argv)
+    _created.clear()
+    if args.verbose:
+        logging.basicConfig(level=logging.INFO, format="%(name)s: %(message)s")
     try:
         return _dispatch(args)
+    except BrokenPipeError:
+        # The reader of our output left (`dualarm show paper | head`): no traceback, and no
+        # second error when Python flushes stdout at exit.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return BROKEN_PIPE
     except (ValueError, OSError) as e:
         # Bad input (a scenario key, a file): its message names it; a traceback would bury it.
         # One line: the scenario errors quote the key again on a line of their own.
         print(f"dualarm {args.command}: error: {' '.join(str(e).split())}", file=sys.stderr)
+        for folder in _created:
+            if folder.is_dir() and not any(folder.iterdir()):
+                folder.rmdir()
         return BAD_INPUT
 
 
@@ -415,14 +464,20 @@ def _dispatch(args: argparse.Namespace) -> int:
     elif args.command == "scenarios":
         for name in Scenario.builtin_names():
             print(f"{name:20} {Scenario.load(name).description}")
+    elif args.command == "show":
+        print(Scenario.annotated(args.scenario, _overrides(args.set)), end="")
     elif args.command == "keys":
         if args.markdown:
             print(scenario_reference(), end="")
         else:
+            values = _key_values(Scenario.load(args.scenario)) if args.scenario else {}
             for k in scenario_keys():
                 unit = f" [{k['unit']}]" if k["unit"] else ""
                 default = f", default {k['default']}" if k["default"] else ""
-                print(f"{k['key']}{unit}: {k['type']}, {k['range']}{default}. {k['meaning']}")
+                value = f" = {values[k['key']]!r}" if k["key"] in values else ""
+                print(
+                    f"{k['key']}{value}{unit}: {k['type']}, {k['range']}{default}. {k['meaning']}"
+                )
     elif args.command == "metrics":
         for key, m in metric_info().items():
             print(f"{key} [{m['unit']}] ({', '.join(m['runs'])}): {m['definition']}")

@@ -4,7 +4,7 @@ use crate::value_error;
 use dualarm_hydraulics::loaded_cylinder::{LoadedCylinder, STANDARD_GRAVITY, Start};
 use dualarm_hydraulics::orifice;
 use dualarm_hydraulics::{ActuatorState, CylinderParams};
-use numpy::{PyArray1, PyReadonlyArray1};
+use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
 use pyo3::exceptions::{PyAttributeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -126,7 +126,7 @@ pub(crate) fn cylinder_derivative<'py>(
     let d = a.derivative(&ActuatorState::from_array(&state), x, xdot, command);
     let s = ActuatorState::from_array(&state);
     let out = PyDict::new(py);
-    out.set_item("rates", d.rates.to_array().to_vec())?;
+    out.set_item("rates", d.rates.to_array().to_vec().into_pyarray(py))?;
     out.set_item("pressure_force", d.forces.pressure)?;
     out.set_item("friction_force", d.forces.friction)?;
     out.set_item("end_stop_force", d.forces.end_stop)?;
@@ -135,7 +135,8 @@ pub(crate) fn cylinder_derivative<'py>(
         a.friction
             .shape
             .regressor(&s.friction, xdot, d.forces.pressure)
-            .to_vec(),
+            .to_vec()
+            .into_pyarray(py),
     )?;
     out.set_item("flow_a", d.flows.valve_a)?;
     out.set_item("flow_b", d.flows.valve_b)?;

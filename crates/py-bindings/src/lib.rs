@@ -34,6 +34,13 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     // Empty when the extension was not built from a git checkout.
     m.add("__git_revision__", env!("DUALARM_GIT_REVISION"))?;
+    // Whether the checkout had uncommitted changes to tracked files at build time (None: unknown).
+    let dirty = match env!("DUALARM_GIT_DIRTY") {
+        "true" => Some(true),
+        "false" => Some(false),
+        _ => None,
+    };
+    m.add("__git_dirty__", dirty)?;
     m.add_class::<hydraulics::PyCylinderParams>()?;
     m.add_class::<model::PyScenario>()?;
     m.add_class::<model::PyArmModel>()?;

@@ -5,6 +5,7 @@ use dualarm_model::arm_model::{BODIES, CYLINDERS};
 use dualarm_model::machine::{ArmSetup, Drive};
 use dualarm_model::{DOF, JointVector, Pose};
 use dualarm_sim::design_report::{ArmReport, DesignReport};
+use dualarm_sim::scenario::show::annotated;
 use dualarm_sim::trajectory::Path;
 use dualarm_sim::{Scenario, setup::arm::left_arm};
 use numpy::ndarray::{Array1, Array2, Array3};
@@ -13,7 +14,16 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-/// A validated scenario (Python class `Scenario`).
+/// A validated scenario: the machine, the object, the path, the controller's gains and the
+/// sensors, each number from a TOML file.
+///
+/// Load one with `Scenario.load("paper")` (a built-in; `Scenario.builtin_names()` lists them,
+/// as does `dualarm scenarios`) or `Scenario.load("my.toml")` (a file, which may start with
+/// `extends = "paper"` and change only what differs). Change keys with
+/// `s.with_overrides({"object.mass": 480.0, "arm.joints[1].link.mass": 30.0})`, which validates
+/// again and names any bad key. `Scenario.annotated("paper")` shows the resolved keys with units
+/// and sources; `dualarm keys` and docs/scenario-reference.md list every key. Save one with
+/// `Path("my.toml").write_text(s.to_toml())`; `Scenario.from_toml(text)` reads it back.
 #[pyclass(name = "Scenario", module = "dualarm._core", frozen)]
 pub(crate) struct PyScenario {
     inner: Scenario,
@@ -92,15 +102,26 @@ impl PyScenario {
     /// A copy with entries replaced by dotted keys (`{"object.mass": 480.0}`), validated again;
     /// a `ValueError` names any key that is unknown, of the wrong type or out of range.
     fn with_overrides(&self, overrides: &Bound<'_, PyDict>) -> PyResult<Self> {
-        let mut pairs = Vec::with_capacity(overrides.len());
-        for (k, v) in overrides.iter() {
-            let key: String = k.extract()?;
-            let value = to_toml(&v).map_err(|why| scenario_error(format!("{key}: {why}")))?;
-            pairs.push((key, value));
-        }
         Ok(Self {
-            inner: self.inner.with_overrides(&pairs).map_err(scenario_error)?,
+            inner: self
+                .inner
+                .with_overrides(&override_pairs(overrides)?)
+                .map_err(scenario_error)?,
         })
+    }
+
+    /// The built-in scenario or file `name_or_path`, `extends` applied and `overrides` (dotted
+    /// keys, as `with_overrides`) set, as TOML text: every key with its unit and the comment of
+    /// the file that set it (the built-ins give each number's source there), the keys left at
+    /// their defaults listed at the end. The text loads back as the same scenario.
+    #[staticmethod]
+    #[pyo3(signature = (name_or_path, overrides = None))]
+    fn annotated(name_or_path: &str, overrides: Option<&Bound<'_, PyDict>>) -> PyResult<String> {
+        let pairs = match overrides {
+            Some(o) => override_pairs(o)?,
+            None => Vec::new(),
+        };
+        annotated(name_or_path, &pairs).map_err(scenario_error)
     }
 
     /// The kinematic and static design check of both arms along the path.
@@ -123,6 +144,17 @@ impl PyScenario {
     fn __repr__(&self) -> String {
         format!("Scenario({:?})", self.inner.spec.meta.name)
     }
+}
+
+/// Dotted keys and their values as TOML, each refused naming its key.
+fn override_pairs(overrides: &Bound<'_, PyDict>) -> PyResult<Vec<(String, toml::Value)>> {
+    let mut pairs = Vec::with_capacity(overrides.len());
+    for (k, v) in overrides.iter() {
+        let key: String = k.extract()?;
+        let value = to_toml(&v).map_err(|why| scenario_error(format!("{key}: {why}")))?;
+        pairs.push((key, value));
+    }
+    Ok(pairs)
 }
 
 fn arm_report<'py>(py: Python<'py>, r: &ArmReport) -> PyResult<Bound<'py, PyDict>> {
@@ -243,8 +275,9 @@ impl PyArmModel {
 
     /// Indices (0-based) of the cylinder-driven joints.
     #[getter]
-    fn cylinder_joints(&self) -> Vec<usize> {
-        self.setup.model.cylinders.iter().map(|c| c.joint).collect()
+    fn cylinder_joints<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<usize>> {
+        let joints: Vec<usize> = self.setup.model.cylinders.iter().map(|c| c.joint).collect();
+        joints.into_pyarray(py)
     }
 
     /// 4 × 4 pose of the flange in the world.
@@ -329,7 +362,11 @@ impl PyArmModel {
     }
 
     /// Pin-to-pin length of each cylinder (m).
-    fn cylinder_lengths(&self, q: Vec<f64>) -> PyResult<Vec<f64>> {
+    fn cylinder_lengths<'py>(
+        &self,
+        py: Python<'py>,
+        q: Vec<f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let q = joints("q", q)?;
         Ok(self
             .setup
@@ -337,29 +374,41 @@ impl PyArmModel {
             .cylinder_lengths(&q)
             .iter()
             .map(|c| c.value)
-            .collect())
+            .collect::<Vec<_>>()
+            .into_pyarray(py))
     }
 
     /// Rate of each cylinder's length (m/s), dl/dq · q̇.
-    fn cylinder_length_rates(&self, q: Vec<f64>, qd: Vec<f64>) -> PyResult<Vec<f64>> {
+    fn cylinder_length_rates<'py>(
+        &self,
+        py: Python<'py>,
+        q: Vec<f64>,
+        qd: Vec<f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (q, qd) = (joints("q", q)?, joints("qd", qd)?);
         let m = &self.setup.model;
         Ok(m.cylinder_lengths(&q)
             .iter()
             .zip(&m.cylinders)
             .map(|(l, c)| l.d1 * qd[c.joint])
-            .collect())
+            .collect::<Vec<_>>()
+            .into_pyarray(py))
     }
 
     /// Cylinder strokes x = l − l_0 (m).
-    fn cylinder_strokes(&self, q: Vec<f64>) -> PyResult<Vec<f64>> {
+    fn cylinder_strokes<'py>(
+        &self,
+        py: Python<'py>,
+        q: Vec<f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let q = joints("q", q)?;
         let m = &self.setup.model;
         Ok(m.cylinder_lengths(&q)
             .iter()
             .zip(&m.cylinders)
             .map(|(l, c)| l.value - c.length_at_zero_stroke)
-            .collect())
+            .collect::<Vec<_>>()
+            .into_pyarray(py))
     }
 
     /// The model's constant description (base, placements, bodies, pins) as plain numbers.
@@ -370,11 +419,15 @@ impl PyArmModel {
         d.set_item("flange", matrix(py, &m.flange.to_homogeneous()))?;
         let placements: Vec<Pose> = m.links.iter().map(|l| l.placement).collect();
         d.set_item("placements", poses(py, &placements))?;
-        d.set_item("gravity", m.gravity.as_slice().to_vec())?;
+        d.set_item("gravity", m.gravity.as_slice().to_vec().into_pyarray(py))?;
         let bodies = m.bodies();
         d.set_item(
             "masses",
-            bodies.iter().map(|b| b.inertia.mass).collect::<Vec<_>>(),
+            bodies
+                .iter()
+                .map(|b| b.inertia.mass)
+                .collect::<Vec<_>>()
+                .into_pyarray(py),
         )?;
         d.set_item(
             "coms",
@@ -390,7 +443,10 @@ impl PyArmModel {
         let cyl = &m.cylinders;
         d.set_item(
             "cylinder_joints",
-            cyl.iter().map(|c| c.joint).collect::<Vec<_>>(),
+            cyl.iter()
+                .map(|c| c.joint)
+                .collect::<Vec<_>>()
+                .into_pyarray(py),
         )?;
         d.set_item(
             "barrel_pins",
@@ -406,7 +462,8 @@ impl PyArmModel {
             "lengths_at_zero_stroke",
             cyl.iter()
                 .map(|c| c.length_at_zero_stroke)
-                .collect::<Vec<_>>(),
+                .collect::<Vec<_>>()
+                .into_pyarray(py),
         )?;
         let drives: Vec<&str> = self
             .setup
@@ -430,9 +487,11 @@ impl PyArmModel {
         format!(
             "ArmModel(arm={:?}, joints=7, cylinders at J{:?})",
             self.side,
-            self.cylinder_joints()
+            self.setup
+                .model
+                .cylinders
                 .iter()
-                .map(|j| j + 1)
+                .map(|c| c.joint + 1)
                 .collect::<Vec<_>>()
         )
     }

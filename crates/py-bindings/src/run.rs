@@ -164,14 +164,16 @@ impl PyRun {
         Ok(d)
     }
 
-    /// Every logged channel's declaration: name -> (shape, unit, description).
+    /// Every logged channel's declaration: name -> {"shape", "unit", "description"}, as the
+    /// entries of `dualarm.channel_info()`.
     fn channel_info<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
         for (spec, _) in self.inner.log().channels() {
-            d.set_item(
-                spec.name,
-                (spec.shape.to_vec(), spec.unit, spec.description),
-            )?;
+            let e = PyDict::new(py);
+            e.set_item("shape", spec.shape.to_vec())?;
+            e.set_item("unit", spec.unit)?;
+            e.set_item("description", spec.description)?;
+            d.set_item(spec.name, e)?;
         }
         Ok(d)
     }
@@ -181,7 +183,8 @@ impl PyRun {
     fn estimate_bounds<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
         for (name, lower, upper) in &self.bounds {
-            d.set_item(*name, (lower.clone(), upper.clone()))?;
+            let (lower, upper) = (lower.clone(), upper.clone());
+            d.set_item(*name, (lower.into_pyarray(py), upper.into_pyarray(py)))?;
         }
         Ok(d)
     }
