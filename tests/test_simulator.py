@@ -116,7 +116,8 @@ def test_a_short_run_saves_and_loads(tmp_path: Path) -> None:
     np.testing.assert_array_equal(back.arrays["object_position"], result.arrays["object_position"])
     assert back.scenario.to_toml() == s.to_toml()
     meta = json.loads((tmp_path / "pc.json").read_text())
-    assert {"scenario", "controller", "version", "git_revision", "seed", "metrics"} <= meta.keys()
+    assert {"format_version", "manifest", "scenario", "metrics"} <= meta.keys()
+    assert {"controller", "version", "git_revision", "seed"} <= meta["manifest"].keys()
 
 
 def test_cli_run_takes_a_controller_and_overrides(tmp_path: Path) -> None:
@@ -139,7 +140,7 @@ def test_cli_run_takes_a_controller_and_overrides(tmp_path: Path) -> None:
     metrics = json.loads((out / "metrics.json").read_text())
     assert reported_by("cmc") <= metrics.keys()
     meta = json.loads((out / "run.json").read_text())
-    assert meta["controller"] == "cmc" and "mass = 420.0" in meta["scenario"]
+    assert meta["manifest"]["controller"] == "cmc" and "mass = 420.0" in meta["scenario"]
     assert metrics["true_mass_kg"] == 420.0
 
 
@@ -333,9 +334,10 @@ def test_channels_are_declared_with_shape_unit_and_meaning() -> None:
     run = dualarm._core.Run(s, "cmc")
     run.advance(10)
     arrays = run.log_arrays()
-    for name, (shape, unit, description) in run.channel_info().items():
+    for name, declared in run.channel_info().items():
+        shape, unit, description = declared["shape"], declared["unit"], declared["description"]
         assert arrays[name].shape == (10, int(np.prod(shape))), name
         assert unit and description, name
-        assert {"shape": shape, "unit": unit, "description": description} in [
+        assert declared in [
             {k: d[k] for k in ("shape", "unit", "description")} for d in info[name]
         ], name

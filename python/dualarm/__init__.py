@@ -14,7 +14,7 @@ from dualarm._core import (
 from dualarm.comparison import Comparison, compare, variants
 from dualarm.errors import Error, ResultFileError, ScenarioError
 from dualarm.hydraulics import CylinderParams, CylinderRun, simulate_cylinder
-from dualarm.simulation import Result, Simulator, run_many
+from dualarm.simulation import Result, Simulator, metrics_table, run_many
 
 __all__ = [
     "ArmModel",
@@ -34,6 +34,7 @@ __all__ = [
     "controllers",
     "hydraulics",
     "metric_info",
+    "metrics_table",
     "run_many",
     "scenario_keys",
     "simulate_cylinder",

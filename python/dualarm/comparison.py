@@ -21,11 +21,12 @@ import tomllib
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from dualarm._core import Scenario, metric_info
+from dualarm.progress import bar as progress_bar
 from dualarm.simulation import Result, run_many
 
 if TYPE_CHECKING:
@@ -719,14 +720,15 @@ def compare(
     variants: Iterable[Variant] | None = None,
     controllers: Sequence[str] = ("pc", "cmc"),
     workers: int | None = None,
-    progress: bool = True,
+    progress: bool | None = None,
     duration: float | None = None,
 ) -> Comparison:
     """Runs every controller on every variant (default: :func:`variants` of ``paper``) with
     :func:`dualarm.run_many`, `workers` at a time (default one per CPU), with a tqdm progress bar
-    on stderr when `progress`; `duration` (s), when given, replaces every run's length. Only the
-    metrics of each run are kept. Ctrl-C stops the runs and returns what was computed (the
-    unfinished runs flagged ``interrupted``). Raises ValueError on a bad override."""
+    on stderr (`progress` None: only on a terminal); `duration` (s), when given, replaces every
+    run's length. Only the metrics of each run are kept. Ctrl-C stops the runs and returns what
+    was computed (the unfinished runs flagged ``interrupted``). Raises ValueError on a bad
+    override."""
     chosen = _default_variants() if variants is None else list(variants)
     controllers = tuple(controllers)
     if len(controllers) < 2:
@@ -742,7 +744,7 @@ def compare(
     # Batches bound the memory the runs' arrays take (about 20 MB per 12 s run) to a few dozen
     # runs at a time; only the metrics are kept.
     batch = 8 * workers
-    bar = _progress(len(jobs), progress)
+    bar = progress_bar(len(jobs), "compare", "run", progress)
     try:
         for lo in range(0, len(jobs), batch):
             part = jobs[lo : lo + batch]
@@ -771,22 +773,3 @@ def compare(
         wall_s=time.perf_counter() - start,
         metrics=available_metrics(controllers),
     )
-
-
-class _NoBar:
-    def update(self, n: int = 1) -> None:
-        pass
-
-    def set_postfix_str(self, s: str = "", refresh: bool = True) -> None:
-        pass
-
-    def close(self) -> None:
-        pass
-
-
-def _progress(total: int, show: bool) -> Any:
-    if not show:
-        return _NoBar()
-    from tqdm import tqdm
-
-    return tqdm(total=total, desc="compare", unit="run", dynamic_ncols=True)

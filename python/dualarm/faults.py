@@ -77,16 +77,20 @@ def _recovery(windows: np.ndarray, clean: np.ndarray, end: float) -> float | Non
 
 
 def study(
-    base: str = "paper", controllers: tuple[str, ...] = ("pc", "cmc"), workers: int | None = None
+    base: str = "paper",
+    controllers: tuple[str, ...] = ("pc", "cmc"),
+    workers: int | None = None,
+    progress: bool | None = None,
 ) -> list[FaultOutcome]:
-    """Runs every built-in fault case on `base` under each controller, and the fault-free runs."""
+    """Runs every built-in fault case on `base` under each controller, and the fault-free runs;
+    `progress` shows a bar of the runs (None: only on a terminal)."""
     cases = fault_cases()
     scenarios = [Scenario.load(base)] + [
         Scenario.from_toml(f'extends = "{base}"\n[[faults]]\n{entry}\n') for _, entry in cases
     ]
     out = []
     for controller in controllers:
-        results = run_many(scenarios, controller=controller, workers=workers)
+        results = run_many(scenarios, controller, workers, progress=progress)
         clean, clean_windows = results[0], _windows(results[0])
         for (name, entry), r in zip(cases, results[1:], strict=True):
             fault = tomllib.loads(entry)

@@ -1,8 +1,8 @@
 """Closed-loop runs: ``Simulator(scenario).run()`` returns a :class:`Result`.
 
 Controller kinds: ``vdc`` (one arm carrying a payload), ``pc`` (separate position control of both
-arms) and ``cmc`` (compliance motion control of the held object). The loop runs in Rust in chunks
-with the GIL released; between chunks Python shows progress on runs longer than a second and
+arms), ``pc-adaptive`` and ``cmc`` (compliance motion control of the held object). The loop runs
+in Rust in chunks with the GIL released; between chunks Python updates the progress bar and
 checks for Ctrl-C, which stops the run cleanly and keeps what was computed.
 """
 
@@ -10,7 +10,8 @@ from __future__ import annotations
 
 import json
 import os
-import sys
+import platform
+import socket
 import tempfile
 import threading
 import time
@@ -18,19 +19,35 @@ import zipfile
 from collections.abc import Callable, Iterable
 from concurrent.futures import ThreadPoolExecutor, wait
 from dataclasses import dataclass, field
+from datetime import UTC, datetime
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from dualarm._core import Run, Scenario, __git_revision__, __version__
+from dualarm._core import (
+    Run,
+    Scenario,
+    __git_dirty__,
+    __git_revision__,
+    __version__,
+    channel_info,
+)
 from dualarm.errors import ResultFileError
+from dualarm.progress import bar as progress_bar
+from dualarm.progress import logger
 
 if TYPE_CHECKING:
+    import pandas as pd
     from matplotlib.figure import Figure
 
 #: Ticks per chunk between progress reports and signal checks (0.25 s of simulated time).
 CHUNK = 250
+
+#: The layout of a saved result; :meth:`Result.load` reads this and every earlier one.
+#: 1: provenance at the top level of the JSON; 2: in its ``manifest``, with time, host and
+#: whether the build had local changes.
+FORMAT_VERSION = 2
 
 
 @dataclass
@@ -50,6 +67,58 @@ class Result:
     estimates: dict[str, dict[str, list[float]]] = field(default_factory=dict)
     #: What went wrong without stopping the run, one sentence each.
     warnings: list[str] = field(default_factory=list)
+    #: When the run was made (UTC, ISO 8601) and on which host and platform.
+    created: str = ""
+    host: str = ""
+    platform: str = ""
+    #: Whether the build had uncommitted changes to tracked files (None: not known).
+    local_changes: bool | None = __git_dirty__
+
+    def manifest(self) -> dict[str, object]:
+        """The run's provenance: format version, time, host, platform, package version, git
+        revision and local changes of the build, seed, scenario name and controller (the full
+        scenario is :attr:`scenario_toml`)."""
+        return {
+            "format_version": FORMAT_VERSION,
+            "created": self.created,
+            "host": self.host,
+            "platform": self.platform,
+            "version": self.version,
+            "git_revision": self.git_revision,
+            "local_changes": self.local_changes,
+            "seed": self.seed,
+            "scenario_name": self.scenario_name,
+            "controller": self.controller,
+        }
+
+    def to_dataframe(self) -> pd.DataFrame:
+        """The time series as a pandas DataFrame indexed by ``time`` (s): one column per entry
+        of each channel, named ``channel[i, j]`` for channels with more than one entry; needs
+        pandas (the ``pandas`` extra). The metrics are :meth:`metrics`; for many runs, see
+        :func:`metrics_table`."""
+        import pandas as pd
+
+        shapes = {
+            name: entry["shape"]
+            for name, entries in channel_info().items()
+            for entry in entries
+            if self.controller in entry["runs"]
+        }
+        columns = {}
+        for name, a in self.arrays.items():
+            if name == "time":
+                continue
+            if a.ndim == 1:
+                columns[name] = a
+                continue
+            # The log keeps each row flat; the declared shape names the entries (arm, joint).
+            shape = shapes.get(name, [a.shape[1]])
+            rows = a.reshape(len(a), *shape) if np.prod(shape) == a.shape[1] else a
+            for index in np.ndindex(rows.shape[1:]):
+                columns[f"{name}[{', '.join(map(str, index))}]"] = rows[(slice(None), *index)]
+        frame = pd.DataFrame(columns, index=pd.Index(self.arrays["time"], name="time"))
+        frame.attrs["manifest"] = self.manifest()
+        return frame
 
     def metrics(self) -> dict[str, float | int | bool | None]:
         """The run's metrics (the keys of their definitions: dualarm.metric_info())."""
@@ -90,13 +159,10 @@ class Result:
                     raise ResultFileError(f"{f}: exists; save(..., overwrite=True) replaces it")
         npz.parent.mkdir(parents=True, exist_ok=True)
         meta = {
-            "scenario_name": self.scenario_name,
-            "controller": self.controller,
+            "format_version": FORMAT_VERSION,
+            "manifest": self.manifest(),
             "completed": self.completed,
             "error": self.error,
-            "seed": self.seed,
-            "version": self.version,
-            "git_revision": self.git_revision,
             "metrics": self.summary,
             "estimates": self.estimates,
             "warnings": self.warnings,
@@ -115,10 +181,18 @@ class Result:
         npz, meta_file = _result_files(path)
         try:
             meta = json.loads(meta_file.read_text())
+            if isinstance(meta, dict) and isinstance(meta.get("manifest"), dict):
+                meta = {**meta["manifest"], **meta}
             keys = ("scenario", "scenario_name", "controller", "metrics", "completed", "error")
             missing = [k for k in keys if k not in meta] if isinstance(meta, dict) else keys
             if missing:
                 raise ResultFileError(f"{meta_file}: not a dualarm result (no {missing[0]!r})")
+            fmt = meta.get("format_version", 1)
+            if not isinstance(fmt, int) or fmt > FORMAT_VERSION:
+                raise ResultFileError(
+                    f"{meta_file}: format_version {fmt!r} is newer than this dualarm "
+                    f"{__version__} reads ({FORMAT_VERSION}); upgrade dualarm"
+                )
             Scenario.from_toml(meta["scenario"])
         except (OSError, UnicodeDecodeError, json.JSONDecodeError, TypeError, ValueError) as e:
             if isinstance(e, ResultFileError):
@@ -147,7 +221,29 @@ class Result:
             git_revision=meta.get("git_revision", ""),
             estimates=meta.get("estimates", {}),
             warnings=meta.get("warnings", []),
+            created=meta.get("created", ""),
+            host=meta.get("host", ""),
+            platform=meta.get("platform", ""),
+            local_changes=meta.get("local_changes"),
         )
+
+
+def metrics_table(results: Iterable[Result]) -> pd.DataFrame:
+    """One row per run: scenario, controller, completed, error, then every metric (a metric a
+    run does not report is missing, NaN); needs pandas."""
+    import pandas as pd
+
+    rows = [
+        {
+            "scenario": r.scenario_name,
+            "controller": r.controller,
+            "completed": r.completed,
+            "error": r.error,
+            **r.metrics(),
+        }
+        for r in results
+    ]
+    return pd.DataFrame(rows)
 
 
 def _bound_warnings(estimates: dict) -> list[str]:
@@ -222,34 +318,49 @@ class Simulator:
     def run(
         self,
         controller: str | None = None,
-        progress: bool = True,
+        progress: bool | None = None,
         stop: threading.Event | None = None,
+        label: str | None = None,
     ) -> Result:
         """Runs to the scenario's end, or to Ctrl-C, a set `stop` event or a plant failure
-        (keeping what was computed). `controller` overrides the scenario's ``controller.kind``.
+        (keeping what was computed), and returns its :class:`Result`.
+
+        `controller` overrides the scenario's ``controller.kind``: ``vdc`` (one arm carrying a
+        payload, on ``single-arm-circle``), ``pc`` (the paper's separate position control),
+        ``pc-adaptive`` (PC whose arms also adapt their payload) or ``cmc`` (compliance motion
+        control of the object); ``dualarm.controllers()`` lists them with their descriptions.
+        The result's metrics are defined in ``dualarm.metric_info()`` (``dualarm metrics``).
+
+        `progress` shows a bar (None: only when stderr is a terminal); `label` names it.
         `stop` ends the run between chunks from another thread, as Ctrl-C does from the main
         thread."""
         loop = Run(self.scenario, controller)
+        created = datetime.now(UTC).isoformat(timespec="seconds")
         completed = True
         start = time.perf_counter()
-        shown = False
-        label = f"{self.scenario.name} ({loop.controller})"
+        name = label or f"{self.scenario.name} ({loop.controller})"
+        bar = progress_bar(loop.total_ticks, name, "tick", progress)
         try:
             while not loop.finished and loop.error is None:
                 if stop is not None and stop.is_set():
                     completed = False
                     break
-                if loop.advance(CHUNK) == 0:
+                advanced = loop.advance(CHUNK)
+                if advanced == 0:
                     break
-                if progress and time.perf_counter() - start > 1.0:
-                    shown = True
-                    done = 100 * loop.ticks / loop.total_ticks
-                    sys.stderr.write(f"\r{label}: {done:5.1f} %")
-                    sys.stderr.flush()
+                bar.update(advanced)
         except KeyboardInterrupt:
             completed = False
-        if shown:
-            sys.stderr.write("\n")
+        finally:
+            bar.close()
+        logger.info(
+            "%s: %d of %d ticks in %.2f s%s",
+            name,
+            loop.ticks,
+            loop.total_ticks,
+            time.perf_counter() - start,
+            f", stopped: {loop.error}" if loop.error else "",
+        )
         arrays = {k: v[:, 0] if v.shape[1] == 1 else v for k, v in loop.log_arrays().items()}
         summary = dict(loop.metrics() or {})
         estimates = _estimate_report(loop, arrays) if loop.ticks else {}
@@ -269,10 +380,16 @@ class Simulator:
             seed=self.scenario.seed,
             estimates=estimates,
             warnings=loop.warnings() + _bound_warnings(estimates),
+            created=created,
+            host=socket.gethostname(),
+            platform=f"{platform.platform()}, {platform.machine()}, Python "
+            f"{platform.python_version()}",
         )
 
 
-def run(scenario: Scenario | str, controller: str | None = None, progress: bool = True) -> Result:
+def run(
+    scenario: Scenario | str, controller: str | None = None, progress: bool | None = None
+) -> Result:
     """``Simulator(scenario).run(controller, progress)``."""
     return Simulator(scenario).run(controller=controller, progress=progress)
 
@@ -282,6 +399,7 @@ def run_many(
     controller: str | None = None,
     workers: int | None = None,
     on_done: Callable[[int], None] | None = None,
+    progress: bool | None = False,
 ) -> list[Result]:
     """Runs every scenario, `workers` at a time (default: one per CPU), and returns their results
     in the order given. The runs share nothing and the loop releases the GIL, so threads run them
@@ -291,7 +409,8 @@ def run_many(
 
     `on_done`, when given, is called in the calling thread with the index (in the order given) of
     each run as it finishes, once per run, in the order they finish (for a progress bar); after
-    Ctrl-C it is not called again. An exception it raises stops the other runs and propagates."""
+    Ctrl-C it is not called again. An exception it raises stops the other runs and propagates.
+    `progress` shows a bar of the runs done with their ETA (None: only on a terminal)."""
     jobs = [Simulator(s) for s in scenarios]
     if workers is None:
         workers = os.cpu_count() or 1
@@ -299,7 +418,8 @@ def run_many(
         raise ValueError(f"workers: must be at least 1, got {workers}")
     # Signals reach only the main thread: it relays Ctrl-C to the workers through `stop`.
     stop = threading.Event()
-    with ThreadPoolExecutor(max_workers=workers) as pool:
+    bar = progress_bar(len(jobs), "runs", "run", progress)
+    with ThreadPoolExecutor(max_workers=workers) as pool, bar:
         futures = [pool.submit(job.run, controller, False, stop) for job in jobs]
         index = {f: i for i, f in enumerate(futures)}
         pending = set(futures)
@@ -307,6 +427,7 @@ def run_many(
             # Waits in short slices: a wait without a timeout would hold Ctrl-C until it returns.
             while pending:
                 done, pending = wait(pending, timeout=0.1)
+                bar.update(len(done))
                 if on_done is not None:
                     for i in sorted(index[f] for f in done):
                         on_done(i)
