@@ -1,8 +1,19 @@
 # `make test` is the one test command: README, developers and CI run the same script.
-.PHONY: test bench demo
+.PHONY: test bench demo docs
 test:
 	./scripts/test.sh
 bench:
 	cargo bench -p dualarm-benches
 demo:
 	./.venv/bin/dualarm demo --out docs
+# Regenerates every result and figure the README and docs/ show (about 15 minutes on 2 cores); the
+# user's commands never write into the tree, this target does, on purpose.
+DUALARM = ./.venv/bin/dualarm
+docs:
+	$(DUALARM) reproduce --out docs/reproduce --force
+	$(DUALARM) compare --out docs/compare --force
+	$(DUALARM) faults --out docs/faults --force
+	$(DUALARM) run single-arm-circle --out docs/single-arm-circle --force
+	./.venv/bin/python scripts/stick_slip.py --out docs/figures
+	$(DUALARM) keys --markdown > docs/scenario-reference.md
+	$(DUALARM) animate docs/reproduce/cmc --out docs/figures/paper-cmc.gif --force

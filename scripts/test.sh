@@ -10,7 +10,9 @@ step() { printf '\n==> %s\n' "$*"; }
 step "python environment ($VENV)"
 [ -x "$VENV/bin/python" ] || python3 -m venv "$VENV"
 "$VENV/bin/python" -m pip install --quiet --upgrade pip
-"$VENV/bin/python" -m pip install --quiet "maturin>=1.9,<2" numpy tqdm pytest hypothesis matplotlib ruff
+# The optional extras too (pandas, rerun-sdk): their tests run here, none is skipped.
+"$VENV/bin/python" -m pip install --quiet "maturin>=1.9,<2" numpy tqdm pytest hypothesis matplotlib \
+    ruff "pandas>=2" "rerun-sdk>=0.46,<0.47"
 
 step "cargo fmt --check"
 cargo fmt --all --check

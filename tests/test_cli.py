@@ -116,3 +116,29 @@ def test_keys_of_a_scenario_give_each_keys_value(capsys) -> None:
     # A key the scenario leaves out shows its default only.
     engine = next(line for line in lines if line.startswith("plant.engine"))
     assert engine.startswith("plant.engine: ") and 'default "exact"' in engine
+
+
+def test_animate_and_view_a_saved_run(tmp_path, capsys) -> None:
+    import rerun as rr
+    from PIL import Image
+
+    run = tmp_path / "run"
+    args = ["run", "paper", "--set", "trajectory.duration=0.3", "--no-plots", "--out", str(run)]
+    assert main(args) == 0
+    gif = tmp_path / "paper.gif"
+    assert main(["animate", str(run), "--out", str(gif), "--fps", "10", "--dpi", "30"]) == 0
+    with Image.open(gif) as image:
+        assert image.n_frames == 3  # 0.3 s at 10 frames per simulated second
+    # An existing file is kept without --force, with one line naming it.
+    assert main(["animate", str(run), "--out", str(gif), "--dpi", "30"]) == 2
+    assert f"{gif}: exists" in capsys.readouterr().err
+    rrd = tmp_path / "paper.rrd"
+    assert main(["view", str(run), "--out", str(rrd), "--every", "100"]) == 0
+    times = set()
+    for chunk in rr.chunk.RrdReader(rrd).stream().to_chunks():
+        batch = chunk.to_record_batch()
+        if "sim_time" in batch.schema.names:
+            times |= {t for t in batch.column("sim_time").to_pylist() if t is not None}
+    assert len(times) == 3  # ticks 0, 100, 200
+    assert main(["view", str(tmp_path / "nothing"), "--out", str(rrd), "--force"]) == 2
+    assert "nothing.json" in capsys.readouterr().err

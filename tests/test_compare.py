@@ -161,7 +161,7 @@ def test_the_summary_statistics_are_right_on_a_hand_made_table(tmp_path):
 
 def test_a_short_comparison_runs_the_right_scenarios_and_writes_four_files(tmp_path, capsys):
     chosen = variants()[:3]
-    comparison = dualarm.compare(chosen, workers=2, duration=0.3)
+    comparison = dualarm.compare(chosen, workers=2, duration=0.3, progress=True)
     assert "6/6" in capsys.readouterr().err  # the progress bar: two runs per variant
     assert comparison.excluded == [] and comparison.duration == 0.3
     # Every metric the core declares for both controllers; at least Table II's and the RMS.

@@ -77,7 +77,8 @@ def test_run_keeps_the_scenario_and_the_estimate_report(cli_run: Path) -> None:
     assert body["final"][6 * 13] > body["initial"][6 * 13] + 10.0
     scenario = dualarm.Scenario.from_toml(meta["scenario"])
     assert scenario.name == "single-arm-circle"
-    assert meta["controller"] == "vdc" and meta["version"] == dualarm.__version__
+    manifest = meta["manifest"]
+    assert manifest["controller"] == "vdc" and manifest["version"] == dualarm.__version__
 
 
 def test_an_unknown_controller_kind_is_refused() -> None:

@@ -254,6 +254,12 @@ def _reproduce(out: Path, plots: bool) -> tuple[dict, int]:
     return summary, 0
 
 
+def _saved_run(path: Path) -> Result:
+    """The result a folder of `dualarm run` holds (its run.npz/run.json), or the one saved at
+    `path` itself (`docs/reproduce/cmc` for cmc.npz/cmc.json)."""
+    return Result.load(path / "run" if (path / "run.json").is_file() else path)
+
+
 def _new_folder(stem: str) -> Path:
     """A folder in the working directory that does not exist yet."""
     out, k = Path(stem), 1
@@ -410,6 +416,18 @@ def main(argv: list[str] | None = None) -> int:
     )
     keys.add_argument("--markdown", action="store_true", help="as docs/scenario-reference.md")
     sub.add_parser("metrics", help="every metric: unit, the runs that report it, definition")
+    anim = sub.add_parser("animate", help="an animation of a saved run's machine (.gif, .mp4)")
+    anim.add_argument("run", type=Path, help="a run's folder (dualarm run) or a saved result path")
+    anim.add_argument("--out", type=Path, required=True, help="the .gif or .mp4 to write")
+    anim.add_argument("--fps", type=float, default=25.0)
+    anim.add_argument("--seconds", type=float, default=None, help="only the first S seconds")
+    anim.add_argument("--dpi", type=int, default=80)
+    view = sub.add_parser("view", help="a Rerun recording (.rrd) of a saved run")
+    view.add_argument("run", type=Path, help="a run's folder (dualarm run) or a saved result path")
+    view.add_argument("--out", type=Path, required=True, help="the .rrd to write")
+    view.add_argument("--every", type=int, default=10, help="log every N ticks (default 10)")
+    for command in (anim, view):
+        command.add_argument("--force", action="store_true", help="replace an existing --out")
     for command in (run, reproduce, comp, flt):
         command.add_argument(
             "--force", action="store_true", help="write into an --out folder that is not empty"
@@ -425,7 +443,7 @@ def main(argv: list[str] | None = None) -> int:
         # second error when Python flushes stdout at exit.
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return BROKEN_PIPE
-    except (ValueError, OSError) as e:
+    except (ValueError, OSError, ImportError) as e:
         # Bad input (a scenario key, a file): its message names it; a traceback would bury it.
         # One line: the scenario errors quote the key again on a line of their own.
         print(f"dualarm {args.command}: error: {' '.join(str(e).split())}", file=sys.stderr)
@@ -481,6 +499,15 @@ def _dispatch(args: argparse.Namespace) -> int:
     elif args.command == "metrics":
         for key, m in metric_info().items():
             print(f"{key} [{m['unit']}] ({', '.join(m['runs'])}): {m['definition']}")
+    elif args.command == "animate":
+        result = _saved_run(args.run)
+        out = result.animate(
+            args.out, fps=args.fps, seconds=args.seconds, dpi=args.dpi, overwrite=args.force
+        )
+        print(f"wrote {out}")
+    elif args.command == "view":
+        out = _saved_run(args.run).to_rerun(args.out, every=args.every, overwrite=args.force)
+        print(f"wrote {out}; open it with: rerun {out}")
     elif args.command == "faults":
         out = _output_folder(args.out, "dualarm-faults", args.force)
         status = _faults(out, args.workers, plots=not args.no_plots)

@@ -12,7 +12,6 @@ import json
 import os
 import platform
 import socket
-import tempfile
 import threading
 import time
 import zipfile
@@ -34,6 +33,7 @@ from dualarm._core import (
     channel_info,
 )
 from dualarm.errors import ResultFileError
+from dualarm.files import refuse_existing, write_new
 from dualarm.progress import bar as progress_bar
 from dualarm.progress import logger
 
@@ -139,6 +139,22 @@ class Result:
             return plots.plot_single_arm(self.arrays, mass, path, hold=hold)
         return plots.plot_dual_arm(self.arrays, mass, self.controller, path, hold=hold)
 
+    def animate(self, out: Path | str, **options: object) -> Path:
+        """Writes an animation of the machine (``.gif``, or ``.mp4`` with ffmpeg) to `out`:
+        :func:`dualarm.animate.animate`, whose keywords (fps, every, dpi, seconds, overwrite)
+        it passes on; needs matplotlib (the ``plot`` extra)."""
+        from dualarm.animate import animate
+
+        return animate(self, out, **options)
+
+    def to_rerun(self, out: Path | str, **options: object) -> Path:
+        """Writes a Rerun recording (``.rrd``) of the machine and the time series to `out`:
+        :func:`dualarm.view.write_recording` (keywords every, overwrite); needs rerun-sdk (the
+        ``rerun`` extra). Open it with ``rerun out.rrd``."""
+        from dualarm.view import write_recording
+
+        return write_recording(self, out, **options)
+
     def __repr__(self) -> str:
         return (
             f"Result(scenario={self.scenario_name!r}, controller={self.controller!r}, "
@@ -154,10 +170,7 @@ class Result:
         followed. Raises :class:`~dualarm.errors.ResultFileError` naming the file."""
         npz, meta_file = _result_files(path)
         if not overwrite:
-            for f in (npz, meta_file):
-                if f.exists() or f.is_symlink():
-                    raise ResultFileError(f"{f}: exists; save(..., overwrite=True) replaces it")
-        npz.parent.mkdir(parents=True, exist_ok=True)
+            refuse_existing(npz, meta_file)  # both, before either is written
         meta = {
             "format_version": FORMAT_VERSION,
             "manifest": self.manifest(),
@@ -168,9 +181,9 @@ class Result:
             "warnings": self.warnings,
             "scenario": self.scenario_toml,
         }
-        _write_atomically(npz, lambda f: np.savez_compressed(f, **self.arrays))
-        text = (json.dumps(meta, indent=2) + "\n").encode()
-        _write_atomically(meta_file, lambda f: f.write(text))
+        write_new(npz, lambda p: np.savez_compressed(p, **self.arrays), overwrite=True)
+        text = json.dumps(meta, indent=2) + "\n"
+        write_new(meta_file, lambda p: p.write_text(text), overwrite=True)
 
     @classmethod
     def load(cls, path: Path | str) -> Result:
@@ -267,23 +280,6 @@ def _result_files(path: Path | str) -> tuple[Path, Path]:
     if path.suffix in (".npz", ".json"):
         path = path.with_suffix("")
     return Path(f"{path}.npz"), Path(f"{path}.json")
-
-
-def _write_atomically(target: Path, write: Callable) -> None:
-    """Writes a temporary file beside `target` with `write(file)`, then renames it over `target`:
-    a reader never sees half a file, and a symlink at `target` is replaced, not written through."""
-    fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".part")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            write(f)
-        # mkstemp creates the file for its owner only; a result file takes the usual permissions.
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, target)
-    except BaseException:
-        os.unlink(tmp)
-        raise
 
 
 def _estimate_report(run: Run, arrays: dict[str, np.ndarray]) -> dict:
