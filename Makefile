@@ -16,4 +16,4 @@ docs:
 	$(DUALARM) run single-arm-circle --out docs/single-arm-circle --force
 	./.venv/bin/python scripts/stick_slip.py --out docs/figures
 	$(DUALARM) keys --markdown > docs/scenario-reference.md
-	$(DUALARM) animate docs/reproduce/cmc --out docs/figures/paper-cmc.gif --force
+	$(DUALARM) animate docs/reproduce/cmc --out docs/figures/paper-cmc.gif --fps 6 --dpi 60 --force
