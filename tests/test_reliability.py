@@ -123,10 +123,19 @@ def test_a_non_finite_valve_command_stops_the_run_and_says_so() -> None:
     s = dualarm.Scenario.load("paper").with_overrides(
         {"controller.arm.rate_gains": gains, "trajectory.duration": 0.5}
     )
-    result = dualarm.Simulator(s).run(controller="cmc", progress=False)
-    assert not result.completed
+    with pytest.raises(dualarm.SimulationError) as stopped:
+        dualarm.Simulator(s).run(controller="cmc", progress=False)
+    e = stopped.value
+    assert e.quantity == "valve_commands_unsaturated" and e.arm in (0, 1) and e.joint is not None
+    assert not np.isfinite(e.value) and 0.0 <= e.time < 0.5
+    assert str(e).startswith(f"the run stopped at t = {e.time:.3f} s, arm {e.arm + 1}, joint")
+    result = e.result
+    assert not result.completed and result.stop["quantity"] == e.quantity
     assert result.error is not None and result.error.startswith("valve_commands_unsaturated")
     assert len(result.arrays["time"]) > 0
+    # Without raising, the same partial result comes back.
+    again = dualarm.Simulator(s).run(controller="cmc", progress=False, raise_on_error=False)
+    assert again.stop == result.stop and len(again.arrays["time"]) == len(result.arrays["time"])
 
 
 def test_the_cli_checks_out_before_the_run(tmp_path: Path, capsys) -> None:
@@ -169,6 +178,11 @@ def test_a_run_that_goes_wrong_without_stopping_warns(tmp_path: Path, capsys) ->
     # Measured: 34.9 % saturated; θ̂_O's mass at its upper bound, 4 × the 322.18 kg guess.
     assert any(w.startswith("the valves saturated in") for w in result.warnings)
     assert any("mass estimate ended on its upper bound (1288.72 kg" in w for w in result.warnings)
+    # The loop's watch: the rest state already needs 409 bar in the elbow's rod side.
+    assert any(
+        w.startswith("a chamber pressure left [cavitation, relief + 10 %]: first p_b of arm 1 J4")
+        for w in result.warnings
+    )
     result.save(tmp_path / "heavy")
     assert dualarm.Result.load(tmp_path / "heavy").warnings == result.warnings
     calm = dualarm.Scenario.load("paper").with_overrides({"trajectory.duration": 1.0})
@@ -177,7 +191,7 @@ def test_a_run_that_goes_wrong_without_stopping_warns(tmp_path: Path, capsys) ->
     args = ["run", "paper", "--no-plots", "--out", str(out), "--set", "object.mass=4000"]
     assert main([*args, "--set", "trajectory.duration=1.0"]) == 0
     assert "warning: the valves saturated" in capsys.readouterr().out
-    assert len(json.loads((out / "metrics.json").read_text())["warnings"]) == 2
+    assert len(json.loads((out / "metrics.json").read_text())["warnings"]) == 3
 
 
 def test_scenario_errors_are_value_errors_of_the_package_family() -> None:
@@ -193,9 +207,10 @@ def test_scenario_errors_are_value_errors_of_the_package_family() -> None:
 
 def test_actuator_estimates_resting_on_a_bound_are_warned_of() -> None:
     # The valves 70 % weaker than the controller believes: its valve estimates run to their
-    # bounds (measured: 21 of 28, and 19 of the 49 friction estimates).
+    # bounds (measured at 2 s: 19 of 28, and 19 of the 49 friction estimates).
+    # (Left to run on, the controller's command turns NaN at 2.324 s: the loop stops it there.)
     s = dualarm.Scenario.load("single-arm-circle").with_overrides(
-        {"controller.uncertainty.valve_flow": 0.3, "trajectory.duration": 3.0}
+        {"controller.uncertainty.valve_flow": 0.3, "trajectory.duration": 2.0}
     )
     warnings = dualarm.Simulator(s).run(progress=False).warnings
     assert any(

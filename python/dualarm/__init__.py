@@ -12,7 +12,7 @@ from dualarm._core import (
     scenario_keys,
 )
 from dualarm.comparison import Comparison, compare, variants
-from dualarm.errors import Error, ResultFileError, ScenarioError
+from dualarm.errors import Error, ResultFileError, ScenarioError, SimulationError
 from dualarm.hydraulics import CylinderParams, CylinderRun, simulate_cylinder
 from dualarm.simulation import Result, Simulator, metrics_table, run_many
 
@@ -27,6 +27,7 @@ __all__ = [
     "ResultFileError",
     "Scenario",
     "ScenarioError",
+    "SimulationError",
     "Simulator",
     "__version__",
     "channel_info",

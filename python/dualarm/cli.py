@@ -177,7 +177,7 @@ def _stopped(result: Result) -> int:
 def _run(scenario: Scenario, controller: str | None, out: Path, plots: bool) -> tuple[dict, int]:
     from dualarm.simulation import Simulator
 
-    result = Simulator(scenario).run(controller=controller)
+    result = Simulator(scenario).run(controller=controller, raise_on_error=False)
     result.save(out / "run", overwrite=True)
     metrics = {
         **result.metrics(),
@@ -203,7 +203,9 @@ def _reproduce(out: Path, plots: bool) -> tuple[dict, int]:
     for k, v in enumerate(table_ii.VARIANTS, start=1):
         scenario = base.with_overrides(v.overrides) if v.overrides else base
         label = f"{v.label} {k}/{len(table_ii.VARIANTS)}"
-        runs[v.key] = Simulator(scenario).run(controller=v.controller, label=label)
+        runs[v.key] = Simulator(scenario).run(
+            controller=v.controller, label=label, raise_on_error=False
+        )
         runs[v.key].save(out / v.key, overwrite=True)
         if not runs[v.key].completed:
             # Ctrl-C or a plant failure: keep the partial log, compare nothing.

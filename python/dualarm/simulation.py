@@ -32,7 +32,7 @@ from dualarm._core import (
     __version__,
     channel_info,
 )
-from dualarm.errors import ResultFileError
+from dualarm.errors import ResultFileError, SimulationError
 from dualarm.files import refuse_existing, write_new
 from dualarm.progress import bar as progress_bar
 from dualarm.progress import logger
@@ -73,6 +73,9 @@ class Result:
     platform: str = ""
     #: Whether the build had uncommitted changes to tracked files (None: not known).
     local_changes: bool | None = __git_dirty__
+    #: Where and when a run that stopped early stopped (time, arm, joint, quantity, value,
+    #: reason), as :class:`~dualarm.errors.SimulationError` carries it; None otherwise.
+    stop: dict | None = None
 
     def manifest(self) -> dict[str, object]:
         """The run's provenance: format version, time, host, platform, package version, git
@@ -176,6 +179,7 @@ class Result:
             "manifest": self.manifest(),
             "completed": self.completed,
             "error": self.error,
+            "stop": self.stop,
             "metrics": self.summary,
             "estimates": self.estimates,
             "warnings": self.warnings,
@@ -238,6 +242,7 @@ class Result:
             host=meta.get("host", ""),
             platform=meta.get("platform", ""),
             local_changes=meta.get("local_changes"),
+            stop=meta.get("stop"),
         )
 
 
@@ -317,6 +322,7 @@ class Simulator:
         progress: bool | None = None,
         stop: threading.Event | None = None,
         label: str | None = None,
+        raise_on_error: bool = True,
     ) -> Result:
         """Runs to the scenario's end, or to Ctrl-C, a set `stop` event or a plant failure
         (keeping what was computed), and returns its :class:`Result`.
@@ -329,7 +335,9 @@ class Simulator:
 
         `progress` shows a bar (None: only when stderr is a terminal); `label` names it.
         `stop` ends the run between chunks from another thread, as Ctrl-C does from the main
-        thread."""
+        thread. A run the plant or the loop's watch stops raises
+        :class:`~dualarm.errors.SimulationError` (when, where, why, and the partial result), or
+        with `raise_on_error` false returns that result (``error`` and ``stop`` set)."""
         loop = Run(self.scenario, controller)
         created = datetime.now(UTC).isoformat(timespec="seconds")
         completed = True
@@ -365,7 +373,7 @@ class Simulator:
                 len(e["on_bound"]) for e in estimates.values()
             )
         summary["true_mass_kg"] = loop.true_mass
-        return Result(
+        result = Result(
             scenario_toml=self.scenario.to_toml(),
             scenario_name=self.scenario.name,
             controller=loop.controller,
@@ -380,7 +388,11 @@ class Simulator:
             host=socket.gethostname(),
             platform=f"{platform.platform()}, {platform.machine()}, Python "
             f"{platform.python_version()}",
+            stop=loop.stop,
         )
+        if raise_on_error and loop.stop is not None:
+            raise SimulationError(loop.stop, result)
+        return result
 
 
 def run(
@@ -416,7 +428,10 @@ def run_many(
     stop = threading.Event()
     bar = progress_bar(len(jobs), "runs", "run", progress)
     with ThreadPoolExecutor(max_workers=workers) as pool, bar:
-        futures = [pool.submit(job.run, controller, False, stop) for job in jobs]
+        # A run that fails is a result of the batch, not an exception that would end it.
+        futures = [
+            pool.submit(job.run, controller, False, stop, raise_on_error=False) for job in jobs
+        ]
         index = {f: i for i, f in enumerate(futures)}
         pending = set(futures)
         try:

@@ -129,10 +129,27 @@ impl PyRun {
         self.inner.log().rows()
     }
 
-    /// The plant failure that stopped the run (a message), or None.
+    /// The failure that stopped the run (a message), or None.
     #[getter]
     fn error(&self) -> Option<String> {
         self.inner.error().map(|e| e.to_string())
+    }
+
+    /// Where and when the run stopped: {"time", "arm", "joint", "quantity", "value",
+    /// "reason"} (arm and joint 0-based or None), or None while it has not.
+    #[getter]
+    fn stop<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        let Some(e) = self.inner.error() else {
+            return Ok(None);
+        };
+        let d = PyDict::new(py);
+        d.set_item("time", e.time)?;
+        d.set_item("arm", e.arm)?;
+        d.set_item("joint", e.joint)?;
+        d.set_item("quantity", e.quantity)?;
+        d.set_item("value", e.value)?;
+        d.set_item("reason", &e.reason)?;
+        Ok(Some(d))
     }
 
     /// Wall-clock time spent running (s).

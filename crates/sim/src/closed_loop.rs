@@ -1,24 +1,11 @@
-//! What every closed-loop run shares: its log, its length, the wall time spent, the plant failure
-//! that stopped it, and advancing it a chunk of ticks at a time.
+//! What every closed-loop run shares: its log, its length, the wall time spent, the failure that
+//! stopped it, and advancing it a chunk of ticks at a time.
 
 use crate::error::ScenarioError;
+use crate::health::RunError;
 use crate::log::{Log, LogLayout};
 use crate::metrics::{MetricValue, Metrics};
-use dualarm_plant::dynamics::PlantError;
 use std::time::Instant;
-
-/// The loop's own check of what the controller hands the valves: a non-finite command (before
-/// the clip, which would hide an infinite one) stops the run, the row that shows it logged.
-pub(crate) fn finite_commands(unsaturated: &[f64]) -> Result<(), PlantError> {
-    if unsaturated.iter().all(|u| u.is_finite()) {
-        Ok(())
-    } else {
-        Err(PlantError::InvalidInput {
-            field: "valve_commands_unsaturated",
-            requirement: "finite: the controller's command overflowed (a gain or an estimate too large?)",
-        })
-    }
-}
 
 /// The share of saturated valve-ticks above which a run warns.
 pub const SATURATION_WARNING: f64 = 0.01;
@@ -47,8 +34,8 @@ pub struct RunRecord {
     pub ticks: usize,
     /// Wall-clock time spent advancing (s).
     pub wall_s: f64,
-    /// The plant failure that stopped the run.
-    pub error: Option<PlantError>,
+    /// The failure that stopped the run (a plant failure, or one of the watch's fatal checks).
+    pub error: Option<RunError>,
 }
 
 impl RunRecord {
@@ -90,8 +77,8 @@ impl RunRecord {
 
 /// A run the closed loop advances one control period at a time.
 pub trait ClosedLoop: Send {
-    /// One control period: sensors, controller, log row, plant step.
-    fn tick(&mut self) -> Result<(), PlantError>;
+    /// One control period: sensors, controller, log row, the watch's checks, plant step.
+    fn tick(&mut self) -> Result<(), RunError>;
 
     /// The run's bookkeeping.
     fn record(&self) -> &RunRecord;
@@ -116,7 +103,7 @@ pub trait ClosedLoop: Send {
             .collect()
     }
 
-    /// Runs up to `n` more ticks; stops early at the end or at a plant failure (kept in
+    /// Runs up to `n` more ticks; stops early at the end or at a failure (kept in
     /// [`ClosedLoop::error`]; the log keeps the ticks before it). Returns the ticks run.
     fn advance(&mut self, n: usize) -> usize {
         let begin = Instant::now();
@@ -147,9 +134,9 @@ pub trait ClosedLoop: Send {
         self.record().ticks
     }
 
-    /// The plant failure that stopped the run, if any.
-    fn error(&self) -> Option<PlantError> {
-        self.record().error
+    /// The failure that stopped the run, if any.
+    fn error(&self) -> Option<&RunError> {
+        self.record().error.as_ref()
     }
 
     /// Wall-clock time spent in [`ClosedLoop::advance`] (s).
@@ -162,6 +149,7 @@ pub trait ClosedLoop: Send {
 mod tests {
     use super::*;
     use crate::log::{Channel, ChannelSpec};
+    use dualarm_plant::dynamics::PlantError;
 
     const TIME: ChannelSpec = ChannelSpec {
         name: "time",
@@ -185,12 +173,12 @@ mod tests {
     }
 
     impl ClosedLoop for Failing {
-        fn tick(&mut self) -> Result<(), PlantError> {
+        fn tick(&mut self) -> Result<(), RunError> {
             let row = self.record.log.rows();
             self.record.log.push(self.time, &[row as f64]);
             self.record.log.end_row();
             if row == self.fail_at {
-                Err(PlantError::NonFinite)
+                Err(RunError::plant(row as f64, PlantError::NonFinite))
             } else {
                 Ok(())
             }
@@ -227,7 +215,8 @@ mod tests {
             1,
             "the failing period is not counted as run"
         );
-        assert_eq!(run.error(), Some(PlantError::NonFinite));
+        let e = run.error().unwrap();
+        assert_eq!((e.quantity, e.time), ("plant state", 4.0));
         assert_eq!(run.advance(10), 0, "a failed run does not go on");
         assert!(!run.finished());
         assert_eq!(run.log().series(time), [0.0, 1.0, 2.0, 3.0, 4.0]);

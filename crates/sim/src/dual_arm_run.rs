@@ -7,6 +7,7 @@
 use crate::ScenarioError;
 use crate::closed_loop::{ClosedLoop, RunRecord};
 use crate::controllers::{self, Controller, Machine, RunFacts};
+use crate::health::{RunError, Watch, finite_commands};
 use crate::log::{Channel, LogLayout};
 use crate::metrics::{Metrics, TrackingChannels, step_window, tracking_metrics};
 use crate::scenario::Scenario;
@@ -15,8 +16,8 @@ use crate::trajectory::Path;
 use dualarm_model::internal_force::{Weight, internal_wrench, net_wrench, optimal_internal_map};
 use dualarm_model::spatial::{quaternion_wxyz, rotation_vector};
 use dualarm_model::{DOF, Pose};
-use dualarm_plant::dynamics::PlantError;
 use dualarm_plant::environment::Environment;
+use dualarm_plant::model::Grasp;
 use nalgebra::{Matrix6, SVector};
 
 crate::log::declare_channels! {
@@ -150,6 +151,7 @@ pub struct DualArmRun<E = Box<dyn Environment>> {
     ch: Channels,
     /// The handles of the controller's own channels.
     controller_channels: Vec<Channel>,
+    watch: Watch,
     record: RunRecord,
 }
 
@@ -187,6 +189,7 @@ impl<E: Environment + Send + Sync> DualArmRun<E> {
         }
         let model = plant_model(scenario)?;
         let object_mass = model.object.body.mass;
+        let rigid = matches!(model.grasp, Grasp::Rigid);
         let machine = Machine::from_model(model);
         let m = plant.measurements();
         let own = scenario.controller_tables.get(entry.name);
@@ -216,6 +219,7 @@ impl<E: Environment + Send + Sync> DualArmRun<E> {
             object_mass,
             ch,
             controller_channels,
+            watch: Watch::new(machine.arms.to_vec(), rigid.then_some(grasp), dt),
             record: RunRecord::new(layout, s.trajectory.duration, dt)?,
         })
     }
@@ -322,7 +326,7 @@ impl<E: Environment + Send + Sync> DualArmRun<E> {
 }
 
 impl<E: Environment + Send + Sync> ClosedLoop for DualArmRun<E> {
-    fn tick(&mut self) -> Result<(), PlantError> {
+    fn tick(&mut self) -> Result<(), RunError> {
         let t = self.plant.time();
         let m = self.plant.measurements();
         let ms = [m.arm(0), m.arm(1)];
@@ -401,10 +405,13 @@ impl<E: Environment + Send + Sync> ClosedLoop for DualArmRun<E> {
         log.push(ch.object_twist, truth.object.twist.as_slice());
         self.control.log(&self.controller_channels, log);
         log.end_row();
-        for arm in &out.arms {
-            crate::closed_loop::finite_commands(&arm.commands_unsaturated)?;
+        for (i, arm) in out.arms.iter().enumerate() {
+            finite_commands(t, i, &arm.commands_unsaturated)?;
         }
-        self.plant.step(&out.commands())
+        self.watch.check(t, &truth.arms, Some(&object))?;
+        self.plant
+            .step(&out.commands())
+            .map_err(|e| RunError::plant(t, e))
     }
 
     fn record(&self) -> &RunRecord {
@@ -423,6 +430,7 @@ impl<E: Environment + Send + Sync> ClosedLoop for DualArmRun<E> {
             .into_iter()
             .collect();
         out.extend(self.control.warnings());
+        out.extend(self.watch.warnings());
         out
     }
 

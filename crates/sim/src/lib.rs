@@ -18,6 +18,7 @@ pub mod design_report;
 pub mod dual_arm_run;
 mod error;
 pub mod faults;
+pub mod health;
 pub mod log;
 pub mod metrics;
 pub mod scenario;

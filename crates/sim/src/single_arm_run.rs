@@ -8,6 +8,7 @@
 use crate::ScenarioError;
 use crate::closed_loop::{ClosedLoop, RunRecord};
 use crate::dual_arm_run::metric::RAMP_IN;
+use crate::health::{RunError, Watch, finite_commands};
 use crate::metrics::{
     Metrics, PAYLOAD_MASS_FINAL, TrackingChannels, step_window, tracking_metrics,
 };
@@ -18,7 +19,6 @@ use dualarm_model::arm_model::BODIES;
 use dualarm_model::regressor::PARAMETERS;
 use dualarm_model::spatial::{quaternion_wxyz, rotation_vector};
 use dualarm_model::{DOF, Pose, Twist, Wrench};
-use dualarm_plant::dynamics::PlantError;
 use dualarm_plant::single_arm::{ArmEnvironment, SingleArmModel, SingleArmPlant};
 use dualarm_vdc_core::arm_controller::{ArmController, ArmControllerState, FlangeCommand};
 use dualarm_vdc_core::nominal::{Payload, arm_controller};
@@ -54,6 +54,7 @@ pub struct SingleArmRun {
     path: Path,
     grasp: Pose,
     ch: Channels,
+    watch: Watch,
     record: RunRecord,
     link_mass_nominal: f64,
     payload_mass: f64,
@@ -128,6 +129,8 @@ impl SingleArmRun {
             state,
             path,
             grasp,
+            // The payload is part of the arm's last body: there is no closure to watch.
+            watch: Watch::new(vec![arm.clone()], None, dt),
             record: RunRecord::new(layout, s.trajectory.duration, dt)?,
         })
     }
@@ -195,7 +198,7 @@ impl SingleArmRun {
 }
 
 impl ClosedLoop for SingleArmRun {
-    fn tick(&mut self) -> Result<(), PlantError> {
+    fn tick(&mut self) -> Result<(), RunError> {
         let t = self.plant.time();
         let m = self.plant.measurements();
         let (pose, twist) = self.desired(t);
@@ -239,8 +242,11 @@ impl ClosedLoop for SingleArmRun {
         }
         log.push(ch.payload_mass_estimate, &[payload_mass]);
         log.end_row();
-        crate::closed_loop::finite_commands(&out.commands_unsaturated)?;
-        self.plant.step(&out.commands)
+        finite_commands(t, 0, &out.commands_unsaturated)?;
+        self.watch.check(t, std::slice::from_ref(&truth), None)?;
+        self.plant
+            .step(&out.commands)
+            .map_err(|e| RunError::plant(t, e))
     }
 
     fn record(&self) -> &RunRecord {
