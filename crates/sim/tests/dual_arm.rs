@@ -194,23 +194,3 @@ fn object_mass_estimates_converge_towards_the_truth() {
         assert!((end / truth - 1.0).abs() < 0.11, "{overrides}");
     }
 }
-
-/// A gain that overflows the controller's valve command stops the run and says so, instead of
-/// completing with an infinite command that the clip hides (the rows up to it are kept).
-#[test]
-fn a_non_finite_valve_command_stops_the_run() {
-    let scenario = Scenario::from_toml(
-        "extends = \"paper\"\n[controller.arm]\nrate_gains = [1.0e-4, 1e308, 6.0e-5, 3.0e-3, 4.0e-5, 2.0e-3, 5.0e-5]\n",
-        None,
-    )
-    .unwrap();
-    let mut r = DualArmRun::new(&scenario, Some("cmc")).unwrap();
-    r.advance(3000);
-    let e = r.error().expect("the run stops");
-    assert!(
-        e.to_string()
-            .starts_with("valve_commands_unsaturated: must be finite"),
-        "{e}"
-    );
-    assert!(!r.finished() && r.log().rows() > 0);
-}

@@ -1,5 +1,6 @@
 //! The dual-arm run reaches its plant only through the `Environment` trait: over a wrapper that
-//! forwards every call (as a second engine would implement them) it logs the same run, bit for bit.
+//! forwards every call (as a second engine would implement them) it logs the same run, bit for bit;
+//! and when that engine's truth shows the closure failing, the loop's watch stops the run.
 #![allow(missing_docs)]
 
 use dualarm_model::Measurements;
@@ -10,12 +11,15 @@ use dualarm_plant::state::PlantState;
 use dualarm_sim::Scenario;
 use dualarm_sim::closed_loop::ClosedLoop;
 use dualarm_sim::dual_arm_run::DualArmRun;
+use dualarm_sim::health::CLOSURE_TOLERANCE;
 use dualarm_sim::setup::plant::rigid_plant;
 
-/// Forwards to the rigid plant and counts the periods stepped.
+/// Forwards to the rigid plant and counts the periods stepped; from `drift.0` s on, its truth
+/// moves the object off the grasps at `drift.1` m/s, as an engine losing its closure would.
 struct Forwarding {
     inner: RigidPlant,
     steps: usize,
+    drift: (f64, f64),
 }
 
 impl Environment for Forwarding {
@@ -33,7 +37,10 @@ impl Environment for Forwarding {
         self.inner.control_period()
     }
     fn truth(&self) -> Truth {
-        self.inner.truth()
+        let mut t = self.inner.truth();
+        let (from, rate) = self.drift;
+        t.object.position.x += rate * (self.time() - from).max(0.0);
+        t
     }
     fn set_state(&mut self, state: &PlantState, time: f64) -> Result<(), PlantError> {
         self.inner.set_state(state, time)
@@ -54,6 +61,7 @@ fn a_run_over_another_environment_logs_the_same_run() {
         let plant = Forwarding {
             inner: rigid_plant(&scenario).unwrap(),
             steps: 0,
+            drift: (0.0, 0.0),
         };
         let mut theirs = DualArmRun::with_environment(&scenario, Some(kind), plant).unwrap();
         // Through the velocity step at 2 s.
@@ -180,4 +188,31 @@ fn parameters_and_states_are_checked_naming_the_field() {
     );
     plant.set_state(&s, 1.0).unwrap();
     assert_eq!(plant.time(), 1.0);
+}
+
+#[test]
+fn a_drifting_closure_stops_the_run_naming_arm_time_and_drift() {
+    let scenario = Scenario::load("paper").unwrap();
+    let plant = Forwarding {
+        inner: rigid_plant(&scenario).unwrap(),
+        steps: 0,
+        drift: (0.5, 1e-3),
+    };
+    let mut r = DualArmRun::with_environment(&scenario, Some("cmc"), plant).unwrap();
+    r.advance(usize::MAX);
+    let e = r.error().expect("the watch stops the run").clone();
+    assert_eq!((e.quantity, e.arm), ("closure", Some(0)));
+    // 1e-5 m at 1 mm/s: 10 ms after the drift starts, seen at the next check (every 10 ticks).
+    assert!((0.510..=0.521).contains(&e.time), "{}", e.time);
+    assert!(
+        e.value > CLOSURE_TOLERANCE && e.value < 2.2e-5,
+        "{}",
+        e.value
+    );
+    assert!(
+        e.reason.contains("arm 1") && e.reason.contains("{T1}"),
+        "{}",
+        e.reason
+    );
+    assert!(!r.finished() && r.log().rows() > 500);
 }
