@@ -15,6 +15,7 @@ from dualarm.comparison import Comparison, compare, variants
 from dualarm.errors import Error, ResultFileError, ScenarioError, SimulationError
 from dualarm.hydraulics import CylinderParams, CylinderRun, simulate_cylinder
 from dualarm.simulation import Result, Simulator, metrics_table, run_many
+from dualarm.sweeps import Sweep, sweep
 
 __all__ = [
     "ArmModel",
@@ -40,6 +41,8 @@ __all__ = [
     "scenario_keys",
     "simulate_cylinder",
     "simulation",
+    "sweep",
+    "Sweep",
     "variants",
     "vdc",
 ]

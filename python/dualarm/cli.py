@@ -306,6 +306,50 @@ def _compare(out: Path, workers: int | None, duration: float | None, plots: bool
     print(result.summary_markdown(), end="")
 
 
+def _grid(items: list[str]) -> dict[str, list[object]]:
+    """`KEY=V1,V2,...` items as a grid; the values are TOML (`[1, 2],[3, 4]` is two arrays)."""
+    grid = {}
+    for item in items:
+        key, sep, values = item.partition("=")
+        if not sep or not values.strip():
+            raise ValueError(f"--grid {item!r}: expected KEY=V1,V2,...")
+        try:
+            grid[key.strip()] = tomllib.loads(f"v = [{values}]")["v"]
+        except tomllib.TOMLDecodeError:
+            grid[key.strip()] = [_value(v.strip()) for v in values.split(",")]
+    return grid
+
+
+def _sweep(args: argparse.Namespace, out: Path) -> int:
+    from dualarm.sweeps import sweep
+
+    result = sweep(
+        _scenario(args.scenario, []),
+        grid=_grid(args.grid),
+        controller=args.controller,
+        workers=args.workers,
+        keep_logs=args.logs,
+    )
+    result.to_csv(out / "sweep.csv")
+    written = ["sweep.csv"]
+    try:
+        result.to_parquet(out / "sweep.parquet")
+        written.append("sweep.parquet")
+    except ImportError:
+        pass  # pandas or pyarrow absent: the CSV holds the same table
+    for k, r in enumerate(result.results):
+        r.save(out / "logs" / f"variant-{k:04d}", overwrite=True)
+    shown = [*result.keys, "status", "position_error_rms_m", "internal_force_rms_n"]
+    print(" | ".join(shown))
+    for row in result.rows():
+        print(" | ".join(f"{row.get(k)}" for k in shown))
+    print(f"{result!r}; wrote {', '.join(written)}{' and logs/' if args.logs else ''} in {out}/")
+    failed = [r for r in result.runs if not r.ok]
+    if any(r.status == "interrupted" for r in failed):
+        return INTERRUPTED
+    return STOPPED if failed else 0
+
+
 def scenario_reference() -> str:
     """docs/scenario-reference.md: every scenario key with its type, unit, default, allowed
     range and meaning, from the declarations the validation checks (so the two cannot drift)."""
@@ -406,6 +450,20 @@ def main(argv: list[str] | None = None) -> int:
     flt.add_argument("--out", type=Path, default=None, help="output folder (default: a new one)")
     flt.add_argument("--workers", type=int, default=None, help="parallel runs (default: CPUs)")
     flt.add_argument("--no-plots", action="store_true")
+    swp = sub.add_parser("sweep", help="a scenario over a grid of overrides: one row per variant")
+    swp.add_argument("scenario", help="a built-in name or a .toml file")
+    swp.add_argument(
+        "--grid",
+        action="append",
+        default=[],
+        required=True,
+        metavar="KEY=V1,V2,...",
+        help="a key and its values (TOML syntax); several --grid make every combination",
+    )
+    swp.add_argument("--controller", default=None, help="overrides controller.kind")
+    swp.add_argument("--out", type=Path, default=None, help="output folder (default: a new one)")
+    swp.add_argument("--workers", type=int, default=None, help="parallel runs (default: CPUs)")
+    swp.add_argument("--logs", action="store_true", help="also save every run's log")
     sub.add_parser("scenarios", help="the built-in scenarios, each with its description")
     show = sub.add_parser(
         "show", help="a scenario resolved (extends, --set) as TOML with units and sources"
@@ -430,7 +488,7 @@ def main(argv: list[str] | None = None) -> int:
     view.add_argument("--every", type=int, default=10, help="log every N ticks (default 10)")
     for command in (anim, view):
         command.add_argument("--force", action="store_true", help="replace an existing --out")
-    for command in (run, reproduce, comp, flt):
+    for command in (run, reproduce, comp, flt, swp):
         command.add_argument(
             "--force", action="store_true", help="write into an --out folder that is not empty"
         )
@@ -481,6 +539,9 @@ def _dispatch(args: argparse.Namespace) -> int:
         out = _output_folder(args.out, "dualarm-compare", args.force)
         _compare(out, args.workers, args.duration, plots=not args.no_plots)
         print(f"wrote {out}/")
+    elif args.command == "sweep":
+        out = _output_folder(args.out, f"dualarm-sweep-{Path(args.scenario).stem}", args.force)
+        return _sweep(args, out)
     elif args.command == "scenarios":
         for name in Scenario.builtin_names():
             print(f"{name:20} {Scenario.load(name).description}")

@@ -13,7 +13,6 @@ and draws one panel per metric, PC against CMC per variant with the diagonal.
 
 from __future__ import annotations
 
-import csv
 import math
 import os
 import time
@@ -26,6 +25,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from dualarm._core import Scenario, metric_info
+from dualarm.files import write_csv
 from dualarm.progress import bar as progress_bar
 from dualarm.simulation import Result, run_many
 
@@ -512,23 +512,13 @@ class Comparison:
             )
         return out
 
-    @staticmethod
-    def _write(path: Path | str, rows: list[dict[str, object]]) -> Path:
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        with path.open("w", newline="") as f:
-            writer = csv.DictWriter(f, fieldnames=list(rows[0]) if rows else [])
-            writer.writeheader()
-            writer.writerows(rows)
-        return path
-
     def to_csv(self, path: Path | str) -> Path:
         """Writes :meth:`rows` (one line per variant; metrics in their own units)."""
-        return self._write(path, self.rows())
+        return write_csv(Path(path), self.rows())
 
     def summary_csv(self, path: Path | str) -> Path:
         """Writes :meth:`summary` (one line per controller and metric)."""
-        return self._write(path, self.summary())
+        return write_csv(Path(path), self.summary())
 
     def summary_markdown(self) -> str:
         """The summary table in markdown, with the variants left out and the mass errors."""

@@ -8,6 +8,8 @@ never sees half a file and a symlink at the target is replaced, not followed.
 
 from __future__ import annotations
 
+import csv
+import io
 import os
 import tempfile
 from collections.abc import Callable
@@ -44,3 +46,12 @@ def write_new(out: Path, write: Callable[[Path], None], overwrite: bool = False)
         tmp.unlink(missing_ok=True)
         raise
     return out
+
+
+def write_csv(out: Path, rows: list[dict[str, object]]) -> Path:
+    """Writes `rows` as CSV (the first row's keys as the header), replacing `out` atomically."""
+    text = io.StringIO(newline="")
+    writer = csv.DictWriter(text, fieldnames=list(rows[0]) if rows else [])
+    writer.writeheader()
+    writer.writerows(rows)
+    return write_new(out, lambda p: p.write_text(text.getvalue(), newline=""), overwrite=True)

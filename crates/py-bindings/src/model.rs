@@ -144,6 +144,13 @@ impl PyScenario {
     fn __repr__(&self) -> String {
         format!("Scenario({:?})", self.inner.spec.meta.name)
     }
+
+    /// Pickles through its merged TOML text, so that a scenario travels to another process
+    /// (a process pool, a cluster's worker) and loads there as the same scenario.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, (String,))> {
+        let from_toml = py.get_type::<PyScenario>().getattr("from_toml")?;
+        Ok((from_toml, (self.inner.to_toml(),)))
+    }
 }
 
 /// Dotted keys and their values as TOML, each refused naming its key.
