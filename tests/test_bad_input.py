@@ -121,7 +121,7 @@ def test_every_bad_number_is_a_named_value_error_or_a_run(name: str) -> None:
 
 def test_an_absurdly_long_run_is_refused_naming_its_duration() -> None:
     long = dualarm.Scenario.load("paper").with_overrides({"trajectory.duration": 1e13})
-    with pytest.raises(ValueError, match=r"trajectory\.duration: .*log needs"):
+    with pytest.raises(ValueError, match=r"trajectory\.duration: .*log of .* rows needs"):
         _core.Run(long)
 
 

@@ -126,7 +126,7 @@ impl PyRun {
     /// Control periods run so far.
     #[getter]
     fn ticks(&self) -> usize {
-        self.inner.log().rows()
+        self.inner.log().ticks()
     }
 
     /// The failure that stopped the run (a message), or None.

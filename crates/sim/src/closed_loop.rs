@@ -40,11 +40,12 @@ pub struct RunRecord {
 
 impl RunRecord {
     /// A record for a run of `duration` seconds at `control_period`, the log's channels `layout`
-    /// preallocated for all of its ticks.
+    /// preallocated for the rows it keeps: every `every`-th tick's and the last.
     pub fn new(
         layout: LogLayout,
         duration: f64,
         control_period: f64,
+        every: usize,
     ) -> Result<Self, ScenarioError> {
         let ticks = (duration / control_period).round();
         if ticks < 1.0 {
@@ -57,12 +58,14 @@ impl RunRecord {
         }
         let ticks = ticks as usize;
         let width = layout.width();
-        let log = Log::new(layout, ticks).ok_or_else(|| {
+        let rows = Log::kept_rows(ticks, every.max(1));
+        let log = Log::decimated(layout, ticks, every).ok_or_else(|| {
             ScenarioError::new(
                 "trajectory.duration",
                 format!(
-                    "{duration} s is {ticks} ticks, whose log needs {:.3e} bytes: more than can be allocated",
-                    8.0 * ticks as f64 * width as f64
+                    "{duration} s is {ticks} ticks, whose log of {rows} rows needs {:.3e} bytes: \
+                     more than can be allocated (log.every keeps fewer)",
+                    8.0 * rows as f64 * width as f64
                 ),
             )
         })?;
@@ -126,7 +129,7 @@ pub trait ClosedLoop: Send {
 
     /// Whether every tick of the scenario's duration has run.
     fn finished(&self) -> bool {
-        self.log().rows() >= self.record().ticks
+        self.log().ticks() >= self.record().ticks
     }
 
     /// Ticks of the whole run.
@@ -204,7 +207,7 @@ mod tests {
     fn a_plant_failure_stops_the_run_and_keeps_the_log_before_it() {
         let (layout, time) = time_only();
         let mut run = Failing {
-            record: RunRecord::new(layout, 1.0, 0.1).unwrap(),
+            record: RunRecord::new(layout, 1.0, 0.1, 1).unwrap(),
             time,
             fail_at: 4,
         };
@@ -224,7 +227,7 @@ mod tests {
 
     #[test]
     fn a_run_shorter_than_one_period_is_refused_naming_the_duration() {
-        let e = RunRecord::new(time_only().0, 0.04, 0.1).unwrap_err();
+        let e = RunRecord::new(time_only().0, 0.04, 0.1, 1).unwrap_err();
         assert_eq!(e.key, "trajectory.duration");
     }
 }

@@ -9,7 +9,7 @@ use crate::closed_loop::{ClosedLoop, RunRecord};
 use crate::controllers::{self, Controller, Machine, RunFacts};
 use crate::health::{RunError, Watch, finite_commands};
 use crate::log::{Channel, LogLayout};
-use crate::metrics::{Metrics, TrackingChannels, step_window, tracking_metrics};
+use crate::metrics::{Metrics, Tracking, TrackingChannels, step_window};
 use crate::scenario::Scenario;
 use crate::setup::plant::{environment, plant_model};
 use crate::trajectory::Path;
@@ -152,6 +152,10 @@ pub struct DualArmRun<E = Box<dyn Environment>> {
     /// The handles of the controller's own channels.
     controller_channels: Vec<Channel>,
     watch: Watch,
+    /// The step window, and the metrics accumulated over every tick.
+    window: (f64, f64),
+    tracking: Tracking,
+    wrenches: WrenchStats,
     record: RunRecord,
 }
 
@@ -208,11 +212,22 @@ impl<E: Environment + Send + Sync> DualArmRun<E> {
         let mut layout = LogLayout::new();
         let ch = Channels::declare(&mut layout);
         let controller_channels = entry.channels.iter().map(|c| layout.add(c)).collect();
+        let path = Path::from_spec(&s.trajectory)?;
+        let window = step_window(path.motion_start());
+        let tracking = TrackingChannels {
+            time: ch.time,
+            position_error: ch.position_error,
+            orientation_error: ch.orientation_error,
+            unsaturated_commands: ch.valve_commands_unsaturated,
+        };
         Ok(Self {
             plant,
             control,
             kind: entry.name,
-            path: Path::from_spec(&s.trajectory)?,
+            path,
+            window,
+            tracking: Tracking::new(tracking, window),
+            wrenches: WrenchStats::default(),
             duration: s.trajectory.duration,
             grasp_u,
             eta_opt_map,
@@ -220,7 +235,7 @@ impl<E: Environment + Send + Sync> DualArmRun<E> {
             ch,
             controller_channels,
             watch: Watch::new(machine.arms.to_vec(), rigid.then_some(grasp), dt),
-            record: RunRecord::new(layout, s.trajectory.duration, dt)?,
+            record: RunRecord::new(layout, s.trajectory.duration, dt, s.log.every)?,
         })
     }
 
@@ -247,81 +262,103 @@ impl<E: Environment + Send + Sync> DualArmRun<E> {
     /// The metrics of the ticks run so far (the step window is the half second after the hold;
     /// the controller's own metrics follow the run's); `None` before the first tick.
     pub fn metrics(&self) -> Option<Metrics> {
-        let log = &self.record.log;
-        let ch = &self.ch;
         let mut out = Metrics::default();
-        let window = step_window(self.path.motion_start());
-        let tracking = TrackingChannels {
-            time: ch.time,
-            position_error: ch.position_error,
-            orientation_error: ch.orientation_error,
-            unsaturated_commands: ch.valve_commands_unsaturated,
-        };
-        if !tracking_metrics(log, &tracking, window, self.record.wall_s, &mut out) {
+        if !self.tracking.write(self.record.wall_s, &mut out) {
             return None;
         }
-        let norms = |c: Channel, offset: usize| -> Vec<f64> {
-            log.row_slices(c)
-                .map(|r| {
-                    r[offset..offset + 3]
-                        .iter()
-                        .map(|v| v * v)
-                        .sum::<f64>()
-                        .sqrt()
-                })
-                .collect()
-        };
-        let max = |v: &[f64]| v.iter().fold(0.0_f64, |m, x| m.max(*x));
-        // The shared `_max_` rule: the largest absolute x, y, z component over the ticks `keep`
-        // admits.
-        let component_max_where = |c: Channel, offset: usize, keep: &dyn Fn(f64) -> bool| -> f64 {
-            log.series(ch.time)
-                .iter()
-                .zip(log.row_slices(c))
-                .filter(|(t, _)| keep(**t))
-                .flat_map(|(_, r)| r[offset..offset + 3].iter())
-                .map(|v| v.abs())
-                .fold(0.0, f64::max)
-        };
-        let component_max = |c: Channel, offset: usize| component_max_where(c, offset, &|_| true);
-        let outside_step = |c: Channel, offset: usize| {
-            component_max_where(c, offset, &|t| t < window.0 || t >= window.1)
-        };
-        let rms = |v: &[f64]| (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();
-        let excess = ch.internal_wrench_excess;
-        let wrenches = ch.true_grasp_wrenches;
-        out.number(&metric::INTERNAL_FORCE_MAX, component_max(excess, 0));
-        out.number(&metric::INTERNAL_MOMENT_MAX, component_max(excess, 3));
-        out.number(
-            &metric::INTERNAL_FORCE_MAX_EXCL_STEP,
-            outside_step(excess, 0),
-        );
-        out.number(
-            &metric::INTERNAL_MOMENT_MAX_EXCL_STEP,
-            outside_step(excess, 3),
-        );
-        out.number(&metric::INTERNAL_FORCE_RMS, rms(&norms(excess, 0)));
-        out.number(&metric::INTERNAL_MOMENT_RMS, rms(&norms(excess, 3)));
-        out.number(&metric::ETA_FORCE_MAX, component_max(ch.eta, 0));
-        out.number(&metric::ETA_MOMENT_MAX, component_max(ch.eta, 3));
-        out.number(
-            &metric::GRASP_FORCE_MAX,
-            max(&norms(wrenches, 0)).max(max(&norms(wrenches, 6))),
-        );
-        out.number(
-            &metric::GRASP_MOMENT_MAX,
-            max(&norms(wrenches, 3)).max(max(&norms(wrenches, 9))),
-        );
+        self.wrenches.write(&mut out);
         out.number(&metric::RAMP_IN, self.ramp_in_s());
-        let facts = RunFacts {
+        self.control.metrics(&self.facts(), &mut out);
+        Some(out)
+    }
+
+    fn facts(&self) -> RunFacts {
+        RunFacts {
             duration: self.duration,
             finished: self.finished(),
             object_mass: self.object_mass,
-            time: ch.time,
-        };
-        self.control
-            .metrics(&self.controller_channels, log, &facts, &mut out);
-        Some(out)
+        }
+    }
+}
+
+/// Table II's wrench metrics and the grasp wrenches' peaks, accumulated tick by tick from the
+/// log's pending rows (so that they cover every tick whatever rows the log keeps).
+#[derive(Clone, Copy, Debug, Default)]
+struct WrenchStats {
+    force_max: f64,
+    moment_max: f64,
+    force_max_excl_step: f64,
+    moment_max_excl_step: f64,
+    force_norm2: f64,
+    moment_norm2: f64,
+    ticks: usize,
+    eta_force_max: f64,
+    eta_moment_max: f64,
+    grasp_force_max: f64,
+    grasp_moment_max: f64,
+}
+
+/// The shared `_max_` rule on the 3-vector at `offset` of a row: its largest absolute component.
+fn component_max(row: &[f64], offset: usize) -> f64 {
+    row[offset..offset + 3]
+        .iter()
+        .map(|v| v.abs())
+        .fold(0.0, f64::max)
+}
+
+/// The Euclidean norm of the 3-vector at `offset` of a row.
+fn norm3(row: &[f64], offset: usize) -> f64 {
+    row[offset..offset + 3]
+        .iter()
+        .map(|v| v * v)
+        .sum::<f64>()
+        .sqrt()
+}
+
+impl WrenchStats {
+    /// Takes in one tick at `t`: η − η_opt, η and both grasp wrenches; `window` the step window.
+    fn observe(&mut self, t: f64, window: (f64, f64), excess: &[f64], eta: &[f64], grasp: &[f64]) {
+        let (f, m) = (component_max(excess, 0), component_max(excess, 3));
+        self.force_max = self.force_max.max(f);
+        self.moment_max = self.moment_max.max(m);
+        if t < window.0 || t >= window.1 {
+            self.force_max_excl_step = self.force_max_excl_step.max(f);
+            self.moment_max_excl_step = self.moment_max_excl_step.max(m);
+        }
+        let (fn_, mn) = (norm3(excess, 0), norm3(excess, 3));
+        self.force_norm2 += fn_ * fn_;
+        self.moment_norm2 += mn * mn;
+        self.ticks += 1;
+        self.eta_force_max = self.eta_force_max.max(component_max(eta, 0));
+        self.eta_moment_max = self.eta_moment_max.max(component_max(eta, 3));
+        self.grasp_force_max = self
+            .grasp_force_max
+            .max(norm3(grasp, 0))
+            .max(norm3(grasp, 6));
+        self.grasp_moment_max = self
+            .grasp_moment_max
+            .max(norm3(grasp, 3))
+            .max(norm3(grasp, 9));
+    }
+
+    fn write(&self, out: &mut Metrics) {
+        let rms = |sum: f64| (sum / self.ticks as f64).sqrt();
+        out.number(&metric::INTERNAL_FORCE_MAX, self.force_max);
+        out.number(&metric::INTERNAL_MOMENT_MAX, self.moment_max);
+        out.number(
+            &metric::INTERNAL_FORCE_MAX_EXCL_STEP,
+            self.force_max_excl_step,
+        );
+        out.number(
+            &metric::INTERNAL_MOMENT_MAX_EXCL_STEP,
+            self.moment_max_excl_step,
+        );
+        out.number(&metric::INTERNAL_FORCE_RMS, rms(self.force_norm2));
+        out.number(&metric::INTERNAL_MOMENT_RMS, rms(self.moment_norm2));
+        out.number(&metric::ETA_FORCE_MAX, self.eta_force_max);
+        out.number(&metric::ETA_MOMENT_MAX, self.eta_moment_max);
+        out.number(&metric::GRASP_FORCE_MAX, self.grasp_force_max);
+        out.number(&metric::GRASP_MOMENT_MAX, self.grasp_moment_max);
     }
 }
 
@@ -404,6 +441,21 @@ impl<E: Environment + Send + Sync> ClosedLoop for DualArmRun<E> {
         );
         log.push(ch.object_twist, truth.object.twist.as_slice());
         self.control.log(&self.controller_channels, log);
+        self.tracking.observe(log);
+        self.wrenches.observe(
+            t,
+            self.window,
+            log.pending(ch.internal_wrench_excess),
+            log.pending(ch.eta),
+            log.pending(ch.true_grasp_wrenches),
+        );
+        let facts = RunFacts {
+            duration: self.duration,
+            finished: false,
+            object_mass: self.object_mass,
+        };
+        self.control
+            .observe(&self.controller_channels, log, t, &facts);
         log.end_row();
         for (i, arm) in out.arms.iter().enumerate() {
             finite_commands(t, i, &arm.commands_unsaturated)?;

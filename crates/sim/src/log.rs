@@ -1,9 +1,12 @@
-//! A run's log: channels declared once (name, shape, unit, meaning), one row per control tick,
-//! preallocated for the whole run so that logging a tick allocates nothing.
+//! A run's log: channels declared once (name, shape, unit, meaning), one row per control tick
+//! kept (every tick, or every N-th and the last: `log.every`), preallocated for the whole run so
+//! that logging a tick allocates nothing.
 //!
 //! A run declares its channels in a [`LogLayout`], which hands back a [`Channel`] handle per
 //! declaration; the run writes and reads through the handles, and every reader outside the run
-//! (Python, the saved files) finds a channel by its declared name.
+//! (Python, the saved files) finds a channel by its declared name. Each tick's row is written
+//! whole, read by the run's metrics while it is pending (so that they cover every tick), and
+//! then kept or dropped by [`Log::end_row`].
 
 /// The declaration of one logged signal.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -83,12 +86,35 @@ pub struct Log {
     specs: Vec<&'static ChannelSpec>,
     data: Vec<Vec<f64>>,
     rows: usize,
+    ticks: usize,
+    every: usize,
+    last: usize,
 }
 
 impl Log {
-    /// The channels of `layout` with room for `rows` ticks; `None` when that room cannot be
-    /// allocated (a run too long for the machine's memory), instead of aborting the process.
-    pub fn new(layout: LogLayout, rows: usize) -> Option<Self> {
+    /// The rows a log keeps of `ticks` ticks when it keeps every `every`-th (from the first) and
+    /// the last.
+    pub fn kept_rows(ticks: usize, every: usize) -> usize {
+        if ticks == 0 {
+            0
+        } else {
+            (ticks - 1) / every + 1 + usize::from(!(ticks - 1).is_multiple_of(every))
+        }
+    }
+
+    /// The channels of `layout` for a run of `ticks` ticks that keeps every tick's row; `None`
+    /// when that room cannot be allocated (a run too long for the machine's memory), instead of
+    /// aborting the process.
+    pub fn new(layout: LogLayout, ticks: usize) -> Option<Self> {
+        Self::decimated(layout, ticks, 1)
+    }
+
+    /// As [`Log::new`], keeping the rows of every `every`-th tick (from the first) and of the
+    /// last (`every` ≥ 1).
+    pub fn decimated(layout: LogLayout, ticks: usize, every: usize) -> Option<Self> {
+        let every = every.max(1);
+        // A tick that is not kept still writes its row before dropping it: room for one more.
+        let rows = Self::kept_rows(ticks, every) + usize::from(every > 1);
         // The whole log at once first: each channel alone may fit where all of them do not.
         Vec::<f64>::new()
             .try_reserve_exact(rows.checked_mul(layout.width())?)
@@ -103,25 +129,55 @@ impl Log {
             specs: layout.specs,
             data,
             rows: 0,
+            ticks: 0,
+            every,
+            last: ticks.saturating_sub(1),
         })
     }
 
-    /// Appends `values` to `channel`; a row may be written in parts.
+    /// Appends `values` to `channel`'s pending row; a row may be written in parts.
     pub fn push(&mut self, channel: Channel, values: &[f64]) {
         self.data[channel.index].extend_from_slice(values);
     }
 
-    /// Marks the end of a tick's row: every channel must hold exactly one more row.
+    /// `channel`'s pending row: what this tick wrote, before [`Log::end_row`].
+    pub fn pending(&self, channel: Channel) -> &[f64] {
+        let d = &self.data[channel.index];
+        &d[d.len() - channel.width..]
+    }
+
+    /// Ends a tick's row (every channel must hold exactly one pending row): kept if the tick is
+    /// one the log keeps, dropped otherwise.
     pub fn end_row(&mut self) {
-        self.rows += 1;
-        for (s, d) in self.specs.iter().zip(&self.data) {
-            debug_assert_eq!(d.len(), self.rows * s.width(), "channel {}", s.name);
+        let keep = self.ticks.is_multiple_of(self.every) || self.ticks == self.last;
+        self.ticks += 1;
+        if keep {
+            self.rows += 1;
+        }
+        for (s, d) in self.specs.iter().zip(self.data.iter_mut()) {
+            debug_assert_eq!(
+                d.len(),
+                (self.rows + usize::from(!keep)) * s.width(),
+                "channel {}",
+                s.name
+            );
+            d.truncate(self.rows * s.width());
         }
     }
 
-    /// Complete rows logged.
+    /// Rows kept.
     pub fn rows(&self) -> usize {
         self.rows
+    }
+
+    /// Ticks logged (kept or not).
+    pub fn ticks(&self) -> usize {
+        self.ticks
+    }
+
+    /// Every how many ticks a row is kept (besides the last).
+    pub fn every(&self) -> usize {
+        self.every
     }
 
     /// Every row of `channel`, row after row (`rows × width` numbers).
@@ -235,6 +291,27 @@ mod tests {
         assert_eq!(log.row_slices(a).count(), 2);
         assert_eq!(log.find("b").unwrap().1, [0.0, 1.0]);
         assert!(log.find("c").is_none());
+    }
+
+    #[test]
+    fn a_decimated_log_keeps_every_nth_row_and_the_last_and_reads_each_pending_row() {
+        for (ticks, every) in [(10, 3), (9, 3), (1, 5), (7, 1), (12, 12)] {
+            let mut layout = LogLayout::new();
+            let b = layout.add(&B);
+            let mut log = Log::decimated(layout, ticks, every).unwrap();
+            for k in 0..ticks {
+                log.push(b, &[k as f64]);
+                assert_eq!(log.pending(b), [k as f64]);
+                log.end_row();
+            }
+            let expected: Vec<f64> = (0..ticks)
+                .filter(|k| k % every == 0 || *k == ticks - 1)
+                .map(|k| k as f64)
+                .collect();
+            assert_eq!(log.series(b), expected, "{ticks} ticks every {every}");
+            assert_eq!((log.rows(), log.ticks()), (expected.len(), ticks));
+            assert_eq!(Log::kept_rows(ticks, every), expected.len());
+        }
     }
 
     #[test]

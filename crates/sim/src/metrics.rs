@@ -215,63 +215,104 @@ pub struct TrackingChannels {
     pub unsaturated_commands: Channel,
 }
 
-/// Records the [`TRACKING`] metrics of `log` into `out`, the step window being
-/// [`window.0`, `window.1`) s; false (nothing recorded) before the first row.
-pub fn tracking_metrics(
-    log: &Log,
-    ch: &TrackingChannels,
+/// The [`TRACKING`] metrics, accumulated tick by tick from the log's pending rows, so that they
+/// cover every tick whatever rows the log keeps.
+#[derive(Clone, Debug)]
+pub struct Tracking {
+    channels: TrackingChannels,
     window: (f64, f64),
-    wall_s: f64,
-    out: &mut Metrics,
-) -> bool {
-    let n = log.rows();
-    if n == 0 {
-        return false;
+    ticks: usize,
+    max: f64,
+    step_max: f64,
+    other_max: f64,
+    rot_max: f64,
+    rot_other_max: f64,
+    p2: f64,
+    r2: f64,
+    /// Sums and counts of the z error over the hold's last second and after the step window.
+    hold: (f64, usize),
+    motion: (f64, usize),
+    saturated: usize,
+    valves: usize,
+}
+
+impl Tracking {
+    /// Metrics of `channels`, the step window being [`window.0`, `window.1`) s.
+    pub fn new(channels: TrackingChannels, window: (f64, f64)) -> Self {
+        Self {
+            channels,
+            window,
+            ticks: 0,
+            max: 0.0,
+            step_max: 0.0,
+            other_max: 0.0,
+            rot_max: 0.0,
+            rot_other_max: 0.0,
+            p2: 0.0,
+            r2: 0.0,
+            hold: (0.0, 0),
+            motion: (0.0, 0),
+            saturated: 0,
+            valves: 0,
+        }
     }
-    let (mut max, mut step_max, mut other_max, mut rot_max) = (0.0_f64, 0.0_f64, 0.0_f64, 0.0_f64);
-    let mut rot_other_max = 0.0_f64;
-    let (mut p2, mut r2) = (0.0, 0.0);
-    // Sums and counts of the z error over the hold's last second and after the step window.
-    let (mut hold, mut motion) = ((0.0, 0_usize), (0.0, 0_usize));
-    for ((t, p), r) in log
-        .series(ch.time)
-        .iter()
-        .zip(log.row_slices(ch.position_error))
-        .zip(log.row_slices(ch.orientation_error))
-    {
+
+    /// Takes in the log's pending row.
+    pub fn observe(&mut self, log: &Log) {
+        let ch = &self.channels;
+        let (t, p, r) = (
+            log.pending(ch.time)[0],
+            log.pending(ch.position_error),
+            log.pending(ch.orientation_error),
+        );
+        let window = self.window;
         let e = max_abs(p);
-        max = max.max(e);
-        if *t >= window.0 && *t < window.1 {
-            step_max = step_max.max(e);
+        self.max = self.max.max(e);
+        if t >= window.0 && t < window.1 {
+            self.step_max = self.step_max.max(e);
         } else {
-            other_max = other_max.max(e);
-            rot_other_max = rot_other_max.max(max_abs(r));
+            self.other_max = self.other_max.max(e);
+            self.rot_other_max = self.rot_other_max.max(max_abs(r));
         }
-        if *t >= window.0 - 1.0 && *t < window.0 {
-            hold = (hold.0 + p[2], hold.1 + 1);
-        } else if *t >= window.1 {
-            motion = (motion.0 + p[2], motion.1 + 1);
+        if t >= window.0 - 1.0 && t < window.0 {
+            self.hold = (self.hold.0 + p[2], self.hold.1 + 1);
+        } else if t >= window.1 {
+            self.motion = (self.motion.0 + p[2], self.motion.1 + 1);
         }
-        rot_max = rot_max.max(max_abs(r));
-        p2 += norm_squared(p);
-        r2 += norm_squared(r);
+        self.rot_max = self.rot_max.max(max_abs(r));
+        self.p2 += norm_squared(p);
+        self.r2 += norm_squared(r);
+        let valves = log.pending(ch.unsaturated_commands);
+        self.saturated += valves.iter().filter(|u| u.abs() >= COMMAND_RANGE).count();
+        self.valves += valves.len();
+        self.ticks += 1;
     }
-    let valves = log.series(ch.unsaturated_commands);
-    let saturated = valves.iter().filter(|u| u.abs() >= COMMAND_RANGE).count();
-    out.number(&POSITION_ERROR_MAX, max);
-    out.number(&POSITION_ERROR_RMS, (p2 / n as f64).sqrt());
-    out.number(&ORIENTATION_ERROR_MAX, rot_max);
-    out.number(&ORIENTATION_ERROR_RMS, (r2 / n as f64).sqrt());
-    out.number(&VALVE_SATURATION, saturated as f64 / valves.len() as f64);
-    out.number(&WALL, wall_s);
-    out.number(&POSITION_ERROR_STEP_WINDOW_MAX, step_max);
-    out.number(&POSITION_ERROR_MAX_EXCL_STEP, other_max);
-    out.number(&ORIENTATION_ERROR_MAX_EXCL_STEP, rot_other_max);
-    let mean = |(sum, n): (f64, usize)| match n {
-        0 => MetricValue::Missing,
-        _ => MetricValue::Number(sum / n as f64),
-    };
-    out.set(&POSITION_Z_MEAN_HOLD, mean(hold));
-    out.set(&POSITION_Z_MEAN_MOTION, mean(motion));
-    true
+
+    /// Records the metrics into `out` (`wall_s` the run's wall time); false (nothing recorded)
+    /// before the first tick.
+    pub fn write(&self, wall_s: f64, out: &mut Metrics) -> bool {
+        let n = self.ticks;
+        if n == 0 {
+            return false;
+        }
+        out.number(&POSITION_ERROR_MAX, self.max);
+        out.number(&POSITION_ERROR_RMS, (self.p2 / n as f64).sqrt());
+        out.number(&ORIENTATION_ERROR_MAX, self.rot_max);
+        out.number(&ORIENTATION_ERROR_RMS, (self.r2 / n as f64).sqrt());
+        out.number(
+            &VALVE_SATURATION,
+            self.saturated as f64 / self.valves as f64,
+        );
+        out.number(&WALL, wall_s);
+        out.number(&POSITION_ERROR_STEP_WINDOW_MAX, self.step_max);
+        out.number(&POSITION_ERROR_MAX_EXCL_STEP, self.other_max);
+        out.number(&ORIENTATION_ERROR_MAX_EXCL_STEP, self.rot_other_max);
+        let mean = |(sum, n): (f64, usize)| match n {
+            0 => MetricValue::Missing,
+            _ => MetricValue::Number(sum / n as f64),
+        };
+        out.set(&POSITION_Z_MEAN_HOLD, mean(self.hold));
+        out.set(&POSITION_Z_MEAN_MOTION, mean(self.motion));
+        true
+    }
 }

@@ -9,9 +9,7 @@ use crate::ScenarioError;
 use crate::closed_loop::{ClosedLoop, RunRecord};
 use crate::dual_arm_run::metric::RAMP_IN;
 use crate::health::{RunError, Watch, finite_commands};
-use crate::metrics::{
-    Metrics, PAYLOAD_MASS_FINAL, TrackingChannels, step_window, tracking_metrics,
-};
+use crate::metrics::{Metrics, PAYLOAD_MASS_FINAL, Tracking, TrackingChannels, step_window};
 use crate::scenario::Scenario;
 use crate::setup::plant::{invalid_start, plant_model, sensor_model};
 use crate::trajectory::Path;
@@ -54,6 +52,8 @@ pub struct SingleArmRun {
     path: Path,
     grasp: Pose,
     ch: Channels,
+    /// The tracking metrics, accumulated over every tick.
+    tracking: Tracking,
     watch: Watch,
     record: RunRecord,
     link_mass_nominal: f64,
@@ -119,6 +119,7 @@ impl SingleArmRun {
         let state = controller.start(&plant.measurements(), &estimates);
         let mut layout = crate::log::LogLayout::new();
         let ch = Channels::declare(&mut layout);
+        let window = step_window(path.motion_start());
         Ok(Self {
             ch,
             link_mass_nominal: s.controller.uncertainty.inertia
@@ -129,9 +130,18 @@ impl SingleArmRun {
             state,
             path,
             grasp,
+            tracking: Tracking::new(
+                TrackingChannels {
+                    time: ch.time,
+                    position_error: ch.position_error,
+                    orientation_error: ch.orientation_error,
+                    unsaturated_commands: ch.valve_commands_unsaturated,
+                },
+                window,
+            ),
             // The payload is part of the arm's last body: there is no closure to watch.
             watch: Watch::new(vec![arm.clone()], None, dt),
-            record: RunRecord::new(layout, s.trajectory.duration, dt)?,
+            record: RunRecord::new(layout, s.trajectory.duration, dt, s.log.every)?,
         })
     }
 
@@ -178,17 +188,8 @@ impl SingleArmRun {
     /// The metrics of the ticks run so far, the step window being the half second after the
     /// hold; `None` before the first tick.
     pub fn metrics(&self) -> Option<Metrics> {
-        let h = self.path.motion_start();
-        let ch = &self.ch;
-        let tracking = TrackingChannels {
-            time: ch.time,
-            position_error: ch.position_error,
-            orientation_error: ch.orientation_error,
-            unsaturated_commands: ch.valve_commands_unsaturated,
-        };
         let mut out = Metrics::default();
-        let log = &self.record.log;
-        if !tracking_metrics(log, &tracking, step_window(h), self.record.wall_s, &mut out) {
+        if !self.tracking.write(self.record.wall_s, &mut out) {
             return None;
         }
         out.number(&PAYLOAD_MASS_FINAL, self.payload_mass_estimate());
@@ -241,6 +242,7 @@ impl ClosedLoop for SingleArmRun {
             log.push(ch.valve_estimates, a.estimates.valve.as_slice());
         }
         log.push(ch.payload_mass_estimate, &[payload_mass]);
+        self.tracking.observe(log);
         log.end_row();
         finite_commands(t, 0, &out.commands_unsaturated)?;
         self.watch.check(t, std::slice::from_ref(&truth), None)?;

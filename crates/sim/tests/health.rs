@@ -57,3 +57,40 @@ fn a_non_finite_command_names_its_arm_and_joint() {
     );
     assert!(e.time < 0.1, "{}", e.time);
 }
+
+/// `log.every = 10` keeps a tenth of the rows and the last, and the metrics, accumulated over
+/// every tick, are those of the full log exactly.
+#[test]
+fn a_decimated_log_gives_the_same_metrics() {
+    let full = Scenario::load("paper").unwrap();
+    let tenth = full
+        .with_overrides(&[("log.every".into(), toml::Value::Integer(10))])
+        .unwrap();
+    for kind in ["pc", "cmc"] {
+        let mut a = DualArmRun::new(&full, Some(kind)).unwrap();
+        let mut b = DualArmRun::new(&tenth, Some(kind)).unwrap();
+        a.advance(usize::MAX);
+        b.advance(usize::MAX);
+        assert!(a.finished() && b.finished());
+        assert_eq!((a.log().rows(), b.log().rows()), (12_000, 1_201));
+        let (ma, mb) = (a.metrics().unwrap(), b.metrics().unwrap());
+        for (spec, value) in ma.iter().filter(|(s, _)| s.key != "wall_s") {
+            assert_eq!(mb.get(spec.key), Some(value), "{kind}: {}", spec.key);
+        }
+        // The rows kept are the full log's rows 0, 10, ..., 11 990 and the last, 11 999.
+        let (ta, tb) = (
+            a.log()
+                .find("mass_estimate")
+                .or(a.log().find("time"))
+                .unwrap()
+                .1,
+            b.log()
+                .find("mass_estimate")
+                .or(b.log().find("time"))
+                .unwrap()
+                .1,
+        );
+        assert_eq!(tb[1], ta[10]);
+        assert_eq!(tb[1_200], ta[11_999]);
+    }
+}

@@ -63,11 +63,20 @@ crate::metrics::declare_metric!(
 
 struct CmcRun {
     cmc: Cmc,
+    /// The mass estimate at the last tick observed (kg).
+    final_mass: f64,
+    /// Sum and count of the mass estimates over the run's last 2 s, and their largest relative
+    /// error.
+    last_2s: (f64, usize),
+    worst_last_2s: f64,
 }
 
 fn build(s: &ControllerSetup<'_>) -> Result<Box<dyn Controller>, GainsError> {
     Ok(Box::new(CmcRun {
         cmc: Cmc::new(s.arms, s.grasp, s.gains, s.dt, &s.first)?,
+        final_mass: f64::NAN,
+        last_2s: (0.0, 0),
+        worst_last_2s: 0.0,
     }))
 }
 
@@ -99,30 +108,30 @@ impl Controller for CmcRun {
         log.push(channels[1], &[estimate[0]]);
     }
 
-    fn metrics(&self, channels: &[Channel], log: &Log, run: &RunFacts, out: &mut Metrics) {
-        let mass = log.series(channels[1]);
-        let last: Vec<f64> = log
-            .series(run.time)
-            .iter()
-            .zip(mass)
-            .filter(|(t, _)| **t >= run.duration - 2.0)
-            .map(|(_, m)| *m)
-            .collect();
+    fn observe(&mut self, channels: &[Channel], log: &Log, t: f64, run: &RunFacts) {
+        let mass = log.pending(channels[1])[0];
+        self.final_mass = mass;
+        if t >= run.duration - 2.0 {
+            self.last_2s = (self.last_2s.0 + mass, self.last_2s.1 + 1);
+            let m = run.object_mass;
+            self.worst_last_2s = self.worst_last_2s.max((mass - m).abs() / m);
+        }
+    }
+
+    fn metrics(&self, run: &RunFacts, out: &mut Metrics) {
         let m = run.object_mass;
-        let final_mass = mass[mass.len() - 1];
-        out.number(&MASS_FINAL, final_mass);
+        out.number(&MASS_FINAL, self.final_mass);
         out.set(
             &MASS_MEAN_LAST_2S,
-            if last.is_empty() {
-                MetricValue::Missing
-            } else {
-                MetricValue::Number(last.iter().sum::<f64>() / last.len() as f64)
+            match self.last_2s {
+                (_, 0) => MetricValue::Missing,
+                (sum, n) => MetricValue::Number(sum / n as f64),
             },
         );
-        out.number(&MASS_ERROR, 100.0 * (final_mass - m) / m);
+        out.number(&MASS_ERROR, 100.0 * (self.final_mass - m) / m);
         out.set(
             &MASS_CONVERGED,
-            MetricValue::Flag(run.finished && last.iter().all(|x| (x - m).abs() / m <= 0.015)),
+            MetricValue::Flag(run.finished && self.worst_last_2s <= 0.015),
         );
     }
 }

@@ -95,8 +95,6 @@ pub struct RunFacts {
     pub finished: bool,
     /// The object's true mass (kg), to score an estimate against.
     pub object_mass: f64,
-    /// The run's time channel (s).
-    pub time: Channel,
 }
 
 /// A dual-arm controller in a simulated run.
@@ -108,8 +106,12 @@ pub trait Controller: Send + Sync {
     /// are the handles of its [`Entry::channels`], in their order.
     fn log(&self, channels: &[Channel], log: &mut Log);
 
-    /// Records its metrics (those of its [`Entry::metrics`]) from the log.
-    fn metrics(&self, channels: &[Channel], log: &Log, run: &RunFacts, out: &mut Metrics);
+    /// Takes this tick's pending row of its channels (at `t` s) into its metrics, before the
+    /// log keeps or drops the row, so that the metrics cover every tick; no allocation.
+    fn observe(&mut self, channels: &[Channel], log: &Log, t: f64, run: &RunFacts);
+
+    /// Records its metrics (those of its [`Entry::metrics`]) from what it observed.
+    fn metrics(&self, run: &RunFacts, out: &mut Metrics);
 
     /// What went wrong without stopping the run (an estimate resting on a bound), one sentence
     /// each.

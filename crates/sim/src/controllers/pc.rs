@@ -73,6 +73,8 @@ struct PcRun {
     pc: Pc,
     /// Each arm's last-link mass in the nominal model, before the payload is added (kg).
     link_mass_nominal: [f64; 2],
+    /// Both arms' payload estimates summed, at the last tick observed (kg).
+    final_payload: Option<f64>,
 }
 
 fn build(s: &ControllerSetup<'_>, payload: PcPayload) -> Box<dyn Controller> {
@@ -80,6 +82,7 @@ fn build(s: &ControllerSetup<'_>, payload: PcPayload) -> Box<dyn Controller> {
     Box::new(PcRun {
         pc: Pc::new(s.arms, s.grasp, s.gains, payload, s.dt, &s.first),
         link_mass_nominal: [0, 1].map(|i| nominal * s.arms[i].model.links[DOF - 1].body.mass),
+        final_payload: None,
     })
 }
 
@@ -105,10 +108,16 @@ impl Controller for PcRun {
         }
     }
 
-    fn metrics(&self, channels: &[Channel], log: &Log, _run: &RunFacts, out: &mut Metrics) {
+    fn observe(&mut self, channels: &[Channel], log: &Log, _t: f64, _run: &RunFacts) {
         if let Some(&channel) = channels.first() {
-            let p = log.row(channel, log.rows() - 1);
-            out.number(&PAYLOAD_MASS_FINAL, p[0] + p[1]);
+            let p = log.pending(channel);
+            self.final_payload = Some(p[0] + p[1]);
+        }
+    }
+
+    fn metrics(&self, _run: &RunFacts, out: &mut Metrics) {
+        if let Some(p) = self.final_payload {
+            out.number(&PAYLOAD_MASS_FINAL, p);
         }
     }
 }

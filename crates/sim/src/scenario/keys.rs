@@ -264,6 +264,15 @@ pub const KEYS: &[Key] = &[
         "The physics engine (`setup::plant::ENGINES`): \"exact\", the closed chain of `dualarm-plant`.",
     ),
     key(
+        "log.every",
+        "integer",
+        "ticks",
+        Some("1"),
+        Other("an integer from 1 to 1000000"),
+        "Keep every N-th tick's row of the log (from the first) and the last: a long run's memory \
+         divided by N. The metrics still cover every tick.",
+    ),
+    key(
         "sensors.seed",
         "integer",
         "",

@@ -268,4 +268,26 @@ pub struct ScenarioSpec {
     /// Faults injected into the environment (`[[faults]]`; [`crate::faults`]).
     #[serde(default)]
     pub faults: Vec<crate::faults::FaultSpec>,
+    /// What the run's log keeps.
+    #[serde(default)]
+    pub log: LogSpec,
+}
+
+/// What a run's log keeps (the metrics cover every tick whatever it keeps).
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct LogSpec {
+    /// Keep every `every`-th tick's row (from the first) and the last.
+    #[serde(default = "one")]
+    pub every: usize,
+}
+
+impl Default for LogSpec {
+    fn default() -> Self {
+        Self { every: 1 }
+    }
+}
+
+fn one() -> usize {
+    1
 }

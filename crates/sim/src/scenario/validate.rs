@@ -49,6 +49,12 @@ impl Scenario {
         }
         crate::setup::plant::engine(&p.engine)?;
         crate::faults::check(&s.faults)?;
+        if !(1..=1_000_000).contains(&s.log.every) {
+            return Err(ScenarioError::new(
+                "log.every",
+                format!("must be an integer from 1 to 1000000, got {}", s.log.every),
+            ));
+        }
         let c = &s.controller;
         // Eqs. (18)–(19) run as forward-Euler filters: C_fη Δt < 1 keeps them monotone.
         if c.object
