@@ -1,6 +1,7 @@
 """The animation's geometry against the arm model and the run's log, and the files it writes."""
 
 import os
+import sys
 
 import matplotlib.animation
 import numpy as np
@@ -136,7 +137,9 @@ def test_existing_file_is_kept_unless_overwrite(moving_cmc, tmp_path):
 def test_bad_output_and_arguments(moving_cmc, tmp_path, monkeypatch):
     with pytest.raises(ValueError, match=r"'\.png'"):
         animate(moving_cmc, tmp_path / "run.png")
+    # Neither a system ffmpeg nor imageio-ffmpeg's.
     monkeypatch.setattr(matplotlib.animation.writers, "is_available", lambda name: False)
+    monkeypatch.setitem(sys.modules, "imageio_ffmpeg", None)
     with pytest.raises(ValueError, match=r"ffmpeg.*\.gif"):
         animate(moving_cmc, tmp_path / "run.mp4")
     for bad in ({"fps": 0}, {"every": 0}, {"seconds": -1.0}):
@@ -159,9 +162,10 @@ def test_a_failed_write_leaves_nothing(moving_cmc, tmp_path, monkeypatch):
     assert os.listdir(tmp_path) == []
 
 
-@pytest.mark.skipif(
-    not matplotlib.animation.writers.is_available("ffmpeg"), reason="ffmpeg not installed"
-)
-def test_mp4(moving_cmc, tmp_path):
+def test_mp4(moving_cmc, tmp_path, monkeypatch):
     out = animate(moving_cmc, tmp_path / "run.mp4", fps=10, dpi=40)
     assert out.read_bytes()[4:8] == b"ftyp" and out.stat().st_size > 1000
+    # Without a system ffmpeg, imageio-ffmpeg's binary writes it (CI installs the package).
+    monkeypatch.setattr(matplotlib.animation.writers, "is_available", lambda name: name != "ffmpeg")
+    again = animate(moving_cmc, tmp_path / "bundled.mp4", fps=10, dpi=40)
+    assert again.read_bytes()[4:8] == b"ftyp" and again.stat().st_size > 1000

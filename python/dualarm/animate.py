@@ -268,6 +268,21 @@ def _scene(result: Result, frames: dict[str, np.ndarray], dpi: int) -> tuple[Fig
     return fig, update
 
 
+def _ffmpeg() -> str | None:
+    """The ffmpeg an .mp4 is written with: the one matplotlib finds (a system install), else
+    the binary the imageio-ffmpeg package ships, else None."""
+    import matplotlib
+    from matplotlib import animation
+
+    if animation.writers.is_available("ffmpeg"):
+        return str(matplotlib.rcParams["animation.ffmpeg_path"])
+    try:
+        import imageio_ffmpeg
+    except ImportError:
+        return None
+    return imageio_ffmpeg.get_ffmpeg_exe()
+
+
 def animate(
     result: Result,
     out: Path | str,
@@ -287,26 +302,31 @@ def animate(
     first `seconds` of simulated time when given. The file is written beside `out` and renamed
     over it; an existing `out` is replaced only with `overwrite`, else
     :class:`~dualarm.errors.ResultFileError`."""
+    import matplotlib
     from matplotlib import animation
 
     out = Path(out)
     suffix = out.suffix.lower()
+    settings = {}
     if suffix == ".gif":
         writer = animation.PillowWriter(fps=fps)
     elif suffix == ".mp4":
-        if not animation.writers.is_available("ffmpeg"):
+        ffmpeg = _ffmpeg()
+        if ffmpeg is None:
             raise ValueError(
-                f"{out}: an .mp4 needs ffmpeg, which matplotlib does not find; "
-                "install ffmpeg or write a .gif"
+                f"{out}: an .mp4 needs ffmpeg, which neither matplotlib nor imageio-ffmpeg "
+                "provides here; install ffmpeg (or pip install imageio-ffmpeg) or write a .gif"
             )
         writer = animation.FFMpegWriter(fps=fps)
+        settings["animation.ffmpeg_path"] = ffmpeg
     else:
         raise ValueError(f"{out}: cannot write {out.suffix or 'no suffix'!r}; use .gif or .mp4")
     ticks = _frame_ticks(result, fps, every, seconds)
 
     def write(tmp: Path) -> None:
         fig, update = _scene(result, machine_frames(result, ticks), dpi)
-        with writer.saving(fig, str(tmp), dpi):
+        # The ffmpeg found is set for this animation only: the caller's settings stay theirs.
+        with matplotlib.rc_context(settings), writer.saving(fig, str(tmp), dpi):
             for k in range(len(ticks)):
                 update(k)
                 writer.grab_frame()
