@@ -4,7 +4,6 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use dualarm_model::{Twist, Wrench};
-use dualarm_plant::environment::Environment;
 use dualarm_plant::single_arm::ArmEnvironment;
 use dualarm_sim::Scenario;
 use dualarm_sim::closed_loop::ClosedLoop;
@@ -43,47 +42,17 @@ fn controller(c: &mut Criterion) {
 /// The tick `dualarm reproduce` runs (both arms and the object, with all adaptation, IK and
 /// actuator control) and a whole 12 s run of `paper` under CMC, plant in its default configuration.
 fn dual(c: &mut Criterion) {
-    use dualarm_sim::controllers::Machine;
     use dualarm_sim::dual_arm_run::DualArmRun;
-    use dualarm_sim::setup::plant::rigid_plant;
-    use dualarm_sim::trajectory::Path;
-    use dualarm_vdc_core::cmc::Cmc;
-    use dualarm_vdc_core::object_controller::ObjectDesired;
+    use dualarm_sim::speed::tick_case;
     let scenario = Scenario::load("paper").unwrap();
-    // CMC 3 s into the circle, driven as `DualArmRun` drives it.
-    let machine = Machine::of(&scenario).unwrap();
-    let mut plant = rigid_plant(&scenario).unwrap();
-    let path = Path::from_spec(&scenario.spec.trajectory).unwrap();
-    let first = plant.measurements();
-    let gains = &scenario.spec.controller;
-    let mut cmc = Cmc::new(
-        &machine.arms,
-        machine.grasp,
-        gains,
-        machine.dt,
-        &[first.arm(0), first.arm(1)],
-    )
-    .unwrap();
-    for _ in 0..3000 {
-        let m = plant.measurements();
-        let desired = path.at(plant.time());
-        let out = cmc
-            .controller
-            .tick(&mut cmc.state, &[m.arm(0), m.arm(1)], &desired);
-        plant.step(&out.commands()).unwrap();
-    }
-    let (controller, start) = (cmc.controller, cmc.state);
-    let m = plant.measurements();
-    let ms = [m.arm(0), m.arm(1)];
-    let desired = ObjectDesired {
-        position: nalgebra::Vector3::new(0.0, 1.6, 1.1),
-        velocity: nalgebra::Vector3::new(0.0, 0.1, 0.12),
-        acceleration: nalgebra::Vector3::new(0.0, -0.1, 0.05),
-        ..ObjectDesired::at_rest(nalgebra::Vector3::zeros(), nalgebra::Rotation3::identity())
-    };
+    // CMC 3 s into the circle, driven as `DualArmRun` drives it (the case `dualarm bench` times).
+    let mut case = tick_case(&scenario, "cmc", 3000).unwrap();
     c.bench_function("CMC tick (object level, both arms' VDC, IK mode ii)", |b| {
-        let mut state = start;
-        b.iter(|| controller.tick(&mut state, black_box(&ms), &desired))
+        b.iter(|| {
+            case.control
+                .control()
+                .tick(black_box(&case.readings), &case.desired)
+        })
     });
     let mut group = c.benchmark_group("paper");
     group.sample_size(10);

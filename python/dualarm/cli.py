@@ -464,6 +464,13 @@ def main(argv: list[str] | None = None) -> int:
     swp.add_argument("--out", type=Path, default=None, help="output folder (default: a new one)")
     swp.add_argument("--workers", type=int, default=None, help="parallel runs (default: CPUs)")
     swp.add_argument("--logs", action="store_true", help="also save every run's log")
+    bench = sub.add_parser("bench", help="the speed report: controller, plant, closed loop")
+    bench.add_argument("--scenario", default="paper", help="a built-in name or a .toml file")
+    bench.add_argument("--controller", default="cmc")
+    bench.add_argument("--repeats", type=int, default=7, help="timed batches per figure")
+    bench.add_argument("--runs", type=int, default=3, help="whole runs timed")
+    bench.add_argument("--no-reproduce", action="store_true", help="skip timing reproduce")
+    bench.add_argument("--json", action="store_true", help="one JSON object instead of text")
     sub.add_parser("scenarios", help="the built-in scenarios, each with its description")
     show = sub.add_parser(
         "show", help="a scenario resolved (extends, --set) as TOML with units and sources"
@@ -542,6 +549,13 @@ def _dispatch(args: argparse.Namespace) -> int:
     elif args.command == "sweep":
         out = _output_folder(args.out, f"dualarm-sweep-{Path(args.scenario).stem}", args.force)
         return _sweep(args, out)
+    elif args.command == "bench":
+        from dualarm import bench
+
+        r = bench.report(
+            args.scenario, args.controller, args.repeats, args.runs, not args.no_reproduce
+        )
+        print(json.dumps(r, indent=2) + "\n" if args.json else bench.text(r), end="")
     elif args.command == "scenarios":
         for name in Scenario.builtin_names():
             print(f"{name:20} {Scenario.load(name).description}")

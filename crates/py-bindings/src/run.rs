@@ -214,3 +214,38 @@ impl PyRun {
             .transpose()
     }
 }
+
+/// The speed report's timings of `controller` on `scenario` (GIL released): per controller tick,
+/// plant period and closed-loop tick, the median, smallest and largest over `repeats` batches
+/// (µs), whole runs over `runs` (s), the real-time factor and the evaluations per period.
+#[pyfunction]
+#[pyo3(signature = (scenario, controller = "cmc", repeats = 7, runs = 3))]
+pub(crate) fn speed_report<'py>(
+    py: Python<'py>,
+    scenario: &PyScenario,
+    controller: &str,
+    repeats: usize,
+    runs: usize,
+) -> PyResult<Bound<'py, PyDict>> {
+    let inner = scenario.inner();
+    let r = py
+        .detach(|| dualarm_sim::speed::report(inner, controller, repeats, runs))
+        .map_err(scenario_error)?;
+    let d = PyDict::new(py);
+    for (name, t) in [
+        ("control_tick_us", r.control_tick_us),
+        ("plant_period_us", r.plant_period_us),
+        ("closed_loop_tick_us", r.closed_loop_tick_us),
+        ("run_s", r.run_s),
+    ] {
+        let e = PyDict::new(py);
+        e.set_item("median", t.median)?;
+        e.set_item("min", t.min)?;
+        e.set_item("max", t.max)?;
+        d.set_item(name, e)?;
+    }
+    d.set_item("realtime_factor", r.realtime_factor)?;
+    d.set_item("evaluations_per_period", r.evaluations_per_period)?;
+    d.set_item("ticks", r.ticks)?;
+    Ok(d)
+}

@@ -24,6 +24,7 @@ pub mod metrics;
 pub mod scenario;
 pub mod setup;
 pub mod single_arm_run;
+pub mod speed;
 pub mod trajectory;
 
 pub use error::ScenarioError;

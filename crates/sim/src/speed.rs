@@ -1,0 +1,177 @@
+//! The timings of the speed report (`dualarm bench`): the controller tick, the plant's control
+//! period and the whole closed loop, each in the configuration the accuracy tests pass, timed
+//! over repeats on the user's machine. The project's quoted figures are criterion's medians
+//! (`benches/`), which set their cases up through [`tick_case`] and [`plant_case`] too.
+
+use crate::ScenarioError;
+use crate::closed_loop::ClosedLoop;
+use crate::controllers::{self, Controller, Machine};
+use crate::dual_arm_run::DualArmRun;
+use crate::scenario::Scenario;
+use crate::setup::plant::{plant_model, rigid_plant};
+use crate::trajectory::Path;
+use dualarm_model::ArmMeasurements;
+use dualarm_plant::environment::{Environment, RigidPlant};
+use dualarm_vdc_core::object_controller::ObjectDesired;
+use std::hint::black_box;
+use std::time::Instant;
+
+/// A dual-arm controller in a moving state, with the readings and the desired motion of its
+/// next tick: what a tick benchmark repeats.
+pub struct TickCase {
+    /// The controller, `ticks_in` ticks into its run.
+    pub control: Box<dyn Controller>,
+    /// Both arms' readings at that tick.
+    pub readings: [ArmMeasurements; 2],
+    /// The desired motion of {O} at that tick.
+    pub desired: ObjectDesired,
+}
+
+/// The controller `kind` driven `ticks_in` ticks along `scenario`'s path over its plant, as a run
+/// drives it, so that every filter, estimate and the IK are in a moving state.
+pub fn tick_case(
+    scenario: &Scenario,
+    kind: &str,
+    ticks_in: usize,
+) -> Result<TickCase, ScenarioError> {
+    let machine = Machine::of(scenario)?;
+    let mut plant = rigid_plant(scenario)?;
+    let path = Path::from_spec(&scenario.spec.trajectory)?;
+    let m = plant.measurements();
+    let own = scenario.controller_tables.get(kind);
+    let setup = machine.setup(&scenario.spec.controller, own, [m.arm(0), m.arm(1)]);
+    let mut control = controllers::build(kind, &setup)?;
+    for _ in 0..ticks_in {
+        let m = plant.measurements();
+        let out = control
+            .control()
+            .tick(&[m.arm(0), m.arm(1)], &path.at(plant.time()));
+        plant
+            .step(&out.commands())
+            .map_err(|e| ScenarioError::new("", format!("the plant failed: {e}")))?;
+    }
+    let m = plant.measurements();
+    Ok(TickCase {
+        control,
+        readings: [m.arm(0), m.arm(1)],
+        desired: path.at(plant.time()),
+    })
+}
+
+/// The plant of `scenario` at rest with its valves closed: it rings but stays bounded however
+/// many periods a benchmark steps it.
+pub fn plant_case(scenario: &Scenario) -> Result<RigidPlant, ScenarioError> {
+    rigid_plant(scenario)
+}
+
+/// Median, smallest and largest of the repeats (µs, or s for a whole run).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Timing {
+    /// The median over the repeats.
+    pub median: f64,
+    /// The fastest repeat.
+    pub min: f64,
+    /// The slowest repeat.
+    pub max: f64,
+}
+
+impl Timing {
+    fn of(mut samples: Vec<f64>) -> Self {
+        samples.sort_by(f64::total_cmp);
+        let n = samples.len();
+        let median = if n % 2 == 1 {
+            samples[n / 2]
+        } else {
+            0.5 * (samples[n / 2 - 1] + samples[n / 2])
+        };
+        Self {
+            median,
+            min: samples[0],
+            max: samples[n - 1],
+        }
+    }
+}
+
+/// The speed report of one scenario and controller.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SpeedReport {
+    /// One controller tick (µs), both arms and the object.
+    pub control_tick_us: Timing,
+    /// One control period of the plant, valves closed (µs).
+    pub plant_period_us: Timing,
+    /// One tick of the closed loop (plant, controller, watch, log), over whole runs (µs).
+    pub closed_loop_tick_us: Timing,
+    /// One whole run (s).
+    pub run_s: Timing,
+    /// Simulated time over wall time, for the median run.
+    pub realtime_factor: f64,
+    /// Derivative evaluations per control period (RK4 stages and the sensor read).
+    pub evaluations_per_period: usize,
+    /// Ticks per run.
+    pub ticks: usize,
+}
+
+/// Times `kind` on `scenario`: `repeats` batches of 1000 controller ticks and of 200 plant
+/// periods, and `runs` whole runs.
+pub fn report(
+    scenario: &Scenario,
+    kind: &str,
+    repeats: usize,
+    runs: usize,
+) -> Result<SpeedReport, ScenarioError> {
+    let (repeats, runs) = (repeats.max(1), runs.max(1));
+    let mut case = tick_case(scenario, kind, 3000)?;
+    let per_batch = |n: usize, mut f: Box<dyn FnMut() + '_>| -> Timing {
+        Timing::of(
+            (0..repeats)
+                .map(|_| {
+                    let start = Instant::now();
+                    for _ in 0..n {
+                        f();
+                    }
+                    1e6 * start.elapsed().as_secs_f64() / n as f64
+                })
+                .collect(),
+        )
+    };
+    let control_tick_us = per_batch(
+        1000,
+        Box::new(|| {
+            black_box(
+                case.control
+                    .control()
+                    .tick(black_box(&case.readings), &case.desired),
+            );
+        }),
+    );
+    let mut plant = plant_case(scenario)?;
+    let closed = [[0.0; 7]; 2];
+    let plant_period_us = per_batch(
+        200,
+        Box::new(|| {
+            let _ = black_box(plant.step(black_box(&closed)));
+        }),
+    );
+    let mut walls = Vec::with_capacity(runs);
+    let mut ticks = 0;
+    for _ in 0..runs {
+        let start = Instant::now();
+        let mut r = DualArmRun::new(scenario, Some(kind))?;
+        r.advance(usize::MAX);
+        walls.push(start.elapsed().as_secs_f64());
+        ticks = r.log().ticks();
+    }
+    let run_s = Timing::of(walls.clone());
+    let closed_loop_tick_us = Timing::of(walls.iter().map(|w| 1e6 * w / ticks as f64).collect());
+    let model = plant_model(scenario)?;
+    Ok(SpeedReport {
+        control_tick_us,
+        plant_period_us,
+        closed_loop_tick_us,
+        realtime_factor: ticks as f64 * model.settings.control_period / run_s.median,
+        // Four RK4 stages per integrator step, and one evaluation for the sensors' read.
+        evaluations_per_period: 4 * model.settings.substeps + 1,
+        run_s,
+        ticks,
+    })
+}

@@ -1,0 +1,114 @@
+"""The speed report (``dualarm bench``), in the manner of MuJoCo's ``testspeed``: how fast this
+machine runs the controller, the plant and the closed loop, with what a user compares engines by.
+
+The timings come from Rust (``_core.speed_report``: batches of controller ticks and of plant
+periods, and whole runs, each timed with the GIL released); around them this adds the Python
+``Simulator.run`` of the same run, the wall time of ``dualarm reproduce --no-plots``, the
+process's peak memory and the machine. The project's own figures are criterion's medians
+(docs/speed.md); this report is for the user's machine.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import os
+import resource
+import tempfile
+import time
+from pathlib import Path
+
+from dualarm._core import Scenario, __git_dirty__, __git_revision__, __version__, speed_report
+from dualarm.simulation import Simulator
+
+
+def cpu_model() -> str:
+    """The CPU's model name (Linux's /proc/cpuinfo), or the platform's machine type."""
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    import platform
+
+    return platform.machine()
+
+
+def report(
+    scenario: Scenario | str = "paper",
+    controller: str = "cmc",
+    repeats: int = 7,
+    runs: int = 3,
+    reproduce: bool = True,
+) -> dict[str, object]:
+    """The speed report of `controller` on `scenario` as one flat dict (µs, s, MB): the
+    medians ``control_tick_us``, ``plant_period_us``, ``closed_loop_tick_us`` with their
+    ``_min``/``_max`` over the repeats, ``realtime_factor``, ``evaluations_per_period``,
+    ``python_run_s`` against ``rust_run_s``, ``reproduce_wall_s`` (None without `reproduce`),
+    ``peak_rss_mb``, and the machine and build."""
+    s = Scenario.load(scenario) if isinstance(scenario, str) else scenario
+    core = speed_report(s, controller, repeats, runs)
+    out: dict[str, object] = {}
+    for name in ("control_tick_us", "plant_period_us", "closed_loop_tick_us"):
+        t = core[name]
+        out[name] = t["median"]
+        out[f"{name}_min"], out[f"{name}_max"] = t["min"], t["max"]
+    out["realtime_factor"] = core["realtime_factor"]
+    out["evaluations_per_period"] = core["evaluations_per_period"]
+    out["rust_run_s"] = core["run_s"]["median"]
+    start = time.perf_counter()
+    Simulator(s).run(controller, progress=False, raise_on_error=False)
+    out["python_run_s"] = time.perf_counter() - start
+    out["reproduce_wall_s"] = _reproduce_wall() if reproduce else None
+    out["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    out.update(
+        scenario=s.name,
+        controller=controller,
+        ticks=core["ticks"],
+        repeats=repeats,
+        runs=runs,
+        cpu=cpu_model(),
+        cores=os.cpu_count(),
+        version=__version__,
+        revision=__git_revision__,
+        local_changes=__git_dirty__,
+    )
+    return out
+
+
+def _reproduce_wall() -> float:
+    """Wall time of ``dualarm reproduce --no-plots`` (its output into a temporary folder)."""
+    from dualarm.cli import _reproduce
+
+    with tempfile.TemporaryDirectory() as tmp, contextlib.redirect_stdout(io.StringIO()):
+        start = time.perf_counter()
+        _reproduce(Path(tmp), plots=False)
+        return time.perf_counter() - start
+
+
+def text(r: dict[str, object]) -> str:
+    """The report as a user reads it."""
+    changes = {True: "yes", False: "no", None: "unknown"}[r["local_changes"]]
+
+    def line(label: str, key: str, note: str = "") -> str:
+        spread = f"(min {r[f'{key}_min']:.2f}, max {r[f'{key}_max']:.2f})"
+        return f"  {label:<22}{r[key]:>9.2f} µs  {spread}{note}"
+
+    overhead = 100 * (float(r["python_run_s"]) / float(r["rust_run_s"]) - 1)
+    lines = [
+        f"dualarm {r['version']} (revision {str(r['revision'])[:7] or '?'}, local changes: "
+        f"{changes}) on {r['cpu']}, {r['cores']} cores",
+        f"{r['scenario']} under {r['controller']}: {r['ticks']} ticks; medians over "
+        f"{r['repeats']} batches (1000 ticks, 200 periods) and {r['runs']} runs",
+        line("controller tick", "control_tick_us"),
+        line("plant period", "plant_period_us", f"  {r['evaluations_per_period']} evaluations"),
+        line("closed-loop tick", "closed_loop_tick_us"),
+        f"  {'real-time factor':<22}{r['realtime_factor']:>9.2f}",
+        f"  {'run, Rust loop':<22}{r['rust_run_s']:>9.3f} s",
+        f"  {'run, Simulator.run':<22}{r['python_run_s']:>9.3f} s  ({overhead:+.1f} %)",
+    ]
+    if r["reproduce_wall_s"] is not None:
+        lines.append(f"  {'reproduce --no-plots':<22}{r['reproduce_wall_s']:>9.2f} s")
+    lines.append(f"  {'peak memory':<22}{r['peak_rss_mb']:>9.1f} MB")
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,53 @@
+"""The speed report: every figure the issue names is there, positive and consistent with the
+others (a closed-loop tick costs at least a controller tick; the real-time factor is simulated
+over wall time), with the machine and the build; `dualarm bench --json` prints one object.
+Timings are not asserted against targets: speed is measured by criterion (docs/speed.md)."""
+
+from __future__ import annotations
+
+import json
+
+import dualarm
+from dualarm import bench
+from dualarm.cli import main
+
+KEYS = {
+    "control_tick_us",
+    "plant_period_us",
+    "closed_loop_tick_us",
+    "realtime_factor",
+    "reproduce_wall_s",
+    "peak_rss_mb",
+    "evaluations_per_period",
+    "python_run_s",
+    "rust_run_s",
+    "cpu",
+    "cores",
+    "version",
+    "revision",
+}
+
+
+def test_the_report_holds_every_figure_and_they_agree() -> None:
+    short = dualarm.Scenario.load("paper").with_overrides({"trajectory.duration": 1.0})
+    r = bench.report(short, "cmc", repeats=2, runs=1, reproduce=False)
+    assert KEYS <= r.keys() and r["reproduce_wall_s"] is None
+    for k in ("control_tick_us", "plant_period_us", "closed_loop_tick_us"):
+        assert 0 < r[f"{k}_min"] <= r[k] <= r[f"{k}_max"], k
+    assert r["closed_loop_tick_us"] > r["control_tick_us"]
+    assert r["ticks"] == 1000
+    assert abs(r["realtime_factor"] - 1.0 / r["rust_run_s"]) < 1e-9 * r["realtime_factor"]
+    # paper: RK4 at 0.5 ms, so 2 steps of 4 stages and the sensor read per 1 ms period.
+    assert r["evaluations_per_period"] == 9
+    assert r["version"] == dualarm.__version__ and r["cores"] >= 1
+    assert "controller tick" in bench.text(r) and "µs" in bench.text(r)
+
+
+def test_the_cli_prints_one_json_object(capsys) -> None:
+    args = ["bench", "--json", "--repeats", "1", "--runs", "1", "--no-reproduce"]
+    # The report times a dual-arm controller: a single-arm scenario is refused, naming the fix.
+    assert main([*args, "--scenario", "single-arm-circle", "--controller", "cmc"]) == 2
+    assert 'run it with "vdc"' in capsys.readouterr().err
+    assert main(args) == 0
+    r = json.loads(capsys.readouterr().out)
+    assert KEYS <= r.keys() and r["scenario"] == "paper" and r["controller"] == "cmc"
