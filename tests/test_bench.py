@@ -43,6 +43,14 @@ def test_the_report_holds_every_figure_and_they_agree() -> None:
     assert "controller tick" in bench.text(r) and "µs" in bench.text(r)
 
 
+def test_the_mujoco_comparison_times_its_step_on_the_export() -> None:
+    short = dualarm.Scenario.load("paper").with_overrides({"trajectory.duration": 1.0})
+    r = bench.report(short, "cmc", repeats=2, runs=1, reproduce=False, mujoco=True)
+    assert 0 < r["mujoco_step_us_min"] <= r["mujoco_step_us"] <= r["mujoco_step_us_max"]
+    assert r["mujoco_ratio"] == r["closed_loop_tick_us"] / r["mujoco_step_us"]
+    assert "ours / MuJoCo" in bench.text(r)
+
+
 def test_the_cli_prints_one_json_object(capsys) -> None:
     args = ["bench", "--json", "--repeats", "1", "--runs", "1", "--no-reproduce"]
     # The report times a dual-arm controller: a single-arm scenario is refused, naming the fix.

@@ -41,12 +41,15 @@ def report(
     repeats: int = 7,
     runs: int = 3,
     reproduce: bool = True,
+    mujoco: bool = False,
 ) -> dict[str, object]:
     """The speed report of `controller` on `scenario` as one flat dict (µs, s, MB): the
     medians ``control_tick_us``, ``plant_period_us``, ``closed_loop_tick_us`` with their
     ``_min``/``_max`` over the repeats, ``realtime_factor``, ``evaluations_per_period``,
     ``python_run_s`` against ``rust_run_s``, ``reproduce_wall_s`` (None without `reproduce`),
-    ``peak_rss_mb``, and the machine and build."""
+    ``peak_rss_mb``, and the machine and build. With `mujoco`, ``mujoco_step_us`` (MuJoCo's
+    rigid step on the MJCF export, :func:`mujoco_step_us`) and ``mujoco_ratio``, our full
+    closed-loop tick over it (the project's target: at most 2)."""
     s = Scenario.load(scenario) if isinstance(scenario, str) else scenario
     core = speed_report(s, controller, repeats, runs)
     out: dict[str, object] = {}
@@ -61,6 +64,12 @@ def report(
     Simulator(s).run(controller, progress=False, raise_on_error=False)
     out["python_run_s"] = time.perf_counter() - start
     out["reproduce_wall_s"] = _reproduce_wall() if reproduce else None
+    if mujoco:
+        mj = mujoco_step_us(s, repeats)
+        out["mujoco_step_us"] = mj["median"]
+        out["mujoco_step_us_min"], out["mujoco_step_us_max"] = mj["min"], mj["max"]
+        out["mujoco_version"] = mj["version"]
+        out["mujoco_ratio"] = float(out["closed_loop_tick_us"]) / mj["median"]
     out["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     out.update(
         scenario=s.name,
@@ -75,6 +84,37 @@ def report(
         local_changes=__git_dirty__,
     )
     return out
+
+
+def mujoco_step_us(scenario: Scenario, repeats: int = 7, seconds: float = 12.0) -> dict:
+    """MuJoCo's step on the scenario's MJCF export (``Scenario.to_mjcf``: the rigid arms with
+    their cylinders lumped and the object welded, implicitfast at the control period, no
+    hydraulics and no controller), timed in this process from the start keyframe over `seconds`
+    of simulated time: median, smallest and largest µs per step over `repeats`. Needs the
+    ``mujoco`` extra."""
+    try:
+        import mujoco
+    except ImportError as e:
+        raise ImportError("the MuJoCo timing needs mujoco: pip install 'dualarm[mujoco]'") from e
+    import numpy as np
+
+    model = mujoco.MjModel.from_xml_string(scenario.to_mjcf())
+    data = mujoco.MjData(model)
+    steps = max(1, round(seconds / model.opt.timestep))
+    samples = []
+    for _ in range(max(1, repeats)):
+        mujoco.mj_resetDataKeyframe(model, data, 0)
+        start = time.perf_counter()
+        for _ in range(steps):
+            mujoco.mj_step(model, data)
+        samples.append(1e6 * (time.perf_counter() - start) / steps)
+    return {
+        "median": float(np.median(samples)),
+        "min": min(samples),
+        "max": max(samples),
+        "steps": steps,
+        "version": mujoco.__version__,
+    }
 
 
 def _reproduce_wall() -> float:
@@ -108,6 +148,13 @@ def text(r: dict[str, object]) -> str:
         f"  {'run, Rust loop':<22}{r['rust_run_s']:>9.3f} s",
         f"  {'run, Simulator.run':<22}{r['python_run_s']:>9.3f} s  ({overhead:+.1f} %)",
     ]
+    if "mujoco_step_us" in r:
+        lines.append(
+            line("MuJoCo step", "mujoco_step_us", f"  mujoco {r['mujoco_version']}, rigid, welded")
+        )
+        lines.append(
+            f"  {'ours / MuJoCo':<22}{r['mujoco_ratio']:>9.2f}   (closed-loop tick over its step)"
+        )
     if r["reproduce_wall_s"] is not None:
         lines.append(f"  {'reproduce --no-plots':<22}{r['reproduce_wall_s']:>9.2f} s")
     lines.append(f"  {'peak memory':<22}{r['peak_rss_mb']:>9.1f} MB")

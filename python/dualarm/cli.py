@@ -471,6 +471,15 @@ def main(argv: list[str] | None = None) -> int:
     bench.add_argument("--runs", type=int, default=3, help="whole runs timed")
     bench.add_argument("--no-reproduce", action="store_true", help="skip timing reproduce")
     bench.add_argument("--json", action="store_true", help="one JSON object instead of text")
+    bench.add_argument(
+        "--mujoco", action="store_true", help="also time MuJoCo's step on the MJCF export"
+    )
+    export = sub.add_parser("export", help="the machine in another tool's format")
+    export.add_argument("format", choices=["mjcf", "urdf"], help="mjcf: both arms and the object")
+    export.add_argument("--scenario", default="paper", help="a built-in name or a .toml file")
+    export.add_argument("--arm", choices=["left", "right"], default="left", help="urdf: which arm")
+    export.add_argument("--out", type=Path, required=True, help="the file to write")
+    export.add_argument("--force", action="store_true", help="replace an existing --out")
     sub.add_parser("scenarios", help="the built-in scenarios, each with its description")
     show = sub.add_parser(
         "show", help="a scenario resolved (extends, --set) as TOML with units and sources"
@@ -553,9 +562,25 @@ def _dispatch(args: argparse.Namespace) -> int:
         from dualarm import bench
 
         r = bench.report(
-            args.scenario, args.controller, args.repeats, args.runs, not args.no_reproduce
+            args.scenario,
+            args.controller,
+            args.repeats,
+            args.runs,
+            not args.no_reproduce,
+            mujoco=args.mujoco,
         )
         print(json.dumps(r, indent=2) + "\n" if args.json else bench.text(r), end="")
+    elif args.command == "export":
+        from dualarm._core import ArmModel
+        from dualarm.files import write_new
+
+        scenario = Scenario.load(args.scenario)
+        if args.format == "mjcf":
+            text = scenario.to_mjcf()
+        else:
+            text = ArmModel.from_scenario(scenario, arm=args.arm).to_urdf()
+        write_new(args.out, lambda p: p.write_text(text), overwrite=args.force)
+        print(f"wrote {args.out}")
     elif args.command == "scenarios":
         for name in Scenario.builtin_names():
             print(f"{name:20} {Scenario.load(name).description}")

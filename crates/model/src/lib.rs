@@ -22,6 +22,7 @@ pub mod ik;
 pub mod internal_force;
 pub mod io;
 pub mod machine;
+pub mod mjcf;
 pub mod regressor;
 pub mod rigid_body;
 pub mod spatial;

@@ -246,3 +246,53 @@ fn simulator_terms_agree_with_the_separate_algorithms() {
     let fd = (twist(h) - twist(-h)) / (2.0 * h);
     assert!((fd - t.flange_bias_acceleration).norm() < 1e-6 * fd.norm().max(1.0));
 }
+
+/// The lumped arm (the MJCF export's) at its posture: the barrels and rods sit where they are,
+/// so the total mass, the potential energy and the flange pose are the exact arm's. Its mass
+/// matrix and gravity torques differ: a barrel turns about its pin as its joint moves, which
+/// a barrel welded to its link does not, so the Jacobians of those bodies differ.
+#[test]
+fn the_lumped_arm_keeps_mass_and_potential_energy_at_its_posture() {
+    for seed in 1..6 {
+        let arm = random_arm(seed);
+        let q = Rng(seed + 300).joints(1.0);
+        let lumped = arm.lumped(&q);
+        // Mass and potential energy −Σ m g·c over every body (links, barrels, rods).
+        let mass_and_energy = |a: &dualarm_model::arm_model::ArmModel| -> (f64, f64) {
+            let poses = a.body_poses(&q);
+            a.bodies()
+                .iter()
+                .zip(&poses)
+                .fold((0.0, 0.0), |(m, v), (b, p)| {
+                    let c = p.rotation * b.inertia.com + p.translation;
+                    (m + b.inertia.mass, v - b.inertia.mass * a.gravity.dot(&c))
+                })
+        };
+        let ((m, v), (ml, vl)) = (mass_and_energy(&arm), mass_and_energy(&lumped));
+        assert!((m - ml).abs() < 1e-12 * m, "seed {seed}");
+        assert!(
+            (v - vl).abs() < 1e-10 * v.abs().max(1.0),
+            "seed {seed}: {v} {vl}"
+        );
+        assert!(
+            lumped
+                .cylinders
+                .iter()
+                .all(|c| c.barrel.mass == 0.0 && c.rod.mass == 0.0)
+        );
+        // Away from the posture the welded barrels sit elsewhere: the energies part.
+        let other = q + JointVector::from_element(0.3);
+        let at = |a: &dualarm_model::arm_model::ArmModel| {
+            let poses = a.body_poses(&other);
+            a.bodies().iter().zip(&poses).fold(0.0, |v, (b, p)| {
+                v - b.inertia.mass * a.gravity.dot(&(p.rotation * b.inertia.com + p.translation))
+            })
+        };
+        assert!((at(&arm) - at(&lumped)).abs() > 1e-6, "seed {seed}");
+        let mm = lumped.mass_matrix(&q, true);
+        assert!((mm - mm.transpose()).norm() < 1e-12 * mm.norm());
+        assert!(mm.cholesky().is_some());
+        let (f, fl) = (arm.flange_pose(&q), lumped.flange_pose(&q));
+        assert!((f.translation - fl.translation).norm() < 1e-15);
+    }
+}

@@ -124,6 +124,14 @@ impl PyScenario {
         annotated(name_or_path, &pairs).map_err(scenario_error)
     }
 
+    /// The machine as MJCF text for MuJoCo: both arms with their cylinder triangles lumped onto
+    /// the links they pin to at the start posture (as `ArmModel.lumped`), the object a free body
+    /// welded to both flanges, the start as the keyframe "start", implicitfast at the control
+    /// period. No hydraulics: the joints are unactuated.
+    fn to_mjcf(&self) -> PyResult<String> {
+        dualarm_sim::setup::plant::mjcf(&self.inner).map_err(scenario_error)
+    }
+
     /// The kinematic and static design check of both arms along the path.
     #[pyo3(signature = (samples = 241))]
     fn design_report<'py>(&self, py: Python<'py>, samples: usize) -> PyResult<Bound<'py, PyDict>> {
@@ -483,6 +491,19 @@ impl PyArmModel {
             .collect();
         d.set_item("drives", drives)?;
         Ok(d)
+    }
+
+    /// This arm with each cylinder's barrel welded to the link its barrel pin sits on and its
+    /// rod to the driven joint's link, where they are at the posture `q` (the model the MJCF
+    /// export describes); the cylinders keep their geometry and carry no mass.
+    fn lumped(&self, q: Vec<f64>) -> PyResult<Self> {
+        let q = joints("q", q)?;
+        let mut setup = self.setup.clone();
+        setup.model = setup.model.lumped(&q);
+        Ok(Self {
+            setup,
+            side: self.side,
+        })
     }
 
     /// URDF text of the arm without its cylinder bodies.

@@ -130,3 +130,28 @@ pub fn sensor_model(scenario: &Scenario) -> SensorModel {
         torque: (n.torque_noise, n.torque_bias),
     }
 }
+
+/// The scenario's machine as MJCF ([`dualarm_model::mjcf`]): both arms with their cylinders
+/// lumped onto the links they pin to at the start posture, the object welded to both flanges,
+/// `qpos0` the start (the arms' angles of the rest state, the object at the path's start).
+pub fn mjcf(scenario: &Scenario) -> Result<String, ScenarioError> {
+    use dualarm_model::mjcf::{MjcfMachine, machine_mjcf};
+    let model = plant_model(scenario)?;
+    let start = rest_state(&model, scenario)?;
+    let q0 = [start.arms[0].q, start.arms[1].q];
+    let lumped = [0, 1].map(|i| model.arms[i].model.lumped(&q0[i]));
+    let o = &start.object;
+    let size = &scenario.spec.object.size;
+    Ok(machine_mjcf(
+        &MjcfMachine {
+            arms: [&lumped[0], &lumped[1]],
+            q0,
+            object: model.object.body,
+            size: nalgebra::Vector3::new(size[0], size[1], size[2]),
+            object_pose: Pose::new(o.orientation.to_rotation_matrix(), o.position),
+            grasp: [model.object.grasp_left, model.object.grasp_right],
+            timestep: model.settings.control_period,
+        },
+        &format!("dualarm_{}", scenario.spec.meta.name),
+    ))
+}
