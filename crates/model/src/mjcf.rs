@@ -73,6 +73,11 @@ fn quat(p: &Pose) -> String {
     format!("{:.17e} {:.17e} {:.17e} {:.17e}", q.w, q.i, q.j, q.k)
 }
 
+/// The `pos` and `quat` attributes of a frame at pose `p` in its parent's.
+fn placed(p: &Pose) -> String {
+    format!("pos=\"{}\" quat=\"{}\"", vec3(&p.translation), quat(p))
+}
+
 fn inertial(b: &RigidBody) -> String {
     let i = &b.inertia;
     format!(
@@ -114,20 +119,14 @@ pub fn machine_mjcf(m: &MjcfMachine<'_>, name: &str) -> String {
     let _ = writeln!(s, "  <worldbody>");
     for (a, arm) in m.arms.iter().enumerate() {
         let prefix = format!("arm{}_", a + 1);
-        let _ = writeln!(
-            s,
-            "    <body name=\"{prefix}base\" pos=\"{}\" quat=\"{}\">",
-            vec3(&arm.base.translation),
-            quat(&arm.base)
-        );
+        let _ = writeln!(s, "    <body name=\"{prefix}base\" {}>", placed(&arm.base));
         for (j, link) in arm.links.iter().enumerate() {
             let indent = "  ".repeat(j + 3);
             let _ = writeln!(
                 s,
-                "{indent}<body name=\"{prefix}link{}\" pos=\"{}\" quat=\"{}\">",
+                "{indent}<body name=\"{prefix}link{}\" {}>",
                 j + 1,
-                vec3(&link.placement.translation),
-                quat(&link.placement)
+                placed(&link.placement)
             );
             let _ = writeln!(
                 s,
@@ -141,10 +140,9 @@ pub fn machine_mjcf(m: &MjcfMachine<'_>, name: &str) -> String {
         let indent = "  ".repeat(DOF + 3);
         let _ = writeln!(
             s,
-            "{indent}<site name=\"T{}\" pos=\"{}\" quat=\"{}\" size=\"0.02\"/>",
+            "{indent}<site name=\"T{}\" {} size=\"0.02\"/>",
             a + 1,
-            vec3(&arm.flange.translation),
-            quat(&arm.flange)
+            placed(&arm.flange)
         );
         for j in (0..DOF).rev() {
             let _ = writeln!(s, "{}</body>", "  ".repeat(j + 3));
@@ -152,12 +150,7 @@ pub fn machine_mjcf(m: &MjcfMachine<'_>, name: &str) -> String {
         let _ = writeln!(s, "    </body>");
     }
     let o = &m.object_pose;
-    let _ = writeln!(
-        s,
-        "    <body name=\"object\" pos=\"{}\" quat=\"{}\">",
-        vec3(&o.translation),
-        quat(o)
-    );
+    let _ = writeln!(s, "    <body name=\"object\" {}>", placed(o));
     let _ = writeln!(s, "      <freejoint name=\"object\"/>");
     let _ = writeln!(s, "      {}", inertial(&m.object));
     let half = m.size / 2.0;
@@ -169,10 +162,9 @@ pub fn machine_mjcf(m: &MjcfMachine<'_>, name: &str) -> String {
     for (i, grasp) in m.grasp.iter().enumerate() {
         let _ = writeln!(
             s,
-            "      <site name=\"object_T{}\" pos=\"{}\" quat=\"{}\" size=\"0.02\"/>",
+            "      <site name=\"object_T{}\" {} size=\"0.02\"/>",
             i + 1,
-            vec3(&grasp.translation),
-            quat(grasp)
+            placed(grasp)
         );
     }
     let _ = writeln!(s, "    </body>");

@@ -257,9 +257,9 @@ fn the_lumped_arm_keeps_mass_and_potential_energy_at_its_posture() {
         let arm = random_arm(seed);
         let q = Rng(seed + 300).joints(1.0);
         let lumped = arm.lumped(&q);
-        // Mass and potential energy −Σ m g·c over every body (links, barrels, rods).
-        let mass_and_energy = |a: &dualarm_model::arm_model::ArmModel| -> (f64, f64) {
-            let poses = a.body_poses(&q);
+        // Mass and potential energy −Σ m g·c over every body (links, barrels, rods) at `q`.
+        let mass_and_energy = |a: &dualarm_model::arm_model::ArmModel, q: &JointVector| {
+            let poses = a.body_poses(q);
             a.bodies()
                 .iter()
                 .zip(&poses)
@@ -268,7 +268,7 @@ fn the_lumped_arm_keeps_mass_and_potential_energy_at_its_posture() {
                     (m + b.inertia.mass, v - b.inertia.mass * a.gravity.dot(&c))
                 })
         };
-        let ((m, v), (ml, vl)) = (mass_and_energy(&arm), mass_and_energy(&lumped));
+        let ((m, v), (ml, vl)) = (mass_and_energy(&arm, &q), mass_and_energy(&lumped, &q));
         assert!((m - ml).abs() < 1e-12 * m, "seed {seed}");
         assert!(
             (v - vl).abs() < 1e-10 * v.abs().max(1.0),
@@ -282,13 +282,8 @@ fn the_lumped_arm_keeps_mass_and_potential_energy_at_its_posture() {
         );
         // Away from the posture the welded barrels sit elsewhere: the energies part.
         let other = q + JointVector::from_element(0.3);
-        let at = |a: &dualarm_model::arm_model::ArmModel| {
-            let poses = a.body_poses(&other);
-            a.bodies().iter().zip(&poses).fold(0.0, |v, (b, p)| {
-                v - b.inertia.mass * a.gravity.dot(&(p.rotation * b.inertia.com + p.translation))
-            })
-        };
-        assert!((at(&arm) - at(&lumped)).abs() > 1e-6, "seed {seed}");
+        let away = mass_and_energy(&arm, &other).1 - mass_and_energy(&lumped, &other).1;
+        assert!(away.abs() > 1e-6, "seed {seed}");
         let mm = lumped.mass_matrix(&q, true);
         assert!((mm - mm.transpose()).norm() < 1e-12 * mm.norm());
         assert!(mm.cholesky().is_some());
