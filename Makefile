@@ -1,7 +1,10 @@
 # `make test` is the one test command: README, developers and CI run the same script.
-.PHONY: test bench demo docs
+.PHONY: test check bench demo docs
 test:
 	./scripts/test.sh
+# The edit loop: the tests of what changed, the package built into .venv by maturin develop.
+check:
+	./scripts/check.sh
 bench:
 	cargo bench -p dualarm-benches
 demo:

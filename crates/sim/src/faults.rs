@@ -83,6 +83,11 @@ impl Fault {
         KINDS[self.kind].0
     }
 
+    /// Its size, in the units of its kind.
+    pub fn size(&self) -> f64 {
+        self.size
+    }
+
     /// When it starts and ends (s).
     pub fn window(&self) -> (f64, f64) {
         (self.start, self.end)
@@ -350,7 +355,30 @@ impl<E: Environment> Environment for Faulty<E> {
     }
 
     fn set_state(&mut self, state: &PlantState, time: f64) -> Result<(), PlantError> {
-        self.inner.set_state(state, time)
+        // A state set from outside (a rewind, a restart) starts the faults' memory anew: the
+        // parameters are restored to what the engine was built with (before the state, whose
+        // outputs the engine computes with them), the held readings and stuck valves released,
+        // and each fault applies again as the new time reaches it.
+        for (i, f) in self.faults.iter().enumerate() {
+            match f.kind() {
+                "valve_flow_drop" => self.inner.set_parameter(Parameter::ValveFlowGain {
+                    arm: if f.arms[0] { 0 } else { 1 },
+                    joint: f.joint,
+                    factor: 1.0,
+                })?,
+                "supply_drop" => self
+                    .inner
+                    .set_parameter(Parameter::SupplyPressure(self.supply))?,
+                "mass_added" => self.inner.set_parameter(Parameter::Object(self.object))?,
+                _ => {}
+            }
+            self.applied[i] = false;
+            self.held[i] = None;
+            self.stuck[i] = None;
+        }
+        self.last = [[0.0; DOF]; 2];
+        self.inner.set_state(state, time)?;
+        self.parameters()
     }
 
     fn set_parameter(&mut self, parameter: Parameter) -> Result<(), PlantError> {

@@ -183,3 +183,44 @@ fn a_single_arm_run_refuses_faults_instead_of_ignoring_them() {
         .unwrap();
     assert_eq!(e.key, "faults");
 }
+
+/// Setting a faulty environment's state starts its faults anew: rewound to the start after its
+/// supply drop and added mass have applied, it reads exactly as a fresh one over the next ticks.
+#[test]
+fn a_state_set_from_outside_restarts_the_faults() {
+    use dualarm_sim::setup::plant::environment;
+    let scenario = Scenario::from_toml(
+        "extends = \"paper\"\n[[faults]]\nkind = \"supply_drop\"\nstart = 0.1\nduration = 0.1\nsize = 1.5e7\n\
+         [[faults]]\nkind = \"mass_added\"\nstart = 0.15\nduration = 1.0\nsize = 50.0\n\
+         [[faults]]\nkind = \"encoder_freeze\"\nstart = 0.3\nduration = 0.1\narm = 1\njoint = 2\n",
+        None,
+    )
+    .unwrap();
+    let closed = [[0.0; 7]; 2];
+    let mut fresh = environment(&scenario).unwrap();
+    let mut rewound = environment(&scenario).unwrap();
+    let start = rewound.truth().state();
+    for _ in 0..350 {
+        rewound.step(&closed).unwrap();
+    }
+    rewound.set_state(&start, 0.0).unwrap();
+    for k in 0..400 {
+        let (a, b) = (fresh.measurements(), rewound.measurements());
+        assert_eq!(format!("{a:?}"), format!("{b:?}"), "tick {k}");
+        fresh.step(&closed).unwrap();
+        rewound.step(&closed).unwrap();
+    }
+}
+
+#[test]
+fn a_supply_drop_to_the_return_pressure_is_refused_naming_it() {
+    use dualarm_sim::setup::plant::environment;
+    let scenario = Scenario::from_toml(
+        "extends = \"paper\"\n[[faults]]\nkind = \"supply_drop\"\nstart = 1.0\nduration = 0.5\nsize = 1.0\n",
+        None,
+    )
+    .unwrap();
+    let e = environment(&scenario).err().expect("refused");
+    assert_eq!(e.key, "faults[0].size");
+    assert!(e.to_string().contains("return pressure"), "{e}");
+}

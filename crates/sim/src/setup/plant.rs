@@ -108,7 +108,22 @@ pub fn environment(scenario: &Scenario) -> Result<Box<dyn Environment>, Scenario
     }
     // The wrapper restores and ramps from what the engine was built with.
     let model = plant_model(scenario)?;
-    let supply = model.arms[0].actuators[0].model.supply.supply_pressure;
+    let supply = model.arms[0].actuators[0].model.supply;
+    // A supply dropping to or below the return pressure would stop the run at the fault's
+    // start: refused here, naming the entry.
+    for (i, f) in faults.iter().enumerate() {
+        if f.kind() == "supply_drop" && f.size() <= supply.return_pressure {
+            return Err(ScenarioError::new(
+                format!("faults[{i}].size"),
+                format!(
+                    "a supply drop must end above the return pressure ({} Pa), got {} Pa",
+                    supply.return_pressure,
+                    f.size()
+                ),
+            ));
+        }
+    }
+    let supply = supply.supply_pressure;
     Ok(Box::new(crate::faults::Faulty::new(
         inner,
         faults,
