@@ -112,6 +112,7 @@ def test_every_public_method_of_the_classes_is_walked(calls) -> None:
         }
         # Constructors, actions and text are not numbers.
         skip = {"load", "from_scenario", "arm", "to_urdf", "step", "set_state", "advance"}
+        skip |= {"clear_log", "lumped"}
         skip |= {"controller", "error", "finished", "ticks", "total_ticks", "time", "wall_s"}
         skip |= {"true_mass", "warnings", "control_period"}
         assert methods - skip - walked == set(), cls.__name__

@@ -76,3 +76,67 @@ def test_the_tracking_holds_in_every_window(long) -> None:
     # Each window's peak position error within 1.2 x the first full circle's (from 2.5 s).
     reference = max(peaks[1:3])
     assert max(peaks[3:]) <= 1.2 * reference, peaks
+
+
+def test_a_streamed_log_is_the_kept_log_in_chunks(tmp_path) -> None:
+    import numpy as np
+
+    import dualarm
+
+    s = dualarm.Scenario.load("paper").with_overrides({"trajectory.duration": 25.0})
+    kept = dualarm.Simulator(s).run("cmc", progress=False)
+    streamed = dualarm.Simulator(s).run("cmc", progress=False, stream_to=tmp_path / "log")
+    assert streamed.arrays == {} and streamed.chunks == [f"log-0000{k}.npz" for k in range(3)]
+    assert {k: v for k, v in streamed.metrics().items() if k != "wall_s"} == {
+        k: v for k, v in kept.metrics().items() if k != "wall_s"
+    }
+    back = dualarm.Result.load(tmp_path / "log" / "run")
+    assert back.arrays.keys() == kept.arrays.keys()
+    for k, v in kept.arrays.items():
+        np.testing.assert_array_equal(back.arrays[k], v, err_msg=k)
+    assert back.estimates == kept.estimates and back.warnings == kept.warnings
+    with pytest.raises(dualarm.ResultFileError, match="new or empty folder"):
+        dualarm.Simulator(s).run("cmc", progress=False, stream_to=tmp_path / "log")
+    # Loaded whole, it saves and loads as any result.
+    back.save(tmp_path / "copy" / "x")
+    again = dualarm.Result.load(tmp_path / "copy" / "x")
+    np.testing.assert_array_equal(again.arrays["time"], kept.arrays["time"])
+
+
+def test_a_streamed_single_arm_run_keeps_its_estimate_report(tmp_path) -> None:
+    import dualarm
+
+    s = dualarm.Scenario.load("single-arm-circle").with_overrides(
+        {"trajectory.duration": 12.0, "log.every": 7}
+    )
+    kept = dualarm.Simulator(s).run(progress=False)
+    streamed = dualarm.Simulator(s).run(progress=False, stream_to=tmp_path / "one")
+    assert kept.estimates and streamed.estimates == kept.estimates
+    assert streamed.warnings == kept.warnings
+
+
+STREAMED = r"""
+import resource, sys
+import dualarm
+
+s = dualarm.Scenario.load("paper").with_overrides({"trajectory.duration": float(sys.argv[1])})
+dualarm.Simulator(s).run("cmc", progress=False, stream_to=sys.argv[2])
+print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)
+"""
+
+
+def test_a_streamed_run_holds_one_chunk_whatever_its_length(tmp_path) -> None:
+    def peak(duration: float) -> float:
+        out = subprocess.run(
+            [sys.executable, "-c", STREAMED, str(duration), str(tmp_path / f"s{duration}")],
+            capture_output=True,
+            text=True,
+            timeout=600,
+            check=True,
+        )
+        return float(out.stdout)
+
+    # Every tick kept: 120 s would hold about 200 MB of log; streamed, as much as 20 s does.
+    short, long = peak(20.0), peak(120.0)
+    assert long < short + 25.0, (short, long)
+    assert len(list((tmp_path / "s120.0").glob("log-*.npz"))) == 12

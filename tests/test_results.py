@@ -24,7 +24,7 @@ def short() -> dualarm.Result:
 
 def test_the_manifest_says_when_where_and_from_what_a_run_was_made(short) -> None:
     m = short.manifest()
-    assert m["format_version"] == FORMAT_VERSION == 2
+    assert m["format_version"] == FORMAT_VERSION == 3
     created = datetime.fromisoformat(m["created"])
     assert abs(datetime.now(UTC) - created) < timedelta(minutes=10)
     assert m["host"] == socket.gethostname() and "Python 3." in m["platform"]
@@ -41,7 +41,7 @@ def test_a_saved_result_keeps_its_manifest_and_a_newer_format_is_refused(short, 
     assert dualarm.Result.load(tmp_path / "r").manifest() == short.manifest()
     meta["format_version"] = FORMAT_VERSION + 1
     (tmp_path / "r.json").write_text(json.dumps(meta))
-    with pytest.raises(dualarm.ResultFileError, match=r"r\.json: format_version 3 is newer"):
+    with pytest.raises(dualarm.ResultFileError, match=r"r\.json: format_version 4 is newer"):
         dualarm.Result.load(tmp_path / "r")
 
 

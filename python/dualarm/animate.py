@@ -155,8 +155,11 @@ def tracked_paths(result: Result) -> tuple[np.ndarray, np.ndarray]:
     return a["desired_flange_position"], a["flange_position"]
 
 
-def _control_period(result: Result) -> float:
-    return float(tomllib.loads(result.scenario_toml)["plant"]["control_period"])
+def _row_period(result: Result) -> float:
+    """Simulated time between the log's rows: the control period × ``log.every``."""
+    table = tomllib.loads(result.scenario_toml)
+    every = table.get("log", {}).get("every", 1)
+    return float(table["plant"]["control_period"]) * every
 
 
 def _frame_ticks(
@@ -165,7 +168,7 @@ def _frame_ticks(
     """Every `every`-th tick (by default those of real time at `fps`), of the first `seconds`."""
     if not fps > 0:
         raise ValueError(f"fps: must be > 0, got {fps}")
-    dt = _control_period(result)
+    dt = _row_period(result)
     if every is None:
         every = max(1, round(1.0 / (fps * dt)))
     if every < 1:

@@ -166,7 +166,9 @@ def _stopped(result: Result) -> int:
     """Says why a run stopped early and returns its exit status (0 if it did not)."""
     if result.completed:
         return 0
-    t = float(result.arrays["time"][-1]) if len(result.arrays["time"]) else 0.0
+    times = result.arrays.get("time", ())
+    # The stop's own time; the last logged row may be earlier (log.every) or absent (streamed).
+    t = result.stop["time"] if result.stop else float(times[-1]) if len(times) else 0.0
     if result.error:
         print(f"the run stopped at t = {t:.3f} s: {result.error}; the log keeps what was computed")
         return STOPPED
@@ -174,11 +176,21 @@ def _stopped(result: Result) -> int:
     return INTERRUPTED
 
 
-def _run(scenario: Scenario, controller: str | None, out: Path, plots: bool) -> tuple[dict, int]:
+def _run(
+    scenario: Scenario, controller: str | None, out: Path, plots: bool, stream: bool = False
+) -> tuple[dict, int]:
     from dualarm.simulation import Simulator
 
-    result = Simulator(scenario).run(controller=controller, raise_on_error=False)
-    result.save(out / "run", overwrite=True)
+    sim = Simulator(scenario)
+    if stream:
+        # The chunks and run.json go straight into the folder; a whole log is never in memory.
+        result = sim.run(
+            controller=controller, raise_on_error=False, stream_to=out, stream_overwrite=True
+        )
+        plots = False
+    else:
+        result = sim.run(controller=controller, raise_on_error=False)
+        result.save(out / "run", overwrite=True)
     metrics = {
         **result.metrics(),
         "completed": result.completed,
@@ -338,7 +350,8 @@ def _sweep(args: argparse.Namespace, out: Path) -> int:
     except ImportError:
         pass  # pandas or pyarrow absent: the CSV holds the same table
     for k, r in enumerate(result.results):
-        r.save(out / "logs" / f"variant-{k:04d}", overwrite=True)
+        if r is not None:
+            r.save(out / "logs" / f"variant-{k:04d}", overwrite=True)
     shown = [*result.keys, "status", "position_error_rms_m", "internal_force_rms_n"]
     print(" | ".join(shown))
     for row in result.rows():
@@ -432,6 +445,11 @@ def main(argv: list[str] | None = None) -> int:
     )
     run.add_argument("--out", type=Path, default=None, help="output folder (default: a new one)")
     run.add_argument("--no-plots", action="store_true")
+    run.add_argument(
+        "--stream",
+        action="store_true",
+        help="write the log to --out in 10 s chunks instead of keeping it (long runs; no plot)",
+    )
     reproduce = sub.add_parser("reproduce", help="the paper's experiment: PC and CMC, Table II")
     reproduce.add_argument("--out", type=Path, default=None, help="output folder (default: new)")
     reproduce.add_argument("--no-plots", action="store_true")
@@ -541,7 +559,9 @@ def _dispatch(args: argparse.Namespace) -> int:
     elif args.command == "run":
         scenario = _scenario(args.scenario, args.set)
         out = _output_folder(args.out, f"dualarm-run-{Path(args.scenario).stem}", args.force)
-        metrics, status = _run(scenario, args.controller, out, plots=not args.no_plots)
+        metrics, status = _run(
+            scenario, args.controller, out, plots=not args.no_plots, stream=args.stream
+        )
         for key, value in metrics.items():
             print(f"{key:>34}: {value:.6g}" if isinstance(value, float) else f"{key:>34}: {value}")
         print(f"wrote {out}/")

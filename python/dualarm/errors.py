@@ -29,6 +29,7 @@ class SimulationError(Error, RuntimeError):
     the tick that failed."""
 
     def __init__(self, stop: dict, result: Result) -> None:
+        self.stop = stop
         self.time: float = stop["time"]
         self.arm: int | None = stop["arm"]
         self.joint: int | None = stop["joint"]
@@ -42,3 +43,7 @@ class SimulationError(Error, RuntimeError):
             if index is not None
         )
         super().__init__(f"the run stopped at t = {self.time:.3f} s{where}: {self.reason}")
+
+    def __reduce__(self) -> tuple:
+        # Through its arguments, so that it crosses to and from a process pool or a cluster.
+        return (SimulationError, (self.stop, self.result))

@@ -1,9 +1,11 @@
 """Writing output files safely: whole or not at all, and never through what is already there.
 
-Every file the package writes (results, animations, recordings) goes through
-:func:`write_new`: an existing file is refused unless the caller asks to replace it, and then
-the new content is written to a temporary file beside it and renamed over it, so that a reader
-never sees half a file and a symlink at the target is replaced, not followed.
+Results, streamed log chunks, animations, recordings, exports and sweep tables go through
+:func:`write_new` (the CLI's small summaries, metrics.json and the markdown tables, are written
+directly into the output folder it checked before the run): an existing file is refused unless
+the caller asks to replace it, and then the new content is written to a temporary file beside
+it and renamed over it, so that a reader never sees half a file and a symlink at the target is
+replaced, not followed.
 """
 
 from __future__ import annotations

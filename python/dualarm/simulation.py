@@ -46,8 +46,8 @@ CHUNK = 250
 
 #: The layout of a saved result; :meth:`Result.load` reads this and every earlier one.
 #: 1: provenance at the top level of the JSON; 2: in its ``manifest``, with time, host and
-#: whether the build had local changes.
-FORMAT_VERSION = 2
+#: whether the build had local changes; 3: a streamed log's ``chunks`` beside it.
+FORMAT_VERSION = 3
 
 
 @dataclass
@@ -76,6 +76,9 @@ class Result:
     #: Where and when a run that stopped early stopped (time, arm, joint, quantity, value,
     #: reason), as :class:`~dualarm.errors.SimulationError` carries it; None otherwise.
     stop: dict | None = None
+    #: A log streamed to disk: its chunk files, in order, beside the result's JSON (`arrays` is
+    #: then empty in the run's own result; :meth:`load` joins them).
+    chunks: list[str] = field(default_factory=list)
 
     def manifest(self) -> dict[str, object]:
         """The run's provenance: format version, time, host, platform, package version, git
@@ -161,7 +164,8 @@ class Result:
     def __repr__(self) -> str:
         return (
             f"Result(scenario={self.scenario_name!r}, controller={self.controller!r}, "
-            f"ticks={len(self.arrays['time'])}, completed={self.completed}, "
+            f"ticks={len(self.arrays.get('time', ()))}, chunks={len(self.chunks)}, "
+            f"completed={self.completed}, "
             f"position_error_max_m={self.summary.get('position_error_max_m')!r})"
         )
 
@@ -184,6 +188,8 @@ class Result:
             "estimates": self.estimates,
             "warnings": self.warnings,
             "scenario": self.scenario_toml,
+            # A streamed run's own result points at its chunks; once loaded, the arrays are whole.
+            "chunks": self.chunks if not self.arrays else [],
         }
         write_new(npz, lambda p: np.savez_compressed(p, **self.arrays), overwrite=True)
         text = json.dumps(meta, indent=2) + "\n"
@@ -215,11 +221,16 @@ class Result:
             if isinstance(e, ResultFileError):
                 raise
             raise ResultFileError(f"{meta_file}: {' '.join(str(e).split())}") from e
-        try:
-            with np.load(npz) as data:
-                arrays = {k: data[k] for k in data.files}
-        except (OSError, EOFError, ValueError, zipfile.BadZipFile) as e:
-            raise ResultFileError(f"{npz}: {' '.join(str(e).split())}") from e
+        chunks = meta.get("chunks") or []
+        files = [meta_file.parent / c for c in chunks] if chunks else [npz]
+        parts = []
+        for f in files:
+            try:
+                with np.load(f) as data:
+                    parts.append({k: data[k] for k in data.files})
+            except (OSError, EOFError, ValueError, zipfile.BadZipFile) as e:
+                raise ResultFileError(f"{f}: {' '.join(str(e).split())}") from e
+        arrays = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]} if parts else {}
         # Files written before the log split the true grasp wrenches from the sensors' readings.
         if "wrist_wrenches" in arrays:
             arrays["true_grasp_wrenches"] = arrays.pop("wrist_wrenches")
@@ -243,6 +254,7 @@ class Result:
             platform=meta.get("platform", ""),
             local_changes=meta.get("local_changes"),
             stop=meta.get("stop"),
+            chunks=list(chunks),
         )
 
 
@@ -262,6 +274,47 @@ def metrics_table(results: Iterable[Result]) -> pd.DataFrame:
         for r in results
     ]
     return pd.DataFrame(rows)
+
+
+#: Ticks per chunk file of a streamed log (10 s of simulated time at 1 kHz).
+STREAM_TICKS = 40 * CHUNK
+
+
+def _columns(log: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """The log's channels as a result's arrays: one-number channels as vectors."""
+    return {k: v[:, 0] if v.shape[1] == 1 else v for k, v in log.items()}
+
+
+class _Stream:
+    """A log written to `folder` a chunk at a time; it keeps each channel's first and last row
+    (the estimate report reads them) and nothing else."""
+
+    def __init__(self, folder: Path, overwrite: bool) -> None:
+        if folder.exists() and not folder.is_dir():
+            raise ResultFileError(f"{folder}: stream_to needs a folder")
+        if folder.exists() and any(folder.iterdir()) and not overwrite:
+            raise ResultFileError(f"{folder}: stream_to needs a new or empty folder")
+        folder.mkdir(parents=True, exist_ok=True)
+        self.folder = folder
+        self.overwrite = overwrite
+        self.names: list[str] = []
+        self.ends: dict[str, np.ndarray] = {}
+
+    def write(self, loop: Run) -> None:
+        """Writes the rows the run kept since the last chunk, then drops them from the run (only
+        once they are on disk: an interrupted write loses nothing)."""
+        part = _columns(loop.log_arrays())
+        if not part or len(part["time"]) == 0:
+            return
+        name = f"log-{len(self.names):05d}.npz"
+        write_new(
+            self.folder / name, lambda p: np.savez_compressed(p, **part), overwrite=self.overwrite
+        )
+        loop.clear_log()
+        self.names.append(name)
+        for k, v in part.items():
+            first = self.ends[k][0] if k in self.ends else v[0]
+            self.ends[k] = np.stack([first, v[-1]])
 
 
 def _bound_warnings(estimates: dict) -> list[str]:
@@ -323,6 +376,8 @@ class Simulator:
         stop: threading.Event | None = None,
         label: str | None = None,
         raise_on_error: bool = True,
+        stream_to: Path | str | None = None,
+        stream_overwrite: bool = False,
     ) -> Result:
         """Runs to the scenario's end, or to Ctrl-C, a set `stop` event or a plant failure
         (keeping what was computed), and returns its :class:`Result`.
@@ -337,12 +392,20 @@ class Simulator:
         `stop` ends the run between chunks from another thread, as Ctrl-C does from the main
         thread. A run the plant or the loop's watch stops raises
         :class:`~dualarm.errors.SimulationError` (when, where, why, and the partial result), or
-        with `raise_on_error` false returns that result (``error`` and ``stop`` set)."""
+        with `raise_on_error` false returns that result (``error`` and ``stop`` set).
+
+        `stream_to` (a new or empty folder; any folder with `stream_overwrite`) streams the log
+        to disk instead of keeping it: every 10 s of simulated time its rows go to a chunk file
+        there and are dropped, so that the log's memory in use is one chunk whatever the run's
+        length (the room for the whole log is still reserved, untouched); the run's result is
+        saved there as ``run`` (its ``arrays`` empty; ``Result.load(folder / "run")`` joins the
+        chunks)."""
         loop = Run(self.scenario, controller)
         created = datetime.now(UTC).isoformat(timespec="seconds")
         completed = True
         start = time.perf_counter()
         name = label or f"{self.scenario.name} ({loop.controller})"
+        stream = _Stream(Path(stream_to), stream_overwrite) if stream_to is not None else None
         bar = progress_bar(loop.total_ticks, name, "tick", progress)
         try:
             while not loop.finished and loop.error is None:
@@ -353,10 +416,14 @@ class Simulator:
                 if advanced == 0:
                     break
                 bar.update(advanced)
+                if stream is not None and loop.ticks % STREAM_TICKS == 0:
+                    stream.write(loop)
         except KeyboardInterrupt:
             completed = False
         finally:
             bar.close()
+            if stream is not None:
+                stream.write(loop)
         logger.info(
             "%s: %d of %d ticks in %.2f s%s",
             name,
@@ -365,9 +432,10 @@ class Simulator:
             time.perf_counter() - start,
             f", stopped: {loop.error}" if loop.error else "",
         )
-        arrays = {k: v[:, 0] if v.shape[1] == 1 else v for k, v in loop.log_arrays().items()}
+        arrays = {} if stream is not None else _columns(loop.log_arrays())
+        ends = stream.ends if stream is not None else arrays
         summary = dict(loop.metrics() or {})
-        estimates = _estimate_report(loop, arrays) if loop.ticks else {}
+        estimates = _estimate_report(loop, ends) if loop.ticks and ends else {}
         if estimates:
             summary["estimates_on_bounds_final"] = sum(
                 len(e["on_bound"]) for e in estimates.values()
@@ -389,7 +457,10 @@ class Simulator:
             platform=f"{platform.platform()}, {platform.machine()}, Python "
             f"{platform.python_version()}",
             stop=loop.stop,
+            chunks=stream.names if stream is not None else [],
         )
+        if stream is not None:
+            result.save(stream.folder / "run")
         if raise_on_error and loop.stop is not None:
             raise SimulationError(loop.stop, result)
         return result

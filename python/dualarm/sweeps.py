@@ -26,7 +26,7 @@ from typing import TYPE_CHECKING
 
 from dualarm._core import Scenario
 from dualarm.comparison import RunSummary
-from dualarm.files import write_csv
+from dualarm.files import write_csv, write_new
 from dualarm.progress import bar as progress_bar
 from dualarm.simulation import Result, Simulator, run_many
 
@@ -44,8 +44,9 @@ class Sweep:
     keys: list[str]
     variants: list[dict[str, object]]
     runs: list[RunSummary]
-    #: Each variant's full result, when the sweep kept the logs (else empty).
-    results: list[Result] = field(default_factory=list)
+    #: Each variant's full result, in the variants' order, when the sweep kept the logs (else
+    #: empty); None for a variant a Ctrl-C left unrun.
+    results: list[Result | None] = field(default_factory=list)
     wall_s: float = 0.0
 
     def rows(self) -> list[dict[str, object]]:
@@ -74,14 +75,12 @@ class Sweep:
     def to_parquet(self, path: Path | str) -> Path:
         """Writes :meth:`rows` as parquet; needs pandas and pyarrow."""
         path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
         frame = self.to_dataframe()
         # A list-valued override (a gain vector) is one cell: parquet wants one type per column.
         for k in self.keys:
             if any(isinstance(v, list | dict) for v in frame[k]):
                 frame[k] = frame[k].map(str)
-        frame.to_parquet(path, index=False)
-        return path
+        return write_new(path, lambda p: frame.to_parquet(p, index=False), overwrite=True)
 
     def __repr__(self) -> str:
         done = sum(r.ok for r in self.runs)
@@ -142,7 +141,7 @@ def sweep(
         keys=keys,
         variants=chosen,
         runs=runs,
-        results=[r for r in results if r is not None] if keep_logs else [],
+        results=results if keep_logs else [],
         wall_s=time.perf_counter() - start,
     )
 

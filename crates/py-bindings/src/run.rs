@@ -181,6 +181,12 @@ impl PyRun {
         Ok(d)
     }
 
+    /// Forgets the rows kept so far (a caller streaming the log has written `log_arrays`
+    /// elsewhere), so that the log in use holds one chunk; the ticks count on.
+    fn clear_log(&mut self) {
+        self.inner.record_mut().log.clear_rows();
+    }
+
     /// Every logged channel's declaration: name -> {"shape", "unit", "description"}, as the
     /// entries of `dualarm.channel_info()`.
     fn channel_info<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {

@@ -209,9 +209,16 @@ pub struct Faulty<E> {
 impl<E: Environment> Faulty<E> {
     /// `inner` with `faults`; `supply` and `object` are what it was built with, `seed` the
     /// scenario's.
-    pub fn new(inner: E, faults: Vec<Fault>, seed: u64, supply: f64, object: RigidBody) -> Self {
+    /// The faults that start at time 0 apply at once.
+    pub fn new(
+        inner: E,
+        faults: Vec<Fault>,
+        seed: u64,
+        supply: f64,
+        object: RigidBody,
+    ) -> Result<Self, PlantError> {
         let n = faults.len();
-        Self {
+        let mut faulty = Self {
             inner,
             faults,
             seed,
@@ -221,7 +228,9 @@ impl<E: Environment> Faulty<E> {
             last: [[0.0; DOF]; 2],
             stuck: vec![None; n],
             applied: vec![false; n],
-        }
+        };
+        faulty.parameters()?;
+        Ok(faulty)
     }
 
     fn tick(&self) -> u64 {

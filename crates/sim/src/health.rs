@@ -214,7 +214,7 @@ impl Watch {
         if let Some(o) = self.pressure {
             out.push(format!(
                 "a chamber pressure left [cavitation, relief + {:.0} %]: first {} of arm {} J{} \
-                 at t = {:.3} s ({:.2} bar), {} actuator-ticks in all",
+                 at t = {:.3} s ({:.2} bar), {} chamber-ticks in all",
                 100.0 * RELIEF_MARGIN,
                 o.quantity,
                 o.arm + 1,

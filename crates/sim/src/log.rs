@@ -149,7 +149,12 @@ impl Log {
     /// Ends a tick's row (every channel must hold exactly one pending row): kept if the tick is
     /// one the log keeps, dropped otherwise.
     pub fn end_row(&mut self) {
-        let keep = self.ticks.is_multiple_of(self.every) || self.ticks == self.last;
+        self.end_row_keeping(false);
+    }
+
+    /// As [`Log::end_row`], keeping the row anyway with `force` (the tick a run stopped at).
+    pub fn end_row_keeping(&mut self, force: bool) {
+        let keep = force || self.ticks.is_multiple_of(self.every) || self.ticks == self.last;
         self.ticks += 1;
         if keep {
             self.rows += 1;
@@ -165,9 +170,18 @@ impl Log {
         }
     }
 
-    /// Rows kept.
+    /// Rows kept (since the last [`Log::clear_rows`]).
     pub fn rows(&self) -> usize {
         self.rows
+    }
+
+    /// Forgets the rows kept so far (a reader has written them elsewhere: a log streamed to
+    /// disk), keeping the room allocated; the ticks count on. Between ticks only.
+    pub fn clear_rows(&mut self) {
+        for d in &mut self.data {
+            d.clear();
+        }
+        self.rows = 0;
     }
 
     /// Ticks logged (kept or not).
@@ -312,6 +326,25 @@ mod tests {
             assert_eq!((log.rows(), log.ticks()), (expected.len(), ticks));
             assert_eq!(Log::kept_rows(ticks, every), expected.len());
         }
+    }
+
+    #[test]
+    fn cleared_rows_make_room_for_the_next_and_the_ticks_count_on() {
+        let mut layout = LogLayout::new();
+        let b = layout.add(&B);
+        let mut log = Log::decimated(layout, 10, 2).unwrap();
+        let mut streamed = Vec::new();
+        for k in 0..10 {
+            log.push(b, &[k as f64]);
+            log.end_row();
+            if k % 3 == 2 {
+                streamed.extend_from_slice(log.series(b));
+                log.clear_rows();
+            }
+        }
+        streamed.extend_from_slice(log.series(b));
+        assert_eq!(streamed, [0.0, 2.0, 4.0, 6.0, 8.0, 9.0]);
+        assert_eq!(log.ticks(), 10);
     }
 
     #[test]

@@ -243,12 +243,16 @@ impl ClosedLoop for SingleArmRun {
         }
         log.push(ch.payload_mass_estimate, &[payload_mass]);
         self.tracking.observe(log);
-        log.end_row();
-        finite_commands(t, 0, &out.commands_unsaturated)?;
-        self.watch.check(t, std::slice::from_ref(&truth), None)?;
-        self.plant
-            .step(&out.commands)
-            .map_err(|e| RunError::plant(t, e))
+        let checked = finite_commands(t, 0, &out.commands_unsaturated)
+            .and_then(|()| self.watch.check(t, std::slice::from_ref(&truth), None))
+            .and_then(|()| {
+                self.plant
+                    .step(&out.commands)
+                    .map_err(|e| RunError::plant(t, e))
+            });
+        // The row of the tick a run stops at is kept whatever log.every keeps.
+        self.record.log.end_row_keeping(checked.is_err());
+        checked
     }
 
     fn record(&self) -> &RunRecord {

@@ -155,8 +155,8 @@ pub fn report(
     let mut walls = Vec::with_capacity(runs);
     let mut ticks = 0;
     for _ in 0..runs {
-        let start = Instant::now();
         let mut r = DualArmRun::new(scenario, Some(kind))?;
+        let start = Instant::now();
         r.advance(usize::MAX);
         walls.push(start.elapsed().as_secs_f64());
         ticks = r.log().ticks();

@@ -31,13 +31,15 @@ fn an_object_ten_times_too_heavy_warns_where_and_when() {
     r.advance(usize::MAX);
     let w = r.warnings();
     println!("{w:#?}");
-    let pressure = w.iter().find(|w| w.contains("chamber pressure"));
-    let stop = w.iter().find(|w| w.contains("end stop"));
-    assert!(pressure.is_some() || stop.is_some(), "{w:?}");
-    for w in pressure.iter().chain(stop.iter()) {
-        assert!(w.contains(" of arm ") || w.contains("first arm "), "{w}");
-        assert!(w.contains(" J") && w.contains("t = "), "{w}");
-    }
+    // Measured: the rest state already needs 409 bar in the left elbow's rod side.
+    let pressure = w
+        .iter()
+        .find(|w| w.contains("chamber pressure"))
+        .unwrap_or_else(|| panic!("{w:?}"));
+    assert!(
+        pressure.contains("first p_b of arm 1 J4 at t = 0.000 s (408.95 bar)"),
+        "{pressure}"
+    );
 }
 
 #[test]

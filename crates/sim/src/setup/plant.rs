@@ -124,13 +124,15 @@ pub fn environment(scenario: &Scenario) -> Result<Box<dyn Environment>, Scenario
         }
     }
     let supply = supply.supply_pressure;
-    Ok(Box::new(crate::faults::Faulty::new(
+    let faulty = crate::faults::Faulty::new(
         inner,
         faults,
         scenario.spec.sensors.seed,
         supply,
         model.object.body,
-    )))
+    )
+    .map_err(invalid_start)?;
+    Ok(Box::new(faulty))
 }
 
 /// The sensors a scenario describes.
