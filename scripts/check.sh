@@ -19,7 +19,10 @@ for c in $crates; do
     echo "==> cargo test -p $package"
     cargo test --locked -q -p "$package"
 done
-if [ -n "$crates" ] || ! "$VENV/bin/python" -c "import dualarm" 2>/dev/null; then
+# maturin develop links python/: rebuilt when a crate changed or the installed package is a
+# wheel (make test installs one), whose Python files would hide the edited ones.
+linked=$("$VENV/bin/python" -c "import dualarm, pathlib; print(pathlib.Path(dualarm.__file__).resolve().parent)" 2>/dev/null || true)
+if [ -n "$crates" ] || [ "$linked" != "$PWD/python/dualarm" ]; then
     echo "==> maturin develop --release"
     "$VENV/bin/maturin" develop --release --locked -q
 fi
@@ -27,7 +30,9 @@ fi
 # tests/test_x.py); a changed crate runs them all, since every binding reaches it.
 tests=$(printf '%s\n' "$python" | grep -E '^tests/test_.*\.py$' || true)
 for m in $(printf '%s\n' "$python" | sed -n 's|^python/dualarm/\(.*\)\.py$|\1|p'); do
-    [ -f "tests/test_$m.py" ] && tests="$tests tests/test_$m.py"
+    for t in "tests/test_$m.py" "tests/test_${m%s}.py"; do
+        if [ -f "$t" ]; then tests="$tests $t"; break; fi
+    done
 done
 if [ -n "$crates" ]; then
     tests="."
