@@ -28,7 +28,7 @@ pub(crate) fn saturation_warning(metrics: Option<&Metrics>) -> Option<String> {
 /// The bookkeeping of a run.
 #[derive(Clone, Debug)]
 pub struct RunRecord {
-    /// The log, one row per tick run.
+    /// The log: one row per tick run, or per `log.every` ticks and the last.
     pub log: Log,
     /// Ticks of the whole run.
     pub ticks: usize,

@@ -199,16 +199,6 @@ impl Log {
         &self.data[channel.index]
     }
 
-    /// Each row of `channel` as a slice of its width.
-    pub fn row_slices(&self, channel: Channel) -> std::slice::ChunksExact<'_, f64> {
-        self.data[channel.index].chunks_exact(channel.width)
-    }
-
-    /// Row `row` of `channel`.
-    pub fn row(&self, channel: Channel, row: usize) -> &[f64] {
-        &self.data[channel.index][row * channel.width..(row + 1) * channel.width]
-    }
-
     /// Row `row` of the channel called `name`, for readers outside the run that declared it.
     pub fn row_by_name(&self, name: &str, row: usize) -> Option<&[f64]> {
         let (spec, data) = self.find(name)?;
@@ -301,8 +291,7 @@ mod tests {
         }
         assert_eq!(log.rows(), 2);
         assert_eq!(log.series(b), [0.0, 1.0]);
-        assert_eq!(log.row(a, 1), [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]);
-        assert_eq!(log.row_slices(a).count(), 2);
+        assert_eq!(log.series(a)[6..], [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]);
         assert_eq!(log.find("b").unwrap().1, [0.0, 1.0]);
         assert!(log.find("c").is_none());
     }
