@@ -1,7 +1,8 @@
 //! Bindings of scenarios and arm models (`dualarm.Scenario`, `dualarm.ArmModel`).
 
 use crate::scenario_error;
-use dualarm_model::arm_model::{BODIES, CYLINDERS};
+use dualarm_model::arm_model::{BODIES, CYLINDERS, Cylinder};
+use dualarm_model::body_tree::Coordinate;
 use dualarm_model::machine::{ArmSetup, Drive};
 use dualarm_model::{DOF, JointVector, Pose};
 use dualarm_sim::design_report::{ArmReport, DesignReport};
@@ -383,14 +384,7 @@ impl PyArmModel {
         q: Vec<f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let q = joints("q", q)?;
-        Ok(self
-            .setup
-            .model
-            .cylinder_lengths(&q)
-            .iter()
-            .map(|c| c.value)
-            .collect::<Vec<_>>()
-            .into_pyarray(py))
+        Ok(self.per_cylinder(py, &q, |l, _| l.value))
     }
 
     /// Rate of each cylinder's length (m/s), dl/dq · q̇.
@@ -401,13 +395,7 @@ impl PyArmModel {
         qd: Vec<f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (q, qd) = (joints("q", q)?, joints("qd", qd)?);
-        let m = &self.setup.model;
-        Ok(m.cylinder_lengths(&q)
-            .iter()
-            .zip(&m.cylinders)
-            .map(|(l, c)| l.d1 * qd[c.joint])
-            .collect::<Vec<_>>()
-            .into_pyarray(py))
+        Ok(self.per_cylinder(py, &q, |l, c| l.d1 * qd[c.joint]))
     }
 
     /// Cylinder strokes x = l − l_0 (m).
@@ -417,13 +405,7 @@ impl PyArmModel {
         q: Vec<f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let q = joints("q", q)?;
-        let m = &self.setup.model;
-        Ok(m.cylinder_lengths(&q)
-            .iter()
-            .zip(&m.cylinders)
-            .map(|(l, c)| l.value - c.length_at_zero_stroke)
-            .collect::<Vec<_>>()
-            .into_pyarray(py))
+        Ok(self.per_cylinder(py, &q, |l, c| l.value - c.length_at_zero_stroke))
     }
 
     /// The model's constant description (base, placements, bodies, pins) as plain numbers.
@@ -526,6 +508,22 @@ impl PyArmModel {
 }
 
 impl PyArmModel {
+    /// `f` of each cylinder's length (value and derivatives at `q`) and its description.
+    fn per_cylinder<'py>(
+        &self,
+        py: Python<'py>,
+        q: &JointVector,
+        f: impl Fn(&Coordinate, &Cylinder) -> f64,
+    ) -> Bound<'py, PyArray1<f64>> {
+        let m = &self.setup.model;
+        m.cylinder_lengths(q)
+            .iter()
+            .zip(&m.cylinders)
+            .map(|(l, c)| f(l, c))
+            .collect::<Vec<_>>()
+            .into_pyarray(py)
+    }
+
     fn build(scenario: &Scenario, arm: &str) -> PyResult<Self> {
         let left = left_arm(&scenario.spec).map_err(scenario_error)?;
         match arm {

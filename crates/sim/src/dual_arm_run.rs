@@ -383,6 +383,7 @@ impl<E: Environment + Send + Sync> ClosedLoop for DualArmRun<E> {
         let net = net_wrench(u1, u2, &f1, &f2);
         let eta_opt = self.eta_opt_map * net;
         let ch = self.ch;
+        let facts = self.facts();
         let log = &mut self.record.log;
         log.push(ch.time, &[t]);
         log.push(ch.desired_object_position, desired.position.as_slice());
@@ -449,11 +450,6 @@ impl<E: Environment + Send + Sync> ClosedLoop for DualArmRun<E> {
             log.pending(ch.eta),
             log.pending(ch.true_grasp_wrenches),
         );
-        let facts = RunFacts {
-            duration: self.duration,
-            finished: false,
-            object_mass: self.object_mass,
-        };
         self.control
             .observe(&self.controller_channels, log, t, &facts);
         log.end_row();
