@@ -62,6 +62,14 @@ fn dual(c: &mut Criterion) {
             r.advance(usize::MAX)
         })
     });
+    let rapier =
+        Scenario::from_toml("extends = \"paper\"\n[plant]\nengine = \"rapier\"\n", None).unwrap();
+    group.bench_function("12 s CMC closed loop on the rapier engine", |b| {
+        b.iter(|| {
+            let mut r = DualArmRun::new(&rapier, Some("cmc")).unwrap();
+            r.advance(usize::MAX)
+        })
+    });
     group.finish();
 }
 

@@ -5,7 +5,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use dualarm_plant::dynamics::{Dynamics, derivative};
 use dualarm_plant::environment::{Environment, RigidPlant};
 use dualarm_sim::Scenario;
-use dualarm_sim::setup::plant::{plant_model, start_pose};
+use dualarm_sim::setup::plant::{plant_model, rapier_plant, rigid_plant, start_pose};
 use std::hint::black_box;
 
 fn plant(c: &mut Criterion) {
@@ -40,6 +40,24 @@ fn plant(c: &mut Criterion) {
             model.settings.substeps
         ),
         |b| b.iter(|| p.step(black_box(&closed)).unwrap()),
+    );
+    // The same period on the rapier engine, beside the exact engine on the machine it simulates
+    // (the cylinders lumped), from the same hold.
+    let lumped = "extends = \"paper\"\n[plant]\nlumped_cylinders = true\n";
+    let s = Scenario::from_toml(lumped, None).unwrap();
+    let mut exact = rigid_plant(&s).unwrap();
+    c.bench_function(
+        "plant 1 ms control period, exact engine, cylinders lumped",
+        |b| b.iter(|| exact.step(black_box(&closed)).unwrap()),
+    );
+    let mut rapier = rapier_plant(&s).unwrap();
+    c.bench_function(
+        &format!(
+            "plant 1 ms control period, rapier engine ({} steps of {} ms)",
+            (1e-3 / rapier.settings().step).round(),
+            rapier.settings().step * 1e3
+        ),
+        |b| b.iter(|| rapier.step(black_box(&closed)).unwrap()),
     );
 }
 

@@ -149,7 +149,7 @@ impl LoadedCylinder {
         for (k, &u) in commands.iter().enumerate() {
             let load = loads[if loads.len() == 1 { 0 } else { k }];
             for _ in 0..substeps {
-                rk4_step(&mut y, h, |y| self.rates(y, u, load));
+                rk4_step(&mut y, h, |y, _| self.rates(y, u, load));
             }
             self.record(&mut trace, (k + 1) as f64 * dt, &y);
         }
@@ -162,7 +162,7 @@ impl LoadedCylinder {
         let mut y = pack(state);
         let h = dt / substeps as f64;
         for _ in 0..substeps {
-            rk4_step(&mut y, h, |y| self.rates(y, command, load));
+            rk4_step(&mut y, h, |y, _| self.rates(y, command, load));
         }
         let mut a = [0.0; ActuatorState::LEN];
         a.copy_from_slice(&y[MECH..MECH + ActuatorState::LEN]);

@@ -27,6 +27,11 @@ const CRATES: &[(&str, &str, &[&str])] = &[
         &["dualarm-model", "dualarm-hydraulics"],
     ),
     (
+        "dualarm-plant-rapier",
+        include_str!("../../plant-rapier/Cargo.toml"),
+        &["dualarm-model", "dualarm-hydraulics", "dualarm-plant"],
+    ),
+    (
         "dualarm-sim",
         include_str!("../../sim/Cargo.toml"),
         &[
@@ -34,6 +39,7 @@ const CRATES: &[(&str, &str, &[&str])] = &[
             "dualarm-hydraulics",
             "dualarm-vdc-core",
             "dualarm-plant",
+            "dualarm-plant-rapier",
         ],
     ),
 ];
@@ -75,11 +81,16 @@ fn no_crate_depends_on_a_crate_it_must_not_see() {
 #[test]
 fn the_manifest_reader_finds_the_dependencies() {
     // Without this, a reader that found nothing would pass the test above.
-    let sim = workspace_dependencies(CRATES[4].1);
+    let (_, manifest, _) = CRATES
+        .iter()
+        .find(|(name, _, _)| *name == "dualarm-sim")
+        .expect("sim is listed");
+    let sim = workspace_dependencies(manifest);
     for d in [
         "dualarm-model",
         "dualarm-vdc-core",
         "dualarm-plant",
+        "dualarm-plant-rapier",
         "dualarm-hydraulics",
     ] {
         assert!(

@@ -138,6 +138,33 @@ pub fn set_actuator_parameter(
     Ok(())
 }
 
+/// Applies an actuator parameter to both arms of `model` (whose valves were built with the flow
+/// coefficients `built`): the supply pressure both arms share, or one valve's flow gain. The
+/// object's parameters are left to the caller. Checked first: nothing changes when it is refused.
+pub fn set_machine_actuator_parameter(
+    model: &mut PlantModel,
+    built: &[[Edges; DOF]; 2],
+    parameter: &Parameter,
+) -> Result<(), PlantError> {
+    match *parameter {
+        Parameter::SupplyPressure(_) => {
+            // Both arms share one supply: set on copies, so that a refusal changes nothing.
+            let mut actuators = [0, 1].map(|i| model.arms[i].actuators);
+            for (a, built) in actuators.iter_mut().zip(built) {
+                set_actuator_parameter(a, built, parameter)?;
+            }
+            for (arm, a) in model.arms.iter_mut().zip(actuators) {
+                arm.actuators = a;
+            }
+            Ok(())
+        }
+        Parameter::ValveFlowGain { arm, .. } => {
+            set_actuator_parameter(&mut model.arms[arm].actuators, &built[arm], parameter)
+        }
+        Parameter::Object(_) => Ok(()),
+    }
+}
+
 /// Checks a parameter against what any engine can take, naming it.
 pub fn check_parameter(parameter: &Parameter) -> Result<(), PlantError> {
     let invalid = |field, requirement| Err(PlantError::InvalidInput { field, requirement });
@@ -202,7 +229,8 @@ impl RigidPlant {
         let closed = [[0.0; 7]; 2];
         let (rates, outputs) = derivative(&model, &x, &closed, true)?;
         let mut noise = NoiseSource::new(sensors.seed);
-        let measured = sensors.corrupt(&measure(&model, state, &outputs), &mut noise);
+        let measured =
+            sensors.corrupt(&measure(&model, state, &outputs.grasp_wrenches), &mut noise);
         let built_flows = [0, 1].map(|i| model.arms[i].actuators.map(|a| a.model.valve.flow));
         Ok(Self {
             built_flows,
@@ -223,7 +251,7 @@ impl RigidPlant {
         let ideal = measure(
             &self.model,
             &PlantState::from_vector(&self.x),
-            &self.outputs,
+            &self.outputs.grasp_wrenches,
         );
         self.measured = self.sensors.corrupt(&ideal, &mut self.noise);
     }
@@ -303,23 +331,9 @@ impl Environment for RigidPlant {
 
     fn set_parameter(&mut self, parameter: Parameter) -> Result<(), PlantError> {
         check_parameter(&parameter)?;
-        match parameter {
-            Parameter::SupplyPressure(_) => {
-                // Both arms share one supply: set on copies, so that a refusal changes nothing.
-                let mut actuators = [0, 1].map(|i| self.model.arms[i].actuators);
-                for (a, built) in actuators.iter_mut().zip(&self.built_flows) {
-                    set_actuator_parameter(a, built, &parameter)?;
-                }
-                for (arm, a) in self.model.arms.iter_mut().zip(actuators) {
-                    arm.actuators = a;
-                }
-            }
-            Parameter::ValveFlowGain { arm, .. } => set_actuator_parameter(
-                &mut self.model.arms[arm].actuators,
-                &self.built_flows[arm],
-                &parameter,
-            )?,
-            Parameter::Object(body) => self.model.object.body = body,
+        set_machine_actuator_parameter(&mut self.model, &self.built_flows, &parameter)?;
+        if let Parameter::Object(body) = parameter {
+            self.model.object.body = body;
         }
         // The rates and outputs of the current state follow the new parameters.
         let (rates, outputs) = derivative(&self.model, &self.x, &self.last_commands, true)?;

@@ -11,7 +11,7 @@ use crate::state::{ArmState, ObjectState, PlantState};
 use dualarm_hydraulics::ActuatorState;
 use dualarm_model::ik::{IkFailure, IkSettings, solve};
 use dualarm_model::internal_force::{Weight, grasp_wrenches, optimal_internal_wrench};
-use dualarm_model::{DOF, Pose, Twist};
+use dualarm_model::{DOF, Pose, Twist, Wrench};
 use nalgebra::UnitQuaternion;
 
 /// The start pose could not be reached by an arm.
@@ -26,12 +26,29 @@ pub struct Unreachable {
 impl PlantModel {
     /// The state at rest holding the object with {O} at `object_pose`.
     pub fn rest_state(&self, object_pose: &Pose) -> Result<PlantState, Unreachable> {
+        self.rest_state_squeezing(object_pose, 0.0)
+    }
+
+    /// [`PlantModel::rest_state`] with the grasps also squeezing the object by `squeeze` (N): an
+    /// internal force along the line from {T1} to {T2}, each arm pushing towards the other.
+    pub fn rest_state_squeezing(
+        &self,
+        object_pose: &Pose,
+        squeeze: f64,
+    ) -> Result<PlantState, Unreachable> {
         let g_up_o = object_pose.rotation.inverse() * (-self.gravity());
         let weight = self.object.body.gravity_wrench(&g_up_o);
         let (u1, u2) = (self.object.grasp_left.u(), self.object.grasp_right.u());
         let eta = optimal_internal_wrench(&u1, &u2, &weight, &Weight::identity())
             .expect("the scenario checked eq. (26) for these grasps");
         let (f1, f2) = grasp_wrenches(&u1, &u2, &weight, &eta);
+        let (t1, t2) = (&self.object.grasp_left, &self.object.grasp_right);
+        let line = (t2.translation - t1.translation).normalize() * squeeze;
+        let push = |t: &Pose, f: nalgebra::Vector3<f64>| {
+            let f = t.rotation.inverse() * f;
+            Wrench::new(f.x, f.y, f.z, 0.0, 0.0, 0.0)
+        };
+        let (f1, f2) = (f1 + push(t1, line), f2 + push(t2, -line));
         let mut arms = [None, None];
         for (i, (arm, f)) in self.arms.iter().zip([f1, f2]).enumerate() {
             let target = object_pose.compose(self.object.grasp(i));

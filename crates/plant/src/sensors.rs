@@ -1,13 +1,13 @@
 //! What the controller sees: encoders, strokes, chamber pressures and the wrist wrenches.
 //! No rate is measured; the controller differentiates.
 
-use crate::dynamics::PlantOutputs;
 use crate::model::PlantModel;
 use crate::state::PlantState;
-use dualarm_model::{ArmMeasurements, DOF, Measurements};
+use dualarm_model::{ArmMeasurements, DOF, Measurements, Wrench};
 
-/// Reads every sensor at a state with its outputs (noise-free).
-pub fn measure(model: &PlantModel, s: &PlantState, out: &PlantOutputs) -> Measurements {
+/// Reads every sensor at a state whose grasp wrenches are `wrist` (noise-free): any engine's
+/// readings, from the state and wrenches it computed.
+pub fn measure(model: &PlantModel, s: &PlantState, wrist: &[Wrench; 2]) -> Measurements {
     Measurements {
         q: [s.arms[0].q, s.arms[1].q],
         strokes: std::array::from_fn(|i| {
@@ -16,7 +16,7 @@ pub fn measure(model: &PlantModel, s: &PlantState, out: &PlantOutputs) -> Measur
         pressures: std::array::from_fn(|i| {
             std::array::from_fn(|j| [s.arms[i].actuators[j].pa, s.arms[i].actuators[j].pb])
         }),
-        wrist: out.grasp_wrenches,
+        wrist: *wrist,
     }
 }
 

@@ -377,3 +377,27 @@ fn a_derived_error_names_the_keys_it_came_from() {
     assert!(e.key.starts_with("arm.joints[3].cylinder"), "{e}");
     assert!(!e.key.contains("hydraulics"), "{e}");
 }
+
+#[test]
+fn the_rapier_settings_are_checked_naming_the_key() {
+    let load = |extra: &str| Scenario::from_toml(&format!("extends = \"paper\"\n{extra}"), None);
+    for (table, key) in [
+        ("[plant.rapier]\nstep = 0.0003\n", "plant.rapier.step"),
+        ("[plant.rapier]\nstep = -0.00025\n", "plant.rapier.step"),
+        (
+            "[plant.rapier]\nsolver_iterations = 0\n",
+            "plant.rapier.solver_iterations",
+        ),
+        (
+            "[plant.rapier]\npgs_iterations = 5000\n",
+            "plant.rapier.pgs_iterations",
+        ),
+    ] {
+        assert_eq!(load(table).unwrap_err().key, key, "{table}");
+    }
+    let compliant = load("[plant]\nengine = \"rapier\"\n[grasp]\nkind = \"compliant\"\n").unwrap();
+    let e = dualarm_sim::setup::plant::environment(&compliant)
+        .err()
+        .unwrap();
+    assert_eq!(e.key, "grasp.kind", "{e}");
+}

@@ -261,7 +261,43 @@ pub const KEYS: &[Key] = &[
         "",
         Some("\"exact\""),
         Other("a name of setup::plant::ENGINES"),
-        "The physics engine (`setup::plant::ENGINES`): \"exact\", the closed chain of `dualarm-plant`.",
+        "The physics engine (`setup::plant::ENGINES`): \"exact\", the closed chain of \
+         `dualarm-plant`, or \"rapier\", the rapier3d engine of `dualarm-plant-rapier` (its \
+         cylinders always lumped).",
+    ),
+    key(
+        "plant.lumped_cylinders",
+        "boolean",
+        "",
+        Some("false"),
+        Other("true or false"),
+        "Lump each cylinder's barrel and rod onto the links they pin to, at the start posture, in \
+         the exact engine too: the machine the rapier engine simulates.",
+    ),
+    key(
+        "plant.rapier.step",
+        "number",
+        "s",
+        Some("0.00025"),
+        Other("> 0, dividing plant.control_period a whole number of times"),
+        "One rapier step (s); a whole number of them per control period. The actuators' states \
+         advance by one RK4 step over each.",
+    ),
+    key(
+        "plant.rapier.solver_iterations",
+        "integer",
+        "",
+        Some("4"),
+        Other("an integer from 1 to 1000"),
+        "rapier's solver substeps per step (its num_solver_iterations).",
+    ),
+    key(
+        "plant.rapier.pgs_iterations",
+        "integer",
+        "",
+        Some("1"),
+        Other("an integer from 1 to 1000"),
+        "Projected Gauss–Seidel sweeps per solver substep (rapier's num_internal_pgs_iterations).",
     ),
     key(
         "log.every",

@@ -48,6 +48,30 @@ impl Scenario {
             ));
         }
         crate::setup::plant::engine(&p.engine)?;
+        let r = &p.rapier;
+        let steps = p.control_period / r.step;
+        if !(r.step.is_finite() && r.step > 0.0 && steps >= 1.0 - 1e-9)
+            || (steps - steps.round()).abs() > 1e-9 * steps
+        {
+            return Err(ScenarioError::new(
+                "plant.rapier.step",
+                format!(
+                    "must divide plant.control_period ({} s) a whole number of times, got {} s",
+                    p.control_period, r.step
+                ),
+            ));
+        }
+        for (key, n) in [
+            ("plant.rapier.solver_iterations", r.solver_iterations),
+            ("plant.rapier.pgs_iterations", r.pgs_iterations),
+        ] {
+            if !(1..=1000).contains(&n) {
+                return Err(ScenarioError::new(
+                    key,
+                    format!("must be an integer from 1 to 1000, got {n}"),
+                ));
+            }
+        }
         crate::faults::check(&s.faults)?;
         if !(1..=1_000_000).contains(&s.log.every) {
             return Err(ScenarioError::new(

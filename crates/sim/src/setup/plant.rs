@@ -12,6 +12,7 @@ use dualarm_plant::environment::{Environment, RigidPlant};
 use dualarm_plant::model::{Grasp, PlantModel, PlantSettings};
 use dualarm_plant::sensors::SensorModel;
 use dualarm_plant::state::PlantState;
+use dualarm_plant_rapier::{RapierPlant, RapierSettings};
 use std::f64::consts::PI;
 
 /// The dual-arm environment of a scenario: the left arm, its mirror image, the object.
@@ -70,18 +71,56 @@ pub fn invalid_start(e: PlantError) -> ScenarioError {
     )
 }
 
-/// The dual-arm plant of `scenario`, at rest at the start of its path, with its sensors.
+/// The machine an engine simulates: [`plant_model`], with each cylinder's barrel and rod lumped
+/// onto the links they pin to at the start posture if `lumped` (the rapier engine cannot hold
+/// them as bodies of their own; `plant.lumped_cylinders` asks the exact engine for the same). The
+/// controllers keep [`plant_model`]'s description either way.
+pub fn engine_model(scenario: &Scenario, lumped: bool) -> Result<PlantModel, ScenarioError> {
+    let mut model = plant_model(scenario)?;
+    if lumped {
+        let start = rest_state(&model, scenario)?;
+        for (arm, s) in model.arms.iter_mut().zip(&start.arms) {
+            arm.model = arm.model.lumped(&s.q);
+        }
+    }
+    Ok(model)
+}
+
+/// The dual-arm plant of `scenario` on the exact engine, at rest at the start of its path, with
+/// its sensors.
 pub fn rigid_plant(scenario: &Scenario) -> Result<RigidPlant, ScenarioError> {
-    let model = plant_model(scenario)?;
+    let model = engine_model(scenario, scenario.spec.plant.lumped_cylinders)?;
     let state = rest_state(&model, scenario)?;
     RigidPlant::with_sensors(model, &state, sensor_model(scenario)).map_err(invalid_start)
+}
+
+/// The dual-arm plant of `scenario` on the rapier engine, at rest at the start of its path, with
+/// its sensors.
+pub fn rapier_plant(scenario: &Scenario) -> Result<RapierPlant, ScenarioError> {
+    let model = engine_model(scenario, true)?;
+    let state = rest_state(&model, scenario)?;
+    let r = &scenario.spec.plant.rapier;
+    let settings = RapierSettings {
+        step: r.step,
+        solver_iterations: r.solver_iterations,
+        pgs_iterations: r.pgs_iterations,
+    };
+    RapierPlant::new(model, &state, sensor_model(scenario), settings).map_err(|e| match e {
+        PlantError::InvalidInput { field, requirement } => {
+            ScenarioError::new(field, format!("must be {requirement}"))
+        }
+        e => invalid_start(e),
+    })
 }
 
 /// Builds an engine's environment for a scenario, at rest at the path's start.
 pub type EngineBuilder = fn(&Scenario) -> Result<Box<dyn Environment>, ScenarioError>;
 
 /// The engines a scenario's `plant.engine` can name: a new engine is one crate and one line here.
-pub const ENGINES: &[(&str, EngineBuilder)] = &[("exact", |s| Ok(Box::new(rigid_plant(s)?)))];
+pub const ENGINES: &[(&str, EngineBuilder)] = &[
+    ("exact", |s| Ok(Box::new(rigid_plant(s)?))),
+    ("rapier", |s| Ok(Box::new(rapier_plant(s)?))),
+];
 
 /// The builder of the engine called `name`; the error names `plant.engine` and the known names.
 pub fn engine(name: &str) -> Result<EngineBuilder, ScenarioError> {
