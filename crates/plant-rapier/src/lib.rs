@@ -8,14 +8,17 @@
 //! are read from those joints' impulses. The hydraulics are those of `dualarm-hydraulics`: each
 //! actuator's force acts on the links it joins (a cylinder's as a force pair along its pin line,
 //! a vane's as a torque pair), and the actuators' own states advance by RK4 over every rapier
-//! step. rapier's public math types (glam) stay inside this crate: its API is the
+//! step. The object has a box's shape and can rest on fixed supports (tables): the contact forces
+//! and its distance to them are part of the truth. rapier's public math types (glam) stay inside this crate: its API is the
 //! [`dualarm_plant::environment::Environment`] contract, in nalgebra types.
 #![deny(missing_docs)]
 
 mod convert;
 mod plant;
 mod settings;
+mod surroundings;
 mod world;
 
 pub use plant::RapierPlant;
 pub use settings::RapierSettings;
+pub use surroundings::{Support, Surroundings};

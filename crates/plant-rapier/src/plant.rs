@@ -1,6 +1,7 @@
 //! [`RapierPlant`]: the environment contract kept by the rapier world.
 
 use crate::settings::RapierSettings;
+use crate::surroundings::Surroundings;
 use crate::world::World;
 use dualarm_hydraulics::ActuatorState;
 use dualarm_hydraulics::integrate::rk4_step;
@@ -8,7 +9,7 @@ use dualarm_hydraulics::valve::Edges;
 use dualarm_model::{DOF, Measurements, ValveCommands, Wrench};
 use dualarm_plant::dynamics::PlantError;
 use dualarm_plant::environment::{
-    Environment, Parameter, Truth, check_parameter, set_machine_actuator_parameter,
+    Contact, Environment, Parameter, Truth, check_parameter, set_machine_actuator_parameter,
 };
 use dualarm_plant::model::{Grasp, PlantModel};
 use dualarm_plant::sensors::{NoiseSource, SensorModel, measure};
@@ -28,6 +29,8 @@ pub struct RapierPlant {
     steps: usize,
     last_commands: ValveCommands,
     wrenches: [Wrench; 2],
+    /// The supports' contact with the object over the last step.
+    contact: Contact,
     sensors: SensorModel,
     noise: NoiseSource,
     measured: Measurements,
@@ -50,6 +53,7 @@ impl RapierPlant {
         state: &PlantState,
         sensors: SensorModel,
         settings: RapierSettings,
+        surroundings: Surroundings,
     ) -> Result<Self, PlantError> {
         if !matches!(model.grasp, Grasp::Rigid) {
             return Err(PlantError::InvalidInput {
@@ -75,7 +79,7 @@ impl RapierPlant {
         }
         state.check()?;
         let q = [state.arms[0].q, state.arms[1].q];
-        let world = World::new(&model, &q, &state.object, &settings);
+        let world = World::new(&model, &q, &state.object, &settings, &surroundings);
         let built_flows = [0, 1].map(|i| model.arms[i].actuators.map(|a| a.model.valve.flow));
         let mut plant = Self {
             steps: ratio.round() as usize,
@@ -85,6 +89,7 @@ impl RapierPlant {
             periods: 0,
             last_commands: [[0.0; DOF]; 2],
             wrenches: [Wrench::zeros(); 2],
+            contact: Contact::NONE,
             noise: NoiseSource::new(sensors.seed),
             sensors,
             measured: Measurements {
@@ -192,6 +197,7 @@ impl RapierPlant {
         for _ in 0..2 {
             self.substep(&commands, &start);
             self.wrenches = [self.world.grasp_wrench(0), self.world.grasp_wrench(1)];
+            self.contact = self.world.contact();
             self.put(&state);
         }
         self.world.set_pgs_iterations(self.settings.pgs_iterations);
@@ -226,6 +232,7 @@ impl Environment for RapierPlant {
             strokes = self.substep(commands, &strokes);
         }
         self.wrenches = [self.world.grasp_wrench(0), self.world.grasp_wrench(1)];
+        self.contact = self.world.contact();
         self.last_commands = *commands;
         self.periods += 1;
         let state = self.state();
@@ -247,6 +254,7 @@ impl Environment for RapierPlant {
             arms: s.arms,
             object: s.object,
             grasp_wrenches: self.wrenches,
+            contact: self.contact,
         }
     }
 

@@ -3,8 +3,10 @@
 
 use crate::convert::{from_pose, from_rotation, from_vec, to_matrix, to_pose, to_rotation, to_vec};
 use crate::settings::RapierSettings;
+use crate::surroundings::Surroundings;
 use dualarm_model::machine::{ArmSetup, Drive};
 use dualarm_model::{DOF, JointVector, Pose, RigidBody, Twist, Wrench};
+use dualarm_plant::environment::Contact;
 use dualarm_plant::model::PlantModel;
 use dualarm_plant::state::ObjectState;
 use nalgebra::Vector3;
@@ -26,6 +28,11 @@ pub(crate) struct World {
     grasps: [ImpulseJointHandle; 2],
     /// The length of one solver substep (s): a joint's impulse over it is its force.
     substep: f64,
+    /// The object's collision shape, and each support's.
+    object_collider: ColliderHandle,
+    supports: Vec<ColliderHandle>,
+    /// The time a contact's impulse is accumulated over (s): its force is the impulse over it.
+    contact_impulse_time: f64,
 }
 
 /// rapier's revolute joint turns about its frames' x axis, ours about z: each joint frame is
@@ -52,12 +59,14 @@ fn plant_body(pose: &Pose, body: &RigidBody) -> RigidBodyBuilder {
 }
 
 impl World {
-    /// Builds both arms at the joint angles `q`, the object at `object` and the welds.
+    /// Builds both arms at the joint angles `q`, the object at `object`, the welds, and the
+    /// object's shape with the supports around it.
     pub(crate) fn new(
         model: &PlantModel,
         q: &[JointVector; 2],
         object: &ObjectState,
         settings: &RapierSettings,
+        surroundings: &Surroundings,
     ) -> Self {
         let mut physics = PhysicsWorld::new();
         physics.gravity = to_vec(&model.gravity());
@@ -69,6 +78,9 @@ impl World {
         // plant has no speed limit.
         p.normalized_allowed_linear_error = 1e-6;
         p.normalized_max_linear_velocity = f64::MAX;
+        // Coulomb friction at every contact point, not the game default's one cone per four
+        // points and a twist constraint.
+        p.friction_model = FrictionModel::Coulomb;
         // A held load is steady: each step starts from the last one's joint impulses.
         p.warmstart_joints = true;
         let turn = x_onto_z();
@@ -110,12 +122,46 @@ impl World {
                 .impulse_joints
                 .insert(arms[i].links[DOF - 1], object_handle, weld, true)
         });
+        // The pair's coefficients are the larger of the two: the supports' own.
+        let half = surroundings.object_size * 0.5;
+        let object_collider = physics.colliders.insert_with_parent(
+            ColliderBuilder::cuboid(half.x, half.y, half.z)
+                .density(0.0)
+                .friction(0.0)
+                .friction_combine_rule(CoefficientCombineRule::Max)
+                .restitution(0.0)
+                .restitution_combine_rule(CoefficientCombineRule::Max),
+            object_handle,
+            &mut physics.bodies,
+        );
+        let supports = surroundings
+            .supports
+            .iter()
+            .map(|s| {
+                let body = physics
+                    .bodies
+                    .insert(RigidBodyBuilder::fixed().translation(to_vec(&s.center)));
+                let half = s.size * 0.5;
+                physics.colliders.insert_with_parent(
+                    ColliderBuilder::cuboid(half.x, half.y, half.z)
+                        .friction(s.friction)
+                        .friction_combine_rule(CoefficientCombineRule::Max)
+                        .restitution(s.restitution)
+                        .restitution_combine_rule(CoefficientCombineRule::Max),
+                    body,
+                    &mut physics.bodies,
+                )
+            })
+            .collect();
         let mut world = Self {
             physics,
             arms,
             object: object_handle,
             grasps,
             substep: settings.step / settings.solver_iterations as f64,
+            object_collider,
+            supports,
+            contact_impulse_time: settings.step,
         };
         for (i, arm) in arms.iter().enumerate() {
             let mb = world.multibody_mut(arm);
@@ -276,6 +322,52 @@ impl World {
     /// One rapier step.
     pub(crate) fn step(&mut self) {
         self.physics.step();
+    }
+
+    /// The supports' contact with the object over the last step, and the object's distance to
+    /// the nearest of them now.
+    pub(crate) fn contact(&self) -> Contact {
+        if self.supports.is_empty() {
+            return Contact::NONE;
+        }
+        let (mut normal, mut friction, mut gap) = (0.0, 0.0, f64::INFINITY);
+        let object = &self.physics.colliders[self.object_collider];
+        for &support in &self.supports {
+            if let Some(pair) = self
+                .physics
+                .narrow_phase
+                .contact_pair(self.object_collider, support)
+            {
+                for m in pair.solver_manifolds() {
+                    normal += m.points.iter().map(|p| p.data.impulse).sum::<f64>();
+                    // One tangent basis per manifold (its normal's): the impulses add there.
+                    let t = m.points.iter().fold([0.0; 2], |a, p| {
+                        [
+                            a[0] + p.data.tangent_impulse[0],
+                            a[1] + p.data.tangent_impulse[1],
+                        ]
+                    });
+                    friction += t[0].hypot(t[1]);
+                }
+            }
+            let s = &self.physics.colliders[support];
+            let d = rapier3d_f64::parry::query::contact(
+                object.position(),
+                object.shape(),
+                s.position(),
+                s.shape(),
+                f64::MAX,
+            )
+            .ok()
+            .flatten()
+            .map_or(f64::INFINITY, |c| c.dist);
+            gap = f64::min(gap, d);
+        }
+        Contact {
+            normal_force: normal.abs() / self.contact_impulse_time,
+            friction_force: friction / self.contact_impulse_time,
+            gap,
+        }
     }
 
     /// ^{Ti}F: the wrench arm `i`'s weld applied to the object over the last solver substep, at

@@ -22,6 +22,29 @@ pub struct Truth {
     pub object: ObjectState,
     /// ^{Ti}F: the wrench arm i applies to the object at {Ti}, in {Ti} axes, [f; m].
     pub grasp_wrenches: [Wrench; 2],
+    /// The object's contact with the world's supports ([`Contact::NONE`] for an engine without).
+    pub contact: Contact,
+}
+
+/// The held object's contact with the supports of the world (a table it rests on).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Contact {
+    /// Magnitude of the total normal force the supports apply to the object (N).
+    pub normal_force: f64,
+    /// Magnitude of the total friction force they apply to it (N).
+    pub friction_force: f64,
+    /// Signed distance from the object to the nearest support (m): negative while they overlap,
+    /// NaN in a world without supports.
+    pub gap: f64,
+}
+
+impl Contact {
+    /// No support, no contact.
+    pub const NONE: Contact = Contact {
+        normal_force: 0.0,
+        friction_force: 0.0,
+        gap: f64::NAN,
+    };
 }
 
 impl Truth {
@@ -307,6 +330,7 @@ impl Environment for RigidPlant {
             arms: s.arms,
             object: s.object,
             grasp_wrenches: self.outputs.grasp_wrenches,
+            contact: Contact::NONE,
         }
     }
 

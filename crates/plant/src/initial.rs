@@ -26,18 +26,21 @@ pub struct Unreachable {
 impl PlantModel {
     /// The state at rest holding the object with {O} at `object_pose`.
     pub fn rest_state(&self, object_pose: &Pose) -> Result<PlantState, Unreachable> {
-        self.rest_state_squeezing(object_pose, 0.0)
+        self.rest_state_holding(object_pose, 1.0, 0.0)
     }
 
-    /// [`PlantModel::rest_state`] with the grasps also squeezing the object by `squeeze` (N): an
-    /// internal force along the line from {T1} to {T2}, each arm pushing towards the other.
-    pub fn rest_state_squeezing(
+    /// [`PlantModel::rest_state`] with the arms carrying the share `carried` of the object's
+    /// weight (0 for an object resting on a support, which carries the rest) and squeezing it
+    /// by `squeeze` (N): an internal force along the line from {T1} to {T2}, each arm pushing
+    /// towards the other.
+    pub fn rest_state_holding(
         &self,
         object_pose: &Pose,
+        carried: f64,
         squeeze: f64,
     ) -> Result<PlantState, Unreachable> {
         let g_up_o = object_pose.rotation.inverse() * (-self.gravity());
-        let weight = self.object.body.gravity_wrench(&g_up_o);
+        let weight = self.object.body.gravity_wrench(&g_up_o) * carried;
         let (u1, u2) = (self.object.grasp_left.u(), self.object.grasp_right.u());
         let eta = optimal_internal_wrench(&u1, &u2, &weight, &Weight::identity())
             .expect("the scenario checked eq. (26) for these grasps");

@@ -47,6 +47,8 @@ crate::log::declare_channels! {
     valve_commands_unsaturated: "valve_commands_unsaturated", [2, 7], "1", "Valve commands before the clip.";
     reference_residual: "reference_residual", [2], "1", "Each arm's joint-reference residual (IK task error norm).";
     object_twist: "object_twist", [6], "m/s, rad/s", "The true twist ^O V of {O}, {O} axes, [v; ω].";
+    support_forces: "support_forces", [2], "N", "The supports' total normal and friction force on the object (zero without supports).";
+    support_gap: "support_gap", [1], "m", "Signed distance from the object to the nearest support: negative while they overlap (NaN without supports).";
 }
 
 /// The metrics every dual-arm run reports beyond the tracking metrics.
@@ -441,6 +443,9 @@ impl<E: Environment + Send + Sync> ClosedLoop for DualArmRun<E> {
             ],
         );
         log.push(ch.object_twist, truth.object.twist.as_slice());
+        let c = &truth.contact;
+        log.push(ch.support_forces, &[c.normal_force, c.friction_force]);
+        log.push(ch.support_gap, &[c.gap]);
         self.control.log(&self.controller_channels, log);
         self.tracking.observe(log);
         self.wrenches.observe(

@@ -5,7 +5,7 @@
 
 use dualarm_plant::environment::{Environment, RigidPlant};
 use dualarm_plant::sensors::SensorModel;
-use dualarm_plant_rapier::{RapierPlant, RapierSettings};
+use dualarm_plant_rapier::{RapierPlant, RapierSettings, Surroundings};
 use dualarm_sim::Scenario;
 use dualarm_sim::closed_loop::ClosedLoop;
 use dualarm_sim::dual_arm_run::DualArmRun;
@@ -25,7 +25,7 @@ fn a_held_object_with_an_offset_centre_of_mass_reads_the_same_wrenches() {
     let s = paper("[object]\ncom = [0.05, 0.05, 0.05]\n");
     let model = engine_model(&s, true).unwrap();
     let state = model
-        .rest_state_squeezing(&start_pose(&s).unwrap(), 3000.0)
+        .rest_state_holding(&start_pose(&s).unwrap(), 1.0, 3000.0)
         .unwrap();
     let mut exact = RigidPlant::new(model.clone(), &state).unwrap();
     let mut rapier = RapierPlant::new(
@@ -33,6 +33,7 @@ fn a_held_object_with_an_offset_centre_of_mass_reads_the_same_wrenches() {
         &state,
         SensorModel::default(),
         RapierSettings::default(),
+        Surroundings::default(),
     )
     .unwrap();
     let closed = [[0.0; 7]; 2];
@@ -141,6 +142,7 @@ fn a_set_state_reads_back_and_a_new_object_acts_alike() {
         &state,
         SensorModel::default(),
         RapierSettings::default(),
+        Surroundings::default(),
     )
     .unwrap();
     let mut moved = state;

@@ -30,6 +30,10 @@ pub const BUILTIN: &[(&str, &str)] = &[
         "single-arm-circle",
         include_str!("../../../../python/dualarm/scenarios/single-arm-circle.toml"),
     ),
+    (
+        "pick-carry-place",
+        include_str!("../../../../python/dualarm/scenarios/pick-carry-place.toml"),
+    ),
 ];
 
 /// A loaded, validated scenario.

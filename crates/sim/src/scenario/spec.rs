@@ -299,9 +299,26 @@ pub struct ScenarioSpec {
     /// Faults injected into the environment (`[[faults]]`; [`crate::faults`]).
     #[serde(default)]
     pub faults: Vec<crate::faults::FaultSpec>,
+    /// Fixed boxes the object can rest on (`[[supports]]`; the rapier engine only).
+    #[serde(default)]
+    pub supports: Vec<SupportSpec>,
     /// What the run's log keeps.
     #[serde(default)]
     pub log: LogSpec,
+}
+
+/// A fixed box the object can rest on, its faces aligned with the world's axes.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SupportSpec {
+    /// Centre of the box in the world (m).
+    pub center: [f64; 3],
+    /// Edge lengths along the world's x, y, z (m).
+    pub size: [f64; 3],
+    /// Coulomb friction coefficient between the object and the box.
+    pub friction: f64,
+    /// Restitution coefficient between the object and the box (0: no bounce, at most 1).
+    pub restitution: f64,
 }
 
 /// What a run's log keeps (the metrics cover every tick whatever it keeps).

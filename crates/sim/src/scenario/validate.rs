@@ -73,6 +73,40 @@ impl Scenario {
             }
         }
         crate::faults::check(&s.faults)?;
+        for (i, support) in s.supports.iter().enumerate() {
+            let key = |field: &str| format!("supports[{i}].{field}");
+            if p.engine != "rapier" {
+                return Err(ScenarioError::new(
+                    "supports",
+                    format!(
+                        "the {:?} engine has no contact with the world: supports need \
+                         plant.engine = \"rapier\"",
+                        p.engine
+                    ),
+                ));
+            }
+            if !support.center.iter().all(|x| x.is_finite()) {
+                return Err(ScenarioError::new(key("center"), "must be finite"));
+            }
+            if !support.size.iter().all(|x| x.is_finite() && *x > 0.0) {
+                return Err(ScenarioError::new(
+                    key("size"),
+                    "every entry must be finite and > 0",
+                ));
+            }
+            if !(support.friction.is_finite() && support.friction >= 0.0) {
+                return Err(ScenarioError::new(
+                    key("friction"),
+                    "must be finite and >= 0",
+                ));
+            }
+            if !(0.0..=1.0).contains(&support.restitution) {
+                return Err(ScenarioError::new(
+                    key("restitution"),
+                    "must be from 0 to 1",
+                ));
+            }
+        }
         if !(1..=1_000_000).contains(&s.log.every) {
             return Err(ScenarioError::new(
                 "log.every",

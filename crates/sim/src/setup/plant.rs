@@ -12,7 +12,7 @@ use dualarm_plant::environment::{Environment, RigidPlant};
 use dualarm_plant::model::{Grasp, PlantModel, PlantSettings};
 use dualarm_plant::sensors::SensorModel;
 use dualarm_plant::state::PlantState;
-use dualarm_plant_rapier::{RapierPlant, RapierSettings};
+use dualarm_plant_rapier::{RapierPlant, RapierSettings, Support, Surroundings};
 use std::f64::consts::PI;
 
 /// The dual-arm environment of a scenario: the left arm, its mirror image, the object.
@@ -46,10 +46,18 @@ pub fn start_pose(scenario: &Scenario) -> Result<Pose, ScenarioError> {
     Ok(Path::from_spec(&scenario.spec.trajectory)?.start_pose())
 }
 
-/// `model` at rest holding the object at the start of `scenario`'s path.
+/// `model` at rest holding the object at the start of `scenario`'s path: the arms carry its
+/// weight, unless it rests there on one of the scenario's supports, which then carries it all
+/// (the arms grip it without load: one of the equilibria the statically indeterminate hold has).
 pub fn rest_state(model: &PlantModel, scenario: &Scenario) -> Result<PlantState, ScenarioError> {
     let path = Path::from_spec(&scenario.spec.trajectory)?;
-    model.rest_state(&path.start_pose()).map_err(|u| {
+    let start = path.start_pose();
+    let carried = if resting_support(scenario, &start).is_some() {
+        0.0
+    } else {
+        1.0
+    };
+    model.rest_state_holding(&start, carried, 0.0).map_err(|u| {
         ScenarioError::new(
             path.start_key(),
             format!(
@@ -59,6 +67,19 @@ pub fn rest_state(model: &PlantModel, scenario: &Scenario) -> Result<PlantState,
                 u.failure.error
             ),
         )
+    })
+}
+
+/// The support the object rests on with {O} at `pose`, if any: its lowest point within 1 mm of
+/// the support's top, above its top face.
+pub fn resting_support(scenario: &Scenario, pose: &Pose) -> Option<usize> {
+    let half = nalgebra::Vector3::from(scenario.spec.object.size) * 0.5;
+    let r = pose.rotation.matrix();
+    let lowest = pose.translation.z - (0..3).map(|k| r[(2, k)].abs() * half[k]).sum::<f64>();
+    scenario.spec.supports.iter().position(|s| {
+        let top = s.center[2] + 0.5 * s.size[2];
+        let over = (0..2).all(|k| (pose.translation[k] - s.center[k]).abs() <= 0.5 * s.size[k]);
+        over && (lowest - top).abs() <= 1e-3
     })
 }
 
@@ -105,7 +126,28 @@ pub fn rapier_plant(scenario: &Scenario) -> Result<RapierPlant, ScenarioError> {
         solver_iterations: r.solver_iterations,
         pgs_iterations: r.pgs_iterations,
     };
-    RapierPlant::new(model, &state, sensor_model(scenario), settings).map_err(|e| match e {
+    let surroundings = Surroundings {
+        object_size: scenario.spec.object.size.into(),
+        supports: scenario
+            .spec
+            .supports
+            .iter()
+            .map(|s| Support {
+                center: s.center.into(),
+                size: s.size.into(),
+                friction: s.friction,
+                restitution: s.restitution,
+            })
+            .collect(),
+    };
+    RapierPlant::new(
+        model,
+        &state,
+        sensor_model(scenario),
+        settings,
+        surroundings,
+    )
+    .map_err(|e| match e {
         PlantError::InvalidInput { field, requirement } => {
             ScenarioError::new(field, format!("must be {requirement}"))
         }
