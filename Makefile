@@ -18,5 +18,7 @@ docs:
 	$(DUALARM) faults --out docs/faults --force
 	$(DUALARM) run single-arm-circle --out docs/single-arm-circle --force
 	./.venv/bin/python scripts/stick_slip.py --out docs/figures
+	./.venv/bin/python scripts/engines_fig7.py --out docs/figures --force
+	./.venv/bin/python scripts/contact_figure.py --out docs/figures --force
 	$(DUALARM) keys --markdown > docs/scenario-reference.md
 	$(DUALARM) animate docs/reproduce/cmc --out docs/figures/paper-cmc.gif --fps 6 --dpi 60 --force

@@ -506,3 +506,29 @@ def test_every_body_and_term_is_visible(arm, model):
         for b in range(13)
     )
     assert np.max(np.abs(gyro) / scale) > 1e6 * TAU_REL
+
+
+def test_urdf_carries_each_link_capsule_as_collision_geometry(arm):
+    """Each link's collision cylinder runs from its joint to the next body's origin (the last
+    link's to the flange), measured here from the model's own poses, with the link's radius."""
+    import xml.etree.ElementTree as ET
+
+    robot = ET.fromstring(arm.to_urdf())
+    links = [link for link in robot.findall("link") if link.find("collision") is not None]
+    assert len(links) == 7
+    q = arm.posture
+    poses = np.asarray(arm.body_poses(q))[:7]
+    ends = [poses[j + 1][:3, 3] for j in range(6)] + [np.asarray(arm.forward_kinematics(q))[:3, 3]]
+    for j, link in enumerate(links):
+        length = np.linalg.norm(ends[j] - poses[j][:3, 3])
+        if length < 1e-9:  # two joint axes through one point: the capsule is a sphere
+            sphere = link.find("collision/geometry/sphere")
+            assert float(sphere.get("radius")) == arm.link_radii[j]
+            continue
+        cylinder = link.find("collision/geometry/cylinder")
+        assert abs(float(cylinder.get("length")) - length) < 1e-12, j
+        assert float(cylinder.get("radius")) == arm.link_radii[j]
+        # The cylinder's centre is the segment's midpoint, in the link frame.
+        xyz = np.array([float(v) for v in link.find("collision/origin").get("xyz").split()])
+        mid = poses[j][:3, :3].T @ (0.5 * (ends[j] - poses[j][:3, 3]))
+        np.testing.assert_allclose(xyz, mid, atol=1e-12)

@@ -32,7 +32,21 @@ def test_design_report_meets_the_sizing_rules(tmp_path, capsys):
         assert kinds == ["rotary", "cylinder"] * 3 + ["rotary"]
         assert all(a["bore"] <= 0.1 for a in arm["actuators"] if a["kind"] == "cylinder")
         assert all(a["valve_flow_lpm_at_70bar"] <= 100.0 + 1e-9 for a in arm["actuators"])
-    assert "smallest Jacobian singular value" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "smallest Jacobian singular value" in out
+    # The arms' closest approach along the path: their flanges, 0.8 m apart at the box's ends,
+    # less both radii; no support in paper.
+    c = report["clearance"]
+    assert c["links"] == [7, 7] and 0.5 < c["arms_m"] < 0.8, c
+    assert c["object_m"] > 0.0 and c["supports_m"] is None
+    assert "closest approach of the arms" in out
+
+
+def test_design_report_finds_the_table_of_pick_carry_place(tmp_path, capsys):
+    assert main(["design-report", "pick-carry-place", "--out", str(tmp_path), "--no-plots"]) == 0
+    c = json.loads((tmp_path / "design_report.json").read_text())["clearance"]
+    assert 0.0 < c["supports_m"] < 0.3, c
+    assert "to the supports" in capsys.readouterr().out
 
 
 def test_bad_input_is_one_line_naming_the_key_and_exit_status_2(tmp_path, capsys):

@@ -26,6 +26,9 @@ DUAL = {
     "eta_moment_max_nm",
     "grasp_force_max_n",
     "grasp_moment_max_nm",
+    "arm_clearance_min_m",
+    "arm_object_clearance_min_m",
+    "arm_support_clearance_min_m",
 }
 
 

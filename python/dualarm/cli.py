@@ -79,8 +79,28 @@ def _design_report(scenario_name: str, out: Path, plots: bool) -> dict:
             ],
             "actuators": arm["actuators"],
         }
+    c = report["clearance"]
+    summary["clearance"] = {
+        "arms_m": round(c["arms_m"], 4),
+        "links": [int(x) for x in c["links"]],
+        "time_s": c["time_s"],
+        "object_m": round(c["object_m"], 4),
+        "supports_m": None if c["supports_m"] == float("inf") else round(c["supports_m"], 4),
+    }
     out.mkdir(parents=True, exist_ok=True)
     (out / "design_report.json").write_text(json.dumps(summary, indent=2) + "\n")
+    a, b = c["links"]
+    print(
+        f"closest approach of the arms: {1e3 * c['arms_m']:.0f} mm between link {a} of arm 1 "
+        f"and link {b} of arm 2 at t = {c['time_s']:.2f} s"
+        + (" (their shapes overlap)" if c["arms_m"] < 0 else "")
+        + f"; arms to the object {1e3 * c['object_m']:.0f} mm"
+        + (
+            ""
+            if summary["clearance"]["supports_m"] is None
+            else f", to the supports {1e3 * c['supports_m']:.0f} mm"
+        )
+    )
     left = summary["left"]
     print(
         f"{'joint':>5} {'actuator':>9} {'size':>16} {'stroke':>10} {'valve':>10} "

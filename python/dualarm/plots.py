@@ -219,3 +219,40 @@ def plot_dual_arm(
         a.legend(loc="upper right", fontsize=7, ncol=3)
     fig.suptitle(f"{controller.upper()}: the object held by both arms")
     return _finish(fig, path, 120)
+
+
+def plot_contact(
+    pc: dict[str, np.ndarray],
+    cmc: dict[str, np.ndarray],
+    true_mass: float,
+    path: Path | str | None = None,
+) -> Figure:
+    """A run with supports (``pick-carry-place``), PC in the left column and CMC in the right:
+    the supports' normal and friction force on the object, its gap to the nearest support, the
+    internal force and moment beyond the minimum-contact share, and CMC's mass estimate."""
+    fig = _figure(5, (11, 11))[0]
+    fig.clear()
+    ax = fig.subplots(5, 2, sharex=True)
+    for col, (arrays, name) in enumerate(((pc, "PC"), (cmc, "CMC"))):
+        t = arrays["time"]
+        forces = arrays["support_forces"]
+        ax[0, col].plot(t, 1e-3 * forces[:, 0], "C0", lw=0.8, label="normal")
+        ax[0, col].plot(t, 1e-3 * forces[:, 1], "C3", lw=0.8, label="friction")
+        ax[0, col].set_ylabel("support force [kN]")
+        ax[0, col].set_title(name)
+        ax[0, col].legend(fontsize=7)
+        ax[1, col].plot(t, 1e3 * arrays["support_gap"], "k", lw=0.8)
+        ax[1, col].set_ylabel("gap to support [mm]")
+        ax[1, col].set_yscale("symlog", linthresh=0.01)
+        f, m = _internal(arrays)
+        ax[2, col].plot(t, f, "k", lw=0.8)
+        ax[2, col].set_ylabel(r"$\|\eta - \eta_{opt}\|$ [N]")
+        ax[3, col].plot(t, m, "k", lw=0.8)
+        ax[3, col].set_ylabel(r"$\|\eta - \eta_{opt}\|$ [N m]")
+        if "mass_estimate" in arrays:
+            ax[4, col].plot(t, arrays["mass_estimate"], label="estimate")
+        ax[4, col].axhline(true_mass, color="k", ls="--", lw=0.8, label=f"true {true_mass:.1f} kg")
+        ax[4, col].set_ylabel("object mass [kg]")
+        ax[4, col].set_xlabel("time [s]")
+        ax[4, col].legend(fontsize=7)
+    return _finish(fig, path, 110)

@@ -17,7 +17,10 @@ fn origin(p: &Pose) -> String {
 impl ArmModel {
     /// The arm without its cylinder bodies as URDF: joint axes, limits, masses, centres of mass and
     /// inertia tensors about them in each link frame. The world-to-base pose is a fixed joint.
-    pub fn to_urdf(&self, name: &str) -> String {
+    /// With `collision_radii`, each link also has collision geometry: its capsule of that radius
+    /// along its segment (joint to next joint, the last link to the flange) as the cylinder URDF
+    /// can describe (it has no capsule), a sphere where the segment has no length.
+    pub fn to_urdf(&self, name: &str, collision_radii: Option<&[f64; DOF]>) -> String {
         let mut s = String::new();
         let _ = writeln!(s, "<?xml version=\"1.0\"?>");
         let _ = writeln!(s, "<robot name=\"{name}\">");
@@ -52,9 +55,36 @@ impl ArmModel {
                 link.lower,
                 link.upper
             );
+            let collision = collision_radii.map_or(String::new(), |r| {
+                let end = if j + 1 < DOF {
+                    self.links[j + 1].placement.translation
+                } else {
+                    self.flange.translation
+                };
+                let length = end.norm();
+                if length < 1e-9 {
+                    return format!(
+                        "<collision><geometry><sphere radius=\"{:.17e}\"/></geometry></collision>",
+                        r[j]
+                    );
+                }
+                let turn = nalgebra::Rotation3::rotation_between(&nalgebra::Vector3::z(), &end)
+                    .unwrap_or_else(|| {
+                        nalgebra::Rotation3::from_axis_angle(
+                            &nalgebra::Vector3::x_axis(),
+                            std::f64::consts::PI,
+                        )
+                    });
+                format!(
+                    "<collision>{}<geometry><cylinder radius=\"{:.17e}\" length=\"{:.17e}\"/></geometry></collision>",
+                    origin(&Pose::new(turn, end * 0.5)),
+                    r[j],
+                    length
+                )
+            });
             let _ = writeln!(
                 s,
-                "  <link name=\"link{}\"><inertial><origin xyz=\"{:.17e} {:.17e} {:.17e}\" rpy=\"0 0 0\"/><mass value=\"{:.17e}\"/><inertia ixx=\"{:.17e}\" ixy=\"{:.17e}\" ixz=\"{:.17e}\" iyy=\"{:.17e}\" iyz=\"{:.17e}\" izz=\"{:.17e}\"/></inertial></link>",
+                "  <link name=\"link{}\"><inertial><origin xyz=\"{:.17e} {:.17e} {:.17e}\" rpy=\"0 0 0\"/><mass value=\"{:.17e}\"/><inertia ixx=\"{:.17e}\" ixy=\"{:.17e}\" ixz=\"{:.17e}\" iyy=\"{:.17e}\" iyz=\"{:.17e}\" izz=\"{:.17e}\"/></inertial>{}</link>",
                 j + 1,
                 b.com.x,
                 b.com.y,
@@ -65,7 +95,8 @@ impl ArmModel {
                 i[(0, 2)],
                 i[(1, 1)],
                 i[(1, 2)],
-                i[(2, 2)]
+                i[(2, 2)],
+                collision
             );
         }
         let _ = writeln!(s, "  <link name=\"flange\"/>");

@@ -13,6 +13,7 @@
 //! [`dualarm_plant::environment::Environment`] contract, in nalgebra types.
 #![deny(missing_docs)]
 
+pub mod clearance;
 mod convert;
 mod plant;
 mod settings;

@@ -1,6 +1,7 @@
 //! The machine as rapier bodies and joints, and the engine-neutral state written to and read from
 //! them.
 
+use crate::clearance::signed_distance;
 use crate::convert::{from_pose, from_rotation, from_vec, to_matrix, to_pose, to_rotation, to_vec};
 use crate::settings::RapierSettings;
 use crate::surroundings::Surroundings;
@@ -351,16 +352,7 @@ impl World {
                 }
             }
             let s = &self.physics.colliders[support];
-            let d = rapier3d_f64::parry::query::contact(
-                object.position(),
-                object.shape(),
-                s.position(),
-                s.shape(),
-                f64::MAX,
-            )
-            .ok()
-            .flatten()
-            .map_or(f64::INFINITY, |c| c.dist);
+            let d = signed_distance(object.position(), object.shape(), s.position(), s.shape());
             gap = f64::min(gap, d);
         }
         Contact {

@@ -147,6 +147,14 @@ impl PyScenario {
         out.set_item("min_contact_grasp_moment", r.min_contact_grasp_moment)?;
         out.set_item("left", arm_report(py, &r.left)?)?;
         out.set_item("right", arm_report(py, &r.right)?)?;
+        let c = PyDict::new(py);
+        c.set_item("arms_m", r.clearance.arms)?;
+        let (a, b) = r.clearance.links;
+        c.set_item("links", vec![a as i64, b as i64].into_pyarray(py))?;
+        c.set_item("time_s", r.clearance.time)?;
+        c.set_item("object_m", r.clearance.object)?;
+        c.set_item("supports_m", r.clearance.supports)?;
+        out.set_item("clearance", c)?;
         Ok(out)
     }
 
@@ -221,6 +229,8 @@ fn arm_report<'py>(py: Python<'py>, r: &ArmReport) -> PyResult<Bound<'py, PyDict
 pub(crate) struct PyArmModel {
     setup: ArmSetup,
     side: &'static str,
+    /// Each link's radius for the clearance checks and the URDF's collision geometry (m).
+    radii: [f64; DOF],
 }
 
 fn joints(name: &str, v: Vec<f64>) -> PyResult<JointVector> {
@@ -485,12 +495,22 @@ impl PyArmModel {
         Ok(Self {
             setup,
             side: self.side,
+            radii: self.radii,
         })
     }
 
-    /// URDF text of the arm without its cylinder bodies.
+    /// URDF text of the arm without its cylinder bodies, each link's capsule (`link_radii`) as
+    /// its collision cylinder.
     fn to_urdf(&self) -> String {
-        self.setup.model.to_urdf(&format!("dualarm_{}", self.side))
+        self.setup
+            .model
+            .to_urdf(&format!("dualarm_{}", self.side), Some(&self.radii))
+    }
+
+    /// Each link's radius as a capsule along its segment (m): the scenario's `arm.link_radii`.
+    #[getter]
+    fn link_radii<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.radii.to_vec().into_pyarray(py)
     }
 
     fn __repr__(&self) -> String {
@@ -526,14 +546,17 @@ impl PyArmModel {
 
     fn build(scenario: &Scenario, arm: &str) -> PyResult<Self> {
         let left = left_arm(&scenario.spec).map_err(scenario_error)?;
+        let radii = dualarm_sim::clearance::link_radii(scenario).map_err(scenario_error)?;
         match arm {
             "left" => Ok(Self {
                 setup: left,
                 side: "left",
+                radii,
             }),
             "right" => Ok(Self {
                 setup: left.mirrored(),
                 side: "right",
+                radii,
             }),
             _ => Err(PyValueError::new_err("arm: must be \"left\" or \"right\"")),
         }

@@ -3,7 +3,7 @@
 //! runs compute and log with, so the listing cannot drift from what a run writes.
 
 use crate::controllers::REGISTRY;
-use crate::dual_arm_run::{CHANNELS as DUAL_CHANNELS, metric as dual};
+use crate::dual_arm_run::{CHANNELS as DUAL_CHANNELS, CONTACT_CHANNELS, metric as dual};
 use crate::log::ChannelSpec;
 use crate::metrics::PAYLOAD_MASS_FINAL;
 use crate::metrics::{MetricSpec, TRACKING};
@@ -41,18 +41,20 @@ pub fn metrics() -> Vec<Listed<MetricSpec>> {
     for e in REGISTRY {
         add(&mut out, TRACKING, e.name);
         add(&mut out, dual::ALL, e.name);
+        add(&mut out, crate::clearance::METRICS, e.name);
         add(&mut out, e.metrics, e.name);
     }
     out
 }
 
-/// Every log channel, in the order runs log them.
+/// Every log channel, in the order runs log them (the contact channels only with supports).
 pub fn channels() -> Vec<Listed<ChannelSpec>> {
     let mut out = Vec::new();
     add(&mut out, SINGLE_CHANNELS, "vdc");
     for e in REGISTRY {
         add(&mut out, DUAL_CHANNELS, e.name);
         add(&mut out, e.channels, e.name);
+        add(&mut out, CONTACT_CHANNELS, e.name);
     }
     out
 }

@@ -16,7 +16,7 @@ use dualarm_model::ik::{IkSettings, solve};
 use dualarm_model::internal_force::{Weight, grasp_wrenches, optimal_internal_wrench};
 use dualarm_model::machine::ArmSetup;
 use dualarm_model::{DOF, JointVector, Pose, RigidBody, Wrench};
-use nalgebra::{Rotation3, Vector3};
+use nalgebra::Vector3;
 
 /// An IK error (m, rad) below which a sample counts as reached: the solver stops at 1e-12, and on
 /// a few samples stagnates between 1e-12 and 1e-10.
@@ -78,6 +78,23 @@ pub struct DesignReport {
     /// Largest torque of the grasp wrenches of the minimum-contact share (N·m): ≈ 0 when the
     /// wrists carry pure forces.
     pub min_contact_grasp_moment: f64,
+    /// The two arms' closest approach along the path (the links' capsules of `arm.link_radii`).
+    pub clearance: PathClearance,
+}
+
+/// The clearances along the path (signed distances, m: negative while shapes overlap).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PathClearance {
+    /// The smallest distance between a link of arm 1 and one of arm 2.
+    pub arms: f64,
+    /// Those links (1-based: arm 1's, arm 2's).
+    pub links: (usize, usize),
+    /// When (s).
+    pub time: f64,
+    /// The smallest distance between an arm's links (the last left out) and the object.
+    pub object: f64,
+    /// The smallest distance between an arm's links and the supports (infinite without).
+    pub supports: f64,
 }
 
 /// Force an actuator can deliver in the direction of `demand` at supply pressure.
@@ -213,7 +230,7 @@ impl DesignReport {
         let path = Path::from_spec(&s.trajectory)?;
         for k in 0..samples {
             let t = s.trajectory.duration * k as f64 / (samples - 1).max(1) as f64;
-            let pose = Pose::new(Rotation3::identity(), path.at(t).position);
+            let pose = Pose::new(path.at(t).rotation, path.at(t).position);
             // At rest the net wrench on the object is its gravity term G_O (§1.3), in {O} axes.
             let f = object
                 .body
@@ -234,6 +251,30 @@ impl DesignReport {
         }
         report.left = track(&left, &path, &report.times, &targets[0], &shares[0])?;
         report.right = track(&right, &path, &report.times, &targets[1], &shares[1])?;
+        let q: Vec<[JointVector; 2]> = report
+            .left
+            .joint_angles
+            .iter()
+            .zip(&report.right.joint_angles)
+            .map(|(a, b)| [JointVector::from(*a), JointVector::from(*b)])
+            .collect();
+        let poses: Vec<Pose> = report
+            .times
+            .iter()
+            .map(|t| {
+                let d = path.at(*t);
+                Pose::new(d.rotation, d.position)
+            })
+            .collect();
+        let ((arms, j, k, at), to_object, to_supports) =
+            crate::clearance::along(&crate::clearance::shapes(scenario)?, &q, &poses);
+        report.clearance = PathClearance {
+            arms,
+            links: (j + 1, k + 1),
+            time: report.times[at],
+            object: to_object,
+            supports: to_supports,
+        };
         // Half the object, expressed in each flange frame (the flange coincides with {Ti}).
         let half = object.body.scaled(0.5);
         for (arm, setup, grasp) in [

@@ -5,10 +5,11 @@
 //! internal wrenches come from the environment's truth.
 
 use crate::ScenarioError;
+use crate::clearance::ClearanceWatch;
 use crate::closed_loop::{ClosedLoop, RunRecord};
 use crate::controllers::{self, Controller, Machine, RunFacts};
 use crate::health::{RunError, Watch, finite_commands};
-use crate::log::{Channel, LogLayout};
+use crate::log::{Channel, ChannelSpec, LogLayout};
 use crate::metrics::{Metrics, Tracking, TrackingChannels, step_window};
 use crate::scenario::Scenario;
 use crate::setup::plant::{environment, plant_model};
@@ -47,9 +48,22 @@ crate::log::declare_channels! {
     valve_commands_unsaturated: "valve_commands_unsaturated", [2, 7], "1", "Valve commands before the clip.";
     reference_residual: "reference_residual", [2], "1", "Each arm's joint-reference residual (IK task error norm).";
     object_twist: "object_twist", [6], "m/s, rad/s", "The true twist ^O V of {O}, {O} axes, [v; ω].";
-    support_forces: "support_forces", [2], "N", "The supports' total normal and friction force on the object (zero without supports).";
-    support_gap: "support_gap", [1], "m", "Signed distance from the object to the nearest support: negative while they overlap (NaN without supports).";
 }
+
+/// The contact channels, logged only by a scenario with supports.
+pub const CONTACT_CHANNELS: &[&ChannelSpec] = &[&SUPPORT_FORCES, &SUPPORT_GAP];
+const SUPPORT_FORCES: ChannelSpec = ChannelSpec {
+    name: "support_forces",
+    shape: &[2],
+    unit: "N",
+    description: "The supports' total normal and friction force on the object over the period.",
+};
+const SUPPORT_GAP: ChannelSpec = ChannelSpec {
+    name: "support_gap",
+    shape: &[1],
+    unit: "m",
+    description: "Signed distance from the object to the nearest support: negative while they overlap.",
+};
 
 /// The metrics every dual-arm run reports beyond the tracking metrics.
 pub mod metric {
@@ -153,6 +167,9 @@ pub struct DualArmRun<E = Box<dyn Environment>> {
     ch: Channels,
     /// The handles of the controller's own channels.
     controller_channels: Vec<Channel>,
+    /// The contact channels (forces, gap) of a scenario with supports.
+    contact_channels: Option<(Channel, Channel)>,
+    clearance: ClearanceWatch,
     watch: Watch,
     /// The step window, and the metrics accumulated over every tick.
     window: (f64, f64),
@@ -214,6 +231,8 @@ impl<E: Environment + Send + Sync> DualArmRun<E> {
         let mut layout = LogLayout::new();
         let ch = Channels::declare(&mut layout);
         let controller_channels = entry.channels.iter().map(|c| layout.add(c)).collect();
+        let contact_channels = (!s.supports.is_empty())
+            .then(|| (layout.add(&SUPPORT_FORCES), layout.add(&SUPPORT_GAP)));
         let path = Path::from_spec(&s.trajectory)?;
         let window = step_window(path.motion_start());
         let tracking = TrackingChannels {
@@ -236,6 +255,8 @@ impl<E: Environment + Send + Sync> DualArmRun<E> {
             object_mass,
             ch,
             controller_channels,
+            contact_channels,
+            clearance: ClearanceWatch::new(scenario)?,
             watch: Watch::new(machine.arms.to_vec(), rigid.then_some(grasp), dt),
             record: RunRecord::new(layout, s.trajectory.duration, dt, s.log.every)?,
         })
@@ -269,6 +290,7 @@ impl<E: Environment + Send + Sync> DualArmRun<E> {
             return None;
         }
         self.wrenches.write(&mut out);
+        self.clearance.write(&mut out);
         out.number(&metric::RAMP_IN, self.ramp_in_s());
         self.control.metrics(&self.facts(), &mut out);
         Some(out)
@@ -443,9 +465,11 @@ impl<E: Environment + Send + Sync> ClosedLoop for DualArmRun<E> {
             ],
         );
         log.push(ch.object_twist, truth.object.twist.as_slice());
-        let c = &truth.contact;
-        log.push(ch.support_forces, &[c.normal_force, c.friction_force]);
-        log.push(ch.support_gap, &[c.gap]);
+        if let Some((forces, gap)) = self.contact_channels {
+            let c = &truth.contact;
+            log.push(forces, &[c.normal_force, c.friction_force]);
+            log.push(gap, &[c.gap]);
+        }
         self.control.log(&self.controller_channels, log);
         self.tracking.observe(log);
         self.wrenches.observe(
@@ -462,6 +486,8 @@ impl<E: Environment + Send + Sync> ClosedLoop for DualArmRun<E> {
             finite_commands(t, i, &arm.commands_unsaturated)?;
         }
         self.watch.check(t, &truth.arms, Some(&object))?;
+        self.clearance
+            .observe(t, &[truth.arms[0].q, truth.arms[1].q], &object);
         self.plant
             .step(&out.commands())
             .map_err(|e| RunError::plant(t, e))
@@ -484,6 +510,7 @@ impl<E: Environment + Send + Sync> ClosedLoop for DualArmRun<E> {
             .collect();
         out.extend(self.control.warnings());
         out.extend(self.watch.warnings());
+        out.extend(self.clearance.warning());
         out
     }
 

@@ -12,6 +12,7 @@
 #![deny(missing_docs)]
 
 pub mod catalogue;
+pub mod clearance;
 pub mod closed_loop;
 pub mod controllers;
 pub mod design_report;

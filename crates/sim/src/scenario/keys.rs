@@ -861,6 +861,14 @@ pub const KEYS: &[Key] = &[
         "The cylinder closed chain driving the joint.",
     ),
     key(
+        "arm.link_radii",
+        "7 numbers",
+        "m",
+        Some("a tenth of each link's segment, at least 0.04"),
+        Other("each finite and > 0"),
+        "Each link's radius as a capsule from its joint to the next (the last to the flange), for the clearance between the arms, the object and the supports.",
+    ),
+    key(
         "arm.joints[i].hydraulics",
         "table",
         "",

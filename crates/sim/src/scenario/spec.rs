@@ -79,6 +79,10 @@ pub struct ArmSpec {
     pub posture_deg: [f64; 7],
     /// The seven joints, from the base out.
     pub joints: Vec<JointSpec>,
+    /// Each link's radius as a capsule along its segment, for the clearance checks (m); a tenth
+    /// of the segment's length, at least 4 cm, by default.
+    #[serde(default)]
+    pub link_radii: Option<[f64; 7]>,
 }
 
 /// The held object.

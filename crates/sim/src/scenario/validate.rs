@@ -73,6 +73,14 @@ impl Scenario {
             }
         }
         crate::faults::check(&s.faults)?;
+        if let Some(r) = &s.arm.link_radii
+            && !r.iter().all(|x| x.is_finite() && *x > 0.0)
+        {
+            return Err(ScenarioError::new(
+                "arm.link_radii",
+                "every entry must be finite and > 0",
+            ));
+        }
         for (i, support) in s.supports.iter().enumerate() {
             let key = |field: &str| format!("supports[{i}].{field}");
             if p.engine != "rapier" {

@@ -216,6 +216,24 @@ pub fn environment(scenario: &Scenario) -> Result<Box<dyn Environment>, Scenario
     Ok(Box::new(faulty))
 }
 
+/// The object's box and the supports a scenario describes.
+pub fn surroundings(scenario: &Scenario) -> Surroundings {
+    Surroundings {
+        object_size: scenario.spec.object.size.into(),
+        supports: scenario
+            .spec
+            .supports
+            .iter()
+            .map(|s| Support {
+                center: s.center.into(),
+                size: s.size.into(),
+                friction: s.friction,
+                restitution: s.restitution,
+            })
+            .collect(),
+    }
+}
+
 /// The sensors a scenario describes.
 pub fn sensor_model(scenario: &Scenario) -> SensorModel {
     let n = &scenario.spec.sensors;

@@ -1,0 +1,182 @@
+//! The clearance between the arms, the object and the supports along a run: each link a capsule
+//! of the scenario's radius (`arm.link_radii`), checked every [`CLEARANCE_EVERY`] ticks by parry's
+//! queries (`dualarm_plant_rapier::clearance`), its minima reported as metrics and an overlap of
+//! the two arms' shapes as a warning.
+
+use crate::ScenarioError;
+use crate::metrics::{MetricSpec, MetricValue, Metrics};
+use crate::scenario::Scenario;
+use crate::setup::plant::{plant_model, surroundings};
+use dualarm_model::{DOF, JointVector, Pose};
+use dualarm_plant_rapier::clearance::{Clearance, default_link_radius, link_segments};
+
+/// Ticks between two clearance checks (10 ms at 1 kHz): the arms move at most a few millimetres
+/// in between.
+pub const CLEARANCE_EVERY: usize = 10;
+
+crate::metrics::declare_metric!(
+    pub ARM_CLEARANCE_MIN,
+    "arm_clearance_min_m",
+    "m",
+    "Smallest signed distance between a link of arm 1 and one of arm 2 (capsules of arm.link_radii), every 10 ticks; negative while they overlap."
+);
+crate::metrics::declare_metric!(
+    pub OBJECT_CLEARANCE_MIN,
+    "arm_object_clearance_min_m",
+    "m",
+    "Smallest signed distance between an arm's links (the last, which holds it, left out) and the object's box, every 10 ticks."
+);
+crate::metrics::declare_metric!(
+    pub SUPPORT_CLEARANCE_MIN,
+    "arm_support_clearance_min_m",
+    "m",
+    "Smallest signed distance between an arm's links and the supports, every 10 ticks (not defined without supports)."
+);
+
+/// The clearance metrics, in the order runs report them.
+pub const METRICS: &[&MetricSpec] = &[
+    &ARM_CLEARANCE_MIN,
+    &OBJECT_CLEARANCE_MIN,
+    &SUPPORT_CLEARANCE_MIN,
+];
+
+/// Each link's radius (m): `arm.link_radii`, or by default a tenth of each link's segment, at
+/// least 4 cm. Both arms have the same.
+pub fn link_radii(scenario: &Scenario) -> Result<[f64; DOF], ScenarioError> {
+    let left = crate::setup::arm::left_arm(&scenario.spec)?;
+    Ok(scenario
+        .spec
+        .arm
+        .link_radii
+        .unwrap_or(link_segments(&left.model).map(default_link_radius)))
+}
+
+/// The shapes of a scenario's machine: both arms' links with [`link_radii`], the object's box
+/// and the supports.
+pub fn shapes(scenario: &Scenario) -> Result<Clearance, ScenarioError> {
+    let model = plant_model(scenario)?;
+    let radii = link_radii(scenario)?;
+    Ok(Clearance::new(
+        [model.arms[0].model.clone(), model.arms[1].model.clone()],
+        [radii; 2],
+        &surroundings(scenario),
+    ))
+}
+
+/// The smallest arm-to-arm clearance so far: where and when.
+#[derive(Clone, Copy, Debug)]
+struct Pair {
+    distance: f64,
+    time: f64,
+    links: (usize, usize),
+}
+
+/// The run's smallest clearances.
+#[derive(Clone, Debug)]
+pub struct ClearanceWatch {
+    shapes: Clearance,
+    has_supports: bool,
+    ticks: usize,
+    arms: Option<Pair>,
+    /// The first overlap of the two arms' shapes.
+    overlap: Option<Pair>,
+    object: f64,
+    supports: f64,
+}
+
+impl ClearanceWatch {
+    /// A watch over `scenario`'s shapes.
+    pub fn new(scenario: &Scenario) -> Result<Self, ScenarioError> {
+        Ok(Self {
+            shapes: shapes(scenario)?,
+            has_supports: !scenario.spec.supports.is_empty(),
+            ticks: 0,
+            arms: None,
+            overlap: None,
+            object: f64::INFINITY,
+            supports: f64::INFINITY,
+        })
+    }
+
+    /// One tick's true joint angles and pose of {O} at `time`.
+    pub fn observe(&mut self, time: f64, q: &[JointVector; 2], object: &Pose) {
+        self.ticks += 1;
+        if !(self.ticks - 1).is_multiple_of(CLEARANCE_EVERY) {
+            return;
+        }
+        let c = self.shapes.at(q, object);
+        let pair = Pair {
+            distance: c.arms.distance,
+            time,
+            links: (c.arms.first, c.arms.second),
+        };
+        if self.arms.is_none_or(|p| pair.distance < p.distance) {
+            self.arms = Some(pair);
+        }
+        if pair.distance < 0.0 && self.overlap.is_none() {
+            self.overlap = Some(pair);
+        }
+        self.object = self
+            .object
+            .min(c.object[0].distance.min(c.object[1].distance));
+        self.supports = self
+            .supports
+            .min(c.supports[0].distance.min(c.supports[1].distance));
+    }
+
+    /// The minima as metrics (missing before the first check, and to the supports without any).
+    pub fn write(&self, out: &mut Metrics) {
+        let value = |checked: bool, x: f64| {
+            if checked {
+                MetricValue::Number(x)
+            } else {
+                MetricValue::Missing
+            }
+        };
+        let checked = self.arms.is_some();
+        out.set(
+            &ARM_CLEARANCE_MIN,
+            value(checked, self.arms.map_or(f64::NAN, |p| p.distance)),
+        );
+        out.set(&OBJECT_CLEARANCE_MIN, value(checked, self.object));
+        out.set(
+            &SUPPORT_CLEARANCE_MIN,
+            value(checked && self.has_supports, self.supports),
+        );
+    }
+
+    /// An overlap of the arms' shapes, in one sentence.
+    pub fn warning(&self) -> Option<String> {
+        self.overlap.map(|p| {
+            format!(
+                "the arms' shapes overlap: link {} of arm 1 and link {} of arm 2 by {:.1} mm at \
+                 t = {:.3} s (capsules of arm.link_radii)",
+                p.links.0 + 1,
+                p.links.1 + 1,
+                -1e3 * p.distance,
+                p.time
+            )
+        })
+    }
+}
+
+/// The closest approach of the two arms along `q` (per sample, with {O} at `object`): its
+/// distance, the links (0-based) and the sample's index; and the smallest arm-to-object and
+/// arm-to-support clearances.
+pub fn along(
+    shapes: &Clearance,
+    q: &[[JointVector; 2]],
+    object: &[Pose],
+) -> ((f64, usize, usize, usize), f64, f64) {
+    let mut arms = (f64::INFINITY, 0, 0, 0);
+    let (mut to_object, mut to_supports) = (f64::INFINITY, f64::INFINITY);
+    for (k, (q, o)) in q.iter().zip(object).enumerate() {
+        let c = shapes.at(q, o);
+        if c.arms.distance < arms.0 {
+            arms = (c.arms.distance, c.arms.first, c.arms.second, k);
+        }
+        to_object = to_object.min(c.object[0].distance.min(c.object[1].distance));
+        to_supports = to_supports.min(c.supports[0].distance.min(c.supports[1].distance));
+    }
+    (arms, to_object, to_supports)
+}
