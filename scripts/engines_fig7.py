@@ -3,8 +3,8 @@
 machine both simulate (the cylinders lumped), and the engines' difference in the position error,
 as the README and docs/engines.md show it.
 
-Writes ``engines-fig7.png`` and ``engines-fig7.json`` (the RMS of each engine's errors and how far
-apart the engines' {O} runs) into ``--out``:
+Writes ``engines-fig7.png`` and ``engines-fig7.json`` (how far apart the engines' {O} runs: RMS and
+largest over the run) into ``--out``:
 
     .venv/bin/python scripts/engines_fig7.py --out docs/figures
 """

@@ -34,10 +34,10 @@ def test_design_report_meets_the_sizing_rules(tmp_path, capsys):
         assert all(a["valve_flow_lpm_at_70bar"] <= 100.0 + 1e-9 for a in arm["actuators"])
     out = capsys.readouterr().out
     assert "smallest Jacobian singular value" in out
-    # The arms' closest approach along the path: their flanges, 0.8 m apart at the box's ends,
-    # less both radii; no support in paper.
+    # The arms' closest approach along the path (the two last links, welded to the box's ends,
+    # left out); no support in paper.
     c = report["clearance"]
-    assert c["links"] == [7, 7] and 0.5 < c["arms_m"] < 0.8, c
+    assert c["links"] != [7, 7] and 0.8 < c["arms_m"] < 1.5, c
     assert c["object_m"] > 0.0 and c["supports_m"] is None
     assert "closest approach of the arms" in out
 

@@ -416,6 +416,17 @@ impl ArmModel {
         }
     }
 
+    /// The end of link `j`'s segment in its own frame (its start is the frame's origin): the next
+    /// joint's origin, the flange's for the last link. The clearance checks and the URDF's
+    /// collision geometry put the link's capsule along it.
+    pub fn segment_end(&self, j: usize) -> Vector3<f64> {
+        if j + 1 < DOF {
+            self.links[j + 1].placement.translation
+        } else {
+            self.flange.translation
+        }
+    }
+
     /// Pin-to-pin length, dl/dq (the lever arm) and d²l/dq² of each cylinder at `q`.
     pub fn cylinder_lengths(&self, q: &JointVector) -> [Coordinate; CYLINDERS] {
         self.cylinders.map(|c| c.triangle.at(q[c.joint]).length)

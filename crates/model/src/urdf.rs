@@ -56,11 +56,7 @@ impl ArmModel {
                 link.upper
             );
             let collision = collision_radii.map_or(String::new(), |r| {
-                let end = if j + 1 < DOF {
-                    self.links[j + 1].placement.translation
-                } else {
-                    self.flange.translation
-                };
+                let end = self.segment_end(j);
                 let length = end.norm();
                 if length < 1e-9 {
                     return format!(

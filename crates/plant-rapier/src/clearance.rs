@@ -25,13 +25,7 @@ pub fn default_link_radius(length: f64) -> f64 {
 /// Each link's segment in its own frame: from the joint's origin to the next joint's (the last
 /// link's to the flange's).
 pub fn link_segments(arm: &ArmModel) -> [f64; DOF] {
-    std::array::from_fn(|j| {
-        if j + 1 < DOF {
-            arm.links[j + 1].placement.translation.norm()
-        } else {
-            arm.flange.translation.norm()
-        }
-    })
+    std::array::from_fn(|j| arm.segment_end(j).norm())
 }
 
 /// The closest pair of one kind at one posture: its signed distance (m) and which parts.
@@ -66,7 +60,8 @@ impl Closest {
 /// The clearances at one posture of both arms and the object.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Clearances {
-    /// Between a link of arm 1 and one of arm 2.
+    /// Between a link of arm 1 and one of arm 2 (the two last links, welded to the object's ends
+    /// and so a constant distance apart, left out).
     pub arms: Closest,
     /// Between each arm's links (the last, which holds the object, left out) and the object.
     pub object: [Closest; 2],
@@ -109,13 +104,8 @@ impl Clearance {
             let arm = &self.arms[i];
             let poses = arm.body_poses(&q[i]);
             std::array::from_fn(|j| {
-                let end = if j + 1 < DOF {
-                    arm.links[j + 1].placement.translation
-                } else {
-                    arm.flange.translation
-                };
                 let a = poses[j].translation;
-                let b = poses[j].transform_point(&end);
+                let b = poses[j].transform_point(&arm.segment_end(j));
                 Capsule::new(to_vec(&a), to_vec(&b), self.radii[i][j])
             })
         })
@@ -132,7 +122,9 @@ impl Clearance {
         };
         for (j, a) in capsules[0].iter().enumerate() {
             for (k, b) in capsules[1].iter().enumerate() {
-                out.arms.keep(signed_distance(&here, a, &here, b), j, k);
+                if j + 1 < DOF || k + 1 < DOF {
+                    out.arms.keep(signed_distance(&here, a, &here, b), j, k);
+                }
             }
         }
         let box_pose = to_pose(object);

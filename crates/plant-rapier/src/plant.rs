@@ -21,6 +21,8 @@ pub struct RapierPlant {
     model: PlantModel,
     settings: RapierSettings,
     world: World,
+    /// The object's shape and the supports, from which a set state rebuilds the world.
+    surroundings: Surroundings,
     /// Each actuator's pressures, spool and friction states (arm 1 first).
     actuators: [[ActuatorState; DOF]; 2],
     start_time: f64,
@@ -41,8 +43,8 @@ pub struct RapierPlant {
 /// for the welds to converge within that one step (at 16 the `paper` hold reads within 0.1 %).
 const PROBE_SWEEPS: usize = 100;
 
-/// The stroke, stroke rate and lever of every joint's actuator of both arms.
-type Strokes = [[(f64, f64, f64); DOF]; 2];
+/// The stroke and stroke rate of every joint's actuator of both arms.
+type Strokes = [[(f64, f64); DOF]; 2];
 
 impl RapierPlant {
     /// A plant at `state`, time 0, valves closed. `model` is the machine with its cylinders
@@ -71,10 +73,28 @@ impl RapierPlant {
                 requirement: "a whole fraction of the control period",
             });
         }
-        if settings.solver_iterations == 0 || settings.pgs_iterations == 0 {
+        for (field, n) in [
+            ("plant.rapier.solver_iterations", settings.solver_iterations),
+            ("plant.rapier.pgs_iterations", settings.pgs_iterations),
+        ] {
+            if n == 0 {
+                return Err(PlantError::InvalidInput {
+                    field,
+                    requirement: "at least 1",
+                });
+            }
+        }
+        // A tree cannot hold the barrels and rods: a model that still has them is not simulated
+        // lighter without a word.
+        if model.arms.iter().any(|a| {
+            a.model
+                .cylinders
+                .iter()
+                .any(|c| c.barrel.mass != 0.0 || c.rod.mass != 0.0)
+        }) {
             return Err(PlantError::InvalidInput {
-                field: "plant.rapier.solver_iterations",
-                requirement: "at least 1 (and pgs_iterations at least 1)",
+                field: "model.arms",
+                requirement: "arms whose cylinders are lumped onto their links (ArmModel::lumped)",
             });
         }
         state.check()?;
@@ -100,6 +120,7 @@ impl RapierPlant {
             },
             built_flows,
             settings,
+            surroundings,
             model,
         };
         plant.set_state(state, 0.0)?;
@@ -119,7 +140,10 @@ impl RapierPlant {
     fn strokes(&self) -> Strokes {
         std::array::from_fn(|i| {
             let (q, qd) = self.world.joints(i);
-            std::array::from_fn(|j| self.model.arms[i].stroke(j, q[j], qd[j]))
+            std::array::from_fn(|j| {
+                let (x, xd, _) = self.model.arms[i].stroke(j, q[j], qd[j]);
+                (x, xd)
+            })
         })
     }
 
@@ -131,7 +155,7 @@ impl RapierPlant {
         for i in 0..2 {
             let setup = &self.model.arms[i];
             let net: [f64; DOF] = std::array::from_fn(|j| {
-                let (x, xd, _) = start[i][j];
+                let (x, xd) = start[i][j];
                 setup.actuators[j]
                     .model
                     .derivative(&self.actuators[i][j], x, xd, commands[i][j])
@@ -145,7 +169,7 @@ impl RapierPlant {
         for i in 0..2 {
             for j in 0..DOF {
                 let actuator = &self.model.arms[i].actuators[j].model;
-                let ((x0, xd0, _), (x1, xd1, _)) = (start[i][j], end[i][j]);
+                let ((x0, xd0), (x1, xd1)) = (start[i][j], end[i][j]);
                 let rates = |y: &[f64; ActuatorState::LEN], s: f64| {
                     let d = actuator.derivative(
                         &ActuatorState::from_array(y),
@@ -189,8 +213,7 @@ impl RapierPlant {
     /// A run's own steps settle the welds over the steps before (each starts from the motion
     /// the last one left); a state set from outside has no such history. rapier finishes its
     /// set-up in its first step, which is therefore taken and undone first.
-    fn probe_wrenches(&mut self) {
-        let state = self.state();
+    fn probe_wrenches(&mut self, state: &PlantState) {
         let commands = self.last_commands;
         let start = self.strokes();
         self.world.set_pgs_iterations(PROBE_SWEEPS);
@@ -198,7 +221,7 @@ impl RapierPlant {
             self.substep(&commands, &start);
             self.wrenches = [self.world.grasp_wrench(0), self.world.grasp_wrench(1)];
             self.contact = self.world.contact();
-            self.put(&state);
+            self.put(state);
         }
         self.world.set_pgs_iterations(self.settings.pgs_iterations);
     }
@@ -266,10 +289,20 @@ impl Environment for RapierPlant {
                 requirement: "finite",
             });
         }
+        // A fresh world: no solver or contact history survives, so a rewound plant runs as a new
+        // one would, bit for bit.
+        let q = [state.arms[0].q, state.arms[1].q];
+        self.world = World::new(
+            &self.model,
+            &q,
+            &state.object,
+            &self.settings,
+            &self.surroundings,
+        );
         self.put(state);
         self.start_time = time;
         self.periods = 0;
-        self.probe_wrenches();
+        self.probe_wrenches(state);
         self.sample();
         Ok(())
     }
@@ -279,9 +312,12 @@ impl Environment for RapierPlant {
         set_machine_actuator_parameter(&mut self.model, &self.built_flows, &parameter)?;
         if let Parameter::Object(body) = parameter {
             self.model.object.body = body;
-            // The object's body takes the new mass properties, keeping its pose and motion.
+            // The object's body takes the new mass properties, keeping its pose and motion; the
+            // wrenches and readings follow them at once, as the exact engine's do.
             let state = self.state();
             self.put(&state);
+            self.probe_wrenches(&state);
+            self.sample();
         }
         Ok(())
     }

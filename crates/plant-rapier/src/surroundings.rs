@@ -15,13 +15,6 @@ pub struct Support {
     pub restitution: f64,
 }
 
-impl Support {
-    /// Height of the box's top face (m).
-    pub fn top(&self) -> f64 {
-        self.center.z + 0.5 * self.size.z
-    }
-}
-
 /// The object's shape and the supports around it.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Surroundings {

@@ -259,6 +259,8 @@ impl World {
     pub(crate) fn set_object(&mut self, o: &ObjectState, body: &RigidBody) {
         let rb = &mut self.physics.bodies[self.object];
         rb.set_additional_mass_properties(mass_properties(body), true);
+        // Now, not at the next step: the twist below is set about the new centre of mass.
+        rb.recompute_mass_properties_from_colliders(&self.physics.colliders);
         let r = o.orientation.to_rotation_matrix();
         rb.set_position(
             rapier3d_f64::math::Pose::from_parts(to_vec(&o.position), to_rotation(&o.orientation)),

@@ -29,12 +29,12 @@ pub struct Truth {
 /// The held object's contact with the supports of the world (a table it rests on).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Contact {
-    /// Magnitude of the total normal force the supports apply to the object (N).
+    /// The normal forces the supports apply to the object, summed over the contact points (N).
     pub normal_force: f64,
-    /// Magnitude of the total friction force they apply to it (N).
+    /// The friction forces they apply to it, their magnitudes summed over the contacts (N).
     pub friction_force: f64,
     /// Signed distance from the object to the nearest support (m): negative while they overlap,
-    /// NaN in a world without supports.
+    /// infinite in a world without supports.
     pub gap: f64,
 }
 
@@ -43,7 +43,7 @@ impl Contact {
     pub const NONE: Contact = Contact {
         normal_force: 0.0,
         friction_force: 0.0,
-        gap: f64::NAN,
+        gap: f64::INFINITY,
     };
 }
 

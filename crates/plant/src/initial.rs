@@ -45,13 +45,17 @@ impl PlantModel {
         let eta = optimal_internal_wrench(&u1, &u2, &weight, &Weight::identity())
             .expect("the scenario checked eq. (26) for these grasps");
         let (f1, f2) = grasp_wrenches(&u1, &u2, &weight, &eta);
-        let (t1, t2) = (&self.object.grasp_left, &self.object.grasp_right);
-        let line = (t2.translation - t1.translation).normalize() * squeeze;
-        let push = |t: &Pose, f: nalgebra::Vector3<f64>| {
-            let f = t.rotation.inverse() * f;
-            Wrench::new(f.x, f.y, f.z, 0.0, 0.0, 0.0)
+        let (f1, f2) = if squeeze == 0.0 {
+            (f1, f2)
+        } else {
+            let (t1, t2) = (&self.object.grasp_left, &self.object.grasp_right);
+            let line = (t2.translation - t1.translation).normalize() * squeeze;
+            let push = |t: &Pose, f: nalgebra::Vector3<f64>| {
+                let f = t.rotation.inverse() * f;
+                Wrench::new(f.x, f.y, f.z, 0.0, 0.0, 0.0)
+            };
+            (f1 + push(t1, line), f2 + push(t2, -line))
         };
-        let (f1, f2) = (f1 + push(t1, line), f2 + push(t2, -line));
         let mut arms = [None, None];
         for (i, (arm, f)) in self.arms.iter().zip([f1, f2]).enumerate() {
             let target = object_pose.compose(self.object.grasp(i));

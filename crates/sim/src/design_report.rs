@@ -218,6 +218,12 @@ fn track(
 impl DesignReport {
     /// Runs the check at `samples` evenly spaced times over the scenario's duration.
     pub fn run(scenario: &Scenario, samples: usize) -> Result<Self, ScenarioError> {
+        if samples < 2 {
+            return Err(ScenarioError::new(
+                "",
+                "a design report needs at least 2 samples",
+            ));
+        }
         let s = &scenario.spec;
         let left = left_arm(s)?;
         let right = left.mirrored();

@@ -56,7 +56,7 @@ const SUPPORT_FORCES: ChannelSpec = ChannelSpec {
     name: "support_forces",
     shape: &[2],
     unit: "N",
-    description: "The supports' total normal and friction force on the object over the period.",
+    description: "The supports' normal and friction forces on the object, each summed over the contacts, in the period's last engine step.",
 };
 const SUPPORT_GAP: ChannelSpec = ChannelSpec {
     name: "support_gap",

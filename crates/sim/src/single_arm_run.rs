@@ -72,6 +72,17 @@ impl SingleArmRun {
                 "are applied to dual-arm runs (pc, pc-adaptive, cmc); the single-arm run takes none",
             ));
         }
+        if s.plant.engine != "exact" || !s.supports.is_empty() {
+            // The single arm has the exact engine only; refused rather than ignored.
+            return Err(ScenarioError::new(
+                if s.supports.is_empty() {
+                    "plant.engine"
+                } else {
+                    "supports"
+                },
+                "the single-arm run has the exact engine only, without supports",
+            ));
+        }
         let share = s
             .single_arm
             .as_ref()

@@ -68,6 +68,9 @@ fn the_arms_closest_links_match_a_brute_force_distance() {
         let mut brute = (f64::INFINITY, 0, 0);
         for j in 0..7 {
             for k in 0..7 {
+                if j == 6 && k == 6 {
+                    continue; // both welded to the box's ends: left out
+                }
                 let d = sampled(seg[0][j], seg[1][k]) - radii[j] - radii[k];
                 if d < brute.0 {
                     brute = (d, j, k);

@@ -47,6 +47,9 @@ fn the_box_is_picked_carried_and_placed_and_the_table_and_arms_share_its_weight(
         r.advance(usize::MAX);
         assert!(r.finished(), "{kind}: {:?}", r.error());
         let s = series(&r);
+        // Never 1 mm into the table, touch-down included.
+        let deepest = s.iter().map(|x| x.2).fold(f64::INFINITY, f64::min);
+        assert!(deepest > -1e-3, "{kind}: {deepest} m into the table");
         let during = |a: f64, b: f64| s.iter().filter(move |x| x.0 >= a && x.0 < b);
         // At rest on the table before lift-off, after the arms' first half-second: the table
         // and the arms carry the weight together, the box sunk less than 1 mm.

@@ -381,9 +381,11 @@ fn a_derived_error_names_the_keys_it_came_from() {
 #[test]
 fn the_rapier_settings_are_checked_naming_the_key() {
     let load = |extra: &str| Scenario::from_toml(&format!("extends = \"paper\"\n{extra}"), None);
+    let rapier = "[plant]\nengine = \"rapier\"\n";
     for (table, key) in [
         ("[plant.rapier]\nstep = 0.0003\n", "plant.rapier.step"),
         ("[plant.rapier]\nstep = -0.00025\n", "plant.rapier.step"),
+        ("[plant.rapier]\nstep = 1e-9\n", "plant.rapier.step"),
         (
             "[plant.rapier]\nsolver_iterations = 0\n",
             "plant.rapier.solver_iterations",
@@ -392,12 +394,16 @@ fn the_rapier_settings_are_checked_naming_the_key() {
             "[plant.rapier]\npgs_iterations = 5000\n",
             "plant.rapier.pgs_iterations",
         ),
+        ("[grasp]\nkind = \"compliant\"\n", "grasp.kind"),
     ] {
-        assert_eq!(load(table).unwrap_err().key, key, "{table}");
+        assert_eq!(
+            load(&format!("{rapier}{table}")).unwrap_err().key,
+            key,
+            "{table}"
+        );
     }
-    let compliant = load("[plant]\nengine = \"rapier\"\n[grasp]\nkind = \"compliant\"\n").unwrap();
-    let e = dualarm_sim::setup::plant::environment(&compliant)
-        .err()
-        .unwrap();
-    assert_eq!(e.key, "grasp.kind", "{e}");
+    // The exact engine does not read them: a period rapier's step does not divide is fine there.
+    load("[plant]\ncontrol_period = 3e-4\nintegrator_step = 1e-4\n").unwrap();
+    let e = load("[arm]\nlink_radii = [0.1, 0.1, 0.1, 0, 0.1, 0.1, 0.1]\n").unwrap_err();
+    assert_eq!(e.key, "arm.link_radii", "{e}");
 }

@@ -3,7 +3,7 @@
 //! the key at fault themselves).
 
 use super::keys::check_ranges;
-use super::{BodySpec, Scenario};
+use super::{BodySpec, GraspKind, Scenario};
 use crate::error::ScenarioError;
 
 /// The shortest control period a scenario may ask for (s).
@@ -48,27 +48,38 @@ impl Scenario {
             ));
         }
         crate::setup::plant::engine(&p.engine)?;
-        let r = &p.rapier;
-        let steps = p.control_period / r.step;
-        if !(r.step.is_finite() && r.step > 0.0 && steps >= 1.0 - 1e-9)
-            || (steps - steps.round()).abs() > 1e-9 * steps
-        {
-            return Err(ScenarioError::new(
-                "plant.rapier.step",
-                format!(
-                    "must divide plant.control_period ({} s) a whole number of times, got {} s",
-                    p.control_period, r.step
-                ),
-            ));
-        }
-        for (key, n) in [
-            ("plant.rapier.solver_iterations", r.solver_iterations),
-            ("plant.rapier.pgs_iterations", r.pgs_iterations),
-        ] {
-            if !(1..=1000).contains(&n) {
+        if p.engine == "rapier" {
+            let r = &p.rapier;
+            let steps = p.control_period / r.step;
+            if !(r.step.is_finite()
+                && r.step > 0.0
+                && (1.0 - 1e-9..=MAX_SUBSTEPS as f64).contains(&steps))
+                || (steps - steps.round()).abs() > 1e-9 * steps
+            {
                 return Err(ScenarioError::new(
-                    key,
-                    format!("must be an integer from 1 to 1000, got {n}"),
+                    "plant.rapier.step",
+                    format!(
+                        "must divide plant.control_period ({} s) a whole number of times, from 1 \
+                         to {MAX_SUBSTEPS}, got {} s",
+                        p.control_period, r.step
+                    ),
+                ));
+            }
+            for (key, n) in [
+                ("plant.rapier.solver_iterations", r.solver_iterations),
+                ("plant.rapier.pgs_iterations", r.pgs_iterations),
+            ] {
+                if !(1..=1000).contains(&n) {
+                    return Err(ScenarioError::new(
+                        key,
+                        format!("must be an integer from 1 to 1000, got {n}"),
+                    ));
+                }
+            }
+            if s.grasp.kind != GraspKind::Rigid {
+                return Err(ScenarioError::new(
+                    "grasp.kind",
+                    "must be \"rigid\" on the rapier engine (its grasps are welds)",
                 ));
             }
         }

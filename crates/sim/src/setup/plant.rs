@@ -70,8 +70,8 @@ pub fn rest_state(model: &PlantModel, scenario: &Scenario) -> Result<PlantState,
     })
 }
 
-/// The support the object rests on with {O} at `pose`, if any: its lowest point within 1 mm of
-/// the support's top, above its top face.
+/// The support the object rests on with {O} at `pose`, if any: {O} over the support's top face
+/// and the object's lowest point within 1 mm of that face's height.
 pub fn resting_support(scenario: &Scenario, pose: &Pose) -> Option<usize> {
     let half = nalgebra::Vector3::from(scenario.spec.object.size) * 0.5;
     let r = pose.rotation.matrix();
@@ -126,29 +126,18 @@ pub fn rapier_plant(scenario: &Scenario) -> Result<RapierPlant, ScenarioError> {
         solver_iterations: r.solver_iterations,
         pgs_iterations: r.pgs_iterations,
     };
-    let surroundings = Surroundings {
-        object_size: scenario.spec.object.size.into(),
-        supports: scenario
-            .spec
-            .supports
-            .iter()
-            .map(|s| Support {
-                center: s.center.into(),
-                size: s.size.into(),
-                friction: s.friction,
-                restitution: s.restitution,
-            })
-            .collect(),
-    };
     RapierPlant::new(
         model,
         &state,
         sensor_model(scenario),
         settings,
-        surroundings,
+        surroundings(scenario),
     )
     .map_err(|e| match e {
-        PlantError::InvalidInput { field, requirement } => {
+        // The settings' and the grasp's refusals name their keys; the rest is the start state.
+        PlantError::InvalidInput { field, requirement }
+            if field.starts_with("plant.") || field.starts_with("grasp.") =>
+        {
             ScenarioError::new(field, format!("must be {requirement}"))
         }
         e => invalid_start(e),
