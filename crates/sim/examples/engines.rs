@@ -58,4 +58,36 @@ fn main() {
         "{{O}} apart: {rms:.4e} m RMS, {max:.4e} m at most, over {} ticks",
         d.len()
     );
+    for (name, r) in [("exact", &a), ("rapier", &b)] {
+        println!("{name}: largest closure drift {:.3e} m", closure_drift(r));
+    }
+}
+
+/// The largest distance of a flange from its grasp frame over the logged ticks (m).
+fn closure_drift(r: &DualArmRun) -> f64 {
+    let s = Scenario::load("paper").expect("built in");
+    let model = dualarm_sim::setup::plant::plant_model(&s).expect("paper builds");
+    let log = r.log();
+    let column = |name| log.find(name).expect("logged").1;
+    let (q, p, o) = (
+        column("joint_angles"),
+        column("object_position"),
+        column("object_quaternion"),
+    );
+    let mut worst = 0.0_f64;
+    for k in 0..p.len() / 3 {
+        let w = [o[4 * k], o[4 * k + 1], o[4 * k + 2], o[4 * k + 3]];
+        let object = dualarm_model::Pose::new(
+            dualarm_model::spatial::rotation_from_wxyz(w),
+            nalgebra::Vector3::new(p[3 * k], p[3 * k + 1], p[3 * k + 2]),
+        );
+        for i in 0..2 {
+            let at = 14 * k + 7 * i;
+            let qi = dualarm_model::JointVector::from_column_slice(&q[at..at + 7]);
+            let flange = model.arms[i].model.flange_pose(&qi);
+            let target = object.compose(model.object.grasp(i));
+            worst = worst.max((flange.translation - target.translation).norm());
+        }
+    }
+    worst
 }
