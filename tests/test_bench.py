@@ -19,6 +19,7 @@ KEYS = {
     "reproduce_wall_s",
     "peak_rss_mb",
     "evaluations_per_period",
+    "engine",
     "python_run_s",
     "rust_run_s",
     "cpu",
@@ -41,6 +42,16 @@ def test_the_report_holds_every_figure_and_they_agree() -> None:
     assert r["evaluations_per_period"] == 9
     assert r["version"] == dualarm.__version__ and r["cores"] >= 1
     assert "controller tick" in bench.text(r) and "µs" in bench.text(r)
+
+
+def test_the_report_times_the_engine_the_scenario_names() -> None:
+    short = dualarm.Scenario.load("paper").with_overrides(
+        {"trajectory.duration": 0.2, "plant.engine": "rapier"}
+    )
+    r = bench.report(short, "cmc", repeats=1, runs=1, reproduce=False)
+    # Four 0.25 ms rapier steps per 1 ms period, where the exact engine counts 9 evaluations.
+    assert r["engine"] == "rapier" and r["evaluations_per_period"] == 4
+    assert "plant period (rapier)" in bench.text(r) and "rapier steps" in bench.text(r)
 
 
 def test_the_mujoco_comparison_times_its_step_on_the_export() -> None:

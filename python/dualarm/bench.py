@@ -45,7 +45,8 @@ def report(
 ) -> dict[str, object]:
     """The speed report of `controller` on `scenario` as one flat dict (µs, s, MB): the
     medians ``control_tick_us``, ``plant_period_us``, ``closed_loop_tick_us`` with their
-    ``_min``/``_max`` over the repeats, ``realtime_factor``, ``evaluations_per_period``,
+    ``_min``/``_max`` over the repeats, ``realtime_factor``, ``evaluations_per_period`` (rapier
+    steps per period on the rapier engine), ``engine``,
     ``python_run_s`` against ``rust_run_s``, ``reproduce_wall_s`` (None without `reproduce`),
     ``peak_rss_mb``, and the machine and build. With `mujoco`, ``mujoco_step_us`` (MuJoCo's
     rigid step on the MJCF export, :func:`mujoco_step_us`) and ``mujoco_ratio``, our full
@@ -59,6 +60,7 @@ def report(
         out[f"{name}_min"], out[f"{name}_max"] = t["min"], t["max"]
     out["realtime_factor"] = core["realtime_factor"]
     out["evaluations_per_period"] = core["evaluations_per_period"]
+    out["engine"] = core["engine"]
     out["rust_run_s"] = core["run_s"]["median"]
     start = time.perf_counter()
     Simulator(s).run(controller, progress=False, raise_on_error=False)
@@ -142,7 +144,12 @@ def text(r: dict[str, object]) -> str:
         f"{r['scenario']} under {r['controller']}: {r['ticks']} ticks; medians over "
         f"{r['repeats']} batches (1000 ticks, 200 periods) and {r['runs']} runs",
         line("controller tick", "control_tick_us"),
-        line("plant period", "plant_period_us", f"  {r['evaluations_per_period']} evaluations"),
+        line(
+            f"plant period ({r['engine']})",
+            "plant_period_us",
+            f"  {r['evaluations_per_period']} "
+            + ("rapier steps" if r["engine"] == "rapier" else "evaluations"),
+        ),
         line("closed-loop tick", "closed_loop_tick_us"),
         f"  {'real-time factor':<22}{r['realtime_factor']:>9.2f}",
         f"  {'run, Rust loop':<22}{r['rust_run_s']:>9.3f} s",

@@ -252,6 +252,7 @@ pub(crate) fn speed_report<'py>(
     }
     d.set_item("realtime_factor", r.realtime_factor)?;
     d.set_item("evaluations_per_period", r.evaluations_per_period)?;
+    d.set_item("engine", &r.engine)?;
     d.set_item("ticks", r.ticks)?;
     Ok(d)
 }

@@ -8,10 +8,10 @@ use crate::closed_loop::ClosedLoop;
 use crate::controllers::{self, Controller, Machine};
 use crate::dual_arm_run::DualArmRun;
 use crate::scenario::Scenario;
-use crate::setup::plant::{plant_model, rigid_plant};
+use crate::setup::plant::{engine, plant_model};
 use crate::trajectory::Path;
 use dualarm_model::ArmMeasurements;
-use dualarm_plant::environment::{Environment, RigidPlant};
+use dualarm_plant::environment::Environment;
 use dualarm_vdc_core::object_controller::ObjectDesired;
 use std::hint::black_box;
 use std::time::Instant;
@@ -35,7 +35,7 @@ pub fn tick_case(
     ticks_in: usize,
 ) -> Result<TickCase, ScenarioError> {
     let machine = Machine::of(scenario)?;
-    let mut plant = rigid_plant(scenario)?;
+    let mut plant = plant_case(scenario)?;
     let path = Path::from_spec(&scenario.spec.trajectory)?;
     let m = plant.measurements();
     let own = scenario.controller_tables.get(kind);
@@ -58,10 +58,10 @@ pub fn tick_case(
     })
 }
 
-/// The plant of `scenario` at rest with its valves closed: it rings but stays bounded however
-/// many periods a benchmark steps it.
-pub fn plant_case(scenario: &Scenario) -> Result<RigidPlant, ScenarioError> {
-    rigid_plant(scenario)
+/// The plant of `scenario` on the engine it names, at rest: with its valves closed it rings but
+/// stays bounded however many periods a benchmark steps it.
+pub fn plant_case(scenario: &Scenario) -> Result<Box<dyn Environment>, ScenarioError> {
+    engine(&scenario.spec.plant.engine)?(scenario)
 }
 
 /// Median, smallest and largest of the repeats (µs, or s for a whole run).
@@ -105,8 +105,11 @@ pub struct SpeedReport {
     pub run_s: Timing,
     /// Simulated time over wall time, for the median run.
     pub realtime_factor: f64,
-    /// Derivative evaluations per control period (RK4 stages and the sensor read).
+    /// Derivative evaluations per control period (RK4 stages and the sensor read) on the exact
+    /// engine; rapier steps per period on the rapier engine.
     pub evaluations_per_period: usize,
+    /// The engine timed (`plant.engine`).
+    pub engine: String,
     /// Ticks per run.
     pub ticks: usize,
 }
@@ -169,8 +172,14 @@ pub fn report(
         plant_period_us,
         closed_loop_tick_us,
         realtime_factor: ticks as f64 * model.settings.control_period / run_s.median,
-        // Four RK4 stages per integrator step, and one evaluation for the sensors' read.
-        evaluations_per_period: 4 * model.settings.substeps + 1,
+        evaluations_per_period: if scenario.spec.plant.engine == "rapier" {
+            let p = &scenario.spec.plant;
+            (p.control_period / p.rapier.step).round() as usize
+        } else {
+            // Four RK4 stages per integrator step, and one evaluation for the sensors' read.
+            4 * model.settings.substeps + 1
+        },
+        engine: scenario.spec.plant.engine.clone(),
         run_s,
         ticks,
     })
