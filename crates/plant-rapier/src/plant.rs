@@ -49,7 +49,8 @@ type Strokes = [[(f64, f64); DOF]; 2];
 impl RapierPlant {
     /// A plant at `state`, time 0, valves closed. `model` is the machine with its cylinders
     /// lumped (`ArmModel::lumped`): a cylinder's barrel and rod as separate bodies would close
-    /// loops a tree of reduced coordinates cannot hold, and their masses are ignored here.
+    /// loops a tree of reduced coordinates cannot hold, and a model that still has their masses
+    /// is refused.
     pub fn new(
         model: PlantModel,
         state: &PlantState,
