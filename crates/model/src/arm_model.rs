@@ -305,12 +305,32 @@ impl ArmModel {
         (k, required)
     }
 
+    /// Each link's frame in the arm's base frame at `q`: the links alone (the cylinder bodies hang
+    /// off the chain), composed as [`ArmModel::motion`] composes them, so the poses are its poses
+    /// bit for bit without its Jacobian per body.
+    fn link_frames(&self, q: &JointVector) -> [Pose; DOF] {
+        let mut link = [Pose::identity(); DOF];
+        for (j, body) in self.bodies[..DOF].iter().enumerate() {
+            let local = body.placement.compose(&body.axis.motion(q[j]));
+            link[j] = if j == 0 {
+                local
+            } else {
+                link[j - 1].compose(&local)
+            };
+        }
+        link
+    }
+
     /// Pose of the flange in the world.
     pub fn flange_pose(&self, q: &JointVector) -> Pose {
-        let m = self.motion(q, &JointVector::zeros(), &JointVector::zeros());
         self.base
-            .compose(&m.tree.pose[DOF - 1])
+            .compose(&self.link_frames(q)[DOF - 1])
             .compose(&self.flange)
+    }
+
+    /// World pose of each link's frame at `q` (the first [`DOF`] of [`ArmModel::body_poses`]).
+    pub fn link_poses(&self, q: &JointVector) -> [Pose; DOF] {
+        self.link_frames(q).map(|p| self.base.compose(&p))
     }
 
     /// World pose of every body frame at `q`.
@@ -337,15 +357,7 @@ impl ArmModel {
     /// Only the links matter here (the cylinder bodies hang off the chain), and column k is joint
     /// k's unit twist moved to the flange: ^F U_kᵀ s_k.
     pub fn flange_kinematics(&self, q: &JointVector) -> (Pose, Jacobian) {
-        let mut link = [Pose::identity(); DOF];
-        for (j, body) in self.bodies[..DOF].iter().enumerate() {
-            let local = body.placement.compose(&body.axis.motion(q[j]));
-            link[j] = if j == 0 {
-                local
-            } else {
-                link[j - 1].compose(&local)
-            };
-        }
+        let link = self.link_frames(q);
         let flange = link[DOF - 1].compose(&self.flange);
         let mut jacobian = Jacobian::zeros();
         for (j, body) in self.bodies[..DOF].iter().enumerate() {

@@ -5,7 +5,7 @@
 //! (I − J^# J) k (q_posture − q) that resolves the redundancy towards a posture.
 
 use crate::arm_model::ArmModel;
-use crate::body_tree::{Jacobian, JointMatrix, JointVector};
+use crate::body_tree::{Jacobian, JointVector};
 use crate::spatial::{Pose, rotation_vector};
 use nalgebra::{Matrix6, Vector6};
 
@@ -47,7 +47,11 @@ pub fn regularised_pseudo_inverse(
     w_inv: &JointVector,
     mu2: f64,
 ) -> nalgebra::SMatrix<f64, 7, 6> {
-    let wjt = JointMatrix::from_diagonal(w_inv) * j.transpose();
+    // W⁻¹ Jᵀ row by row: the diagonal's product without its 7 × 7 × 6 multiplications.
+    let mut wjt = j.transpose();
+    for (mut row, w) in wjt.row_iter_mut().zip(w_inv.iter()) {
+        row *= *w;
+    }
     let core = j * wjt + Matrix6::identity() * mu2;
     let inv = core
         .cholesky()

@@ -5,6 +5,7 @@
 use crate::convert::{to_pose, to_vec};
 use crate::surroundings::Surroundings;
 use dualarm_model::{ArmModel, DOF, JointVector, Pose};
+use nalgebra::Vector3;
 use rapier3d_f64::math::Pose as RPose;
 use rapier3d_f64::parry::query;
 use rapier3d_f64::parry::shape::{Capsule, Cuboid, Shape};
@@ -55,6 +56,44 @@ impl Closest {
             };
         }
     }
+
+    /// [`Closest::keep`] for a pair that `bound` says is at least `bound.lower()` apart: the exact
+    /// `distance` is computed only when it could be closer than the closest so far, so the result
+    /// is the one every pair's query would give.
+    fn keep_bounded(
+        &mut self,
+        bound: f64,
+        distance: impl FnOnce() -> f64,
+        first: usize,
+        second: usize,
+    ) {
+        // The margin covers the bound's own rounding (1e-15 m at these sizes).
+        if bound - 1e-9 < self.distance {
+            self.keep(distance(), first, second);
+        }
+    }
+}
+
+/// A sphere holding a shape: two shapes are at least |c₁ − c₂| − r₁ − r₂ apart.
+#[derive(Clone, Copy, Debug)]
+struct Sphere {
+    center: Vector3<f64>,
+    radius: f64,
+}
+
+impl Sphere {
+    /// Around the capsule of radius `r` along a–b.
+    fn capsule(a: &Vector3<f64>, b: &Vector3<f64>, r: f64) -> Self {
+        Self {
+            center: (a + b) * 0.5,
+            radius: 0.5 * (b - a).norm() + r,
+        }
+    }
+
+    /// A lower bound of the distance between the shapes `self` and `other` hold.
+    fn apart(&self, other: &Sphere) -> f64 {
+        (self.center - other.center).norm() - self.radius - other.radius
+    }
 }
 
 /// The clearances at one posture of both arms and the object.
@@ -75,7 +114,9 @@ pub struct Clearance {
     arms: [ArmModel; 2],
     radii: [[f64; DOF]; 2],
     object: Cuboid,
+    object_half_diagonal: f64,
     supports: Vec<(RPose, Cuboid)>,
+    support_spheres: Vec<Sphere>,
 }
 
 impl Clearance {
@@ -85,6 +126,15 @@ impl Clearance {
             arms,
             radii,
             object: Cuboid::new(to_vec(&(surroundings.object_size * 0.5))),
+            object_half_diagonal: 0.5 * surroundings.object_size.norm(),
+            support_spheres: surroundings
+                .supports
+                .iter()
+                .map(|s| Sphere {
+                    center: s.center,
+                    radius: 0.5 * s.size.norm(),
+                })
+                .collect(),
             supports: surroundings
                 .supports
                 .iter()
@@ -98,20 +148,25 @@ impl Clearance {
         }
     }
 
-    /// Each arm's links as capsules in the world at `q`.
-    fn capsules(&self, q: &[JointVector; 2]) -> [[Capsule; DOF]; 2] {
+    /// Each arm's links as capsules in the world at `q`, with their bounding spheres.
+    fn capsules(&self, q: &[JointVector; 2]) -> [[(Capsule, Sphere); DOF]; 2] {
         std::array::from_fn(|i| {
             let arm = &self.arms[i];
-            let poses = arm.body_poses(&q[i]);
+            let poses = arm.link_poses(&q[i]);
             std::array::from_fn(|j| {
                 let a = poses[j].translation;
                 let b = poses[j].transform_point(&arm.segment_end(j));
-                Capsule::new(to_vec(&a), to_vec(&b), self.radii[i][j])
+                let r = self.radii[i][j];
+                (
+                    Capsule::new(to_vec(&a), to_vec(&b), r),
+                    Sphere::capsule(&a, &b, r),
+                )
             })
         })
     }
 
-    /// The clearances with the arms at `q` and {O} at `object`.
+    /// The clearances with the arms at `q` and {O} at `object`. Parry's query runs only for the
+    /// pairs whose bounding spheres could be closer than the closest pair found so far.
     pub fn at(&self, q: &[JointVector; 2], object: &Pose) -> Clearances {
         let capsules = self.capsules(q);
         let here = RPose::IDENTITY;
@@ -120,21 +175,30 @@ impl Clearance {
             object: [Closest::NONE; 2],
             supports: [Closest::NONE; 2],
         };
-        for (j, a) in capsules[0].iter().enumerate() {
-            for (k, b) in capsules[1].iter().enumerate() {
+        for (j, (a, sa)) in capsules[0].iter().enumerate() {
+            for (k, (b, sb)) in capsules[1].iter().enumerate() {
                 if j + 1 < DOF || k + 1 < DOF {
-                    out.arms.keep(signed_distance(&here, a, &here, b), j, k);
+                    let d = || signed_distance(&here, a, &here, b);
+                    out.arms.keep_bounded(sa.apart(sb), d, j, k);
                 }
             }
         }
         let box_pose = to_pose(object);
+        let box_sphere = Sphere {
+            center: object.translation,
+            radius: self.object_half_diagonal,
+        };
         for (i, arm) in capsules.iter().enumerate() {
-            for (j, c) in arm.iter().enumerate() {
+            for (j, (c, sc)) in arm.iter().enumerate() {
                 if j + 1 < DOF {
-                    out.object[i].keep(signed_distance(&here, c, &box_pose, &self.object), j, 0);
+                    let d = || signed_distance(&here, c, &box_pose, &self.object);
+                    out.object[i].keep_bounded(sc.apart(&box_sphere), d, j, 0);
                 }
-                for (s, (pose, shape)) in self.supports.iter().enumerate() {
-                    out.supports[i].keep(signed_distance(&here, c, pose, shape), j, s);
+                for (s, ((pose, shape), sphere)) in
+                    self.supports.iter().zip(&self.support_spheres).enumerate()
+                {
+                    let d = || signed_distance(&here, c, pose, shape);
+                    out.supports[i].keep_bounded(sc.apart(sphere), d, j, s);
                 }
             }
         }

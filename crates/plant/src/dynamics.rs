@@ -86,13 +86,12 @@ pub fn derivative(
     Dynamics::new(model)?.derivative(x, commands, stabilise)
 }
 
-/// The equations of motion of one model, with the object's constant terms prepared once for the
-/// many derivative evaluations of an integration: the grasp transforms U_i, M_O, M_O⁻¹, M_O⁻¹ U_i
-/// and the object's block Uᵀ M_O⁻¹ U of the closure matrix (the object is described in {O}, so none
-/// of them depends on the state).
+/// The object's constant terms of the equations of motion: the grasp transforms U_i, M_O, M_O⁻¹,
+/// M_O⁻¹ U_i and the object's block Uᵀ M_O⁻¹ U of the closure matrix (the object is described in
+/// {O}, so none of them depends on the state). A plant keeps them from one period to the next and
+/// renews them when the object changes.
 #[derive(Clone, Debug)]
-pub struct Dynamics<'a> {
-    model: &'a PlantModel,
+pub struct ObjectTerms {
     u: [Matrix6<f64>; 2],
     m_o: Matrix6<f64>,
     m_o_inv: Matrix6<f64>,
@@ -100,9 +99,9 @@ pub struct Dynamics<'a> {
     object_block: SMatrix<f64, 12, 12>,
 }
 
-impl<'a> Dynamics<'a> {
-    /// Prepares the object's terms of `model`.
-    pub fn new(model: &'a PlantModel) -> Result<Self, PlantError> {
+impl ObjectTerms {
+    /// The terms of `model`'s object.
+    pub fn new(model: &PlantModel) -> Result<Self, PlantError> {
         let m_o = model.object.body.mass_matrix();
         let m_o_inv = m_o.cholesky().ok_or(PlantError::SingularClosure)?.inverse();
         let u = [0, 1].map(|i| model.object.grasp(i).u());
@@ -116,13 +115,39 @@ impl<'a> Dynamics<'a> {
             }
         }
         Ok(Self {
-            model,
             u,
             m_o,
             m_o_inv,
             m_o_inv_u,
             object_block,
         })
+    }
+}
+
+/// The equations of motion of one model, with the object's constant terms ([`ObjectTerms`])
+/// prepared for the many derivative evaluations of an integration.
+#[derive(Clone, Debug)]
+pub struct Dynamics<'a> {
+    model: &'a PlantModel,
+    object: std::borrow::Cow<'a, ObjectTerms>,
+}
+
+impl<'a> Dynamics<'a> {
+    /// Prepares the object's terms of `model`.
+    pub fn new(model: &'a PlantModel) -> Result<Self, PlantError> {
+        Ok(Self {
+            model,
+            object: std::borrow::Cow::Owned(ObjectTerms::new(model)?),
+        })
+    }
+
+    /// The equations of `model` with its object's terms `object`, prepared before
+    /// ([`ObjectTerms::new`] of the same model).
+    pub fn prepared(model: &'a PlantModel, object: &'a ObjectTerms) -> Self {
+        Self {
+            model,
+            object: std::borrow::Cow::Borrowed(object),
+        }
     }
 
     /// State rates and outputs at state `x` under `commands`; see [`derivative`].
@@ -148,13 +173,14 @@ impl<'a> Dynamics<'a> {
         let v_o = s.object.twist;
         let g_up_o = r_o.inverse() * (-model.gravity());
         // C_O(ω) V = V ×* M_O V, the velocity-product wrench of §1.3 without forming C_O.
-        let object_bias = force_cross(&v_o, &(self.m_o * v_o)) + obj.body.gravity_wrench(&g_up_o);
-        let m_inv_bias = self.m_o_inv * object_bias;
+        let terms = &*self.object;
+        let object_bias = force_cross(&v_o, &(terms.m_o * v_o)) + obj.body.gravity_wrench(&g_up_o);
+        let m_inv_bias = terms.m_o_inv * object_bias;
         let (w, z) = (
             model.settings.baumgarte_omega,
             model.settings.baumgarte_zeta,
         );
-        let u = &self.u;
+        let u = &terms.u;
 
         let mut out = PlantOutputs {
             grasp_wrenches: [Wrench::zeros(); 2],
@@ -208,7 +234,7 @@ impl<'a> Dynamics<'a> {
         let arms = [arm_part(0)?, arm_part(1)?];
         let fi = match model.grasp {
             Grasp::Rigid => {
-                let mut a = self.object_block;
+                let mut a = terms.object_block;
                 let mut rhs = SVector::<f64, 12>::zeros();
                 for (i, p) in arms.iter().enumerate() {
                     // [B y]ᵀ [B y] holds Λ⁻¹ = BᵀB and J M⁻¹(τ − h) = Bᵀy.
@@ -232,7 +258,7 @@ impl<'a> Dynamics<'a> {
                     + damping.component_mul(&out.closure_rate_error[i])
             }),
         };
-        let vdot = self.m_o_inv_u[0] * fi[0] + self.m_o_inv_u[1] * fi[1] - m_inv_bias;
+        let vdot = terms.m_o_inv_u[0] * fi[0] + terms.m_o_inv_u[1] * fi[1] - m_inv_bias;
         for (i, p) in arms.iter().enumerate() {
             let y = p.solved.column(6) - p.solved.fixed_columns::<6>(0) * fi[i];
             let qdd = p.factor.back(&y);

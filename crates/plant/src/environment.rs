@@ -4,7 +4,7 @@
 //! ([`RigidPlant`]) keeps it; a second engine (`crates/plant-<engine>`) or a fault that wraps an
 //! environment keeps it too, and the closed loop and the controllers need nothing else.
 
-use crate::dynamics::{Dynamics, PlantError, PlantOutputs, derivative};
+use crate::dynamics::{Dynamics, ObjectTerms, PlantError, PlantOutputs, derivative};
 use crate::model::PlantModel;
 use crate::sensors::{NoiseSource, SensorModel, measure};
 use crate::state::{ArmState, ObjectState, PlantState, StateVector};
@@ -222,6 +222,8 @@ pub fn check_parameter(parameter: &Parameter) -> Result<(), PlantError> {
 #[derive(Clone, Debug)]
 pub struct RigidPlant {
     model: PlantModel,
+    /// The object's terms of `model`, renewed when the object changes.
+    object_terms: ObjectTerms,
     x: StateVector,
     start_time: f64,
     steps: u64,
@@ -257,6 +259,7 @@ impl RigidPlant {
         let built_flows = [0, 1].map(|i| model.arms[i].actuators.map(|a| a.model.valve.flow));
         Ok(Self {
             built_flows,
+            object_terms: ObjectTerms::new(&model)?,
             model,
             x,
             start_time: 0.0,
@@ -311,7 +314,7 @@ impl Environment for RigidPlant {
 
     fn step(&mut self, commands: &ValveCommands) -> Result<(), PlantError> {
         let s = &self.model.settings;
-        let dynamics = Dynamics::new(&self.model)?;
+        let dynamics = Dynamics::prepared(&self.model, &self.object_terms);
         let k1 = dynamics.rates_under(&self.x, &self.rates, commands);
         let x = dynamics.advance_from(&self.x, &k1, commands, s.control_period, s.substeps)?;
         let (rates, outputs) = dynamics.derivative(&x, commands, true)?;
@@ -357,7 +360,10 @@ impl Environment for RigidPlant {
         check_parameter(&parameter)?;
         set_machine_actuator_parameter(&mut self.model, &self.built_flows, &parameter)?;
         if let Parameter::Object(body) = parameter {
-            self.model.object.body = body;
+            let mut model = self.model.clone();
+            model.object.body = body;
+            self.object_terms = ObjectTerms::new(&model)?;
+            self.model = model;
         }
         // The rates and outputs of the current state follow the new parameters.
         let (rates, outputs) = derivative(&self.model, &self.x, &self.last_commands, true)?;
