@@ -28,9 +28,8 @@ RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --workspace --exclude dualarm-py 
 step "cargo test"
 cargo test --locked
 
-step "build and install the wheel"
-rm -rf target/wheels
-"$VENV/bin/maturin" build --release --locked --out target/wheels
+step "build and install the wheel (the core portable and for x86-64-v3)"
+VENV="$VENV" ./scripts/build_wheel.sh
 "$VENV/bin/python" -m pip install --quiet --force-reinstall --no-deps target/wheels/dualarm-*.whl
 
 step "ruff"
@@ -40,4 +39,6 @@ step "ruff"
 step "pytest"
 # Run from outside the source tree so that the installed wheel, not python/, is imported.
 cd tests
+# The wheel carries both builds of the core: the test comparing them must not skip.
+[ "$(uname -m)" = x86_64 ] && export DUALARM_EXPECT_V3=1
 "../$VENV/bin/python" -m pytest -q -p no:cacheprovider .

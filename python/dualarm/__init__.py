@@ -1,7 +1,12 @@
 """dualarm: simulation and virtual decomposition control of hydraulic dual-arm manipulators."""
 
-from dualarm import hydraulics, simulation, vdc
-from dualarm._core import (
+from dualarm import _native
+
+# Before any import of the core: the build this CPU runs fastest takes its place.
+_native.load()
+
+from dualarm import hydraulics, simulation, vdc  # noqa: E402
+from dualarm._core import (  # noqa: E402
     ArmModel,
     Plant,
     Scenario,
@@ -11,11 +16,11 @@ from dualarm._core import (
     metric_info,
     scenario_keys,
 )
-from dualarm.comparison import Comparison, compare, variants
-from dualarm.errors import Error, ResultFileError, ScenarioError, SimulationError
-from dualarm.hydraulics import CylinderParams, CylinderRun, simulate_cylinder
-from dualarm.simulation import Result, Simulator, metrics_table, run_many
-from dualarm.sweeps import Sweep, sweep
+from dualarm.comparison import Comparison, compare, variants  # noqa: E402
+from dualarm.errors import Error, ResultFileError, ScenarioError, SimulationError  # noqa: E402
+from dualarm.hydraulics import CylinderParams, CylinderRun, simulate_cylinder  # noqa: E402
+from dualarm.simulation import Result, Simulator, metrics_table, run_many  # noqa: E402
+from dualarm.sweeps import Sweep, sweep  # noqa: E402
 
 __all__ = [
     "ArmModel",

@@ -6,6 +6,8 @@ import numpy.typing as npt
 __version__: str
 __git_revision__: str
 __git_dirty__: bool | None
+#: The instruction set this build was compiled for: "portable" or "x86-64-v3".
+__build__: str
 
 class CylinderParams:
     """Parameters of a valve-controlled cylinder; every field settable by keyword (SI units)."""

@@ -18,7 +18,14 @@ import tempfile
 import time
 from pathlib import Path
 
-from dualarm._core import Scenario, __git_dirty__, __git_revision__, __version__, speed_report
+from dualarm._core import (
+    Scenario,
+    __build__,
+    __git_dirty__,
+    __git_revision__,
+    __version__,
+    speed_report,
+)
 from dualarm.simulation import Simulator
 
 
@@ -81,6 +88,7 @@ def report(
         runs=runs,
         cpu=cpu_model(),
         cores=os.cpu_count(),
+        build=__build__,
         version=__version__,
         revision=__git_revision__,
         local_changes=__git_dirty__,
@@ -140,7 +148,7 @@ def text(r: dict[str, object]) -> str:
     overhead = 100 * (float(r["python_run_s"]) / float(r["rust_run_s"]) - 1)
     lines = [
         f"dualarm {r['version']} (revision {str(r['revision'])[:7] or '?'}, local changes: "
-        f"{changes}) on {r['cpu']}, {r['cores']} cores",
+        f"{changes}, {r['build']} build) on {r['cpu']}, {r['cores']} cores",
         f"{r['scenario']} under {r['controller']}: {r['ticks']} ticks; medians over "
         f"{r['repeats']} batches (1000 ticks, 200 periods) and {r['runs']} runs",
         line("controller tick", "control_tick_us"),

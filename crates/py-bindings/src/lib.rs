@@ -28,10 +28,20 @@ pub(crate) fn scenario_error(e: impl std::fmt::Display) -> PyErr {
     })
 }
 
-/// The `dualarm._core` extension module.
+/// The `dualarm._core` extension module (`dualarm._core_v3` when built for x86-64-v3).
 #[pymodule]
+#[cfg_attr(feature = "x86-64-v3", pyo3(name = "_core_v3"))]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    // The instruction set the module was compiled for; the package loads the best one the CPU runs.
+    m.add(
+        "__build__",
+        if cfg!(feature = "x86-64-v3") {
+            "x86-64-v3"
+        } else {
+            "portable"
+        },
+    )?;
     // Empty when the extension was not built from a git checkout.
     m.add("__git_revision__", env!("DUALARM_GIT_REVISION"))?;
     // Whether the checkout had uncommitted changes to tracked files at build time (None: unknown).
