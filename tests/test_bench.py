@@ -24,6 +24,7 @@ KEYS = {
     "rust_run_s",
     "cpu",
     "cores",
+    "build",
     "version",
     "revision",
 }
@@ -38,8 +39,10 @@ def test_the_report_holds_every_figure_and_they_agree() -> None:
     assert r["closed_loop_tick_us"] > r["control_tick_us"]
     assert r["ticks"] == 1000
     assert abs(r["realtime_factor"] - 1.0 / r["rust_run_s"]) < 1e-9 * r["realtime_factor"]
-    # paper: RK4 at 0.5 ms, so 2 steps of 4 stages and the sensor read per 1 ms period.
-    assert r["evaluations_per_period"] == 9
+    # paper: one RK4 step of 1 ms a period: its first stage is the last period's sensor read (the
+    # actuators' rates redone for the new commands), then three stages and this period's read.
+    assert r["evaluations_per_period"] == 4
+    assert r["build"] == dualarm._core.__build__
     assert r["version"] == dualarm.__version__ and r["cores"] >= 1
     assert "controller tick" in bench.text(r) and "µs" in bench.text(r)
 

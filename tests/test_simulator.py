@@ -289,16 +289,20 @@ def test_ctrl_c_stops_run_many_and_keeps_what_was_computed() -> None:
 
 def test_under_a_compliant_grasp_cmc_holds_where_the_adaptive_pc_rings_up() -> None:
     # docs/results.md, "The compliant grasp variant": the ring-up is the adaptive PC's, whose
-    # payload estimates chase the grasp's oscillation. Measured: CMC 3.7 mm, 414 N, no saturation,
-    # 396.5 kg; PC-adaptive 560 mm, 11364 N, 6.2 % saturated (the paper's PC: 3.6 mm, 514 N).
-    compliant = dualarm.Scenario.load("paper").with_overrides({"grasp.kind": "compliant"})
+    # payload estimates chase the grasp's oscillation. The springs need a step of 0.125 ms (CMC's
+    # metrics there within 1e-4 of 62.5 µs). Measured: CMC 3.7 mm, 414 N, no saturation, 396.5 kg;
+    # PC-adaptive 25 mm, 6794 N, 6.2 % saturated (the ring-up's size changes with the step: it is
+    # chaotic; 62.5 µs gives 20 mm, 6539 N, 4.4 %).
+    compliant = dualarm.Scenario.load("paper").with_overrides(
+        {"grasp.kind": "compliant", "plant.integrator_step": 1.25e-4}
+    )
     cmc = dualarm.Simulator(compliant).run(controller="cmc", progress=False).metrics()
     pc = dualarm.Simulator(compliant).run(controller="pc-adaptive", progress=False).metrics()
     assert cmc["position_error_max_m"] < 8e-3 and cmc["valve_saturation_fraction"] == 0.0
     assert cmc["internal_force_max_n"] < 500.0 and abs(cmc["mass_estimate_error_pct"]) < 2.5
-    assert pc["position_error_max_m"] > 10 * cmc["position_error_max_m"]
+    assert pc["position_error_max_m"] > 4 * cmc["position_error_max_m"]
     assert pc["internal_force_max_n"] > 10 * cmc["internal_force_max_n"]
-    assert pc["valve_saturation_fraction"] > 0.05
+    assert pc["valve_saturation_fraction"] > 0.02
 
 
 def test_a_result_saved_before_the_log_split_still_loads(tmp_path: Path) -> None:

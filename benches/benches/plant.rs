@@ -34,10 +34,12 @@ fn plant(c: &mut Criterion) {
     // Valves closed from the hold: the plant rings but stays bounded however long criterion runs.
     let mut p = RigidPlant::new(model.clone(), &state).unwrap();
     let closed = [[0.0; 7]; 2];
+    let steps = model.settings.substeps;
     c.bench_function(
         &format!(
-            "plant 1 ms control period ({} RK4 steps and the sensor read)",
-            model.settings.substeps
+            "plant 1 ms control period ({steps} RK4 step{} and the sensor read, {} evaluations)",
+            if steps == 1 { "" } else { "s" },
+            4 * steps
         ),
         |b| b.iter(|| p.step(black_box(&closed)).unwrap()),
     );

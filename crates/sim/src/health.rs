@@ -59,7 +59,15 @@ impl RunError {
             joint: None,
             quantity,
             value: f64::NAN,
-            reason: e.to_string(),
+            reason: match e {
+                // The commonest cause in practice: a stiff mode (a compliant grasp's springs, an
+                // end stop, cavitation) beyond the fixed RK4 step's stability.
+                PlantError::NonFinite => format!(
+                    "{e}: a mode too stiff for the integrator step, most likely (try a smaller \
+                     plant.integrator_step)"
+                ),
+                _ => e.to_string(),
+            },
         }
     }
 }

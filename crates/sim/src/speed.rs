@@ -105,8 +105,9 @@ pub struct SpeedReport {
     pub run_s: Timing,
     /// Simulated time over wall time, for the median run.
     pub realtime_factor: f64,
-    /// Derivative evaluations per control period (RK4 stages and the sensor read) on the exact
-    /// engine; rapier steps per period on the rapier engine.
+    /// Derivative evaluations per control period on the exact engine (RK4 stages and the sensor
+    /// read, whose evaluation serves as the next period's first stage); rapier steps per period
+    /// on the rapier engine.
     pub evaluations_per_period: usize,
     /// The engine timed (`plant.engine`).
     pub engine: String,
@@ -176,8 +177,9 @@ pub fn report(
             let p = &scenario.spec.plant;
             (p.control_period / p.rapier.step).round() as usize
         } else {
-            // Four RK4 stages per integrator step, and one evaluation for the sensors' read.
-            4 * model.settings.substeps + 1
+            // Four RK4 stages per integrator step and one for the sensors' read, less the first
+            // stage, which is the last period's read with the actuators' rates redone.
+            4 * model.settings.substeps
         },
         engine: scenario.spec.plant.engine.clone(),
         run_s,

@@ -8,6 +8,7 @@ use dualarm_model::{Twist, Wrench};
 use dualarm_sim::Scenario;
 use dualarm_sim::closed_loop::ClosedLoop;
 use dualarm_sim::dual_arm_run::DualArmRun;
+use dualarm_sim::metrics::MetricValue;
 use dualarm_sim::metrics::Metrics;
 use nalgebra::Vector3;
 
@@ -95,29 +96,35 @@ fn without_the_arm_feedback_the_mass_is_not_identified() {
     assert!(m > 322.1808 && m < 340.0, "{m}");
 }
 
-/// The paper run's metrics do not depend on the integrator step it ships with: 5e-4 against 2.5e-4.
+/// The paper run's metrics do not depend on the integrator step it ships with: every metric of
+/// the run (Table II's among them) within 0.1 % of RK4 at a sixteenth of it (62.5 µs).
 #[test]
 fn paper_run_is_converged_in_the_integrator_step() {
+    let shipped = Scenario::load("paper").unwrap().spec.plant.integrator_step;
     let metrics_at = |h: f64| metrics(&cmc_run(&format!("[plant]\nintegrator_step = {h:e}\n")));
-    let (a, b) = (metrics_at(5e-4), metrics_at(2.5e-4));
-    let pairs = [
-        (a["position_error_max_m"], b["position_error_max_m"]),
-        (a["position_error_rms_m"], b["position_error_rms_m"]),
-        (
-            a["orientation_error_max_deg"],
-            b["orientation_error_max_deg"],
-        ),
-        (a["internal_force_max_n"], b["internal_force_max_n"]),
-        (a["internal_force_rms_n"], b["internal_force_rms_n"]),
-        (a["internal_moment_max_nm"], b["internal_moment_max_nm"]),
-        (a["mass_estimate_final_kg"], b["mass_estimate_final_kg"]),
-    ];
-    let worst = pairs
-        .iter()
-        .map(|(x, y)| (x / y - 1.0).abs())
-        .fold(0.0, f64::max);
-    println!("largest relative change of a metric, h = 5e-4 against 2.5e-4: {worst:.2e}");
-    assert!(worst < 1e-3, "{pairs:?}");
+    let (a, b) = (metrics_at(shipped), metrics_at(shipped / 16.0));
+    let mut compared = 0;
+    let mut worst = (0.0, "");
+    for (spec, value) in a.iter() {
+        let (MetricValue::Number(x), Some(MetricValue::Number(y))) = (value, b.get(spec.key))
+        else {
+            continue;
+        };
+        if spec.key.contains("wall") || y == 0.0 {
+            continue;
+        }
+        compared += 1;
+        let change = (x / y - 1.0).abs();
+        if change > worst.0 {
+            worst = (change, spec.key);
+        }
+    }
+    println!(
+        "largest relative change of {compared} metrics, h = {shipped:e} against h/16: {:.2e} ({})",
+        worst.0, worst.1
+    );
+    assert!(compared >= 20, "{compared}");
+    assert!(worst.0 < 1e-3, "{worst:?}");
 }
 
 /// At every logged step the true wrist wrenches moved to {O} equal the object's inertial and

@@ -447,8 +447,10 @@ fn closure_residuals_and_the_stabilisation_share_are_negligible() {
 /// the deflection that carries it; the net wrench then balances the object's weight.
 #[test]
 fn compliant_grasp_settles_carrying_the_weight() {
-    let s =
-        Scenario::from_toml("extends = \"paper\"\n[grasp]\nkind = \"compliant\"\n", None).unwrap();
+    // The springs want a finer step than the rigid weld's 1 ms (docs/model.md, "The grasp").
+    let toml =
+        "extends = \"paper\"\n[grasp]\nkind = \"compliant\"\n[plant]\nintegrator_step = 1.25e-4\n";
+    let s = Scenario::from_toml(toml, None).unwrap();
     let m = plant_model(&s).unwrap();
     assert!(matches!(
         m.grasp,
