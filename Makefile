@@ -9,7 +9,7 @@ bench:
 	cargo bench -p dualarm-benches
 demo:
 	./.venv/bin/dualarm demo --out docs
-# Regenerates every result and figure the README and docs/ show (about 15 minutes on 2 cores); the
+# Regenerates every result and figure the README and docs/ show (about 2 minutes on 2 cores); the
 # user's commands never write into the tree, this target does, on purpose.
 DUALARM = ./.venv/bin/dualarm
 docs:

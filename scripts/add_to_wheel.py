@@ -24,7 +24,11 @@ def main() -> None:
         for item in src.infolist():
             content = src.read(item)
             if item.filename.endswith(".dist-info/RECORD"):
-                lines = [line for line in content.decode().splitlines() if line]
+                lines = [
+                    line
+                    for line in content.decode().splitlines()
+                    if line and not line.startswith(f"{name},")
+                ]
                 lines.insert(len(lines) - 1, record_line(name, data))
                 content = ("\n".join(lines) + "\n").encode()
             elif item.filename == name:

@@ -7,7 +7,8 @@ cd "$(dirname "$0")/.."
 VENV=$(cd "${VENV:-.venv}" && pwd)
 OUT=target/wheels
 rm -rf "$OUT"
-"$VENV/bin/maturin" build --release --locked --out "$OUT"
+# The interpreter of $VENV: the second build takes its extension suffix.
+"$VENV/bin/maturin" build --release --locked --out "$OUT" --interpreter "$VENV/bin/python"
 [ "$(uname -m)" = x86_64 ] || exit 0
 # An explicit --target keeps the flags off the build scripts, which run on the building machine.
 TRIPLE=x86_64-unknown-linux-gnu

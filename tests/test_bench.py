@@ -8,7 +8,7 @@ from __future__ import annotations
 import json
 
 import dualarm
-from dualarm import bench
+from dualarm import _native, bench
 from dualarm.cli import main
 
 KEYS = {
@@ -42,18 +42,18 @@ def test_the_report_holds_every_figure_and_they_agree() -> None:
     # paper: one RK4 step of 1 ms a period: its first stage is the last period's sensor read (the
     # actuators' rates redone for the new commands), then three stages and this period's read.
     assert r["evaluations_per_period"] == 4
-    assert r["build"] == dualarm._core.__build__
+    assert r["build"] == _native.choose()
     assert r["version"] == dualarm.__version__ and r["cores"] >= 1
     assert "controller tick" in bench.text(r) and "µs" in bench.text(r)
 
 
 def test_the_report_times_the_engine_the_scenario_names() -> None:
     short = dualarm.Scenario.load("paper").with_overrides(
-        {"trajectory.duration": 0.2, "plant.engine": "rapier"}
+        {"trajectory.duration": 0.2, "plant.engine": "rapier", "plant.rapier.step": 1.25e-4}
     )
     r = bench.report(short, "cmc", repeats=1, runs=1, reproduce=False)
-    # Four 0.25 ms rapier steps per 1 ms period, where the exact engine counts 9 evaluations.
-    assert r["engine"] == "rapier" and r["evaluations_per_period"] == 4
+    # Eight 0.125 ms rapier steps per 1 ms period, where the exact engine counts 4 evaluations.
+    assert r["engine"] == "rapier" and r["evaluations_per_period"] == 8
     assert "plant period (rapier)" in bench.text(r) and "rapier steps" in bench.text(r)
 
 

@@ -2,6 +2,7 @@
 they compute the same numbers bit for bit."""
 
 import os
+import pickle
 import subprocess
 import sys
 from pathlib import Path
@@ -11,7 +12,10 @@ import pytest
 import dualarm
 from dualarm import _native
 
-V3_LINE = "flags\t\t: fpu sse2 avx avx2 bmi1 bmi2 f16c fma abm movbe xsave\n"
+V3_LINE = (
+    "flags\t\t: fpu sse2 pni ssse3 sse4_1 sse4_2 popcnt cx16 lahf_lm"
+    " avx avx2 bmi1 bmi2 f16c fma abm movbe xsave\n"
+)
 
 
 def test_the_cpu_flags_decide(tmp_path: Path) -> None:
@@ -42,7 +46,13 @@ def test_the_cpu_gets_the_build_it_runs_best() -> None:
         pytest.skip("a build without dualarm._core_v3 (maturin develop)")
     expected = "x86-64-v3" if _native.cpu_runs_v3() else "portable"
     assert dualarm._core.__build__ == expected
-    assert sys.modules["dualarm._core"] is dualarm._core
+    # Every part of the package sees that one module: its classes are the package's.
+    module = {"x86-64-v3": "dualarm._core_v3", "portable": "dualarm._core"}[expected]
+    assert dualarm.simulation.Scenario is dualarm._core.Scenario is dualarm.Scenario
+    assert sys.modules[module].__build__ == expected
+    # A pickled function names dualarm._core, which every install has, whichever build ran.
+    assert dualarm._core.speed_report.__module__ == "dualarm._core"
+    assert pickle.loads(pickle.dumps(dualarm._core.speed_report)) is dualarm._core.speed_report
 
 
 RUN = """

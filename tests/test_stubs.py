@@ -24,7 +24,7 @@ def test_every_binding_has_a_stub_and_every_stub_a_binding() -> None:
     declared = {n.name for n in tree.body if isinstance(n, (ast.ClassDef, ast.FunctionDef))} | {
         n.target.id for n in tree.body if isinstance(n, ast.AnnAssign)
     }
-    runtime = _public(dir(core)) | {"__version__", "__git_revision__", "__git_dirty__"}
+    runtime = _public(dir(core)) | {"__version__", "__git_revision__", "__git_dirty__", "__build__"}
     runtime = {n for n in runtime if not isinstance(getattr(core, n), type(core))}
     assert runtime - declared == set(), "bindings without stubs"
     assert {n for n in declared if not n.startswith("Geometry")} - runtime - {"Geometry"} == set()

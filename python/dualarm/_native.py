@@ -17,9 +17,12 @@ import os
 import platform
 import sys
 
-#: The features x86-64-v3 adds to the baseline, as Linux's /proc/cpuinfo names them (lzcnt is
-#: "abm"; the kernel lists xsave only where it enables it).
-V3_FLAGS = frozenset({"avx", "avx2", "bmi1", "bmi2", "f16c", "fma", "abm", "movbe", "xsave"})
+#: The features of x86-64-v3 beyond x86-64's SSE2 (v2's and v3's), as Linux's /proc/cpuinfo names
+#: them (SSE3 is "pni", LZCNT "abm"; the kernel lists xsave only where it enables it).
+V3_FLAGS = frozenset(
+    {"pni", "ssse3", "sse4_1", "sse4_2", "popcnt", "cx16", "lahf_lm"}
+    | {"avx", "avx2", "bmi1", "bmi2", "f16c", "fma", "abm", "movbe", "xsave"}
+)
 
 
 def cpu_runs_v3(cpuinfo: str = "/proc/cpuinfo") -> bool:
@@ -45,6 +48,9 @@ def choose() -> str:
     if wanted == "x86-64-v3":
         if not present:
             raise ImportError("DUALARM_CORE=x86-64-v3, but this install has no dualarm._core_v3")
+        # Its first AVX2 instruction would kill the process (SIGILL): refuse it instead.
+        if not cpu_runs_v3():
+            raise ImportError("DUALARM_CORE=x86-64-v3, but this CPU lacks x86-64-v3's features")
         return "x86-64-v3"
     if wanted == "portable" or not present:
         return "portable"

@@ -57,7 +57,7 @@ impl Closest {
         }
     }
 
-    /// [`Closest::keep`] for a pair that `bound` says is at least `bound.lower()` apart: the exact
+    /// [`Closest::keep`] for a pair known to be at least `bound` apart: the exact
     /// `distance` is computed only when it could be closer than the closest so far, so the result
     /// is the one every pair's query would give.
     fn keep_bounded(

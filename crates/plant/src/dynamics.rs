@@ -91,7 +91,7 @@ pub fn derivative(
 /// {O}, so none of them depends on the state). A plant keeps them from one period to the next and
 /// renews them when the object changes.
 #[derive(Clone, Debug)]
-pub struct ObjectTerms {
+pub(crate) struct ObjectTerms {
     u: [Matrix6<f64>; 2],
     m_o: Matrix6<f64>,
     m_o_inv: Matrix6<f64>,
@@ -101,7 +101,7 @@ pub struct ObjectTerms {
 
 impl ObjectTerms {
     /// The terms of `model`'s object.
-    pub fn new(model: &PlantModel) -> Result<Self, PlantError> {
+    pub(crate) fn new(model: &PlantModel) -> Result<Self, PlantError> {
         let m_o = model.object.body.mass_matrix();
         let m_o_inv = m_o.cholesky().ok_or(PlantError::SingularClosure)?.inverse();
         let u = [0, 1].map(|i| model.object.grasp(i).u());
@@ -124,8 +124,8 @@ impl ObjectTerms {
     }
 }
 
-/// The equations of motion of one model, with the object's constant terms ([`ObjectTerms`])
-/// prepared for the many derivative evaluations of an integration.
+/// The equations of motion of one model, with the object's constant terms prepared for the many
+/// derivative evaluations of an integration.
 #[derive(Clone, Debug)]
 pub struct Dynamics<'a> {
     model: &'a PlantModel,
@@ -143,7 +143,7 @@ impl<'a> Dynamics<'a> {
 
     /// The equations of `model` with its object's terms `object`, prepared before
     /// ([`ObjectTerms::new`] of the same model).
-    pub fn prepared(model: &'a PlantModel, object: &'a ObjectTerms) -> Self {
+    pub(crate) fn prepared(model: &'a PlantModel, object: &'a ObjectTerms) -> Self {
         Self {
             model,
             object: std::borrow::Cow::Borrowed(object),

@@ -32,6 +32,10 @@ pub(crate) fn scenario_error(e: impl std::fmt::Display) -> PyErr {
 #[pymodule]
 #[cfg_attr(feature = "x86-64-v3", pyo3(name = "_core_v3"))]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    // The v3 build stands in for `dualarm._core` (python/dualarm/_native.py): its functions take
+    // that module's name, so that a pickled one names the module every install provides.
+    #[cfg(feature = "x86-64-v3")]
+    m.setattr("__name__", "dualarm._core")?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     // The instruction set the module was compiled for; the package loads the best one the CPU runs.
     m.add(

@@ -6,6 +6,7 @@
 //! cargo run --release -p dualarm-sim --example fingerprint [-- '[plant]' 'integrator_step = 5e-4']
 //! ```
 //! Extra arguments are TOML lines appended to both scenarios (to fingerprint an earlier default).
+//! The hash (std's `DefaultHasher`) is stable within one toolchain: compare builds of one Rust.
 #![allow(missing_docs)]
 
 use dualarm_sim::Scenario;

@@ -115,6 +115,7 @@ fn paper_run_is_converged_in_the_integrator_step() {
         }
         compared += 1;
         let change = (x / y - 1.0).abs();
+        assert!(change.is_finite(), "{}: {x} against {y}", spec.key);
         if change > worst.0 {
             worst = (change, spec.key);
         }

@@ -133,6 +133,27 @@ fn a_heavier_object_sinks_further_on_the_oil_columns() {
     assert!(z(&heavy) < z(&plant) - 1e-5);
 }
 
+/// The plant keeps its object's constant terms between periods: a new object renews them, so a
+/// plant told of it runs as one built with it, bit for bit.
+#[test]
+fn a_plant_given_a_new_object_runs_as_one_built_with_it() {
+    let scenario = Scenario::load("paper").unwrap();
+    let mut told = rigid_plant(&scenario).unwrap();
+    let mut body = told.model().object.body.scaled(1.5);
+    body.com = nalgebra::Vector3::new(0.02, -0.01, 0.03);
+    let mut model = told.model().clone();
+    model.object.body = body;
+    let start = told.truth().state();
+    let mut built = RigidPlant::new(model, &start).unwrap();
+    told.set_parameter(Parameter::Object(body)).unwrap();
+    let commands = [[0.05, -0.02, 0.03, 0.0, 0.01, -0.04, 0.02]; 2];
+    for _ in 0..100 {
+        told.step(&commands).unwrap();
+        built.step(&commands).unwrap();
+    }
+    assert_eq!(told.truth(), built.truth());
+}
+
 #[test]
 fn parameters_and_states_are_checked_naming_the_field() {
     let scenario = Scenario::load("paper").unwrap();
