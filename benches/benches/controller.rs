@@ -2,7 +2,7 @@
 //! closed loop, in the configuration that passed the accuracy tests (single-arm-circle).
 #![allow(missing_docs)]
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use dualarm_model::{Twist, Wrench};
 use dualarm_plant::single_arm::ArmEnvironment;
 use dualarm_sim::Scenario;
@@ -46,14 +46,30 @@ fn dual(c: &mut Criterion) {
     use dualarm_sim::speed::tick_case;
     let scenario = Scenario::load("paper").unwrap();
     // CMC 3 s into the circle, driven as `DualArmRun` drives it (the case `dualarm bench` times).
-    let mut case = tick_case(&scenario, "cmc", 3000).unwrap();
-    c.bench_function("CMC tick (object level, both arms' VDC, IK mode ii)", |b| {
-        b.iter(|| {
-            case.control
-                .control()
-                .tick(black_box(&case.readings), &case.desired)
-        })
-    });
+    // Fed the same readings tick after tick, the controller's state walks away from any a run
+    // reaches (its reference integrates, its estimates adapt): each batch of 1000 ticks starts
+    // from a fresh case, as the speed report's batches do.
+    let mut group = c.benchmark_group("CMC tick");
+    group.sample_size(20);
+    group.bench_function(
+        "object level, both arms' VDC, IK mode ii; 1000-tick batches from 3 s into the run",
+        |b| {
+            b.iter_batched_ref(
+                || tick_case(&scenario, "cmc", 3000).unwrap(),
+                |case| {
+                    for _ in 0..1000 {
+                        black_box(
+                            case.control
+                                .control()
+                                .tick(black_box(&case.readings), &case.desired),
+                        );
+                    }
+                },
+                BatchSize::PerIteration,
+            )
+        },
+    );
+    group.finish();
     let mut group = c.benchmark_group("paper");
     group.sample_size(10);
     group.bench_function("12 s CMC closed loop (plant, controller, log)", |b| {
