@@ -9,7 +9,8 @@ OUT=target/wheels
 rm -rf "$OUT"
 # The interpreter of $VENV: the second build takes its extension suffix.
 "$VENV/bin/maturin" build --release --locked --out "$OUT" --interpreter "$VENV/bin/python"
-[ "$(uname -m)" = x86_64 ] || exit 0
+# Linux on x86-64 only: the triple below, and _native.py reads /proc/cpuinfo.
+[ "$(uname -s)-$(uname -m)" = Linux-x86_64 ] || exit 0
 # An explicit --target keeps the flags off the build scripts, which run on the building machine.
 TRIPLE=x86_64-unknown-linux-gnu
 PYO3_PYTHON="$VENV/bin/python" PYO3_BUILD_EXTENSION_MODULE=1 RUSTFLAGS="-C target-cpu=x86-64-v3" \
