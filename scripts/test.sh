@@ -40,5 +40,5 @@ step "pytest"
 # Run from outside the source tree so that the installed wheel, not python/, is imported.
 cd tests
 # The wheel carries both builds of the core: the test comparing them must not skip.
-[ "$(uname -m)" = x86_64 ] && export DUALARM_EXPECT_V3=1
+[ "$(uname -s)-$(uname -m)" = Linux-x86_64 ] && export DUALARM_EXPECT_V3=1
 "../$VENV/bin/python" -m pytest -q -p no:cacheprovider .
