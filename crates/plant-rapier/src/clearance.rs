@@ -2,7 +2,7 @@
 //! collision layer under rapier): each link a capsule along its segment, from its joint to the
 //! next joint (the last link to the flange), the object and the supports their boxes.
 
-use crate::convert::{to_pose, to_vec};
+use crate::convert::{from_vec, to_pose, to_vec};
 use crate::surroundings::Surroundings;
 use dualarm_model::{ArmModel, DOF, JointVector, Pose};
 use nalgebra::Vector3;
@@ -90,6 +90,14 @@ impl Sphere {
         }
     }
 
+    /// Around the box `cuboid` centred at `center`.
+    fn cuboid(center: Vector3<f64>, cuboid: &Cuboid) -> Self {
+        Self {
+            center,
+            radius: from_vec(cuboid.half_extents).norm(),
+        }
+    }
+
     /// A lower bound of the distance between the shapes `self` and `other` hold.
     fn apart(&self, other: &Sphere) -> f64 {
         (self.center - other.center).norm() - self.radius - other.radius
@@ -114,9 +122,7 @@ pub struct Clearance {
     arms: [ArmModel; 2],
     radii: [[f64; DOF]; 2],
     object: Cuboid,
-    object_half_diagonal: f64,
     supports: Vec<(RPose, Cuboid)>,
-    support_spheres: Vec<Sphere>,
 }
 
 impl Clearance {
@@ -126,15 +132,6 @@ impl Clearance {
             arms,
             radii,
             object: Cuboid::new(to_vec(&(surroundings.object_size * 0.5))),
-            object_half_diagonal: 0.5 * surroundings.object_size.norm(),
-            support_spheres: surroundings
-                .supports
-                .iter()
-                .map(|s| Sphere {
-                    center: s.center,
-                    radius: 0.5 * s.size.norm(),
-                })
-                .collect(),
             supports: surroundings
                 .supports
                 .iter()
@@ -184,21 +181,17 @@ impl Clearance {
             }
         }
         let box_pose = to_pose(object);
-        let box_sphere = Sphere {
-            center: object.translation,
-            radius: self.object_half_diagonal,
-        };
+        let box_sphere = Sphere::cuboid(object.translation, &self.object);
         for (i, arm) in capsules.iter().enumerate() {
             for (j, (c, sc)) in arm.iter().enumerate() {
                 if j + 1 < DOF {
                     let d = || signed_distance(&here, c, &box_pose, &self.object);
                     out.object[i].keep_bounded(sc.apart(&box_sphere), d, j, 0);
                 }
-                for (s, ((pose, shape), sphere)) in
-                    self.supports.iter().zip(&self.support_spheres).enumerate()
-                {
+                for (s, (pose, shape)) in self.supports.iter().enumerate() {
+                    let sphere = Sphere::cuboid(from_vec(pose.translation), shape);
                     let d = || signed_distance(&here, c, pose, shape);
-                    out.supports[i].keep_bounded(sc.apart(sphere), d, j, s);
+                    out.supports[i].keep_bounded(sc.apart(&sphere), d, j, s);
                 }
             }
         }

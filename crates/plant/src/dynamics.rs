@@ -16,7 +16,7 @@ use crate::state::{ARM_LEN, ArmState, PlantState, StateVector};
 use dualarm_hydraulics::{ActuatorForces, ActuatorState};
 use dualarm_model::arm_model::CYLINDERS;
 use dualarm_model::body_tree::force_cross;
-use dualarm_model::machine::ArmSetup;
+use dualarm_model::machine::{ArmSetup, ObjectModel};
 use dualarm_model::spatial::rotation_vector;
 use dualarm_model::triangle::TriangleState;
 use dualarm_model::{DOF, Jacobian, JointMatrix, JointVector, Pose, Twist, ValveCommands, Wrench};
@@ -100,11 +100,11 @@ pub(crate) struct ObjectTerms {
 }
 
 impl ObjectTerms {
-    /// The terms of `model`'s object.
-    pub(crate) fn new(model: &PlantModel) -> Result<Self, PlantError> {
-        let m_o = model.object.body.mass_matrix();
+    /// The terms of `object`.
+    pub(crate) fn new(object: &ObjectModel) -> Result<Self, PlantError> {
+        let m_o = object.body.mass_matrix();
         let m_o_inv = m_o.cholesky().ok_or(PlantError::SingularClosure)?.inverse();
-        let u = [0, 1].map(|i| model.object.grasp(i).u());
+        let u = [0, 1].map(|i| object.grasp(i).u());
         let m_o_inv_u = u.map(|u| m_o_inv * u);
         let mut object_block = SMatrix::<f64, 12, 12>::zeros();
         for (i, u_i) in u.iter().enumerate() {
@@ -137,12 +137,12 @@ impl<'a> Dynamics<'a> {
     pub fn new(model: &'a PlantModel) -> Result<Self, PlantError> {
         Ok(Self {
             model,
-            object: std::borrow::Cow::Owned(ObjectTerms::new(model)?),
+            object: std::borrow::Cow::Owned(ObjectTerms::new(&model.object)?),
         })
     }
 
     /// The equations of `model` with its object's terms `object`, prepared before
-    /// ([`ObjectTerms::new`] of the same model).
+    /// ([`ObjectTerms::new`] of its object).
     pub(crate) fn prepared(model: &'a PlantModel, object: &'a ObjectTerms) -> Self {
         Self {
             model,

@@ -259,7 +259,7 @@ impl RigidPlant {
         let built_flows = [0, 1].map(|i| model.arms[i].actuators.map(|a| a.model.valve.flow));
         Ok(Self {
             built_flows,
-            object_terms: ObjectTerms::new(&model)?,
+            object_terms: ObjectTerms::new(&model.object)?,
             model,
             x,
             start_time: 0.0,
@@ -360,10 +360,10 @@ impl Environment for RigidPlant {
         check_parameter(&parameter)?;
         set_machine_actuator_parameter(&mut self.model, &self.built_flows, &parameter)?;
         if let Parameter::Object(body) = parameter {
-            let mut model = self.model.clone();
-            model.object.body = body;
-            self.object_terms = ObjectTerms::new(&model)?;
-            self.model = model;
+            let mut object = self.model.object;
+            object.body = body;
+            self.object_terms = ObjectTerms::new(&object)?;
+            self.model.object = object;
         }
         // The rates and outputs of the current state follow the new parameters.
         let (rates, outputs) = derivative(&self.model, &self.x, &self.last_commands, true)?;
