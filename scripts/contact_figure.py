@@ -14,14 +14,10 @@ come within 5 % of the truth and stay there until touch-down.
 
 from __future__ import annotations
 
-import argparse
-import json
-from pathlib import Path
-
 import numpy as np
+from figure_output import arguments, write_figure
 
 import dualarm
-from dualarm.files import write_new
 from dualarm.plots import plot_contact
 
 
@@ -61,20 +57,14 @@ def report(a: dict[str, np.ndarray], mass: float) -> dict[str, float | None]:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", type=Path, required=True)
-    parser.add_argument("--force", action="store_true", help="overwrite existing files")
-    args = parser.parse_args()
+    args = arguments(__doc__)
     scenario = dualarm.Scenario.load("pick-carry-place")
     results = {k: dualarm.Simulator(scenario).run(k, progress=False) for k in ("pc", "cmc")}
     runs = {k: r.arrays for k, r in results.items()}
     mass = float(results["cmc"].summary["true_mass_kg"])
     summary = {k: report(a, mass) for k, a in runs.items()}
     fig = plot_contact(runs["pc"], runs["cmc"], mass)
-    text = json.dumps(summary, indent=2) + "\n"
-    write_new(args.out / "pick-carry-place.png", lambda p: fig.savefig(p, dpi=110), args.force)
-    write_new(args.out / "pick-carry-place.json", lambda p: p.write_text(text), args.force)
-    print(text, end="")
+    write_figure(args.out, "pick-carry-place", fig, summary, args.force)
 
 
 if __name__ == "__main__":

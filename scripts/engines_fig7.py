@@ -11,21 +11,14 @@ largest over the run) into ``--out``:
 
 from __future__ import annotations
 
-import argparse
-import json
-from pathlib import Path
-
 import numpy as np
+from figure_output import arguments, write_figure
 
 import dualarm
-from dualarm.files import write_new
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", type=Path, required=True)
-    parser.add_argument("--force", action="store_true", help="overwrite existing files")
-    args = parser.parse_args()
+    args = arguments(__doc__)
     import matplotlib
 
     matplotlib.use("Agg")
@@ -73,11 +66,7 @@ def main() -> None:
         ax[2, col].set_xlabel("time [s]")
     ax[0, 0].legend(fontsize=7, ncol=2)
     fig.tight_layout()
-    args.out.mkdir(parents=True, exist_ok=True)
-    text = json.dumps(summary, indent=2) + "\n"
-    write_new(args.out / "engines-fig7.png", lambda p: fig.savefig(p, dpi=110), args.force)
-    write_new(args.out / "engines-fig7.json", lambda p: p.write_text(text), args.force)
-    print(text, end="")
+    write_figure(args.out, "engines-fig7", fig, summary, args.force)
 
 
 if __name__ == "__main__":
