@@ -5,7 +5,7 @@
 use crate::convert::{from_vec, to_pose, to_vec};
 use crate::surroundings::Surroundings;
 use dualarm_model::{ArmModel, DOF, JointVector, Pose};
-use nalgebra::Vector3;
+use nalgebra::{Rotation3, Vector3};
 use rapier3d_f64::math::Pose as RPose;
 use rapier3d_f64::parry::query;
 use rapier3d_f64::parry::shape::{Capsule, Cuboid, Shape};
@@ -57,20 +57,28 @@ impl Closest {
         }
     }
 
-    /// [`Closest::keep`] for a pair known to be at least `bound` apart: the exact
-    /// `distance` is computed only when it could be closer than the closest so far, so the result
-    /// is the one every pair's query would give.
-    fn keep_bounded(
-        &mut self,
-        bound: f64,
-        distance: impl FnOnce() -> f64,
-        first: usize,
-        second: usize,
-    ) {
-        // The margin covers the bound's own rounding (1e-15 m at these sizes).
-        if bound - 1e-9 < self.distance {
-            self.keep(distance(), first, second);
+    /// The closest of `pairs` (a lower bound of each pair's distance, its first and second part)
+    /// by `distance`, as a query of every pair in turn would find it (a tie goes to the earlier
+    /// pair), with far fewer queries: the pair of smallest bound is measured first, and only a pair
+    /// whose bound is below the closest distance so far can be closer.
+    fn of<I: Iterator<Item = (f64, usize, usize)>>(
+        pairs: impl Fn() -> I,
+        distance: impl Fn(usize, usize) -> f64,
+    ) -> Closest {
+        let Some((_, f0, s0)) = pairs().min_by(|a, b| a.0.total_cmp(&b.0)) else {
+            return Closest::NONE;
+        };
+        let d0 = distance(f0, s0);
+        let mut out = Closest::NONE;
+        for (bound, first, second) in pairs() {
+            if (first, second) == (f0, s0) {
+                out.keep(d0, first, second);
+            // The margin covers the bound's own rounding (1e-15 m at these sizes).
+            } else if bound - 1e-9 < d0.min(out.distance) {
+                out.keep(distance(first, second), first, second);
+            }
         }
+        out
     }
 }
 
@@ -90,17 +98,30 @@ impl Sphere {
         }
     }
 
-    /// Around the box `cuboid` centred at `center`.
-    fn cuboid(center: Vector3<f64>, cuboid: &Cuboid) -> Self {
-        Self {
-            center,
-            radius: from_vec(cuboid.half_extents).norm(),
-        }
-    }
-
     /// A lower bound of the distance between the shapes `self` and `other` hold.
     fn apart(&self, other: &Sphere) -> f64 {
         (self.center - other.center).norm() - self.radius - other.radius
+    }
+
+    /// A lower bound of the signed distance between the shape `self` holds and the box `cuboid`
+    /// at `pose`. Outside the box, the sphere's centre c is dist(c, box) from it, so no point of
+    /// the shape is nearer than dist − r, and a translation of r − dist along the box's normal
+    /// at its closest point separates them: the bound holds for the overlap depth too. With c
+    /// inside the box, the box's own bounding sphere bounds it.
+    fn apart_from_box(&self, pose: &Pose, cuboid: &Cuboid) -> f64 {
+        let half = from_vec(cuboid.half_extents);
+        let local = pose.rotation.inverse() * (self.center - pose.translation);
+        let outside = local.abs() - half;
+        let box_sphere = Sphere {
+            center: pose.translation,
+            radius: half.norm(),
+        };
+        let spheres = self.apart(&box_sphere);
+        if outside.max() > 0.0 {
+            spheres.max(outside.sup(&Vector3::zeros()).norm() - self.radius)
+        } else {
+            spheres
+        }
     }
 }
 
@@ -163,38 +184,119 @@ impl Clearance {
     }
 
     /// The clearances with the arms at `q` and {O} at `object`. Parry's query runs only for the
-    /// pairs whose bounding spheres could be closer than the closest pair found so far.
+    /// pairs whose bounds could be closer than the closest pair found so far ([`Closest::of`]).
     pub fn at(&self, q: &[JointVector; 2], object: &Pose) -> Clearances {
         let capsules = self.capsules(q);
         let here = RPose::IDENTITY;
-        let mut out = Clearances {
-            arms: Closest::NONE,
-            object: [Closest::NONE; 2],
-            supports: [Closest::NONE; 2],
-        };
-        for (j, (a, sa)) in capsules[0].iter().enumerate() {
-            for (k, (b, sb)) in capsules[1].iter().enumerate() {
-                if j + 1 < DOF || k + 1 < DOF {
-                    let d = || signed_distance(&here, a, &here, b);
-                    out.arms.keep_bounded(sa.apart(sb), d, j, k);
-                }
-            }
-        }
+        let links = || (0..DOF).flat_map(|j| (0..DOF).map(move |k| (j, k)));
+        let arms = Closest::of(
+            || {
+                links()
+                    .filter(|&(j, k)| j + 1 < DOF || k + 1 < DOF)
+                    .map(|(j, k)| (capsules[0][j].1.apart(&capsules[1][k].1), j, k))
+            },
+            |j, k| signed_distance(&here, &capsules[0][j].0, &here, &capsules[1][k].0),
+        );
         let box_pose = to_pose(object);
-        let box_sphere = Sphere::cuboid(object.translation, &self.object);
-        for (i, arm) in capsules.iter().enumerate() {
-            for (j, (c, sc)) in arm.iter().enumerate() {
-                if j + 1 < DOF {
-                    let d = || signed_distance(&here, c, &box_pose, &self.object);
-                    out.object[i].keep_bounded(sc.apart(&box_sphere), d, j, 0);
-                }
-                for (s, (pose, shape)) in self.supports.iter().enumerate() {
-                    let sphere = Sphere::cuboid(from_vec(pose.translation), shape);
-                    let d = || signed_distance(&here, c, pose, shape);
-                    out.supports[i].keep_bounded(sc.apart(&sphere), d, j, s);
-                }
-            }
+        let supports = &self.supports;
+        let support_pose =
+            |s: usize| Pose::new(Rotation3::identity(), from_vec(supports[s].0.translation));
+        let per_arm = |i: usize| {
+            let arm = &capsules[i];
+            let object = Closest::of(
+                || (0..DOF - 1).map(|j| (arm[j].1.apart_from_box(object, &self.object), j, 0)),
+                |j, _| signed_distance(&here, &arm[j].0, &box_pose, &self.object),
+            );
+            let supports = Closest::of(
+                || {
+                    (0..DOF).flat_map(move |j| {
+                        (0..supports.len()).map(move |s| {
+                            (
+                                arm[j].1.apart_from_box(&support_pose(s), &supports[s].1),
+                                j,
+                                s,
+                            )
+                        })
+                    })
+                },
+                |j, s| signed_distance(&here, &arm[j].0, &supports[s].0, &supports[s].1),
+            );
+            (object, supports)
+        };
+        let [(o1, s1), (o2, s2)] = [0, 1].map(per_arm);
+        Clearances {
+            arms,
+            object: [o1, o2],
+            supports: [s1, s2],
         }
-        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A small deterministic generator of numbers in [-1, 1).
+    struct Lcg(u64);
+
+    impl Lcg {
+        fn next(&mut self) -> f64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (self.0 >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+        }
+    }
+
+    #[test]
+    fn the_culled_search_finds_what_a_query_of_every_pair_finds() {
+        let mut rng = Lcg(7);
+        for case in 0..2000 {
+            let n = 1 + case % 40;
+            // Distances on a coarse grid, so that ties are frequent; each bound below its distance.
+            let pairs: Vec<(f64, f64)> = (0..n)
+                .map(|_| {
+                    let d = (rng.next() * 8.0).round() * 0.25;
+                    (d - (rng.next() + 1.0) * (case % 3) as f64, d)
+                })
+                .collect();
+            let queries = std::cell::Cell::new(0);
+            let found = Closest::of(
+                || pairs.iter().enumerate().map(|(k, p)| (p.0, k, case)),
+                |k, _| {
+                    queries.set(queries.get() + 1);
+                    pairs[k].1
+                },
+            );
+            let mut every = Closest::NONE;
+            for (k, p) in pairs.iter().enumerate() {
+                every.keep(p.1, k, case);
+            }
+            assert_eq!(found, every, "case {case}");
+            assert!(queries.get() <= n + 1);
+        }
+        assert_eq!(Closest::of(std::iter::empty, |_, _| 0.0), Closest::NONE);
+    }
+
+    #[test]
+    fn the_box_bound_never_exceeds_parrys_signed_distance() {
+        let mut rng = Lcg(11);
+        let mut overlapping = 0;
+        for _ in 0..3000 {
+            let mut v = || Vector3::new(rng.next(), rng.next(), rng.next());
+            let (a, b) = (v() * 1.5, v() * 1.5);
+            let half = (v() + Vector3::repeat(1.2)) * 0.5;
+            let axis = v();
+            let pose = Pose::new(Rotation3::new(axis * 2.0), v() * 0.3);
+            let r = 0.05 + 0.1 * (rng.next() + 1.0);
+            let cuboid = Cuboid::new(to_vec(&half));
+            let capsule = Capsule::new(to_vec(&a), to_vec(&b), r);
+            let d = signed_distance(&RPose::IDENTITY, &capsule, &to_pose(&pose), &cuboid);
+            let bound = Sphere::capsule(&a, &b, r).apart_from_box(&pose, &cuboid);
+            assert!(bound <= d + 1e-12, "bound {bound} above the distance {d}");
+            overlapping += usize::from(d < 0.0);
+        }
+        assert!(overlapping > 300, "only {overlapping} overlapping cases");
     }
 }
