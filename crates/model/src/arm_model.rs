@@ -6,8 +6,8 @@
 //! Bodies 0–6 are the links; bodies 7–12 are the barrel and rod of each cylinder in turn.
 
 use crate::body_tree::{
-    Axis, Coordinate, DOF, Jacobian, JointMatrix, JointVector, TreeBody, TreeMotion, forward_pass,
-    generalized_force, mass_matrix, tree_dynamics, twist_in_frame,
+    Axis, BodyCoordinate, Coordinate, DOF, Jacobian, JointMatrix, JointVector, TreeBody,
+    TreeMotion, forward_pass, generalized_force, mass_matrix, tree_dynamics, twist_in_frame,
 };
 use crate::rigid_body::RigidBody;
 use crate::spatial::{Pose, Twist};
@@ -228,28 +228,32 @@ impl ArmModel {
         &self.bodies
     }
 
-    /// Joint coordinates of every body at `q`.
-    fn coordinates(&self, q: &JointVector) -> ([Coordinate; BODIES], [TriangleState; CYLINDERS]) {
-        let mut coords = [Coordinate::default(); BODIES];
-        for j in 0..DOF {
-            coords[j] = Coordinate {
-                value: q[j],
-                d1: 1.0,
-                d2: 0.0,
-            };
+    /// Joint coordinates of every body at `q`: one sine and cosine per joint angle serve its link
+    /// and its cylinder's triangle, whose barrel turns by the triangle's own direction.
+    fn coordinates(
+        &self,
+        q: &JointVector,
+    ) -> ([BodyCoordinate; BODIES], [TriangleState; CYLINDERS]) {
+        let turn: [(f64, f64); DOF] = std::array::from_fn(|j| q[j].sin_cos());
+        let mut coords = [BodyCoordinate::revolute(1.0, 0.0, 1.0, 0.0); BODIES];
+        for (j, &(s, c)) in turn.iter().enumerate() {
+            coords[j] = BodyCoordinate::revolute(c, s, 1.0, 0.0);
         }
         let mut triangles = [TriangleState::default(); CYLINDERS];
-        for (i, c) in self.cylinders.iter().enumerate() {
-            triangles[i] = c.triangle.at(q[c.joint]);
-            coords[DOF + 2 * i] = triangles[i].angle;
-            coords[DOF + 2 * i + 1] = triangles[i].length;
+        for (i, cyl) in self.cylinders.iter().enumerate() {
+            let (s, c) = turn[cyl.joint];
+            let t = cyl.triangle.at_turn(c, s);
+            triangles[i] = t;
+            coords[DOF + 2 * i] =
+                BodyCoordinate::revolute(t.angle.cos, t.angle.sin, t.angle.d1, t.angle.d2);
+            coords[DOF + 2 * i + 1] = BodyCoordinate::prismatic(&t.length);
         }
         (coords, triangles)
     }
 
     /// The cylinders' triangles at `q`.
     pub fn triangles(&self, q: &JointVector) -> [TriangleState; CYLINDERS] {
-        self.coordinates(q).1
+        self.cylinders.map(|c| c.triangle.at(q[c.joint]))
     }
 
     /// Poses, twists, accelerations and Jacobians of every body.
@@ -288,7 +292,7 @@ impl ArmModel {
         let mut required = [Twist::zeros(); BODIES];
         for (b, body) in self.bodies.iter().enumerate() {
             let c = coords[b];
-            let local = body.placement.compose(&body.axis.motion(c.value));
+            let local = body.axis.moved(&body.placement, &c);
             let s = body.axis.unit();
             let (pose, v, vr) = match body.parent {
                 Some(p) => (
@@ -311,7 +315,10 @@ impl ArmModel {
     fn link_frames(&self, q: &JointVector) -> [Pose; DOF] {
         let mut link = [Pose::identity(); DOF];
         for (j, body) in self.bodies[..DOF].iter().enumerate() {
-            let local = body.placement.compose(&body.axis.motion(q[j]));
+            let (s, c) = q[j].sin_cos();
+            let local = body
+                .axis
+                .moved(&body.placement, &BodyCoordinate::revolute(c, s, 1.0, 0.0));
             link[j] = if j == 0 {
                 local
             } else {

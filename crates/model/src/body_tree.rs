@@ -62,14 +62,14 @@ impl Axis {
         }
     }
 
-    /// `frame.compose(&self.motion(c))` from the motion's structure: a rotation about z mixes the
-    /// first two columns, a translation along x moves the origin along the first.
-    fn moved(self, frame: &Pose, c: f64) -> Pose {
+    /// `frame` moved by the joint at coordinate `c`, from the motion's structure: a rotation about z
+    /// mixes the first two columns, a translation along x moves the origin along the first.
+    pub(crate) fn moved(self, frame: &Pose, c: &BodyCoordinate) -> Pose {
         let r = frame.rotation.matrix();
         let (x, y) = (r.column(0).into_owned(), r.column(1).into_owned());
         match self {
             Axis::RevoluteZ => {
-                let (s, cos) = c.sin_cos();
+                let (s, cos) = (c.sin, c.cos);
                 let rotation =
                     Matrix3::from_columns(&[x * cos + y * s, y * cos - x * s, r.column(2).into()]);
                 Pose::new(
@@ -77,17 +77,7 @@ impl Axis {
                     frame.translation,
                 )
             }
-            Axis::PrismaticX => Pose::new(frame.rotation, frame.translation + x * c),
-        }
-    }
-
-    pub(crate) fn motion(self, c: f64) -> Pose {
-        match self {
-            Axis::RevoluteZ => Pose::new(
-                Rotation3::from_axis_angle(&Vector3::z_axis(), c),
-                Vector3::zeros(),
-            ),
-            Axis::PrismaticX => Pose::new(Rotation3::identity(), Vector3::new(c, 0.0, 0.0)),
+            Axis::PrismaticX => Pose::new(frame.rotation, frame.translation + x * c.value),
         }
     }
 }
@@ -101,6 +91,48 @@ pub struct Coordinate {
     pub d1: f64,
     /// d²c/dq_k².
     pub d2: f64,
+}
+
+/// A body's joint coordinate c(q_k) at one q as the tree uses it: a revolute body's rotation
+/// (cos c, sin c), a prismatic body's value, and c′, c″ for both. The sine and cosine come from
+/// whoever knows them cheapest: a link shares its joint's with the triangle of the cylinder that
+/// drives it, and a barrel's are its triangle's d / l, with no angle formed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BodyCoordinate {
+    /// c of a prismatic body (unused by a revolute one).
+    pub value: f64,
+    /// cos c of a revolute body (unused by a prismatic one).
+    pub cos: f64,
+    /// sin c of a revolute body (unused by a prismatic one).
+    pub sin: f64,
+    /// dc/dq_k.
+    pub d1: f64,
+    /// d²c/dq_k².
+    pub d2: f64,
+}
+
+impl BodyCoordinate {
+    /// A revolute body turned by the angle whose cosine and sine are given.
+    pub fn revolute(cos: f64, sin: f64, d1: f64, d2: f64) -> Self {
+        Self {
+            value: 0.0,
+            cos,
+            sin,
+            d1,
+            d2,
+        }
+    }
+
+    /// A prismatic body at coordinate `c`.
+    pub fn prismatic(c: &Coordinate) -> Self {
+        Self {
+            value: c.value,
+            cos: 1.0,
+            sin: 0.0,
+            d1: c.d1,
+            d2: c.d2,
+        }
+    }
 }
 
 /// The motion of every body at one state: poses, twists, velocity-product accelerations and
@@ -163,7 +195,7 @@ pub struct TreeBody {
 /// accelerations. Gravity is not included here.
 pub fn forward_pass<const N: usize>(
     bodies: &[TreeBody; N],
-    coords: &[Coordinate; N],
+    coords: &[BodyCoordinate; N],
     qd: &JointVector,
     qdd: &JointVector,
 ) -> TreeMotion<N> {
@@ -175,7 +207,7 @@ pub fn forward_pass<const N: usize>(
     };
     for (b, body) in bodies.iter().enumerate() {
         let c = coords[b];
-        let local = body.placement.compose(&body.axis.motion(c.value));
+        let local = body.axis.moved(&body.placement, &c);
         let (pose, v_parent, a_parent, j_parent) = match body.parent {
             Some(p) => (
                 out.pose[p].compose(&local),
@@ -328,7 +360,7 @@ pub struct TreeDynamics {
 /// q̈ = 0, without its 6 × 7 Jacobian per body.
 pub fn tree_dynamics<const N: usize>(
     bodies: &[TreeBody; N],
-    coords: &[Coordinate; N],
+    coords: &[BodyCoordinate; N],
     qd: &JointVector,
     g_up_base: &Vector3<f64>,
     target: usize,
@@ -361,7 +393,7 @@ pub fn tree_dynamics<const N: usize>(
         let sdot = axis[b] * rate;
         velocity[b] = v_parent + sdot;
         acceleration[b] = a_parent + s * (c.d2 * rate * rate) + motion_cross(&velocity[b], &sdot);
-        pose[b] = body.axis.moved(&frame, c.value);
+        pose[b] = body.axis.moved(&frame, &c);
         inertia[b] = SpatialInertia::of(&body.inertia, &pose[b]);
         force[b] = inertia[b].apply(&(acceleration[b] + gravity))
             + force_cross(&velocity[b], &inertia[b].apply(&velocity[b]));

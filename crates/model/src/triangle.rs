@@ -11,6 +11,9 @@
 //! ψ′ = n/l²,  n = d_x d′_y − d_y d′_x,  ψ″ = n′/l² − 2 n (d·d′)/l⁴,  n′ = d_x d″_y − d_y d″_x
 //! ```
 //! l′ = dx/dq is the exact lever arm: a piston force f gives the joint torque τ = f·l′.
+//!
+//! The barrel's rotation needs only (cos ψ, sin ψ) = d / l, so the state keeps that direction and
+//! leaves ψ itself (an atan2) to whoever asks for it.
 
 use crate::body_tree::Coordinate;
 use nalgebra::{Vector2, Vector3};
@@ -24,19 +27,45 @@ pub struct Triangle {
     pub rod_pin: Vector3<f64>,
 }
 
+/// The barrel angle ψ(q) about z at the barrel pin: its direction and its derivatives in q.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct BarrelAngle {
+    /// cos ψ = d_x / l.
+    pub cos: f64,
+    /// sin ψ = d_y / l.
+    pub sin: f64,
+    /// dψ/dq.
+    pub d1: f64,
+    /// d²ψ/dq².
+    pub d2: f64,
+}
+
+impl BarrelAngle {
+    /// ψ itself (rad).
+    pub fn value(&self) -> f64 {
+        self.sin.atan2(self.cos)
+    }
+}
+
 /// Cylinder length and barrel angle with their derivatives in the joint angle.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct TriangleState {
     /// Pin-to-pin length l(q).
     pub length: Coordinate,
     /// Barrel angle ψ(q) about z at the barrel pin.
-    pub angle: Coordinate,
+    pub angle: BarrelAngle,
 }
 
 impl Triangle {
     /// Length and barrel angle at joint angle `q`.
     pub fn at(&self, q: f64) -> TriangleState {
         let (s, c) = q.sin_cos();
+        self.at_turn(c, s)
+    }
+
+    /// [`Triangle::at`] from cos q and sin q (an arm model computes them once for the link and the
+    /// triangle of each joint).
+    pub fn at_turn(&self, c: f64, s: f64) -> TriangleState {
         let b = Vector2::new(self.rod_pin.x, self.rod_pin.y);
         let w = Vector2::new(c * b.x - s * b.y, s * b.x + c * b.y);
         let d = w - Vector2::new(self.barrel_pin.x, self.barrel_pin.y);
@@ -53,8 +82,9 @@ impl Triangle {
                 d1: dd1 / l,
                 d2: (d1.dot(&d1) + d.dot(&d2)) / l - dd1 * dd1 / (l2 * l),
             },
-            angle: Coordinate {
-                value: d.y.atan2(d.x),
+            angle: BarrelAngle {
+                cos: d.x / l,
+                sin: d.y / l,
                 d1: n / l2,
                 d2: n1 / l2 - 2.0 * n * dd1 / (l2 * l2),
             },

@@ -3,6 +3,8 @@
 #![allow(missing_docs)]
 
 use dualarm_model::arm_model::BODIES;
+use dualarm_model::body_tree::Coordinate;
+use dualarm_model::triangle::TriangleState;
 use dualarm_model::{DOF, JointVector};
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
@@ -120,9 +122,15 @@ fn each_rod_frame_sits_on_its_rod_pin_and_the_triangle_rates_match_finite_differ
             let h = 1e-5;
             let at = |x: f64| c.triangle.at(x);
             let (p, m, s) = (at(q[c.joint] + h), at(q[c.joint] - h), at(q[c.joint]));
+            // The barrel angle is kept as its direction: ψ = atan2(sin, cos) for the difference.
+            let angle = |t: &TriangleState| Coordinate {
+                value: t.angle.value(),
+                d1: t.angle.d1,
+                d2: t.angle.d2,
+            };
             for (name, f, fp, fm) in [
                 ("length", s.length, p.length, m.length),
-                ("angle", s.angle, p.angle, m.angle),
+                ("angle", angle(&s), angle(&p), angle(&m)),
             ] {
                 assert!(
                     ((fp.value - fm.value) / (2.0 * h) - f.d1).abs() < 1e-8,
@@ -133,6 +141,10 @@ fn each_rod_frame_sits_on_its_rod_pin_and_the_triangle_rates_match_finite_differ
                     "{name}''"
                 );
             }
+            assert!(
+                (s.angle.cos.hypot(s.angle.sin) - 1.0).abs() < 1e-15,
+                "the barrel direction is a unit vector"
+            );
         }
     }
 }
