@@ -116,6 +116,8 @@ pub struct ArmMotion {
 pub struct BodyKinematics {
     /// Pose of each body in the arm's base frame.
     pub pose: [Pose; BODIES],
+    /// Pose of each body in its parent's frame (in the base frame for the first link).
+    pub local: [Pose; BODIES],
     /// Body twist ^B V.
     pub twist: [Twist; BODIES],
     /// Length and barrel angle of each cylinder.
@@ -127,6 +129,7 @@ impl ArmMotion {
     pub fn kinematics(&self) -> BodyKinematics {
         BodyKinematics {
             pose: self.tree.pose,
+            local: self.tree.local,
             twist: self.tree.twist,
             triangles: self.triangles,
         }
@@ -286,6 +289,7 @@ impl ArmModel {
         let (coords, triangles) = self.coordinates(q);
         let mut k = BodyKinematics {
             pose: [Pose::identity(); BODIES],
+            local: [Pose::identity(); BODIES],
             twist: [Twist::zeros(); BODIES],
             triangles,
         };
@@ -303,6 +307,7 @@ impl ArmModel {
                 None => (local, Twist::zeros(), Twist::zeros()),
             };
             k.pose[b] = pose;
+            k.local[b] = local;
             k.twist[b] = v + s * (c.d1 * qd[body.joint]);
             required[b] = vr + s * (c.d1 * qr[body.joint]);
         }

@@ -141,6 +141,8 @@ impl BodyCoordinate {
 pub struct TreeMotion<const N: usize> {
     /// Pose of each body in the arm's base frame.
     pub pose: [Pose; N],
+    /// Pose of each body in its parent's frame (in the base frame for a body hanging from it).
+    pub local: [Pose; N],
     /// Body twist ^B V.
     pub twist: [Twist; N],
     /// Body-frame acceleration ^B a (with the given joint accelerations).
@@ -174,6 +176,17 @@ pub fn twist_in_frame(pose: &Pose, v: &Twist) -> Twist {
     join(&(rt * (lin + ang.cross(&pose.translation))), &(rt * ang))
 }
 
+/// ^A F = ^A U_B ^B F for `pose` = ^A T_B (the same wrench, moved from B to A), from the structure
+/// of U (§1.2): f_A = R f_B, m_A = R m_B + r × f_A.
+pub fn wrench_to_parent(pose: &Pose, f: &Wrench) -> Wrench {
+    let (force, moment) = split(f);
+    let force_a = pose.rotation * force;
+    join(
+        &force_a,
+        &(pose.rotation * moment + pose.translation.cross(&force_a)),
+    )
+}
+
 /// One body of the tree.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TreeBody {
@@ -201,6 +214,7 @@ pub fn forward_pass<const N: usize>(
 ) -> TreeMotion<N> {
     let mut out = TreeMotion {
         pose: [Pose::identity(); N],
+        local: [Pose::identity(); N],
         twist: [Twist::zeros(); N],
         accel: [Twist::zeros(); N],
         jacobian: [Jacobian::zeros(); N],
@@ -229,6 +243,7 @@ pub fn forward_pass<const N: usize>(
         let mut col = jac.column_mut(k);
         col += s * c.d1;
         out.pose[b] = pose;
+        out.local[b] = local;
         out.twist[b] = twist;
         out.accel[b] = accel;
         out.jacobian[b] = jac;

@@ -5,7 +5,7 @@
 use dualarm_model::arm_model::BODIES;
 use dualarm_model::body_tree::Coordinate;
 use dualarm_model::triangle::TriangleState;
-use dualarm_model::{DOF, JointVector};
+use dualarm_model::{DOF, JointVector, Pose};
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
 mod common;
@@ -301,5 +301,22 @@ fn the_lumped_arm_keeps_mass_and_potential_energy_at_its_posture() {
         assert!(mm.cholesky().is_some());
         let (f, fl) = (arm.flange_pose(&q), lumped.flange_pose(&q));
         assert!((f.translation - fl.translation).norm() < 1e-15);
+    }
+}
+
+#[test]
+fn a_wrench_moved_to_the_parent_is_u_times_it_and_keeps_the_virtual_power() {
+    use dualarm_model::body_tree::{twist_in_frame, wrench_to_parent};
+    use dualarm_model::spatial::join;
+    let mut rng = Rng(17);
+    for _ in 0..50 {
+        let pose = Pose::new(rng.rotation(), rng.vector(2.0));
+        let f = join(&rng.vector(500.0), &rng.vector(300.0));
+        let v = join(&rng.vector(1.0), &rng.vector(1.0));
+        let moved = wrench_to_parent(&pose, &f);
+        assert!((moved - pose.u() * f).norm() < 1e-12 * f.norm());
+        // ^A V · ^A F = ^B V · ^B F: the same motion and wrench seen at either frame.
+        let power = twist_in_frame(&pose, &v).dot(&f);
+        assert!((v.dot(&moved) - power).abs() < 1e-11 * f.norm());
     }
 }

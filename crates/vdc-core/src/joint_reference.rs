@@ -12,7 +12,7 @@
 //! Joint-level required rates follow as q̇_r = q̇_d + λ_q (q_d − q).
 
 use dualarm_model::arm_model::ArmModel;
-use dualarm_model::body_tree::{DOF, Jacobian, JointMatrix, JointVector};
+use dualarm_model::body_tree::{DOF, Jacobian, JointVector};
 use dualarm_model::ik::{pose_error, regularised_pseudo_inverse};
 use dualarm_model::spatial::{Pose, Twist};
 use nalgebra::SMatrix;
@@ -32,11 +32,8 @@ pub struct RedundancySettings {
     pub pose_gain: f64,
 }
 
-/// The weighted, damped pseudo-inverse J^# and the null-space projector I − J^# J.
-pub fn weighted_pseudo_inverse(
-    j: &Jacobian,
-    s: &RedundancySettings,
-) -> (SMatrix<f64, DOF, 6>, JointMatrix) {
+/// The weighted, damped pseudo-inverse J^#.
+pub fn weighted_pseudo_inverse(j: &Jacobian, s: &RedundancySettings) -> SMatrix<f64, DOF, 6> {
     // σ_min ≥ σ_0 exactly when J Jᵀ − σ_0² I is positive semi-definite: a 6 × 6 Cholesky settles
     // the common case, and the SVD (a third of a tick) runs only near a singularity.
     let threshold2 = s.damping_threshold.powi(2);
@@ -49,8 +46,7 @@ pub fn weighted_pseudo_inverse(
         let sigma = j.singular_values().min();
         s.damping_max.powi(2) * (1.0 - (sigma / s.damping_threshold).powi(2)).max(0.0)
     };
-    let jp = regularised_pseudo_inverse(j, &s.weights.map(|w| 1.0 / w), mu2);
-    (jp, JointMatrix::identity() - jp * j)
+    regularised_pseudo_inverse(j, &s.weights.map(|w| 1.0 / w), mu2)
 }
 
 /// The desired joint motion and its task residual.
@@ -110,8 +106,10 @@ impl JointReference {
         s: &RedundancySettings,
         dt: f64,
     ) {
-        let (jp, null) = weighted_pseudo_inverse(j, s);
-        self.qd = jp * v + null * ((posture - self.q) * s.posture_gain);
+        let jp = weighted_pseudo_inverse(j, s);
+        // J^# v + (I − J^# J) p without forming the projector: J^# (v − J p) + p.
+        let pull = (posture - self.q) * s.posture_gain;
+        self.qd = jp * (v - j * pull) + pull;
         self.residual = (j * self.qd - v).norm();
         self.q += self.qd * dt;
     }

@@ -15,7 +15,7 @@
 //! wrench of eq. 22 when grasping), in flange axes.
 
 use dualarm_model::arm_model::{ArmModel, BODIES, BodyKinematics};
-use dualarm_model::body_tree::{Axis, DOF, JointVector};
+use dualarm_model::body_tree::{Axis, DOF, JointVector, wrench_to_parent};
 use dualarm_model::regressor::{Parameters, regressor};
 use dualarm_model::spatial::{Twist, Wrench};
 use nalgebra::{Matrix6, Vector3};
@@ -57,7 +57,7 @@ pub fn required_net_forces(
 }
 
 /// The backward recursion of §1.7 and the required joint torques, for required net forces `net`
-/// at the motion `measured` (its poses and triangles), and the required tip wrench `tip`.
+/// at the motion `measured` (its bodies' poses in their parents and its triangles), and the required tip wrench `tip`.
 pub fn backward_recursion(
     model: &ArmModel,
     measured: &BodyKinematics,
@@ -65,13 +65,11 @@ pub fn backward_recursion(
     tip: &Wrench,
 ) -> RequiredForces {
     let bodies = model.bodies();
-    let pose = &measured.pose;
     let mut transmitted = *net;
-    transmitted[DOF - 1] += model.flange.u() * tip;
+    transmitted[DOF - 1] += wrench_to_parent(&model.flange, tip);
     for b in (0..BODIES).rev() {
         if let Some(p) = bodies[b].parent {
-            let local = pose[p].inverse().compose(&pose[b]);
-            let f = local.u() * transmitted[b];
+            let f = wrench_to_parent(&measured.local[b], &transmitted[b]);
             transmitted[p] += f;
         }
     }

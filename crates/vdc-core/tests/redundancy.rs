@@ -29,7 +29,7 @@ fn settings() -> RedundancySettings {
 #[test]
 fn no_damping_above_the_threshold() {
     let j = jacobian(&Vector6::new(1.2, 0.9, 0.7, 0.4, 0.2, 0.0501));
-    let (jp, _) = weighted_pseudo_inverse(&j, &settings());
+    let jp = weighted_pseudo_inverse(&j, &settings());
     assert!((j * jp - Matrix6::identity()).norm() < 1e-10);
 }
 
@@ -38,14 +38,13 @@ fn damping_follows_the_law_below_the_threshold() {
     let s = settings();
     for smallest in [0.049, 0.03, 0.01, 0.0] {
         let j = jacobian(&Vector6::new(1.2, 0.9, 0.7, 0.4, 0.2, smallest));
-        let (jp, null) = weighted_pseudo_inverse(&j, &s);
+        let jp = weighted_pseudo_inverse(&j, &s);
         let mu2 = 0.04f64.powi(2) * (1.0 - (smallest / 0.05f64).powi(2));
         let expect = regularised_pseudo_inverse(&j, &JointVector::repeat(1.0), mu2);
         assert!(
             (jp - expect).norm() < 1e-9 * expect.norm(),
             "σ_min {smallest}"
         );
-        assert!((null - (nalgebra::SMatrix::<f64, 7, 7>::identity() - jp * j)).norm() < 1e-12);
         // Damped: the smallest direction is attenuated, J J^# ≠ I there.
         assert!((j * jp - Matrix6::identity()).norm() > 1e-3);
     }
