@@ -45,18 +45,14 @@ impl<const N: usize> Adaptation<N> {
         }
     }
 
-    /// One step of length `dt` of the limited integrator: θ̂ ← clip(θ̂ + dt ρ s, θ⁻, θ⁺).
+    /// One step of length `dt` of the limited integrator: θ̂ ← clip(θ̂ + dt ρ s, θ⁻, θ⁺). The clip
+    /// alone is [`projection`]'s step: where P is zero (on a bound, pushed outwards) the unprojected
+    /// step ends beyond that bound and the clip returns it to the bound, which is where a zero step
+    /// clipped ends too; elsewhere both are dt ρ s. So no parameter needs P's tests.
     pub fn update(&self, estimate: &mut SVector<f64, N>, s: &SVector<f64, N>, dt: f64) {
         for k in 0..N {
-            let step = dt
-                * projection(
-                    s[k],
-                    self.gain[k],
-                    self.lower[k],
-                    self.upper[k],
-                    estimate[k],
-                );
-            estimate[k] = (estimate[k] + step).clamp(self.lower[k], self.upper[k]);
+            estimate[k] =
+                (estimate[k] + dt * (self.gain[k] * s[k])).clamp(self.lower[k], self.upper[k]);
         }
     }
 

@@ -330,7 +330,7 @@ impl ObjectController {
             c.component_mul(&(eta_desired - state.eta_desired_filtered)) * self.dt;
         state.eta_filtered += c.component_mul(&(eta - state.eta_filtered)) * self.dt;
         self.adaptation
-            .update(&mut state.estimate, &(y.transpose() * error), self.dt);
+            .update(&mut state.estimate, &y.tr_mul(&error), self.dt);
         out
     }
 }

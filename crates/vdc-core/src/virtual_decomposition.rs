@@ -51,7 +51,7 @@ pub fn required_net_forces(
         let y = regressor(&required[b], &required_rate[b], &omega, &g);
         let e = required[b] - v;
         net[b] = y * estimates[b] + gains[b] * e;
-        signals[b] = y.transpose() * e;
+        signals[b] = y.tr_mul(&e);
     }
     (net, signals)
 }

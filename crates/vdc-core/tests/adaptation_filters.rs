@@ -60,6 +60,26 @@ fn limited_integrator_stays_inside_bounds_around_the_nominal() {
 }
 
 #[test]
+fn the_limited_integrator_is_the_projection_integrated_and_clipped() {
+    // Estimates inside, on and beyond both bounds, signals of both signs and zero.
+    let (lower, upper) = (-0.5, 2.0);
+    let a = Adaptation::<1> {
+        gain: SVector::repeat(3.0),
+        lower: SVector::repeat(lower),
+        upper: SVector::repeat(upper),
+    };
+    for est in [-1.0, -0.5, -0.4999, 0.0, 1.0, 1.9999, 2.0, 2.5] {
+        for s in [-40.0, -1.0, -1e-9, 0.0, 1e-9, 1.0, 40.0] {
+            let dt = 1e-2;
+            let mut e = SVector::<f64, 1>::repeat(est);
+            a.update(&mut e, &SVector::repeat(s), dt);
+            let expect = (est + dt * projection(s, 3.0, lower, upper, est)).clamp(lower, upper);
+            assert_eq!(e[0], expect, "estimate {est}, signal {s}");
+        }
+    }
+}
+
+#[test]
 fn low_pass_starts_at_its_first_input_and_has_unit_dc_gain() {
     let mut f = Biquad::low_pass(24.0, 1.0, 1e-3);
     assert!((f.step(3.0) - 3.0).abs() < 1e-12);
