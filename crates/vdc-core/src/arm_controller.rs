@@ -14,7 +14,7 @@
 //! same measurements produce the same commands bit for bit.
 
 use crate::adaptation::Adaptation;
-use crate::filters::Biquad;
+use crate::filters::{Biquad, BiquadBank};
 use crate::hydraulic_control::{
     ActuatorController, ActuatorControllerState, ActuatorEstimates, ActuatorInputs,
 };
@@ -105,7 +105,7 @@ pub struct ArmControllerState {
     joint_rate: [Biquad; DOF],
     stroke_rate: [Biquad; DOF],
     pressure: [[Biquad; 2]; DOF],
-    required_rate: [[Biquad; 6]; BODIES],
+    required_rate: [BiquadBank<6>; BODIES],
 }
 
 /// What a tick computed, for the valves and for the log.
@@ -162,7 +162,7 @@ impl ArmController {
             joint_rate: [rate; DOF],
             stroke_rate: [rate; DOF],
             pressure: [[low; 2]; DOF],
-            required_rate: [[vr; 6]; BODIES],
+            required_rate: [vr.bank(); BODIES],
         }
     }
 
@@ -218,12 +218,8 @@ impl ArmController {
 
         // Forward recursion of V and V_r in one pass (§1.6).
         let (motion, required) = self.model.velocities(&q, &qd, &qr);
-        let mut required_rate = [Twist::zeros(); BODIES];
-        for b in 0..BODIES {
-            for k in 0..6 {
-                required_rate[b][k] = state.required_rate[b][k].step(required[b][k]);
-            }
-        }
+        let required_rate: [Twist; BODIES] =
+            std::array::from_fn(|b| state.required_rate[b].step(&required[b]));
         let with_payload;
         let estimates = match &self.fixed_payload {
             Some(p) => {

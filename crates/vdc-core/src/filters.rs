@@ -7,7 +7,9 @@
 //! eqs. 18–19). Each filter starts at its first input: in steady state, so a start causes no
 //! transient.
 
+use nalgebra::SVector;
 use std::f64::consts::PI;
+use std::ops::{Add, Div, Mul, Sub};
 
 /// A biquad in transposed direct form II.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -51,18 +53,54 @@ impl Biquad {
 
     /// Filters the next sample.
     pub fn step(&mut self, x: f64) -> f64 {
-        if !self.started {
-            // Steady state at x: the output is the DC gain (1 or 0) times x.
-            let y = x * (self.b[0] + self.b[1] + self.b[2]) / (1.0 + self.a[0] + self.a[1]);
-            self.z[1] = self.b[2] * x - self.a[1] * y;
-            self.z[0] = y - self.b[0] * x;
-            self.started = true;
-        }
-        let y = self.b[0] * x + self.z[0];
-        self.z[0] = self.b[1] * x - self.a[0] * y + self.z[1];
-        self.z[1] = self.b[2] * x - self.a[1] * y;
-        y
+        advance(&self.b, &self.a, &mut self.z, &mut self.started, x)
     }
+
+    /// `N` channels through this filter, with one set of coefficients.
+    pub fn bank<const N: usize>(&self) -> BiquadBank<N> {
+        BiquadBank {
+            b: self.b,
+            a: self.a,
+            z: [SVector::zeros(); 2],
+            started: false,
+        }
+    }
+}
+
+/// One biquad's coefficients over `N` channels that are sampled together (a twist's six
+/// components): the same arithmetic per channel as `N` [`Biquad`]s, in vector operations.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BiquadBank<const N: usize> {
+    b: [f64; 3],
+    a: [f64; 2],
+    z: [SVector<f64, N>; 2],
+    started: bool,
+}
+
+impl<const N: usize> BiquadBank<N> {
+    /// Filters the next sample of every channel.
+    pub fn step(&mut self, x: &SVector<f64, N>) -> SVector<f64, N> {
+        advance(&self.b, &self.a, &mut self.z, &mut self.started, *x)
+    }
+}
+
+/// One step of the transposed direct form II with coefficients `b`, `a` on the state `z`, for a
+/// single channel or a vector of them alike; a filter not yet `started` starts in steady state at
+/// `x`, where its output is the DC gain (1 or 0) times x.
+fn advance<T>(b: &[f64; 3], a: &[f64; 2], z: &mut [T; 2], started: &mut bool, x: T) -> T
+where
+    T: Copy + Add<Output = T> + Sub<Output = T> + Mul<f64, Output = T> + Div<f64, Output = T>,
+{
+    if !*started {
+        let y = x * (b[0] + b[1] + b[2]) / (1.0 + a[0] + a[1]);
+        z[1] = x * b[2] - y * a[1];
+        z[0] = y - x * b[0];
+        *started = true;
+    }
+    let y = x * b[0] + z[0];
+    z[0] = x * b[1] - y * a[0] + z[1];
+    z[1] = x * b[2] - y * a[1];
+    y
 }
 
 /// First-order low-pass dy/dt = c (x − y), exact for an input held over each sample.

@@ -34,7 +34,7 @@
 //! the rest.
 
 use crate::adaptation::Adaptation;
-use crate::filters::Biquad;
+use crate::filters::{Biquad, BiquadBank};
 use dualarm_model::internal_force::{Weight, internal_wrench, optimal_internal_map};
 use dualarm_model::regressor::{Parameters, regressor};
 use dualarm_model::spatial::{Pose, Twist, Wrench, join, split};
@@ -144,7 +144,7 @@ pub struct ObjectControllerState {
     pub eta_filtered: Wrench,
     /// η̃_d: the filtered desired internal wrench (eq. 18).
     pub eta_desired_filtered: Wrench,
-    rate_filter: [Biquad; 6],
+    rate_filter: BiquadBank<6>,
     started: bool,
 }
 
@@ -235,7 +235,7 @@ impl ObjectController {
             estimate,
             eta_filtered: Wrench::zeros(),
             eta_desired_filtered: Wrench::zeros(),
-            rate_filter: [Biquad::derivative(self.rate_cutoff_hz, self.rate_damping, self.dt); 6],
+            rate_filter: Biquad::derivative(self.rate_cutoff_hz, self.rate_damping, self.dt).bank(),
             started: false,
         }
     }
@@ -277,13 +277,13 @@ impl ObjectController {
         let asked = join(&velocity_d, &omega_d) + e;
         let required = asked + measured.arm_feedback;
         let required_rate = match self.required_rate {
-            RequiredRate::Filtered => Twist::from_fn(|k, _| state.rate_filter[k].step(required[k])),
+            RequiredRate::Filtered => state.rate_filter.step(&required),
             RequiredRate::AnalyticFeedforward => {
                 let feedforward = join(
                     &(to_o * desired.acceleration - omega.cross(&velocity_d)),
                     &(to_o * desired.angular_acceleration - omega.cross(&omega_d)),
                 );
-                feedforward + Twist::from_fn(|k, _| state.rate_filter[k].step(e[k]))
+                feedforward + state.rate_filter.step(&e)
             }
         };
         let error = required - v;

@@ -123,3 +123,26 @@ fn first_order_filter_is_exact_for_held_inputs() {
     let y = f.step(3.0);
     assert!((y - (3.0 - (-30.0f64 * 1e-3).exp())).abs() < 1e-15);
 }
+
+#[test]
+fn a_bank_filters_each_channel_as_its_own_biquad_does() {
+    for single in [
+        Biquad::derivative(8.0, 1.0, 1e-3),
+        Biquad::low_pass(24.0, 0.7, 1e-3),
+    ] {
+        let mut bank = single.bank::<3>();
+        let mut each = [single; 3];
+        for t in 0..500 {
+            let x =
+                SVector::<f64, 3>::from_fn(|k, _| ((t * (k + 2)) as f64 * 0.01).sin() + k as f64);
+            let y = bank.step(&x);
+            for k in 0..3 {
+                assert_eq!(
+                    y[k].to_bits(),
+                    each[k].step(x[k]).to_bits(),
+                    "tick {t}, channel {k}"
+                );
+            }
+        }
+    }
+}
