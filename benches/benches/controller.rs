@@ -23,10 +23,29 @@ fn controller(c: &mut Criterion) {
         pose: run.plant().flange_pose(),
         twist: Twist::new(0.0, 0.13, 0.08, 0.0, 0.0, 0.0),
     };
-    c.bench_function("arm VDC tick (IK mode i, adaptation, 7 actuators)", |b| {
-        let mut state = start;
-        b.iter(|| controller.tick(&mut state, black_box(&m), &command, &Wrench::zeros()))
-    });
+    // Fed one reading tick after tick, the state walks away from any a run reaches (the reference
+    // integrates, the estimates adapt): each batch of 1000 ticks starts from the run's state.
+    let mut group = c.benchmark_group("arm VDC tick");
+    group.bench_function(
+        "IK mode i, adaptation, 7 actuators; 1000-tick batches from 3 s into the circle",
+        |b| {
+            b.iter_batched_ref(
+                || start,
+                |state| {
+                    for _ in 0..1000 {
+                        black_box(controller.tick(
+                            state,
+                            black_box(&m),
+                            &command,
+                            &Wrench::zeros(),
+                        ));
+                    }
+                },
+                BatchSize::SmallInput,
+            )
+        },
+    );
+    group.finish();
     let mut group = c.benchmark_group("single-arm-circle");
     group.sample_size(10);
     group.bench_function("12 s closed loop (plant, controller, log)", |b| {
