@@ -6,6 +6,7 @@
 
 use crate::arm_model::ArmModel;
 use crate::body_tree::{Jacobian, JointVector};
+use crate::cholesky::Cholesky;
 use crate::spatial::{Pose, rotation_vector};
 use nalgebra::{Matrix6, Vector6};
 
@@ -53,11 +54,10 @@ pub fn regularised_pseudo_inverse(
         row *= *w;
     }
     let core = j * wjt + Matrix6::identity() * mu2;
-    let inv = core
-        .cholesky()
-        .map(|c| c.inverse())
-        .unwrap_or_else(Matrix6::zeros);
-    wjt * inv
+    // W⁻¹ Jᵀ core⁻¹ = (core⁻¹ J W⁻¹)ᵀ for the symmetric core: two substitutions, no inverse.
+    Cholesky::new(core).map_or_else(nalgebra::SMatrix::zeros, |c| {
+        c.back(&c.forward(&wjt.transpose())).transpose()
+    })
 }
 
 /// The damped pseudo-inverse Jᵀ (J Jᵀ + λ² I)⁻¹ of a 6 × 7 Jacobian.

@@ -8,6 +8,7 @@
 //!   coordinates follow the cylinder triangles, and the immutable [`ArmModel`] with its
 //!   algorithms as functions of (model, q, q̇, q̈);
 //! - [`ik`], [`urdf`]: inverse kinematics and the URDF export;
+//! - [`cholesky`]: the small fixed-size factorisations the plant and the controllers solve with;
 //! - [`internal_force`]: the grasp-wrench algebra of the paper's eqs. (6)–(7), (12), (24)–(27);
 //! - [`machine`]: each arm with its joints' actuators, and the held object with its grasps;
 //! - [`io`]: what a machine and its controller exchange every period (sensor readings in, valve
@@ -18,6 +19,7 @@
 
 pub mod arm_model;
 pub mod body_tree;
+pub mod cholesky;
 pub mod ik;
 pub mod internal_force;
 pub mod io;

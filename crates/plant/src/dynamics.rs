@@ -16,6 +16,7 @@ use crate::state::{ARM_LEN, ArmState, PlantState, StateVector};
 use dualarm_hydraulics::{ActuatorForces, ActuatorState};
 use dualarm_model::arm_model::CYLINDERS;
 use dualarm_model::body_tree::force_cross;
+use dualarm_model::cholesky::Cholesky;
 use dualarm_model::machine::{ArmSetup, ObjectModel};
 use dualarm_model::spatial::rotation_vector;
 use dualarm_model::triangle::TriangleState;
@@ -349,100 +350,4 @@ struct ArmPart {
     bias_acceleration: Twist,
     /// The Baumgarte term b (zero unless stabilising).
     baumgarte: Vector6<f64>,
-}
-
-/// The Cholesky factor L of a symmetric positive-definite A = L Lᵀ, with its reciprocal diagonal
-/// for the substitutions. Factor and substitutions are fixed-size loops that multiply by the
-/// stored reciprocals, where nalgebra's walk dynamic views and divide in series: the solve takes
-/// less than half nalgebra's time, and the three factors of a derivative evaluation 0.2 µs less.
-pub(crate) struct Cholesky<const N: usize> {
-    /// L in the lower triangle (the upper one keeps A's entries, unused).
-    l: SMatrix<f64, N, N>,
-    inv_diag: SVector<f64, N>,
-}
-
-impl<const N: usize> Cholesky<N> {
-    /// The factor of `a` (its lower triangle is read), or `None` if `a` is not positive definite.
-    pub(crate) fn new(a: SMatrix<f64, N, N>) -> Option<Self> {
-        // Column by column, each updated by the columns before it (contiguous in column-major
-        // storage): L_jj² = A_jj − Σ_k L_jk², L_ij = (A_ij − Σ_k L_ik L_jk) / L_jj.
-        let mut l = a;
-        let mut inv_diag = SVector::zeros();
-        for j in 0..N {
-            for k in 0..j {
-                let ljk = l[(j, k)];
-                for i in j..N {
-                    l[(i, j)] -= l[(i, k)] * ljk;
-                }
-            }
-            let d = l[(j, j)];
-            // Not positive, or NaN: no factor.
-            if d.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
-                return None;
-            }
-            let ljj = d.sqrt();
-            let inv = 1.0 / ljj;
-            l[(j, j)] = ljj;
-            inv_diag[j] = inv;
-            for i in j + 1..N {
-                l[(i, j)] *= inv;
-            }
-        }
-        Some(Self { l, inv_diag })
-    }
-
-    /// L⁻¹ B (forward substitution), all columns at once.
-    pub(crate) fn forward<const C: usize>(&self, b: &SMatrix<f64, N, C>) -> SMatrix<f64, N, C> {
-        let mut x = *b;
-        for i in 0..N {
-            for k in 0..i {
-                let lik = self.l[(i, k)];
-                for c in 0..C {
-                    x[(i, c)] -= lik * x[(k, c)];
-                }
-            }
-            for c in 0..C {
-                x[(i, c)] *= self.inv_diag[i];
-            }
-        }
-        x
-    }
-
-    /// L⁻ᵀ B (back substitution), all columns at once.
-    pub(crate) fn back<const C: usize>(&self, b: &SMatrix<f64, N, C>) -> SMatrix<f64, N, C> {
-        let mut x = *b;
-        for i in (0..N).rev() {
-            for k in i + 1..N {
-                let lki = self.l[(k, i)];
-                for c in 0..C {
-                    x[(i, c)] -= lki * x[(k, c)];
-                }
-            }
-            for c in 0..C {
-                x[(i, c)] *= self.inv_diag[i];
-            }
-        }
-        x
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_cholesky_factor_reproduces_its_matrix_and_refuses_an_indefinite_one() {
-        let j = SMatrix::<f64, 12, 12>::from_fn(|i, k| ((i * 7 + k * 3) as f64 * 0.37).sin());
-        let a = j * j.transpose() + SMatrix::<f64, 12, 12>::identity() * 1e-3;
-        let c = Cholesky::new(a).expect("positive definite");
-        let l = c.l.lower_triangle();
-        assert!((l * l.transpose() - a).norm() < 1e-13 * a.norm());
-        let x = SMatrix::<f64, 12, 2>::from_fn(|i, k| (i + 3 * k) as f64 - 4.0);
-        let solved = c.back(&c.forward(&x));
-        assert!((a * solved - x).norm() < 1e-9 * x.norm());
-        let mut indefinite = a;
-        indefinite[(5, 5)] = -1.0;
-        assert!(Cholesky::new(indefinite).is_none());
-        assert!(Cholesky::new(a * f64::NAN).is_none());
-    }
 }

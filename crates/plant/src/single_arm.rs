@@ -7,7 +7,7 @@
 //! ^F F_wrist = M_P V̇_F + C_P(ω_F) V_F + G_P
 //! ```
 
-use crate::dynamics::{Cholesky, PlantError, actuator_torques, all_finite};
+use crate::dynamics::{PlantError, actuator_torques, all_finite};
 use crate::environment::{Parameter, check_parameter, set_actuator_parameter};
 use crate::integrator::rk4;
 use crate::model::PlantSettings;
@@ -15,6 +15,7 @@ use crate::sensors::{NoiseSource, SensorModel};
 use crate::state::{ARM_LEN, ArmState};
 use dualarm_hydraulics::ActuatorForces;
 use dualarm_hydraulics::valve::Edges;
+use dualarm_model::cholesky::Cholesky;
 use dualarm_model::ik::{IkFailure, IkSettings, solve};
 use dualarm_model::machine::ArmSetup;
 use dualarm_model::{ArmMeasurements, ArmModel, DOF, JointVector, Pose, RigidBody, Wrench};

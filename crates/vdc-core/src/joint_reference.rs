@@ -13,6 +13,7 @@
 
 use dualarm_model::arm_model::ArmModel;
 use dualarm_model::body_tree::{DOF, Jacobian, JointVector};
+use dualarm_model::cholesky::Cholesky;
 use dualarm_model::ik::{pose_error, regularised_pseudo_inverse};
 use dualarm_model::spatial::{Pose, Twist};
 use nalgebra::SMatrix;
@@ -37,9 +38,8 @@ pub fn weighted_pseudo_inverse(j: &Jacobian, s: &RedundancySettings) -> SMatrix<
     // σ_min ≥ σ_0 exactly when J Jᵀ − σ_0² I is positive semi-definite: a 6 × 6 Cholesky settles
     // the common case, and the SVD (a third of a tick) runs only near a singularity.
     let threshold2 = s.damping_threshold.powi(2);
-    let clear = (j * j.transpose() - nalgebra::Matrix6::identity() * threshold2)
-        .cholesky()
-        .is_some();
+    let clear =
+        Cholesky::new(j * j.transpose() - nalgebra::Matrix6::identity() * threshold2).is_some();
     let mu2 = if clear {
         0.0
     } else {
