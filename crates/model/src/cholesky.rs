@@ -89,18 +89,31 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_cholesky_factor_reproduces_its_matrix_and_refuses_an_indefinite_one() {
-        let j = SMatrix::<f64, 12, 12>::from_fn(|i, k| ((i * 7 + k * 3) as f64 * 0.37).sin());
-        let a = j * j.transpose() + SMatrix::<f64, 12, 12>::identity() * 1e-3;
+    fn the_cholesky_factor_reproduces_its_matrix_and_refuses_what_is_not_positive_definite() {
+        // A full-rank matrix from a fixed pseudo-random sequence, made well conditioned.
+        let mut seed = 9u64;
+        let j = SMatrix::<f64, 12, 12>::from_fn(|_, _| {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        });
+        let a = j * j.transpose() + SMatrix::<f64, 12, 12>::identity() * 0.1;
         let c = Cholesky::new(a).expect("positive definite");
         let l = c.factor();
-        assert!((l * l.transpose() - a).norm() < 1e-13 * a.norm());
+        assert!((l * l.transpose() - a).norm() < 1e-14 * a.norm());
         let x = SMatrix::<f64, 12, 2>::from_fn(|i, k| (i + 3 * k) as f64 - 4.0);
         let solved = c.back(&c.forward(&x));
-        assert!((a * solved - x).norm() < 1e-9 * x.norm());
+        assert!((a * solved - x).norm() < 1e-11 * x.norm());
         let mut indefinite = a;
         indefinite[(5, 5)] = -1.0;
         assert!(Cholesky::new(indefinite).is_none());
-        assert!(Cholesky::new(a * f64::NAN).is_none());
+        // Positive semi-definite, singular: a zero pivot.
+        let v = SMatrix::<f64, 12, 1>::from_fn(|i, _| i as f64 + 1.0);
+        assert!(Cholesky::new(v * v.transpose()).is_none());
+        // One NaN below the diagonal reaches a later pivot.
+        let mut poisoned = a;
+        poisoned[(7, 2)] = f64::NAN;
+        assert!(Cholesky::new(poisoned).is_none());
     }
 }

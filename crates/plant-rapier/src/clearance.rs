@@ -2,10 +2,10 @@
 //! collision layer under rapier): each link a capsule along its segment, from its joint to the
 //! next joint (the last link to the flange), the object and the supports their boxes.
 
-use crate::convert::{from_vec, to_pose, to_vec};
+use crate::convert::{from_pose, from_vec, to_pose, to_vec};
 use crate::surroundings::Surroundings;
 use dualarm_model::{ArmModel, DOF, JointVector, Pose};
-use nalgebra::{Rotation3, Vector3};
+use nalgebra::Vector3;
 use rapier3d_f64::math::Pose as RPose;
 use rapier3d_f64::parry::query;
 use rapier3d_f64::parry::shape::{Capsule, Cuboid, Shape};
@@ -104,24 +104,19 @@ impl Sphere {
     }
 
     /// A lower bound of the signed distance between the shape `self` holds and the box `cuboid`
-    /// at `pose`. Outside the box, the sphere's centre c is dist(c, box) from it, so no point of
-    /// the shape is nearer than dist − r, and a translation of r − dist along the box's normal
-    /// at its closest point separates them: the bound holds for the overlap depth too. With c
-    /// inside the box, the box's own bounding sphere bounds it.
+    /// at `pose`: dist(c, box) − r for the sphere's centre c outside the box (no point of the
+    /// shape is nearer, and a translation of r − dist along the box's normal at its closest point
+    /// separates them, so it bounds the overlap depth too), and −(g + r) for c inside, g its
+    /// distance to the nearest face (a translation of g + r along that face's normal separates).
     fn apart_from_box(&self, pose: &Pose, cuboid: &Cuboid) -> f64 {
-        let half = from_vec(cuboid.half_extents);
         let local = pose.rotation.inverse() * (self.center - pose.translation);
-        let outside = local.abs() - half;
-        let box_sphere = Sphere {
-            center: pose.translation,
-            radius: half.norm(),
-        };
-        let spheres = self.apart(&box_sphere);
-        if outside.max() > 0.0 {
-            spheres.max(outside.sup(&Vector3::zeros()).norm() - self.radius)
+        let outside = local.abs() - from_vec(cuboid.half_extents);
+        let gap = if outside.max() > 0.0 {
+            outside.sup(&Vector3::zeros()).norm()
         } else {
-            spheres
-        }
+            outside.max()
+        };
+        gap - self.radius
     }
 }
 
@@ -184,7 +179,7 @@ impl Clearance {
     }
 
     /// The clearances with the arms at `q` and {O} at `object`. Parry's query runs only for the
-    /// pairs whose bounds could be closer than the closest pair found so far ([`Closest::of`]).
+    /// pairs whose bounds could be closer than the closest pair found so far (`Closest::of`).
     pub fn at(&self, q: &[JointVector; 2], object: &Pose) -> Clearances {
         let capsules = self.capsules(q);
         let here = RPose::IDENTITY;
@@ -199,8 +194,7 @@ impl Clearance {
         );
         let box_pose = to_pose(object);
         let supports = &self.supports;
-        let support_pose =
-            |s: usize| Pose::new(Rotation3::identity(), from_vec(supports[s].0.translation));
+        let support_pose = |s: usize| from_pose(&supports[s].0);
         let per_arm = |i: usize| {
             let arm = &capsules[i];
             let object = Closest::of(
@@ -274,21 +268,31 @@ mod tests {
                 every.keep(p.1, k, case);
             }
             assert_eq!(found, every, "case {case}");
-            assert!(queries.get() <= n + 1);
+            assert!(queries.get() <= n);
         }
         assert_eq!(Closest::of(std::iter::empty, |_, _| 0.0), Closest::NONE);
+        // One pair touching, every other bounded at least 1 m away: only the first is measured.
+        let queries = std::cell::Cell::new(0);
+        let found = Closest::of(
+            || (0..30).map(|k| (if k == 17 { 0.0 } else { 1.0 + k as f64 }, k, 0)),
+            |k, _| {
+                queries.set(queries.get() + 1);
+                if k == 17 { 0.0 } else { 1.5 + k as f64 }
+            },
+        );
+        assert_eq!((found.distance, found.first, queries.get()), (0.0, 17, 1));
     }
 
     #[test]
     fn the_box_bound_never_exceeds_parrys_signed_distance() {
         let mut rng = Lcg(11);
-        let mut overlapping = 0;
+        let (mut overlapping, mut inside) = (0, 0);
         for _ in 0..3000 {
             let mut v = || Vector3::new(rng.next(), rng.next(), rng.next());
             let (a, b) = (v() * 1.5, v() * 1.5);
             let half = (v() + Vector3::repeat(1.2)) * 0.5;
             let axis = v();
-            let pose = Pose::new(Rotation3::new(axis * 2.0), v() * 0.3);
+            let pose = Pose::new(nalgebra::Rotation3::new(axis * 2.0), v() * 0.3);
             let r = 0.05 + 0.1 * (rng.next() + 1.0);
             let cuboid = Cuboid::new(to_vec(&half));
             let capsule = Capsule::new(to_vec(&a), to_vec(&b), r);
@@ -296,7 +300,13 @@ mod tests {
             let bound = Sphere::capsule(&a, &b, r).apart_from_box(&pose, &cuboid);
             assert!(bound <= d + 1e-12, "bound {bound} above the distance {d}");
             overlapping += usize::from(d < 0.0);
+            let centre = (a + b) * 0.5 - pose.translation;
+            inside += usize::from((pose.rotation.inverse() * centre).abs() < half);
         }
         assert!(overlapping > 300, "only {overlapping} overlapping cases");
+        assert!(
+            inside > 100,
+            "only {inside} capsules centred inside their box"
+        );
     }
 }

@@ -48,7 +48,9 @@ impl<const N: usize> Adaptation<N> {
     /// One step of length `dt` of the limited integrator: θ̂ ← clip(θ̂ + dt ρ s, θ⁻, θ⁺). The clip
     /// alone is [`projection`]'s step: where P is zero (on a bound, pushed outwards) the unprojected
     /// step ends beyond that bound and the clip returns it to the bound, which is where a zero step
-    /// clipped ends too; elsewhere both are dt ρ s. So no parameter needs P's tests.
+    /// clipped ends too; elsewhere both are dt ρ s. So no parameter needs P's tests. (Two
+    /// differences: a zero estimate held on a zero bound may come out as −0.0, and a frozen
+    /// parameter, ρ = 0, on a bound turns an infinite signal into NaN where P gave 0.)
     pub fn update(&self, estimate: &mut SVector<f64, N>, s: &SVector<f64, N>, dt: f64) {
         for k in 0..N {
             estimate[k] =

@@ -56,7 +56,7 @@ impl Biquad {
         advance(&self.b, &self.a, &mut self.z, &mut self.started, x)
     }
 
-    /// `N` channels through this filter, with one set of coefficients.
+    /// A new, unstarted bank of `N` channels with this filter's coefficients.
     pub fn bank<const N: usize>(&self) -> BiquadBank<N> {
         BiquadBank {
             b: self.b,

@@ -57,7 +57,8 @@ pub fn required_net_forces(
 }
 
 /// The backward recursion of §1.7 and the required joint torques, for required net forces `net`
-/// at the motion `measured` (its bodies' poses in their parents and its triangles), and the required tip wrench `tip`.
+/// at the motion `measured` (its bodies' poses in their parents and its triangles), and the
+/// required tip wrench `tip`.
 pub fn backward_recursion(
     model: &ArmModel,
     measured: &BodyKinematics,
