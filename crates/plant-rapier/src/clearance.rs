@@ -2,10 +2,10 @@
 //! collision layer under rapier): each link a capsule along its segment, from its joint to the
 //! next joint (the last link to the flange), the object and the supports their boxes.
 
-use crate::convert::{from_pose, from_vec, to_pose, to_vec};
+use crate::convert::{from_vec, to_pose, to_vec};
 use crate::surroundings::Surroundings;
 use dualarm_model::{ArmModel, DOF, JointVector, Pose};
-use nalgebra::Vector3;
+use nalgebra::{Rotation3, Vector3};
 use rapier3d_f64::math::Pose as RPose;
 use rapier3d_f64::parry::query;
 use rapier3d_f64::parry::shape::{Capsule, Cuboid, Shape};
@@ -138,7 +138,8 @@ pub struct Clearance {
     arms: [ArmModel; 2],
     radii: [[f64; DOF]; 2],
     object: Cuboid,
-    supports: Vec<(RPose, Cuboid)>,
+    /// Each support's pose (axis-aligned boxes) and its box.
+    supports: Vec<(Pose, Cuboid)>,
 }
 
 impl Clearance {
@@ -153,7 +154,7 @@ impl Clearance {
                 .iter()
                 .map(|s| {
                     (
-                        RPose::from_translation(to_vec(&s.center)),
+                        Pose::new(Rotation3::identity(), s.center),
                         Cuboid::new(to_vec(&(s.size * 0.5))),
                     )
                 })
@@ -194,7 +195,6 @@ impl Clearance {
         );
         let box_pose = to_pose(object);
         let supports = &self.supports;
-        let support_pose = |s: usize| from_pose(&supports[s].0);
         let per_arm = |i: usize| {
             let arm = &capsules[i];
             let object = Closest::of(
@@ -206,14 +206,14 @@ impl Clearance {
                     (0..DOF).flat_map(move |j| {
                         (0..supports.len()).map(move |s| {
                             (
-                                arm[j].1.apart_from_box(&support_pose(s), &supports[s].1),
+                                arm[j].1.apart_from_box(&supports[s].0, &supports[s].1),
                                 j,
                                 s,
                             )
                         })
                     })
                 },
-                |j, s| signed_distance(&here, &arm[j].0, &supports[s].0, &supports[s].1),
+                |j, s| signed_distance(&here, &arm[j].0, &to_pose(&supports[s].0), &supports[s].1),
             );
             (object, supports)
         };
@@ -292,7 +292,7 @@ mod tests {
             let (a, b) = (v() * 1.5, v() * 1.5);
             let half = (v() + Vector3::repeat(1.2)) * 0.5;
             let axis = v();
-            let pose = Pose::new(nalgebra::Rotation3::new(axis * 2.0), v() * 0.3);
+            let pose = Pose::new(Rotation3::new(axis * 2.0), v() * 0.3);
             let r = 0.05 + 0.1 * (rng.next() + 1.0);
             let cuboid = Cuboid::new(to_vec(&half));
             let capsule = Capsule::new(to_vec(&a), to_vec(&b), r);
