@@ -237,15 +237,14 @@ impl ArmModel {
         &self,
         q: &JointVector,
     ) -> ([BodyCoordinate; BODIES], [TriangleState; CYLINDERS]) {
-        let turn: [(f64, f64); DOF] = std::array::from_fn(|j| q[j].sin_cos());
         let mut coords = [BodyCoordinate::revolute(1.0, 0.0, 1.0, 0.0); BODIES];
-        for (j, &(s, c)) in turn.iter().enumerate() {
-            coords[j] = BodyCoordinate::revolute(c, s, 1.0, 0.0);
+        for j in 0..DOF {
+            coords[j] = link_coordinate(q[j]);
         }
         let mut triangles = [TriangleState::default(); CYLINDERS];
         for (i, cyl) in self.cylinders.iter().enumerate() {
-            let (s, c) = turn[cyl.joint];
-            let t = cyl.triangle.at_turn(c, s);
+            let link = &coords[cyl.joint];
+            let t = cyl.triangle.at_turn(link.cos, link.sin);
             triangles[i] = t;
             coords[DOF + 2 * i] =
                 BodyCoordinate::revolute(t.angle.cos, t.angle.sin, t.angle.d1, t.angle.d2);
@@ -320,10 +319,7 @@ impl ArmModel {
     fn link_frames(&self, q: &JointVector) -> [Pose; DOF] {
         let mut link = [Pose::identity(); DOF];
         for (j, body) in self.bodies[..DOF].iter().enumerate() {
-            let (s, c) = q[j].sin_cos();
-            let local = body
-                .axis
-                .moved(&body.placement, &BodyCoordinate::revolute(c, s, 1.0, 0.0));
+            let local = body.axis.moved(&body.placement, &link_coordinate(q[j]));
             link[j] = if j == 0 {
                 local
             } else {
@@ -455,6 +451,12 @@ impl ArmModel {
     pub fn cylinder_lengths(&self, q: &JointVector) -> [Coordinate; CYLINDERS] {
         self.cylinders.map(|c| c.triangle.at(q[c.joint]).length)
     }
+}
+
+/// A link's coordinate: its joint angle, turning it one to one.
+fn link_coordinate(q: f64) -> BodyCoordinate {
+    let (s, c) = q.sin_cos();
+    BodyCoordinate::revolute(c, s, 1.0, 0.0)
 }
 
 /// The reflection S = diag(−1, 1, 1) in the plane x = 0.
