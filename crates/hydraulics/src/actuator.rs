@@ -133,6 +133,21 @@ impl Actuator {
         }
     }
 
+    /// The rates at `s` under `command`, given its `rates` under another command: the command
+    /// drives only the spool (its position reference through the slew limiter), so the pressure
+    /// and friction rates stay as they were, bit for bit.
+    pub fn rates_under(
+        &self,
+        s: &ActuatorState,
+        rates: &ActuatorState,
+        command: f64,
+    ) -> ActuatorState {
+        ActuatorState {
+            spool: self.valve.spool_rates(&s.spool, command),
+            ..*rates
+        }
+    }
+
     /// The state at rest holding `force` at stroke `x`: equilibrium pressures with the chamber
     /// against the load at `low_side_pressure`, spool centred, friction relaxed.
     pub fn rest_state(&self, force: f64, low_side_pressure: f64) -> ActuatorState {

@@ -395,6 +395,11 @@ pub fn tree_dynamics<const N: usize>(
     for (b, body) in bodies.iter().enumerate() {
         let c = coords[b];
         let (frame, v_parent, a_parent) = match body.parent {
+            // A rod's joint frame is its barrel's (the same frame, free to slide), which the
+            // composition would return unchanged at the cost of a 3 × 3 product.
+            Some(p) if body.placement == Pose::identity() => {
+                (pose[p], velocity[p], acceleration[p])
+            }
             Some(p) => (
                 pose[p].compose(&body.placement),
                 velocity[p],

@@ -22,23 +22,26 @@ impl<const N: usize> Cholesky<N> {
         let mut l = a;
         let mut inv_diag = SVector::zeros();
         for j in 0..N {
+            let (done, rest) = l.as_mut_slice().split_at_mut(j * N);
+            let column = &mut rest[j..N];
             for k in 0..j {
-                let ljk = l[(j, k)];
-                for i in j..N {
-                    l[(i, j)] -= l[(i, k)] * ljk;
+                let before = &done[k * N + j..(k + 1) * N];
+                let ljk = before[0];
+                for (x, lik) in column.iter_mut().zip(before) {
+                    *x -= lik * ljk;
                 }
             }
-            let d = l[(j, j)];
+            let d = column[0];
             // Not positive, or NaN: no factor.
             if d.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
                 return None;
             }
             let ljj = d.sqrt();
             let inv = 1.0 / ljj;
-            l[(j, j)] = ljj;
+            column[0] = ljj;
             inv_diag[j] = inv;
-            for i in j + 1..N {
-                l[(i, j)] *= inv;
+            for x in &mut column[1..] {
+                *x *= inv;
             }
         }
         Some(Self { l, inv_diag })
@@ -49,18 +52,23 @@ impl<const N: usize> Cholesky<N> {
         self.l.lower_triangle()
     }
 
+    /// Column `k` of L from the diagonal down.
+    fn column(&self, k: usize) -> &[f64] {
+        &self.l.as_slice()[k * N + k..(k + 1) * N]
+    }
+
     /// L⁻¹ B (forward substitution), all columns at once.
     pub fn forward<const C: usize>(&self, b: &SMatrix<f64, N, C>) -> SMatrix<f64, N, C> {
+        // Column-oriented: once x_k is final, its share leaves every row below it. Each x_i still
+        // takes its terms in the order k = 0, 1, …, i − 1, as the row-oriented sum would.
         let mut x = *b;
-        for i in 0..N {
-            for k in 0..i {
-                let lik = self.l[(i, k)];
-                for c in 0..C {
-                    x[(i, c)] -= lik * x[(k, c)];
+        for c in x.as_mut_slice().chunks_exact_mut(N) {
+            for k in 0..N {
+                let xk = c[k] * self.inv_diag[k];
+                c[k] = xk;
+                for (xi, lik) in c[k + 1..].iter_mut().zip(&self.column(k)[1..]) {
+                    *xi -= lik * xk;
                 }
-            }
-            for c in 0..C {
-                x[(i, c)] *= self.inv_diag[i];
             }
         }
         x
@@ -69,15 +77,14 @@ impl<const N: usize> Cholesky<N> {
     /// L⁻ᵀ B (back substitution), all columns at once.
     pub fn back<const C: usize>(&self, b: &SMatrix<f64, N, C>) -> SMatrix<f64, N, C> {
         let mut x = *b;
-        for i in (0..N).rev() {
-            for k in i + 1..N {
-                let lki = self.l[(k, i)];
-                for c in 0..C {
-                    x[(i, c)] -= lki * x[(k, c)];
+        for c in x.as_mut_slice().chunks_exact_mut(N) {
+            for i in (0..N).rev() {
+                let (head, solved) = c.split_at_mut(i + 1);
+                let mut xi = head[i];
+                for (xk, lki) in solved.iter().zip(&self.column(i)[1..]) {
+                    xi -= lki * xk;
                 }
-            }
-            for c in 0..C {
-                x[(i, c)] *= self.inv_diag[i];
+                c[i] = xi * self.inv_diag[i];
             }
         }
         x

@@ -238,13 +238,16 @@ impl<'a> Dynamics<'a> {
                 let mut a = terms.object_block;
                 let mut rhs = SVector::<f64, 12>::zeros();
                 for (i, p) in arms.iter().enumerate() {
-                    // [B y]ᵀ [B y] holds Λ⁻¹ = BᵀB and J M⁻¹(τ − h) = Bᵀy.
-                    let g = p.solved.tr_mul(&p.solved);
-                    let mut block = a.fixed_view_mut::<6, 6>(6 * i, 6 * i);
-                    block += g.fixed_view::<6, 6>(0, 0);
-                    let r =
-                        g.fixed_view::<6, 1>(0, 6) + p.bias_acceleration + u[i].tr_mul(&m_inv_bias)
-                            - p.baumgarte;
+                    // With [B y]: Λ⁻¹ = BᵀB, of which the factor reads the lower triangle only,
+                    // and J M⁻¹(τ − h) = Bᵀy.
+                    let b = &p.solved;
+                    for r in 0..6 {
+                        for c in 0..=r {
+                            a[(6 * i + r, 6 * i + c)] += b.column(r).dot(&b.column(c));
+                        }
+                    }
+                    let bty = Vector6::from_fn(|r, _| b.column(r).dot(&b.column(6)));
+                    let r = bty + p.bias_acceleration + u[i].tr_mul(&m_inv_bias) - p.baumgarte;
                     rhs.fixed_rows_mut::<6>(6 * i).copy_from(&r);
                 }
                 let a = Cholesky::new(a).ok_or(PlantError::SingularClosure)?;
@@ -282,26 +285,30 @@ impl<'a> Dynamics<'a> {
     }
 
     /// The rates at `x` under `commands`, given its `rates` under other commands: the commands
-    /// drive only the actuators' own states (spools, slew limiters), never a force, so only the
-    /// actuators' blocks are redone (a bit-identical shortcut; test `reused_first_stage…`).
+    /// drive only the valves' spools, never a force, so only the spools' rates are redone (a
+    /// bit-identical shortcut; test `reused_first_stage…`).
     pub fn rates_under(
         &self,
         x: &StateVector,
         rates: &StateVector,
         commands: &ValveCommands,
     ) -> StateVector {
-        let s = PlantState::from_vector(x);
         let mut dx = *rates;
-        let mut forces = [ActuatorForces::default(); DOF];
-        for (i, (arm, st)) in self.model.arms.iter().zip(&s.arms).enumerate() {
-            actuator_torques(
-                arm,
-                st,
-                &arm.model.triangles(&st.q),
-                &commands[i],
-                &mut dx.as_mut_slice()[i * ARM_LEN + 2 * DOF..(i + 1) * ARM_LEN],
-                &mut forces,
-            );
+        for (i, arm) in self.model.arms.iter().enumerate() {
+            for (j, actuator) in arm.actuators.iter().enumerate() {
+                let k = i * ARM_LEN + 2 * DOF + j * ActuatorState::LEN;
+                let block = |v: &StateVector| {
+                    ActuatorState::from_array(
+                        v.as_slice()[k..k + ActuatorState::LEN]
+                            .try_into()
+                            .expect("an actuator block of the state layout"),
+                    )
+                };
+                let r = actuator
+                    .model
+                    .rates_under(&block(x), &block(rates), commands[i][j]);
+                dx.as_mut_slice()[k..k + ActuatorState::LEN].copy_from_slice(&r.to_array());
+            }
         }
         dx
     }
