@@ -24,7 +24,7 @@ use dualarm_model::{DOF, Jacobian, JointMatrix, JointVector, Pose, Twist, ValveC
 use nalgebra::{Matrix6, Quaternion, SMatrix, SVector, Vector6};
 
 /// Everything a derivative evaluation computes besides the state rates.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PlantOutputs {
     /// F_i: the wrench arm i applies to the object at {Ti}, in {Ti} axes (the wrist sensors).
     pub grasp_wrenches: [Wrench; 2],
@@ -162,6 +162,21 @@ impl<'a> Dynamics<'a> {
         commands: &ValveCommands,
         stabilise: bool,
     ) -> Result<(StateVector, PlantOutputs), PlantError> {
+        let mut out = PlantOutputs::default();
+        let dx = self.evaluate(x, commands, stabilise, &mut out)?;
+        Ok((dx, out))
+    }
+
+    /// [`Dynamics::derivative`] with the outputs written into `out` (every field of it), so that
+    /// an integrator's stages, which keep only the rates, reuse one scratch instead of moving
+    /// the outputs out of every evaluation.
+    pub(crate) fn evaluate(
+        &self,
+        x: &StateVector,
+        commands: &ValveCommands,
+        stabilise: bool,
+        out: &mut PlantOutputs,
+    ) -> Result<StateVector, PlantError> {
         if !all_finite(x) {
             return Err(PlantError::NonFinite);
         }
@@ -182,17 +197,6 @@ impl<'a> Dynamics<'a> {
             model.settings.baumgarte_zeta,
         );
         let u = &terms.u;
-
-        let mut out = PlantOutputs {
-            grasp_wrenches: [Wrench::zeros(); 2],
-            joint_torques: [JointVector::zeros(); 2],
-            actuator_forces: [[ActuatorForces::default(); DOF]; 2],
-            joint_accelerations: [JointVector::zeros(); 2],
-            object_acceleration: Twist::zeros(),
-            closure_error: [Vector6::zeros(); 2],
-            closure_rate_error: [Vector6::zeros(); 2],
-            closure_acceleration_residual: [Vector6::zeros(); 2],
-        };
 
         let mut arm_part = |i: usize| -> Result<ArmPart, PlantError> {
             let (arm, st) = (&model.arms[i], &s.arms[i]);
@@ -281,7 +285,7 @@ impl<'a> Dynamics<'a> {
         dx.fixed_rows_mut::<4>(o + 3)
             .copy_from_slice(&[qdot.w, qdot.i, qdot.j, qdot.k]);
         dx.fixed_rows_mut::<6>(o + 7).copy_from(&vdot);
-        Ok((dx, out))
+        Ok(dx)
     }
 
     /// The rates at `x` under `commands`, given its `rates` under other commands: the commands

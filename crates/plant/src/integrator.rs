@@ -3,7 +3,7 @@
 //! Mechanics, pressures, spools and friction states advance together in one state vector. After
 //! each step the object's quaternion is renormalised (a projection onto the unit sphere).
 
-use crate::dynamics::{Dynamics, PlantError, all_finite};
+use crate::dynamics::{Dynamics, PlantError, PlantOutputs, all_finite};
 use crate::model::PlantModel;
 use crate::state::{ARM_LEN, StateVector};
 use dualarm_model::ValveCommands;
@@ -18,8 +18,9 @@ impl Dynamics<'_> {
         commands: &ValveCommands,
         h: f64,
     ) -> Result<StateVector, PlantError> {
+        let mut scratch = PlantOutputs::default();
         let mut y = rk4_from(
-            |y: &StateVector| self.derivative(y, commands, true).map(|(d, _)| d),
+            |y: &StateVector| self.evaluate(y, commands, true, &mut scratch),
             x,
             k1,
             h,
@@ -79,7 +80,7 @@ pub(crate) fn rk4<const N: usize>(
 
 /// [`rk4`] with its first stage `k1 = f(x)` given.
 fn rk4_from<const N: usize>(
-    f: impl Fn(&SVector<f64, N>) -> Result<SVector<f64, N>, PlantError>,
+    mut f: impl FnMut(&SVector<f64, N>) -> Result<SVector<f64, N>, PlantError>,
     x: &SVector<f64, N>,
     k1: &SVector<f64, N>,
     h: f64,
