@@ -110,6 +110,21 @@ pub struct ArmMotion {
     pub triangles: [TriangleState; CYLINDERS],
 }
 
+/// Every body's frame at one q, which the angles alone fix: what the controller's forward
+/// recursion ([`ArmModel::velocities`]) and the flange's kinematics
+/// ([`ArmModel::flange_kinematics_at`]) share within one tick.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BodyFrames {
+    /// Each body's joint coordinate (cos, sin, c′, c″).
+    pub coordinates: [BodyCoordinate; BODIES],
+    /// Pose of each body in the arm's base frame.
+    pub pose: [Pose; BODIES],
+    /// Pose of each body in its parent's frame (in the base frame for the first link).
+    pub local: [Pose; BODIES],
+    /// Length and barrel angle of each cylinder.
+    pub triangles: [TriangleState; CYLINDERS],
+}
+
 /// What the virtual decomposition reads of a motion: every body's pose (in the base frame) and
 /// twist ^B V, and the cylinders' triangles.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -276,40 +291,57 @@ impl ArmModel {
         -(self.base.rotation.inverse() * self.gravity)
     }
 
-    /// The forward recursion of §1.6 for the controller: every body's pose and twist at (q, q̇),
-    /// and its required twist ^B V_r = ^A U_Bᵀ ^A V_r + s c′ q̇_r for the required rates `qr`, in
-    /// one pass without Jacobians.
+    /// Every body's frame at `q`, composed from the base outwards as [`ArmModel::motion`]
+    /// composes them (its poses bit for bit).
+    pub fn frames(&self, q: &JointVector) -> BodyFrames {
+        let (coordinates, triangles) = self.coordinates(q);
+        let mut f = BodyFrames {
+            coordinates,
+            pose: [Pose::identity(); BODIES],
+            local: [Pose::identity(); BODIES],
+            triangles,
+        };
+        for (b, body) in self.bodies.iter().enumerate() {
+            let local = body.axis.moved(&body.placement, &coordinates[b]);
+            f.pose[b] = match body.parent {
+                Some(p) => f.pose[p].compose(&local),
+                None => local,
+            };
+            f.local[b] = local;
+        }
+        f
+    }
+
+    /// The forward recursion of §1.6 for the controller: every body's twist at (q, q̇) and its
+    /// required twist ^B V_r = ^A U_Bᵀ ^A V_r + s c′ q̇_r for the required rates `qr`, in one pass
+    /// without Jacobians, over the bodies' `frames` at q.
     pub fn velocities(
         &self,
-        q: &JointVector,
+        frames: &BodyFrames,
         qd: &JointVector,
         qr: &JointVector,
     ) -> (BodyKinematics, [Twist; BODIES]) {
-        let (coords, triangles) = self.coordinates(q);
-        let mut k = BodyKinematics {
-            pose: [Pose::identity(); BODIES],
-            local: [Pose::identity(); BODIES],
-            twist: [Twist::zeros(); BODIES],
-            triangles,
-        };
+        let mut twist = [Twist::zeros(); BODIES];
         let mut required = [Twist::zeros(); BODIES];
         for (b, body) in self.bodies.iter().enumerate() {
-            let c = coords[b];
-            let local = body.axis.moved(&body.placement, &c);
+            let c = frames.coordinates[b];
             let s = body.axis.unit();
-            let (pose, v, vr) = match body.parent {
+            let (v, vr) = match body.parent {
                 Some(p) => (
-                    k.pose[p].compose(&local),
-                    twist_in_frame(&local, &k.twist[p]),
-                    twist_in_frame(&local, &required[p]),
+                    twist_in_frame(&frames.local[b], &twist[p]),
+                    twist_in_frame(&frames.local[b], &required[p]),
                 ),
-                None => (local, Twist::zeros(), Twist::zeros()),
+                None => (Twist::zeros(), Twist::zeros()),
             };
-            k.pose[b] = pose;
-            k.local[b] = local;
-            k.twist[b] = v + s * (c.d1 * qd[body.joint]);
+            twist[b] = v + s * (c.d1 * qd[body.joint]);
             required[b] = vr + s * (c.d1 * qr[body.joint]);
         }
+        let k = BodyKinematics {
+            pose: frames.pose,
+            local: frames.local,
+            twist,
+            triangles: frames.triangles,
+        };
         (k, required)
     }
 
@@ -365,7 +397,17 @@ impl ArmModel {
     /// Only the links matter here (the cylinder bodies hang off the chain), and column k is joint
     /// k's unit twist moved to the flange: ^F U_kᵀ s_k.
     pub fn flange_kinematics(&self, q: &JointVector) -> (Pose, Jacobian) {
-        let link = self.link_frames(q);
+        self.flange_of(&self.link_frames(q))
+    }
+
+    /// [`ArmModel::flange_kinematics`] from the bodies' `frames` at q, computed once for the
+    /// whole tick: the same numbers, bit for bit.
+    pub fn flange_kinematics_at(&self, frames: &BodyFrames) -> (Pose, Jacobian) {
+        self.flange_of(&frames.pose[..DOF])
+    }
+
+    /// The flange's world pose and flange-axes Jacobian from the links' frames in the base.
+    fn flange_of(&self, link: &[Pose]) -> (Pose, Jacobian) {
         let flange = link[DOF - 1].compose(&self.flange);
         let mut jacobian = Jacobian::zeros();
         for (j, body) in self.bodies[..DOF].iter().enumerate() {

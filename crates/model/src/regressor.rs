@@ -8,7 +8,7 @@
 //! angular velocity ω sits inside C; g = ^A R_W ^W g_up is "gravity up" in body axes.
 
 use crate::rigid_body::RigidBody;
-use crate::spatial::Twist;
+use crate::spatial::{Twist, Wrench};
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
 /// Number of inertial parameters per body.
@@ -115,3 +115,76 @@ pub fn regressor(vr: &Twist, dvr: &Twist, omega: &Vector3<f64>, g: &Vector3<f64>
     set(&mut y, 6, 13, dwz - wrx * wy + wry * wx);
     y
 }
+
+/// Y θ and Yᵀ e over the entries of [`regressor`] that are not identically zero, listed once
+/// column by column: each sum takes its terms in the order a dense product does, so the numbers
+/// are the dense products', from 42 multiplications instead of 78. Written out with literal
+/// indices, the sums stay in registers (a loop over a table of the indices ran the whole arm
+/// tick slower than the dense products).
+macro_rules! over_structure {
+    ($(($r:literal, $c:literal)),* $(,)?) => {
+        /// The entries (row, column) of [`regressor`] that are not identically zero, column by
+        /// column: 42 of its 78.
+        pub const STRUCTURE: [(usize, usize); 42] = [$(($r, $c)),*];
+
+        /// Y θ over [`STRUCTURE`], each row's terms in column order.
+        pub fn regressor_times(y: &Regressor, theta: &Parameters) -> Wrench {
+            let mut f = Wrench::zeros();
+            $(f[$r] += y[($r, $c)] * theta[$c];)*
+            f
+        }
+
+        /// Yᵀ e over [`STRUCTURE`], each entry's terms in row order: the adaptation signal of
+        /// §1.5.
+        pub fn regressor_transpose_times(y: &Regressor, e: &Twist) -> Parameters {
+            let mut s = Parameters::zeros();
+            $(s[$c] += y[($r, $c)] * e[$r];)*
+            s
+        }
+    };
+}
+
+over_structure!(
+    (0, 0),
+    (1, 0),
+    (2, 0),
+    (0, 1),
+    (1, 1),
+    (2, 1),
+    (4, 1),
+    (5, 1),
+    (0, 2),
+    (1, 2),
+    (2, 2),
+    (3, 2),
+    (5, 2),
+    (0, 3),
+    (1, 3),
+    (2, 3),
+    (3, 3),
+    (4, 3),
+    (4, 4),
+    (5, 4),
+    (3, 5),
+    (5, 5),
+    (3, 6),
+    (4, 6),
+    (3, 7),
+    (4, 7),
+    (5, 7),
+    (3, 8),
+    (4, 8),
+    (5, 8),
+    (3, 9),
+    (4, 9),
+    (5, 9),
+    (3, 10),
+    (4, 10),
+    (5, 10),
+    (3, 11),
+    (4, 11),
+    (5, 11),
+    (3, 12),
+    (4, 12),
+    (5, 12),
+);

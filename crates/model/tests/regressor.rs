@@ -4,7 +4,7 @@
 mod common;
 use common::Rng;
 use dualarm_model::RigidBody;
-use dualarm_model::regressor::regressor;
+use dualarm_model::regressor::{STRUCTURE, regressor, regressor_times, regressor_transpose_times};
 use nalgebra::Vector6;
 
 fn twist(rng: &mut Rng) -> Vector6<f64> {
@@ -30,6 +30,28 @@ fn regressor_times_parameters_is_the_rigid_body_dynamics() {
         assert!(
             (back.com - body.com).norm() < 1e-12 && (back.inertia - body.inertia).norm() < 1e-10
         );
+    }
+}
+
+/// The products over the regressor's structure are the dense products, to the bit, and every
+/// entry outside the structure is zero (an entry added to the regressor but not to the structure
+/// fails here).
+#[test]
+fn sparse_regressor_products_are_the_dense_ones() {
+    let mut rng = Rng(0x5eed_0f5b_a25e);
+    for _ in 0..200 {
+        let (vr, dvr, g) = (twist(&mut rng), twist(&mut rng), rng.vector(9.81));
+        let y = regressor(&vr, &dvr, &rng.vector(1.0), &g);
+        let mut outside = y;
+        for &(r, c) in &STRUCTURE {
+            assert_ne!(y[(r, c)], 0.0, "({r}, {c}) is zero on random inputs");
+            outside[(r, c)] = 0.0;
+        }
+        assert_eq!(outside.norm(), 0.0);
+        let theta = rng.body().parameters();
+        assert_eq!(regressor_times(&y, &theta), y * theta);
+        let e = twist(&mut rng);
+        assert_eq!(regressor_transpose_times(&y, &e), y.tr_mul(&e));
     }
 }
 

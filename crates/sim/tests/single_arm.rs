@@ -321,7 +321,8 @@ fn virtual_stability(scenario: &Scenario) -> Stability {
         let qdd = plant.outputs().joint_accelerations;
         let motion = truth.motion(&s.q, &s.qd, &qdd);
         // V_m = J_b(q) q̇_f as the controller formed it (its geometry is the plant's, exactly).
-        let (measured, _) = truth.velocities(&m.q, &out.joint_rates, &out.required_rates);
+        let (measured, _) =
+            truth.velocities(&truth.frames(&m.q), &out.joint_rates, &out.required_rates);
         samples.push(std::array::from_fn(|b| {
             let v = motion.tree.twist[b];
             let g = motion.tree.pose[b].rotation.inverse() * g_up;

@@ -21,7 +21,7 @@ use crate::hydraulic_control::{
 use crate::joint_reference::{JointReference, RedundancySettings};
 use crate::virtual_decomposition::{backward_recursion, required_net_forces};
 use dualarm_model::ArmMeasurements;
-use dualarm_model::arm_model::{ArmModel, BODIES};
+use dualarm_model::arm_model::{ArmModel, BODIES, BodyFrames};
 use dualarm_model::body_tree::{DOF, JointVector};
 use dualarm_model::regressor::Parameters;
 use dualarm_model::spatial::{Pose, Twist, Wrench};
@@ -176,7 +176,8 @@ impl ArmController {
         tip: &Wrench,
     ) -> ArmTick {
         let qd = self.joint_rates(state, m);
-        self.control(state, m, &qd, command, tip)
+        let frames = self.model.frames(&m.q);
+        self.control(state, m, &frames, &qd, command, tip)
     }
 
     /// The first half of a tick: the filtered joint rates from the encoders (once per tick; an
@@ -185,12 +186,14 @@ impl ArmController {
         JointVector::from_fn(|j, _| state.joint_rate[j].step(m.q[j]))
     }
 
-    /// The rest of a tick, given this tick's filtered joint rates `qd` from
-    /// [`ArmController::joint_rates`].
+    /// The rest of a tick, given the bodies' `frames` at the measured angles (an object
+    /// controller reads the flange from them first) and this tick's filtered joint rates `qd`
+    /// from [`ArmController::joint_rates`].
     pub fn control(
         &self,
         state: &mut ArmControllerState,
         m: &ArmMeasurements,
+        frames: &BodyFrames,
         qd: &JointVector,
         command: &FlangeCommand,
         tip: &Wrench,
@@ -217,7 +220,7 @@ impl ArmController {
         let qr = state.reference.qd + (desired_angles - q) * self.joint_gain;
 
         // Forward recursion of V and V_r in one pass (§1.6).
-        let (motion, required) = self.model.velocities(&q, &qd, &qr);
+        let (motion, required) = self.model.velocities(frames, &qd, &qr);
         let required_rate: [Twist; BODIES] =
             std::array::from_fn(|b| state.required_rate[b].step(&required[b]));
         let with_payload;

@@ -57,7 +57,7 @@ impl CmcController {
         desired: &ObjectDesired,
     ) -> DualTick {
         let qd = [0, 1].map(|i| self.arms[i].joint_rates(&mut state.arms[i], &m[i]));
-        let k = flanges(&self.arms, m);
+        let (frames, k) = flanges(&self.arms, m);
         let o = estimate_object(&k, &qd, &self.object.grasp);
         let arm_feedback = if self.arm_feedback {
             // c_i = λ J_i(q_i)(q_d,i − q_i) with the q_d this tick's q̇_r will use, moved to {O}.
@@ -89,6 +89,7 @@ impl CmcController {
             out.arms[i] = self.arms[i].control(
                 &mut state.arms[i],
                 &m[i],
+                &frames[i],
                 &qd[i],
                 &FlangeCommand::Twist(object.required_flange_twists[i]),
                 &object.required_grasp_wrenches[i],

@@ -7,6 +7,7 @@
 
 use crate::arm_controller::{ArmController, ArmTick};
 use crate::object_controller::{ObjectDesired, ObjectEstimate, ObjectTick, object_from_flanges};
+use dualarm_model::arm_model::BodyFrames;
 use dualarm_model::body_tree::Jacobian;
 use dualarm_model::spatial::Pose;
 use dualarm_model::{ArmMeasurements, JointVector, ValveCommands};
@@ -43,12 +44,15 @@ impl DualTick {
     }
 }
 
-/// Each arm's flange pose and flange-axes Jacobian at the measured angles.
+/// Each arm's body frames at the measured angles, and from them its flange pose and flange-axes
+/// Jacobian: the frames then serve the arm's own tick.
 pub(crate) fn flanges(
     arms: &[ArmController; 2],
     m: &[ArmMeasurements; 2],
-) -> [(Pose, Jacobian); 2] {
-    [0, 1].map(|i| arms[i].model.flange_kinematics(&m[i].q))
+) -> ([BodyFrames; 2], [(Pose, Jacobian); 2]) {
+    let frames = [0, 1].map(|i| arms[i].model.frames(&m[i].q));
+    let flanges = [0, 1].map(|i| arms[i].model.flange_kinematics_at(&frames[i]));
+    (frames, flanges)
 }
 
 pub(crate) fn estimate_object(

@@ -112,7 +112,11 @@ impl ActuatorGeometry {
 
     /// Y_v(u) at stroke `x` and pressures `pa`, `pb`.
     pub fn valve_regressor(&self, x: f64, pa: f64, pb: f64, u: f64) -> SVector<f64, 4> {
-        let r = self.roots(x, pa, pb);
+        Self::valve_regressor_from(&self.roots(x, pa, pb), u)
+    }
+
+    /// Y_v(u) from the root terms `r` of [`ActuatorGeometry::roots`].
+    fn valve_regressor_from(r: &[f64; 4], u: f64) -> SVector<f64, 4> {
         let (up, un) = (u.max(0.0), u.min(0.0));
         SVector::<f64, 4>::new(r[0] * up, r[1] * un, r[2] * un, r[3] * up)
     }
@@ -128,7 +132,18 @@ impl ActuatorGeometry {
         u_fr: f64,
         valve: &ValveParameters,
     ) -> f64 {
-        let r = self.roots(x, pa, pb);
+        self.inverse_valve_map_from(&self.roots(x, pa, pb), x, u_fr, valve)
+    }
+
+    /// [`ActuatorGeometry::inverse_valve_map`] from the root terms `r` at stroke `x`: a tick
+    /// computes them once for the map and the regressor.
+    fn inverse_valve_map_from(
+        &self,
+        r: &[f64; 4],
+        x: f64,
+        u_fr: f64,
+        valve: &ValveParameters,
+    ) -> f64 {
         let (ha, hb) = self.heights(x);
         let full = (self.supply_pressure - self.return_pressure).sqrt();
         let floor = 1e-3 * full * (valve.max() / ha.min(hb));
@@ -265,8 +280,9 @@ impl ActuatorController {
         let force_error = f_pr - f_p;
         let u_fr =
             y_d.dot(&est.cylinder) + self.gains.rate * rate_error + self.gains.force * force_error;
-        let u = g.inverse_valve_map(x, pa, pb, u_fr, &est.valve);
-        let y_v = g.valve_regressor(x, pa, pb, u);
+        let roots = g.roots(x, pa, pb);
+        let u = g.inverse_valve_map_from(&roots, x, u_fr, &est.valve);
+        let y_v = ActuatorGeometry::valve_regressor_from(&roots, u);
         let a = &self.adaptation;
         a.friction
             .update(&mut est.friction, &(y_f * rate_error), dt);

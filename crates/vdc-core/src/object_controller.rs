@@ -36,7 +36,7 @@
 use crate::adaptation::Adaptation;
 use crate::filters::{Biquad, BiquadBank};
 use dualarm_model::internal_force::{Weight, internal_wrench, optimal_internal_map};
-use dualarm_model::regressor::{Parameters, regressor};
+use dualarm_model::regressor::{Parameters, regressor, regressor_times, regressor_transpose_times};
 use dualarm_model::spatial::{Pose, Twist, Wrench, join, split};
 use nalgebra::{Matrix3, Matrix6, Rotation3, UnitQuaternion, Vector3, Vector6};
 
@@ -289,7 +289,7 @@ impl ObjectController {
         let error = required - v;
         let g_up = to_o * (-self.gravity);
         let y = regressor(&required, &required_rate, &omega, &g_up);
-        let net = y * state.estimate + g.velocity * error;
+        let net = regressor_times(&y, &state.estimate) + g.velocity * error;
         let eta = internal_wrench(
             &self.u[0],
             &self.u[1],
@@ -329,8 +329,11 @@ impl ObjectController {
         state.eta_desired_filtered +=
             c.component_mul(&(eta_desired - state.eta_desired_filtered)) * self.dt;
         state.eta_filtered += c.component_mul(&(eta - state.eta_filtered)) * self.dt;
-        self.adaptation
-            .update(&mut state.estimate, &y.tr_mul(&error), self.dt);
+        self.adaptation.update(
+            &mut state.estimate,
+            &regressor_transpose_times(&y, &error),
+            self.dt,
+        );
         out
     }
 }

@@ -46,7 +46,8 @@ impl PcController {
         desired: &ObjectDesired,
     ) -> DualTick {
         let qd = [0, 1].map(|i| self.arms[i].joint_rates(&mut state.arms[i], &m[i]));
-        let o = estimate_object(&flanges(&self.arms, m), &qd, &self.grasp);
+        let (frames, k) = flanges(&self.arms, m);
+        let o = estimate_object(&k, &qd, &self.grasp);
         let target = Pose::new(desired.rotation, desired.position);
         let mut out = DualTick {
             object_position: o.position,
@@ -66,6 +67,7 @@ impl PcController {
             out.arms[i] = self.arms[i].control(
                 &mut state.arms[i],
                 &m[i],
+                &frames[i],
                 &qd[i],
                 &command,
                 &Wrench::zeros(),

@@ -16,7 +16,7 @@
 
 use dualarm_model::arm_model::{ArmModel, BODIES, BodyKinematics};
 use dualarm_model::body_tree::{Axis, DOF, JointVector, wrench_to_parent};
-use dualarm_model::regressor::{Parameters, regressor};
+use dualarm_model::regressor::{Parameters, regressor, regressor_times, regressor_transpose_times};
 use dualarm_model::spatial::{Twist, Wrench};
 use nalgebra::{Matrix6, Vector3};
 
@@ -50,8 +50,8 @@ pub fn required_net_forces(
         let g = measured.pose[b].rotation.inverse() * g_up_base;
         let y = regressor(&required[b], &required_rate[b], &omega, &g);
         let e = required[b] - v;
-        net[b] = y * estimates[b] + gains[b] * e;
-        signals[b] = y.tr_mul(&e);
+        net[b] = regressor_times(&y, &estimates[b]) + gains[b] * e;
+        signals[b] = regressor_transpose_times(&y, &e);
     }
     (net, signals)
 }

@@ -74,7 +74,7 @@ fn one_pass_velocities_match_the_body_jacobians() {
         let mut rng = Rng(seed + 50);
         let (q, qd, qr) = (rng.joints(1.5), rng.joints(1.0), rng.joints(1.0));
         let m = arm.motion(&q, &qd, &JointVector::zeros());
-        let (k, required) = arm.velocities(&q, &qd, &qr);
+        let (k, required) = arm.velocities(&arm.frames(&q), &qd, &qr);
         for b in 0..BODIES {
             let vr = m.tree.jacobian[b] * qr;
             assert!((k.twist[b] - m.tree.twist[b]).norm() < 1e-12 * (1.0 + m.tree.twist[b].norm()));
@@ -105,7 +105,7 @@ fn virtual_power_flows_of_all_cuts_sum_to_zero() {
         let arm = random_arm(seed);
         let mut rng = Rng(seed + 70);
         let (q, qd, qr) = (rng.joints(1.5), rng.joints(1.0), rng.joints(1.0));
-        let (k, required) = arm.velocities(&q, &qd, &qr);
+        let (k, required) = arm.velocities(&arm.frames(&q), &qd, &qr);
         let net_r: [Wrench; BODIES] =
             std::array::from_fn(|_| Wrench::from_fn(|_, _| 200.0 * (rng.joints(1.0)[0])));
         let net: [Wrench; BODIES] =
