@@ -50,7 +50,8 @@ pub(crate) fn flanges(
     arms: &[ArmController; 2],
     m: &[ArmMeasurements; 2],
 ) -> ([BodyFrames; 2], [(Pose, Jacobian); 2]) {
-    let frames = [0, 1].map(|i| arms[i].model.frames(&m[i].q));
+    // An array literal, not `map`: each frame (3 kB) is built in its place, not moved there.
+    let frames = [arms[0].model.frames(&m[0].q), arms[1].model.frames(&m[1].q)];
     let flanges = [0, 1].map(|i| arms[i].model.flange_kinematics_at(&frames[i]));
     (frames, flanges)
 }
