@@ -79,16 +79,46 @@ pub(crate) fn rk4<const N: usize>(
 }
 
 /// [`rk4`] with its first stage `k1 = f(x)` given.
+///
+/// The stage points and the update are written element by element into one buffer: as whole
+/// vector expressions each of them made temporaries of the 139-entry state (a kilobyte copied per
+/// operation), for the same arithmetic, term by term.
 fn rk4_from<const N: usize>(
     mut f: impl FnMut(&SVector<f64, N>) -> Result<SVector<f64, N>, PlantError>,
     x: &SVector<f64, N>,
     k1: &SVector<f64, N>,
     h: f64,
 ) -> Result<SVector<f64, N>, PlantError> {
-    let k2 = f(&(x + k1 * (0.5 * h)))?;
-    let k3 = f(&(x + k2 * (0.5 * h)))?;
-    let k4 = f(&(x + k3 * h))?;
-    Ok(x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0))
+    // Over slices: nalgebra's element iterators track (row, column) at every step.
+    let mut y = SVector::<f64, N>::zeros();
+    let stage = |y: &mut SVector<f64, N>, k: &SVector<f64, N>, c: f64| {
+        for ((yi, xi), ki) in y
+            .as_mut_slice()
+            .iter_mut()
+            .zip(x.as_slice())
+            .zip(k.as_slice())
+        {
+            *yi = xi + ki * c;
+        }
+    };
+    stage(&mut y, k1, 0.5 * h);
+    let k2 = f(&y)?;
+    stage(&mut y, &k2, 0.5 * h);
+    let k3 = f(&y)?;
+    stage(&mut y, &k3, h);
+    let k4 = f(&y)?;
+    let w = h / 6.0;
+    let (x, k1, k2, k3, k4) = (
+        x.as_slice(),
+        k1.as_slice(),
+        k2.as_slice(),
+        k3.as_slice(),
+        k4.as_slice(),
+    );
+    for (i, yi) in y.as_mut_slice().iter_mut().enumerate() {
+        *yi = x[i] + (k1[i] + k2[i] * 2.0 + k3[i] * 2.0 + k4[i]) * w;
+    }
+    Ok(y)
 }
 
 /// Advances one control period with `substeps` RK4 steps, the object's terms prepared once for all
