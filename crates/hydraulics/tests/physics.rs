@@ -290,3 +290,41 @@ fn default_substeps_are_converged() {
     assert!(dx < 1e-7, "stroke differs by {dx:e} m");
     assert!(dp < 1e2, "pressure differs by {dp:e} Pa");
 }
+
+/// A command moves only the spool: the rates under a new command, from those under an old one
+/// with the spool's redone, are a fresh evaluation's to the bit, in motion and in the stops.
+#[test]
+fn a_new_command_changes_only_the_spool_rates() {
+    use dualarm_hydraulics::ActuatorState;
+    use dualarm_hydraulics::friction::FrictionState;
+    use dualarm_hydraulics::valve::SpoolState;
+    let p = CylinderParams::default();
+    let a = p.actuator();
+    let stroke = p.geometry.stroke;
+    for (k, x) in [-0.01, 0.2 * stroke, 0.7 * stroke, stroke + 0.004]
+        .into_iter()
+        .enumerate()
+    {
+        let s = ActuatorState {
+            pa: 60e5 + 1e5 * k as f64,
+            pb: 90e5 - 2e5 * k as f64,
+            spool: SpoolState {
+                position: 0.3 - 0.2 * k as f64,
+                velocity: -4.0 + 3.0 * k as f64,
+                reference: 0.25,
+            },
+            friction: FrictionState {
+                bristle: 1e-5 * (k as f64 - 1.5),
+                speed: 0.02,
+            },
+        };
+        let xdot = 0.05 - 0.03 * k as f64;
+        let old = a.derivative(&s, x, xdot, 0.2).rates;
+        // Near the spool's reference, where the slew limiter passes the command's change on.
+        for u in [0.27, 0.25, 0.22, 0.3] {
+            let fresh = a.derivative(&s, x, xdot, u).rates;
+            assert_eq!(a.rates_under(&s, &old, u).to_array(), fresh.to_array());
+            assert_ne!(fresh.spool.reference, old.spool.reference);
+        }
+    }
+}

@@ -482,7 +482,7 @@ fn compliant_grasp_settles_carrying_the_weight() {
 }
 
 /// The plant reuses its sensor evaluation as the next period's first RK4 stage, with only the
-/// actuators' rates redone for the new commands: the trajectory is bit for bit the one of fresh
+/// spools' rates redone for the new commands: the trajectory is bit for bit the one of fresh
 /// evaluations, with commands that change every period.
 #[test]
 fn reused_first_stage_is_bit_identical_to_a_fresh_one() {
