@@ -40,7 +40,7 @@ def test_the_report_holds_every_figure_and_they_agree() -> None:
     assert r["ticks"] == 1000
     assert abs(r["realtime_factor"] - 1.0 / r["rust_run_s"]) < 1e-9 * r["realtime_factor"]
     # paper: one RK4 step of 1 ms a period: its first stage is the last period's sensor read (the
-    # actuators' rates redone for the new commands), then three stages and this period's read.
+    # spools' rates redone for the new commands), then three stages and this period's read.
     assert r["evaluations_per_period"] == 4
     assert r["build"] == _native.choose()
     assert r["version"] == dualarm.__version__ and r["cores"] >= 1

@@ -133,8 +133,8 @@ impl Actuator {
         }
     }
 
-    /// The rates at `s` under `command`, given its `rates` under another command: the command
-    /// drives only the spool (its position reference through the slew limiter), so the pressure
+    /// The rates at `s` under `command`, given its `rates` under another command (docs/theory.md
+    /// §2.1's valve: command, slew limiter, spool): the command drives only the spool (its position reference through the slew limiter), so the pressure
     /// and friction rates stay as they were, bit for bit.
     pub fn rates_under(
         &self,

@@ -323,7 +323,8 @@ fn a_new_command_changes_only_the_spool_rates() {
         // Near the spool's reference, where the slew limiter passes the command's change on.
         for u in [0.27, 0.25, 0.22, 0.3] {
             let fresh = a.derivative(&s, x, xdot, u).rates;
-            assert_eq!(a.rates_under(&s, &old, u).to_array(), fresh.to_array());
+            let bits = |r: ActuatorState| r.to_array().map(f64::to_bits);
+            assert_eq!(bits(a.rates_under(&s, &old, u)), bits(fresh));
             assert_ne!(fresh.spool.reference, old.spool.reference);
         }
     }

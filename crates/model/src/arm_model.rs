@@ -115,7 +115,7 @@ pub struct ArmMotion {
 /// ([`ArmModel::flange_kinematics_at`]) share within one tick.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BodyFrames {
-    /// Each body's joint coordinate (cos, sin, c′, c″).
+    /// Each body's joint coordinate (its rotation's cos and sin or its slide, c′ and c″).
     pub coordinates: [BodyCoordinate; BODIES],
     /// Pose of each body in the arm's base frame.
     pub pose: [Pose; BODIES],
@@ -268,11 +268,6 @@ impl ArmModel {
         (coords, triangles)
     }
 
-    /// The cylinders' triangles at `q`.
-    pub fn triangles(&self, q: &JointVector) -> [TriangleState; CYLINDERS] {
-        self.cylinders.map(|c| c.triangle.at(q[c.joint]))
-    }
-
     /// Poses, twists, accelerations and Jacobians of every body.
     pub fn motion(&self, q: &JointVector, qd: &JointVector, qdd: &JointVector) -> ArmMotion {
         let (coords, triangles) = self.coordinates(q);
@@ -391,8 +386,8 @@ impl ArmModel {
         Self::to_world(&pose, &jacobian)
     }
 
-    /// The flange's world pose and its Jacobian in flange axes from one forward pass (the IK and
-    /// the object estimate need both at every tick).
+    /// The flange's world pose and its Jacobian in flange axes from one forward pass (the IK needs
+    /// both at every tick; a tick's own frames give them with [`ArmModel::flange_kinematics_at`]).
     ///
     /// Only the links matter here (the cylinder bodies hang off the chain), and column k is joint
     /// k's unit twist moved to the flange: ^F U_kᵀ s_k.

@@ -395,8 +395,9 @@ pub fn tree_dynamics<const N: usize>(
     for (b, body) in bodies.iter().enumerate() {
         let c = coords[b];
         let (frame, v_parent, a_parent) = match body.parent {
-            // A rod's joint frame is its barrel's (the same frame, free to slide), which the
-            // composition would return unchanged at the cost of a 3 × 3 product.
+            // A body whose joint frame is its parent's (a rod's is its barrel's, free to slide):
+            // the composition would return it unchanged but for the sign of zero entries, at the
+            // cost of a 3 × 3 product.
             Some(p) if body.placement == Pose::identity() => {
                 (pose[p], velocity[p], acceleration[p])
             }

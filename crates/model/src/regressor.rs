@@ -127,7 +127,8 @@ macro_rules! over_structure {
         /// column: 42 of its 78.
         pub const STRUCTURE: [(usize, usize); 42] = [$(($r, $c)),*];
 
-        /// Y θ over [`STRUCTURE`], each row's terms in column order.
+        /// Y θ over [`STRUCTURE`], each row's terms in column order: the model part of eq. (21)'s
+        /// required net force (§1.4).
         pub fn regressor_times(y: &Regressor, theta: &Parameters) -> Wrench {
             let mut f = Wrench::zeros();
             $(f[$r] += y[($r, $c)] * theta[$c];)*

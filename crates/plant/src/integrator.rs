@@ -81,8 +81,8 @@ pub(crate) fn rk4<const N: usize>(
 /// [`rk4`] with its first stage `k1 = f(x)` given.
 ///
 /// The stage points and the update are written element by element into one buffer: as whole
-/// vector expressions each of them made temporaries of the 139-entry state (a kilobyte copied per
-/// operation), for the same arithmetic, term by term.
+/// vector expressions each of them made temporaries of the state (for the dual-arm plant, a
+/// kilobyte copied per operation), for the same arithmetic, term by term.
 fn rk4_from<const N: usize>(
     mut f: impl FnMut(&SVector<f64, N>) -> Result<SVector<f64, N>, PlantError>,
     x: &SVector<f64, N>,

@@ -178,7 +178,7 @@ pub fn report(
             (p.control_period / p.rapier.step).round() as usize
         } else {
             // Four RK4 stages per integrator step and one for the sensors' read, less the first
-            // stage, which is the last period's read with the actuators' rates redone.
+            // stage, which is the last period's read with the spools' rates redone.
             4 * model.settings.substeps
         },
         engine: scenario.spec.plant.engine.clone(),
