@@ -111,8 +111,8 @@ pub struct ArmMotion {
 }
 
 /// Every body's frame at one q, which the angles alone fix: what the controller's forward
-/// recursion ([`ArmModel::velocities`]) and the flange's kinematics
-/// ([`ArmModel::flange_kinematics_at`]) share within one tick.
+/// recursion ([`ArmModel::velocities`]), the virtual decomposition's required forces and the
+/// flange's kinematics ([`ArmModel::flange_kinematics_at`]) share within one tick.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BodyFrames {
     /// Each body's joint coordinate (its rotation's cos and sin or its slide, c′ and c″).
@@ -123,32 +123,6 @@ pub struct BodyFrames {
     pub local: [Pose; BODIES],
     /// Length and barrel angle of each cylinder.
     pub triangles: [TriangleState; CYLINDERS],
-}
-
-/// What the virtual decomposition reads of a motion: every body's pose (in the base frame) and
-/// twist ^B V, and the cylinders' triangles.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct BodyKinematics {
-    /// Pose of each body in the arm's base frame.
-    pub pose: [Pose; BODIES],
-    /// Pose of each body in its parent's frame (in the base frame for the first link).
-    pub local: [Pose; BODIES],
-    /// Body twist ^B V.
-    pub twist: [Twist; BODIES],
-    /// Length and barrel angle of each cylinder.
-    pub triangles: [TriangleState; CYLINDERS],
-}
-
-impl ArmMotion {
-    /// The poses, twists and triangles of this motion.
-    pub fn kinematics(&self) -> BodyKinematics {
-        BodyKinematics {
-            pose: self.tree.pose,
-            local: self.tree.local,
-            twist: self.tree.twist,
-            triangles: self.triangles,
-        }
-    }
 }
 
 impl ArmModel {
@@ -307,15 +281,15 @@ impl ArmModel {
         f
     }
 
-    /// The forward recursion of §1.6 for the controller: every body's twist at (q, q̇) and its
+    /// The forward recursion of §1.6 for the controller: every body's twist ^B V at (q, q̇) and its
     /// required twist ^B V_r = ^A U_Bᵀ ^A V_r + s c′ q̇_r for the required rates `qr`, in one pass
-    /// without Jacobians, over the bodies' `frames` at q.
+    /// without Jacobians, over the bodies' `frames` at q. Returns (V, V_r).
     pub fn velocities(
         &self,
         frames: &BodyFrames,
         qd: &JointVector,
         qr: &JointVector,
-    ) -> (BodyKinematics, [Twist; BODIES]) {
+    ) -> ([Twist; BODIES], [Twist; BODIES]) {
         let mut twist = [Twist::zeros(); BODIES];
         let mut required = [Twist::zeros(); BODIES];
         for (b, body) in self.bodies.iter().enumerate() {
@@ -331,13 +305,7 @@ impl ArmModel {
             twist[b] = v + s * (c.d1 * qd[body.joint]);
             required[b] = vr + s * (c.d1 * qr[body.joint]);
         }
-        let k = BodyKinematics {
-            pose: frames.pose,
-            local: frames.local,
-            twist,
-            triangles: frames.triangles,
-        };
-        (k, required)
+        (twist, required)
     }
 
     /// Each link's frame in the arm's base frame at `q`: the links alone (the cylinder bodies hang

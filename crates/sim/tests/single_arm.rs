@@ -331,7 +331,7 @@ fn virtual_stability(scenario: &Scenario) -> Stability {
                 .net_wrench(&v, &motion.tree.accel[b], &g);
             let v_r = motion.tree.jacobian[b] * out.required_rates;
             let e = v_r - v;
-            let v_m = measured.twist[b];
+            let v_m = measured[b];
             Sample {
                 e,
                 e_m: v_r - v_m,

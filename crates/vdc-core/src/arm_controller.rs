@@ -220,7 +220,7 @@ impl ArmController {
         let qr = state.reference.qd + (desired_angles - q) * self.joint_gain;
 
         // Forward recursion of V and V_r in one pass (§1.6).
-        let (motion, required) = self.model.velocities(frames, &qd, &qr);
+        let (twist, required) = self.model.velocities(frames, &qd, &qr);
         let required_rate: [Twist; BODIES] =
             std::array::from_fn(|b| state.required_rate[b].step(&required[b]));
         let with_payload;
@@ -235,7 +235,8 @@ impl ArmController {
         };
         let (net, signals) = required_net_forces(
             &self.model,
-            &motion,
+            frames,
+            &twist,
             &required,
             &required_rate,
             estimates,
@@ -249,7 +250,7 @@ impl ArmController {
         {
             adaptation.update(estimate, s, dt);
         }
-        let forces = backward_recursion(&self.model, &motion, &net, tip);
+        let forces = backward_recursion(&self.model, frames, &net, tip);
 
         let mut out = ArmTick {
             joint_rates: qd,
@@ -262,7 +263,7 @@ impl ArmController {
             ..ArmTick::default()
         };
         for j in 0..DOF {
-            let l = lever(&self.model, j, &motion.triangles);
+            let l = lever(&self.model, j, &frames.triangles);
             let x = m.strokes[j];
             let input = ActuatorInputs {
                 x,

@@ -14,7 +14,7 @@
 //! flange is required to apply to its environment (zero for a free arm; the object-side required
 //! wrench of eq. 22 when grasping), in flange axes.
 
-use dualarm_model::arm_model::{ArmModel, BODIES, BodyKinematics};
+use dualarm_model::arm_model::{ArmModel, BODIES, BodyFrames};
 use dualarm_model::body_tree::{Axis, DOF, JointVector, wrench_to_parent};
 use dualarm_model::regressor::{Parameters, regressor, regressor_times, regressor_transpose_times};
 use dualarm_model::spatial::{Twist, Wrench};
@@ -31,11 +31,13 @@ pub struct RequiredForces {
     pub joint_torques: JointVector,
 }
 
-/// Eq. (21) for every body: F*_r,b = Y_b θ̂_b + K_b (V_r,b − V_b), with ω_b and g_b taken from the
-/// measured motion. Returns the required net forces and the adaptation signals s_b = Y_bᵀ (V_r − V).
+/// Eq. (21) for every body: F*_r,b = Y_b θ̂_b + K_b (V_r,b − V_b), with ω_b from the measured
+/// `twist` V_b and g_b from the body's pose in `frames`. Returns the required net forces and the
+/// adaptation signals s_b = Y_bᵀ (V_r − V).
 pub fn required_net_forces(
     model: &ArmModel,
-    measured: &BodyKinematics,
+    frames: &BodyFrames,
+    twist: &[Twist; BODIES],
     required: &[Twist; BODIES],
     required_rate: &[Twist; BODIES],
     estimates: &[Parameters; BODIES],
@@ -45,9 +47,9 @@ pub fn required_net_forces(
     let mut net = [Wrench::zeros(); BODIES];
     let mut signals = [Parameters::zeros(); BODIES];
     for b in 0..BODIES {
-        let v = &measured.twist[b];
+        let v = &twist[b];
         let omega = Vector3::new(v[3], v[4], v[5]);
-        let g = measured.pose[b].rotation.inverse() * g_up_base;
+        let g = frames.pose[b].rotation.inverse() * g_up_base;
         let y = regressor(&required[b], &required_rate[b], &omega, &g);
         let e = required[b] - v;
         net[b] = regressor_times(&y, &estimates[b]) + gains[b] * e;
@@ -57,11 +59,11 @@ pub fn required_net_forces(
 }
 
 /// The backward recursion of §1.7 and the required joint torques, for required net forces `net`
-/// at the motion `measured` (its bodies' poses in their parents and its triangles), and the
-/// required tip wrench `tip`.
+/// at the bodies' `frames` (their poses in their parents and the triangles), and the required tip
+/// wrench `tip`.
 pub fn backward_recursion(
     model: &ArmModel,
-    measured: &BodyKinematics,
+    frames: &BodyFrames,
     net: &[Wrench; BODIES],
     tip: &Wrench,
 ) -> RequiredForces {
@@ -70,7 +72,7 @@ pub fn backward_recursion(
     transmitted[DOF - 1] += wrench_to_parent(&model.flange, tip);
     for b in (0..BODIES).rev() {
         if let Some(p) = bodies[b].parent {
-            let f = wrench_to_parent(&measured.local[b], &transmitted[b]);
+            let f = wrench_to_parent(&frames.local[b], &transmitted[b]);
             transmitted[p] += f;
         }
     }
@@ -79,7 +81,7 @@ pub fn backward_recursion(
         let rate = if b < DOF {
             1.0
         } else {
-            let t = &measured.triangles[(b - DOF) / 2];
+            let t = &frames.triangles[(b - DOF) / 2];
             if (b - DOF).is_multiple_of(2) {
                 t.angle.d1
             } else {

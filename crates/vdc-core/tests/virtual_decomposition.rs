@@ -20,10 +20,11 @@ fn vdc_recursion_with_exact_parameters_is_the_inverse_dynamics() {
         let m = arm.motion(&q, &qd, &qdd);
         let theta = arm.bodies().map(|b| b.inertia.parameters());
         let gains = [Matrix6::identity() * 5.0; BODIES];
-        let k = m.kinematics();
-        let (net, _) = required_net_forces(&arm, &k, &m.tree.twist, &m.tree.accel, &theta, &gains);
+        let f = arm.frames(&q);
+        let v = &m.tree.twist;
+        let (net, _) = required_net_forces(&arm, &f, v, v, &m.tree.accel, &theta, &gains);
         let tip = Wrench::new(120.0, -40.0, 900.0, 30.0, -15.0, 60.0);
-        let vdc = backward_recursion(&arm, &k, &net, &tip).joint_torques;
+        let vdc = backward_recursion(&arm, &f, &net, &tip).joint_torques;
         let id =
             arm.inverse_dynamics(&q, &qd, &qdd, true) + arm.jacobian_flange(&q).transpose() * tip;
         assert!(
@@ -46,9 +47,9 @@ fn required_net_forces_are_linear_in_the_required_twist() {
     let delta = nalgebra::Vector6::new(0.0, 0.0, 0.01, 0.0, 0.02, 0.0);
     let mut required = m.tree.twist;
     required[4] += delta;
-    let k = m.kinematics();
-    let (net, s) = required_net_forces(&arm, &k, &required, &m.tree.accel, &theta, &gains);
-    let (exact, s0) = required_net_forces(&arm, &k, &m.tree.twist, &m.tree.accel, &theta, &gains);
+    let (f, v) = (arm.frames(&q), &m.tree.twist);
+    let (net, s) = required_net_forces(&arm, &f, v, &required, &m.tree.accel, &theta, &gains);
+    let (exact, s0) = required_net_forces(&arm, &f, v, v, &m.tree.accel, &theta, &gains);
     assert!(
         s0.iter().all(|s| s.norm() == 0.0),
         "no error, no adaptation"
@@ -65,7 +66,8 @@ fn required_net_forces_are_linear_in_the_required_twist() {
 }
 
 /// The controller's one-pass recursion of twists and required twists agrees with the forward pass
-/// with Jacobians: V = J q̇ and V_r = J q̇_r for every body, and the same poses.
+/// with Jacobians: V = J q̇ and V_r = J q̇_r for every body; its frames are the forward pass's
+/// poses, bit for bit.
 #[test]
 #[allow(clippy::needless_range_loop)]
 fn one_pass_velocities_match_the_body_jacobians() {
@@ -74,17 +76,19 @@ fn one_pass_velocities_match_the_body_jacobians() {
         let mut rng = Rng(seed + 50);
         let (q, qd, qr) = (rng.joints(1.5), rng.joints(1.0), rng.joints(1.0));
         let m = arm.motion(&q, &qd, &JointVector::zeros());
-        let (k, required) = arm.velocities(&arm.frames(&q), &qd, &qr);
+        let frames = arm.frames(&q);
+        let (twist, required) = arm.velocities(&frames, &qd, &qr);
         for b in 0..BODIES {
             let vr = m.tree.jacobian[b] * qr;
-            assert!((k.twist[b] - m.tree.twist[b]).norm() < 1e-12 * (1.0 + m.tree.twist[b].norm()));
+            assert!((twist[b] - m.tree.twist[b]).norm() < 1e-12 * (1.0 + m.tree.twist[b].norm()));
             assert!(
                 (required[b] - vr).norm() < 1e-12 * (1.0 + vr.norm()),
                 "seed {seed} body {b}"
             );
-            assert!((k.pose[b].translation - m.tree.pose[b].translation).norm() < 1e-12);
         }
-        assert_eq!(k.triangles, m.triangles);
+        assert_eq!(frames.pose, m.tree.pose);
+        assert_eq!(frames.local, m.tree.local);
+        assert_eq!(frames.triangles, m.triangles);
         // The links-only flange kinematics of the IK agree with the full forward pass, and the
         // tick's, from the frames of its forward recursion, are theirs to the bit.
         let (pose, jacobian) = arm.flange_kinematics(&q);
@@ -107,7 +111,8 @@ fn virtual_power_flows_of_all_cuts_sum_to_zero() {
         let arm = random_arm(seed);
         let mut rng = Rng(seed + 70);
         let (q, qd, qr) = (rng.joints(1.5), rng.joints(1.0), rng.joints(1.0));
-        let (k, required) = arm.velocities(&arm.frames(&q), &qd, &qr);
+        let frames = arm.frames(&q);
+        let (twist, required) = arm.velocities(&frames, &qd, &qr);
         let net_r: [Wrench; BODIES] =
             std::array::from_fn(|_| Wrench::from_fn(|_, _| 200.0 * (rng.joints(1.0)[0])));
         let net: [Wrench; BODIES] =
@@ -117,10 +122,10 @@ fn virtual_power_flows_of_all_cuts_sum_to_zero() {
             Wrench::new(45.0, -25.0, 310.0, 12.0, 4.0, -9.0),
         );
         let body_power: f64 = (0..BODIES)
-            .map(|b| (required[b] - k.twist[b]).dot(&(net_r[b] - net[b])))
+            .map(|b| (required[b] - twist[b]).dot(&(net_r[b] - net[b])))
             .sum();
-        let tau_r = backward_recursion(&arm, &k, &net_r, &tip_r).joint_torques;
-        let tau = backward_recursion(&arm, &k, &net, &tip).joint_torques;
+        let tau_r = backward_recursion(&arm, &frames, &net_r, &tip_r).joint_torques;
+        let tau = backward_recursion(&arm, &frames, &net, &tip).joint_torques;
         let j = arm.jacobian_flange(&q);
         let joint_power = (qr - qd).dot(&(tau_r - tau));
         let tip_power = (j * (qr - qd)).dot(&(tip_r - tip));
