@@ -12,7 +12,7 @@
 //! With a compliant grasp there is no closure: F_i = K e_i + D ė_i from the wrist springs.
 
 use crate::model::{Grasp, PlantModel};
-use crate::state::{ARM_LEN, ArmState, PlantState, StateVector};
+use crate::state::{ARM_LEN, ArmState, PlantState, StateVector, actuator_block};
 use dualarm_hydraulics::{ActuatorForces, ActuatorState};
 use dualarm_model::arm_model::CYLINDERS;
 use dualarm_model::body_tree::force_cross;
@@ -207,7 +207,7 @@ impl<'a> Dynamics<'a> {
                 st,
                 &t.triangles,
                 &commands[i],
-                &mut dx.as_mut_slice()[i * ARM_LEN + 2 * DOF..(i + 1) * ARM_LEN],
+                &mut dx.as_mut_slice()[i * ARM_LEN..(i + 1) * ARM_LEN],
                 &mut out.actuator_forces[i],
             );
             out.joint_torques[i] = tau;
@@ -301,10 +301,9 @@ impl<'a> Dynamics<'a> {
         let mut dx = *rates;
         for (i, arm) in self.model.arms.iter().enumerate() {
             for (j, actuator) in arm.actuators.iter().enumerate() {
-                let k = i * ARM_LEN + 2 * DOF + j * ActuatorState::LEN;
                 let block = |v: &StateVector| {
                     ActuatorState::from_array(
-                        v.as_slice()[k..k + ActuatorState::LEN]
+                        v.as_slice()[i * ARM_LEN..][actuator_block(j)]
                             .try_into()
                             .expect("an actuator block of the state layout"),
                     )
@@ -312,7 +311,7 @@ impl<'a> Dynamics<'a> {
                 let r = actuator
                     .model
                     .rates_under(&block(x), &block(rates), commands[i][j]);
-                dx.as_mut_slice()[k..k + ActuatorState::LEN].copy_from_slice(&r.to_array());
+                dx.as_mut_slice()[i * ARM_LEN..][actuator_block(j)].copy_from_slice(&r.to_array());
             }
         }
         dx
@@ -320,7 +319,7 @@ impl<'a> Dynamics<'a> {
 }
 
 /// The joint torques the actuators of `arm` deliver at `st` under `commands`; each actuator's
-/// state rates go into `rates` (the arm's actuator block of the state layout), its forces into
+/// state rates go into its block of `rates` (the arm's part of the state layout), its forces into
 /// `forces`. `triangles` are the cylinders' triangles at `st.q`.
 pub(crate) fn actuator_torques(
     arm: &ArmSetup,
@@ -338,8 +337,7 @@ pub(crate) fn actuator_torques(
             .derivative(&st.actuators[j], xs, xd, commands[j]);
         tau[j] = d.forces.net() * lever;
         forces[j] = d.forces;
-        let k = j * ActuatorState::LEN;
-        rates[k..k + ActuatorState::LEN].copy_from_slice(&d.rates.to_array());
+        rates[actuator_block(j)].copy_from_slice(&d.rates.to_array());
     }
     tau
 }

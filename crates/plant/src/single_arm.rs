@@ -144,7 +144,7 @@ impl SingleArmPlant {
             &st,
             &t.triangles,
             commands,
-            &mut dx.as_mut_slice()[2 * DOF..],
+            dx.as_mut_slice(),
             &mut out.actuator_forces,
         );
         let factor = Cholesky::new(t.mass).ok_or(PlantError::SingularClosure)?;

@@ -15,6 +15,13 @@ pub const STATE_LEN: usize = 2 * ARM_LEN + OBJECT_LEN;
 /// The flat state vector the integrator works on.
 pub type StateVector = SVector<f64, STATE_LEN>;
 
+/// Where actuator `j`'s state sits within an arm's layout (q, q̇, then each actuator's state):
+/// add `i * ARM_LEN` for arm i of the plant's state vector.
+pub(crate) fn actuator_block(j: usize) -> std::ops::Range<usize> {
+    let k = 2 * DOF + j * ActuatorState::LEN;
+    k..k + ActuatorState::LEN
+}
+
 /// One arm's state.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ArmState {
@@ -46,8 +53,7 @@ impl ArmState {
         out[..DOF].copy_from_slice(self.q.as_slice());
         out[DOF..2 * DOF].copy_from_slice(self.qd.as_slice());
         for (j, a) in self.actuators.iter().enumerate() {
-            let k = 2 * DOF + j * ActuatorState::LEN;
-            out[k..k + ActuatorState::LEN].copy_from_slice(&a.to_array());
+            out[actuator_block(j)].copy_from_slice(&a.to_array());
         }
     }
 
@@ -57,9 +63,8 @@ impl ArmState {
             q: JointVector::from_column_slice(&v[..DOF]),
             qd: JointVector::from_column_slice(&v[DOF..2 * DOF]),
             actuators: std::array::from_fn(|j| {
-                let k = 2 * DOF + j * ActuatorState::LEN;
                 let mut a = [0.0; ActuatorState::LEN];
-                a.copy_from_slice(&v[k..k + ActuatorState::LEN]);
+                a.copy_from_slice(&v[actuator_block(j)]);
                 ActuatorState::from_array(&a)
             }),
         }
