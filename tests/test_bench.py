@@ -59,10 +59,20 @@ def test_the_report_times_the_engine_the_scenario_names() -> None:
 
 def test_the_mujoco_comparison_times_its_step_on_the_export() -> None:
     short = dualarm.Scenario.load("paper").with_overrides({"trajectory.duration": 1.0})
-    r = bench.report(short, "cmc", repeats=2, runs=1, reproduce=False, mujoco=True)
+    r = bench.report(short, "cmc", repeats=3, runs=1, reproduce=False, mujoco=True)
     assert 0 < r["mujoco_step_us_min"] <= r["mujoco_step_us"] <= r["mujoco_step_us_max"]
-    assert r["mujoco_ratio"] == r["closed_loop_tick_us"] / r["mujoco_step_us"]
-    assert "ours / MuJoCo" in bench.text(r)
+    # The ratio is the median over pairs of our run and MuJoCo's, each pair timed back to back.
+    pairs = r["mujoco_pairs"]
+    assert len(pairs) == 3 and all(ours > 0 and mj > 0 for ours, mj in pairs)
+    ratios = sorted(ours / mj for ours, mj in pairs)
+    assert r["mujoco_ratio"] == ratios[1]
+    assert (r["mujoco_ratio_min"], r["mujoco_ratio_max"]) == (ratios[0], ratios[2])
+    assert r["mujoco_step_us"] == sorted(mj for _, mj in pairs)[1]
+    # Our timing in a pair is a whole closed-loop run, as the report's own closed-loop tick: the
+    # same quantity, within the fourfold that a shared machine's speed can swing by.
+    tick = r["closed_loop_tick_us"]
+    assert all(tick / 4 < ours < 4 * tick for ours, _ in pairs)
+    assert "ours / MuJoCo" in bench.text(r) and "3 pairs" in bench.text(r)
 
 
 def test_the_cli_prints_one_json_object(capsys) -> None:

@@ -14,8 +14,10 @@ import contextlib
 import io
 import os
 import resource
+import statistics
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 from dualarm._core import (
@@ -24,6 +26,7 @@ from dualarm._core import (
     __git_dirty__,
     __git_revision__,
     __version__,
+    closed_loop_tick_us,
     speed_report,
 )
 from dualarm.simulation import Simulator
@@ -55,9 +58,9 @@ def report(
     ``_min``/``_max`` over the repeats, ``realtime_factor``, ``evaluations_per_period`` (rapier
     steps per period on the rapier engine), ``engine``,
     ``python_run_s`` against ``rust_run_s``, ``reproduce_wall_s`` (None without `reproduce`),
-    ``peak_rss_mb``, and the machine and build. With `mujoco`, ``mujoco_step_us`` (MuJoCo's
-    rigid step on the MJCF export, :func:`mujoco_step_us`) and ``mujoco_ratio``, our full
-    closed-loop tick over it (the project's target: at most 2)."""
+    ``peak_rss_mb``, and the machine and build. With `mujoco`, :func:`mujoco_comparison`'s
+    ``mujoco_step_us`` (MuJoCo's rigid step on the MJCF export) and ``mujoco_ratio``, our full
+    closed-loop tick over it (the project's target: at most 2), from `repeats` paired timings."""
     s = Scenario.load(scenario) if isinstance(scenario, str) else scenario
     core = speed_report(s, controller, repeats, runs)
     out: dict[str, object] = {}
@@ -74,11 +77,7 @@ def report(
     out["python_run_s"] = time.perf_counter() - start
     out["reproduce_wall_s"] = _reproduce_wall() if reproduce else None
     if mujoco:
-        mj = mujoco_step_us(s, repeats)
-        out["mujoco_step_us"] = mj["median"]
-        out["mujoco_step_us_min"], out["mujoco_step_us_max"] = mj["min"], mj["max"]
-        out["mujoco_version"] = mj["version"]
-        out["mujoco_ratio"] = float(out["closed_loop_tick_us"]) / mj["median"]
+        out.update(mujoco_comparison(s, controller, repeats))
     out["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     out.update(
         scenario=s.name,
@@ -96,34 +95,66 @@ def report(
     return out
 
 
-def mujoco_step_us(scenario: Scenario, repeats: int = 7, seconds: float = 12.0) -> dict:
-    """MuJoCo's step on the scenario's MJCF export (``Scenario.to_mjcf``: the rigid arms with
-    their cylinders lumped and the object welded, implicitfast at the control period, no
-    hydraulics and no controller), timed in this process from the start keyframe over `seconds`
-    of simulated time: median, smallest and largest µs per step over `repeats`. Needs the
-    ``mujoco`` extra."""
+def _mujoco_stepper(scenario: Scenario, seconds: float) -> tuple[Callable[[], float], str]:
+    """A timer of MuJoCo's step on the scenario's MJCF export (``Scenario.to_mjcf``: the rigid arms
+    with their cylinders lumped and the object welded, implicitfast at the control period, no
+    hydraulics and no controller): each call steps it from the start keyframe over `seconds` of
+    simulated time and returns µs per step. With MuJoCo's version. Needs the ``mujoco`` extra."""
     try:
         import mujoco
     except ImportError as e:
         raise ImportError("the MuJoCo timing needs mujoco: pip install 'dualarm[mujoco]'") from e
-    import numpy as np
 
     model = mujoco.MjModel.from_xml_string(scenario.to_mjcf())
     data = mujoco.MjData(model)
     steps = max(1, round(seconds / model.opt.timestep))
-    samples = []
-    for _ in range(max(1, repeats)):
+
+    def timed() -> float:
         mujoco.mj_resetDataKeyframe(model, data, 0)
         start = time.perf_counter()
         for _ in range(steps):
             mujoco.mj_step(model, data)
-        samples.append(1e6 * (time.perf_counter() - start) / steps)
+        return 1e6 * (time.perf_counter() - start) / steps
+
+    return timed, mujoco.__version__
+
+
+def _spread(samples: list[float]) -> dict[str, float]:
+    return {"median": float(statistics.median(samples)), "min": min(samples), "max": max(samples)}
+
+
+def mujoco_step_us(scenario: Scenario, repeats: int = 7, seconds: float = 12.0) -> dict:
+    """MuJoCo's step on the scenario's MJCF export, timed in this process over `seconds` of
+    simulated time: median, smallest and largest µs per step over `repeats`, and the version."""
+    timed, version = _mujoco_stepper(scenario, seconds)
+    return {**_spread([timed() for _ in range(max(1, repeats))]), "version": version}
+
+
+def mujoco_comparison(
+    scenario: Scenario, controller: str = "cmc", repeats: int = 7, seconds: float = 12.0
+) -> dict:
+    """Our closed loop against MuJoCo's step, in `repeats` pairs: one whole run of ours
+    (``_core.closed_loop_tick_us``), then MuJoCo over `seconds` of simulated time, so that both
+    timings of a pair see the machine in the same state (on a shared machine its speed can change
+    twofold within minutes). ``mujoco_ratio`` is the median of the pairs' ratios, with its
+    ``_min`` and ``_max``; ``mujoco_step_us`` the median of MuJoCo's timings; ``mujoco_pairs``
+    every pair (ours, MuJoCo's, µs per tick or step)."""
+    timed, version = _mujoco_stepper(scenario, seconds)
+    pairs = []
+    for _ in range(max(1, repeats)):
+        ours = closed_loop_tick_us(scenario, controller)
+        pairs.append((ours, timed()))
+    step = _spread([m for _, m in pairs])
+    ratio = _spread([o / m for o, m in pairs])
     return {
-        "median": float(np.median(samples)),
-        "min": min(samples),
-        "max": max(samples),
-        "steps": steps,
-        "version": mujoco.__version__,
+        "mujoco_step_us": step["median"],
+        "mujoco_step_us_min": step["min"],
+        "mujoco_step_us_max": step["max"],
+        "mujoco_version": version,
+        "mujoco_ratio": ratio["median"],
+        "mujoco_ratio_min": ratio["min"],
+        "mujoco_ratio_max": ratio["max"],
+        "mujoco_pairs": pairs,
     }
 
 
@@ -168,7 +199,9 @@ def text(r: dict[str, object]) -> str:
             line("MuJoCo step", "mujoco_step_us", f"  mujoco {r['mujoco_version']}, rigid, welded")
         )
         lines.append(
-            f"  {'ours / MuJoCo':<22}{r['mujoco_ratio']:>9.2f}   (closed-loop tick over its step)"
+            f"  {'ours / MuJoCo':<22}{r['mujoco_ratio']:>9.2f}   (min {r['mujoco_ratio_min']:.2f}, "
+            f"max {r['mujoco_ratio_max']:.2f}; median over {len(r['mujoco_pairs'])} pairs "
+            "of our run and MuJoCo's, each timed back to back)"
         )
     if r["reproduce_wall_s"] is not None:
         lines.append(f"  {'reproduce --no-plots':<22}{r['reproduce_wall_s']:>9.2f} s")

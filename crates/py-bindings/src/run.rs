@@ -221,6 +221,22 @@ impl PyRun {
     }
 }
 
+/// One whole closed-loop run of `controller` on `scenario` (GIL released), timed: µs per tick.
+/// The speed report pairs each MuJoCo timing with one of these.
+#[pyfunction]
+#[pyo3(signature = (scenario, controller = "cmc"))]
+pub(crate) fn closed_loop_tick_us(
+    py: Python<'_>,
+    scenario: &PyScenario,
+    controller: &str,
+) -> PyResult<f64> {
+    let inner = scenario.inner();
+    let (wall, ticks) = py
+        .detach(|| dualarm_sim::speed::timed_run(inner, controller))
+        .map_err(scenario_error)?;
+    Ok(1e6 * wall / ticks.max(1) as f64)
+}
+
 /// The speed report's timings of `controller` on `scenario` (GIL released): per controller tick,
 /// plant period and closed-loop tick, the median, smallest and largest over `repeats` batches
 /// (µs), whole runs over `runs` (s), the real-time factor and the evaluations per period.

@@ -159,11 +159,9 @@ pub fn report(
     let mut walls = Vec::with_capacity(runs);
     let mut ticks = 0;
     for _ in 0..runs {
-        let mut r = DualArmRun::new(scenario, Some(kind))?;
-        let start = Instant::now();
-        r.advance(usize::MAX);
-        walls.push(start.elapsed().as_secs_f64());
-        ticks = r.log().ticks();
+        let (wall, n) = timed_run(scenario, kind)?;
+        walls.push(wall);
+        ticks = n;
     }
     let run_s = Timing::of(walls.clone());
     let closed_loop_tick_us = Timing::of(walls.iter().map(|w| 1e6 * w / ticks as f64).collect());
@@ -185,4 +183,15 @@ pub fn report(
         run_s,
         ticks,
     })
+}
+
+/// One whole closed-loop run of `kind` on `scenario` (plant, controller, watch, log), timed from
+/// its first tick to its last: the wall time (s) and the ticks run. A comparison that times
+/// another engine beside it pairs each of its own timings with one of these, so that both see
+/// the machine in the same state.
+pub fn timed_run(scenario: &Scenario, kind: &str) -> Result<(f64, usize), ScenarioError> {
+    let mut r = DualArmRun::new(scenario, Some(kind))?;
+    let start = Instant::now();
+    r.advance(usize::MAX);
+    Ok((start.elapsed().as_secs_f64(), r.log().ticks()))
 }
