@@ -69,7 +69,7 @@ def test_the_mujoco_comparison_times_its_step_on_the_export() -> None:
     assert (r["mujoco_ratio_min"], r["mujoco_ratio_max"]) == (ratios[0], ratios[2])
     assert r["mujoco_step_us"] == sorted(mj for _, mj in pairs)[1]
     # Our timing in a pair is a whole closed-loop run, as the report's own closed-loop tick: the
-    # same quantity, within the fourfold that a shared machine's speed can swing by.
+    # same quantity, within twice the twofold swing of a shared machine's speed.
     tick = r["closed_loop_tick_us"]
     assert all(tick / 4 < ours < 4 * tick for ours, _ in pairs)
     assert "ours / MuJoCo" in bench.text(r) and "3 pairs" in bench.text(r)

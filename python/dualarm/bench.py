@@ -2,7 +2,8 @@
 machine runs the controller, the plant and the closed loop, with what a user compares engines by.
 
 The timings come from Rust (``_core.speed_report``: batches of controller ticks and of plant
-periods, and whole runs, each timed with the GIL released); around them this adds the Python
+periods, and whole runs, each timed with the GIL released; ``_core.closed_loop_tick_us`` for the
+runs paired with MuJoCo's); around them this adds the Python
 ``Simulator.run`` of the same run, the wall time of ``dualarm reproduce --no-plots``, the
 process's peak memory and the machine. The project's own figures are criterion's medians
 (docs/speed.md); this report is for the user's machine.
@@ -123,27 +124,25 @@ def _spread(samples: list[float]) -> dict[str, float]:
     return {"median": float(statistics.median(samples)), "min": min(samples), "max": max(samples)}
 
 
-def mujoco_step_us(scenario: Scenario, repeats: int = 7, seconds: float = 12.0) -> dict:
-    """MuJoCo's step on the scenario's MJCF export, timed in this process over `seconds` of
-    simulated time: median, smallest and largest µs per step over `repeats`, and the version."""
-    timed, version = _mujoco_stepper(scenario, seconds)
-    return {**_spread([timed() for _ in range(max(1, repeats))]), "version": version}
-
-
 def mujoco_comparison(
     scenario: Scenario, controller: str = "cmc", repeats: int = 7, seconds: float = 12.0
 ) -> dict:
     """Our closed loop against MuJoCo's step, in `repeats` pairs: one whole run of ours
-    (``_core.closed_loop_tick_us``), then MuJoCo over `seconds` of simulated time, so that both
-    timings of a pair see the machine in the same state (on a shared machine its speed can change
-    twofold within minutes). ``mujoco_ratio`` is the median of the pairs' ratios, with its
-    ``_min`` and ``_max``; ``mujoco_step_us`` the median of MuJoCo's timings; ``mujoco_pairs``
-    every pair (ours, MuJoCo's, µs per tick or step)."""
+    (``_core.closed_loop_tick_us``) and MuJoCo over `seconds` of simulated time, back to back and
+    each first in turn, so that both timings of a pair see the machine in the same state (on a
+    shared machine its speed can change twofold within minutes). ``mujoco_ratio`` is the median
+    of the pairs' ratios, with its ``_min`` and ``_max``; ``mujoco_step_us`` the median of
+    MuJoCo's timings; ``mujoco_pairs`` every pair (ours, MuJoCo's, µs per tick or step)."""
     timed, version = _mujoco_stepper(scenario, seconds)
     pairs = []
-    for _ in range(max(1, repeats)):
-        ours = closed_loop_tick_us(scenario, controller)
-        pairs.append((ours, timed()))
+    for k in range(max(1, repeats)):
+        # Alternating which goes first cancels a drift of the machine's speed within a pair.
+        if k % 2 == 0:
+            ours = closed_loop_tick_us(scenario, controller)
+            pairs.append((ours, timed()))
+        else:
+            mj = timed()
+            pairs.append((closed_loop_tick_us(scenario, controller), mj))
     step = _spread([m for _, m in pairs])
     ratio = _spread([o / m for o, m in pairs])
     return {

@@ -505,7 +505,12 @@ def main(argv: list[str] | None = None) -> int:
     bench = sub.add_parser("bench", help="the speed report: controller, plant, closed loop")
     bench.add_argument("--scenario", default="paper", help="a built-in name or a .toml file")
     bench.add_argument("--controller", default="cmc")
-    bench.add_argument("--repeats", type=int, default=7, help="timed batches per figure")
+    bench.add_argument(
+        "--repeats",
+        type=int,
+        default=7,
+        help="timed batches per figure; with --mujoco also the pairs of whole runs",
+    )
     bench.add_argument("--runs", type=int, default=3, help="whole runs timed")
     bench.add_argument("--no-reproduce", action="store_true", help="skip timing reproduce")
     bench.add_argument("--json", action="store_true", help="one JSON object instead of text")

@@ -47,9 +47,9 @@ fn required_net_forces_are_linear_in_the_required_twist() {
     let delta = nalgebra::Vector6::new(0.0, 0.0, 0.01, 0.0, 0.02, 0.0);
     let mut required = m.tree.twist;
     required[4] += delta;
-    let (f, v) = (arm.frames(&q), &m.tree.twist);
-    let (net, s) = required_net_forces(&arm, &f, v, &required, &m.tree.accel, &theta, &gains);
-    let (exact, s0) = required_net_forces(&arm, &f, v, v, &m.tree.accel, &theta, &gains);
+    let (f, twist) = (arm.frames(&q), &m.tree.twist);
+    let (net, s) = required_net_forces(&arm, &f, twist, &required, &m.tree.accel, &theta, &gains);
+    let (exact, s0) = required_net_forces(&arm, &f, twist, twist, &m.tree.accel, &theta, &gains);
     assert!(
         s0.iter().all(|s| s.norm() == 0.0),
         "no error, no adaptation"
