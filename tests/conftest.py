@@ -1,7 +1,9 @@
 """Make ``tests/`` importable so the tests can ``import reference.hydraulics_ref``, make
-hypothesis deterministic, so that a CI run can be reproduced exactly, and share two short runs
-of a moving machine between the tests that draw or record it."""
+hypothesis deterministic, so that a CI run can be reproduced exactly, share two short runs
+of a moving machine between the tests that draw or record it, and give the Ctrl-C tests Python's
+own SIGINT handler."""
 
+import signal
 import sys
 from pathlib import Path
 
@@ -31,3 +33,12 @@ def moving_vdc() -> dualarm.Result:
     """0.6 s of single-arm-circle under VDC, moving from 0.1 s."""
     scenario = dualarm.Scenario.load("single-arm-circle").with_overrides(MOVING)
     return dualarm.Simulator(scenario).run(progress=False)
+
+
+@pytest.fixture
+def ctrl_c_handled():
+    """Python's Ctrl-C handler for the test's duration. A test runner started in the background
+    (``make test &``) inherits SIGINT ignored, and ``_thread.interrupt_main`` then does nothing."""
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, previous)

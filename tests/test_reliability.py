@@ -153,7 +153,9 @@ def test_the_cli_checks_out_before_the_run(tmp_path: Path, capsys) -> None:
     assert main(["reproduce", "--no-plots", "--out", str(file_out)]) == 2
 
 
-def test_ctrl_c_in_the_cli_exits_130_and_records_an_incomplete_run(tmp_path: Path, capsys) -> None:
+def test_ctrl_c_in_the_cli_exits_130_and_records_an_incomplete_run(
+    tmp_path: Path, capsys, ctrl_c_handled
+) -> None:
     out = tmp_path / "run"
     timer = threading.Timer(1.5, _thread.interrupt_main)
     timer.start()

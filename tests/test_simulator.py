@@ -198,7 +198,7 @@ def test_reproduce_writes_table_ii_and_the_reductions(tmp_path: Path) -> None:
     assert (out / "pc_adaptive.npz").exists() and (out / "pc_no_model.json").exists()
 
 
-def test_ctrl_c_stops_a_run_and_keeps_what_was_computed() -> None:
+def test_ctrl_c_stops_a_run_and_keeps_what_was_computed(ctrl_c_handled) -> None:
     import _thread
     import threading
 
@@ -269,7 +269,7 @@ def test_a_waypoint_path_runs_under_both_controllers() -> None:
     assert abs(m["mass_estimate_final_kg"] / 402.726 - 1.0) < 0.02
 
 
-def test_ctrl_c_stops_run_many_and_keeps_what_was_computed() -> None:
+def test_ctrl_c_stops_run_many_and_keeps_what_was_computed(ctrl_c_handled) -> None:
     import _thread
     import threading
 
