@@ -41,4 +41,6 @@ def ctrl_c_handled():
     (``make test &``) inherits SIGINT ignored, and ``_thread.interrupt_main`` then does nothing."""
     previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     yield
-    signal.signal(signal.SIGINT, previous)
+    # None: a handler installed outside Python, which cannot be put back from here.
+    if previous is not None:
+        signal.signal(signal.SIGINT, previous)
