@@ -134,8 +134,9 @@ impl Actuator {
     }
 
     /// The rates at `s` under `command`, given its `rates` under another command (docs/theory.md
-    /// §2.1's valve: command, slew limiter, spool): the command drives only the spool (its position reference through the slew limiter), so the pressure
-    /// and friction rates stay as they were, bit for bit.
+    /// §2.1's valve: command, slew limiter, spool): the command drives only the spool (its position
+    /// reference through the slew limiter), so the pressure and friction rates stay as they were,
+    /// bit for bit.
     pub fn rates_under(
         &self,
         s: &ActuatorState,

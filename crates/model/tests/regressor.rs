@@ -34,9 +34,8 @@ fn regressor_times_parameters_is_the_rigid_body_dynamics() {
 }
 
 /// The products over the regressor's structure equal the dense products (to the bit, but for the
-/// sign of an exactly zero sum), and every
-/// entry outside the structure is zero (an entry added to the regressor but not to the structure
-/// fails here).
+/// sign of an exactly zero sum), and every entry outside the structure is zero (an entry added to
+/// the regressor but not to the structure fails here).
 #[test]
 fn sparse_regressor_products_are_the_dense_ones() {
     let mut rng = Rng(0x5eed_0f5b_a25e);

@@ -168,9 +168,8 @@ impl<'a> Dynamics<'a> {
     }
 
     /// [`Dynamics::derivative`] with the outputs written into `out` (every field of it when it
-    /// returns the rates; on an error, some), so that
-    /// an integrator's stages, which keep only the rates, reuse one scratch instead of moving
-    /// the outputs out of every evaluation.
+    /// returns the rates; on an error, some), so that an integrator's stages, which keep only the
+    /// rates, reuse one scratch instead of moving the outputs out of every evaluation.
     pub(crate) fn evaluate(
         &self,
         x: &StateVector,
