@@ -13,7 +13,7 @@
 
 use crate::model::{Grasp, PlantModel};
 use crate::state::{ARM_LEN, ArmState, PlantState, StateVector, actuator_block};
-use dualarm_hydraulics::{ActuatorForces, ActuatorState};
+use dualarm_hydraulics::ActuatorForces;
 use dualarm_model::arm_model::CYLINDERS;
 use dualarm_model::body_tree::force_cross;
 use dualarm_model::cholesky::Cholesky;
@@ -299,18 +299,17 @@ impl<'a> Dynamics<'a> {
     ) -> StateVector {
         let mut dx = *rates;
         for (i, arm) in self.model.arms.iter().enumerate() {
+            let part = i * ARM_LEN..(i + 1) * ARM_LEN;
+            let (st, old) = (
+                ArmState::read(&x.as_slice()[part.clone()]),
+                ArmState::read(&rates.as_slice()[part.clone()]),
+            );
             for (j, actuator) in arm.actuators.iter().enumerate() {
-                let block = |v: &StateVector| {
-                    ActuatorState::from_array(
-                        v.as_slice()[i * ARM_LEN..][actuator_block(j)]
-                            .try_into()
-                            .expect("an actuator block of the state layout"),
-                    )
-                };
-                let r = actuator
-                    .model
-                    .rates_under(&block(x), &block(rates), commands[i][j]);
-                dx.as_mut_slice()[i * ARM_LEN..][actuator_block(j)].copy_from_slice(&r.to_array());
+                let r =
+                    actuator
+                        .model
+                        .rates_under(&st.actuators[j], &old.actuators[j], commands[i][j]);
+                dx.as_mut_slice()[part.clone()][actuator_block(j)].copy_from_slice(&r.to_array());
             }
         }
         dx

@@ -92,7 +92,7 @@ fn one_pass_velocities_match_the_body_jacobians() {
         // The links-only flange kinematics of the IK agree with the full forward pass, and the
         // tick's, from the frames of its forward recursion, are theirs to the bit.
         let (pose, jacobian) = arm.flange_kinematics(&q);
-        assert_eq!(arm.flange_kinematics_at(&arm.frames(&q)), (pose, jacobian));
+        assert_eq!(arm.flange_kinematics_at(&frames), (pose, jacobian));
         assert!((jacobian - arm.jacobian_flange(&q)).norm() < 1e-12 * jacobian.norm());
         let full = arm.flange_pose(&q);
         assert!((pose.translation - full.translation).norm() < 1e-12);
