@@ -1,176 +1,13 @@
-//! Faults of a scenario's `[[faults]]`, applied by a wrapper around any [`Environment`]: through
-//! its measurements and its named parameters only, so that every engine gets them and the
-//! controller is never told.
-//!
-//! Each fault has a `kind`, a `start` (s) and a `duration` (s); most also name an `arm` (1 or 2)
-//! and a `joint` (1 to 7), and a `size` in the units of its kind:
-//!
-//! | kind | what happens in [start, start + duration) | size |
-//! |---|---|---|
-//! | `encoder_noise`, `stroke_noise`, `pressure_noise`, `wrist_noise` | extra white noise on that sensor of one arm (both without `arm`) | standard deviation (rad, m or rad, Pa, N and N·m) |
-//! | `encoder_bias`, `pressure_bias` | a step on one joint's reading (both chambers for pressure) | rad, Pa |
-//! | `wrist_bias` | a step on one wrist's force z | N |
-//! | `encoder_freeze`, `stroke_freeze` | one joint's reading held at its value at `start` | — |
-//! | `wrist_dropout` | one wrist sensor reads zero | — |
-//! | `valve_flow_drop` | one valve's flow coefficients × `size` | factor |
-//! | `valve_stuck` | one valve held at its last command before `start` | — |
-//! | `supply_drop` | the supply pressure ramps to `size` over `duration` and stays there | Pa |
-//! | `mass_added` | `size` more mass at the object's centre of mass from `start` on (`duration` unused) | kg |
+//! Faults of a scenario's `[[faults]]` ([`crate::scenario::faults`]: the kinds and their checks),
+//! applied by a wrapper around any [`Environment`]: through its measurements and its named
+//! parameters only, so that every engine gets them and the controller is never told.
 
 use crate::ScenarioError;
+use crate::scenario::faults::{Fault, FaultKind};
 use dualarm_model::{DOF, Measurements, RigidBody, ValveCommands};
 use dualarm_plant::dynamics::PlantError;
 use dualarm_plant::environment::{Environment, Parameter, Truth};
 use dualarm_plant::state::PlantState;
-use serde::Deserialize;
-
-/// One `[[faults]]` entry as the scenario writes it.
-#[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct FaultSpec {
-    /// What goes wrong (the module's table).
-    pub kind: String,
-    /// When it starts (s).
-    pub start: f64,
-    /// How long it lasts (s).
-    pub duration: f64,
-    /// The arm: 1 (left) or 2 (right).
-    #[serde(default)]
-    pub arm: Option<usize>,
-    /// The joint, 1 to 7.
-    #[serde(default)]
-    pub joint: Option<usize>,
-    /// Its size, in the units of its kind.
-    #[serde(default)]
-    pub size: Option<f64>,
-}
-
-/// The kinds, and what each needs: (name, needs an arm, needs a joint, needs a size).
-pub const KINDS: &[(&str, bool, bool, bool)] = &[
-    ("encoder_noise", false, false, true),
-    ("stroke_noise", false, false, true),
-    ("pressure_noise", false, false, true),
-    ("wrist_noise", false, false, true),
-    ("encoder_bias", true, true, true),
-    ("pressure_bias", true, true, true),
-    ("wrist_bias", true, false, true),
-    ("encoder_freeze", true, true, false),
-    ("stroke_freeze", true, true, false),
-    ("wrist_dropout", true, false, false),
-    ("valve_flow_drop", true, true, true),
-    ("valve_stuck", true, true, false),
-    ("supply_drop", false, false, true),
-    ("mass_added", false, false, true),
-];
-
-/// A checked fault.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Fault {
-    /// Index into [`KINDS`].
-    kind: usize,
-    start: f64,
-    end: f64,
-    /// The arms it touches (0-based).
-    arms: [bool; 2],
-    /// 0-based joint.
-    joint: usize,
-    size: f64,
-}
-
-impl Fault {
-    /// The kind's name.
-    pub fn kind(&self) -> &'static str {
-        KINDS[self.kind].0
-    }
-
-    /// Its size, in the units of its kind.
-    pub fn size(&self) -> f64 {
-        self.size
-    }
-
-    /// When it starts and ends (s).
-    pub fn window(&self) -> (f64, f64) {
-        (self.start, self.end)
-    }
-
-    fn active(&self, t: f64) -> bool {
-        t >= self.start && t < self.end
-    }
-}
-
-/// Checks a scenario's faults, naming `faults[i].field` at fault.
-pub fn check(specs: &[FaultSpec]) -> Result<Vec<Fault>, ScenarioError> {
-    specs
-        .iter()
-        .enumerate()
-        .map(|(i, f)| {
-            let key = |field: &str| format!("faults[{i}].{field}");
-            let kind = KINDS.iter().position(|k| k.0 == f.kind).ok_or_else(|| {
-                let known: Vec<&str> = KINDS.iter().map(|k| k.0).collect();
-                ScenarioError::new(
-                    key("kind"),
-                    format!("unknown fault {:?} (known: {})", f.kind, known.join(", ")),
-                )
-            })?;
-            let (_, needs_arm, needs_joint, needs_size) = KINDS[kind];
-            if !(f.start.is_finite() && f.start >= 0.0) {
-                return Err(ScenarioError::new(key("start"), "must be finite and >= 0"));
-            }
-            if !(f.duration.is_finite() && f.duration > 0.0) {
-                return Err(ScenarioError::new(
-                    key("duration"),
-                    "must be finite and > 0",
-                ));
-            }
-            let arms = match f.arm {
-                Some(a @ 1..=2) => [a == 1, a == 2],
-                Some(_) => return Err(ScenarioError::new(key("arm"), "must be 1 or 2")),
-                None if needs_arm => {
-                    return Err(ScenarioError::new(key("arm"), "is required by this kind"));
-                }
-                None => [true, true],
-            };
-            let joint = match f.joint {
-                Some(j @ 1..=DOF) => j - 1,
-                Some(_) => return Err(ScenarioError::new(key("joint"), "must be 1 to 7")),
-                None if needs_joint => {
-                    return Err(ScenarioError::new(key("joint"), "is required by this kind"));
-                }
-                None => 0,
-            };
-            let size = match f.size {
-                Some(s) if s.is_finite() => s,
-                Some(_) => return Err(ScenarioError::new(key("size"), "must be finite")),
-                None if needs_size => {
-                    return Err(ScenarioError::new(key("size"), "is required by this kind"));
-                }
-                None => 0.0,
-            };
-            let positive = matches!(f.kind.as_str(), "supply_drop" | "mass_added")
-                || f.kind.ends_with("_noise")
-                || f.kind == "valve_flow_drop";
-            if positive && size < 0.0 {
-                return Err(ScenarioError::new(
-                    key("size"),
-                    "must be >= 0 for this kind",
-                ));
-            }
-            let end = if f.kind == "mass_added" {
-                f64::INFINITY
-            } else {
-                f.start + f.duration
-            };
-            Ok(Fault {
-                kind,
-                start: f.start,
-                end,
-                arms,
-                joint,
-                size,
-            })
-        })
-        .collect()
-}
 
 /// A deterministic standard normal number for (`seed`, `tick`, `channel`): SplitMix64 and the
 /// Box–Muller transform, so that a reading can be corrupted without state.
@@ -241,9 +78,9 @@ impl<E: Environment> Faulty<E> {
     fn parameters(&mut self) -> Result<(), PlantError> {
         let t = self.inner.time();
         for (i, f) in self.faults.iter().enumerate() {
-            let arm = if f.arms[0] { 0 } else { 1 };
-            match f.kind() {
-                "valve_flow_drop" if f.active(t) && !self.applied[i] => {
+            let arm = f.arm();
+            match f.kind {
+                FaultKind::ValveFlowDrop if f.active(t) && !self.applied[i] => {
                     self.inner.set_parameter(Parameter::ValveFlowGain {
                         arm,
                         joint: f.joint,
@@ -251,7 +88,7 @@ impl<E: Environment> Faulty<E> {
                     })?;
                     self.applied[i] = true;
                 }
-                "valve_flow_drop" if !f.active(t) && self.applied[i] => {
+                FaultKind::ValveFlowDrop if !f.active(t) && self.applied[i] => {
                     self.inner.set_parameter(Parameter::ValveFlowGain {
                         arm,
                         joint: f.joint,
@@ -260,13 +97,13 @@ impl<E: Environment> Faulty<E> {
                     self.applied[i] = false;
                 }
                 // Ramped every tick until it reaches its end value, which then stays.
-                "supply_drop" if t >= f.start && !self.applied[i] => {
+                FaultKind::SupplyDrop if t >= f.start && !self.applied[i] => {
                     let s = ((t - f.start) / (f.end - f.start)).min(1.0);
                     let p = self.supply + (f.size - self.supply) * s;
                     self.inner.set_parameter(Parameter::SupplyPressure(p))?;
                     self.applied[i] = s >= 1.0;
                 }
-                "mass_added" if t >= f.start && !self.applied[i] => {
+                FaultKind::MassAdded if t >= f.start && !self.applied[i] => {
                     let mut body = self.object;
                     body.mass += f.size;
                     self.inner.set_parameter(Parameter::Object(body))?;
@@ -300,34 +137,36 @@ impl<E: Environment> Environment for Faulty<E> {
             for arm in (0..2).filter(|&a| f.arms[a]) {
                 let c = 1000 * arm as u64;
                 let j = f.joint;
-                match f.kind() {
-                    "encoder_noise" => (0..DOF).for_each(|k| m.q[arm][k] += noise(c + k as u64)),
-                    "stroke_noise" => {
+                match f.kind {
+                    FaultKind::EncoderNoise => {
+                        (0..DOF).for_each(|k| m.q[arm][k] += noise(c + k as u64))
+                    }
+                    FaultKind::StrokeNoise => {
                         (0..DOF).for_each(|k| m.strokes[arm][k] += noise(c + 10 + k as u64))
                     }
-                    "pressure_noise" => (0..DOF).for_each(|k| {
+                    FaultKind::PressureNoise => (0..DOF).for_each(|k| {
                         m.pressures[arm][k][0] += noise(c + 20 + 2 * k as u64);
                         m.pressures[arm][k][1] += noise(c + 21 + 2 * k as u64);
                     }),
-                    "wrist_noise" => {
+                    FaultKind::WristNoise => {
                         (0..6).for_each(|k| m.wrist[arm][k] += noise(c + 40 + k as u64))
                     }
-                    "encoder_bias" => m.q[arm][j] += f.size,
-                    "pressure_bias" => {
+                    FaultKind::EncoderBias => m.q[arm][j] += f.size,
+                    FaultKind::PressureBias => {
                         m.pressures[arm][j][0] += f.size;
                         m.pressures[arm][j][1] += f.size;
                     }
-                    "wrist_bias" => m.wrist[arm][2] += f.size,
-                    "encoder_freeze" | "stroke_freeze" => {
+                    FaultKind::WristBias => m.wrist[arm][2] += f.size,
+                    FaultKind::EncoderFreeze | FaultKind::StrokeFreeze => {
                         if let Some((q, x)) = self.held[i] {
-                            if f.kind() == "encoder_freeze" {
+                            if f.kind == FaultKind::EncoderFreeze {
                                 m.q[arm][j] = q;
                             } else {
                                 m.strokes[arm][j] = x;
                             }
                         }
                     }
-                    "wrist_dropout" => m.wrist[arm] = Default::default(),
+                    FaultKind::WristDropout => m.wrist[arm] = Default::default(),
                     _ => {}
                 }
             }
@@ -339,14 +178,16 @@ impl<E: Environment> Environment for Faulty<E> {
         let t = self.inner.time();
         let mut applied = *commands;
         for (i, f) in self.faults.iter().enumerate() {
-            let arm = if f.arms[0] { 0 } else { 1 };
+            let arm = f.arm();
             let active = f.active(t);
-            match f.kind() {
-                "valve_stuck" if active => {
+            match f.kind {
+                FaultKind::ValveStuck if active => {
                     let held = *self.stuck[i].get_or_insert(self.last[arm][f.joint]);
                     applied[arm][f.joint] = held;
                 }
-                "encoder_freeze" | "stroke_freeze" if active && self.held[i].is_none() => {
+                FaultKind::EncoderFreeze | FaultKind::StrokeFreeze
+                    if active && self.held[i].is_none() =>
+                {
                     // The reading it freezes at, taken once, at its first tick.
                     let r = self.inner.measurements();
                     self.held[i] = Some((r.q[arm][f.joint], r.strokes[arm][f.joint]));
@@ -369,16 +210,16 @@ impl<E: Environment> Environment for Faulty<E> {
         // outputs the engine computes with them), the held readings and stuck valves released,
         // and each fault applies again as the new time reaches it.
         for (i, f) in self.faults.iter().enumerate() {
-            match f.kind() {
-                "valve_flow_drop" => self.inner.set_parameter(Parameter::ValveFlowGain {
-                    arm: if f.arms[0] { 0 } else { 1 },
+            match f.kind {
+                FaultKind::ValveFlowDrop => self.inner.set_parameter(Parameter::ValveFlowGain {
+                    arm: f.arm(),
                     joint: f.joint,
                     factor: 1.0,
                 })?,
-                "supply_drop" => self
+                FaultKind::SupplyDrop => self
                     .inner
                     .set_parameter(Parameter::SupplyPressure(self.supply))?,
-                "mass_added" => self.inner.set_parameter(Parameter::Object(self.object))?,
+                FaultKind::MassAdded => self.inner.set_parameter(Parameter::Object(self.object))?,
                 _ => {}
             }
             self.applied[i] = false;

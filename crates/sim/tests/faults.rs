@@ -5,7 +5,8 @@
 use dualarm_sim::Scenario;
 use dualarm_sim::closed_loop::ClosedLoop;
 use dualarm_sim::dual_arm_run::DualArmRun;
-use dualarm_sim::faults::{CASES, case_scenario, check};
+use dualarm_sim::faults::{CASES, case_scenario};
+use dualarm_sim::scenario::faults::check;
 
 struct Outcome {
     finished: bool,
@@ -74,9 +75,9 @@ fn every_built_in_fault_is_survived_by_pc_and_cmc() {
         for (name, entry) in CASES {
             let s = case_scenario("paper", entry).unwrap();
             let fault = check(&s.spec.faults).unwrap()[0];
-            assert_eq!(fault.window().0, 4.0);
+            assert_eq!(fault.start, 4.0);
             // An added mass stays: its recovery is judged from 2 s after it arrives.
-            let (start, end) = fault.window();
+            let (start, end) = (fault.start, fault.end);
             let end = if end.is_finite() { end } else { start };
             let o = outcome(&s, kind, 4.0);
             let first = (end + 2.0).ceil() as usize;

@@ -11,6 +11,7 @@
 //! its tables are merged over the base's, key by key; arrays and values replace the base's.
 //! The merged table is kept, so that a run can save the exact scenario it ran.
 
+pub mod faults;
 pub mod keys;
 mod load;
 pub mod show;

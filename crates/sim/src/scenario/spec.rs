@@ -300,9 +300,9 @@ pub struct ScenarioSpec {
     pub controller: ControllerSpec,
     /// The single-arm experiment (needed by `controller.kind = "vdc"`).
     pub single_arm: Option<SingleArmSpec>,
-    /// Faults injected into the environment (`[[faults]]`; [`crate::faults`]).
+    /// Faults injected into the environment (`[[faults]]`; [`super::faults`]).
     #[serde(default)]
-    pub faults: Vec<crate::faults::FaultSpec>,
+    pub faults: Vec<super::faults::FaultSpec>,
     /// Fixed boxes the object can rest on (`[[supports]]`; the rapier engine only).
     #[serde(default)]
     pub supports: Vec<SupportSpec>,

@@ -83,7 +83,7 @@ impl Scenario {
                 ));
             }
         }
-        crate::faults::check(&s.faults)?;
+        super::faults::check(&s.faults)?;
         if let Some(r) = &s.arm.link_radii
             && !r.iter().all(|x| x.is_finite() && *x > 0.0)
         {

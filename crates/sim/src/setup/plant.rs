@@ -3,6 +3,7 @@
 use crate::ScenarioError;
 use crate::scenario::GraspKind;
 use crate::scenario::Scenario;
+use crate::scenario::faults::FaultKind;
 use crate::setup::arm::left_arm;
 use crate::setup::object::object_model;
 use crate::trajectory::Path;
@@ -172,7 +173,7 @@ pub fn engine(name: &str) -> Result<EngineBuilder, ScenarioError> {
 /// path's start.
 pub fn environment(scenario: &Scenario) -> Result<Box<dyn Environment>, ScenarioError> {
     let inner = engine(&scenario.spec.plant.engine)?(scenario)?;
-    let faults = crate::faults::check(&scenario.spec.faults)?;
+    let faults = crate::scenario::faults::check(&scenario.spec.faults)?;
     if faults.is_empty() {
         return Ok(inner);
     }
@@ -182,13 +183,12 @@ pub fn environment(scenario: &Scenario) -> Result<Box<dyn Environment>, Scenario
     // A supply dropping to or below the return pressure would stop the run at the fault's
     // start: refused here, naming the entry.
     for (i, f) in faults.iter().enumerate() {
-        if f.kind() == "supply_drop" && f.size() <= supply.return_pressure {
+        if f.kind == FaultKind::SupplyDrop && f.size <= supply.return_pressure {
             return Err(ScenarioError::new(
                 format!("faults[{i}].size"),
                 format!(
                     "a supply drop must end above the return pressure ({} Pa), got {} Pa",
-                    supply.return_pressure,
-                    f.size()
+                    supply.return_pressure, f.size
                 ),
             ));
         }
