@@ -7,10 +7,10 @@ use dualarm_hydraulics::ActuatorState;
 use dualarm_hydraulics::integrate::rk4_step;
 use dualarm_hydraulics::valve::Edges;
 use dualarm_model::{DOF, Measurements, ValveCommands, Wrench};
-use dualarm_plant::dynamics::PlantError;
 use dualarm_plant::environment::{
     Contact, Environment, Parameter, Truth, check_parameter, set_machine_actuator_parameter,
 };
+use dualarm_plant::error::PlantError;
 use dualarm_plant::model::{Grasp, PlantModel};
 use dualarm_plant::sensors::{NoiseSource, SensorModel, measure};
 use dualarm_plant::state::{ArmState, PlantState};

@@ -11,6 +11,7 @@
 //! what the wrist sensor measures. The multipliers are unique while both Jacobians have full rank.
 //! With a compliant grasp there is no closure: F_i = K e_i + D ė_i from the wrist springs.
 
+use crate::error::PlantError;
 use crate::model::{Grasp, PlantModel};
 use crate::state::{ARM_LEN, ArmState, PlantState, StateVector, actuator_block};
 use dualarm_hydraulics::ActuatorForces;
@@ -43,38 +44,6 @@ pub struct PlantOutputs {
     /// Acceleration-level closure residual J_i q̈_i + J̇_i q̇_i − U_iᵀ V̇ − b_i (round-off only).
     pub closure_acceleration_residual: [Vector6<f64>; 2],
 }
-
-/// Why the equations of motion could not be solved.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum PlantError {
-    /// The closure system is singular: an arm's Jacobian lost rank.
-    SingularClosure,
-    /// The state holds a non-finite number.
-    NonFinite,
-    /// A state or parameter handed to the plant is not one it can take: `field` names it.
-    InvalidInput {
-        /// The field, as the caller spells it (`q`, `object_quaternion`, `supply_pressure`, ...).
-        field: &'static str,
-        /// What it must be.
-        requirement: &'static str,
-    },
-}
-
-impl std::fmt::Display for PlantError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            PlantError::SingularClosure => {
-                f.write_str("the closure is singular (an arm lost Jacobian rank)")
-            }
-            PlantError::NonFinite => f.write_str("the plant state became non-finite"),
-            PlantError::InvalidInput { field, requirement } => {
-                write!(f, "{field}: must be {requirement}")
-            }
-        }
-    }
-}
-
-impl std::error::Error for PlantError {}
 
 /// State rates and outputs at state `x` under `commands`. With `stabilise` false the Baumgarte
 /// terms are left out (to measure their share in the wrenches).

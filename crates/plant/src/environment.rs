@@ -4,7 +4,8 @@
 //! ([`RigidPlant`]) keeps it; a second engine (`crates/plant-<engine>`) or a fault that wraps an
 //! environment keeps it too, and the closed loop and the controllers need nothing else.
 
-use crate::dynamics::{Dynamics, ObjectTerms, PlantError, PlantOutputs, derivative};
+use crate::dynamics::{Dynamics, ObjectTerms, PlantOutputs, derivative};
+use crate::error::PlantError;
 use crate::model::PlantModel;
 use crate::sensors::{NoiseSource, SensorModel, measure};
 use crate::state::{ArmState, ObjectState, PlantState, StateVector};

@@ -3,7 +3,8 @@
 //! Mechanics, pressures, spools and friction states advance together in one state vector. After
 //! each step the object's quaternion is renormalised (a projection onto the unit sphere).
 
-use crate::dynamics::{Dynamics, PlantError, PlantOutputs, all_finite};
+use crate::dynamics::{Dynamics, PlantOutputs, all_finite};
+use crate::error::PlantError;
 use crate::model::PlantModel;
 use crate::state::{ARM_LEN, StateVector};
 use dualarm_model::ValveCommands;

@@ -5,6 +5,7 @@
 
 pub mod dynamics;
 pub mod environment;
+pub mod error;
 pub mod initial;
 pub mod integrator;
 pub mod model;

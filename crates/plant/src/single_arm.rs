@@ -7,8 +7,9 @@
 //! ^F F_wrist = M_P V̇_F + C_P(ω_F) V_F + G_P
 //! ```
 
-use crate::dynamics::{PlantError, actuator_torques, all_finite};
+use crate::dynamics::{actuator_torques, all_finite};
 use crate::environment::{Parameter, check_parameter, set_actuator_parameter};
+use crate::error::PlantError;
 use crate::integrator::rk4;
 use crate::model::PlantSettings;
 use crate::sensors::{NoiseSource, SensorModel};

@@ -1,6 +1,6 @@
 //! The plant's state: both arms (joints and actuators) and the object, and its flat layout.
 
-use crate::dynamics::PlantError;
+use crate::error::PlantError;
 use dualarm_hydraulics::ActuatorState;
 use dualarm_model::{DOF, JointVector, Twist};
 use nalgebra::{SVector, UnitQuaternion, Vector3};

@@ -152,7 +152,7 @@ pub trait ClosedLoop: Send {
 mod tests {
     use super::*;
     use crate::log::{Channel, ChannelSpec};
-    use dualarm_plant::dynamics::PlantError;
+    use dualarm_plant::error::PlantError;
 
     const TIME: ChannelSpec = ChannelSpec {
         name: "time",

@@ -5,8 +5,8 @@
 use crate::ScenarioError;
 use crate::scenario::faults::{Fault, FaultKind};
 use dualarm_model::{DOF, Measurements, RigidBody, ValveCommands};
-use dualarm_plant::dynamics::PlantError;
 use dualarm_plant::environment::{Environment, Parameter, Truth};
+use dualarm_plant::error::PlantError;
 use dualarm_plant::state::PlantState;
 
 /// A deterministic standard normal number for (`seed`, `tick`, `channel`): SplitMix64 and the

@@ -10,7 +10,7 @@
 use dualarm_model::machine::ArmSetup;
 use dualarm_model::spatial::rotation_vector;
 use dualarm_model::{DOF, Pose};
-use dualarm_plant::dynamics::PlantError;
+use dualarm_plant::error::PlantError;
 use dualarm_plant::state::ArmState;
 
 /// How far a rigid grasp's flange may sit from its grasp frame on the object (m, and rad): the

@@ -5,8 +5,8 @@
 
 use dualarm_model::Measurements;
 use dualarm_model::ValveCommands;
-use dualarm_plant::dynamics::PlantError;
 use dualarm_plant::environment::{Environment, Parameter, RigidPlant, Truth};
+use dualarm_plant::error::PlantError;
 use dualarm_plant::state::PlantState;
 use dualarm_sim::Scenario;
 use dualarm_sim::closed_loop::ClosedLoop;
