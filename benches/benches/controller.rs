@@ -7,13 +7,14 @@ use dualarm_model::{Twist, Wrench};
 use dualarm_plant::single_arm::ArmEnvironment;
 use dualarm_sim::Scenario;
 use dualarm_sim::closed_loop::ClosedLoop;
+use dualarm_sim::setup::Setup;
 use dualarm_sim::single_arm_run::SingleArmRun;
 use dualarm_vdc_core::arm_controller::FlangeCommand;
 use std::hint::black_box;
 
 fn controller(c: &mut Criterion) {
     let scenario = Scenario::load("single-arm-circle").unwrap();
-    let mut run = SingleArmRun::new(&scenario).unwrap();
+    let mut run = SingleArmRun::new(&Setup::build(&scenario).unwrap()).unwrap();
     // Into the circle, so that every filter, estimate and the IK are in a moving state.
     run.advance(3000);
     let controller = run.controller().clone();
@@ -50,7 +51,7 @@ fn controller(c: &mut Criterion) {
     group.sample_size(10);
     group.bench_function("12 s closed loop (plant, controller, log)", |b| {
         b.iter(|| {
-            let mut r = SingleArmRun::new(&scenario).unwrap();
+            let mut r = SingleArmRun::new(&Setup::build(&scenario).unwrap()).unwrap();
             r.advance(usize::MAX)
         })
     });
@@ -74,7 +75,7 @@ fn dual(c: &mut Criterion) {
         "object level, both arms' VDC, IK mode ii; 1000-tick batches from 3 s into the run",
         |b| {
             b.iter_batched_ref(
-                || tick_case(&scenario, "cmc", 3000).unwrap(),
+                || tick_case(&Setup::build(&scenario).unwrap(), "cmc", 3000).unwrap(),
                 |case| {
                     for _ in 0..1000 {
                         black_box(
@@ -93,7 +94,7 @@ fn dual(c: &mut Criterion) {
     group.sample_size(10);
     group.bench_function("12 s CMC closed loop (plant, controller, log)", |b| {
         b.iter(|| {
-            let mut r = DualArmRun::new(&scenario, Some("cmc")).unwrap();
+            let mut r = DualArmRun::new(&Setup::build(&scenario).unwrap(), Some("cmc")).unwrap();
             r.advance(usize::MAX)
         })
     });
@@ -101,7 +102,7 @@ fn dual(c: &mut Criterion) {
         Scenario::from_toml("extends = \"paper\"\n[plant]\nengine = \"rapier\"\n", None).unwrap();
     group.bench_function("12 s CMC closed loop on the rapier engine", |b| {
         b.iter(|| {
-            let mut r = DualArmRun::new(&rapier, Some("cmc")).unwrap();
+            let mut r = DualArmRun::new(&Setup::build(&rapier).unwrap(), Some("cmc")).unwrap();
             r.advance(usize::MAX)
         })
     });

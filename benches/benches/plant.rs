@@ -5,13 +5,16 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use dualarm_plant::dynamics::{Dynamics, derivative};
 use dualarm_plant::environment::{Environment, RigidPlant};
 use dualarm_sim::Scenario;
-use dualarm_sim::setup::plant::{plant_model, rapier_plant, rigid_plant, start_pose};
+use dualarm_sim::setup::Setup;
+use dualarm_sim::setup::plant::{rapier_plant, rigid_plant};
 use std::hint::black_box;
 
 fn plant(c: &mut Criterion) {
     let s = Scenario::load("paper").unwrap();
-    let model = plant_model(&s).unwrap();
-    let state = model.rest_state(&start_pose(&s).unwrap()).unwrap();
+    let model = Setup::build(&s).unwrap().plant().clone();
+    let state = model
+        .rest_state(&Setup::build(&s).unwrap().path().start_pose())
+        .unwrap();
     let x = state.to_vector();
     let mut commands = [[0.0; 7]; 2];
     commands[0][3] = 0.05;
@@ -47,12 +50,12 @@ fn plant(c: &mut Criterion) {
     // (the cylinders lumped), from the same hold.
     let lumped = "extends = \"paper\"\n[plant]\nlumped_cylinders = true\n";
     let s = Scenario::from_toml(lumped, None).unwrap();
-    let mut exact = rigid_plant(&s).unwrap();
+    let mut exact = rigid_plant(&Setup::build(&s).unwrap()).unwrap();
     c.bench_function(
         "plant 1 ms control period, exact engine, cylinders lumped",
         |b| b.iter(|| exact.step(black_box(&closed)).unwrap()),
     );
-    let mut rapier = rapier_plant(&s).unwrap();
+    let mut rapier = rapier_plant(&Setup::build(&s).unwrap()).unwrap();
     c.bench_function(
         &format!(
             "plant 1 ms control period, rapier engine ({} steps of {} ms)",

@@ -7,8 +7,8 @@ use dualarm_model::machine::{ArmSetup, Drive};
 use dualarm_model::{DOF, JointVector, Pose};
 use dualarm_sim::design_report::{ArmReport, DesignReport};
 use dualarm_sim::scenario::show::annotated;
-use dualarm_sim::trajectory::Path;
-use dualarm_sim::{Scenario, setup::arm::left_arm};
+use dualarm_sim::setup::Setup;
+use dualarm_sim::{Scenario, ScenarioError};
 use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3};
 use pyo3::exceptions::PyValueError;
@@ -27,13 +27,26 @@ use pyo3::types::PyDict;
 /// `Path("my.toml").write_text(s.to_toml())`; `Scenario.from_toml(text)` reads it back.
 #[pyclass(name = "Scenario", module = "dualarm._core", frozen)]
 pub(crate) struct PyScenario {
-    inner: Scenario,
+    /// The scenario, built once: its runs, plants and reports read it.
+    setup: Setup,
 }
 
 impl PyScenario {
     /// The validated Rust scenario.
     pub(crate) fn inner(&self) -> &Scenario {
-        &self.inner
+        self.setup.scenario()
+    }
+
+    /// What the scenario builds.
+    pub(crate) fn setup(&self) -> &Setup {
+        &self.setup
+    }
+
+    fn built(scenario: Result<Scenario, ScenarioError>) -> PyResult<Self> {
+        scenario
+            .and_then(|s| Setup::build(&s))
+            .map(|setup| Self { setup })
+            .map_err(scenario_error)
     }
 }
 
@@ -42,18 +55,13 @@ impl PyScenario {
     /// A built-in scenario by name, or a TOML file by path.
     #[staticmethod]
     fn load(py: Python<'_>, name_or_path: &str) -> PyResult<Self> {
-        let inner = py
-            .detach(|| Scenario::load(name_or_path))
-            .map_err(scenario_error)?;
-        Ok(Self { inner })
+        py.detach(|| Self::built(Scenario::load(name_or_path)))
     }
 
     /// A scenario from TOML text (a relative `extends` path is taken from the working directory).
     #[staticmethod]
     fn from_toml(text: &str) -> PyResult<Self> {
-        Ok(Self {
-            inner: Scenario::from_toml(text, None).map_err(scenario_error)?,
-        })
+        Self::built(Scenario::from_toml(text, None))
     }
 
     /// Names of the built-in scenarios.
@@ -65,50 +73,43 @@ impl PyScenario {
     /// The scenario's name (`meta.name`).
     #[getter]
     fn name(&self) -> String {
-        self.inner.spec.meta.name.clone()
+        self.inner().spec.meta.name.clone()
     }
 
     /// Its one-line description (`meta.description`).
     #[getter]
     fn description(&self) -> String {
-        self.inner.spec.meta.description.clone()
+        self.inner().spec.meta.description.clone()
     }
 
     /// The merged scenario as TOML text.
     fn to_toml(&self) -> String {
-        self.inner.to_toml()
+        self.inner().to_toml()
     }
 
     /// The controller kind the scenario names (`controller.kind`).
     #[getter]
     fn controller_kind(&self) -> &str {
-        &self.inner.spec.controller.kind
+        &self.inner().spec.controller.kind
     }
 
     /// The sensors' noise seed (`sensors.seed`).
     #[getter]
     fn seed(&self) -> u64 {
-        self.inner.spec.sensors.seed
+        self.inner().spec.sensors.seed
     }
 
     /// When the path's motion starts (s): the circle's `trajectory.hold`, or the first waypoint's
     /// time. The metrics' step window is the half second after it.
     #[getter]
     fn motion_start(&self) -> PyResult<f64> {
-        Path::from_spec(&self.inner.spec.trajectory)
-            .map(|p| p.motion_start())
-            .map_err(scenario_error)
+        Ok(self.setup.path().motion_start())
     }
 
     /// A copy with entries replaced by dotted keys (`{"object.mass": 480.0}`), validated again;
     /// a `ValueError` names any key that is unknown, of the wrong type or out of range.
     fn with_overrides(&self, overrides: &Bound<'_, PyDict>) -> PyResult<Self> {
-        Ok(Self {
-            inner: self
-                .inner
-                .with_overrides(&override_pairs(overrides)?)
-                .map_err(scenario_error)?,
-        })
+        Self::built(self.inner().with_overrides(&override_pairs(overrides)?))
     }
 
     /// The built-in scenario or file `name_or_path`, `extends` applied and `overrides` (dotted
@@ -130,7 +131,7 @@ impl PyScenario {
     /// welded to both flanges, the start as the keyframe "start", implicitfast at the control
     /// period. No hydraulics: the joints are unactuated.
     fn to_mjcf(&self) -> PyResult<String> {
-        dualarm_sim::setup::plant::mjcf(&self.inner).map_err(scenario_error)
+        dualarm_sim::setup::plant::mjcf(&self.setup).map_err(scenario_error)
     }
 
     /// The kinematic and static design check of both arms along the path.
@@ -140,7 +141,7 @@ impl PyScenario {
             return Err(PyValueError::new_err("samples: must be at least 2"));
         }
         let r = py
-            .detach(|| DesignReport::run(&self.inner, samples))
+            .detach(|| DesignReport::run(&self.setup, samples))
             .map_err(scenario_error)?;
         let out = PyDict::new(py);
         out.set_item("times", r.times.clone().into_pyarray(py))?;
@@ -159,14 +160,14 @@ impl PyScenario {
     }
 
     fn __repr__(&self) -> String {
-        format!("Scenario({:?})", self.inner.spec.meta.name)
+        format!("Scenario({:?})", self.inner().spec.meta.name)
     }
 
     /// Pickles through its merged TOML text, so that a scenario travels to another process
     /// (a process pool, a cluster's worker) and loads there as the same scenario.
     fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, (String,))> {
         let from_toml = py.get_type::<PyScenario>().getattr("from_toml")?;
-        Ok((from_toml, (self.inner.to_toml(),)))
+        Ok((from_toml, (self.inner().to_toml(),)))
     }
 }
 
@@ -265,15 +266,14 @@ impl PyArmModel {
     #[staticmethod]
     #[pyo3(signature = (name_or_path, arm = "left"))]
     fn load(name_or_path: &str, arm: &str) -> PyResult<Self> {
-        let scenario = Scenario::load(name_or_path).map_err(scenario_error)?;
-        Self::build(&scenario, arm)
+        Self::build(&Setup::load(name_or_path).map_err(scenario_error)?, arm)
     }
 
     /// The arm `arm` ("left" or "right") of a loaded scenario.
     #[staticmethod]
     #[pyo3(signature = (scenario, arm = "left"))]
     fn from_scenario(scenario: &PyScenario, arm: &str) -> PyResult<Self> {
-        Self::build(&scenario.inner, arm)
+        Self::build(&scenario.setup, arm)
     }
 
     /// "left" (arm 1, {T1}) or "right" (arm 2, {T2}).
@@ -544,17 +544,17 @@ impl PyArmModel {
             .into_pyarray(py)
     }
 
-    fn build(scenario: &Scenario, arm: &str) -> PyResult<Self> {
-        let left = left_arm(&scenario.spec).map_err(scenario_error)?;
-        let radii = dualarm_sim::clearance::link_radii(scenario).map_err(scenario_error)?;
+    fn build(scenario: &Setup, arm: &str) -> PyResult<Self> {
+        let [left, right] = &scenario.plant().arms;
+        let radii = scenario.link_radii();
         match arm {
             "left" => Ok(Self {
-                setup: left,
+                setup: left.clone(),
                 side: "left",
                 radii,
             }),
             "right" => Ok(Self {
-                setup: left.mirrored(),
+                setup: right.clone(),
                 side: "right",
                 radii,
             }),

@@ -38,7 +38,7 @@ impl PyPlant {
     /// The plant of `scenario`, at rest holding the object at the start of its path.
     #[new]
     fn new(py: Python<'_>, scenario: &PyScenario) -> PyResult<Self> {
-        let s = scenario.inner();
+        let s = scenario.setup();
         Ok(Self {
             inner: py.detach(|| environment(s)).map_err(scenario_error)?,
         })

@@ -4,60 +4,18 @@
 
 use crate::model::PyScenario;
 use crate::{scenario_error, value_error};
-use dualarm_sim::ScenarioError;
 use dualarm_sim::closed_loop::ClosedLoop;
-use dualarm_sim::dual_arm_run::DualArmRun;
 use dualarm_sim::metrics::{MetricValue, Metrics};
-use dualarm_sim::single_arm_run::SingleArmRun;
-use dualarm_vdc_core::arm_controller::ArmController;
 use numpy::IntoPyArray;
 use numpy::ndarray::Array2;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-/// A closed-loop run of a scenario under the controller `vdc` (one arm) or a dual-arm controller
-/// of the registry (`pc`, `cmc`).
+/// A closed-loop run of a scenario under a controller of the registry: the single arm's `vdc` or
+/// a dual-arm one (`pc`, `pc-adaptive`, `cmc`).
 #[pyclass(name = "Run", module = "dualarm._core")]
 pub(crate) struct PyRun {
     inner: Box<dyn ClosedLoop + Sync>,
-    /// The single-arm run's estimate bounds (name, lower, upper); empty for dual-arm runs.
-    bounds: Vec<(&'static str, Vec<f64>, Vec<f64>)>,
-}
-
-/// The single-arm controller's estimate bounds, shaped as its logged estimates.
-fn estimate_bounds(c: &ArmController) -> Vec<(&'static str, Vec<f64>, Vec<f64>)> {
-    let body = |upper: bool| -> Vec<f64> {
-        c.body_adaptation
-            .iter()
-            .flat_map(|a| (if upper { a.upper } else { a.lower }).as_slice().to_vec())
-            .collect()
-    };
-    let mut out = vec![("body_estimates", body(false), body(true))];
-    for (which, name) in [
-        "friction_estimates",
-        "cylinder_estimates",
-        "valve_estimates",
-    ]
-    .into_iter()
-    .enumerate()
-    {
-        let side = |upper: bool| -> Vec<f64> {
-            c.actuators
-                .iter()
-                .flat_map(|a| {
-                    let a = &a.adaptation;
-                    let (lo, hi) = match which {
-                        0 => (a.friction.lower.as_slice(), a.friction.upper.as_slice()),
-                        1 => (a.cylinder.lower.as_slice(), a.cylinder.upper.as_slice()),
-                        _ => (a.valve.lower.as_slice(), a.valve.upper.as_slice()),
-                    };
-                    (if upper { hi } else { lo }).to_vec()
-                })
-                .collect()
-        };
-        out.push((name, side(false), side(true)));
-    }
-    out
 }
 
 /// A run's metrics as a dict: numbers, flags, and None where a metric is undefined.
@@ -80,23 +38,10 @@ impl PyRun {
     #[new]
     #[pyo3(signature = (scenario, controller = None))]
     fn new(py: Python<'_>, scenario: &PyScenario, controller: Option<&str>) -> PyResult<Self> {
-        let s = scenario.inner();
-        let kind = controller.unwrap_or(&s.spec.controller.kind).to_owned();
-        py.detach(|| -> Result<Self, ScenarioError> {
-            Ok(if kind == "vdc" {
-                let run = SingleArmRun::new(s)?;
-                Self {
-                    bounds: estimate_bounds(run.controller()),
-                    inner: Box::new(run),
-                }
-            } else {
-                Self {
-                    inner: Box::new(DualArmRun::new(s, Some(&kind))?),
-                    bounds: Vec::new(),
-                }
-            })
-        })
-        .map_err(scenario_error)
+        let setup = scenario.setup();
+        py.detach(|| dualarm_sim::closed_loop::run(setup, controller))
+            .map(|inner| Self { inner })
+            .map_err(scenario_error)
     }
 
     /// The controller in effect.
@@ -205,9 +150,8 @@ impl PyRun {
     /// estimates; empty for dual-arm runs.
     fn estimate_bounds<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
-        for (name, lower, upper) in &self.bounds {
-            let (lower, upper) = (lower.clone(), upper.clone());
-            d.set_item(*name, (lower.into_pyarray(py), upper.into_pyarray(py)))?;
+        for b in self.inner.estimate_bounds() {
+            d.set_item(b.name, (b.lower.into_pyarray(py), b.upper.into_pyarray(py)))?;
         }
         Ok(d)
     }
@@ -230,9 +174,9 @@ pub(crate) fn closed_loop_tick_us(
     scenario: &PyScenario,
     controller: &str,
 ) -> PyResult<f64> {
-    let inner = scenario.inner();
+    let setup = scenario.setup();
     let (wall, ticks) = py
-        .detach(|| dualarm_sim::speed::timed_run(inner, controller))
+        .detach(|| dualarm_sim::speed::timed_run(setup, controller))
         .map_err(scenario_error)?;
     Ok(1e6 * wall / ticks.max(1) as f64)
 }
@@ -249,9 +193,9 @@ pub(crate) fn speed_report<'py>(
     repeats: usize,
     runs: usize,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let inner = scenario.inner();
+    let setup = scenario.setup();
     let r = py
-        .detach(|| dualarm_sim::speed::report(inner, controller, repeats, runs))
+        .detach(|| dualarm_sim::speed::report(setup, controller, repeats, runs))
         .map_err(scenario_error)?;
     let d = PyDict::new(py);
     for (name, t) in [

@@ -6,22 +6,22 @@
 //! `cargo run --release -p dualarm-sim --example controller_at_1khz [SCENARIO]`
 
 use dualarm_plant::environment::Environment;
-use dualarm_sim::Scenario;
-use dualarm_sim::controllers::Machine;
+use dualarm_sim::controllers::ControlledMachine;
+use dualarm_sim::setup::Setup;
 use dualarm_sim::setup::plant::rigid_plant;
-use dualarm_sim::trajectory::Path;
 use dualarm_vdc_core::cmc::Cmc;
 use dualarm_vdc_core::dual_arm::DualArmController;
 use std::time::Instant;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let name = std::env::args().nth(1).unwrap_or_else(|| "paper".into());
-    let scenario = Scenario::load(&name)?;
-    let path = Path::from_spec(&scenario.spec.trajectory)?;
-    let mut machine = rigid_plant(&scenario)?;
+    let setup = Setup::load(&name)?;
+    let scenario = setup.scenario();
+    let path = setup.path();
+    let mut machine = rigid_plant(&setup)?;
     let first = machine.measurements();
     // The controller knows the machine's description and its gains, nothing of the plant.
-    let arms = Machine::of(&scenario)?;
+    let arms = ControlledMachine::of(&setup);
     let mut controller = Cmc::new(
         &arms.arms,
         arms.grasp,

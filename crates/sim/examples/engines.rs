@@ -12,6 +12,7 @@ use dualarm_sim::Scenario;
 use dualarm_sim::closed_loop::ClosedLoop;
 use dualarm_sim::dual_arm_run::DualArmRun;
 use dualarm_sim::metrics::MetricValue;
+use dualarm_sim::setup::Setup;
 
 fn run(kind: &str, engine: &str, extra: &str) -> DualArmRun {
     let text = format!(
@@ -19,7 +20,11 @@ fn run(kind: &str, engine: &str, extra: &str) -> DualArmRun {
     );
     let scenario = Scenario::from_toml(&text, None).expect("a valid scenario");
     let start = std::time::Instant::now();
-    let mut r = DualArmRun::new(&scenario, Some(kind)).expect("a dual-arm controller");
+    let mut r = DualArmRun::new(
+        &Setup::build(&scenario).expect("the scenario builds"),
+        Some(kind),
+    )
+    .expect("a dual-arm controller");
     r.advance(usize::MAX);
     println!(
         "{engine}: {:.2} s wall, stopped by {:?}",
@@ -66,7 +71,7 @@ fn main() {
 /// The largest distance of a flange from its grasp frame over the logged ticks (m).
 fn closure_drift(r: &DualArmRun) -> f64 {
     let s = Scenario::load("paper").expect("built in");
-    let model = dualarm_sim::setup::plant::plant_model(&s).expect("paper builds");
+    let model = Setup::build(&s).expect("paper builds").plant().clone();
     let log = r.log();
     let column = |name| log.find(name).expect("logged").1;
     let (q, p, o) = (

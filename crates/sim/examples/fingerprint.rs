@@ -12,6 +12,7 @@
 use dualarm_sim::Scenario;
 use dualarm_sim::closed_loop::ClosedLoop;
 use dualarm_sim::dual_arm_run::DualArmRun;
+use dualarm_sim::setup::Setup;
 use dualarm_sim::single_arm_run::SingleArmRun;
 use std::hash::{DefaultHasher, Hasher};
 
@@ -34,7 +35,11 @@ fn main() {
     let paper = load("paper");
     for kind in ["pc", "pc-adaptive", "cmc"] {
         let start = std::time::Instant::now();
-        let mut r = DualArmRun::new(&paper, Some(kind)).expect("a dual-arm controller");
+        let mut r = DualArmRun::new(
+            &Setup::build(&paper).expect("the scenario builds"),
+            Some(kind),
+        )
+        .expect("a dual-arm controller");
         r.advance(usize::MAX);
         let f = fingerprint(r.log().channels().map(|(s, v)| (s.name, v)));
         println!(
@@ -43,7 +48,8 @@ fn main() {
         );
     }
     let single = load("single-arm-circle");
-    let mut r = SingleArmRun::new(&single).expect("a single-arm controller");
+    let mut r = SingleArmRun::new(&Setup::build(&single).expect("the scenario builds"))
+        .expect("a single-arm controller");
     r.advance(usize::MAX);
     let f = fingerprint(r.log().channels().map(|(s, v)| (s.name, v)));
     println!("single-arm-circle  {f:016x}");

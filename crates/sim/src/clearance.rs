@@ -3,12 +3,11 @@
 //! queries (`dualarm_plant_rapier::clearance`), its minima reported as metrics and an overlap of
 //! the two arms' shapes as a warning.
 
-use crate::ScenarioError;
 use crate::metrics::{MetricSpec, MetricValue, Metrics};
-use crate::scenario::Scenario;
-use crate::setup::plant::{plant_model, surroundings};
-use dualarm_model::{DOF, JointVector, Pose};
-use dualarm_plant_rapier::clearance::{Clearance, default_link_radius, link_segments};
+use crate::setup::Setup;
+use crate::setup::plant::surroundings;
+use dualarm_model::{JointVector, Pose};
+use dualarm_plant_rapier::clearance::Clearance;
 
 /// Ticks between two clearance checks (10 ms at 1 kHz): the arms move at most a few millimetres
 /// in between.
@@ -40,27 +39,15 @@ pub const METRICS: &[&MetricSpec] = &[
     &SUPPORT_CLEARANCE_MIN,
 ];
 
-/// Each link's radius (m): `arm.link_radii`, or by default a tenth of each link's segment, at
-/// least 4 cm. Both arms have the same.
-pub fn link_radii(scenario: &Scenario) -> Result<[f64; DOF], ScenarioError> {
-    let left = crate::setup::arm::left_arm(&scenario.spec)?;
-    Ok(scenario
-        .spec
-        .arm
-        .link_radii
-        .unwrap_or(link_segments(&left.model).map(default_link_radius)))
-}
-
-/// The shapes of a scenario's machine: both arms' links with [`link_radii`], the object's box
-/// and the supports.
-pub fn shapes(scenario: &Scenario) -> Result<Clearance, ScenarioError> {
-    let model = plant_model(scenario)?;
-    let radii = link_radii(scenario)?;
-    Ok(Clearance::new(
+/// The shapes of a set-up's machine: both arms' links with its link radii, the object's box and
+/// the supports.
+pub fn shapes(setup: &Setup) -> Clearance {
+    let model = setup.plant();
+    Clearance::new(
         [model.arms[0].model.clone(), model.arms[1].model.clone()],
-        [radii; 2],
-        &surroundings(scenario),
-    ))
+        [setup.link_radii(); 2],
+        &surroundings(setup.scenario()),
+    )
 }
 
 /// The smallest arm-to-arm clearance so far: where and when.
@@ -85,17 +72,17 @@ pub struct ClearanceWatch {
 }
 
 impl ClearanceWatch {
-    /// A watch over `scenario`'s shapes.
-    pub fn new(scenario: &Scenario) -> Result<Self, ScenarioError> {
-        Ok(Self {
-            shapes: shapes(scenario)?,
-            has_supports: !scenario.spec.supports.is_empty(),
+    /// A watch over the shapes of `setup`'s machine.
+    pub fn new(setup: &Setup) -> Self {
+        Self {
+            shapes: shapes(setup),
+            has_supports: !setup.scenario().spec.supports.is_empty(),
             ticks: 0,
             arms: None,
             overlap: None,
             object: f64::INFINITY,
             supports: f64::INFINITY,
-        })
+        }
     }
 
     /// One tick's true joint angles and pose of {O} at `time`.

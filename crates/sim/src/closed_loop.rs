@@ -1,10 +1,14 @@
 //! What every closed-loop run shares: its log, its length, the wall time spent, the failure that
 //! stopped it, and advancing it a chunk of ticks at a time.
 
+use crate::controllers::{self, Runs};
+use crate::dual_arm_run::DualArmRun;
 use crate::error::ScenarioError;
 use crate::health::RunError;
 use crate::log::{Log, LogLayout};
 use crate::metrics::{MetricValue, Metrics};
+use crate::setup::Setup;
+use crate::single_arm_run::SingleArmRun;
 use std::time::Instant;
 
 /// The share of saturated valve-ticks above which a run warns.
@@ -23,6 +27,17 @@ pub(crate) fn saturation_warning(metrics: Option<&Metrics>) -> Option<String> {
             100.0 * SATURATION_WARNING
         )
     })
+}
+
+/// The bounds an adaptation clips one logged estimate channel to, shaped as the channel.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EstimateBounds {
+    /// The channel of the estimates.
+    pub name: &'static str,
+    /// The lower bounds, entry by entry.
+    pub lower: Vec<f64>,
+    /// The upper bounds.
+    pub upper: Vec<f64>,
 }
 
 /// The bookkeeping of a run.
@@ -97,6 +112,12 @@ pub trait ClosedLoop: Send {
 
     /// The metrics of the ticks run so far; `None` before the first tick.
     fn metrics(&self) -> Option<Metrics>;
+
+    /// The bounds its adaptations clip the logged estimates to (none by default: the dual-arm
+    /// runs log no bounded estimate channel).
+    fn estimate_bounds(&self) -> Vec<EstimateBounds> {
+        Vec::new()
+    }
 
     /// What went wrong without stopping the run, one sentence each: the valves saturated in more
     /// than [`SATURATION_WARNING`] of the valve-ticks, an adapted estimate resting on a bound.
@@ -230,4 +251,17 @@ mod tests {
         let e = RunRecord::new(time_only().0, 0.04, 0.1, 1).unwrap_err();
         assert_eq!(e.key, "trajectory.duration");
     }
+}
+
+/// The run of `setup` under the controller `kind` (the scenario's `controller.kind` when
+/// `None`): the single-arm loop or the dual-arm one, as its registry entry says.
+pub fn run(setup: &Setup, kind: Option<&str>) -> Result<Box<dyn ClosedLoop + Sync>, ScenarioError> {
+    let entry = match kind {
+        Some(name) => controllers::entry(name)?,
+        None => setup.controller(),
+    };
+    Ok(match entry.runs {
+        Runs::SingleArm => Box::new(SingleArmRun::new(setup)?),
+        Runs::DualArm(_) => Box::new(DualArmRun::new(setup, Some(entry.name))?),
+    })
 }

@@ -8,9 +8,7 @@
 //! the net wrench at {O}, and the minimum-contact-force share of eq. (26) (W = I).
 
 use crate::ScenarioError;
-use crate::scenario::Scenario;
-use crate::setup::arm::left_arm;
-use crate::setup::object::object_model;
+use crate::setup::Setup;
 use crate::trajectory::Path;
 use dualarm_model::ik::{IkSettings, solve};
 use dualarm_model::internal_force::{Weight, grasp_wrenches, optimal_internal_wrench};
@@ -217,23 +215,22 @@ fn track(
 
 impl DesignReport {
     /// Runs the check at `samples` evenly spaced times over the scenario's duration.
-    pub fn run(scenario: &Scenario, samples: usize) -> Result<Self, ScenarioError> {
+    pub fn run(setup: &Setup, samples: usize) -> Result<Self, ScenarioError> {
         if samples < 2 {
             return Err(ScenarioError::new(
                 "",
                 "a design report needs at least 2 samples",
             ));
         }
-        let s = &scenario.spec;
-        let left = left_arm(s)?;
-        let right = left.mirrored();
-        let object = object_model(&s.object)?;
+        let s = &setup.scenario().spec;
+        let [left, right] = &setup.plant().arms;
+        let object = &setup.plant().object;
         let g_up = -Vector3::from(s.world.gravity);
         let (u1, u2) = (object.grasp_left.u(), object.grasp_right.u());
         let mut report = DesignReport::default();
         let mut targets = [Vec::new(), Vec::new()];
         let mut shares = [Vec::new(), Vec::new()];
-        let path = Path::from_spec(&s.trajectory)?;
+        let path = setup.path();
         for k in 0..samples {
             let t = s.trajectory.duration * k as f64 / (samples - 1).max(1) as f64;
             let pose = Pose::new(path.at(t).rotation, path.at(t).position);
@@ -273,7 +270,7 @@ impl DesignReport {
             })
             .collect();
         let ((arms, j, k, at), to_object, to_supports) =
-            crate::clearance::along(&crate::clearance::shapes(scenario)?, &q, &poses);
+            crate::clearance::along(&crate::clearance::shapes(setup), &q, &poses);
         report.clearance = PathClearance {
             arms,
             links: (j + 1, k + 1),

@@ -7,12 +7,12 @@
 use crate::ScenarioError;
 use crate::clearance::ClearanceWatch;
 use crate::closed_loop::{ClosedLoop, RunRecord};
-use crate::controllers::{self, Controller, Machine, RunFacts};
+use crate::controllers::{self, ControlledMachine, Controller, RunFacts, Runs};
 use crate::health::{RunError, Watch, finite_commands};
 use crate::log::{Channel, ChannelSpec, LogLayout};
 use crate::metrics::{Metrics, Tracking, TrackingChannels, step_window};
-use crate::scenario::Scenario;
-use crate::setup::plant::{environment, plant_model};
+use crate::setup::Setup;
+use crate::setup::plant::environment;
 use crate::trajectory::Path;
 use dualarm_model::internal_force::{Weight, internal_wrench, net_wrench, optimal_internal_map};
 use dualarm_model::spatial::{quaternion_wxyz, rotation_vector};
@@ -179,26 +179,45 @@ pub struct DualArmRun<E = Box<dyn Environment>> {
 }
 
 impl DualArmRun {
-    /// The run a scenario describes, with the controller `kind` (the scenario's `controller.kind`
-    /// when `None`; a name of [`controllers::REGISTRY`]) over the engine `plant.engine` names, at
-    /// rest at the path's start.
-    pub fn new(scenario: &Scenario, kind: Option<&str>) -> Result<Self, ScenarioError> {
-        Self::with_environment(scenario, kind, environment(scenario)?)
+    /// The run a set-up describes, with the controller `kind` (the scenario's `controller.kind`
+    /// when `None`; a dual-arm name of [`controllers::REGISTRY`]) over the engine `plant.engine`
+    /// names, at rest at the path's start.
+    pub fn new(setup: &Setup, kind: Option<&str>) -> Result<Self, ScenarioError> {
+        Self::with_environment(setup, kind, environment(setup)?)
     }
 }
 
 impl<E: Environment + Send + Sync> DualArmRun<E> {
-    /// The run a scenario describes over `plant`, which must hold the scenario's arms and object
+    /// The run a set-up describes over `plant`, which must hold the scenario's arms and object
     /// at rest at the path's start (the controllers start from its first measurements). The
-    /// controllers' nominal models come from the scenario, never from the plant.
+    /// controllers' nominal models come from the set-up, never from the plant.
     pub fn with_environment(
-        scenario: &Scenario,
+        setup: &Setup,
         kind: Option<&str>,
         plant: E,
     ) -> Result<Self, ScenarioError> {
+        let scenario = setup.scenario();
         let s = &scenario.spec;
         let c = &s.controller;
-        let entry = controllers::entry(kind.unwrap_or(&c.kind))?;
+        let entry = match kind {
+            Some(name) => controllers::entry(name)?,
+            None => setup.controller(),
+        };
+        let Runs::DualArm(build) = entry.runs else {
+            let dual: Vec<&str> = controllers::REGISTRY
+                .iter()
+                .filter(|e| e.is_dual_arm())
+                .map(|e| e.name)
+                .collect();
+            return Err(ScenarioError::new(
+                "controller.kind",
+                format!(
+                    "{:?} runs one arm (the single-arm-circle scenario); a dual-arm run takes {}",
+                    entry.name,
+                    dual.join(", ")
+                ),
+            ));
+        };
         if s.single_arm.is_some() {
             // A single-arm scenario run as a dual-arm one would silently drop its one arm's set-up.
             return Err(ScenarioError::new(
@@ -210,13 +229,14 @@ impl<E: Environment + Send + Sync> DualArmRun<E> {
                 ),
             ));
         }
-        let model = plant_model(scenario)?;
+        let model = setup.plant();
         let object_mass = model.object.body.mass;
         let rigid = matches!(model.grasp, Grasp::Rigid);
-        let machine = Machine::from_model(model);
+        let machine = ControlledMachine::of(setup);
         let m = plant.measurements();
-        let own = scenario.controller_tables.get(entry.name);
-        let control = controllers::build(entry.name, &machine.setup(c, own, [m.arm(0), m.arm(1)]))?;
+        let own_table = scenario.controller_tables.get(entry.name);
+        let control = build(&machine.setup(c, own_table, [m.arm(0), m.arm(1)]))
+            .map_err(|e| ScenarioError::new(e.key, e.message))?;
         let grasp = machine.grasp;
         let dt = machine.dt;
         let grasp_u = grasp.map(|g| g.u());
@@ -233,7 +253,7 @@ impl<E: Environment + Send + Sync> DualArmRun<E> {
         let controller_channels = entry.channels.iter().map(|c| layout.add(c)).collect();
         let contact_channels = (!s.supports.is_empty())
             .then(|| (layout.add(&SUPPORT_FORCES), layout.add(&SUPPORT_GAP)));
-        let path = Path::from_spec(&s.trajectory)?;
+        let path = setup.path().clone();
         let window = step_window(path.motion_start());
         let tracking = TrackingChannels {
             time: ch.time,
@@ -256,7 +276,7 @@ impl<E: Environment + Send + Sync> DualArmRun<E> {
             ch,
             controller_channels,
             contact_channels,
-            clearance: ClearanceWatch::new(scenario)?,
+            clearance: ClearanceWatch::new(setup),
             watch: Watch::new(machine.arms.to_vec(), rigid.then_some(grasp), dt),
             record: RunRecord::new(layout, s.trajectory.duration, dt, s.log.every)?,
         })

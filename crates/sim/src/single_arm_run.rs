@@ -6,12 +6,12 @@
 //! The controller sees only the measurements; the log's errors come from the plant's true pose.
 
 use crate::ScenarioError;
-use crate::closed_loop::{ClosedLoop, RunRecord};
+use crate::closed_loop::{ClosedLoop, EstimateBounds, RunRecord};
 use crate::dual_arm_run::metric::RAMP_IN;
 use crate::health::{RunError, Watch, finite_commands};
 use crate::metrics::{Metrics, PAYLOAD_MASS_FINAL, Tracking, TrackingChannels, step_window};
-use crate::scenario::Scenario;
-use crate::setup::plant::{invalid_start, plant_model, sensor_model};
+use crate::setup::Setup;
+use crate::setup::plant::{invalid_start, sensor_model};
 use crate::trajectory::Path;
 use dualarm_model::arm_model::BODIES;
 use dualarm_model::regressor::PARAMETERS;
@@ -61,9 +61,10 @@ pub struct SingleArmRun {
 }
 
 impl SingleArmRun {
-    /// The single-arm run a scenario describes (its `single_arm` table), whatever its
+    /// The single-arm run a set-up describes (its `single_arm` table), whatever its
     /// `controller.kind`: the caller chose `vdc`.
-    pub fn new(scenario: &Scenario) -> Result<Self, ScenarioError> {
+    pub fn new(setup: &Setup) -> Result<Self, ScenarioError> {
+        let scenario = setup.scenario();
         let s = &scenario.spec;
         if !s.faults.is_empty() {
             // The faults wrap the dual-arm environment contract; refused rather than ignored.
@@ -94,7 +95,7 @@ impl SingleArmRun {
                 )
             })?
             .payload_share;
-        let dual = plant_model(scenario)?;
+        let dual = setup.plant();
         let grasp = dual.object.grasp_left;
         // The share of the object about {O}, described in {T1} = the flange frame.
         let payload = dual
@@ -108,7 +109,7 @@ impl SingleArmRun {
             payload,
             settings: dual.settings,
         };
-        let path = Path::from_spec(&s.trajectory)?;
+        let path = setup.path().clone();
         let rest = model
             .rest_state(&path.start_pose().compose(&grasp))
             .map_err(|f| {
@@ -279,6 +280,49 @@ impl ClosedLoop for SingleArmRun {
 
     fn true_mass(&self) -> f64 {
         self.payload_mass
+    }
+
+    /// The body estimates' bounds, then the actuators' friction, cylinder and valve estimates'.
+    fn estimate_bounds(&self) -> Vec<EstimateBounds> {
+        let c = &self.controller;
+        let body = |upper: bool| -> Vec<f64> {
+            c.body_adaptation
+                .iter()
+                .flat_map(|a| (if upper { a.upper } else { a.lower }).as_slice().to_vec())
+                .collect()
+        };
+        let mut out = vec![EstimateBounds {
+            name: channel::body_estimates.name,
+            lower: body(false),
+            upper: body(true),
+        }];
+        let actuators = [
+            channel::friction_estimates.name,
+            channel::cylinder_estimates.name,
+            channel::valve_estimates.name,
+        ];
+        for (which, name) in actuators.into_iter().enumerate() {
+            let side = |upper: bool| -> Vec<f64> {
+                c.actuators
+                    .iter()
+                    .flat_map(|a| {
+                        let a = &a.adaptation;
+                        let (lo, hi) = match which {
+                            0 => (a.friction.lower.as_slice(), a.friction.upper.as_slice()),
+                            1 => (a.cylinder.lower.as_slice(), a.cylinder.upper.as_slice()),
+                            _ => (a.valve.lower.as_slice(), a.valve.upper.as_slice()),
+                        };
+                        (if upper { hi } else { lo }).to_vec()
+                    })
+                    .collect()
+            };
+            out.push(EstimateBounds {
+                name,
+                lower: side(false),
+                upper: side(true),
+            });
+        }
+        out
     }
 
     fn metrics(&self) -> Option<Metrics> {

@@ -5,11 +5,10 @@
 
 use crate::ScenarioError;
 use crate::closed_loop::ClosedLoop;
-use crate::controllers::{self, Controller, Machine};
+use crate::controllers::{self, ControlledMachine, Controller, Runs};
 use crate::dual_arm_run::DualArmRun;
-use crate::scenario::Scenario;
-use crate::setup::plant::{engine, plant_model};
-use crate::trajectory::Path;
+use crate::setup::Setup;
+use crate::setup::plant::engine;
 use dualarm_model::ArmMeasurements;
 use dualarm_plant::environment::Environment;
 use dualarm_vdc_core::object_controller::ObjectDesired;
@@ -27,20 +26,25 @@ pub struct TickCase {
     pub desired: ObjectDesired,
 }
 
-/// The controller `kind` driven `ticks_in` ticks along `scenario`'s path over its plant, as a run
-/// drives it, so that every filter, estimate and the IK are in a moving state.
-pub fn tick_case(
-    scenario: &Scenario,
-    kind: &str,
-    ticks_in: usize,
-) -> Result<TickCase, ScenarioError> {
-    let machine = Machine::of(scenario)?;
-    let mut plant = plant_case(scenario)?;
-    let path = Path::from_spec(&scenario.spec.trajectory)?;
+/// The dual-arm controller `kind` driven `ticks_in` ticks along `setup`'s path over its plant, as
+/// a run drives it, so that every filter, estimate and the IK are in a moving state.
+pub fn tick_case(setup: &Setup, kind: &str, ticks_in: usize) -> Result<TickCase, ScenarioError> {
+    let scenario = setup.scenario();
+    let entry = controllers::entry(kind)?;
+    let Runs::DualArm(build) = entry.runs else {
+        return Err(ScenarioError::new(
+            "controller.kind",
+            format!("{kind:?} runs one arm: the tick case is a dual-arm controller's"),
+        ));
+    };
+    let machine = ControlledMachine::of(setup);
+    let mut plant = plant_case(setup)?;
+    let path = setup.path();
     let m = plant.measurements();
-    let own = scenario.controller_tables.get(kind);
-    let setup = machine.setup(&scenario.spec.controller, own, [m.arm(0), m.arm(1)]);
-    let mut control = controllers::build(kind, &setup)?;
+    let own_table = scenario.controller_tables.get(kind);
+    let controller_setup =
+        machine.setup(&scenario.spec.controller, own_table, [m.arm(0), m.arm(1)]);
+    let mut control = build(&controller_setup).map_err(|e| ScenarioError::new(e.key, e.message))?;
     for _ in 0..ticks_in {
         let m = plant.measurements();
         let out = control
@@ -58,10 +62,10 @@ pub fn tick_case(
     })
 }
 
-/// The plant of `scenario` on the engine it names, at rest: with its valves closed it rings but
+/// The plant of `setup` on the engine it names, at rest: with its valves closed it rings but
 /// stays bounded however many periods a benchmark steps it.
-pub fn plant_case(scenario: &Scenario) -> Result<Box<dyn Environment>, ScenarioError> {
-    engine(&scenario.spec.plant.engine)?(scenario)
+pub fn plant_case(setup: &Setup) -> Result<Box<dyn Environment>, ScenarioError> {
+    engine(&setup.scenario().spec.plant.engine)?(setup)
 }
 
 /// Median, smallest and largest of the repeats (µs, or s for a whole run).
@@ -118,13 +122,14 @@ pub struct SpeedReport {
 /// Times `kind` on `scenario`: `repeats` batches of 1000 controller ticks and of 200 plant
 /// periods, and `runs` whole runs.
 pub fn report(
-    scenario: &Scenario,
+    setup: &Setup,
     kind: &str,
     repeats: usize,
     runs: usize,
 ) -> Result<SpeedReport, ScenarioError> {
     let (repeats, runs) = (repeats.max(1), runs.max(1));
-    let mut case = tick_case(scenario, kind, 3000)?;
+    let scenario = setup.scenario();
+    let mut case = tick_case(setup, kind, 3000)?;
     let per_batch = |n: usize, mut f: Box<dyn FnMut() + '_>| -> Timing {
         Timing::of(
             (0..repeats)
@@ -148,7 +153,7 @@ pub fn report(
             );
         }),
     );
-    let mut plant = plant_case(scenario)?;
+    let mut plant = plant_case(setup)?;
     let closed = [[0.0; 7]; 2];
     let plant_period_us = per_batch(
         200,
@@ -159,13 +164,13 @@ pub fn report(
     let mut walls = Vec::with_capacity(runs);
     let mut ticks = 0;
     for _ in 0..runs {
-        let (wall, n) = timed_run(scenario, kind)?;
+        let (wall, n) = timed_run(setup, kind)?;
         walls.push(wall);
         ticks = n;
     }
     let run_s = Timing::of(walls.clone());
     let closed_loop_tick_us = Timing::of(walls.iter().map(|w| 1e6 * w / ticks as f64).collect());
-    let model = plant_model(scenario)?;
+    let model = setup.plant();
     Ok(SpeedReport {
         control_tick_us,
         plant_period_us,
@@ -189,8 +194,8 @@ pub fn report(
 /// its first tick to its last: the wall time (s) and the ticks run. A comparison that times
 /// another engine beside it pairs each of its own timings with one of these, so that both see
 /// the machine in the same state.
-pub fn timed_run(scenario: &Scenario, kind: &str) -> Result<(f64, usize), ScenarioError> {
-    let mut r = DualArmRun::new(scenario, Some(kind))?;
+pub fn timed_run(setup: &Setup, kind: &str) -> Result<(f64, usize), ScenarioError> {
+    let mut r = DualArmRun::new(setup, Some(kind))?;
     let start = Instant::now();
     r.advance(usize::MAX);
     Ok((start.elapsed().as_secs_f64(), r.log().ticks()))

@@ -5,6 +5,7 @@ use dualarm_model::{Twist, Wrench};
 use dualarm_plant::single_arm::ArmEnvironment;
 use dualarm_sim::Scenario;
 use dualarm_sim::closed_loop::ClosedLoop;
+use dualarm_sim::setup::Setup;
 use dualarm_sim::single_arm_run::SingleArmRun;
 use dualarm_vdc_core::arm_controller::FlangeCommand;
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -48,7 +49,7 @@ static GLOBAL: Counting = Counting;
 #[test]
 fn ticks_do_not_allocate() {
     let scenario = Scenario::load("single-arm-circle").unwrap();
-    let mut run = SingleArmRun::new(&scenario).unwrap();
+    let mut run = SingleArmRun::new(&Setup::build(&scenario).unwrap()).unwrap();
     run.advance(1900);
     let controller = run.controller().clone();
     let mut state = *run.controller_state();
@@ -80,7 +81,7 @@ fn dual_arm_ticks_do_not_allocate() {
     use dualarm_sim::dual_arm_run::DualArmRun;
     let scenario = Scenario::load("paper").unwrap();
     for kind in dualarm_sim::controllers::REGISTRY.iter().map(|e| e.name) {
-        let mut run = DualArmRun::new(&scenario, Some(kind)).unwrap();
+        let mut run = DualArmRun::new(&Setup::build(&scenario).unwrap(), Some(kind)).unwrap();
         run.advance(1900);
         let before = allocations();
         // Through the velocity step at 2 s: plant, both arms, the object level and the log.

@@ -6,7 +6,8 @@ use dualarm_model::regressor::regressor;
 use dualarm_model::{DOF, Twist};
 use dualarm_plant::environment::Environment;
 use dualarm_sim::Scenario;
-use dualarm_sim::controllers::Machine;
+use dualarm_sim::controllers::ControlledMachine;
+use dualarm_sim::setup::Setup;
 use dualarm_sim::setup::plant::environment;
 use dualarm_vdc_core::dual_arm::DualArmController;
 use dualarm_vdc_core::gains::ControllerSpec;
@@ -15,16 +16,16 @@ use dualarm_vdc_core::object_controller::{ObjectDesired, ObjectMeasured, Require
 use dualarm_vdc_core::pc::{Pc, PcPayload};
 use nalgebra::{Rotation3, Vector3};
 
-fn paper() -> (Scenario, Machine, ControllerSpec) {
+fn paper() -> (Scenario, ControlledMachine, ControllerSpec) {
     let scenario = Scenario::load("paper").unwrap();
-    let machine = Machine::of(&scenario).unwrap();
+    let machine = ControlledMachine::of(&Setup::build(&scenario).unwrap());
     let gains = scenario.spec.controller.clone();
     (scenario, machine, gains)
 }
 
 /// Holds {O} where it starts for `seconds` under `pc`, on the scenario's plant.
 fn hold(scenario: &Scenario, pc: &mut Pc, seconds: f64) {
-    let mut plant = environment(scenario).unwrap();
+    let mut plant = environment(&Setup::build(scenario).unwrap()).unwrap();
     let start = plant.truth().object;
     let desired = ObjectDesired::at_rest(start.position, start.orientation.to_rotation_matrix());
     while plant.time() < seconds {
@@ -38,7 +39,7 @@ fn hold(scenario: &Scenario, pc: &mut Pc, seconds: f64) {
 fn the_papers_pc_holds_half_the_estimate_fixed_while_the_links_adapt() {
     let (scenario, machine, gains) = paper();
     let first = {
-        let plant = environment(&scenario).unwrap();
+        let plant = environment(&Setup::build(&scenario).unwrap()).unwrap();
         let m = plant.measurements();
         [m.arm(0), m.arm(1)]
     };

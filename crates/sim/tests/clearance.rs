@@ -8,12 +8,13 @@ use dualarm_sim::clearance::shapes;
 use dualarm_sim::closed_loop::ClosedLoop;
 use dualarm_sim::dual_arm_run::DualArmRun;
 use dualarm_sim::metrics::MetricValue;
-use dualarm_sim::setup::plant::{plant_model, rest_state};
+use dualarm_sim::setup::Setup;
+use dualarm_sim::setup::plant::rest_state;
 use nalgebra::Vector3;
 
 /// Each link's segment in the world, from the model's kinematics (not the clearance code's).
 fn segments(s: &Scenario, q: &[JointVector; 2]) -> [[(Vector3<f64>, Vector3<f64>); 7]; 2] {
-    let m = plant_model(s).unwrap();
+    let m = Setup::build(s).unwrap().plant().clone();
     std::array::from_fn(|i| {
         let arm = &m.arms[i].model;
         let poses = arm.body_poses(&q[i]);
@@ -50,14 +51,14 @@ fn the_arms_closest_links_match_a_brute_force_distance() {
         None,
     )
     .unwrap();
-    let model = plant_model(&s).unwrap();
-    let start = rest_state(&model, &s).unwrap();
+    let setup = Setup::build(&s).unwrap();
+    let start = rest_state(setup.plant(), &setup).unwrap();
     let object = Pose::new(
         start.object.orientation.to_rotation_matrix(),
         start.object.position,
     );
     let radii = [0.05, 0.06, 0.07, 0.08, 0.09, 0.1, 0.11];
-    let shapes = shapes(&s).unwrap();
+    let shapes = shapes(&setup);
     // The start posture and the arms turned towards each other at the shoulder, closer and closer.
     for turn in [0.0, 0.2, 0.4, 0.6] {
         let mut q = [start.arms[0].q, start.arms[1].q];
@@ -97,7 +98,7 @@ fn metric(r: &DualArmRun, key: &str) -> Option<f64> {
 fn runs_report_their_clearances_and_flag_arms_that_overlap() {
     let run = |extra: &str| {
         let s = Scenario::from_toml(&format!("extends = \"paper\"\n{extra}"), None).unwrap();
-        let mut r = DualArmRun::new(&s, Some("cmc")).unwrap();
+        let mut r = DualArmRun::new(&Setup::build(&s).unwrap(), Some("cmc")).unwrap();
         r.advance(2000);
         r
     };

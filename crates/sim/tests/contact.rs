@@ -7,13 +7,16 @@ use dualarm_model::spatial::rotation_from_wxyz;
 use dualarm_sim::Scenario;
 use dualarm_sim::closed_loop::ClosedLoop;
 use dualarm_sim::dual_arm_run::DualArmRun;
-use dualarm_sim::setup::plant::plant_model;
+use dualarm_sim::setup::Setup;
 use nalgebra::Vector3;
 
 /// Per logged tick: time, the table's normal force, the gap, and the arms' total vertical force
 /// on the box (world z, from the true grasp wrenches).
 fn series(r: &DualArmRun) -> Vec<(f64, f64, f64, f64)> {
-    let model = plant_model(&Scenario::load("pick-carry-place").unwrap()).unwrap();
+    let model = Setup::build(&Scenario::load("pick-carry-place").unwrap())
+        .unwrap()
+        .plant()
+        .clone();
     let grasp = [model.object.grasp_left, model.object.grasp_right];
     let log = r.log();
     let column = |name| log.find(name).unwrap().1;
@@ -41,9 +44,16 @@ fn series(r: &DualArmRun) -> Vec<(f64, f64, f64, f64)> {
 #[test]
 fn the_box_is_picked_carried_and_placed_and_the_table_and_arms_share_its_weight() {
     let scenario = Scenario::load("pick-carry-place").unwrap();
-    let weight = plant_model(&scenario).unwrap().object.body.mass * 9.81;
+    let weight = Setup::build(&scenario)
+        .unwrap()
+        .plant()
+        .clone()
+        .object
+        .body
+        .mass
+        * 9.81;
     for kind in ["cmc", "pc"] {
-        let mut r = DualArmRun::new(&scenario, Some(kind)).unwrap();
+        let mut r = DualArmRun::new(&Setup::build(&scenario).unwrap(), Some(kind)).unwrap();
         r.advance(usize::MAX);
         assert!(r.finished(), "{kind}: {:?}", r.error());
         let s = series(&r);

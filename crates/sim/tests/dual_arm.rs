@@ -10,11 +10,12 @@ use dualarm_sim::closed_loop::ClosedLoop;
 use dualarm_sim::dual_arm_run::DualArmRun;
 use dualarm_sim::metrics::MetricValue;
 use dualarm_sim::metrics::Metrics;
+use dualarm_sim::setup::Setup;
 use nalgebra::Vector3;
 
 fn run(kind: &str, ticks: usize) -> DualArmRun {
     let scenario = Scenario::load("paper").unwrap();
-    let mut r = DualArmRun::new(&scenario, Some(kind)).unwrap();
+    let mut r = DualArmRun::new(&Setup::build(&scenario).unwrap(), Some(kind)).unwrap();
     r.advance(ticks);
     assert!(r.error().is_none(), "plant failed: {:?}", r.error());
     r
@@ -27,7 +28,7 @@ fn metrics(r: &DualArmRun) -> Metrics {
 /// A whole CMC run of `paper` with the TOML `overrides` on top.
 fn cmc_run(overrides: &str) -> DualArmRun {
     let scenario = Scenario::from_toml(&format!("extends = \"paper\"\n{overrides}"), None).unwrap();
-    let mut r = DualArmRun::new(&scenario, Some("cmc")).unwrap();
+    let mut r = DualArmRun::new(&Setup::build(&scenario).unwrap(), Some("cmc")).unwrap();
     r.advance(usize::MAX);
     assert!(r.finished(), "{overrides}: {:?}", r.error());
     r

@@ -12,6 +12,7 @@ use dualarm_sim::Scenario;
 use dualarm_sim::closed_loop::ClosedLoop;
 use dualarm_sim::dual_arm_run::DualArmRun;
 use dualarm_sim::health::CLOSURE_TOLERANCE;
+use dualarm_sim::setup::Setup;
 use dualarm_sim::setup::plant::rigid_plant;
 
 /// Forwards to the rigid plant and counts the periods stepped; from `drift.0` s on, its truth
@@ -57,13 +58,15 @@ impl Environment for Forwarding {
 fn a_run_over_another_environment_logs_the_same_run() {
     let scenario = Scenario::load("paper").unwrap();
     for kind in dualarm_sim::controllers::REGISTRY.iter().map(|e| e.name) {
-        let mut ours = DualArmRun::new(&scenario, Some(kind)).unwrap();
+        let mut ours = DualArmRun::new(&Setup::build(&scenario).unwrap(), Some(kind)).unwrap();
         let plant = Forwarding {
-            inner: rigid_plant(&scenario).unwrap(),
+            inner: rigid_plant(&Setup::build(&scenario).unwrap()).unwrap(),
             steps: 0,
             drift: (0.0, 0.0),
         };
-        let mut theirs = DualArmRun::with_environment(&scenario, Some(kind), plant).unwrap();
+        let mut theirs =
+            DualArmRun::with_environment(&Setup::build(&scenario).unwrap(), Some(kind), plant)
+                .unwrap();
         // Through the velocity step at 2 s.
         assert_eq!(ours.advance(2300), 2300);
         assert_eq!(theirs.advance(2300), 2300);
@@ -93,8 +96,8 @@ fn travel(plant: &mut dyn Environment, ms: usize) -> f64 {
 #[test]
 fn a_valve_without_flow_gain_moves_nothing() {
     let scenario = Scenario::load("paper").unwrap();
-    let mut open = rigid_plant(&scenario).unwrap();
-    let mut shut = rigid_plant(&scenario).unwrap();
+    let mut open = rigid_plant(&Setup::build(&scenario).unwrap()).unwrap();
+    let mut shut = rigid_plant(&Setup::build(&scenario).unwrap()).unwrap();
     for arm in 0..2 {
         for joint in 0..7 {
             shut.set_parameter(Parameter::ValveFlowGain {
@@ -113,8 +116,8 @@ fn a_valve_without_flow_gain_moves_nothing() {
 #[test]
 fn a_heavier_object_sinks_further_on_the_oil_columns() {
     let scenario = Scenario::load("paper").unwrap();
-    let mut plant = rigid_plant(&scenario).unwrap();
-    let mut heavy = rigid_plant(&scenario).unwrap();
+    let mut plant = rigid_plant(&Setup::build(&scenario).unwrap()).unwrap();
+    let mut heavy = rigid_plant(&Setup::build(&scenario).unwrap()).unwrap();
     let body = plant.model().object.body;
     heavy
         .set_parameter(Parameter::Object(body.scaled(2.0)))
@@ -138,7 +141,7 @@ fn a_heavier_object_sinks_further_on_the_oil_columns() {
 #[test]
 fn a_plant_given_a_new_object_runs_as_one_built_with_it() {
     let scenario = Scenario::load("paper").unwrap();
-    let mut told = rigid_plant(&scenario).unwrap();
+    let mut told = rigid_plant(&Setup::build(&scenario).unwrap()).unwrap();
     let mut body = told.model().object.body.scaled(1.5);
     body.com = nalgebra::Vector3::new(0.02, -0.01, 0.03);
     let mut model = told.model().clone();
@@ -157,7 +160,7 @@ fn a_plant_given_a_new_object_runs_as_one_built_with_it() {
 #[test]
 fn parameters_and_states_are_checked_naming_the_field() {
     let scenario = Scenario::load("paper").unwrap();
-    let mut plant = rigid_plant(&scenario).unwrap();
+    let mut plant = rigid_plant(&Setup::build(&scenario).unwrap()).unwrap();
     let field = |e: PlantError| match e {
         PlantError::InvalidInput { field, .. } => field,
         other => panic!("{other:?}"),
@@ -215,11 +218,12 @@ fn parameters_and_states_are_checked_naming_the_field() {
 fn a_drifting_closure_stops_the_run_naming_arm_time_and_drift() {
     let scenario = Scenario::load("paper").unwrap();
     let plant = Forwarding {
-        inner: rigid_plant(&scenario).unwrap(),
+        inner: rigid_plant(&Setup::build(&scenario).unwrap()).unwrap(),
         steps: 0,
         drift: (0.5, 1e-3),
     };
-    let mut r = DualArmRun::with_environment(&scenario, Some("cmc"), plant).unwrap();
+    let mut r = DualArmRun::with_environment(&Setup::build(&scenario).unwrap(), Some("cmc"), plant)
+        .unwrap();
     r.advance(usize::MAX);
     let e = r.error().expect("the watch stops the run").clone();
     assert_eq!((e.quantity, e.arm), ("closure", Some(0)));

@@ -7,6 +7,7 @@ use dualarm_sim::closed_loop::ClosedLoop;
 use dualarm_sim::dual_arm_run::DualArmRun;
 use dualarm_sim::faults::{CASES, case_scenario};
 use dualarm_sim::scenario::faults::check;
+use dualarm_sim::setup::Setup;
 
 struct Outcome {
     finished: bool,
@@ -18,7 +19,7 @@ struct Outcome {
 }
 
 fn outcome(scenario: &Scenario, kind: &str, from: f64) -> Outcome {
-    let mut r = DualArmRun::new(scenario, Some(kind)).unwrap();
+    let mut r = DualArmRun::new(&Setup::build(scenario).unwrap(), Some(kind)).unwrap();
     r.advance(usize::MAX);
     let log = r.log();
     let e = log.find("position_error").unwrap().1;
@@ -157,7 +158,7 @@ fn sensor_faults_change_the_readings_in_their_window_only() {
         "kind = \"wrist_dropout\"\nstart = 0.01\nduration = 0.01\narm = 2",
     )
     .unwrap();
-    let mut plant = environment(&s).unwrap();
+    let mut plant = environment(&Setup::build(&s).unwrap()).unwrap();
     let hold = [[0.0; 7]; 2];
     let mut seen = Vec::new();
     for _ in 0..30 {
@@ -179,7 +180,7 @@ fn a_single_arm_run_refuses_faults_instead_of_ignoring_them() {
         "kind = \"encoder_noise\"\nstart = 1.0\nduration = 1.0\nsize = 1e-4",
     )
     .unwrap();
-    let e = dualarm_sim::single_arm_run::SingleArmRun::new(&s)
+    let e = dualarm_sim::single_arm_run::SingleArmRun::new(&Setup::build(&s).unwrap())
         .err()
         .unwrap();
     assert_eq!(e.key, "faults");
@@ -198,8 +199,8 @@ fn a_state_set_from_outside_restarts_the_faults() {
     )
     .unwrap();
     let closed = [[0.0; 7]; 2];
-    let mut fresh = environment(&scenario).unwrap();
-    let mut rewound = environment(&scenario).unwrap();
+    let mut fresh = environment(&Setup::build(&scenario).unwrap()).unwrap();
+    let mut rewound = environment(&Setup::build(&scenario).unwrap()).unwrap();
     let start = rewound.truth().state();
     for _ in 0..350 {
         rewound.step(&closed).unwrap();
@@ -221,7 +222,9 @@ fn a_supply_drop_to_the_return_pressure_is_refused_naming_it() {
         None,
     )
     .unwrap();
-    let e = environment(&scenario).err().expect("refused");
+    let e = environment(&Setup::build(&scenario).unwrap())
+        .err()
+        .expect("refused");
     assert_eq!(e.key, "faults[0].size");
     assert!(e.to_string().contains("return pressure"), "{e}");
 }

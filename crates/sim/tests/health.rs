@@ -6,10 +6,15 @@
 use dualarm_sim::Scenario;
 use dualarm_sim::closed_loop::ClosedLoop;
 use dualarm_sim::dual_arm_run::DualArmRun;
+use dualarm_sim::setup::Setup;
 
 #[test]
 fn the_papers_run_raises_no_watch_warning() {
-    let mut r = DualArmRun::new(&Scenario::load("paper").unwrap(), Some("cmc")).unwrap();
+    let mut r = DualArmRun::new(
+        &Setup::build(&Scenario::load("paper").unwrap()).unwrap(),
+        Some("cmc"),
+    )
+    .unwrap();
     r.advance(usize::MAX);
     assert!(r.finished());
     let w = r.warnings();
@@ -27,7 +32,7 @@ fn an_object_ten_times_too_heavy_warns_where_and_when() {
         None,
     )
     .unwrap();
-    let mut r = DualArmRun::new(&scenario, Some("cmc")).unwrap();
+    let mut r = DualArmRun::new(&Setup::build(&scenario).unwrap(), Some("cmc")).unwrap();
     r.advance(usize::MAX);
     let w = r.warnings();
     println!("{w:#?}");
@@ -49,7 +54,7 @@ fn a_non_finite_command_names_its_arm_and_joint() {
         None,
     )
     .unwrap();
-    let mut r = DualArmRun::new(&scenario, Some("cmc")).unwrap();
+    let mut r = DualArmRun::new(&Setup::build(&scenario).unwrap(), Some("cmc")).unwrap();
     r.advance(usize::MAX);
     let e = r.error().expect("the run stops");
     assert_eq!(e.quantity, "valve_commands_unsaturated");
@@ -69,8 +74,8 @@ fn a_decimated_log_gives_the_same_metrics() {
         .with_overrides(&[("log.every".into(), toml::Value::Integer(10))])
         .unwrap();
     for kind in ["pc", "cmc"] {
-        let mut a = DualArmRun::new(&full, Some(kind)).unwrap();
-        let mut b = DualArmRun::new(&tenth, Some(kind)).unwrap();
+        let mut a = DualArmRun::new(&Setup::build(&full).unwrap(), Some(kind)).unwrap();
+        let mut b = DualArmRun::new(&Setup::build(&tenth).unwrap(), Some(kind)).unwrap();
         a.advance(usize::MAX);
         b.advance(usize::MAX);
         assert!(a.finished() && b.finished());

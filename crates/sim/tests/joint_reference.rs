@@ -4,9 +4,9 @@
 use dualarm_model::ik::{IkSettings, pose_error, solve};
 use dualarm_model::{JointVector, Pose, Twist};
 use dualarm_sim::Scenario;
+use dualarm_sim::setup::Setup;
 use dualarm_sim::setup::arm::left_arm;
 use dualarm_sim::setup::object::object_model;
-use dualarm_sim::setup::plant::start_pose;
 use dualarm_sim::trajectory::Path;
 use dualarm_vdc_core::joint_reference::{JointReference, RedundancySettings};
 use nalgebra::{Rotation3, Vector3};
@@ -71,7 +71,11 @@ fn twist_integration_moves_the_flange_by_the_twist() {
     let grasp = object_model(&s.spec.object).unwrap().grasp_left;
     let q0 = solve(
         &arm.model,
-        &start_pose(&s).unwrap().compose(&grasp),
+        &Setup::build(&s)
+            .unwrap()
+            .path()
+            .start_pose()
+            .compose(&grasp),
         &arm.posture,
         &arm.posture,
         &IkSettings::default(),

@@ -8,14 +8,16 @@ use dualarm_plant::integrator::advance;
 use dualarm_plant::model::PlantModel;
 use dualarm_plant::state::{PlantState, StateVector};
 use dualarm_sim::Scenario;
-use dualarm_sim::setup::plant::{plant_model, start_pose};
+use dualarm_sim::setup::Setup;
 
 const CLOSED: ValveCommands = [[0.0; 7]; 2];
 
 fn paper() -> (PlantModel, PlantState) {
     let s = Scenario::load("paper").unwrap();
-    let m = plant_model(&s).unwrap();
-    let x0 = m.rest_state(&start_pose(&s).unwrap()).unwrap();
+    let m = Setup::build(&s).unwrap().plant().clone();
+    let x0 = m
+        .rest_state(&Setup::build(&s).unwrap().path().start_pose())
+        .unwrap();
     (m, x0)
 }
 
@@ -451,12 +453,15 @@ fn compliant_grasp_settles_carrying_the_weight() {
     let toml =
         "extends = \"paper\"\n[grasp]\nkind = \"compliant\"\n[plant]\nintegrator_step = 1.25e-4\n";
     let s = Scenario::from_toml(toml, None).unwrap();
-    let m = plant_model(&s).unwrap();
+    let m = Setup::build(&s).unwrap().plant().clone();
     assert!(matches!(
         m.grasp,
         dualarm_plant::model::Grasp::Compliant { .. }
     ));
-    let mut x = m.rest_state(&start_pose(&s).unwrap()).unwrap().to_vector();
+    let mut x = m
+        .rest_state(&Setup::build(&s).unwrap().path().start_pose())
+        .unwrap()
+        .to_vector();
     for _ in 0..1500 {
         x = advance(&m, &x, &CLOSED, 1e-3, m.settings.substeps).unwrap();
     }

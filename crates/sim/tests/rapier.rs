@@ -10,7 +10,8 @@ use dualarm_sim::Scenario;
 use dualarm_sim::closed_loop::ClosedLoop;
 use dualarm_sim::dual_arm_run::DualArmRun;
 use dualarm_sim::metrics::MetricValue;
-use dualarm_sim::setup::plant::{engine_model, start_pose};
+use dualarm_sim::setup::Setup;
+use dualarm_sim::setup::plant::engine_model;
 
 fn paper(extra: &str) -> Scenario {
     Scenario::from_toml(&format!("extends = \"paper\"\n{extra}"), None).unwrap()
@@ -23,9 +24,10 @@ fn paper(extra: &str) -> Scenario {
 #[test]
 fn a_held_object_with_an_offset_centre_of_mass_reads_the_same_wrenches() {
     let s = paper("[object]\ncom = [0.05, 0.05, 0.05]\n");
-    let model = engine_model(&s, true).unwrap();
+    let setup = Setup::build(&s).unwrap();
+    let model = engine_model(&setup, true).unwrap();
     let state = model
-        .rest_state_holding(&start_pose(&s).unwrap(), 1.0, 3000.0)
+        .rest_state_holding(&setup.path().start_pose(), 1.0, 3000.0)
         .unwrap();
     let mut exact = RigidPlant::new(model.clone(), &state).unwrap();
     let mut rapier = RapierPlant::new(
@@ -69,7 +71,7 @@ fn run(kind: &str, engine: &str) -> DualArmRun {
     let s = paper(&format!(
         "[plant]\nengine = \"{engine}\"\nlumped_cylinders = true\n"
     ));
-    let mut r = DualArmRun::new(&s, Some(kind)).unwrap();
+    let mut r = DualArmRun::new(&Setup::build(&s).unwrap(), Some(kind)).unwrap();
     r.advance(usize::MAX);
     assert!(r.finished(), "{kind} on {engine}: {:?}", r.error());
     r
@@ -139,8 +141,9 @@ fn a_set_state_reads_back_and_a_new_object_acts_alike() {
     // The centre of mass off {O}, so that the twist's conversion to and from rapier's
     // centre-of-mass velocity is exercised.
     let s = paper("[plant]\nlumped_cylinders = true\n[object]\ncom = [0.05, -0.03, 0.02]\n");
-    let model = engine_model(&s, true).unwrap();
-    let state = model.rest_state(&start_pose(&s).unwrap()).unwrap();
+    let setup = Setup::build(&s).unwrap();
+    let model = engine_model(&setup, true).unwrap();
+    let state = model.rest_state(&setup.path().start_pose()).unwrap();
     let mut rapier = RapierPlant::new(
         model.clone(),
         &state,
@@ -194,7 +197,7 @@ fn a_set_state_reads_back_and_a_new_object_acts_alike() {
 #[test]
 fn a_rewound_rapier_plant_runs_as_a_fresh_one() {
     let s = Scenario::load("pick-carry-place").unwrap();
-    let build = || dualarm_sim::setup::plant::rapier_plant(&s).unwrap();
+    let build = || dualarm_sim::setup::plant::rapier_plant(&Setup::build(&s).unwrap()).unwrap();
     let mut commands = [[0.0; 7]; 2];
     commands[0][3] = 0.05;
     commands[1][3] = -0.05;

@@ -2,6 +2,7 @@
 #![allow(missing_docs)]
 
 use dualarm_model::machine::Drive;
+use dualarm_sim::setup::Setup;
 use dualarm_sim::{Scenario, setup::arm::left_arm};
 
 #[test]
@@ -78,7 +79,7 @@ fn errors_name_the_dotted_key() {
 fn paper_design_report_meets_the_sizing_rules() {
     use dualarm_sim::design_report::DesignReport;
     let s = Scenario::load("paper").unwrap();
-    let r = DesignReport::run(&s, 241).unwrap();
+    let r = DesignReport::run(&Setup::build(&s).unwrap(), 241).unwrap();
     for (name, arm) in [("left", &r.left), ("right", &r.right)] {
         let deg: Vec<f64> = arm.joint_margin.iter().map(|m| m.to_degrees()).collect();
         println!("{name}: joint margins (deg) {deg:.1?}");

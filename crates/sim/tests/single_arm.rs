@@ -4,12 +4,13 @@
 use dualarm_plant::single_arm::ArmEnvironment;
 use dualarm_sim::Scenario;
 use dualarm_sim::closed_loop::ClosedLoop;
+use dualarm_sim::setup::Setup;
 use dualarm_sim::single_arm_run::SingleArmRun;
 
 fn run(text: &str) -> SingleArmRun {
     let scenario = Scenario::from_toml(&format!("extends = \"single-arm-circle\"\n{text}"), None)
         .expect("scenario builds");
-    let mut r = SingleArmRun::new(&scenario).expect("run builds");
+    let mut r = SingleArmRun::new(&Setup::build(&scenario).unwrap()).expect("run builds");
     r.advance(usize::MAX);
     assert!(r.error().is_none(), "plant failed: {:?}", r.error());
     assert!(r.finished());
@@ -117,7 +118,7 @@ fn visit_ticks(
     use dualarm_sim::trajectory::Path;
     use dualarm_vdc_core::arm_controller::FlangeCommand;
 
-    let run = SingleArmRun::new(scenario).unwrap();
+    let run = SingleArmRun::new(&Setup::build(scenario).unwrap()).unwrap();
     let path = Path::from_spec(&scenario.spec.trajectory).unwrap();
     let controller = run.controller().clone();
     let mut state = *run.controller_state();

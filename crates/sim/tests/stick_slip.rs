@@ -8,6 +8,7 @@
 use dualarm_sim::Scenario;
 use dualarm_sim::closed_loop::ClosedLoop;
 use dualarm_sim::dual_arm_run::DualArmRun;
+use dualarm_sim::setup::Setup;
 use std::f64::consts::PI;
 
 struct Chatter {
@@ -21,7 +22,7 @@ struct Chatter {
 fn chatter(states: &str, kind: &str) -> Chatter {
     let text = format!("extends = \"paper\"\n[controller.arm]\nfriction_states = \"{states}\"\n");
     let scenario = Scenario::from_toml(&text, None).unwrap();
-    let mut r = DualArmRun::new(&scenario, Some(kind)).unwrap();
+    let mut r = DualArmRun::new(&Setup::build(&scenario).unwrap(), Some(kind)).unwrap();
     r.advance(usize::MAX);
     assert!(r.finished());
     let log = r.log();

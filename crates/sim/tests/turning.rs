@@ -5,6 +5,7 @@
 use dualarm_sim::Scenario;
 use dualarm_sim::closed_loop::ClosedLoop;
 use dualarm_sim::dual_arm_run::DualArmRun;
+use dualarm_sim::setup::Setup;
 
 /// `paper`'s object turned +15° and then −15° about x while it moves up, across and back down.
 const TURNING: &str = r#"extends = "paper"
@@ -21,7 +22,7 @@ waypoints = [
 
 fn run(kind: &str) -> dualarm_sim::metrics::Metrics {
     let scenario = Scenario::from_toml(TURNING, None).unwrap();
-    let mut r = DualArmRun::new(&scenario, Some(kind)).unwrap();
+    let mut r = DualArmRun::new(&Setup::build(&scenario).unwrap(), Some(kind)).unwrap();
     r.advance(usize::MAX);
     assert!(r.finished(), "{kind}: {:?}", r.error());
     r.metrics().unwrap()

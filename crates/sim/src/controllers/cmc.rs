@@ -1,7 +1,7 @@
 //! Compliance motion control (`cmc`), the paper's method (`dualarm_vdc_core::cmc`). Logs the
 //! object's estimated parameters θ̂_O and scores the mass estimate against the truth.
 
-use super::{Controller, ControllerSetup, Entry, RunFacts};
+use super::{Controller, ControllerEntry, ControllerSetup, RunFacts, Runs};
 use crate::log::{Channel, ChannelSpec, Log};
 use crate::metrics::{MetricValue, Metrics};
 use dualarm_vdc_core::cmc::Cmc;
@@ -9,7 +9,7 @@ use dualarm_vdc_core::dual_arm::DualArmController;
 use dualarm_vdc_core::nominal::GainsError;
 
 /// The registry's line.
-pub const ENTRY: Entry = Entry {
+pub const ENTRY: ControllerEntry = ControllerEntry {
     name: "cmc",
     description: "compliance motion control of the object over both arms' VDC, with internal-force control and object adaptation",
     channels: &[&OBJECT_ESTIMATES, &MASS_ESTIMATE],
@@ -20,7 +20,7 @@ pub const ENTRY: Entry = Entry {
         &MASS_CONVERGED,
     ],
     check_table: super::no_own_table,
-    build,
+    runs: Runs::DualArm(build),
 };
 
 const OBJECT_ESTIMATES: ChannelSpec = ChannelSpec {

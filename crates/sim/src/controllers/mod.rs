@@ -1,19 +1,20 @@
-//! The dual-arm controllers a scenario can name, behind one contract ([`Controller`]) and one
-//! registry ([`REGISTRY`]): a new controller is one file in this folder, its `mod` line and its
+//! The controllers a scenario can name, in one registry ([`REGISTRY`]): the single arm's VDC
+//! (`vdc`, which runs its own loop) and the dual-arm controllers behind one contract
+//! ([`Controller`]). A new dual-arm controller is one file in this folder, its `mod` line and its
 //! line in `REGISTRY` below.
 //!
-//! A controller here is a machine's controller (a [`DualArmController`] of `dualarm-vdc-core`,
-//! built from the machine's description and the scenario's gains alone) plus what a simulated run
-//! records of it: the log channels and the metrics it declares.
+//! A dual-arm controller here is a machine's controller (a [`DualArmController`] of
+//! `dualarm-vdc-core`, built from the machine's description and the scenario's gains alone) plus
+//! what a simulated run records of it: the log channels and the metrics it declares.
 
 mod cmc;
 mod pc;
+mod vdc;
 
 use crate::ScenarioError;
 use crate::log::{Channel, ChannelSpec, Log};
 use crate::metrics::{MetricSpec, Metrics};
-use crate::scenario::Scenario;
-use crate::setup::plant::plant_model;
+use crate::setup::Setup;
 use dualarm_model::machine::ArmSetup;
 use dualarm_model::{ArmMeasurements, Pose};
 use dualarm_plant::model::PlantModel;
@@ -33,7 +34,7 @@ pub struct ControllerSetup<'a> {
     /// The scenario's `[controller]` table.
     pub gains: &'a ControllerSpec,
     /// The controller's own table `[controller.<name>]`, if the scenario has one.
-    pub own: Option<&'a toml::Table>,
+    pub own_table: Option<&'a toml::Table>,
     /// Control period (s).
     pub dt: f64,
     /// Both arms' first readings.
@@ -43,7 +44,7 @@ pub struct ControllerSetup<'a> {
 /// What a scenario tells its controllers about the machine: both arms with their actuators, the
 /// grasps and the control period. Built from the scenario alone, never from a plant.
 #[derive(Clone, Debug)]
-pub struct Machine {
+pub struct ControlledMachine {
     /// Arm 1 (left) and arm 2 (right).
     pub arms: [ArmSetup; 2],
     /// {T1} and {T2} in {O}.
@@ -52,19 +53,15 @@ pub struct Machine {
     pub dt: f64,
 }
 
-impl Machine {
-    /// The machine `scenario` describes.
-    pub fn of(scenario: &Scenario) -> Result<Self, ScenarioError> {
-        Ok(Self::from_model(plant_model(scenario)?))
-    }
-
-    /// The machine of a plant model already built from the scenario (its arms, grasps and
-    /// period; the object's inertial parameters stay behind).
-    pub fn from_model(model: PlantModel) -> Self {
+impl ControlledMachine {
+    /// The machine of a set-up (its arms, grasps and period; the object's inertial parameters
+    /// stay behind).
+    pub fn of(setup: &Setup) -> Self {
+        let model: &PlantModel = setup.plant();
         Self {
             grasp: [model.object.grasp_left, model.object.grasp_right],
             dt: model.settings.control_period,
-            arms: model.arms,
+            arms: model.arms.clone(),
         }
     }
 
@@ -72,14 +69,14 @@ impl Machine {
     pub fn setup<'a>(
         &'a self,
         gains: &'a ControllerSpec,
-        own: Option<&'a toml::Table>,
+        own_table: Option<&'a toml::Table>,
         first: [ArmMeasurements; 2],
     ) -> ControllerSetup<'a> {
         ControllerSetup {
             arms: &self.arms,
             grasp: self.grasp,
             gains,
-            own,
+            own_table,
             dt: self.dt,
             first,
         }
@@ -103,14 +100,14 @@ pub trait Controller: Send + Sync {
     fn control(&mut self) -> &mut dyn DualArmController;
 
     /// Writes this tick's values of its channels (after [`DualArmController::tick`]); `channels`
-    /// are the handles of its [`Entry::channels`], in their order.
+    /// are the handles of its [`ControllerEntry::channels`], in their order.
     fn log(&self, channels: &[Channel], log: &mut Log);
 
     /// Takes this tick's pending row of its channels (at `t` s) into its metrics, before the
     /// log keeps or drops the row, so that the metrics cover every tick; no allocation.
     fn observe(&mut self, channels: &[Channel], log: &Log, t: f64, run: &RunFacts);
 
-    /// Records its metrics (those of its [`Entry::metrics`]) from what it observed.
+    /// Records its metrics (those of its [`ControllerEntry::metrics`]) from what it observed.
     fn metrics(&self, run: &RunFacts, out: &mut Metrics);
 
     /// What went wrong without stopping the run (an estimate resting on a bound), one sentence
@@ -125,21 +122,47 @@ pub trait Controller: Send + Sync {
     }
 }
 
+/// What a registered controller's runs are.
+#[derive(Clone, Copy)]
+pub enum Runs {
+    /// A dual-arm controller over any environment (`DualArmRun`), built from its set-up and
+    /// the first readings.
+    DualArm(fn(&ControllerSetup<'_>) -> Result<Box<dyn Controller>, GainsError>),
+    /// One arm under its adaptive VDC (`SingleArmRun`, the scenario's `single_arm` table), on
+    /// the exact engine.
+    SingleArm,
+}
+
 /// A registered controller.
-pub struct Entry {
+pub struct ControllerEntry {
     /// The name a scenario's `controller.kind` (or `--controller`) selects it by.
     pub name: &'static str,
     /// One line for listings.
     pub description: &'static str,
-    /// The channels it logs beyond the run's own.
+    /// The channels it logs beyond those of its kind of run (all of a single-arm run's).
     pub channels: &'static [&'static ChannelSpec],
-    /// The metrics it reports beyond the run's own.
+    /// The metrics it reports beyond those of its kind of run.
     pub metrics: &'static [&'static MetricSpec],
     /// Checks its own table `[controller.<name>]` when a scenario has one (the error's key is
     /// relative to that table).
     pub check_table: fn(&toml::Table) -> Result<(), GainsError>,
-    /// Builds it, started from the first readings.
-    pub build: fn(&ControllerSetup<'_>) -> Result<Box<dyn Controller>, GainsError>,
+    /// What its runs are.
+    pub runs: Runs,
+}
+
+impl ControllerEntry {
+    /// Whether its runs carry the dual-arm machine.
+    pub fn is_dual_arm(&self) -> bool {
+        matches!(self.runs, Runs::DualArm(_))
+    }
+}
+
+impl std::fmt::Debug for ControllerEntry {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ControllerEntry")
+            .field("name", &self.name)
+            .finish_non_exhaustive()
+    }
 }
 
 /// The `check_table` of a controller whose gains all live in the shared tables: its own table
@@ -155,32 +178,26 @@ pub fn no_own_table(own: &toml::Table) -> Result<(), GainsError> {
     }
 }
 
-/// Every dual-arm controller a scenario can name.
-pub const REGISTRY: &[Entry] = &[pc::PAPER, pc::ADAPTIVE, cmc::ENTRY];
+/// Every controller a scenario can name: the single arm's first, then the dual-arm ones.
+pub const REGISTRY: &[ControllerEntry] = &[vdc::ENTRY, pc::PAPER, pc::ADAPTIVE, cmc::ENTRY];
 
 /// The controller called `name`; the error names `controller.kind` and the known names.
-pub fn entry(name: &str) -> Result<&'static Entry, ScenarioError> {
+pub fn entry(name: &str) -> Result<&'static ControllerEntry, ScenarioError> {
     REGISTRY.iter().find(|e| e.name == name).ok_or_else(|| {
-        let known: Vec<&str> = REGISTRY.iter().map(|e| e.name).collect();
-        let message = if name == "vdc" {
-            format!(
-                "\"vdc\" runs one arm (the single-arm-circle scenario); a dual-arm run takes {}",
-                known.join(", ")
-            )
-        } else {
-            format!(
-                "unknown controller {name:?}: \"vdc\" (one arm) or a dual-arm one ({})",
-                known.join(", ")
-            )
+        let names = |dual: bool| -> Vec<&str> {
+            REGISTRY
+                .iter()
+                .filter(|e| e.is_dual_arm() == dual)
+                .map(|e| e.name)
+                .collect()
         };
-        ScenarioError::new("controller.kind", message)
+        ScenarioError::new(
+            "controller.kind",
+            format!(
+                "unknown controller {name:?}: {} (one arm) or a dual-arm one ({})",
+                names(false).join(", "),
+                names(true).join(", ")
+            ),
+        )
     })
-}
-
-/// Builds the controller called `name` for `setup`.
-pub fn build(
-    name: &str,
-    setup: &ControllerSetup<'_>,
-) -> Result<Box<dyn Controller>, ScenarioError> {
-    (entry(name)?.build)(setup).map_err(|e| ScenarioError::new(e.key, e.message))
 }

@@ -6,7 +6,7 @@
 //! - `pc-adaptive`, a baseline stronger than the paper's: the same arms adapting their half
 //!   payloads. Logs and scores those payload estimates.
 
-use super::{Controller, ControllerSetup, Entry, RunFacts};
+use super::{Controller, ControllerEntry, ControllerSetup, RunFacts, Runs};
 use crate::log::{Channel, ChannelSpec, Log};
 use crate::metrics::{Metrics, PAYLOAD_MASS_FINAL};
 use dualarm_model::DOF;
@@ -15,7 +15,7 @@ use dualarm_vdc_core::nominal::GainsError;
 use dualarm_vdc_core::pc::{Pc, PcPayload};
 
 /// The paper's PC.
-pub const PAPER: Entry = Entry {
+pub const PAPER: ControllerEntry = ControllerEntry {
     name: "pc",
     description: "separate position control as the paper's baseline: each arm's adaptive VDC with \
                   half the initial object estimate held fixed ([controller.pc] payload = \"none\": \
@@ -23,18 +23,18 @@ pub const PAPER: Entry = Entry {
     channels: &[],
     metrics: &[],
     check_table,
-    build: build_paper,
+    runs: Runs::DualArm(build_paper),
 };
 
 /// PC whose arms adapt their payloads.
-pub const ADAPTIVE: Entry = Entry {
+pub const ADAPTIVE: ControllerEntry = ControllerEntry {
     name: "pc-adaptive",
     description: "separate position control stronger than the paper's: each arm adapts its half \
                   of the object as payload",
     channels: &[&PAYLOAD_MASS],
     metrics: &[&PAYLOAD_MASS_FINAL],
     check_table: super::no_own_table,
-    build: build_adaptive,
+    runs: Runs::DualArm(build_adaptive),
 };
 
 const PAYLOAD_MASS: ChannelSpec = ChannelSpec {
@@ -87,7 +87,7 @@ fn build(s: &ControllerSetup<'_>, payload: PcPayload) -> Box<dyn Controller> {
 }
 
 fn build_paper(s: &ControllerSetup<'_>) -> Result<Box<dyn Controller>, GainsError> {
-    Ok(build(s, payload(s.own)?))
+    Ok(build(s, payload(s.own_table)?))
 }
 
 fn build_adaptive(s: &ControllerSetup<'_>) -> Result<Box<dyn Controller>, GainsError> {

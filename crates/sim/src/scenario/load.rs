@@ -1,6 +1,6 @@
 //! Loading: built-in names and files, `extends` resolved recursively, dotted overrides.
 
-use super::{BUILTIN, Scenario, ScenarioSpec};
+use super::{BUILTIN, SHARED_CONTROLLER_TABLES, Scenario, ScenarioSpec};
 use crate::error::ScenarioError;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -244,19 +244,19 @@ impl Scenario {
 
     /// Validates a merged table.
     pub fn from_table(table: toml::Table) -> Result<Self, ScenarioError> {
-        // A registered controller's own table is its controller's to read; the rest is typed.
+        // A table under `controller` that is not one of the shared ones is a controller's own
+        // (`[controller.<name>]`), read by that controller; the set-up checks that it names one.
         let mut typed = table.clone();
         let mut controller_tables = BTreeMap::new();
         if let Some(toml::Value::Table(c)) = typed.get_mut("controller") {
-            for e in crate::controllers::REGISTRY {
-                if let Some(own) = c.remove(e.name) {
-                    let toml::Value::Table(own) = own else {
-                        return Err(ScenarioError::new(
-                            format!("controller.{}", e.name),
-                            "must be a table of the controller's own gains",
-                        ));
-                    };
-                    controller_tables.insert(e.name.to_owned(), own);
+            let own: Vec<String> = c
+                .iter()
+                .filter(|(k, v)| v.is_table() && !SHARED_CONTROLLER_TABLES.contains(&k.as_str()))
+                .map(|(k, _)| k.clone())
+                .collect();
+            for name in own {
+                if let Some(toml::Value::Table(t)) = c.remove(&name) {
+                    controller_tables.insert(name, t);
                 }
             }
         }

@@ -343,3 +343,14 @@ impl Default for LogSpec {
 fn one() -> usize {
     1
 }
+
+/// The tables of `[controller]` that every controller shares (the typed `ControllerSpec`); any
+/// other table there is one controller's own, `[controller.<name>]`.
+pub const SHARED_CONTROLLER_TABLES: &[&str] = &[
+    "uncertainty",
+    "arm",
+    "filters",
+    "adaptation",
+    "object",
+    "object_initial",
+];

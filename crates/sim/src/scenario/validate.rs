@@ -1,9 +1,9 @@
-//! The checks on a merged scenario: every key's declared range ([`super::keys`]), then what
-//! relates keys to each other, then the models the arm, the object and the path build (which name
-//! the key at fault themselves).
+//! The checks on a merged scenario's data: every key's declared range ([`super::keys`]), then what
+//! relates keys to each other. What the scenario builds (the arm, the object, the path, the
+//! controller) is checked by building it (`setup::Setup::build`), which names the key at fault.
 
 use super::keys::check_ranges;
-use super::{BodySpec, GraspKind, Scenario};
+use super::{GraspKind, Scenario};
 use crate::error::ScenarioError;
 
 /// The shortest control period a scenario may ask for (s).
@@ -47,7 +47,6 @@ impl Scenario {
                 "must divide plant.control_period a whole number of times",
             ));
         }
-        crate::setup::plant::engine(&p.engine)?;
         if p.engine == "rapier" {
             let r = &p.rapier;
             let steps = p.control_period / r.step;
@@ -147,36 +146,6 @@ impl Scenario {
                 ),
             ));
         }
-        crate::setup::body::body(
-            "controller.object_initial",
-            &BodySpec {
-                mass: c.object_initial.mass,
-                com: c.object_initial.com,
-                inertia: c.object_initial.inertia,
-            },
-        )?;
-        if c.kind == "vdc" {
-            if s.single_arm.is_none() {
-                return Err(ScenarioError::new(
-                    "single_arm",
-                    "controller.kind = \"vdc\" runs one arm and needs the single_arm table",
-                ));
-            }
-        } else {
-            crate::controllers::entry(&c.kind)?;
-        }
-        for (name, own) in &self.controller_tables {
-            (crate::controllers::entry(name)?.check_table)(own).map_err(|e| {
-                let key = match e.key {
-                    "" => format!("controller.{name}"),
-                    k => format!("controller.{name}.{k}"),
-                };
-                ScenarioError::new(key, e.message)
-            })?;
-        }
-        crate::trajectory::Path::from_spec(&s.trajectory)?;
-        crate::setup::object::object_model(&s.object)?;
-        crate::setup::arm::left_arm(s)?;
         Ok(())
     }
 }

@@ -4,9 +4,9 @@ use crate::ScenarioError;
 use crate::scenario::GraspKind;
 use crate::scenario::Scenario;
 use crate::scenario::faults::FaultKind;
+use crate::setup::Setup;
 use crate::setup::arm::left_arm;
 use crate::setup::object::object_model;
-use crate::trajectory::Path;
 use dualarm_model::Pose;
 use dualarm_plant::environment::{Environment, RigidPlant};
 use dualarm_plant::error::PlantError;
@@ -16,8 +16,9 @@ use dualarm_plant::state::PlantState;
 use dualarm_plant_rapier::{RapierPlant, RapierSettings, Support, Surroundings};
 use std::f64::consts::PI;
 
-/// The dual-arm environment of a scenario: the left arm, its mirror image, the object.
-pub fn plant_model(scenario: &Scenario) -> Result<PlantModel, ScenarioError> {
+/// The dual-arm environment of a scenario: the left arm, its mirror image, the object (built
+/// once, by [`Setup::build`]).
+pub(crate) fn plant_model(scenario: &Scenario) -> Result<PlantModel, ScenarioError> {
     let s = &scenario.spec;
     let left = left_arm(s)?;
     let right = left.mirrored();
@@ -42,18 +43,13 @@ pub fn plant_model(scenario: &Scenario) -> Result<PlantModel, ScenarioError> {
     })
 }
 
-/// {O}'s pose at the start of the path (eq. 29: its lowest point), aligned with the world.
-pub fn start_pose(scenario: &Scenario) -> Result<Pose, ScenarioError> {
-    Ok(Path::from_spec(&scenario.spec.trajectory)?.start_pose())
-}
-
 /// `model` at rest holding the object at the start of `scenario`'s path: the arms carry its
 /// weight, unless it rests there on one of the scenario's supports, which then carries it all
 /// (the arms grip it without load: one of the equilibria the statically indeterminate hold has).
-pub fn rest_state(model: &PlantModel, scenario: &Scenario) -> Result<PlantState, ScenarioError> {
-    let path = Path::from_spec(&scenario.spec.trajectory)?;
+pub fn rest_state(model: &PlantModel, setup: &Setup) -> Result<PlantState, ScenarioError> {
+    let path = setup.path();
     let start = path.start_pose();
-    let carried = if resting_support(scenario, &start).is_some() {
+    let carried = if resting_support(setup.scenario(), &start).is_some() {
         0.0
     } else {
         1.0
@@ -93,14 +89,14 @@ pub fn invalid_start(e: PlantError) -> ScenarioError {
     )
 }
 
-/// The machine an engine simulates: [`plant_model`], with each cylinder's barrel and rod lumped
+/// The machine an engine simulates: [`Setup::plant`], with each cylinder's barrel and rod lumped
 /// onto the links they pin to at the start posture if `lumped` (the rapier engine cannot hold
 /// them as bodies of their own; `plant.lumped_cylinders` asks the exact engine for the same). The
-/// controllers keep [`plant_model`]'s description either way.
-pub fn engine_model(scenario: &Scenario, lumped: bool) -> Result<PlantModel, ScenarioError> {
-    let mut model = plant_model(scenario)?;
+/// controllers keep the set-up's description either way.
+pub fn engine_model(setup: &Setup, lumped: bool) -> Result<PlantModel, ScenarioError> {
+    let mut model = setup.plant().clone();
     if lumped {
-        let start = rest_state(&model, scenario)?;
+        let start = rest_state(&model, setup)?;
         for (arm, s) in model.arms.iter_mut().zip(&start.arms) {
             arm.model = arm.model.lumped(&s.q);
         }
@@ -108,19 +104,21 @@ pub fn engine_model(scenario: &Scenario, lumped: bool) -> Result<PlantModel, Sce
     Ok(model)
 }
 
-/// The dual-arm plant of `scenario` on the exact engine, at rest at the start of its path, with
-/// its sensors.
-pub fn rigid_plant(scenario: &Scenario) -> Result<RigidPlant, ScenarioError> {
-    let model = engine_model(scenario, scenario.spec.plant.lumped_cylinders)?;
-    let state = rest_state(&model, scenario)?;
+/// The dual-arm plant of `setup` on the exact engine, at rest at the start of its path, with its
+/// sensors.
+pub fn rigid_plant(setup: &Setup) -> Result<RigidPlant, ScenarioError> {
+    let scenario = setup.scenario();
+    let model = engine_model(setup, scenario.spec.plant.lumped_cylinders)?;
+    let state = rest_state(&model, setup)?;
     RigidPlant::with_sensors(model, &state, sensor_model(scenario)).map_err(invalid_start)
 }
 
-/// The dual-arm plant of `scenario` on the rapier engine, at rest at the start of its path, with
+/// The dual-arm plant of `setup` on the rapier engine, at rest at the start of its path, with
 /// its sensors.
-pub fn rapier_plant(scenario: &Scenario) -> Result<RapierPlant, ScenarioError> {
-    let model = engine_model(scenario, true)?;
-    let state = rest_state(&model, scenario)?;
+pub fn rapier_plant(setup: &Setup) -> Result<RapierPlant, ScenarioError> {
+    let scenario = setup.scenario();
+    let model = engine_model(setup, true)?;
+    let state = rest_state(&model, setup)?;
     let r = &scenario.spec.plant.rapier;
     let settings = RapierSettings {
         step: r.step,
@@ -145,8 +143,8 @@ pub fn rapier_plant(scenario: &Scenario) -> Result<RapierPlant, ScenarioError> {
     })
 }
 
-/// Builds an engine's environment for a scenario, at rest at the path's start.
-pub type EngineBuilder = fn(&Scenario) -> Result<Box<dyn Environment>, ScenarioError>;
+/// Builds an engine's environment for a set-up, at rest at the path's start.
+pub type EngineBuilder = fn(&Setup) -> Result<Box<dyn Environment>, ScenarioError>;
 
 /// The engines a scenario's `plant.engine` can name: a new engine is one crate and one line here.
 pub const ENGINES: &[(&str, EngineBuilder)] = &[
@@ -169,16 +167,17 @@ pub fn engine(name: &str) -> Result<EngineBuilder, ScenarioError> {
         })
 }
 
-/// The dual-arm environment of a scenario on the engine its `plant.engine` names, at rest at the
+/// The dual-arm environment of a set-up on the engine its `plant.engine` names, at rest at the
 /// path's start.
-pub fn environment(scenario: &Scenario) -> Result<Box<dyn Environment>, ScenarioError> {
-    let inner = engine(&scenario.spec.plant.engine)?(scenario)?;
-    let faults = crate::scenario::faults::check(&scenario.spec.faults)?;
+pub fn environment(setup: &Setup) -> Result<Box<dyn Environment>, ScenarioError> {
+    let scenario = setup.scenario();
+    let inner = engine(&scenario.spec.plant.engine)?(setup)?;
+    let faults = setup.faults();
     if faults.is_empty() {
         return Ok(inner);
     }
     // The wrapper restores and ramps from what the engine was built with.
-    let model = plant_model(scenario)?;
+    let model = setup.plant();
     let supply = model.arms[0].actuators[0].model.supply;
     // A supply dropping to or below the return pressure would stop the run at the fault's
     // start: refused here, naming the entry.
@@ -196,7 +195,7 @@ pub fn environment(scenario: &Scenario) -> Result<Box<dyn Environment>, Scenario
     let supply = supply.supply_pressure;
     let faulty = crate::faults::Faulty::new(
         inner,
-        faults,
+        faults.to_vec(),
         scenario.spec.sensors.seed,
         supply,
         model.object.body,
@@ -239,10 +238,11 @@ pub fn sensor_model(scenario: &Scenario) -> SensorModel {
 /// The scenario's machine as MJCF ([`dualarm_model::mjcf`]): both arms with their cylinders
 /// lumped onto the links they pin to at the start posture, the object welded to both flanges,
 /// `qpos0` the start (the arms' angles of the rest state, the object at the path's start).
-pub fn mjcf(scenario: &Scenario) -> Result<String, ScenarioError> {
+pub fn mjcf(setup: &Setup) -> Result<String, ScenarioError> {
     use dualarm_model::mjcf::{MjcfMachine, machine_mjcf};
-    let model = plant_model(scenario)?;
-    let start = rest_state(&model, scenario)?;
+    let scenario = setup.scenario();
+    let model = setup.plant();
+    let start = rest_state(model, setup)?;
     let q0 = [start.arms[0].q, start.arms[1].q];
     let lumped = [0, 1].map(|i| model.arms[i].model.lumped(&q0[i]));
     let o = &start.object;
