@@ -1,6 +1,6 @@
 """Compare ``dualarm.vdc.object_controller_tick`` with the reference ``reference/object_ref.py``.
 
-The reference is written from the seed paper's eqs. (1)-(28) and docs/theory.md §0, §1.2-§1.5, §5.
+The reference is written from the paper's eqs. (1)-(28) and docs/theory.md §0, §1.2-§1.5, §5.
 Sections:
 
 1. Ω/Φ identities of eqs. (8), (9), (11) (reference only).

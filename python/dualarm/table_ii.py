@@ -1,4 +1,4 @@
-"""Table II of the seed paper, as ``dualarm reproduce`` measures it: the paper's maxima, the
+"""Table II of the paper, as ``dualarm reproduce`` measures it: the paper's maxima, the
 maxima outside the velocity step's window, the RMS of each, the mean z error over the hold and
 over the motion, and the mass estimate, for the paper's PC, a stronger adaptive PC, PC with no
 object model, and CMC; CMC's reductions against both PC baselines beside the paper's."""
@@ -8,7 +8,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-#: Table II of the seed paper as printed, our reading of its typo, and the reductions its text
+#: Table II of the paper as printed, our reading of its typo, and the reductions its text
 #: states (its 54.1 % is 54.0 % from the table).
 PAPER: dict[str, Any] = {
     "table_ii_as_printed": {

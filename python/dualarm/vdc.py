@@ -2,7 +2,7 @@
 
 Spatial algebra (``u_transform``), the rigid-body regressor of VDC (``body_regressor``,
 ``body_parameters``), the projection of the parameter update (``projection``), the grasp-wrench
-algebra of the seed's eqs. 7, 12 and 26 (``grasp_wrenches``, ``internal_wrench``,
+algebra of the paper's eqs. 7, 12 and 26 (``grasp_wrenches``, ``internal_wrench``,
 ``optimal_internal_wrench``), and the actuator regressors with the inverse valve map
 (``cylinder_regressor``, ``valve_regressor``, ``inverse_valve_map``; ``geometry`` is the tuple
 ``(A_a, A_b, stroke, V_0a, V_0b, p_S, p_R, transition_pressure)``), and one tick of the object

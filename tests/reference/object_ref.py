@@ -1,6 +1,6 @@
 """Independent NumPy reference of one tick of the object controller of compliance motion control.
 
-Written from the seed paper (eqs. (1)-(28)) and docs/theory.md (§0, §1.2-§1.5, §5) alone, not
+Written from the paper (eqs. (1)-(28)) and docs/theory.md (§0, §1.2-§1.5, §5) alone, not
 from the Rust code. Conventions:
 
 * twists are [v; ω] and wrenches [f; m], each at its frame's origin and in its frame's axes;

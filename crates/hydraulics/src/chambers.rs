@@ -1,7 +1,8 @@
 //! The two oil chambers of a double-acting actuator: volumes, pressure dynamics, pressure force.
 //!
-//! Chamber A is the piston side, x ∈ [0, s_p] the stroke (docs/theory.md §2.1, PET `sbChamberAPressure`,
-//! `sbChamberBPressure`, `sbLeakageFlow`), with the cavitation and relief limits inside the balance:
+//! Chamber A is the piston side, x ∈ [0, s_p] the stroke (docs/theory.md §2.1; the HIAB crane
+//! model's blocks `sbChamberAPressure`, `sbChamberBPressure`, `sbLeakageFlow`), with the cavitation
+//! and relief limits inside the balance:
 //! ```text
 //! ṗ_a = β_eff(p_a) (Q_a − A_a ẋ − Q_L − Q_ra) / (V_0a + A_a x)
 //! ṗ_b = β_eff(p_b) (Q_b + A_b ẋ + Q_L − Q_rb) / (V_0b + A_b (s_p − x))

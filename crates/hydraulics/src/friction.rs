@@ -4,7 +4,7 @@
 //! controller (which adapts θ_f), so the two share one definition of the friction family:
 //! ```text
 //! ż = v − |v| z / z_ss                      bristle deflection
-//! ṽ̇ = a (|v| − ṽ)                           low-pass of |v|, a = 10 s⁻¹ in PET
+//! ṽ̇ = a (|v| − ṽ)                           low-pass of |v|, a = 10 s⁻¹ in the HIAB crane model
 //! L = 1 / (1 + (δ_1 ṽ)³)                    ≈ 1 at rest, → 0 when sliding
 //! g(z) = clamp(z/z_ss, 0, 1),  φ_f(f) = f/(1 + δ|f|)
 //! Y_f = [ (1−L) g(z) S(z), −(1−L) g(−z) S(−z), (1−L), (1−L) S(v) φ_v v, (1−L) S(−v) φ_v v,

@@ -4,8 +4,9 @@
 //! files and error messages all use the same names; [`CylinderParams::actuator`] and
 //! [`RotaryParams::actuator`] derive the model (areas, flow coefficients, ...) from them.
 //!
-//! Sources: PET = `petrovicrgoran/HydraulicManipulatorVDC`, the HIAB XS 031 heavy-duty lab crane
-//! (docs/theory.md §2.4). "Design" marks a value chosen here, with its rationale.
+//! Sources: "HIAB crane" marks the value of the HIAB XS 031 heavy-duty lab crane in the HIAB crane
+//! model, the public MATLAB/Simulink VDC model of G. Petrović & J. Mattila (docs/model.md,
+//! docs/theory.md §2.4). "Design" marks a value chosen here, with its rationale.
 
 use crate::actuator::Actuator;
 use crate::chambers::Chambers;
@@ -64,18 +65,18 @@ macro_rules! flat_params {
 flat_params! {
     /// The hydraulic circuit of one actuator: supply, oil, valve, friction and end stops.
     pub struct CircuitParams {
-        /// Supply pressure p_S (Pa, absolute). PET: 190 bar.
+        /// Supply pressure p_S (Pa, absolute). HIAB crane: 190 bar.
         supply_pressure = 190e5,
-        /// Return pressure p_R (Pa, absolute). PET: 10 bar.
+        /// Return pressure p_R (Pa, absolute). HIAB crane: 10 bar.
         return_pressure = 10e5,
-        /// Oil bulk modulus β (Pa). PET: 800 MPa (oil with hoses).
+        /// Oil bulk modulus β (Pa). HIAB crane: 800 MPa (oil with hoses).
         bulk_modulus = 800e6,
         /// Absolute pressure below which the effective bulk modulus drops (Pa). Design: 0.5 bar.
         cavitation_pressure = 0.5e5,
         /// β_eff(0)/β of fully cavitated oil. Design: 1e-3, small enough that a cavitating
         /// chamber holds its pressure near zero, large enough to refill it smoothly.
         bulk_modulus_floor = 1e-3,
-        /// Internal leakage coefficient c_l (m³/(s·Pa)). PET: 1e-16 (practically none).
+        /// Internal leakage coefficient c_l (m³/(s·Pa)). HIAB crane: 1e-16 (practically none).
         leakage = 1e-16,
         /// Relief-valve cracking pressure of each chamber (Pa, absolute). Design: 210 bar, 20 bar
         /// above supply, the usual margin for a secondary (port) relief valve.
@@ -85,13 +86,13 @@ flat_params! {
         relief_conductance = 100.0 / 60_000.0 / 10e5,
         /// Pressure band over which the relief valve opens (Pa). Design: 1 bar.
         relief_blend = 1e5,
-        /// Flow coefficient of edge P→A (m³/(s·√Pa)). PET: 100 L/min at 70 bar.
+        /// Flow coefficient of edge P→A (m³/(s·√Pa)). HIAB crane: 100 L/min at 70 bar.
         c_p1 = flow_coefficient(100.0 / 60_000.0, 70e5),
-        /// Flow coefficient of edge A→T (m³/(s·√Pa)). PET: as c_p1.
+        /// Flow coefficient of edge A→T (m³/(s·√Pa)). HIAB crane: as c_p1.
         c_n1 = flow_coefficient(100.0 / 60_000.0, 70e5),
-        /// Flow coefficient of edge P→B (m³/(s·√Pa)). PET: as c_p1.
+        /// Flow coefficient of edge P→B (m³/(s·√Pa)). HIAB crane: as c_p1.
         c_p2 = flow_coefficient(100.0 / 60_000.0, 70e5),
-        /// Flow coefficient of edge B→T (m³/(s·√Pa)). PET: as c_p1.
+        /// Flow coefficient of edge B→T (m³/(s·√Pa)). HIAB crane: as c_p1.
         c_n2 = flow_coefficient(100.0 / 60_000.0, 70e5),
         /// Null-leakage coefficient of edge P→A (m³/(s·√Pa)). Design: 0, a critically centred
         /// spool; a worn or underlapped valve passes about 0.5 L/min at 70 bar (about 3e-9).
@@ -102,40 +103,40 @@ flat_params! {
         null_leakage_p2 = 0.0,
         /// Null-leakage coefficient of edge B→T (m³/(s·√Pa)). Design: 0.
         null_leakage_n2 = 0.0,
-        /// Spool natural frequency (Hz). PET: 30 Hz.
+        /// Spool natural frequency (Hz). HIAB crane: 30 Hz.
         spool_natural_frequency_hz = 30.0,
-        /// Spool damping ratio. PET: 0.707.
+        /// Spool damping ratio. HIAB crane: 0.707.
         spool_damping = 0.707,
-        /// Slew-rate limit of the spool reference (1/s). PET: 100 /s.
+        /// Slew-rate limit of the spool reference (1/s). HIAB crane: 100 /s.
         slew_rate = 100.0,
         /// Time constant of the slew-rate limiter's final approach (s). Design: 0.5 ms, ten
         /// times faster than the 30 Hz spool, so the limiter adds no visible lag.
         limiter_time_constant = 5e-4,
         /// Transition pressure of the regularised orifice root (Pa). Design: 0.5 bar.
         transition_pressure = DEFAULT_TRANSITION_PRESSURE,
-        /// Coulomb friction F_C+ (N). PET: 4000 N.
+        /// Coulomb friction F_C+ (N). HIAB crane: 4000 N.
         coulomb_pos = 4000.0,
-        /// Coulomb friction F_C− (N). PET: 4000 N.
+        /// Coulomb friction F_C− (N). HIAB crane: 4000 N.
         coulomb_neg = 4000.0,
-        /// Friction offset k_0 (N). PET: 0.
+        /// Friction offset k_0 (N). HIAB crane: 0.
         friction_offset = 0.0,
-        /// Viscous friction b+ (N·s/m). PET: 3000.
+        /// Viscous friction b+ (N·s/m). HIAB crane: 3000.
         viscous_pos = 3000.0,
-        /// Viscous friction b− (N·s/m). PET: 3000.
+        /// Viscous friction b− (N·s/m). HIAB crane: 3000.
         viscous_neg = 3000.0,
-        /// Static friction F_S+ (N). PET: 0.
+        /// Static friction F_S+ (N). HIAB crane: 0.
         static_pos = 0.0,
-        /// Static friction F_S− (N). PET: 0.
+        /// Static friction F_S− (N). HIAB crane: 0.
         static_neg = 0.0,
-        /// Steady-state bristle deflection z_ss (m). PET: 5e-4 m.
+        /// Steady-state bristle deflection z_ss (m). HIAB crane: 5e-4 m.
         bristle_saturation = 5e-4,
-        /// Switching constant δ_1 (s/m). PET: 3e4 s/m.
+        /// Switching constant δ_1 (s/m). HIAB crane: 3e4 s/m.
         switching = 3e4,
-        /// Viscous shape factor φ_v. PET: 5.
+        /// Viscous shape factor φ_v. HIAB crane: 5.
         viscous_gain = 5.0,
-        /// Static shape constant δ of φ_f (1/N). PET: 1.
+        /// Static shape constant δ of φ_f (1/N). HIAB crane: 1.
         static_gain = 1.0,
-        /// Rate of the low-pass of |v| in the switching function (1/s). PET: 10.
+        /// Rate of the low-pass of |v| in the switching function (1/s). HIAB crane: 10.
         speed_filter_rate = 10.0,
         /// End-stop stiffness (N/m). Design: 2e8 N/m, a steel stop behind the rod seal, about
         /// 30 times the oil column of the default cylinder.
@@ -150,15 +151,15 @@ flat_params! {
 flat_params! {
     /// Geometry of a double-acting asymmetric cylinder.
     pub struct CylinderGeometry {
-        /// Piston (bore) diameter (m). PET lift cylinder: 80 mm.
+        /// Piston (bore) diameter (m). HIAB crane lift cylinder: 80 mm.
         bore = 0.080,
-        /// Rod diameter (m). PET lift cylinder: 45 mm.
+        /// Rod diameter (m). HIAB crane lift cylinder: 45 mm.
         rod_diameter = 0.045,
-        /// Stroke (m). PET lift cylinder: 0.59 m.
+        /// Stroke (m). HIAB crane lift cylinder: 0.59 m.
         stroke = 0.59,
-        /// Dead (hose) volume of chamber A (m³). PET lift cylinder: 3 L.
+        /// Dead (hose) volume of chamber A (m³). HIAB crane lift cylinder: 3 L.
         dead_volume_a = 3e-3,
-        /// Dead (hose) volume of chamber B (m³). PET lift cylinder: 3 L.
+        /// Dead (hose) volume of chamber B (m³). HIAB crane lift cylinder: 3 L.
         dead_volume_b = 3e-3,
     }
 }

@@ -1,14 +1,16 @@
 //! The proportional 4/3 directional valve: spool dynamics and the flows of its four metering edges.
 //!
-//! Signal chain (docs/theory.md §2.1, after PET `sbValve1SpoolDynamics`): command u → saturation to ±1 →
-//! slew-rate limiter → second-order spool `u_v/u = ω_n²/(s² + 2ζω_n s + ω_n²)`.
+//! Signal chain (docs/theory.md §2.1, after the HIAB crane model's block `sbValve1SpoolDynamics`):
+//! command u → saturation to ±1 → slew-rate limiter → second-order spool
+//! `u_v/u = ω_n²/(s² + 2ζω_n s + ω_n²)`.
 //!
 //! The slew-rate limiter is a state r that follows the saturated command with
 //! `ṙ = clamp((u − r)/τ_r, −R, R)`: a pure rate limit while the gap is large, and a first-order
 //! approach with time constant τ_r ≪ 1/ω_n at the end, which keeps the state derivative bounded for
 //! a fixed-step integrator.
 //!
-//! Edge flows (docs/theory.md §2.1, PET `liftValveFlows`), positive into the chambers, u > 0 extends:
+//! Edge flows (docs/theory.md §2.1; the HIAB crane model's block `liftValveFlows`), positive into
+//! the chambers, u > 0 extends:
 //! ```text
 //! Q_a =  c_p1 ν(p_S − p_a) u S(u) + c_n1 ν(p_a − p_R) u S(−u) + g_p1 ν(p_S − p_a) − g_n1 ν(p_a − p_R)
 //! Q_b = −c_n2 ν(p_b − p_R) u S(u) − c_p2 ν(p_S − p_b) u S(−u) + g_p2 ν(p_S − p_b) − g_n2 ν(p_b − p_R)

@@ -1,5 +1,5 @@
 //! Grasp wrenches, the internal wrench, and the least-squares internal-force optimisation
-//! (the seed's eqs. 7–12 and 23–28).
+//! (the paper's eqs. 7–12 and 23–28).
 //!
 //! F_i = ^{Ti}F is the wrench arm i applies to the object at {Ti}, in {Ti} axes (eq. 6's sign);
 //! U_i = ^O U_{Ti} moves it to {O}. With ^O U_T = diag(U_1, U_2) and ^T U_O its inverse:

@@ -1,4 +1,4 @@
-//! The dual-arm environment (the seed's Fig. 5): two 7-DoF hydraulic arms whose flanges are welded
+//! The dual-arm environment (the paper's Fig. 5): two 7-DoF hydraulic arms whose flanges are welded
 //! to one object, simulated exactly. Valve commands in; encoders, strokes, pressures and the wrist
 //! wrenches out. Closure equations: `docs/theory.md` §7.
 #![deny(missing_docs)]

@@ -1,4 +1,4 @@
-//! The desired path of {O}: the seed's eq. (29), or rest-to-rest moves through waypoints.
+//! The desired path of {O}: the paper's eq. (29), or rest-to-rest moves through waypoints.
 //!
 //! Eq. (29): x = c_x; y = r sin(2π(t − t_h)/T) + c_y; z = −r cos(2π(t − t_h)/T) + c_z for t ≥ t_h,
 //! and the lowest point (c_x, c_y, c_z − r) before: the path starts with a velocity step of 2πr/T

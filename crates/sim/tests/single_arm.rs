@@ -206,8 +206,9 @@ fn virtual_power_flows_cancel_along_a_closed_loop_run() {
 #[test]
 fn virtual_stability_of_every_body_along_a_closed_loop_run() {
     // The identity is the bodies'; its residual is the trapezoid rule's on the motion, which the
-    // actuators' friction states shape. On the filtered measured rate (PET's wiring) the motion is
-    // smoother at reversals and the bound below is tight enough to catch a wrong K_b or θ.
+    // actuators' friction states shape. On the filtered measured rate (the HIAB crane model's
+    // wiring) the motion is smoother at reversals and the bound below is tight enough to catch a
+    // wrong K_b or θ.
     let pet = |s: Scenario| {
         s.with_overrides(&[(
             "controller.arm.friction_states".to_string(),

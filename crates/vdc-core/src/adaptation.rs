@@ -8,7 +8,7 @@
 //! ```
 //! For θ⁻ ≤ θ ≤ θ⁺ this gives (θ_γ − θ̂_γ)(s_γ − P_γ/ρ_γ) ≤ 0, which removes the adaptation terms
 //! from the Lyapunov derivative. Its discrete form is the limited integrator
-//! θ̂ ← clip(θ̂ + Δt ρ s, θ⁻, θ⁺), as in PET.
+//! θ̂ ← clip(θ̂ + Δt ρ s, θ⁻, θ⁺), as in the HIAB crane model (docs/model.md).
 
 use nalgebra::SVector;
 

@@ -1,4 +1,4 @@
-//! The adaptive VDC controller of one hydraulic arm, one 1 ms tick at a time (the seed's Fig. 5
+//! The adaptive VDC controller of one hydraulic arm, one 1 ms tick at a time (the paper's Fig. 5
 //! for one arm; docs/theory.md §1.5–§1.7 and §2.2, with the cascade of §2.2 per joint).
 //!
 //! ```text
@@ -45,13 +45,13 @@ pub enum FlangeCommand {
 /// Cut-offs of the controller's filters (Hz) and their damping ratio.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FilterSettings {
-    /// Filtered derivative of encoders and strokes (PET: 24 Hz).
+    /// Filtered derivative of encoders and strokes (HIAB crane model: 24 Hz).
     pub rate_cutoff_hz: f64,
-    /// Low-pass of the chamber pressures (PET: 24 Hz).
+    /// Low-pass of the chamber pressures (HIAB crane model: 24 Hz).
     pub pressure_cutoff_hz: f64,
-    /// Filtered derivative of the required body twists, d/dt V_r (PET: 8 Hz).
+    /// Filtered derivative of the required body twists, d/dt V_r (HIAB crane model: 8 Hz).
     pub required_rate_cutoff_hz: f64,
-    /// Damping ratio of every second-order filter (PET: 1).
+    /// Damping ratio of every second-order filter (HIAB crane model: 1).
     pub damping: f64,
 }
 

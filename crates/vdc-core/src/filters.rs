@@ -2,10 +2,10 @@
 //! and strokes itself.
 //!
 //! A second-order low-pass `ω_c²/(s² + 2ζω_c s + ω_c²)` and its filtered derivative
-//! `s ω_c²/(s² + 2ζω_c s + ω_c²)`, both discretised by Tustin (s = (2/T)(z − 1)/(z + 1)) as in PET,
-//! and a first-order low-pass `dy/dt = c (x − y)` discretised exactly for a held input (the seed's
-//! eqs. 18–19). Each filter starts at its first input: in steady state, so a start causes no
-//! transient.
+//! `s ω_c²/(s² + 2ζω_c s + ω_c²)`, both discretised by Tustin (s = (2/T)(z − 1)/(z + 1)) as in the
+//! HIAB crane model (docs/model.md), and a first-order low-pass `dy/dt = c (x − y)` discretised
+//! exactly for a held input (the paper's eqs. 18–19). Each filter starts at its first input: in
+//! steady state, so a start causes no transient.
 
 use nalgebra::SVector;
 use std::f64::consts::PI;

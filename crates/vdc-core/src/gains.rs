@@ -57,8 +57,8 @@ pub enum FrictionStates {
     /// lag, so it cannot form a delayed relay with the rate filter and the spool at a reversal.
     #[default]
     Required,
-    /// The filtered measured rate ẋ (PET's wiring; limit-cycles at 26–29 Hz at the paper
-    /// scenario's joint reversals).
+    /// The filtered measured rate ẋ (the HIAB crane model's wiring; limit-cycles at 26–29 Hz at
+    /// the paper scenario's joint reversals).
     Measured,
 }
 
@@ -90,7 +90,7 @@ pub struct AdaptationSpec {
     pub friction_gains: [f64; 7],
     /// Bounds of the friction parameters: nominal × [low, high].
     pub friction_bounds: [f64; 2],
-    /// ρ of 1/β (Pa⁻² s⁻¹ scale: with PET's 1e-17 it is frozen).
+    /// ρ of 1/β (Pa⁻² s⁻¹ scale: with the HIAB crane model's 1e-17 it is frozen).
     pub bulk_modulus_gain: f64,
     /// Bounds of 1/β: nominal × [low, high].
     pub bulk_modulus_bounds: [f64; 2],
@@ -104,7 +104,7 @@ pub struct AdaptationSpec {
     pub valve_bounds: [f64; 2],
 }
 
-/// The object controller (the seed's Table I) and its adaptation.
+/// The object controller (the paper's Table I) and its adaptation.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct ObjectControlSpec {

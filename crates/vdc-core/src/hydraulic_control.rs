@@ -17,10 +17,10 @@
 //! The controller's copy of the friction states (bristle deflection z and low-passed speed ṽ,
 //! which set the Coulomb part's direction and the sliding factor of Y_f θ̂_f) integrates the
 //! required rate ẋ_r by default ([`FrictionStates::Required`]); the viscous and static terms take
-//! the measured ẋ and f_p. On the filtered measured rate ([`FrictionStates::Measured`], PET's
-//! wiring) the Coulomb part flips one filter and spool lag after each reversal and pushes the
-//! joint back: a delayed relay that limit-cycles at 26–29 Hz near zero velocity
-//! (docs/theory.md §2.2).
+//! the measured ẋ and f_p. On the filtered measured rate ([`FrictionStates::Measured`], the
+//! wiring of the HIAB crane model, docs/model.md) the Coulomb part flips one filter and spool
+//! lag after each reversal and pushes the joint back: a delayed relay that limit-cycles at
+//! 26–29 Hz near zero velocity (docs/theory.md §2.2).
 
 use crate::adaptation::Adaptation;
 use crate::filters::Biquad;
@@ -158,9 +158,9 @@ impl ActuatorGeometry {
 /// Feedback gains of one actuator's control law.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ActuatorGains {
-    /// k_x on the rate error (m for a cylinder; PET: 5e-3 for lift and tilt).
+    /// k_x on the rate error (m for a cylinder; HIAB crane model: 5e-3 for lift and tilt).
     pub rate: f64,
-    /// k_f on the force error (m²/(N·s); PET: 2e-8).
+    /// k_f on the force error (m²/(N·s); HIAB crane model: 2e-8).
     pub force: f64,
 }
 
@@ -198,7 +198,7 @@ pub struct ActuatorController {
     pub gains: ActuatorGains,
     /// Adaptation laws.
     pub adaptation: ActuatorAdaptation,
-    /// Cut-off of the filtered derivative of f_pr (Hz; PET: 8 Hz).
+    /// Cut-off of the filtered derivative of f_pr (Hz; HIAB crane model: 8 Hz).
     pub force_rate_cutoff_hz: f64,
     /// The rate the controller's friction states integrate.
     pub friction_states: FrictionStates,

@@ -1,4 +1,4 @@
-//! Desired joint motion for the redundant 7-DoF arm (the seed's Fig. 5, step 2).
+//! Desired joint motion for the redundant 7-DoF arm (the paper's Fig. 5, step 2).
 //!
 //! Two modes:
 //! - (i) closed-loop IK on a desired flange pose trajectory: q̇_d = J^#(q_d) (V_d + λ e(X_d, X(q_d)))

@@ -1,4 +1,4 @@
-//! Compliance motion control of the held object (the seed's eqs. 14–28; docs/theory.md §0 and §5).
+//! Compliance motion control of the held object (the paper's eqs. 14–28; docs/theory.md §0 and §5).
 //!
 //! ```text
 //! (14) ^O V_r = ^O V_d + E

@@ -1,7 +1,7 @@
 //! Separate position control (PC), the baseline of the dual-arm experiment: each arm tracks the
 //! desired object pose composed with its constant grasp transform by IK mode (i); no object loop,
 //! no internal-force feedback. What each arm believes it carries is [`PcPayload`]: the paper's PC
-//! (§3.1–3.2 of the seed) holds half the controller's initial object estimate fixed in each last
+//! (§3.1–3.2 of the paper) holds half the controller's initial object estimate fixed in each last
 //! body, since the object is unknown to it, while the links' own parameters adapt as the single
 //! arm's do.
 

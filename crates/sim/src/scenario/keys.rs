@@ -530,7 +530,7 @@ pub const KEYS: &[Key] = &[
         "",
         Some("\"required\""),
         Other("\"required\" or \"measured\""),
-        "The rate the friction compensation's bristle and speed states integrate: the required rate ẋ_r (the default), or the filtered measured rate ẋ (PET's wiring, which limit-cycles at 26–29 Hz at joint reversals).",
+        "The rate the friction compensation's bristle and speed states integrate: the required rate ẋ_r (the default), or the filtered measured rate ẋ (the HIAB crane model's wiring, which limit-cycles at 26–29 Hz at joint reversals).",
     ),
     key(
         "controller.filters.rate_cutoff_hz",
@@ -610,7 +610,7 @@ pub const KEYS: &[Key] = &[
         "1",
         None,
         NonNegative,
-        "ρ of 1/β (Pa⁻² s⁻¹ scale: with PET's 1e-17 it is frozen).",
+        "ρ of 1/β (Pa⁻² s⁻¹ scale: with the HIAB crane model's 1e-17 it is frozen).",
     ),
     key(
         "controller.adaptation.bulk_modulus_bounds",

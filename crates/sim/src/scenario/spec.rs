@@ -129,14 +129,14 @@ pub struct GraspSpec {
 #[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq)]
 #[serde(rename_all = "lowercase")]
 pub enum TrajectoryKind {
-    /// The seed's eq. (29).
+    /// The paper's eq. (29).
     #[default]
     Circle,
     /// Rest-to-rest minimum-jerk moves through `waypoints`.
     Waypoints,
 }
 
-/// The path of {O}: the seed's eq. (29) (the default), or waypoints.
+/// The path of {O}: the paper's eq. (29) (the default), or waypoints.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct TrajectorySpec {
