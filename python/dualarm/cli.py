@@ -14,6 +14,8 @@ from pathlib import Path
 import numpy as np
 
 from dualarm._core import Scenario, __version__, controllers, metric_info, scenario_keys
+from dualarm.errors import HeldInterrupt
+from dualarm.files import deferred_interrupt, write_text
 from dualarm.hydraulics import CylinderParams, CylinderRun, simulate_cylinder
 from dualarm.simulation import Result
 
@@ -196,6 +198,28 @@ def _stopped(result: Result) -> int:
     return INTERRUPTED
 
 
+def _held(written: Path, folder: bool = True) -> int:
+    """Says that a Ctrl-C came while the output was written (the output folder, or the one file
+    `written`) and was held until it was, and returns the status of an interrupt: the user asked
+    to stop, even though nothing was lost."""
+    if folder:
+        print(f"interrupted after the run: results written to {written}/")
+    else:
+        print(f"interrupted while writing: {written} written")
+    return INTERRUPTED
+
+
+def _json(value: object) -> str:
+    return json.dumps(value, indent=2) + "\n"
+
+
+def _run_metrics(
+    metrics: dict, completed: bool, error: str | None, warnings: list[str]
+) -> dict[str, object]:
+    """The metrics.json of `dualarm run`."""
+    return {**metrics, "completed": completed, "error": error, "warnings": warnings}
+
+
 def _run(
     scenario: Scenario, controller: str | None, out: Path, plots: bool, stream: bool = False
 ) -> tuple[dict, int]:
@@ -204,24 +228,30 @@ def _run(
     sim = Simulator(scenario)
     if stream:
         # The chunks and run.json go straight into the folder; a whole log is never in memory.
-        result = sim.run(
-            controller=controller, raise_on_error=False, stream_to=out, stream_overwrite=True
-        )
+        try:
+            result = sim.run(
+                controller=controller, raise_on_error=False, stream_to=out, stream_overwrite=True
+            )
+        except HeldInterrupt:
+            # Held while run.json was written: it is whole, and metrics.json is made from it.
+            meta = json.loads((out / "run.json").read_text())
+            summary = _run_metrics(
+                meta["metrics"], meta["completed"], meta["error"], meta["warnings"]
+            )
+            write_text(out / "metrics.json", _json(summary))
+            raise
         plots = False
     else:
         result = sim.run(controller=controller, raise_on_error=False)
-        result.save(out / "run", overwrite=True)
-    metrics = {
-        **result.metrics(),
-        "completed": result.completed,
-        "error": result.error,
-        "warnings": result.warnings,
-    }
-    (out / "metrics.json").write_text(json.dumps(metrics, indent=2) + "\n")
-    for w in result.warnings:
-        print(f"warning: {w}")
-    if plots and len(result.arrays["time"]):
-        result.plot(out / "run.png")
+    metrics = _run_metrics(result.metrics(), result.completed, result.error, result.warnings)
+    with deferred_interrupt():
+        if not stream:
+            result.save(out / "run", overwrite=True)
+        write_text(out / "metrics.json", _json(metrics))
+        for w in result.warnings:
+            print(f"warning: {w}")
+        if plots and len(result.arrays["time"]):
+            result.plot(out / "run.png")
     return metrics, _stopped(result)
 
 
@@ -238,13 +268,15 @@ def _reproduce(out: Path, plots: bool) -> tuple[dict, int]:
         runs[v.key] = Simulator(scenario).run(
             controller=v.controller, label=label, raise_on_error=False
         )
-        runs[v.key].save(out / v.key, overwrite=True)
         if not runs[v.key].completed:
             # Ctrl-C or a plant failure: keep the partial log, compare nothing.
-            print(f"the {v.label} run did not finish; its partial log is in {out}/")
-            (out / "metrics.json").write_text(
-                json.dumps({v.key: runs[v.key].metrics(), "completed": False}, indent=2) + "\n"
-            )
+            with deferred_interrupt():
+                for key, run in runs.items():
+                    run.save(out / key, overwrite=True)
+                print(f"the {v.label} run did not finish; its partial log is in {out}/")
+                write_text(
+                    out / "metrics.json", _json({v.key: runs[v.key].metrics(), "completed": False})
+                )
             return {"completed": False}, _stopped(runs[v.key])
     metrics = {key: run.metrics() for key, run in runs.items()}
     table = table_ii.rows(metrics)
@@ -269,22 +301,25 @@ def _reproduce(out: Path, plots: bool) -> tuple[dict, int]:
         "completed": True,
         "wall_s": time.perf_counter() - start,
     }
-    (out / "metrics.json").write_text(json.dumps(summary, indent=2) + "\n")
     text = table_ii.markdown(table, true_mass)
-    (out / "table_ii.md").write_text(text)
-    print(text)
-    cmc = metrics["cmc"]
-    print(
-        f"mass estimate at 12 s: {cmc['mass_estimate_final_kg']:.2f} kg "
-        f"({cmc['mass_estimate_error_pct']:+.2f} %), converged: {cmc['mass_converged']}"
-    )
-    if plots:
-        from dualarm.plots import plot_fig7, plot_fig8, plot_fig9
+    with deferred_interrupt():
+        for key, run in runs.items():
+            run.save(out / key, overwrite=True)
+        write_text(out / "metrics.json", _json(summary))
+        write_text(out / "table_ii.md", text)
+        print(text)
+        cmc = metrics["cmc"]
+        print(
+            f"mass estimate at 12 s: {cmc['mass_estimate_final_kg']:.2f} kg "
+            f"({cmc['mass_estimate_error_pct']:+.2f} %), converged: {cmc['mass_converged']}"
+        )
+        if plots:
+            from dualarm.plots import plot_fig7, plot_fig8, plot_fig9
 
-        hold = runs["cmc"].scenario.motion_start
-        plot_fig7(runs["pc"].arrays, runs["cmc"].arrays, out / "fig7.png", hold)
-        plot_fig8(runs["pc"].arrays, runs["cmc"].arrays, out / "fig8.png", hold)
-        plot_fig9(runs["cmc"].arrays, true_mass, out / "fig9.png", hold)
+            hold = runs["cmc"].scenario.motion_start
+            plot_fig7(runs["pc"].arrays, runs["cmc"].arrays, out / "fig7.png", hold)
+            plot_fig8(runs["pc"].arrays, runs["cmc"].arrays, out / "fig8.png", hold)
+            plot_fig9(runs["cmc"].arrays, true_mass, out / "fig9.png", hold)
     return summary, 0
 
 
@@ -329,12 +364,12 @@ def _compare(out: Path, workers: int | None, duration: float | None, plots: bool
     from dualarm.comparison import compare
 
     result = compare(workers=workers, duration=duration)
-    out.mkdir(parents=True, exist_ok=True)
-    result.to_csv(out / "compare.csv")
-    result.summary_csv(out / "compare-summary.csv")
-    (out / "compare.md").write_text(result.to_markdown())
-    if plots:
-        result.plot(out / "compare.png")
+    with deferred_interrupt():
+        result.to_csv(out / "compare.csv")
+        result.summary_csv(out / "compare-summary.csv")
+        write_text(out / "compare.md", result.to_markdown())
+        if plots:
+            result.plot(out / "compare.png")
     print(result.summary_markdown(), end="")
 
 
@@ -362,16 +397,17 @@ def _sweep(args: argparse.Namespace, out: Path) -> int:
         workers=args.workers,
         keep_logs=args.logs,
     )
-    result.to_csv(out / "sweep.csv")
-    written = ["sweep.csv"]
-    try:
-        result.to_parquet(out / "sweep.parquet")
-        written.append("sweep.parquet")
-    except ImportError:
-        pass  # pandas or pyarrow absent: the CSV holds the same table
-    for k, r in enumerate(result.results):
-        if r is not None:
-            r.save(out / "logs" / f"variant-{k:04d}", overwrite=True)
+    with deferred_interrupt():
+        result.to_csv(out / "sweep.csv")
+        written = ["sweep.csv"]
+        try:
+            result.to_parquet(out / "sweep.parquet")
+            written.append("sweep.parquet")
+        except ImportError:
+            pass  # pandas or pyarrow absent: the CSV holds the same table
+        for k, r in enumerate(result.results):
+            if r is not None:
+                r.save(out / "logs" / f"variant-{k:04d}", overwrite=True)
     shown = [*result.keys, "status", "position_error_rms_m", "internal_force_rms_n"]
     print(" | ".join(shown))
     for row in result.rows():
@@ -414,11 +450,11 @@ def _faults(out: Path, workers: int | None, plots: bool) -> int:
 
     outcomes = faults.study(workers=workers)
     text = faults.markdown(outcomes)
-    (out / "faults.md").write_text(text)
-    rows = [o.__dict__ for o in outcomes]
-    (out / "faults.json").write_text(json.dumps(rows, indent=2) + "\n")
-    if plots:
-        faults.plot(outcomes, str(out / "faults.png"))
+    with deferred_interrupt():
+        write_text(out / "faults.md", text)
+        write_text(out / "faults.json", _json([o.__dict__ for o in outcomes]))
+        if plots:
+            faults.plot(outcomes, str(out / "faults.png"))
     print(text, end="")
     if any(o.interrupted for o in outcomes):
         print("interrupted: the runs not finished are marked (stopped)", file=sys.stderr)
@@ -584,25 +620,37 @@ def _dispatch(args: argparse.Namespace) -> int:
     elif args.command == "run":
         scenario = _scenario(args.scenario, args.set)
         out = _output_folder(args.out, f"dualarm-run-{Path(args.scenario).stem}", args.force)
-        metrics, status = _run(
-            scenario, args.controller, out, plots=not args.no_plots, stream=args.stream
-        )
+        try:
+            metrics, status = _run(
+                scenario, args.controller, out, plots=not args.no_plots, stream=args.stream
+            )
+        except HeldInterrupt:
+            return _held(out)
         for key, value in metrics.items():
             print(f"{key:>34}: {value:.6g}" if isinstance(value, float) else f"{key:>34}: {value}")
         print(f"wrote {out}/")
         return status
     elif args.command == "reproduce":
         out = _output_folder(args.out, "dualarm-reproduce", args.force)
-        _, status = _reproduce(out, plots=not args.no_plots)
+        try:
+            _, status = _reproduce(out, plots=not args.no_plots)
+        except HeldInterrupt:
+            return _held(out)
         print(f"wrote {out}/")
         return status
     elif args.command == "compare":
         out = _output_folder(args.out, "dualarm-compare", args.force)
-        _compare(out, args.workers, args.duration, plots=not args.no_plots)
+        try:
+            _compare(out, args.workers, args.duration, plots=not args.no_plots)
+        except HeldInterrupt:
+            return _held(out)
         print(f"wrote {out}/")
     elif args.command == "sweep":
         out = _output_folder(args.out, f"dualarm-sweep-{Path(args.scenario).stem}", args.force)
-        return _sweep(args, out)
+        try:
+            return _sweep(args, out)
+        except HeldInterrupt:
+            return _held(out)
     elif args.command == "bench":
         from dualarm import bench
 
@@ -624,7 +672,10 @@ def _dispatch(args: argparse.Namespace) -> int:
             text = scenario.to_mjcf()
         else:
             text = ArmModel.from_scenario(scenario, arm=args.arm).to_urdf()
-        write_new(args.out, lambda p: p.write_text(text), overwrite=args.force)
+        try:
+            write_new(args.out, lambda p: p.write_text(text), overwrite=args.force)
+        except HeldInterrupt:
+            return _held(args.out, folder=False)
         print(f"wrote {args.out}")
     elif args.command == "scenarios":
         for name in Scenario.builtin_names():
@@ -648,16 +699,25 @@ def _dispatch(args: argparse.Namespace) -> int:
             print(f"{key} [{m['unit']}] ({', '.join(m['runs'])}): {m['definition']}")
     elif args.command == "animate":
         result = _saved_run(args.run)
-        out = result.animate(
-            args.out, fps=args.fps, seconds=args.seconds, dpi=args.dpi, overwrite=args.force
-        )
+        try:
+            out = result.animate(
+                args.out, fps=args.fps, seconds=args.seconds, dpi=args.dpi, overwrite=args.force
+            )
+        except HeldInterrupt:
+            return _held(args.out, folder=False)
         print(f"wrote {out}")
     elif args.command == "view":
-        out = _saved_run(args.run).to_rerun(args.out, every=args.every, overwrite=args.force)
+        try:
+            out = _saved_run(args.run).to_rerun(args.out, every=args.every, overwrite=args.force)
+        except HeldInterrupt:
+            return _held(args.out, folder=False)
         print(f"wrote {out}; open it with: rerun {out}")
     elif args.command == "faults":
         out = _output_folder(args.out, "dualarm-faults", args.force)
-        status = _faults(out, args.workers, plots=not args.no_plots)
+        try:
+            status = _faults(out, args.workers, plots=not args.no_plots)
+        except HeldInterrupt:
+            return _held(out)
         print(f"wrote {out}/")
         return status
     return 0

@@ -20,6 +20,12 @@ class ScenarioError(Error, ValueError):
     """A scenario that does not load or build; the message starts with the dotted key at fault."""
 
 
+class HeldInterrupt(KeyboardInterrupt):
+    """A Ctrl-C that came while results were written, raised once they are written whole
+    (:func:`dualarm.files.deferred_interrupt`). A ``KeyboardInterrupt``, so that it stops what
+    called the write as any Ctrl-C would."""
+
+
 class SimulationError(Error, RuntimeError):
     """A run that stopped early: the plant failed, or the loop's watch found what makes the rest
     of the run meaningless (a non-finite valve command, a rigid grasp whose closure drifted).

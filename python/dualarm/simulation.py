@@ -33,7 +33,7 @@ from dualarm._core import (
     channel_info,
 )
 from dualarm.errors import ResultFileError, SimulationError
-from dualarm.files import refuse_existing, write_new
+from dualarm.files import deferred_interrupt, refuse_existing, write_new, write_text
 from dualarm.progress import bar as progress_bar
 from dualarm.progress import logger
 
@@ -174,7 +174,11 @@ class Result:
         ending in ``.npz`` or ``.json`` names the pair too, and any other suffix is kept
         (``exp.1`` writes ``exp.1.npz``). An existing file is replaced only with `overwrite`,
         and then by an atomic rename: never written through, so a symlink there is replaced, not
-        followed. Raises :class:`~dualarm.errors.ResultFileError` naming the file."""
+        followed. Raises :class:`~dualarm.errors.ResultFileError` naming the file.
+
+        A Ctrl-C while it writes waits until both files are written, then raises
+        :class:`~dualarm.errors.HeldInterrupt` (a ``KeyboardInterrupt``); a second one stops the
+        write at once, and leaves no part of the file it was writing."""
         npz, meta_file = _result_files(path)
         if not overwrite:
             refuse_existing(npz, meta_file)  # both, before either is written
@@ -191,9 +195,9 @@ class Result:
             # A streamed run's own result points at its chunks; once loaded, the arrays are whole.
             "chunks": self.chunks if not self.arrays else [],
         }
-        write_new(npz, lambda p: np.savez_compressed(p, **self.arrays), overwrite=True)
-        text = json.dumps(meta, indent=2) + "\n"
-        write_new(meta_file, lambda p: p.write_text(text), overwrite=True)
+        with deferred_interrupt():
+            write_new(npz, lambda p: np.savez_compressed(p, **self.arrays), overwrite=True)
+            write_text(meta_file, json.dumps(meta, indent=2) + "\n")
 
     @classmethod
     def load(cls, path: Path | str) -> Result:
@@ -399,7 +403,8 @@ class Simulator:
         there and are dropped, so that the log's memory in use is one chunk whatever the run's
         length (the room for the whole log is still reserved, untouched); the run's result is
         saved there as ``run`` (its ``arrays`` empty; ``Result.load(folder / "run")`` joins the
-        chunks)."""
+        chunks). A Ctrl-C while the last chunk and ``run`` are written is held until they are,
+        then raised as :class:`~dualarm.errors.HeldInterrupt`."""
         loop = Run(self.scenario, controller)
         created = datetime.now(UTC).isoformat(timespec="seconds")
         completed = True
@@ -422,8 +427,6 @@ class Simulator:
             completed = False
         finally:
             bar.close()
-            if stream is not None:
-                stream.write(loop)
         logger.info(
             "%s: %d of %d ticks in %.2f s%s",
             name,
@@ -432,6 +435,20 @@ class Simulator:
             time.perf_counter() - start,
             f", stopped: {loop.error}" if loop.error else "",
         )
+        if stream is None:
+            result = self._result(loop, created, completed, None)
+        else:
+            # The log's last rows and the result that lists its chunks are written as one.
+            with deferred_interrupt():
+                stream.write(loop)
+                result = self._result(loop, created, completed, stream)
+                result.save(stream.folder / "run")
+        if raise_on_error and loop.stop is not None:
+            raise SimulationError(loop.stop, result)
+        return result
+
+    def _result(self, loop: Run, created: str, completed: bool, stream: _Stream | None) -> Result:
+        """The result of `loop`, whose log is in memory or, with `stream`, in its chunk files."""
         arrays = {} if stream is not None else _columns(loop.log_arrays())
         ends = stream.ends if stream is not None else arrays
         summary = dict(loop.metrics() or {})
@@ -441,7 +458,7 @@ class Simulator:
                 len(e["on_bound"]) for e in estimates.values()
             )
         summary["true_mass_kg"] = loop.true_mass
-        result = Result(
+        return Result(
             scenario_toml=self.scenario.to_toml(),
             scenario_name=self.scenario.name,
             controller=loop.controller,
@@ -459,11 +476,6 @@ class Simulator:
             stop=loop.stop,
             chunks=stream.names if stream is not None else [],
         )
-        if stream is not None:
-            result.save(stream.folder / "run")
-        if raise_on_error and loop.stop is not None:
-            raise SimulationError(loop.stop, result)
-        return result
 
 
 def run(
