@@ -73,7 +73,7 @@ def test_version(capsys):
 
 def test_discovery_commands_list_scenarios_keys_and_metrics(capsys) -> None:
     import dualarm
-    from dualarm.cli import scenario_reference
+    from dualarm.reference import scenario_reference
 
     assert main(["scenarios"]) == 0
     out = capsys.readouterr().out

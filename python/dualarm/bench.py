@@ -11,8 +11,6 @@ process's peak memory and the machine. The project's own figures are criterion's
 
 from __future__ import annotations
 
-import contextlib
-import io
 import os
 import resource
 import statistics
@@ -30,6 +28,7 @@ from dualarm._core import (
     closed_loop_tick_us,
     speed_report,
 )
+from dualarm.reproduce import reproduce as reproduce_paper
 from dualarm.simulation import Simulator
 
 
@@ -159,11 +158,9 @@ def mujoco_comparison(
 
 def _reproduce_wall() -> float:
     """Wall time of ``dualarm reproduce --no-plots`` (its output into a temporary folder)."""
-    from dualarm.cli import _reproduce
-
-    with tempfile.TemporaryDirectory() as tmp, contextlib.redirect_stdout(io.StringIO()):
+    with tempfile.TemporaryDirectory() as tmp:
         start = time.perf_counter()
-        _reproduce(Path(tmp), plots=False)
+        reproduce_paper(Path(tmp), plots=False)
         return time.perf_counter() - start
 
 

@@ -1,4 +1,6 @@
-"""The ``dualarm`` command line."""
+"""The ``dualarm`` command line: its arguments, and each command's call of the module that does
+the work (:mod:`dualarm.reproduce`, :mod:`dualarm.comparison`, :mod:`dualarm.design_report`, ...),
+with what it prints and its exit status."""
 
 from __future__ import annotations
 
@@ -7,139 +9,17 @@ import json
 import logging
 import os
 import sys
-import time
 import tomllib
 from pathlib import Path
 
-import numpy as np
-
-from dualarm._core import Scenario, __version__, controllers, metric_info, scenario_keys
+from dualarm import reference
+from dualarm._core import Scenario, __version__, controllers, metric_info
+from dualarm.demo import demo
+from dualarm.design_report import design_report
 from dualarm.errors import HeldInterrupt
-from dualarm.files import deferred_interrupt, write_text
-from dualarm.hydraulics import CylinderParams, CylinderRun, simulate_cylinder
+from dualarm.files import deferred_interrupt, write_json, write_text
+from dualarm.reproduce import Reproduction, reproduce
 from dualarm.simulation import Result
-
-
-def step_response(substeps: int = 20) -> tuple[CylinderRun, np.ndarray]:
-    """The hydraulic demo: a vertical crane cylinder lifting 500 kg, spool steps of ±40 %."""
-    dt = 1e-3
-    t = np.arange(0.0, 2.0, dt)
-    command = np.where((t >= 0.2) & (t < 0.8), 0.4, 0.0) - np.where(
-        (t >= 1.2) & (t < 1.8), 0.4, 0.0
-    )
-    run = simulate_cylinder(
-        command, dt=dt, load_mass=500.0, gravity=True, params=CylinderParams(), substeps=substeps
-    )
-    return run, command
-
-
-def _demo(out: Path, plots: bool) -> dict[str, float]:
-    start = time.perf_counter()
-    run, command = step_response()
-    wall = time.perf_counter() - start
-    extend = (run.t >= 0.5) & (run.t < 0.8)
-    retract = (run.t >= 1.5) & (run.t < 1.8)
-    summary = {
-        "extend_velocity_m_s": float(run.v[extend].mean()),
-        "retract_velocity_m_s": float(run.v[retract].mean()),
-        "stroke_travel_m": float(run.x.max() - run.x.min()),
-        "pa_max_bar": float(run.pa.max() / 1e5),
-        "pb_max_bar": float(run.pb.max() / 1e5),
-        "pressure_min_bar": float(min(run.pa.min(), run.pb.min()) / 1e5),
-        "wall_s": wall,
-    }
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "step_response.json").write_text(json.dumps(summary, indent=2) + "\n")
-    np.savez(out / "step_response.npz", command=command, **vars(run))
-    if plots:
-        from dualarm.plots import plot_cylinder_run
-
-        plot_cylinder_run(run, command, out / "step_response.png")
-    return summary
-
-
-JOINT_NAMES = ("J1", "J2", "J3", "J4", "J5", "J6", "J7")
-
-
-def _design_report(scenario_name: str, out: Path, plots: bool) -> dict:
-    from dualarm._core import Scenario
-
-    report = Scenario.load(scenario_name).design_report()
-    summary: dict = {"scenario": scenario_name}
-    for side in ("left", "right"):
-        arm = report[side]
-        summary[side] = {
-            "min_singular_value_m": float(arm["min_singular_value"].min()),
-            "max_reach_ratio": float(arm["reach_ratio"].max()),
-            "joint_margin_deg": np.degrees(arm["joint_margin"]).round(2).tolist(),
-            "stroke_margin_fraction": arm["stroke_margin"].round(4).tolist(),
-            "peak_demand_half_share": arm["demand_half_share"].round(1).tolist(),
-            "peak_demand_min_contact": arm["demand_min_contact"].round(1).tolist(),
-            # A ratio above 1e6 means no static demand at all (a vertical yaw axis): shown as None.
-            "capacity_ratio": [
-                None if r > 1e6 else round(float(r), 3) for r in arm["capacity_ratio"]
-            ],
-            "actuators": arm["actuators"],
-        }
-    c = report["clearance"]
-    summary["clearance"] = {
-        "arms_m": round(c["arms_m"], 4),
-        "links": [int(x) for x in c["links"]],
-        "time_s": c["time_s"],
-        "object_m": round(c["object_m"], 4),
-        "supports_m": None if c["supports_m"] == float("inf") else round(c["supports_m"], 4),
-    }
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "design_report.json").write_text(json.dumps(summary, indent=2) + "\n")
-    a, b = c["links"]
-    print(
-        f"closest approach of the arms: {1e3 * c['arms_m']:.0f} mm between link {a} of arm 1 "
-        f"and link {b} of arm 2 at t = {c['time_s']:.2f} s"
-        + (" (their shapes overlap)" if c["arms_m"] < 0 else "")
-        + f"; arms to the object {1e3 * c['object_m']:.0f} mm"
-        + (
-            ""
-            if summary["clearance"]["supports_m"] is None
-            else f", to the supports {1e3 * c['supports_m']:.0f} mm"
-        )
-    )
-    left = summary["left"]
-    print(
-        f"{'joint':>5} {'actuator':>9} {'size':>16} {'stroke':>10} {'valve':>10} "
-        f"{'f_oil':>7} {'margin':>7} {'stroke':>7} {'demand':>9} {'ratio':>6}"
-    )
-    for j, a in enumerate(left["actuators"]):
-        size = (
-            f"{a['bore'] * 1e3:.0f}/{a['rod_diameter'] * 1e3:.0f} mm"
-            if a["kind"] == "cylinder"
-            else f"{a['displacement'] * 1e6:.0f} cm3/rad"
-        )
-        stroke = (
-            f"{a['stroke'] * 1e3:.0f} mm"
-            if a["kind"] == "cylinder"
-            else f"{np.degrees(a['angular_range']):.0f} deg"
-        )
-        unit = "N" if a["kind"] == "cylinder" else "N*m"
-        demand = max(left["peak_demand_half_share"][j], left["peak_demand_min_contact"][j])
-        ratio = left["capacity_ratio"][j]
-        print(
-            f"{JOINT_NAMES[j]:>5} {a['kind']:>9} {size:>16} {stroke:>10} "
-            f"{a['valve_flow_lpm_at_70bar']:>5.0f} L/min {a['natural_frequency_hz']:>5.1f}Hz "
-            f"{left['joint_margin_deg'][j]:>6.1f}° "
-            f"{100 * left['stroke_margin_fraction'][j]:>6.1f}% "
-            f"{demand:>7.0f} {unit:<3} {'-' if ratio is None else f'{ratio:.2f}':>5}"
-        )
-    for side in ("left", "right"):
-        s = summary[side]
-        print(
-            f"{side}: smallest Jacobian singular value {s['min_singular_value_m']:.3f} m, "
-            f"largest shoulder-wrist distance {100 * s['max_reach_ratio']:.1f} % of full reach"
-        )
-    if plots:
-        from dualarm.plots import plot_singular_values
-
-        plot_singular_values(report, out / "singular_values.png")
-    return summary
 
 
 def _value(text: str) -> object:
@@ -164,19 +44,6 @@ def _scenario(name: str, sets: list[str]) -> Scenario:
     scenario = Scenario.load(name)
     overrides = _overrides(sets)
     return scenario.with_overrides(overrides) if overrides else scenario
-
-
-def _key_values(scenario: Scenario) -> dict[str, object]:
-    """The scenario's value of every declared key without an index (absent keys left out)."""
-    table = tomllib.loads(scenario.to_toml())
-    values = {}
-    for k in scenario_keys():
-        node: object = table
-        for part in k["key"].split("."):
-            node = node.get(part) if isinstance(node, dict) else None
-        if node is not None and "[" not in k["key"]:
-            values[k["key"]] = node
-    return values
 
 
 #: Exit statuses: bad input, a run that stopped early (a plant failure), Ctrl-C (128 + SIGINT),
@@ -209,10 +76,6 @@ def _held(written: Path, folder: bool = True) -> int:
     return INTERRUPTED
 
 
-def _json(value: object) -> str:
-    return json.dumps(value, indent=2) + "\n"
-
-
 def _run_metrics(
     metrics: dict, completed: bool, error: str | None, warnings: list[str]
 ) -> dict[str, object]:
@@ -238,7 +101,7 @@ def _run(
             summary = _run_metrics(
                 meta["metrics"], meta["completed"], meta["error"], meta["warnings"]
             )
-            write_text(out / "metrics.json", _json(summary))
+            write_json(out / "metrics.json", summary)
             raise
         plots = False
     else:
@@ -247,7 +110,7 @@ def _run(
     with deferred_interrupt():
         if not stream:
             result.save(out / "run", overwrite=True)
-        write_text(out / "metrics.json", _json(metrics))
+        write_json(out / "metrics.json", metrics)
         for w in result.warnings:
             print(f"warning: {w}")
         if plots and len(result.arrays["time"]):
@@ -255,72 +118,19 @@ def _run(
     return metrics, _stopped(result)
 
 
-def _reproduce(out: Path, plots: bool) -> tuple[dict, int]:
-    from dualarm import table_ii
-    from dualarm.simulation import Simulator
-
-    start = time.perf_counter()
-    base = Scenario.load("paper")
-    runs = {}
-    for k, v in enumerate(table_ii.VARIANTS, start=1):
-        scenario = base.with_overrides(v.overrides) if v.overrides else base
-        label = f"{v.label} {k}/{len(table_ii.VARIANTS)}"
-        runs[v.key] = Simulator(scenario).run(
-            controller=v.controller, label=label, raise_on_error=False
-        )
-        if not runs[v.key].completed:
-            # Ctrl-C or a plant failure: keep the partial log, compare nothing.
-            with deferred_interrupt():
-                for key, run in runs.items():
-                    run.save(out / key, overwrite=True)
-                print(f"the {v.label} run did not finish; its partial log is in {out}/")
-                write_text(
-                    out / "metrics.json", _json({v.key: runs[v.key].metrics(), "completed": False})
-                )
-            return {"completed": False}, _stopped(runs[v.key])
-    metrics = {key: run.metrics() for key, run in runs.items()}
-    table = table_ii.rows(metrics)
-    true_mass = float(metrics["cmc"]["true_mass_kg"])
-    reduction = {
-        baseline: {
-            name: table_ii.reduction(metrics[baseline][key], metrics["cmc"][key])
-            for name, key in table_ii.REDUCTION_KEYS.items()
-        }
-        for baseline in ("pc", "pc_adaptive")
-    }
-    summary = {
-        **metrics,
-        "variants": {
-            v.key: {"controller": v.controller, "overrides": v.overrides, "label": v.label}
-            for v in table_ii.VARIANTS
-        },
-        "reduction_pct": reduction["pc"],
-        "reduction_pct_vs_pc_adaptive": reduction["pc_adaptive"],
-        "table_ii": table,
-        "paper": table_ii.PAPER,
-        "completed": True,
-        "wall_s": time.perf_counter() - start,
-    }
-    text = table_ii.markdown(table, true_mass)
-    with deferred_interrupt():
-        for key, run in runs.items():
-            run.save(out / key, overwrite=True)
-        write_text(out / "metrics.json", _json(summary))
-        write_text(out / "table_ii.md", text)
-        print(text)
-        cmc = metrics["cmc"]
-        print(
-            f"mass estimate at 12 s: {cmc['mass_estimate_final_kg']:.2f} kg "
-            f"({cmc['mass_estimate_error_pct']:+.2f} %), converged: {cmc['mass_converged']}"
-        )
-        if plots:
-            from dualarm.plots import plot_fig7, plot_fig8, plot_fig9
-
-            hold = runs["cmc"].scenario.motion_start
-            plot_fig7(runs["pc"].arrays, runs["cmc"].arrays, out / "fig7.png", hold)
-            plot_fig8(runs["pc"].arrays, runs["cmc"].arrays, out / "fig8.png", hold)
-            plot_fig9(runs["cmc"].arrays, true_mass, out / "fig9.png", hold)
-    return summary, 0
+def _reproduced(done: Reproduction, out: Path) -> int:
+    """Reports what `dualarm reproduce` made and returns its exit status."""
+    unfinished = done.unfinished
+    if unfinished is not None:
+        print(f"the {unfinished.label} run did not finish; its partial log is in {out}/")
+        return _stopped(done.runs[unfinished.key])
+    print(done.table)
+    cmc = done.summary["cmc"]
+    print(
+        f"mass estimate at 12 s: {cmc['mass_estimate_final_kg']:.2f} kg "
+        f"({cmc['mass_estimate_error_pct']:+.2f} %), converged: {cmc['mass_converged']}"
+    )
+    return 0
 
 
 def _saved_run(path: Path) -> Result:
@@ -419,32 +229,6 @@ def _sweep(args: argparse.Namespace, out: Path) -> int:
     return STOPPED if failed else 0
 
 
-def scenario_reference() -> str:
-    """docs/scenario-reference.md: every scenario key with its type, unit, default, allowed
-    range and meaning, from the declarations the validation checks (so the two cannot drift)."""
-    lines = [
-        "# Scenario keys",
-        "",
-        "Generated by `dualarm keys --markdown` from the declarations the validation checks;",
-        "`[i]` is an index (a joint from 0, a fault from 0). A key without a default is required",
-        "wherever its table appears; the built-in `paper` sets all of them but the faults'.",
-        "",
-        "| key | type | unit | default | allowed | meaning |",
-        "|---|---|---|---|---|---|",
-    ]
-    for k in scenario_keys():
-        cells = [
-            f"`{k['key']}`",
-            k["type"],
-            k["unit"],
-            k["default"] or "—",
-            k["range"],
-            k["meaning"],
-        ]
-        lines.append("| " + " | ".join(str(c).replace("|", "\\|") for c in cells) + " |")
-    return "\n".join(lines) + "\n"
-
-
 def _faults(out: Path, workers: int | None, plots: bool) -> int:
     from dualarm import faults
 
@@ -452,7 +236,7 @@ def _faults(out: Path, workers: int | None, plots: bool) -> int:
     text = faults.markdown(outcomes)
     with deferred_interrupt():
         write_text(out / "faults.md", text)
-        write_text(out / "faults.json", _json([o.__dict__ for o in outcomes]))
+        write_json(out / "faults.json", [o.__dict__ for o in outcomes])
         if plots:
             faults.plot(outcomes, str(out / "faults.png"))
     print(text, end="")
@@ -610,12 +394,13 @@ def main(argv: list[str] | None = None) -> int:
 
 def _dispatch(args: argparse.Namespace) -> int:
     if args.command == "demo":
-        summary = _demo(args.out, plots=not args.no_plots)
+        summary = demo(args.out, plots=not args.no_plots)
         for key, value in summary.items():
             print(f"{key:>24}: {value:.4g}")
         print(f"wrote {args.out}/")
     elif args.command == "design-report":
-        _design_report(args.scenario, args.out, plots=not args.no_plots)
+        _, text = design_report(args.scenario, args.out, plots=not args.no_plots)
+        print(text, end="")
         print(f"wrote {args.out}/")
     elif args.command == "run":
         scenario = _scenario(args.scenario, args.set)
@@ -633,9 +418,10 @@ def _dispatch(args: argparse.Namespace) -> int:
     elif args.command == "reproduce":
         out = _output_folder(args.out, "dualarm-reproduce", args.force)
         try:
-            _, status = _reproduce(out, plots=not args.no_plots)
+            done = reproduce(out, plots=not args.no_plots)
         except HeldInterrupt:
             return _held(out)
+        status = _reproduced(done, out)
         print(f"wrote {out}/")
         return status
     elif args.command == "compare":
@@ -684,16 +470,11 @@ def _dispatch(args: argparse.Namespace) -> int:
         print(Scenario.annotated(args.scenario, _overrides(args.set)), end="")
     elif args.command == "keys":
         if args.markdown:
-            print(scenario_reference(), end="")
+            print(reference.scenario_reference(), end="")
         else:
-            values = _key_values(Scenario.load(args.scenario)) if args.scenario else {}
-            for k in scenario_keys():
-                unit = f" [{k['unit']}]" if k["unit"] else ""
-                default = f", default {k['default']}" if k["default"] else ""
-                value = f" = {values[k['key']]!r}" if k["key"] in values else ""
-                print(
-                    f"{k['key']}{value}{unit}: {k['type']}, {k['range']}{default}. {k['meaning']}"
-                )
+            scenario = Scenario.load(args.scenario) if args.scenario else None
+            for line in reference.key_lines(scenario):
+                print(line)
     elif args.command == "metrics":
         for key, m in metric_info().items():
             print(f"{key} [{m['unit']}] ({', '.join(m['runs'])}): {m['definition']}")

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import csv
 import io
+import json
 import os
 import signal
 import tempfile
@@ -104,6 +105,11 @@ def write_new(out: Path, write: Callable[[Path], None], overwrite: bool = False)
 def write_text(out: Path, text: str) -> Path:
     """Writes `text` to `out`, replacing it atomically (a summary in a command's output folder)."""
     return write_new(out, lambda p: p.write_text(text), overwrite=True)
+
+
+def write_json(out: Path, value: object) -> Path:
+    """Writes `value` as indented JSON to `out`, replacing it atomically."""
+    return write_text(out, json.dumps(value, indent=2) + "\n")
 
 
 def write_csv(out: Path, rows: list[dict[str, object]]) -> Path:
