@@ -17,9 +17,15 @@ from dualarm._core import (  # noqa: E402
     scenario_keys,
 )
 from dualarm.comparison import Comparison, compare, variants  # noqa: E402
-from dualarm.errors import Error, ResultFileError, ScenarioError, SimulationError  # noqa: E402
+from dualarm.errors import Error, HeldInterrupt, ResultFileError, ScenarioError  # noqa: E402
 from dualarm.hydraulics import CylinderParams, CylinderRun, simulate_cylinder  # noqa: E402
-from dualarm.simulation import Result, Simulator, metrics_table, run_many  # noqa: E402
+from dualarm.simulation import (  # noqa: E402
+    Result,
+    SimulationError,
+    Simulator,
+    metrics_table,
+    run_many,
+)
 from dualarm.sweeps import Sweep, sweep  # noqa: E402
 
 __all__ = [
@@ -28,6 +34,7 @@ __all__ = [
     "CylinderParams",
     "CylinderRun",
     "Error",
+    "HeldInterrupt",
     "Plant",
     "Result",
     "ResultFileError",

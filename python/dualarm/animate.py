@@ -16,17 +16,29 @@ from __future__ import annotations
 import tomllib
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 
-from dualarm._core import ArmModel
+from dualarm._core import ArmModel, Scenario
 from dualarm.files import write_new
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-    from dualarm.simulation import Result
+
+class RunRecord(Protocol):
+    """What the pictures of a run read of it: a :class:`dualarm.Result` is one. Typed by its
+    shape, so that the pictures need nothing of the module that runs and saves results."""
+
+    arrays: dict[str, np.ndarray]
+    scenario_toml: str
+    scenario_name: str
+    controller: str
+
+    @property
+    def scenario(self) -> Scenario: ...
+
 
 DOF = 7
 CYLINDERS = 3
@@ -77,7 +89,7 @@ def _pose(spec: dict) -> np.ndarray:
     return pose
 
 
-def machine_frames(result: Result, ticks: Sequence[int] | np.ndarray) -> dict[str, np.ndarray]:
+def machine_frames(result: RunRecord, ticks: Sequence[int] | np.ndarray) -> dict[str, np.ndarray]:
     """The machine's geometry at the given ticks of `result` (K of them, A arms), world axes, m:
 
     - ``tick`` (K,), ``time`` (K,) s;
@@ -147,7 +159,7 @@ def machine_frames(result: Result, ticks: Sequence[int] | np.ndarray) -> dict[st
     return frames
 
 
-def tracked_paths(result: Result) -> tuple[np.ndarray, np.ndarray]:
+def tracked_paths(result: RunRecord) -> tuple[np.ndarray, np.ndarray]:
     """Desired and actual path (N, 3) of what the run tracks: {O} with two arms, else the flange."""
     a = result.arrays
     if "object_position" in a:
@@ -155,7 +167,7 @@ def tracked_paths(result: Result) -> tuple[np.ndarray, np.ndarray]:
     return a["desired_flange_position"], a["flange_position"]
 
 
-def _row_period(result: Result) -> float:
+def _row_period(result: RunRecord) -> float:
     """Simulated time between the log's rows: the control period × ``log.every``."""
     table = tomllib.loads(result.scenario_toml)
     every = table.get("log", {}).get("every", 1)
@@ -163,7 +175,7 @@ def _row_period(result: Result) -> float:
 
 
 def _frame_ticks(
-    result: Result, fps: float, every: int | None, seconds: float | None
+    result: RunRecord, fps: float, every: int | None, seconds: float | None
 ) -> np.ndarray:
     """Every `every`-th tick (by default those of real time at `fps`), of the first `seconds`."""
     if not fps > 0:
@@ -183,7 +195,7 @@ def _frame_ticks(
     return np.arange(0, n, every)
 
 
-def _scene(result: Result, frames: dict[str, np.ndarray], dpi: int) -> tuple[Figure, Callable]:
+def _scene(result: RunRecord, frames: dict[str, np.ndarray], dpi: int) -> tuple[Figure, Callable]:
     """The figure with every artist made once, and a function that moves them to frame k: setting
     data on existing artists is several times faster than drawing the axes anew."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -287,7 +299,7 @@ def _ffmpeg() -> str | None:
 
 
 def animate(
-    result: Result,
+    result: RunRecord,
     out: Path | str,
     *,
     fps: float = 25,

@@ -32,7 +32,7 @@ from dualarm._core import (
     __version__,
     channel_info,
 )
-from dualarm.errors import ResultFileError, SimulationError
+from dualarm.errors import Error, ResultFileError
 from dualarm.files import deferred_interrupt, refuse_existing, write_new, write_text
 from dualarm.progress import bar as progress_bar
 from dualarm.progress import logger
@@ -48,6 +48,35 @@ CHUNK = 250
 #: 1: provenance at the top level of the JSON; 2: in its ``manifest``, with time, host and
 #: whether the build had local changes; 3: a streamed log's ``chunks`` beside it.
 FORMAT_VERSION = 3
+
+
+class SimulationError(Error, RuntimeError):
+    """A run that stopped early: the plant failed, or the loop's watch found what makes the rest
+    of the run meaningless (a non-finite valve command, a rigid grasp whose closure drifted).
+
+    Says when and where: ``time`` (s), ``arm`` and ``joint`` (0-based, or None), ``quantity``
+    and its ``value``; ``result`` is the partial :class:`~dualarm.Result`, its log kept up to
+    the tick that failed."""
+
+    def __init__(self, stop: dict, result: Result) -> None:
+        self.stop = stop
+        self.time: float = stop["time"]
+        self.arm: int | None = stop["arm"]
+        self.joint: int | None = stop["joint"]
+        self.quantity: str = stop["quantity"]
+        self.value: float = stop["value"]
+        self.reason: str = stop["reason"]
+        self.result = result
+        where = "".join(
+            f", {label} {index + 1}"
+            for label, index in (("arm", self.arm), ("joint", self.joint))
+            if index is not None
+        )
+        super().__init__(f"the run stopped at t = {self.time:.3f} s{where}: {self.reason}")
+
+    def __reduce__(self) -> tuple:
+        # Through its arguments, so that it crosses to and from a process pool or a cluster.
+        return (SimulationError, (self.stop, self.result))
 
 
 @dataclass
@@ -74,7 +103,7 @@ class Result:
     #: Whether the build had uncommitted changes to tracked files (None: not known).
     local_changes: bool | None = __git_dirty__
     #: Where and when a run that stopped early stopped (time, arm, joint, quantity, value,
-    #: reason), as :class:`~dualarm.errors.SimulationError` carries it; None otherwise.
+    #: reason), as :class:`SimulationError` carries it; None otherwise.
     stop: dict | None = None
     #: A log streamed to disk: its chunk files, in order, beside the result's JSON (`arrays` is
     #: then empty in the run's own result; :meth:`load` joins them).
@@ -395,7 +424,7 @@ class Simulator:
         `progress` shows a bar (None: only when stderr is a terminal); `label` names it.
         `stop` ends the run between chunks from another thread, as Ctrl-C does from the main
         thread. A run the plant or the loop's watch stops raises
-        :class:`~dualarm.errors.SimulationError` (when, where, why, and the partial result), or
+        :class:`SimulationError` (when, where, why, and the partial result), or
         with `raise_on_error` false returns that result (``error`` and ``stop`` set).
 
         `stream_to` (a new or empty folder; any folder with `stream_overwrite`) streams the log

@@ -13,15 +13,12 @@ from __future__ import annotations
 
 import tomllib
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
-from dualarm.animate import ARMS, TRIAD, machine_frames, tracked_paths
+from dualarm.animate import ARMS, TRIAD, RunRecord, machine_frames, tracked_paths
 from dualarm.files import write_new
-
-if TYPE_CHECKING:
-    from dualarm.simulation import Result
 
 #: The timeline every entity is logged on: simulated time, s.
 TIMELINE = "sim_time"
@@ -31,7 +28,7 @@ AXES_RGB = ((230, 0, 0), (0, 170, 0), (0, 0, 230))
 XYZ = ["x", "y", "z"]
 
 
-def _series(frames: dict[str, np.ndarray], result: Result) -> dict[str, tuple[np.ndarray, list]]:
+def _series(frames: dict[str, np.ndarray], result: RunRecord) -> dict[str, tuple[np.ndarray, list]]:
     """The time series at the frames' ticks: entity under ``series/`` → (values (K, m), names)."""
     a, ticks = result.arrays, frames["tick"]
     out = {
@@ -64,7 +61,7 @@ def _series(frames: dict[str, np.ndarray], result: Result) -> dict[str, tuple[np
 def _log(
     rr: Any,
     rec: Any,
-    result: Result,
+    result: RunRecord,
     frames: dict[str, np.ndarray],
     series: dict[str, tuple[np.ndarray, list]],
 ) -> None:
@@ -130,7 +127,7 @@ def _log(
 
 
 def write_recording(
-    result: Result, out: Path | str, *, every: int = 10, overwrite: bool = False
+    result: RunRecord, out: Path | str, *, every: int = 10, overwrite: bool = False
 ) -> Path:
     """Writes a Rerun recording of `result` to `out` (``.rrd``) and returns its path: the arms
     with their cylinders, the object box and the grasp frames {T1}, {T2} (the flange's frame
