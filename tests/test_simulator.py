@@ -151,11 +151,11 @@ def test_reproduce_writes_table_ii_and_the_reductions(tmp_path: Path) -> None:
     out = tmp_path / "repro"
     assert main(["reproduce", "--out", str(out), "--no-plots"]) == 0
     summary = json.loads((out / "metrics.json").read_text())
-    runs = {"pc", "pc_adaptive", "pc_no_model", "cmc"}
+    runs = {"pc", "pc-adaptive", "pc_no_model", "cmc"}
     assert runs | {"reduction_pct", "table_ii", "paper", "wall_s", "variants"} <= summary.keys()
-    assert summary["variants"]["pc_adaptive"]["controller"] == "pc-adaptive"
+    assert summary["variants"]["pc-adaptive"]["controller"] == "pc-adaptive"
     assert summary["variants"]["pc_no_model"]["overrides"] == {"controller.pc.payload": "none"}
-    pc, adaptive, cmc = summary["pc"], summary["pc_adaptive"], summary["cmc"]
+    pc, adaptive, cmc = summary["pc"], summary["pc-adaptive"], summary["cmc"]
     for name, key in [
         ("position", "position_error_max_m"),
         ("orientation", "orientation_error_max_deg"),
@@ -163,7 +163,7 @@ def test_reproduce_writes_table_ii_and_the_reductions(tmp_path: Path) -> None:
         ("internal_moment", "internal_moment_max_nm"),
     ]:
         assert summary["reduction_pct"][name] == pytest.approx(100 * (1 - cmc[key] / pc[key]))
-        assert summary["reduction_pct_vs_pc_adaptive"][name] == pytest.approx(
+        assert summary["reduction_pct_vs_pc-adaptive"][name] == pytest.approx(
             100 * (1 - cmc[key] / adaptive[key])
         )
     # What this implementation achieves against both baselines (docs/results.md).
@@ -195,7 +195,11 @@ def test_reproduce_writes_table_ii_and_the_reductions(tmp_path: Path) -> None:
     assert paper["cmc_position_error_max_m_as_read"] == 0.547e-3
     assert paper["table_ii_as_printed"]["cmc"]["position_error_max_m"] == 0.547e-4
     assert (out / "pc.npz").exists() and (out / "cmc.json").exists()
-    assert (out / "pc_adaptive.npz").exists() and (out / "pc_no_model.json").exists()
+    assert (out / "pc-adaptive.npz").exists() and (out / "pc_no_model.json").exists()
+    assert not (out / "pc_adaptive.json").exists()
+    assert rows["internal_force_rms_n"]["reduction_vs_pc-adaptive_pct"] == pytest.approx(
+        100 * (1 - cmc["internal_force_rms_n"] / adaptive["internal_force_rms_n"])
+    )
 
 
 def test_ctrl_c_stops_a_run_and_keeps_what_was_computed(ctrl_c_handled) -> None:
@@ -305,19 +309,17 @@ def test_under_a_compliant_grasp_cmc_holds_where_the_adaptive_pc_rings_up() -> N
     assert pc["valve_saturation_fraction"] > 0.02
 
 
-def test_a_result_saved_before_the_log_split_still_loads(tmp_path: Path) -> None:
+def test_a_result_saved_before_internal_wrench_excess_was_logged_still_loads(
+    tmp_path: Path,
+) -> None:
     s = dualarm.Scenario.load("paper").with_overrides({"trajectory.duration": 0.05})
     result = dualarm.Simulator(s).run(controller="cmc", progress=False)
     result.save(tmp_path / "new")
     old = dict(result.arrays)
-    old["wrist_wrenches"] = old.pop("true_grasp_wrenches")
-    del old["internal_wrench_excess"], old["measured_wrist_wrenches"]
+    del old["internal_wrench_excess"]
     np.savez_compressed(tmp_path / "old.npz", **old)
     (tmp_path / "old.json").write_text((tmp_path / "new.json").read_text())
     back = dualarm.Result.load(tmp_path / "old")
-    np.testing.assert_array_equal(
-        back.arrays["true_grasp_wrenches"], result.arrays["true_grasp_wrenches"]
-    )
     np.testing.assert_array_equal(
         back.arrays["internal_wrench_excess"], result.arrays["internal_wrench_excess"]
     )

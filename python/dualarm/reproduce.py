@@ -58,14 +58,14 @@ def run_variants() -> dict[str, Result]:
 def summarize(runs: dict[str, Result], wall_s: float) -> dict[str, Any]:
     """``metrics.json`` of a reproduction whose runs all finished: each run's metrics by its key,
     the variants, CMC's reductions against PC and PC-adaptive (``reduction_pct``,
-    ``reduction_pct_vs_pc_adaptive``), Table II's rows, the paper's values and `wall_s`."""
+    ``reduction_pct_vs_pc-adaptive``), Table II's rows, the paper's values and `wall_s`."""
     metrics = {key: run.metrics() for key, run in runs.items()}
     reduction = {
         baseline: {
             name: table_ii.reduction(metrics[baseline][key], metrics["cmc"][key])
             for name, key in table_ii.REDUCTION_KEYS.items()
         }
-        for baseline in ("pc", "pc_adaptive")
+        for baseline in ("pc", "pc-adaptive")
     }
     return {
         **metrics,
@@ -74,7 +74,7 @@ def summarize(runs: dict[str, Result], wall_s: float) -> dict[str, Any]:
             for v in table_ii.VARIANTS
         },
         "reduction_pct": reduction["pc"],
-        "reduction_pct_vs_pc_adaptive": reduction["pc_adaptive"],
+        "reduction_pct_vs_pc-adaptive": reduction["pc-adaptive"],
         "table_ii": table_ii.rows(metrics),
         "paper": table_ii.PAPER,
         "completed": True,

@@ -264,9 +264,6 @@ class Result:
             except (OSError, EOFError, ValueError, zipfile.BadZipFile) as e:
                 raise ResultFileError(f"{f}: {' '.join(str(e).split())}") from e
         arrays = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]} if parts else {}
-        # Files written before the log split the true grasp wrenches from the sensors' readings.
-        if "wrist_wrenches" in arrays:
-            arrays["true_grasp_wrenches"] = arrays.pop("wrist_wrenches")
         if "internal_wrench_excess" not in arrays and "eta_opt" in arrays:
             arrays["internal_wrench_excess"] = arrays["eta"] - arrays["eta_opt"]
         return cls(

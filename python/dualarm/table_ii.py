@@ -68,7 +68,7 @@ VARIANTS = (
         "the paper's PC: each arm's adaptive VDC, half the initial object estimate held fixed",
     ),
     Variant(
-        "pc_adaptive",
+        "pc-adaptive",
         "pc-adaptive",
         {},
         "PC-adaptive",
@@ -128,8 +128,8 @@ def rows(metrics: dict[str, dict[str, Any]]) -> list[dict[str, Any]]:
             row[v.key] = factor * metrics[v.key][key]
         cmc = metrics["cmc"][key]
         row["reduction_vs_pc_pct"] = reduction(metrics["pc"][key], cmc) if reduced else None
-        row["reduction_vs_pc_adaptive_pct"] = (
-            reduction(metrics["pc_adaptive"][key], cmc) if reduced else None
+        row["reduction_vs_pc-adaptive_pct"] = (
+            reduction(metrics["pc-adaptive"][key], cmc) if reduced else None
         )
         row["paper_pc"] = factor * paper_pc[key] if key in paper_pc else None
         row["paper_cmc"] = factor * paper_cmc[key] if key in paper_cmc else None
@@ -172,7 +172,7 @@ def markdown(table: list[dict[str, Any]], true_mass: float) -> str:
         cells = [_cell(row.get(v.key)) for v in VARIANTS]
         cells += [
             _pct(row.get("reduction_vs_pc_pct")),
-            _pct(row.get("reduction_vs_pc_adaptive_pct")),
+            _pct(row.get("reduction_vs_pc-adaptive_pct")),
             _cell(row.get("paper_pc")),
             _cell(row.get("paper_cmc")),
             "–" if row.get("paper_reduction_pct") is None else f"{row['paper_reduction_pct']} %",
