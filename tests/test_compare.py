@@ -234,3 +234,12 @@ def test_the_compare_command_writes_its_files(tmp_path, capsys):
         assert len(list(csv.DictReader(f))) == n
     assert main(["compare", "--out", str(tmp_path / "w"), "--workers", "0"]) == 2
     assert "workers" in capsys.readouterr().err
+
+
+def test_the_metrics_take_their_units_from_the_core_and_show_them_scaled():
+    info = dualarm.metric_info()
+    assert [m.unit for m in METRICS] == [info[m.key]["unit"] for m in METRICS]
+    shown = {m.key: (m.scale, m.shown_unit) for m in METRICS}
+    assert shown["position_error_rms_m"] == (1e3, "mm")
+    assert shown["internal_moment_max_nm"] == (1.0, "N·m")
+    assert shown["orientation_error_max_deg"] == (1.0, "deg")
