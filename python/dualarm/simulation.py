@@ -32,8 +32,8 @@ from dualarm._core import (
     __version__,
     channel_info,
 )
-from dualarm.errors import ResultFileError, SimulationError
-from dualarm.files import refuse_existing, write_new
+from dualarm.errors import Error, ResultFileError
+from dualarm.files import deferred_interrupt, refuse_existing, write_new, write_text
 from dualarm.progress import bar as progress_bar
 from dualarm.progress import logger
 
@@ -48,6 +48,35 @@ CHUNK = 250
 #: 1: provenance at the top level of the JSON; 2: in its ``manifest``, with time, host and
 #: whether the build had local changes; 3: a streamed log's ``chunks`` beside it.
 FORMAT_VERSION = 3
+
+
+class SimulationError(Error, RuntimeError):
+    """A run that stopped early: the plant failed, or the loop's watch found what makes the rest
+    of the run meaningless (a non-finite valve command, a rigid grasp whose closure drifted).
+
+    Says when and where: ``time`` (s), ``arm`` and ``joint`` (0-based, or None), ``quantity``
+    and its ``value``; ``result`` is the partial :class:`~dualarm.Result`, its log kept up to
+    the tick that failed."""
+
+    def __init__(self, stop: dict, result: Result) -> None:
+        self.stop = stop
+        self.time: float = stop["time"]
+        self.arm: int | None = stop["arm"]
+        self.joint: int | None = stop["joint"]
+        self.quantity: str = stop["quantity"]
+        self.value: float = stop["value"]
+        self.reason: str = stop["reason"]
+        self.result = result
+        where = "".join(
+            f", {label} {index + 1}"
+            for label, index in (("arm", self.arm), ("joint", self.joint))
+            if index is not None
+        )
+        super().__init__(f"the run stopped at t = {self.time:.3f} s{where}: {self.reason}")
+
+    def __reduce__(self) -> tuple:
+        # Through its arguments, so that it crosses to and from a process pool or a cluster.
+        return (SimulationError, (self.stop, self.result))
 
 
 @dataclass
@@ -74,7 +103,7 @@ class Result:
     #: Whether the build had uncommitted changes to tracked files (None: not known).
     local_changes: bool | None = __git_dirty__
     #: Where and when a run that stopped early stopped (time, arm, joint, quantity, value,
-    #: reason), as :class:`~dualarm.errors.SimulationError` carries it; None otherwise.
+    #: reason), as :class:`SimulationError` carries it; None otherwise.
     stop: dict | None = None
     #: A log streamed to disk: its chunk files, in order, beside the result's JSON (`arrays` is
     #: then empty in the run's own result; :meth:`load` joins them).
@@ -174,7 +203,11 @@ class Result:
         ending in ``.npz`` or ``.json`` names the pair too, and any other suffix is kept
         (``exp.1`` writes ``exp.1.npz``). An existing file is replaced only with `overwrite`,
         and then by an atomic rename: never written through, so a symlink there is replaced, not
-        followed. Raises :class:`~dualarm.errors.ResultFileError` naming the file."""
+        followed. Raises :class:`~dualarm.errors.ResultFileError` naming the file.
+
+        A Ctrl-C while it writes waits until both files are written, then raises
+        :class:`~dualarm.errors.HeldInterrupt` (a ``KeyboardInterrupt``); a second one stops the
+        write at once, and leaves no part of the file it was writing."""
         npz, meta_file = _result_files(path)
         if not overwrite:
             refuse_existing(npz, meta_file)  # both, before either is written
@@ -191,9 +224,9 @@ class Result:
             # A streamed run's own result points at its chunks; once loaded, the arrays are whole.
             "chunks": self.chunks if not self.arrays else [],
         }
-        write_new(npz, lambda p: np.savez_compressed(p, **self.arrays), overwrite=True)
-        text = json.dumps(meta, indent=2) + "\n"
-        write_new(meta_file, lambda p: p.write_text(text), overwrite=True)
+        with deferred_interrupt():
+            write_new(npz, lambda p: np.savez_compressed(p, **self.arrays), overwrite=True)
+            write_text(meta_file, json.dumps(meta, indent=2) + "\n")
 
     @classmethod
     def load(cls, path: Path | str) -> Result:
@@ -231,9 +264,6 @@ class Result:
             except (OSError, EOFError, ValueError, zipfile.BadZipFile) as e:
                 raise ResultFileError(f"{f}: {' '.join(str(e).split())}") from e
         arrays = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]} if parts else {}
-        # Files written before the log split the true grasp wrenches from the sensors' readings.
-        if "wrist_wrenches" in arrays:
-            arrays["true_grasp_wrenches"] = arrays.pop("wrist_wrenches")
         if "internal_wrench_excess" not in arrays and "eta_opt" in arrays:
             arrays["internal_wrench_excess"] = arrays["eta"] - arrays["eta_opt"]
         return cls(
@@ -391,7 +421,7 @@ class Simulator:
         `progress` shows a bar (None: only when stderr is a terminal); `label` names it.
         `stop` ends the run between chunks from another thread, as Ctrl-C does from the main
         thread. A run the plant or the loop's watch stops raises
-        :class:`~dualarm.errors.SimulationError` (when, where, why, and the partial result), or
+        :class:`SimulationError` (when, where, why, and the partial result), or
         with `raise_on_error` false returns that result (``error`` and ``stop`` set).
 
         `stream_to` (a new or empty folder; any folder with `stream_overwrite`) streams the log
@@ -399,7 +429,8 @@ class Simulator:
         there and are dropped, so that the log's memory in use is one chunk whatever the run's
         length (the room for the whole log is still reserved, untouched); the run's result is
         saved there as ``run`` (its ``arrays`` empty; ``Result.load(folder / "run")`` joins the
-        chunks)."""
+        chunks). A Ctrl-C while the last chunk and ``run`` are written is held until they are,
+        then raised as :class:`~dualarm.errors.HeldInterrupt`."""
         loop = Run(self.scenario, controller)
         created = datetime.now(UTC).isoformat(timespec="seconds")
         completed = True
@@ -422,8 +453,6 @@ class Simulator:
             completed = False
         finally:
             bar.close()
-            if stream is not None:
-                stream.write(loop)
         logger.info(
             "%s: %d of %d ticks in %.2f s%s",
             name,
@@ -432,6 +461,20 @@ class Simulator:
             time.perf_counter() - start,
             f", stopped: {loop.error}" if loop.error else "",
         )
+        if stream is None:
+            result = self._result(loop, created, completed, None)
+        else:
+            # The log's last rows and the result that lists its chunks are written as one.
+            with deferred_interrupt():
+                stream.write(loop)
+                result = self._result(loop, created, completed, stream)
+                result.save(stream.folder / "run")
+        if raise_on_error and loop.stop is not None:
+            raise SimulationError(loop.stop, result)
+        return result
+
+    def _result(self, loop: Run, created: str, completed: bool, stream: _Stream | None) -> Result:
+        """The result of `loop`, whose log is in memory or, with `stream`, in its chunk files."""
         arrays = {} if stream is not None else _columns(loop.log_arrays())
         ends = stream.ends if stream is not None else arrays
         summary = dict(loop.metrics() or {})
@@ -441,7 +484,7 @@ class Simulator:
                 len(e["on_bound"]) for e in estimates.values()
             )
         summary["true_mass_kg"] = loop.true_mass
-        result = Result(
+        return Result(
             scenario_toml=self.scenario.to_toml(),
             scenario_name=self.scenario.name,
             controller=loop.controller,
@@ -459,11 +502,6 @@ class Simulator:
             stop=loop.stop,
             chunks=stream.names if stream is not None else [],
         )
-        if stream is not None:
-            result.save(stream.folder / "run")
-        if raise_on_error and loop.stop is not None:
-            raise SimulationError(loop.stop, result)
-        return result
 
 
 def run(
