@@ -88,7 +88,7 @@ def _override_case(rng: random.Random, keys: list[str]) -> dict:
 
 def _file_cases(folder: Path, rng: random.Random, n: int) -> list[dict]:
     """Truncated, byte-damaged and self-extending scenario files."""
-    text = (Path(dualarm.__file__).parent / "scenarios" / "paper.toml").read_bytes()
+    text = (Path(__file__).parents[1] / "crates" / "sim" / "scenarios" / "paper.toml").read_bytes()
     cases = []
     for k in range(n):
         path = folder / f"f{k}.toml"

@@ -164,8 +164,8 @@ class Plant:
 Geometry = list[float] | tuple[float, ...] | npt.NDArray[np.float64]
 
 class Run:
-    """A closed-loop run of a scenario under "vdc" (one arm) or a dual-arm controller of
-    :func:`controllers` ("pc", "cmc")."""
+    """A closed-loop run of a scenario under a controller of :func:`controllers`: "vdc" (one
+    arm), or a dual-arm one ("pc", "pc-adaptive", "cmc")."""
 
     def __init__(self, scenario: Scenario, controller: str | None = None) -> None: ...
     @property

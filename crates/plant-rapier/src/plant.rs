@@ -64,27 +64,7 @@ impl RapierPlant {
                 requirement: "\"rigid\" on the rapier engine (its welds are fixed joints)",
             });
         }
-        let ratio = model.settings.control_period / settings.step;
-        if !(settings.step.is_finite() && settings.step > 0.0)
-            || (ratio - ratio.round()).abs() > 1e-9 * ratio
-            || ratio.round() < 1.0
-        {
-            return Err(PlantError::InvalidInput {
-                field: "plant.rapier.step",
-                requirement: "a whole fraction of the control period",
-            });
-        }
-        for (field, n) in [
-            ("plant.rapier.solver_iterations", settings.solver_iterations),
-            ("plant.rapier.pgs_iterations", settings.pgs_iterations),
-        ] {
-            if n == 0 {
-                return Err(PlantError::InvalidInput {
-                    field,
-                    requirement: "at least 1",
-                });
-            }
-        }
+        let steps = settings.steps_per_period(model.settings.control_period)?;
         // A tree cannot hold the barrels and rods: a model that still has them is not simulated
         // lighter without a word.
         if model.arms.iter().any(|a| {
@@ -103,7 +83,7 @@ impl RapierPlant {
         let world = World::new(&model, &q, &state.object, &settings, &surroundings);
         let built_flows = [0, 1].map(|i| model.arms[i].actuators.map(|a| a.model.valve.flow));
         let mut plant = Self {
-            steps: ratio.round() as usize,
+            steps,
             world,
             actuators: [state.arms[0].actuators, state.arms[1].actuators],
             start_time: 0.0,

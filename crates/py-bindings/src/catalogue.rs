@@ -43,10 +43,6 @@ pub(crate) fn channel_info(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
 #[pyfunction]
 pub(crate) fn controllers(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     let d = PyDict::new(py);
-    d.set_item(
-        "vdc",
-        "adaptive VDC of one arm carrying a payload (scenarios with a single_arm table)",
-    )?;
     for e in REGISTRY {
         d.set_item(e.name, e.description)?;
     }

@@ -123,7 +123,13 @@ impl PyScenario {
             Some(o) => override_pairs(o)?,
             None => Vec::new(),
         };
-        annotated(name_or_path, &pairs).map_err(scenario_error)
+        // The text of a scenario that loads but does not build would mislead: validated to the
+        // end first.
+        Scenario::load(name_or_path)
+            .and_then(|s| s.with_overrides(&pairs))
+            .and_then(|s| Setup::build(&s))
+            .and_then(|_| annotated(name_or_path, &pairs))
+            .map_err(scenario_error)
     }
 
     /// The machine as MJCF text for MuJoCo: both arms with their cylinder triangles lumped onto

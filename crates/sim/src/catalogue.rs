@@ -5,11 +5,9 @@
 use crate::controllers::REGISTRY;
 use crate::dual_arm_run::{CHANNELS as DUAL_CHANNELS, CONTACT_CHANNELS, metric as dual};
 use crate::log::ChannelSpec;
-use crate::metrics::PAYLOAD_MASS_FINAL;
 use crate::metrics::{MetricSpec, TRACKING};
-use crate::single_arm_run::CHANNELS as SINGLE_CHANNELS;
 
-/// A declaration and the runs that report it (`vdc` and the dual-arm registry's names). Runs that
+/// A declaration and the runs that report it (the registry's names). Runs that
 /// declare the same name alike share an entry; a name declared differently (the single arm's
 /// `pressures` has one arm's shape) has one entry per declaration.
 #[derive(Clone, Debug, PartialEq)]
@@ -36,12 +34,12 @@ fn add<T: PartialEq>(out: &mut Vec<Listed<T>>, specs: &[&'static T], run: &'stat
 /// Every metric, in the order runs report them; a key has one declaration.
 pub fn metrics() -> Vec<Listed<MetricSpec>> {
     let mut out = Vec::new();
-    add(&mut out, TRACKING, "vdc");
-    add(&mut out, &[&PAYLOAD_MASS_FINAL, &dual::RAMP_IN], "vdc");
     for e in REGISTRY {
         add(&mut out, TRACKING, e.name);
-        add(&mut out, dual::ALL, e.name);
-        add(&mut out, crate::clearance::METRICS, e.name);
+        if e.is_dual_arm() {
+            add(&mut out, dual::ALL, e.name);
+            add(&mut out, crate::clearance::METRICS, e.name);
+        }
         add(&mut out, e.metrics, e.name);
     }
     out
@@ -50,11 +48,14 @@ pub fn metrics() -> Vec<Listed<MetricSpec>> {
 /// Every log channel, in the order runs log them (the contact channels only with supports).
 pub fn channels() -> Vec<Listed<ChannelSpec>> {
     let mut out = Vec::new();
-    add(&mut out, SINGLE_CHANNELS, "vdc");
     for e in REGISTRY {
-        add(&mut out, DUAL_CHANNELS, e.name);
-        add(&mut out, e.channels, e.name);
-        add(&mut out, CONTACT_CHANNELS, e.name);
+        if e.is_dual_arm() {
+            add(&mut out, DUAL_CHANNELS, e.name);
+            add(&mut out, e.channels, e.name);
+            add(&mut out, CONTACT_CHANNELS, e.name);
+        } else {
+            add(&mut out, e.channels, e.name);
+        }
     }
     out
 }

@@ -169,6 +169,19 @@ pub trait ClosedLoop: Send {
     }
 }
 
+/// The run of `setup` under the controller `kind` (the scenario's `controller.kind` when
+/// `None`): the single-arm loop or the dual-arm one, as its registry entry says.
+pub fn run(setup: &Setup, kind: Option<&str>) -> Result<Box<dyn ClosedLoop + Sync>, ScenarioError> {
+    let entry = match kind {
+        Some(name) => controllers::entry(name)?,
+        None => setup.controller(),
+    };
+    Ok(match entry.runs {
+        Runs::SingleArm => Box::new(SingleArmRun::new(setup)?),
+        Runs::DualArm(_) => Box::new(DualArmRun::new(setup, Some(entry.name))?),
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -251,17 +264,4 @@ mod tests {
         let e = RunRecord::new(time_only().0, 0.04, 0.1, 1).unwrap_err();
         assert_eq!(e.key, "trajectory.duration");
     }
-}
-
-/// The run of `setup` under the controller `kind` (the scenario's `controller.kind` when
-/// `None`): the single-arm loop or the dual-arm one, as its registry entry says.
-pub fn run(setup: &Setup, kind: Option<&str>) -> Result<Box<dyn ClosedLoop + Sync>, ScenarioError> {
-    let entry = match kind {
-        Some(name) => controllers::entry(name)?,
-        None => setup.controller(),
-    };
-    Ok(match entry.runs {
-        Runs::SingleArm => Box::new(SingleArmRun::new(setup)?),
-        Runs::DualArm(_) => Box::new(DualArmRun::new(setup, Some(entry.name))?),
-    })
 }

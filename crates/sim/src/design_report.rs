@@ -252,8 +252,8 @@ impl DesignReport {
             shares[1].push([half.1, best.1]);
             report.times.push(t);
         }
-        report.left = track(&left, &path, &report.times, &targets[0], &shares[0])?;
-        report.right = track(&right, &path, &report.times, &targets[1], &shares[1])?;
+        report.left = track(left, path, &report.times, &targets[0], &shares[0])?;
+        report.right = track(right, path, &report.times, &targets[1], &shares[1])?;
         let q: Vec<[JointVector; 2]> = report
             .left
             .joint_angles

@@ -65,7 +65,7 @@ pub fn tick_case(setup: &Setup, kind: &str, ticks_in: usize) -> Result<TickCase,
 /// The plant of `setup` on the engine it names, at rest: with its valves closed it rings but
 /// stays bounded however many periods a benchmark steps it.
 pub fn plant_case(setup: &Setup) -> Result<Box<dyn Environment>, ScenarioError> {
-    engine(&setup.scenario().spec.plant.engine)?(setup)
+    (engine(&setup.scenario().spec.plant.engine)?.build)(setup)
 }
 
 /// Median, smallest and largest of the repeats (µs, or s for a whole run).

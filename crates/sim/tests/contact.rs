@@ -101,9 +101,12 @@ fn the_box_is_picked_carried_and_placed_and_the_table_and_arms_share_its_weight(
 
 #[test]
 fn supports_need_the_rapier_engine() {
-    let e = Scenario::from_toml(
-        "extends = \"pick-carry-place\"\n[plant]\nengine = \"exact\"\n",
-        None,
+    let e = Setup::build(
+        &Scenario::from_toml(
+            "extends = \"pick-carry-place\"\n[plant]\nengine = \"exact\"\n",
+            None,
+        )
+        .unwrap(),
     )
     .unwrap_err();
     assert_eq!(e.key, "supports", "{e}");

@@ -57,7 +57,11 @@ impl Environment for Forwarding {
 #[test]
 fn a_run_over_another_environment_logs_the_same_run() {
     let scenario = Scenario::load("paper").unwrap();
-    for kind in dualarm_sim::controllers::REGISTRY.iter().map(|e| e.name) {
+    for kind in dualarm_sim::controllers::REGISTRY
+        .iter()
+        .filter(|e| e.is_dual_arm())
+        .map(|e| e.name)
+    {
         let mut ours = DualArmRun::new(&Setup::build(&scenario).unwrap(), Some(kind)).unwrap();
         let plant = Forwarding {
             inner: rigid_plant(&Setup::build(&scenario).unwrap()).unwrap(),

@@ -35,8 +35,10 @@ fn the_paper_scenario_loads_and_describes_seven_joints_three_cylinders() {
     }
 }
 
+/// `paper` with `edit`, validated to the end: loaded, then built.
 fn paper_with(edit: &str) -> Result<Scenario, dualarm_sim::ScenarioError> {
-    Scenario::from_toml(&format!("extends = \"paper\"\n{edit}"), None)
+    let s = Scenario::from_toml(&format!("extends = \"paper\"\n{edit}"), None)?;
+    Setup::build(&s).map(|_| s)
 }
 
 #[test]
@@ -144,6 +146,7 @@ fn overrides_create_an_optional_table_and_name_a_misspelt_one() {
     ] {
         let e = paper
             .with_overrides(&[(key.into(), value.clone())])
+            .and_then(|s| Setup::build(&s))
             .unwrap_err()
             .to_string();
         println!("{key}: {e}");
@@ -256,7 +259,7 @@ fn declared_ranges_are_checked_naming_the_key() {
 
 #[test]
 fn a_registered_controller_has_a_table_of_its_own_and_others_are_unknown() {
-    let load = |extra: &str| Scenario::from_toml(&format!("extends = \"paper\"\n{extra}"), None);
+    let load = paper_with;
     // An empty table of a registered controller is its own, and kept for it.
     let s = load("[controller.cmc]\n").unwrap();
     assert!(s.controller_tables["cmc"].is_empty());
@@ -264,10 +267,12 @@ fn a_registered_controller_has_a_table_of_its_own_and_others_are_unknown() {
     // PC and CMC read the shared tables, so a gain in their own table is refused, naming it.
     let e = load("[controller.pc]\nposition_gain = 1.0\n").unwrap_err();
     assert_eq!(e.key, "controller.pc", "{e}");
-    // A name no controller registered is an unknown field of [controller].
+    // A name no controller registered is neither a shared table nor a controller's own.
     let e = load("[controller.lqr]\ngain = 1.0\n").unwrap_err();
     assert!(
-        e.key == "controller.lqr" && e.message.contains("unknown field"),
+        e.key == "controller.lqr"
+            && e.message.contains("neither a shared table")
+            && e.message.contains("pc-adaptive"),
         "{e}"
     );
 }
@@ -374,6 +379,7 @@ fn a_derived_error_names_the_keys_it_came_from() {
                 toml::Value::Float(0.0),
             ]),
         )])
+        .and_then(|s| Setup::build(&s))
         .unwrap_err();
     assert!(e.key.starts_with("arm.joints[3].cylinder"), "{e}");
     assert!(!e.key.contains("hydraulics"), "{e}");
@@ -381,7 +387,7 @@ fn a_derived_error_names_the_keys_it_came_from() {
 
 #[test]
 fn the_rapier_settings_are_checked_naming_the_key() {
-    let load = |extra: &str| Scenario::from_toml(&format!("extends = \"paper\"\n{extra}"), None);
+    let load = paper_with;
     let rapier = "[plant]\nengine = \"rapier\"\n";
     for (table, key) in [
         ("[plant.rapier]\nstep = 0.0003\n", "plant.rapier.step"),

@@ -52,7 +52,7 @@ fn a_derived_file_replaces_its_bases_comments_and_overrides_are_marked() {
         mass.ends_with("# kg · set by override (object.mass)"),
         "{mass}"
     );
-    let bad = vec![("object.mass".to_owned(), toml::Value::Float(-1.0))];
+    let bad = vec![("log.every".to_owned(), toml::Value::Integer(0))];
     let e = annotated("paper", &bad).unwrap_err().to_string();
-    assert!(e.contains("object.mass"), "{e}");
+    assert!(e.contains("log.every"), "{e}");
 }

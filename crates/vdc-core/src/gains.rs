@@ -160,7 +160,7 @@ pub struct ObjectInitialSpec {
 #[serde(deny_unknown_fields)]
 pub struct ControllerSpec {
     /// The controller's name: `vdc` (one arm), or a dual-arm controller of the simulator's
-    /// registry (`pc`, `cmc`).
+    /// registry (`pc`, `pc-adaptive`, `cmc`).
     pub kind: String,
     /// The nominal model's factors.
     pub uncertainty: UncertaintySpec,

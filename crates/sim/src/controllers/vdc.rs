@@ -10,8 +10,7 @@ use crate::single_arm_run::CHANNELS;
 /// The registry's line.
 pub const ENTRY: ControllerEntry = ControllerEntry {
     name: "vdc",
-    description: "one arm under adaptive VDC, carrying its share of the object (the \
-                  single-arm-circle scenario; the exact engine only)",
+    description: "adaptive VDC of one arm carrying a payload (scenarios with a single_arm table)",
     channels: CHANNELS,
     metrics: &[&PAYLOAD_MASS_FINAL, &RAMP_IN],
     check_table: super::no_own_table,

@@ -401,8 +401,8 @@ pub const KEYS: &[Key] = &[
         "text",
         "",
         None,
-        Other("\"vdc\" or a name of the controller registry"),
-        "The controller's name: `vdc` (one arm), or a dual-arm controller of the simulator's registry (`pc`, `cmc`).",
+        Other("a name of the controller registry"),
+        "The controller's name: `vdc` (one arm), or a dual-arm controller of the simulator's registry (`pc`, `pc-adaptive`, `cmc`).",
     ),
     key(
         "controller.<name>",
@@ -410,7 +410,7 @@ pub const KEYS: &[Key] = &[
         "",
         None,
         Other("checked by that controller"),
-        "The own gains of the registered controller <name>; pc and cmc read the shared tables and take none.",
+        "The own gains of the registered controller <name>: `payload` for pc; the others read the shared tables and take none.",
     ),
     key(
         "controller.uncertainty.inertia",

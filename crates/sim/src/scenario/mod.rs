@@ -21,19 +21,17 @@ mod validate;
 pub use spec::*;
 use std::collections::BTreeMap;
 
-/// The built-in scenarios: (name, TOML text). The files ship inside the Python package.
+/// The built-in scenarios: (name, TOML text), from `crates/sim/scenarios/`, compiled into the
+/// library (and so into the Python package's core): the one list of them, on both sides.
 pub const BUILTIN: &[(&str, &str)] = &[
-    (
-        "paper",
-        include_str!("../../../../python/dualarm/scenarios/paper.toml"),
-    ),
+    ("paper", include_str!("../../scenarios/paper.toml")),
     (
         "single-arm-circle",
-        include_str!("../../../../python/dualarm/scenarios/single-arm-circle.toml"),
+        include_str!("../../scenarios/single-arm-circle.toml"),
     ),
     (
         "pick-carry-place",
-        include_str!("../../../../python/dualarm/scenarios/pick-carry-place.toml"),
+        include_str!("../../scenarios/pick-carry-place.toml"),
     ),
 ];
 

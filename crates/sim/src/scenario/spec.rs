@@ -182,7 +182,7 @@ pub struct PlantSpec {
     pub baumgarte_damping: f64,
     /// Initial pressures: the chamber against the load at this fraction of the supply pressure.
     pub low_side_fraction: f64,
-    /// The physics engine (`setup::plant::ENGINES`): "exact", the closed chain of
+    /// The physics engine (the set-up's engine table): "exact", the closed chain of
     /// `dualarm-plant`, or "rapier", the rapier3d engine of `dualarm-plant-rapier`.
     #[serde(default = "exact")]
     pub engine: String,
@@ -190,36 +190,13 @@ pub struct PlantSpec {
     /// (`ArmModel::lumped`), in the exact engine too: the machine the rapier engine simulates.
     #[serde(default)]
     pub lumped_cylinders: bool,
-    /// The rapier engine's step and solver.
+    /// The rapier engine's step and solver (its settings, defaults and checks are the engine's).
     #[serde(default)]
-    pub rapier: RapierSpec,
+    pub rapier: dualarm_plant_rapier::RapierSettings,
 }
 
 fn exact() -> String {
     "exact".into()
-}
-
-/// The rapier engine's step and solver (`plant.engine = "rapier"`).
-#[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields, default)]
-pub struct RapierSpec {
-    /// One rapier step (s); a whole number of them per control period.
-    pub step: f64,
-    /// rapier's solver substeps per step.
-    pub solver_iterations: usize,
-    /// Projected Gauss–Seidel sweeps per substep.
-    pub pgs_iterations: usize,
-}
-
-impl Default for RapierSpec {
-    fn default() -> Self {
-        let d = dualarm_plant_rapier::RapierSettings::default();
-        Self {
-            step: d.step,
-            solver_iterations: d.solver_iterations,
-            pgs_iterations: d.pgs_iterations,
-        }
-    }
 }
 
 /// Sensor noise (standard deviations) and biases; zero means ideal.

@@ -2,8 +2,8 @@
 //! relates keys to each other. What the scenario builds (the arm, the object, the path, the
 //! controller) is checked by building it (`setup::Setup::build`), which names the key at fault.
 
+use super::Scenario;
 use super::keys::check_ranges;
-use super::{GraspKind, Scenario};
 use crate::error::ScenarioError;
 
 /// The shortest control period a scenario may ask for (s).
@@ -47,41 +47,6 @@ impl Scenario {
                 "must divide plant.control_period a whole number of times",
             ));
         }
-        if p.engine == "rapier" {
-            let r = &p.rapier;
-            let steps = p.control_period / r.step;
-            if !(r.step.is_finite()
-                && r.step > 0.0
-                && (1.0 - 1e-9..=MAX_SUBSTEPS as f64).contains(&steps))
-                || (steps - steps.round()).abs() > 1e-9 * steps
-            {
-                return Err(ScenarioError::new(
-                    "plant.rapier.step",
-                    format!(
-                        "must divide plant.control_period ({} s) a whole number of times, from 1 \
-                         to {MAX_SUBSTEPS}, got {} s",
-                        p.control_period, r.step
-                    ),
-                ));
-            }
-            for (key, n) in [
-                ("plant.rapier.solver_iterations", r.solver_iterations),
-                ("plant.rapier.pgs_iterations", r.pgs_iterations),
-            ] {
-                if !(1..=1000).contains(&n) {
-                    return Err(ScenarioError::new(
-                        key,
-                        format!("must be an integer from 1 to 1000, got {n}"),
-                    ));
-                }
-            }
-            if s.grasp.kind != GraspKind::Rigid {
-                return Err(ScenarioError::new(
-                    "grasp.kind",
-                    "must be \"rigid\" on the rapier engine (its grasps are welds)",
-                ));
-            }
-        }
         super::faults::check(&s.faults)?;
         if let Some(r) = &s.arm.link_radii
             && !r.iter().all(|x| x.is_finite() && *x > 0.0)
@@ -93,16 +58,6 @@ impl Scenario {
         }
         for (i, support) in s.supports.iter().enumerate() {
             let key = |field: &str| format!("supports[{i}].{field}");
-            if p.engine != "rapier" {
-                return Err(ScenarioError::new(
-                    "supports",
-                    format!(
-                        "the {:?} engine has no contact with the world: supports need \
-                         plant.engine = \"rapier\"",
-                        p.engine
-                    ),
-                ));
-            }
             if !support.center.iter().all(|x| x.is_finite()) {
                 return Err(ScenarioError::new(key("center"), "must be finite"));
             }

@@ -12,7 +12,7 @@ pub mod plant;
 use crate::ScenarioError;
 use crate::controllers::{self, ControllerEntry};
 use crate::scenario::faults::{Fault, check};
-use crate::scenario::{BodySpec, SHARED_CONTROLLER_TABLES, Scenario};
+use crate::scenario::{BodySpec, GraspKind, SHARED_CONTROLLER_TABLES, Scenario};
 use crate::trajectory::Path;
 use dualarm_model::DOF;
 use dualarm_plant::model::PlantModel;
@@ -35,7 +35,33 @@ impl Setup {
     /// Builds what `scenario` describes; the error names the key at fault.
     pub fn build(scenario: &Scenario) -> Result<Self, ScenarioError> {
         let s = &scenario.spec;
-        plant::engine(&s.plant.engine)?;
+        let engine = plant::engine(&s.plant.engine)?;
+        (engine.check)(scenario)?;
+        if !engine.compliant_grasp && s.grasp.kind != GraspKind::Rigid {
+            return Err(ScenarioError::new(
+                "grasp.kind",
+                format!(
+                    "must be \"rigid\" on the {:?} engine (its grasps are welds)",
+                    engine.name
+                ),
+            ));
+        }
+        if !engine.contact && !s.supports.is_empty() {
+            let with_contact: Vec<&str> = plant::ENGINES
+                .iter()
+                .filter(|e| e.contact)
+                .map(|e| e.name)
+                .collect();
+            return Err(ScenarioError::new(
+                "supports",
+                format!(
+                    "the {:?} engine has no contact with the world: supports need plant.engine = \
+                     {}",
+                    engine.name,
+                    with_contact.join(" or ")
+                ),
+            ));
+        }
         let controller = controllers::entry(&s.controller.kind)?;
         if !controller.is_dual_arm() && s.single_arm.is_none() {
             return Err(ScenarioError::new(

@@ -13,7 +13,7 @@ use dualarm_plant::error::PlantError;
 use dualarm_plant::model::{Grasp, PlantModel, PlantSettings};
 use dualarm_plant::sensors::SensorModel;
 use dualarm_plant::state::PlantState;
-use dualarm_plant_rapier::{RapierPlant, RapierSettings, Support, Surroundings};
+use dualarm_plant_rapier::{RapierPlant, Support, Surroundings};
 use std::f64::consts::PI;
 
 /// The dual-arm environment of a scenario: the left arm, its mirror image, the object (built
@@ -119,17 +119,11 @@ pub fn rapier_plant(setup: &Setup) -> Result<RapierPlant, ScenarioError> {
     let scenario = setup.scenario();
     let model = engine_model(setup, true)?;
     let state = rest_state(&model, setup)?;
-    let r = &scenario.spec.plant.rapier;
-    let settings = RapierSettings {
-        step: r.step,
-        solver_iterations: r.solver_iterations,
-        pgs_iterations: r.pgs_iterations,
-    };
     RapierPlant::new(
         model,
         &state,
         sensor_model(scenario),
-        settings,
+        scenario.spec.plant.rapier,
         surroundings(scenario),
     )
     .map_err(|e| match e {
@@ -146,32 +140,80 @@ pub fn rapier_plant(setup: &Setup) -> Result<RapierPlant, ScenarioError> {
 /// Builds an engine's environment for a set-up, at rest at the path's start.
 pub type EngineBuilder = fn(&Setup) -> Result<Box<dyn Environment>, ScenarioError>;
 
+/// An engine a scenario's `plant.engine` can name, and what it can simulate.
+pub struct Engine {
+    /// Its name in `plant.engine`.
+    pub name: &'static str,
+    /// Builds its environment.
+    pub build: EngineBuilder,
+    /// Checks the scenario's settings for it; the error names the key.
+    pub check: fn(&Scenario) -> Result<(), ScenarioError>,
+    /// Whether the object touches the world: a scenario's supports need it.
+    pub contact: bool,
+    /// Whether it holds the object by a compliant grasp (`grasp.kind = "compliant"`).
+    pub compliant_grasp: bool,
+}
+
 /// The engines a scenario's `plant.engine` can name: a new engine is one crate and one line here.
-pub const ENGINES: &[(&str, EngineBuilder)] = &[
-    ("exact", |s| Ok(Box::new(rigid_plant(s)?))),
-    ("rapier", |s| Ok(Box::new(rapier_plant(s)?))),
+pub const ENGINES: &[Engine] = &[
+    Engine {
+        name: "exact",
+        build: |s| Ok(Box::new(rigid_plant(s)?)),
+        check: |_| Ok(()),
+        contact: false,
+        compliant_grasp: true,
+    },
+    Engine {
+        name: "rapier",
+        build: |s| Ok(Box::new(rapier_plant(s)?)),
+        check: |s| {
+            let p = &s.spec.plant;
+            p.rapier
+                .steps_per_period(p.control_period)
+                .map(|_| ())
+                .map_err(|e| setting_error(s, e))
+        },
+        contact: true,
+        compliant_grasp: false,
+    },
 ];
 
-/// The builder of the engine called `name`; the error names `plant.engine` and the known names.
-pub fn engine(name: &str) -> Result<EngineBuilder, ScenarioError> {
-    ENGINES
-        .iter()
-        .find(|(n, _)| *n == name)
-        .map(|(_, build)| *build)
-        .ok_or_else(|| {
-            let known: Vec<&str> = ENGINES.iter().map(|(n, _)| *n).collect();
-            ScenarioError::new(
-                "plant.engine",
-                format!("unknown engine {name:?} (known: {})", known.join(", ")),
-            )
-        })
+/// An engine's refusal of a setting, naming its key and the value the scenario gives it.
+fn setting_error(scenario: &Scenario, e: PlantError) -> ScenarioError {
+    match e {
+        PlantError::InvalidInput { field, requirement } => {
+            let given = field
+                .rsplit_once('.')
+                .and_then(|(parent, last)| {
+                    parent
+                        .split('.')
+                        .try_fold(&scenario.table, |t, k| t.get(k)?.as_table())
+                        .and_then(|t| t.get(last))
+                })
+                .map(|v| format!(", got {v}"))
+                .unwrap_or_default();
+            ScenarioError::new(field, format!("must be {requirement}{given}"))
+        }
+        e => ScenarioError::new("plant", e.to_string()),
+    }
+}
+
+/// The engine called `name`; the error names `plant.engine` and the known names.
+pub fn engine(name: &str) -> Result<&'static Engine, ScenarioError> {
+    ENGINES.iter().find(|e| e.name == name).ok_or_else(|| {
+        let known: Vec<&str> = ENGINES.iter().map(|e| e.name).collect();
+        ScenarioError::new(
+            "plant.engine",
+            format!("unknown engine {name:?} (known: {})", known.join(", ")),
+        )
+    })
 }
 
 /// The dual-arm environment of a set-up on the engine its `plant.engine` names, at rest at the
 /// path's start.
 pub fn environment(setup: &Setup) -> Result<Box<dyn Environment>, ScenarioError> {
     let scenario = setup.scenario();
-    let inner = engine(&scenario.spec.plant.engine)?(setup)?;
+    let inner = (engine(&scenario.spec.plant.engine)?.build)(setup)?;
     let faults = setup.faults();
     if faults.is_empty() {
         return Ok(inner);
