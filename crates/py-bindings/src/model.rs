@@ -44,7 +44,7 @@ impl PyScenario {
 
     fn built(scenario: Result<Scenario, ScenarioError>) -> PyResult<Self> {
         scenario
-            .and_then(|s| Setup::build(&s))
+            .and_then(Setup::of)
             .map(|setup| Self { setup })
             .map_err(scenario_error)
     }

@@ -34,9 +34,15 @@ pub struct Setup {
 impl Setup {
     /// Builds what `scenario` describes; the error names the key at fault.
     pub fn build(scenario: &Scenario) -> Result<Self, ScenarioError> {
+        Self::of(scenario.clone())
+    }
+
+    /// Builds what `scenario` describes, keeping it (no copy: scenarios are built in loops, by
+    /// sweeps, comparisons and the fuzz).
+    pub fn of(scenario: Scenario) -> Result<Self, ScenarioError> {
         let s = &scenario.spec;
         let engine = plant::engine(&s.plant.engine)?;
-        (engine.check)(scenario)?;
+        (engine.check)(&scenario)?;
         if !engine.compliant_grasp && s.grasp.kind != GraspKind::Rigid {
             return Err(ScenarioError::new(
                 "grasp.kind",
@@ -102,14 +108,15 @@ impl Setup {
             },
         )?;
         let path = Path::from_spec(&s.trajectory)?;
-        let plant = plant::plant_model(scenario)?;
+        let plant = plant::plant_model(&scenario)?;
         let link_radii = s
             .arm
             .link_radii
             .unwrap_or(link_segments(&plant.arms[0].model).map(default_link_radius));
+        let faults = check(&s.faults)?;
         Ok(Self {
-            faults: check(&s.faults)?,
-            scenario: scenario.clone(),
+            faults,
+            scenario,
             plant,
             path,
             controller,
@@ -119,7 +126,7 @@ impl Setup {
 
     /// The built-in scenario or file `name_or_path`, loaded and built.
     pub fn load(name_or_path: &str) -> Result<Self, ScenarioError> {
-        Self::build(&Scenario::load(name_or_path)?)
+        Self::of(Scenario::load(name_or_path)?)
     }
 
     /// The scenario it was built from.
