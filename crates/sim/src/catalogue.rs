@@ -2,12 +2,10 @@
 //! reports, with the runs (controller names) that report it. Derived from the declarations the
 //! runs compute and log with, so the listing cannot drift from what a run writes.
 
-use crate::controllers::REGISTRY;
-use crate::dual_arm_run::{CHANNELS as DUAL_CHANNELS, CONTACT_CHANNELS, metric as dual};
+use crate::controllers::{REGISTRY, Runs};
+use crate::dual_arm_run::{CHANNELS as DUAL_CHANNELS, contact, metric as dual};
 use crate::log::ChannelSpec;
-use crate::metrics::PAYLOAD_MASS_FINAL;
 use crate::metrics::{MetricSpec, TRACKING};
-use crate::single_arm_run::CHANNELS as SINGLE_CHANNELS;
 
 /// A declaration and the runs that report it (`vdc` and the dual-arm registry's names). Runs that
 /// declare the same name alike share an entry; a name declared differently (the single arm's
@@ -36,12 +34,14 @@ fn add<T: PartialEq>(out: &mut Vec<Listed<T>>, specs: &[&'static T], run: &'stat
 /// Every metric, in the order runs report them; a key has one declaration.
 pub fn metrics() -> Vec<Listed<MetricSpec>> {
     let mut out = Vec::new();
-    add(&mut out, TRACKING, "vdc");
-    add(&mut out, &[&PAYLOAD_MASS_FINAL, &dual::RAMP_IN], "vdc");
     for e in REGISTRY {
         add(&mut out, TRACKING, e.name);
-        add(&mut out, dual::ALL, e.name);
-        add(&mut out, crate::clearance::METRICS, e.name);
+        // A single-arm entry declares all of its run's own metrics; a dual-arm one those beyond
+        // the dual-arm run's.
+        if e.is_dual_arm() {
+            add(&mut out, dual::ALL, e.name);
+            add(&mut out, crate::clearance::METRICS, e.name);
+        }
         add(&mut out, e.metrics, e.name);
     }
     out
@@ -50,11 +50,15 @@ pub fn metrics() -> Vec<Listed<MetricSpec>> {
 /// Every log channel, in the order runs log them (the contact channels only with supports).
 pub fn channels() -> Vec<Listed<ChannelSpec>> {
     let mut out = Vec::new();
-    add(&mut out, SINGLE_CHANNELS, "vdc");
     for e in REGISTRY {
-        add(&mut out, DUAL_CHANNELS, e.name);
-        add(&mut out, e.channels, e.name);
-        add(&mut out, CONTACT_CHANNELS, e.name);
+        match e.runs {
+            Runs::SingleArm => add(&mut out, e.channels, e.name),
+            Runs::DualArm(_) => {
+                add(&mut out, DUAL_CHANNELS, e.name);
+                add(&mut out, e.channels, e.name);
+                add(&mut out, contact::CHANNELS, e.name);
+            }
+        }
     }
     out
 }
@@ -76,6 +80,15 @@ mod tests {
             ["vdc", "pc-adaptive"]
         );
         assert_eq!(find("mass_converged").runs, ["cmc"]);
+        // The single arm reports its own metrics, not the dual-arm run's.
+        assert_eq!(
+            find("internal_force_max_n").runs,
+            ["pc", "pc-adaptive", "cmc"]
+        );
+        assert_eq!(
+            find("arm_clearance_min_m").runs,
+            ["pc", "pc-adaptive", "cmc"]
+        );
         let mut keys: Vec<_> = m.iter().map(|l| l.spec.key).collect();
         keys.sort();
         keys.dedup();
@@ -86,7 +99,15 @@ mod tests {
         );
         let c = channels();
         let find = |k: &str| -> Vec<_> { c.iter().filter(|l| l.spec.name == k).collect() };
-        assert_eq!(find("time")[0].runs, ["vdc", "pc", "pc-adaptive", "cmc"]);
+        // The shared channels: one declaration for every run, or one per number of arms.
+        for name in ["time", "position_error", "orientation_error_deg"] {
+            assert_eq!(find(name).len(), 1, "{name}");
+            assert_eq!(find(name)[0].runs, ["vdc", "pc", "pc-adaptive", "cmc"]);
+        }
+        let r = find("reference_residual");
+        assert_eq!((r[0].spec.shape, r[1].spec.shape), (&[][..], &[2][..]));
+        assert_eq!(find("support_gap")[0].runs, ["pc", "pc-adaptive", "cmc"]);
+        assert!(find("object_twist")[0].runs.iter().all(|r| *r != "vdc"));
         assert_eq!(find("mass_estimate")[0].runs, ["cmc"]);
         assert_eq!(find("true_grasp_wrenches")[0].spec.shape, [2, 6]);
         // One arm's pressures and both arms' are two declarations of one name.

@@ -9,7 +9,7 @@ use crate::clearance::ClearanceWatch;
 use crate::closed_loop::{ClosedLoop, RunRecord};
 use crate::controllers::{self, ControlledMachine, Controller, RunFacts, Runs};
 use crate::health::{RunError, Watch, finite_commands};
-use crate::log::{Channel, ChannelSpec, LogLayout};
+use crate::log::{Channel, LogLayout};
 use crate::metrics::{Metrics, Tracking, TrackingChannels, step_window};
 use crate::setup::Setup;
 use crate::setup::plant::environment;
@@ -22,7 +22,7 @@ use dualarm_plant::model::Grasp;
 use nalgebra::{Matrix6, SVector};
 
 crate::log::declare_channels! {
-    time: "time", [1], "s", "Simulated time at the start of the period.";
+    time = crate::log::shared::TIME;
     desired_object_position: "desired_object_position", [3], "m", "x_d: the desired position of {O}, world axes.";
     desired_object_quaternion: "desired_object_quaternion", [4], "1", "The desired orientation of {O}, quaternion (w, x, y, z).";
     object_position: "object_position", [3], "m", "The true position of {O}, world axes.";
@@ -30,8 +30,8 @@ crate::log::declare_channels! {
     estimated_object_position: "estimated_object_position", [3], "m", "The controller's estimate of {O}'s position from both arms' kinematics.";
     estimated_object_quaternion: "estimated_object_quaternion", [4], "1", "The controller's estimate of {O}'s orientation (w, x, y, z).";
     estimate_disagreement: "estimate_disagreement", [2], "m, rad", "Distance and angle between the two arms' estimates of {O}.";
-    position_error: "position_error", [3], "m", "x_d − x, world axes (true pose).";
-    orientation_error: "orientation_error_deg", [3], "deg", "Rotation vector of R_d Rᵀ, world axes (true pose).";
+    position_error = crate::log::shared::POSITION_ERROR;
+    orientation_error = crate::log::shared::ORIENTATION_ERROR;
     true_grasp_wrenches: "true_grasp_wrenches", [2, 6], "N, N·m", "^{Ti}F from the environment's truth: the wrench arm i applies to the object at {Ti}, {Ti} axes, [f; m].";
     measured_wrist_wrenches: "measured_wrist_wrenches", [2, 6], "N, N·m", "The wrist sensors' readings of ^{Ti}F (noise and bias included), as the controller sees them.";
     eta: "eta", [6], "N, N·m", "η of eq. (12) from the true grasp wrenches, {O} axes.";
@@ -40,30 +40,23 @@ crate::log::declare_channels! {
     eta_desired: "eta_desired", [6], "N, N·m", "η_d of eq. (27) (zeros for controllers without an object loop).";
     eta_filtered: "eta_filtered", [6], "N, N·m", "η̃ of eq. (19), from the wrist sensors.";
     eta_desired_filtered: "eta_desired_filtered", [6], "N, N·m", "η̃_d of eq. (18).";
-    joint_angles: "joint_angles", [2, 7], "rad", "The true joint angles q, arm 1 then arm 2.";
-    desired_joint_angles: "desired_joint_angles", [2, 7], "rad", "q_d of each arm's joint reference.";
-    strokes: "strokes", [2, 7], "m, rad", "Measured strokes (cylinders, m) and vane angles (rad).";
-    pressures: "pressures", [2, 7, 2], "Pa", "Measured chamber pressures (p_a, p_b) per joint.";
-    valve_commands: "valve_commands", [2, 7], "1", "Valve commands after the clip to the valve's range.";
-    valve_commands_unsaturated: "valve_commands_unsaturated", [2, 7], "1", "Valve commands before the clip.";
-    reference_residual: "reference_residual", [2], "1", "Each arm's joint-reference residual (IK task error norm).";
+    joint_angles = crate::log::shared::two_arms::JOINT_ANGLES;
+    desired_joint_angles = crate::log::shared::two_arms::DESIRED_JOINT_ANGLES;
+    strokes = crate::log::shared::two_arms::STROKES;
+    pressures = crate::log::shared::two_arms::PRESSURES;
+    valve_commands = crate::log::shared::two_arms::VALVE_COMMANDS;
+    valve_commands_unsaturated = crate::log::shared::two_arms::VALVE_COMMANDS_UNSATURATED;
+    reference_residual = crate::log::shared::two_arms::REFERENCE_RESIDUAL;
     object_twist: "object_twist", [6], "m/s, rad/s", "The true twist ^O V of {O}, {O} axes, [v; ω].";
 }
 
 /// The contact channels, logged only by a scenario with supports.
-pub const CONTACT_CHANNELS: &[&ChannelSpec] = &[&SUPPORT_FORCES, &SUPPORT_GAP];
-const SUPPORT_FORCES: ChannelSpec = ChannelSpec {
-    name: "support_forces",
-    shape: &[2],
-    unit: "N",
-    description: "The supports' normal and friction forces on the object, each summed over the contacts, in the period's last engine step.",
-};
-const SUPPORT_GAP: ChannelSpec = ChannelSpec {
-    name: "support_gap",
-    shape: &[1],
-    unit: "m",
-    description: "Signed distance from the object to the nearest support: negative while they overlap.",
-};
+pub mod contact {
+    crate::log::declare_channels! {
+        support_forces: "support_forces", [2], "N", "The supports' normal and friction forces on the object, each summed over the contacts, in the period's last engine step.";
+        support_gap: "support_gap", [], "m", "Signed distance from the object to the nearest support: negative while they overlap.";
+    }
+}
 
 /// The metrics every dual-arm run reports beyond the tracking metrics.
 pub mod metric {
@@ -164,11 +157,11 @@ pub struct DualArmRun<E = Box<dyn Environment>> {
     /// N of eq. (26) for the scenario's W_η: η_opt = N ^O F*.
     eta_opt_map: Matrix6<f64>,
     object_mass: f64,
-    ch: Channels,
+    channels: Channels,
     /// The handles of the controller's own channels.
     controller_channels: Vec<Channel>,
     /// The contact channels (forces, gap) of a scenario with supports.
-    contact_channels: Option<(Channel, Channel)>,
+    contact_channels: Option<contact::Channels>,
     clearance: ClearanceWatch,
     watch: Watch,
     /// The step window, and the metrics accumulated over every tick.
@@ -249,17 +242,17 @@ impl<E: Environment + Send + Sync> DualArmRun<E> {
                 )
             })?;
         let mut layout = LogLayout::new();
-        let ch = Channels::declare(&mut layout);
-        let controller_channels = entry.channels.iter().map(|c| layout.add(c)).collect();
+        let channels = Channels::of(&layout.add_all(CHANNELS));
+        let controller_channels = layout.add_all(entry.channels);
         let contact_channels = (!s.supports.is_empty())
-            .then(|| (layout.add(&SUPPORT_FORCES), layout.add(&SUPPORT_GAP)));
+            .then(|| contact::Channels::of(&layout.add_all(contact::CHANNELS)));
         let path = setup.path().clone();
         let window = step_window(path.motion_start());
         let tracking = TrackingChannels {
-            time: ch.time,
-            position_error: ch.position_error,
-            orientation_error: ch.orientation_error,
-            unsaturated_commands: ch.valve_commands_unsaturated,
+            time: channels.time,
+            position_error: channels.position_error,
+            orientation_error: channels.orientation_error,
+            unsaturated_commands: channels.valve_commands_unsaturated,
         };
         Ok(Self {
             plant,
@@ -273,7 +266,7 @@ impl<E: Environment + Send + Sync> DualArmRun<E> {
             grasp_u,
             eta_opt_map,
             object_mass,
-            ch,
+            channels,
             controller_channels,
             contact_channels,
             clearance: ClearanceWatch::new(setup),
@@ -426,78 +419,87 @@ impl<E: Environment + Send + Sync> ClosedLoop for DualArmRun<E> {
         let eta = internal_wrench(u1, u2, &f1, &f2);
         let net = net_wrench(u1, u2, &f1, &f2);
         let eta_opt = self.eta_opt_map * net;
-        let ch = self.ch;
+        let channels = self.channels;
         let facts = self.facts();
         let log = &mut self.record.log;
-        log.push(ch.time, &[t]);
-        log.push(ch.desired_object_position, desired.position.as_slice());
+        log.push(channels.time, &[t]);
         log.push(
-            ch.desired_object_quaternion,
+            channels.desired_object_position,
+            desired.position.as_slice(),
+        );
+        log.push(
+            channels.desired_object_quaternion,
             &quaternion_wxyz(&desired.rotation),
         );
-        log.push(ch.object_position, object.translation.as_slice());
-        log.push(ch.object_quaternion, &quaternion_wxyz(&object.rotation));
-        log.push(ch.estimated_object_position, out.object_position.as_slice());
-        log.push(ch.estimated_object_quaternion, &out.object_quaternion);
+        log.push(channels.object_position, object.translation.as_slice());
         log.push(
-            ch.estimate_disagreement,
+            channels.object_quaternion,
+            &quaternion_wxyz(&object.rotation),
+        );
+        log.push(
+            channels.estimated_object_position,
+            out.object_position.as_slice(),
+        );
+        log.push(channels.estimated_object_quaternion, &out.object_quaternion);
+        log.push(
+            channels.estimate_disagreement,
             &[out.disagreement.0, out.disagreement.1],
         );
-        log.push(ch.position_error, dp.as_slice());
-        log.push(ch.orientation_error, dr.as_slice());
-        log.push(ch.true_grasp_wrenches, f1.as_slice());
-        log.push(ch.true_grasp_wrenches, f2.as_slice());
+        log.push(channels.position_error, dp.as_slice());
+        log.push(channels.orientation_error, dr.as_slice());
+        log.push(channels.true_grasp_wrenches, f1.as_slice());
+        log.push(channels.true_grasp_wrenches, f2.as_slice());
         for arm in &ms {
-            log.push(ch.measured_wrist_wrenches, arm.wrist.as_slice());
+            log.push(channels.measured_wrist_wrenches, arm.wrist.as_slice());
         }
-        log.push(ch.eta, eta.as_slice());
-        log.push(ch.eta_opt, eta_opt.as_slice());
-        log.push(ch.internal_wrench_excess, (eta - eta_opt).as_slice());
-        log.push(ch.eta_desired, out.object.eta_desired.as_slice());
-        log.push(ch.eta_filtered, out.object.eta_filtered.as_slice());
+        log.push(channels.eta, eta.as_slice());
+        log.push(channels.eta_opt, eta_opt.as_slice());
+        log.push(channels.internal_wrench_excess, (eta - eta_opt).as_slice());
+        log.push(channels.eta_desired, out.object.eta_desired.as_slice());
+        log.push(channels.eta_filtered, out.object.eta_filtered.as_slice());
         log.push(
-            ch.eta_desired_filtered,
+            channels.eta_desired_filtered,
             out.object.eta_desired_filtered.as_slice(),
         );
         for i in 0..2 {
-            log.push(ch.joint_angles, truth.arms[i].q.as_slice());
+            log.push(channels.joint_angles, truth.arms[i].q.as_slice());
         }
         for a in &out.arms {
-            log.push(ch.desired_joint_angles, a.desired_angles.as_slice());
+            log.push(channels.desired_joint_angles, a.desired_angles.as_slice());
         }
         for arm in &ms {
-            log.push(ch.strokes, &arm.strokes);
+            log.push(channels.strokes, &arm.strokes);
         }
         for arm in &ms {
-            log.push(ch.pressures, arm.pressures.as_flattened());
+            log.push(channels.pressures, arm.pressures.as_flattened());
         }
         for a in &out.arms {
-            log.push(ch.valve_commands, &a.commands);
+            log.push(channels.valve_commands, &a.commands);
         }
         for a in &out.arms {
-            log.push(ch.valve_commands_unsaturated, &a.commands_unsaturated);
+            log.push(channels.valve_commands_unsaturated, &a.commands_unsaturated);
         }
         log.push(
-            ch.reference_residual,
+            channels.reference_residual,
             &[
                 out.arms[0].reference_residual,
                 out.arms[1].reference_residual,
             ],
         );
-        log.push(ch.object_twist, truth.object.twist.as_slice());
-        if let Some((forces, gap)) = self.contact_channels {
+        log.push(channels.object_twist, truth.object.twist.as_slice());
+        if let Some(contact) = self.contact_channels {
             let c = &truth.contact;
-            log.push(forces, &[c.normal_force, c.friction_force]);
-            log.push(gap, &[c.gap]);
+            log.push(contact.support_forces, &[c.normal_force, c.friction_force]);
+            log.push(contact.support_gap, &[c.gap]);
         }
         self.control.log(&self.controller_channels, log);
         self.tracking.observe(log);
         self.wrenches.observe(
             t,
             self.window,
-            log.pending(ch.internal_wrench_excess),
-            log.pending(ch.eta),
-            log.pending(ch.true_grasp_wrenches),
+            log.pending(channels.internal_wrench_excess),
+            log.pending(channels.eta),
+            log.pending(channels.true_grasp_wrenches),
         );
         self.control
             .observe(&self.controller_channels, log, t, &facts);

@@ -13,7 +13,8 @@
 pub struct ChannelSpec {
     /// Name: the key in the saved npz and in `Result.arrays`.
     pub name: &'static str,
-    /// The numbers of one tick, as an array shape (row-major); their product is the width.
+    /// The numbers of one tick, as an array shape (row-major; `[]` for one number); their
+    /// product is the width.
     pub shape: &'static [usize],
     /// Unit of every number ("1" for dimensionless, several joined by ", " when mixed).
     pub unit: &'static str,
@@ -72,6 +73,11 @@ impl LogLayout {
             index: self.specs.len() - 1,
             width: spec.width(),
         }
+    }
+
+    /// Declares each of `specs`, in their order; their handles, in that order.
+    pub fn add_all(&mut self, specs: &[&'static ChannelSpec]) -> Vec<Channel> {
+        specs.iter().map(|s| self.add(s)).collect()
     }
 
     /// Numbers per tick over every channel.
@@ -220,44 +226,150 @@ impl Log {
     }
 }
 
-/// Declares a run's channels once: `field: "name", [shape], "unit", "description";` per channel.
-/// Expands to a module `channel` of [`ChannelSpec`] constants, a private `Channels` struct of
-/// their handles with `Channels::declare(&mut LogLayout)`, and `CHANNELS`, the list in order.
+/// Declares channels once: `field: "name", [shape], "unit", "description";` per channel of the
+/// run or controller's own, `field = path::TO::SPEC;` per channel declared elsewhere (the
+/// [`shared`] ones), in the order logged. `[]` is the shape of one number per tick. Expands to a
+/// module `channel` of their [`ChannelSpec`]s, `CHANNELS`, the list in order, and a
+/// `pub(crate)` struct `Channels` of their handles, built by `Channels::of` from the handles
+/// [`LogLayout::add_all`] gave for `CHANNELS`.
 macro_rules! declare_channels {
-    ($($field:ident: $name:literal, [$($dim:literal),+], $unit:literal, $description:literal;)+) => {
-        /// The channels this run logs (its controller may add its own).
+    (@munch [$($item:item)*] [$($field:ident)*]) => {
+        /// The channels declared here, in the order logged.
         pub mod channel {
-            use $crate::log::ChannelSpec;
-            $(
-                #[doc = $description]
-                #[allow(non_upper_case_globals)]
-                pub const $field: ChannelSpec = ChannelSpec {
-                    name: $name,
-                    shape: &[$($dim),+],
-                    unit: $unit,
-                    description: $description,
-                };
-            )+
+            $($item)*
         }
 
         /// Handles of [`channel`] in one run's log.
         #[derive(Clone, Copy, Debug)]
-        struct Channels {
-            $($field: $crate::log::Channel,)+
+        pub(crate) struct Channels {
+            $(pub(crate) $field: $crate::log::Channel,)*
         }
 
         impl Channels {
-            fn declare(layout: &mut $crate::log::LogLayout) -> Self {
-                Self { $($field: layout.add(&channel::$field),)+ }
+            /// The handles of [`CHANNELS`], in their order (as [`LogLayout::add_all`] returns
+            /// them).
+            ///
+            /// [`LogLayout::add_all`]: $crate::log::LogLayout::add_all
+            pub(crate) fn of(handles: &[$crate::log::Channel]) -> Self {
+                assert_eq!(handles.len(), CHANNELS.len(), "a handle per declared channel");
+                let mut next = handles.iter().copied();
+                // Struct fields are evaluated in the order written: the order of CHANNELS.
+                Self {
+                    $($field: next.next().expect("counted"),)*
+                }
             }
         }
 
         /// Every channel of [`channel`], in the order logged.
-        pub const CHANNELS: &[&$crate::log::ChannelSpec] = &[$(&channel::$field),+];
+        pub const CHANNELS: &[&$crate::log::ChannelSpec] = &[$(&channel::$field),*];
+    };
+    (@munch [$($item:item)*] [$($field:ident)*]
+        $new:ident: $name:literal, [$($dim:literal),*], $unit:literal, $description:literal;
+        $($rest:tt)*
+    ) => {
+        $crate::log::declare_channels! {
+            @munch [
+                $($item)*
+                #[doc = $description]
+                #[allow(non_upper_case_globals)]
+                pub const $new: $crate::log::ChannelSpec = $crate::log::ChannelSpec {
+                    name: $name,
+                    shape: &[$($dim),*],
+                    unit: $unit,
+                    description: $description,
+                };
+            ]
+            [$($field)* $new]
+            $($rest)*
+        }
+    };
+    (@munch [$($item:item)*] [$($field:ident)*] $new:ident = $spec:path; $($rest:tt)*) => {
+        $crate::log::declare_channels! {
+            @munch [$($item)* pub use $spec as $new;] [$($field)* $new] $($rest)*
+        }
+    };
+    ($($entries:tt)+) => {
+        $crate::log::declare_channels! { @munch [] [] $($entries)+ }
     };
 }
 
 pub(crate) use declare_channels;
+
+/// Declares the shared channels: those of the whole run, then (`per_arm`) those of each arm,
+/// which become one arm's ([`shared::one_arm`]) and both arms' ([`shared::two_arms`], arm 1
+/// then arm 2) from the same line.
+macro_rules! declare_shared_channels {
+    (
+        whole_run {
+            $($field:ident: $name:literal, [$($dim:literal),*], $unit:literal, $description:literal;)+
+        }
+        per_arm {
+            $($arm_field:ident: $arm_name:literal, [$($arm_dim:literal),*], $arm_unit:literal,
+                $arm_description:literal;)+
+        }
+    ) => {
+        $(
+            #[doc = $description]
+            pub const $field: ChannelSpec = ChannelSpec {
+                name: $name,
+                shape: &[$($dim),*],
+                unit: $unit,
+                description: $description,
+            };
+        )+
+
+        /// The per-arm channels of a single-arm run.
+        pub mod one_arm {
+            use super::ChannelSpec;
+            $(
+                #[doc = $arm_description]
+                pub const $arm_field: ChannelSpec = ChannelSpec {
+                    name: $arm_name,
+                    shape: &[$($arm_dim),*],
+                    unit: $arm_unit,
+                    description: $arm_description,
+                };
+            )+
+        }
+
+        /// The per-arm channels of a dual-arm run: one arm's shape with the arms in front.
+        pub mod two_arms {
+            use super::ChannelSpec;
+            $(
+                #[doc = concat!($arm_description, " Arm 1, then arm 2.")]
+                pub const $arm_field: ChannelSpec = ChannelSpec {
+                    name: $arm_name,
+                    shape: &[2, $($arm_dim),*],
+                    unit: $arm_unit,
+                    description: concat!($arm_description, " Arm 1, then arm 2."),
+                };
+            )+
+        }
+    };
+}
+
+/// The channels the single- and dual-arm runs both log, declared once, so that a reader finds
+/// one meaning under one name whichever run wrote it.
+pub mod shared {
+    use super::ChannelSpec;
+
+    declare_shared_channels! {
+        whole_run {
+            TIME: "time", [], "s", "Simulated time at the start of the period.";
+            POSITION_ERROR: "position_error", [3], "m", "x_d − x of what the path moves (a single arm's flange, or {O}), world axes, from the true pose.";
+            ORIENTATION_ERROR: "orientation_error_deg", [3], "deg", "Rotation vector of R_d Rᵀ of what the path moves (a single arm's flange, or {O}), world axes, from the true pose.";
+        }
+        per_arm {
+            JOINT_ANGLES: "joint_angles", [7], "rad", "The true joint angles q.";
+            DESIRED_JOINT_ANGLES: "desired_joint_angles", [7], "rad", "q_d of the joint reference.";
+            STROKES: "strokes", [7], "m, rad", "Measured strokes (cylinders, m) and vane angles (rad).";
+            PRESSURES: "pressures", [7, 2], "Pa", "Measured chamber pressures (p_a, p_b) per joint.";
+            VALVE_COMMANDS: "valve_commands", [7], "1", "Valve commands after the clip to the valve's range.";
+            VALVE_COMMANDS_UNSATURATED: "valve_commands_unsaturated", [7], "1", "Valve commands before the clip.";
+            REFERENCE_RESIDUAL: "reference_residual", [], "1", "The joint reference's residual (IK task error norm).";
+        }
+    }
+}
 
 #[cfg(test)]
 mod tests {
@@ -275,6 +387,59 @@ mod tests {
         unit: "s",
         description: "test",
     };
+
+    mod declared {
+        crate::log::declare_channels! {
+            time = crate::log::shared::TIME;
+            c: "c", [2, 3], "m", "test";
+            gap: "gap", [], "m", "test";
+        }
+    }
+
+    #[test]
+    fn declared_channels_take_their_handles_in_the_order_declared() {
+        assert_eq!(
+            declared::CHANNELS
+                .iter()
+                .map(|s| s.name)
+                .collect::<Vec<_>>(),
+            ["time", "c", "gap"]
+        );
+        assert_eq!(*declared::CHANNELS[0], shared::TIME);
+        assert_eq!(declared::channel::gap.width(), 1);
+        let mut layout = LogLayout::new();
+        // Another channel first, so that a handle taken by position would miss.
+        let other = layout.add(&B);
+        let channels = declared::Channels::of(&layout.add_all(declared::CHANNELS));
+        assert_eq!(layout.width(), 1 + 1 + 6 + 1);
+        let mut log = Log::new(layout, 1).unwrap();
+        log.push(other, &[-1.0]);
+        log.push(channels.gap, &[9.0]);
+        log.push(channels.c, &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0]);
+        log.push(channels.time, &[0.5]);
+        log.end_row();
+        assert_eq!(log.find("time").unwrap().1, [0.5]);
+        assert_eq!(log.find("b").unwrap().1, [-1.0]);
+        assert_eq!(log.find("c").unwrap().1, [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]);
+        assert_eq!(log.find("gap").unwrap().1, [9.0]);
+    }
+
+    #[test]
+    fn both_arms_channels_put_the_arms_in_front_of_one_arms_shape() {
+        use shared::{one_arm, two_arms};
+        for (one, two) in [
+            (one_arm::PRESSURES, two_arms::PRESSURES),
+            (one_arm::REFERENCE_RESIDUAL, two_arms::REFERENCE_RESIDUAL),
+            (one_arm::JOINT_ANGLES, two_arms::JOINT_ANGLES),
+        ] {
+            assert_eq!((one.name, one.unit), (two.name, two.unit));
+            assert_eq!(two.shape[0], 2);
+            assert_eq!(&two.shape[1..], one.shape, "{}", one.name);
+            assert_eq!(two.width(), 2 * one.width());
+        }
+        assert_eq!(two_arms::REFERENCE_RESIDUAL.shape, [2]);
+        assert_eq!(shared::TIME.shape, [0usize; 0]);
+    }
 
     #[test]
     fn handles_write_and_read_their_own_channel() {

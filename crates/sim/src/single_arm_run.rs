@@ -22,25 +22,25 @@ use dualarm_vdc_core::arm_controller::{ArmController, ArmControllerState, Flange
 use dualarm_vdc_core::nominal::{Payload, arm_controller};
 
 crate::log::declare_channels! {
-    time: "time", [1], "s", "Simulated time at the start of the period.";
+    time = crate::log::shared::TIME;
     desired_flange_position: "desired_flange_position", [3], "m", "The desired flange position, world axes.";
     desired_flange_quaternion: "desired_flange_quaternion", [4], "1", "The desired flange orientation (w, x, y, z).";
     flange_position: "flange_position", [3], "m", "The true flange position, world axes.";
     flange_quaternion: "flange_quaternion", [4], "1", "The true flange orientation (w, x, y, z).";
-    position_error: "position_error", [3], "m", "Desired minus true flange position, world axes.";
-    orientation_error: "orientation_error_deg", [3], "deg", "Rotation vector of R_d Rᵀ of the flange, world axes.";
-    joint_angles: "joint_angles", [7], "rad", "The true joint angles q.";
-    desired_joint_angles: "desired_joint_angles", [7], "rad", "q_d of the joint reference.";
-    strokes: "strokes", [7], "m, rad", "Measured strokes (cylinders, m) and vane angles (rad).";
-    pressures: "pressures", [7, 2], "Pa", "Measured chamber pressures (p_a, p_b) per joint.";
-    valve_commands: "valve_commands", [7], "1", "Valve commands after the clip to the valve's range.";
-    valve_commands_unsaturated: "valve_commands_unsaturated", [7], "1", "Valve commands before the clip.";
-    reference_residual: "reference_residual", [1], "1", "The joint reference's residual (IK task error norm).";
+    position_error = crate::log::shared::POSITION_ERROR;
+    orientation_error = crate::log::shared::ORIENTATION_ERROR;
+    joint_angles = crate::log::shared::one_arm::JOINT_ANGLES;
+    desired_joint_angles = crate::log::shared::one_arm::DESIRED_JOINT_ANGLES;
+    strokes = crate::log::shared::one_arm::STROKES;
+    pressures = crate::log::shared::one_arm::PRESSURES;
+    valve_commands = crate::log::shared::one_arm::VALVE_COMMANDS;
+    valve_commands_unsaturated = crate::log::shared::one_arm::VALVE_COMMANDS_UNSATURATED;
+    reference_residual = crate::log::shared::one_arm::REFERENCE_RESIDUAL;
     body_estimates: "body_estimates", [13, 13], "kg, kg·m, kg·m²", "θ̂ of every body (7 links, then barrel and rod of each cylinder), 13 parameters each.";
     friction_estimates: "friction_estimates", [7, 7], "mixed", "Each actuator's friction estimates.";
     cylinder_estimates: "cylinder_estimates", [7, 4], "mixed", "Each actuator's [1/β, A_a, A_b, c_l] estimates.";
     valve_estimates: "valve_estimates", [7, 4], "mixed", "Each actuator's valve flow coefficient estimates.";
-    payload_mass_estimate: "payload_mass_estimate", [1], "kg", "The last body's mass estimate less the link's nominal mass.";
+    payload_mass_estimate: "payload_mass_estimate", [], "kg", "The last body's mass estimate less the link's nominal mass.";
 }
 
 /// The single-arm closed loop, advanced a chunk of ticks at a time.
@@ -51,7 +51,7 @@ pub struct SingleArmRun {
     state: ArmControllerState,
     path: Path,
     grasp: Pose,
-    ch: Channels,
+    channels: Channels,
     /// The tracking metrics, accumulated over every tick.
     tracking: Tracking,
     watch: Watch,
@@ -130,10 +130,10 @@ impl SingleArmRun {
             arm_controller(&arm, Payload::Adapted(&guess), &s.controller, dt);
         let state = controller.start(&plant.measurements(), &estimates);
         let mut layout = crate::log::LogLayout::new();
-        let ch = Channels::declare(&mut layout);
+        let channels = Channels::of(&layout.add_all(CHANNELS));
         let window = step_window(path.motion_start());
         Ok(Self {
-            ch,
+            channels,
             link_mass_nominal: s.controller.uncertainty.inertia
                 * arm.model.links[DOF - 1].body.mass,
             payload_mass: payload.mass,
@@ -144,10 +144,10 @@ impl SingleArmRun {
             grasp,
             tracking: Tracking::new(
                 TrackingChannels {
-                    time: ch.time,
-                    position_error: ch.position_error,
-                    orientation_error: ch.orientation_error,
-                    unsaturated_commands: ch.valve_commands_unsaturated,
+                    time: channels.time,
+                    position_error: channels.position_error,
+                    orientation_error: channels.orientation_error,
+                    unsaturated_commands: channels.valve_commands_unsaturated,
                 },
                 window,
             ),
@@ -226,34 +226,43 @@ impl ClosedLoop for SingleArmRun {
         let dp = pose.translation - flange.translation;
         let dr = rotation_vector(&(pose.rotation * flange.rotation.inverse())).map(f64::to_degrees);
         let payload_mass = self.payload_mass_estimate();
-        let ch = self.ch;
+        let channels = self.channels;
         let log = &mut self.record.log;
-        log.push(ch.time, &[t]);
-        log.push(ch.desired_flange_position, pose.translation.as_slice());
+        log.push(channels.time, &[t]);
         log.push(
-            ch.desired_flange_quaternion,
+            channels.desired_flange_position,
+            pose.translation.as_slice(),
+        );
+        log.push(
+            channels.desired_flange_quaternion,
             &quaternion_wxyz(&pose.rotation),
         );
-        log.push(ch.flange_position, flange.translation.as_slice());
-        log.push(ch.flange_quaternion, &quaternion_wxyz(&flange.rotation));
-        log.push(ch.position_error, dp.as_slice());
-        log.push(ch.orientation_error, dr.as_slice());
-        log.push(ch.joint_angles, truth.q.as_slice());
-        log.push(ch.desired_joint_angles, out.desired_angles.as_slice());
-        log.push(ch.strokes, &m.strokes);
-        log.push(ch.pressures, m.pressures.as_flattened());
-        log.push(ch.valve_commands, &out.commands);
-        log.push(ch.valve_commands_unsaturated, &out.commands_unsaturated);
-        log.push(ch.reference_residual, &[out.reference_residual]);
+        log.push(channels.flange_position, flange.translation.as_slice());
+        log.push(
+            channels.flange_quaternion,
+            &quaternion_wxyz(&flange.rotation),
+        );
+        log.push(channels.position_error, dp.as_slice());
+        log.push(channels.orientation_error, dr.as_slice());
+        log.push(channels.joint_angles, truth.q.as_slice());
+        log.push(channels.desired_joint_angles, out.desired_angles.as_slice());
+        log.push(channels.strokes, &m.strokes);
+        log.push(channels.pressures, m.pressures.as_flattened());
+        log.push(channels.valve_commands, &out.commands);
+        log.push(
+            channels.valve_commands_unsaturated,
+            &out.commands_unsaturated,
+        );
+        log.push(channels.reference_residual, &[out.reference_residual]);
         for b in &self.state.bodies {
-            log.push(ch.body_estimates, b.as_slice());
+            log.push(channels.body_estimates, b.as_slice());
         }
         for a in &self.state.actuators {
-            log.push(ch.friction_estimates, a.estimates.friction.as_slice());
-            log.push(ch.cylinder_estimates, a.estimates.cylinder.as_slice());
-            log.push(ch.valve_estimates, a.estimates.valve.as_slice());
+            log.push(channels.friction_estimates, a.estimates.friction.as_slice());
+            log.push(channels.cylinder_estimates, a.estimates.cylinder.as_slice());
+            log.push(channels.valve_estimates, a.estimates.valve.as_slice());
         }
-        log.push(ch.payload_mass_estimate, &[payload_mass]);
+        log.push(channels.payload_mass_estimate, &[payload_mass]);
         self.tracking.observe(log);
         let checked = finite_commands(t, 0, &out.commands_unsaturated)
             .and_then(|()| self.watch.check(t, std::slice::from_ref(&truth), None))

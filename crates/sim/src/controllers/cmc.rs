@@ -2,7 +2,7 @@
 //! object's estimated parameters θ̂_O and scores the mass estimate against the truth.
 
 use super::{Controller, ControllerEntry, ControllerSetup, RunFacts, Runs};
-use crate::log::{Channel, ChannelSpec, Log};
+use crate::log::{Channel, Log};
 use crate::metrics::{MetricValue, Metrics};
 use dualarm_vdc_core::cmc::Cmc;
 use dualarm_vdc_core::dual_arm::DualArmController;
@@ -12,7 +12,7 @@ use dualarm_vdc_core::nominal::GainsError;
 pub const ENTRY: ControllerEntry = ControllerEntry {
     name: "cmc",
     description: "compliance motion control of the object over both arms' VDC, with internal-force control and object adaptation",
-    channels: &[&OBJECT_ESTIMATES, &MASS_ESTIMATE],
+    channels: CHANNELS,
     metrics: &[
         &MASS_FINAL,
         &MASS_MEAN_LAST_2S,
@@ -23,18 +23,10 @@ pub const ENTRY: ControllerEntry = ControllerEntry {
     runs: Runs::DualArm(build),
 };
 
-const OBJECT_ESTIMATES: ChannelSpec = ChannelSpec {
-    name: "object_estimates",
-    shape: &[13],
-    unit: "kg, kg·m, kg·m²",
-    description: "θ̂_O: the object's 13 inertial parameters in {O} (docs/theory.md §1.4 order)",
-};
-const MASS_ESTIMATE: ChannelSpec = ChannelSpec {
-    name: "mass_estimate",
-    shape: &[1],
-    unit: "kg",
-    description: "m̂_O, the first of θ̂_O",
-};
+crate::log::declare_channels! {
+    object_estimates: "object_estimates", [13], "kg, kg·m, kg·m²", "θ̂_O: the object's 13 inertial parameters in {O} (docs/theory.md §1.4 order)";
+    mass_estimate: "mass_estimate", [], "kg", "m̂_O, the first of θ̂_O";
+}
 
 crate::metrics::declare_metric!(
     MASS_FINAL,
@@ -103,13 +95,14 @@ impl Controller for CmcRun {
     }
 
     fn log(&self, channels: &[Channel], log: &mut Log) {
+        let channels = Channels::of(channels);
         let estimate = &self.cmc.state.object.estimate;
-        log.push(channels[0], estimate.as_slice());
-        log.push(channels[1], &[estimate[0]]);
+        log.push(channels.object_estimates, estimate.as_slice());
+        log.push(channels.mass_estimate, &[estimate[0]]);
     }
 
     fn observe(&mut self, channels: &[Channel], log: &Log, t: f64, run: &RunFacts) {
-        let mass = log.pending(channels[1])[0];
+        let mass = log.pending(Channels::of(channels).mass_estimate)[0];
         self.final_mass = mass;
         if t >= run.duration - 2.0 {
             self.last_2s = (self.last_2s.0 + mass, self.last_2s.1 + 1);

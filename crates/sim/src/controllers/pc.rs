@@ -7,7 +7,7 @@
 //!   payloads. Logs and scores those payload estimates.
 
 use super::{Controller, ControllerEntry, ControllerSetup, RunFacts, Runs};
-use crate::log::{Channel, ChannelSpec, Log};
+use crate::log::{Channel, Log};
 use crate::metrics::{Metrics, PAYLOAD_MASS_FINAL};
 use dualarm_model::DOF;
 use dualarm_vdc_core::dual_arm::DualArmController;
@@ -31,18 +31,16 @@ pub const ADAPTIVE: ControllerEntry = ControllerEntry {
     name: "pc-adaptive",
     description: "separate position control stronger than the paper's: each arm adapts its half \
                   of the object as payload",
-    channels: &[&PAYLOAD_MASS],
+    channels: CHANNELS,
     metrics: &[&PAYLOAD_MASS_FINAL],
     check_table: super::no_own_table,
     runs: Runs::DualArm(build_adaptive),
 };
 
-const PAYLOAD_MASS: ChannelSpec = ChannelSpec {
-    name: "payload_mass_estimates",
-    shape: &[2],
-    unit: "kg",
-    description: "each arm's estimate of the payload mass in its last body (the link's nominal mass taken off)",
-};
+// pc-adaptive's: the paper's PC logs none, its payload does not change.
+crate::log::declare_channels! {
+    payload_mass_estimates: "payload_mass_estimates", [2], "kg", "each arm's estimate of the payload mass in its last body (the link's nominal mass taken off)";
+}
 
 /// `[controller.pc] payload`: what each arm of the paper's PC carries.
 fn payload(own: Option<&toml::Table>) -> Result<PcPayload, GainsError> {
@@ -101,18 +99,20 @@ impl Controller for PcRun {
 
     fn log(&self, channels: &[Channel], log: &mut Log) {
         // The paper's PC declares no channels: its payload does not change.
-        if let Some(&channel) = channels.first() {
-            let s = &self.pc.state;
-            let p = [0, 1].map(|i| s.arms[i].bodies[DOF - 1][0] - self.link_mass_nominal[i]);
-            log.push(channel, &p);
+        if channels.is_empty() {
+            return;
         }
+        let s = &self.pc.state;
+        let p = [0, 1].map(|i| s.arms[i].bodies[DOF - 1][0] - self.link_mass_nominal[i]);
+        log.push(Channels::of(channels).payload_mass_estimates, &p);
     }
 
     fn observe(&mut self, channels: &[Channel], log: &Log, _t: f64, _run: &RunFacts) {
-        if let Some(&channel) = channels.first() {
-            let p = log.pending(channel);
-            self.final_payload = Some(p[0] + p[1]);
+        if channels.is_empty() {
+            return;
         }
+        let p = log.pending(Channels::of(channels).payload_mass_estimates);
+        self.final_payload = Some(p[0] + p[1]);
     }
 
     fn metrics(&self, _run: &RunFacts, out: &mut Metrics) {
