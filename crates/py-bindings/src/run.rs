@@ -24,6 +24,7 @@ pub(crate) fn metrics_dict<'py>(py: Python<'py>, m: &Metrics) -> PyResult<Bound<
     for (spec, value) in m.iter() {
         match value {
             MetricValue::Number(x) => d.set_item(spec.key, x)?,
+            MetricValue::Count(n) => d.set_item(spec.key, n)?,
             MetricValue::Flag(b) => d.set_item(spec.key, b)?,
             MetricValue::Missing => d.set_item(spec.key, py.None())?,
         }

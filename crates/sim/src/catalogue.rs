@@ -5,7 +5,7 @@
 use crate::controllers::{REGISTRY, Runs};
 use crate::dual_arm_run::{CHANNELS as DUAL_CHANNELS, contact, metric as dual};
 use crate::log::ChannelSpec;
-use crate::metrics::{MetricSpec, TRACKING};
+use crate::metrics::{MetricSpec, TRACKING, TRUE_MASS};
 
 /// A declaration and the runs that report it (`vdc` and the dual-arm registry's names). Runs that
 /// declare the same name alike share an entry; a name declared differently (the single arm's
@@ -43,6 +43,7 @@ pub fn metrics() -> Vec<Listed<MetricSpec>> {
             add(&mut out, crate::clearance::METRICS, e.name);
         }
         add(&mut out, e.metrics, e.name);
+        add(&mut out, &[&TRUE_MASS], e.name);
     }
     out
 }
@@ -80,6 +81,11 @@ mod tests {
             ["vdc", "pc-adaptive"]
         );
         assert_eq!(find("mass_converged").runs, ["cmc"]);
+        assert_eq!(
+            find("true_mass_kg").runs,
+            ["vdc", "pc", "pc-adaptive", "cmc"]
+        );
+        assert_eq!(find("estimates_on_bounds_final").runs, ["vdc"]);
         // The single arm reports its own metrics, not the dual-arm run's.
         assert_eq!(
             find("internal_force_max_n").runs,

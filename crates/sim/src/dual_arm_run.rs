@@ -306,6 +306,7 @@ impl<E: Environment + Send + Sync> DualArmRun<E> {
         self.clearance.write(&mut out);
         out.number(&metric::RAMP_IN, self.ramp_in_s());
         self.control.metrics(&self.facts(), &mut out);
+        out.number(&crate::metrics::TRUE_MASS, self.object_mass);
         Some(out)
     }
 

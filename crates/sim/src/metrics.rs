@@ -27,6 +27,8 @@ pub struct MetricSpec {
 pub enum MetricValue {
     /// A number in the declared unit.
     Number(f64),
+    /// A count of things (estimates, events).
+    Count(usize),
     /// A yes/no result.
     Flag(bool),
     /// Not defined for this run (no tick in its window, for instance).
@@ -171,6 +173,20 @@ declare_metric!(
     "payload_mass_estimate_final_kg",
     "kg",
     "The payload mass estimate at the end of the run (PC: both arms' half payloads summed)."
+);
+
+declare_metric!(
+    pub TRUE_MASS,
+    "true_mass_kg",
+    "kg",
+    "The true mass of what the controller estimates: the single arm's payload, or the object."
+);
+
+declare_metric!(
+    pub ESTIMATES_ON_BOUNDS_FINAL,
+    "estimates_on_bounds_final",
+    "1",
+    "How many of the single arm's adapted estimates (body, friction, cylinder and valve parameters whose bounds differ) rest on a bound of their adaptation at the end of the run."
 );
 
 /// The metrics every run reports, in their order.

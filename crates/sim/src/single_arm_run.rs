@@ -9,7 +9,10 @@ use crate::ScenarioError;
 use crate::closed_loop::{ClosedLoop, EstimateBounds, RunRecord};
 use crate::dual_arm_run::metric::RAMP_IN;
 use crate::health::{RunError, Watch, finite_commands};
-use crate::metrics::{Metrics, PAYLOAD_MASS_FINAL, Tracking, TrackingChannels, step_window};
+use crate::metrics::{
+    ESTIMATES_ON_BOUNDS_FINAL, MetricSpec, MetricValue, Metrics, PAYLOAD_MASS_FINAL, TRUE_MASS,
+    Tracking, TrackingChannels, step_window,
+};
 use crate::setup::Setup;
 use crate::setup::plant::{invalid_start, sensor_model};
 use crate::trajectory::Path;
@@ -19,6 +22,7 @@ use dualarm_model::spatial::{quaternion_wxyz, rotation_vector};
 use dualarm_model::{DOF, Pose, Twist, Wrench};
 use dualarm_plant::single_arm::{ArmEnvironment, SingleArmModel, SingleArmPlant};
 use dualarm_vdc_core::arm_controller::{ArmController, ArmControllerState, FlangeCommand};
+use dualarm_vdc_core::hydraulic_control::ActuatorEstimates;
 use dualarm_vdc_core::nominal::{Payload, arm_controller};
 
 crate::log::declare_channels! {
@@ -42,6 +46,10 @@ crate::log::declare_channels! {
     valve_estimates: "valve_estimates", [7, 4], "mixed", "Each actuator's valve flow coefficient estimates.";
     payload_mass_estimate: "payload_mass_estimate", [], "kg", "The last body's mass estimate less the link's nominal mass.";
 }
+
+/// The metrics the single-arm run reports beyond the tracking metrics and [`TRUE_MASS`], in
+/// their order.
+pub const METRICS: &[&MetricSpec] = &[&PAYLOAD_MASS_FINAL, &RAMP_IN, &ESTIMATES_ON_BOUNDS_FINAL];
 
 /// The single-arm closed loop, advanced a chunk of ticks at a time.
 #[derive(Clone, Debug)]
@@ -206,7 +214,45 @@ impl SingleArmRun {
         }
         out.number(&PAYLOAD_MASS_FINAL, self.payload_mass_estimate());
         out.number(&RAMP_IN, self.ramp_in_s());
+        out.set(
+            &ESTIMATES_ON_BOUNDS_FINAL,
+            MetricValue::Count(self.estimates_on_bounds()),
+        );
+        out.number(&TRUE_MASS, self.payload_mass);
         Some(out)
+    }
+
+    /// How many adapted estimates (bounds apart) rest on a bound now: the entries of
+    /// [`ClosedLoop::estimate_bounds`] against the controller's current estimates, which are the
+    /// last row logged.
+    fn estimates_on_bounds(&self) -> usize {
+        let s = &self.state;
+        let body: Vec<f64> = s.bodies.iter().flat_map(|b| b.iter().copied()).collect();
+        let actuator = |pick: fn(&ActuatorEstimates) -> &[f64]| -> Vec<f64> {
+            s.actuators
+                .iter()
+                .flat_map(|a| pick(&a.estimates).iter().copied())
+                .collect()
+        };
+        // In the order of estimate_bounds: bodies, then friction, cylinder, valve.
+        let estimates = [
+            body,
+            actuator(|e| e.friction.as_slice()),
+            actuator(|e| e.cylinder.as_slice()),
+            actuator(|e| e.valve.as_slice()),
+        ];
+        self.estimate_bounds()
+            .iter()
+            .zip(&estimates)
+            .map(|(b, now)| {
+                b.lower
+                    .iter()
+                    .zip(&b.upper)
+                    .zip(now)
+                    .filter(|&((lo, hi), x)| hi > lo && (x <= lo || x >= hi))
+                    .count()
+            })
+            .sum()
     }
 }
 

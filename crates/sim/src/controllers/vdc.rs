@@ -3,9 +3,7 @@
 //! ([`crate::single_arm_run`]).
 
 use super::{ControllerEntry, Runs};
-use crate::dual_arm_run::metric::RAMP_IN;
-use crate::metrics::PAYLOAD_MASS_FINAL;
-use crate::single_arm_run::CHANNELS;
+use crate::single_arm_run::{CHANNELS, METRICS};
 
 /// The registry's line.
 pub const ENTRY: ControllerEntry = ControllerEntry {
@@ -13,7 +11,7 @@ pub const ENTRY: ControllerEntry = ControllerEntry {
     description: "one arm under adaptive VDC, carrying its share of the object (the \
                   single-arm-circle scenario; the exact engine only)",
     channels: CHANNELS,
-    metrics: &[&PAYLOAD_MASS_FINAL, &RAMP_IN],
+    metrics: METRICS,
     check_table: super::no_own_table,
     runs: Runs::SingleArm,
 };
