@@ -80,7 +80,10 @@ fn ticks_do_not_allocate() {
 fn dual_arm_ticks_do_not_allocate() {
     use dualarm_sim::dual_arm_run::DualArmRun;
     let scenario = Scenario::load("paper").unwrap();
-    for kind in dualarm_sim::controllers::REGISTRY.iter().map(|e| e.name) {
+    let dual = dualarm_sim::controllers::REGISTRY
+        .iter()
+        .filter(|e| e.is_dual_arm());
+    for kind in dual.map(|e| e.name) {
         let mut run = DualArmRun::new(&Setup::build(&scenario).unwrap(), Some(kind)).unwrap();
         run.advance(1900);
         let before = allocations();
