@@ -20,6 +20,7 @@ SHARED = frozenset(
         "position_error_z_mean_hold_m",
         "position_error_z_mean_motion_m",
         "ramp_in_s",
+        "true_mass_kg",
     }
 )
 

@@ -33,7 +33,7 @@ def test_quaternion_is_w_first():
 
 def test_arms_follow_the_models_kinematics(moving_cmc):
     frames = machine_frames(moving_cmc, TICKS)
-    q = moving_cmc.arrays["joint_angles"].reshape(-1, 2, 7)
+    q = moving_cmc.arrays["joint_angles"]
     assert frames["joints"].shape == (3, 2, 9, 3)
     np.testing.assert_array_equal(frames["time"], moving_cmc.arrays["time"][TICKS])
     for a, arm in enumerate(("left", "right")):

@@ -98,7 +98,7 @@ def test_the_high_level_api_returns_arrays(calls) -> None:
     assert calls["ArmModel.cylinder_joints"].tolist() == [1, 3, 5]
     assert calls["ArmModel.description"]["masses"].shape == (13,)
     lower, upper = calls["Run.estimate_bounds"]["body_estimates"]
-    assert lower.shape == upper.shape == (13 * 13,)
+    assert lower.shape == upper.shape == (13, 13)
     assert _lists_of_numbers({"a": [[1.0, 2.0]]}, "x") == ["x['a'][0]"]
 
 

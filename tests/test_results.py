@@ -24,7 +24,7 @@ def short() -> dualarm.Result:
 
 def test_the_manifest_says_when_where_and_from_what_a_run_was_made(short) -> None:
     m = short.manifest()
-    assert m["format_version"] == FORMAT_VERSION == 3
+    assert m["format_version"] == FORMAT_VERSION == 4
     created = datetime.fromisoformat(m["created"])
     assert abs(datetime.now(UTC) - created) < timedelta(minutes=10)
     assert m["host"] == socket.gethostname() and "Python 3." in m["platform"]
@@ -41,7 +41,7 @@ def test_a_saved_result_keeps_its_manifest_and_a_newer_format_is_refused(short, 
     assert dualarm.Result.load(tmp_path / "r").manifest() == short.manifest()
     meta["format_version"] = FORMAT_VERSION + 1
     (tmp_path / "r.json").write_text(json.dumps(meta))
-    with pytest.raises(dualarm.ResultFileError, match=r"r\.json: format_version 4 is newer"):
+    with pytest.raises(dualarm.ResultFileError, match=r"r\.json: format_version 5 is newer"):
         dualarm.Result.load(tmp_path / "r")
 
 
@@ -60,15 +60,36 @@ def test_a_result_of_the_first_format_still_loads(short, tmp_path) -> None:
     np.testing.assert_array_equal(back.arrays["mass_estimate"], short.arrays["mass_estimate"])
 
 
+def test_a_result_saved_with_flat_rows_loads_shaped(short, tmp_path) -> None:
+    """Until format 3 each row was saved flat, (ticks, width), one number per tick as (ticks,)."""
+    short.save(tmp_path / "new")
+    meta = json.loads((tmp_path / "new.json").read_text())
+    meta["format_version"] = meta["manifest"]["format_version"] = 3
+    (tmp_path / "old.json").write_text(json.dumps(meta))
+    flat = {k: a.reshape(len(a), -1) if a.ndim > 1 else a for k, a in short.arrays.items()}
+    assert flat["pressures"].shape == (len(short.arrays["time"]), 28)
+    np.savez_compressed(tmp_path / "old.npz", **flat)
+    back = dualarm.Result.load(tmp_path / "old")
+    assert back.arrays.keys() == short.arrays.keys()
+    for name, a in short.arrays.items():
+        assert back.arrays[name].shape == a.shape, name
+        np.testing.assert_array_equal(back.arrays[name], a, err_msg=name)
+    # Arm 2, joint 5, chamber b: entry 7 * 2 + 4 * 2 + 1 of a flat row.
+    np.testing.assert_array_equal(back.arrays["pressures"][:, 1, 4, 1], flat["pressures"][:, 23])
+    # A file of this format is saved shaped.
+    saved = np.load(tmp_path / "new.npz")
+    assert saved["pressures"].shape == short.arrays["pressures"].shape
+
+
 def test_the_time_series_as_a_dataframe(short) -> None:
     frame = short.to_dataframe()
     n = len(short.arrays["time"])
     width = sum(int(np.prod(a.shape[1:])) for k, a in short.arrays.items() if k != "time")
     assert frame.shape == (n, width) and frame.index.name == "time"
     np.testing.assert_array_equal(frame.index.to_numpy(), short.arrays["time"])
-    # Entry [1, 4] of the (2, 7) joint angles, logged flat: arm 2, joint 5.
+    # Entry [1, 4] of the (2, 7) joint angles: arm 2, joint 5.
     np.testing.assert_array_equal(
-        frame["joint_angles[1, 4]"].to_numpy(), short.arrays["joint_angles"][:, 7 + 4]
+        frame["joint_angles[1, 4]"].to_numpy(), short.arrays["joint_angles"][:, 1, 4]
     )
     np.testing.assert_array_equal(frame["mass_estimate"], short.arrays["mass_estimate"])
     assert frame.attrs["manifest"]["controller"] == "cmc"

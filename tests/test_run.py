@@ -36,8 +36,8 @@ def test_run_writes_the_log_and_the_shared_metric_keys(cli_run: Path) -> None:
     assert log["time"].shape == (12000,)
     for name in ("desired_flange_position", "flange_position", "joint_angles", "strokes"):
         assert log[name].shape[0] == 12000
-    assert log["pressures"].shape == (12000, 14)
-    assert log["body_estimates"].shape == (12000, 169)
+    assert log["pressures"].shape == (12000, 7, 2)
+    assert log["body_estimates"].shape == (12000, 13, 13)
     # The single arm's goals (docs/results.md): 0.83 mm RMS, 1.9 mm maximum outside the step window.
     assert metrics["position_error_rms_m"] < 1e-3
     assert metrics["position_error_max_excl_step_m"] < 3e-3
@@ -75,6 +75,9 @@ def test_run_keeps_the_scenario_and_the_estimate_report(cli_run: Path) -> None:
     body = meta["estimates"]["body_estimates"]
     # The last body starts at 0.9 x (link + payload) and its mass estimate grows.
     assert body["final"][6 * 13] > body["initial"][6 * 13] + 10.0
+    # The run's count of estimates left on a bound is the report's, entry by entry.
+    on_bound = sum(len(e["on_bound"]) for e in meta["estimates"].values())
+    assert on_bound > 0 and meta["metrics"]["estimates_on_bounds_final"] == on_bound
     scenario = dualarm.Scenario.from_toml(meta["scenario"])
     assert scenario.name == "single-arm-circle"
     manifest = meta["manifest"]

@@ -4,6 +4,7 @@ reproduce."""
 from __future__ import annotations
 
 import json
+import tomllib
 from pathlib import Path
 
 import numpy as np
@@ -42,7 +43,10 @@ def test_the_declared_metric_keys_are_what_the_runs_need() -> None:
         "mass_estimate_error_pct",
         "mass_converged",
     }
-    assert reported_by("vdc") - SHARED == {"payload_mass_estimate_final_kg"}
+    assert reported_by("vdc") - SHARED == {
+        "payload_mass_estimate_final_kg",
+        "estimates_on_bounds_final",
+    }
     for key, info in dualarm.metric_info().items():
         assert info["unit"] and info["definition"], key
 
@@ -96,7 +100,7 @@ def test_a_short_run_saves_and_loads(tmp_path: Path) -> None:
     result = dualarm.Simulator(s).run(controller="pc", progress=False)
     assert result.controller == "pc" and result.completed
     assert result.arrays["time"].shape == (300,)
-    assert result.arrays["true_grasp_wrenches"].shape == (300, 12)
+    assert result.arrays["true_grasp_wrenches"].shape == (300, 2, 6)
     assert reported_by("pc") <= result.metrics().keys()
     assert "mass_estimate_final_kg" not in result.metrics()
     # Ideal sensors read the true wrenches exactly.
@@ -110,7 +114,7 @@ def test_a_short_run_saves_and_loads(tmp_path: Path) -> None:
     assert m["internal_moment_max_nm"] == pytest.approx(np.abs(d[:, 3:]).max(), rel=1e-12)
     rms = np.sqrt(np.mean(np.sum(d[:, :3] ** 2, axis=1)))
     assert m["internal_force_rms_n"] == pytest.approx(rms, rel=1e-12)
-    w = result.arrays["true_grasp_wrenches"].reshape(-1, 2, 6)
+    w = result.arrays["true_grasp_wrenches"]
     assert m["grasp_force_max_n"] == pytest.approx(np.linalg.norm(w[:, :, :3], axis=2).max())
     result.save(tmp_path / "pc")
     back = dualarm.Result.load(tmp_path / "pc")
@@ -325,6 +329,34 @@ def test_a_result_saved_before_internal_wrench_excess_was_logged_still_loads(
     )
 
 
+def test_the_single_arm_counts_the_estimates_left_on_their_bounds_and_knows_its_payload() -> None:
+    # Bounds a hair around the nominal values: the adaptation reaches many of them in 0.3 s.
+    s = dualarm.Scenario.load("single-arm-circle").with_overrides(
+        {
+            "trajectory.duration": 0.3,
+            "controller.adaptation.inertia_bounds": [0.9999, 1.0001],
+            "controller.adaptation.friction_bounds": [0.9999, 1.0001],
+        }
+    )
+    result = dualarm.Simulator(s).run("vdc", progress=False)
+    on_bounds = 0
+    for name, e in result.estimates.items():
+        final = result.arrays[name][-1].ravel()
+        lower, upper = np.asarray(e["lower"]), np.asarray(e["upper"])
+        assert lower.size == final.size == result.arrays[name][0].size, name
+        on = (upper > lower) & ((final <= lower) | (final >= upper))
+        on_bounds += int(on.sum())
+    m = result.metrics()
+    assert on_bounds > 10
+    assert m["estimates_on_bounds_final"] == on_bounds
+    assert type(m["estimates_on_bounds_final"]) is int
+    table = tomllib.loads(s.to_toml())
+    share = table["single_arm"]["payload_share"]
+    assert m["true_mass_kg"] == pytest.approx(table["object"]["mass"] * share, rel=1e-12)
+    info = dualarm.metric_info()["estimates_on_bounds_final"]
+    assert info["runs"] == ["vdc"] and info["unit"] == "1"
+
+
 def test_channels_are_declared_with_shape_unit_and_meaning() -> None:
     info = dualarm.channel_info()
     assert info["true_grasp_wrenches"] == [
@@ -339,14 +371,23 @@ def test_channels_are_declared_with_shape_unit_and_meaning() -> None:
         ([7, 2], ["vdc"]),
         ([2, 7, 2], ["pc", "pc-adaptive", "cmc"]),
     ]
-    s = dualarm.Scenario.load("paper").with_overrides({"trajectory.duration": 0.01})
-    run = dualarm._core.Run(s, "cmc")
-    run.advance(10)
-    arrays = run.log_arrays()
-    for name, declared in run.channel_info().items():
-        shape, unit, description = declared["shape"], declared["unit"], declared["description"]
-        assert arrays[name].shape == (10, int(np.prod(shape))), name
-        assert unit and description, name
-        assert declared in [
-            {k: d[k] for k in ("shape", "unit", "description")} for d in info[name]
-        ], name
+    # Declared once for both kinds of run; one number per tick has the shape ().
+    everyone = ["vdc", "pc", "pc-adaptive", "cmc"]
+    assert [(d["shape"], d["runs"]) for d in info["position_error"]] == [([3], everyone)]
+    assert [(d["shape"], d["runs"]) for d in info["time"]] == [([], everyone)]
+    for scenario, controller, arms in [("paper", "cmc", (2,)), ("single-arm-circle", "vdc", ())]:
+        s = dualarm.Scenario.load(scenario).with_overrides({"trajectory.duration": 0.01})
+        run = dualarm._core.Run(s, controller)
+        run.advance(10)
+        arrays = run.log_arrays()
+        assert arrays["time"].shape == (10,)
+        assert arrays["pressures"].shape == (10, *arms, 7, 2)
+        # The rows as logged, arm by arm: the first arm's joint angles are the run's first 7.
+        assert arrays["joint_angles"].shape == (10, *arms, 7)
+        for name, declared in run.channel_info().items():
+            shape, unit, description = declared["shape"], declared["unit"], declared["description"]
+            assert arrays[name].shape == (10, *shape), name
+            assert unit and description, name
+            assert declared in [
+                {k: d[k] for k in ("shape", "unit", "description")} for d in info[name]
+            ], name

@@ -63,7 +63,7 @@ def test_series_are_the_logged_arrays(moving_cmc, recording):
     np.testing.assert_allclose(force[:, 3], np.linalg.norm(excess[:, :3], axis=1), rtol=1e-12)
     moment = scalars(temporal["/series/internal_moment_Nm"])
     np.testing.assert_allclose(moment[:, :3], excess[:, 3:], rtol=1e-12)
-    wrenches = a["true_grasp_wrenches"][TICKS].reshape(-1, 2, 6)
+    wrenches = a["true_grasp_wrenches"][TICKS]
     np.testing.assert_allclose(
         scalars(temporal["/series/grasp_force_N/T2"]), wrenches[:, 1, :3], rtol=1e-12
     )
@@ -78,7 +78,7 @@ def test_series_are_the_logged_arrays(moving_cmc, recording):
 def test_machine_is_the_models(moving_cmc, recording):
     """Positions go through Rerun as float32: 1e-6 m covers its rounding on a 2 m scene."""
     temporal, static = recording
-    q = moving_cmc.arrays["joint_angles"].reshape(-1, 2, 7)
+    q = moving_cmc.arrays["joint_angles"]
     frames = np.array(temporal["/world/frames"]["Arrows3D:origins"])
     axes = np.array(temporal["/world/frames"]["Arrows3D:vectors"])
     assert frames.shape == (len(TICKS), 6, 3)

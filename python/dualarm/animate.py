@@ -112,7 +112,9 @@ def machine_frames(result: RunRecord, ticks: Sequence[int] | np.ndarray) -> dict
     if ticks.ndim != 1 or ticks.size == 0 or ticks.min() < 0 or ticks.max() >= n:
         raise ValueError(f"ticks: must be a non-empty list of ticks in [0, {n}) of the run")
     count = len(ticks)
-    q = arrays["joint_angles"][ticks].reshape(count, -1, DOF)
+    q = arrays["joint_angles"][ticks]
+    if q.ndim == 2:  # one arm's run: (K, 7), without the arms' axis of a dual-arm one
+        q = q[:, None]
     arms = q.shape[1]
     scenario = result.scenario
     joints = np.empty((count, arms, DOF + 2, 3))

@@ -46,8 +46,9 @@ CHUNK = 250
 
 #: The layout of a saved result; :meth:`Result.load` reads this and every earlier one.
 #: 1: provenance at the top level of the JSON; 2: in its ``manifest``, with time, host and
-#: whether the build had local changes; 3: a streamed log's ``chunks`` beside it.
-FORMAT_VERSION = 3
+#: whether the build had local changes; 3: a streamed log's ``chunks`` beside it; 4: each array
+#: of shape (ticks, *shape), its channel's declared shape (until 3, each row was kept flat).
+FORMAT_VERSION = 4
 
 
 class SimulationError(Error, RuntimeError):
@@ -86,6 +87,8 @@ class Result:
     scenario_toml: str
     scenario_name: str
     controller: str
+    #: Each logged channel's rows, of shape (ticks, *shape), its declared shape
+    #: (``dualarm.channel_info()``): (ticks,) for one number, (ticks, 2, 7) for both arms' joints.
     arrays: dict[str, np.ndarray]
     summary: dict[str, float | int | bool | None]
     completed: bool
@@ -133,12 +136,6 @@ class Result:
         :func:`metrics_table`."""
         import pandas as pd
 
-        shapes = {
-            name: entry["shape"]
-            for name, entries in channel_info().items()
-            for entry in entries
-            if self.controller in entry["runs"]
-        }
         columns = {}
         for name, a in self.arrays.items():
             if name == "time":
@@ -146,11 +143,8 @@ class Result:
             if a.ndim == 1:
                 columns[name] = a
                 continue
-            # The log keeps each row flat; the declared shape names the entries (arm, joint).
-            shape = shapes.get(name, [a.shape[1]])
-            rows = a.reshape(len(a), *shape) if np.prod(shape) == a.shape[1] else a
-            for index in np.ndindex(rows.shape[1:]):
-                columns[f"{name}[{', '.join(map(str, index))}]"] = rows[(slice(None), *index)]
+            for index in np.ndindex(a.shape[1:]):
+                columns[f"{name}[{', '.join(map(str, index))}]"] = a[(slice(None), *index)]
         frame = pd.DataFrame(columns, index=pd.Index(self.arrays["time"], name="time"))
         frame.attrs["manifest"] = self.manifest()
         return frame
@@ -264,6 +258,8 @@ class Result:
             except (OSError, EOFError, ValueError, zipfile.BadZipFile) as e:
                 raise ResultFileError(f"{f}: {' '.join(str(e).split())}") from e
         arrays = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]} if parts else {}
+        if fmt < 4:
+            arrays = _shaped(arrays, meta["controller"])
         if "internal_wrench_excess" not in arrays and "eta_opt" in arrays:
             arrays["internal_wrench_excess"] = arrays["eta"] - arrays["eta_opt"]
         return cls(
@@ -310,9 +306,23 @@ def metrics_table(results: Iterable[Result]) -> pd.DataFrame:
 STREAM_TICKS = 40 * CHUNK
 
 
-def _columns(log: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
-    """The log's channels as a result's arrays: one-number channels as vectors."""
-    return {k: v[:, 0] if v.shape[1] == 1 else v for k, v in log.items()}
+def _shaped(arrays: dict[str, np.ndarray], controller: str) -> dict[str, np.ndarray]:
+    """The arrays of a result saved before format 4, which kept each row flat (ticks, width),
+    shaped as `controller`'s run declares its channels; an array its run no longer declares so
+    stays as saved."""
+    shapes = {
+        name: tuple(entry["shape"])
+        for name, entries in channel_info().items()
+        for entry in entries
+        if controller in entry["runs"]
+    }
+    out = {}
+    for name, a in arrays.items():
+        shape = shapes.get(name)
+        if shape is not None and a.ndim == 2 and a.shape[1] == int(np.prod(shape)):
+            a = a.reshape(len(a), *shape)
+        out[name] = a
+    return out
 
 
 class _Stream:
@@ -333,7 +343,7 @@ class _Stream:
     def write(self, loop: Run) -> None:
         """Writes the rows the run kept since the last chunk, then drops them from the run (only
         once they are on disk: an interrupted write loses nothing)."""
-        part = _columns(loop.log_arrays())
+        part = loop.log_arrays()
         if not part or len(part["time"]) == 0:
             return
         name = f"log-{len(self.names):05d}.npz"
@@ -371,16 +381,16 @@ def _result_files(path: Path | str) -> tuple[Path, Path]:
 
 
 def _estimate_report(run: Run, arrays: dict[str, np.ndarray]) -> dict:
-    """Initial and final value of every arm estimate, and which sit on a bound at the end."""
+    """Initial and final value of every arm estimate, and which sit on a bound at the end, each
+    list flat (entry by entry in the channel's row-major order)."""
     report: dict[str, dict[str, list[float]]] = {}
     for name, (lower, upper) in run.estimate_bounds().items():
         series = arrays[name]
-        lo, hi = np.asarray(lower), np.asarray(upper)
-        final = series[-1]
+        lo, hi, final = lower.ravel(), upper.ravel(), series[-1].ravel()
         adapted = hi > lo
         on_bound = adapted & ((final <= lo) | (final >= hi))
         report[name] = {
-            "initial": series[0].tolist(),
+            "initial": series[0].ravel().tolist(),
             "final": final.tolist(),
             "lower": lo.tolist(),
             "upper": hi.tolist(),
@@ -475,21 +485,15 @@ class Simulator:
 
     def _result(self, loop: Run, created: str, completed: bool, stream: _Stream | None) -> Result:
         """The result of `loop`, whose log is in memory or, with `stream`, in its chunk files."""
-        arrays = {} if stream is not None else _columns(loop.log_arrays())
+        arrays = {} if stream is not None else loop.log_arrays()
         ends = stream.ends if stream is not None else arrays
-        summary = dict(loop.metrics() or {})
         estimates = _estimate_report(loop, ends) if loop.ticks and ends else {}
-        if estimates:
-            summary["estimates_on_bounds_final"] = sum(
-                len(e["on_bound"]) for e in estimates.values()
-            )
-        summary["true_mass_kg"] = loop.true_mass
         return Result(
             scenario_toml=self.scenario.to_toml(),
             scenario_name=self.scenario.name,
             controller=loop.controller,
             arrays=arrays,
-            summary=summary,
+            summary=dict(loop.metrics() or {}),
             completed=completed and loop.finished,
             error=loop.error,
             seed=self.scenario.seed,

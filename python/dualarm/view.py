@@ -43,7 +43,7 @@ def _series(frames: dict[str, np.ndarray], result: RunRecord) -> dict[str, tuple
         ):
             out[name] = (np.column_stack([part, np.linalg.norm(part, axis=1)]), [*XYZ, "norm"])
     if "true_grasp_wrenches" in a:
-        wrenches = a["true_grasp_wrenches"][ticks].reshape(len(ticks), 2, 6)
+        wrenches = a["true_grasp_wrenches"][ticks]
         for i in range(2):
             out[f"grasp_force_N/T{i + 1}"] = (wrenches[:, i, :3], [f"T{i + 1} {c}" for c in XYZ])
             out[f"grasp_moment_Nm/T{i + 1}"] = (wrenches[:, i, 3:], [f"T{i + 1} {c}" for c in XYZ])
@@ -54,7 +54,8 @@ def _series(frames: dict[str, np.ndarray], result: RunRecord) -> dict[str, tuple
         ("payload_mass_estimate", ["payload"]),
     ):
         if key in a:
-            out["mass_estimate_kg"] = (a[key][ticks].reshape(len(ticks), -1), names)
+            values = a[key][ticks]
+            out["mass_estimate_kg"] = (values[:, None] if values.ndim == 1 else values, names)
     return out
 
 

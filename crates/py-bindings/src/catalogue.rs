@@ -1,5 +1,6 @@
 //! Bindings of what a user looks up without running: metrics, log channels and controllers.
 
+use crate::convert::{self, dict};
 use dualarm_sim::catalogue;
 use dualarm_sim::controllers::REGISTRY;
 use pyo3::prelude::*;
@@ -10,9 +11,7 @@ use pyo3::types::PyDict;
 pub(crate) fn metric_info(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     let d = PyDict::new(py);
     for l in catalogue::metrics() {
-        let e = PyDict::new(py);
-        e.set_item("unit", l.spec.unit)?;
-        e.set_item("definition", l.spec.definition)?;
+        let e = convert::metric_spec(py, l.spec)?;
         e.set_item("runs", l.runs)?;
         d.set_item(l.spec.key, e)?;
     }
@@ -25,10 +24,7 @@ pub(crate) fn metric_info(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
 pub(crate) fn channel_info(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     let d = PyDict::new(py);
     for l in catalogue::channels() {
-        let e = PyDict::new(py);
-        e.set_item("shape", l.spec.shape.to_vec())?;
-        e.set_item("unit", l.spec.unit)?;
-        e.set_item("description", l.spec.description)?;
+        let e = convert::channel_spec(py, l.spec)?;
         e.set_item("runs", l.runs)?;
         if let Some(list) = d.get_item(l.spec.name)? {
             list.call_method1("append", (e,))?;
@@ -43,10 +39,6 @@ pub(crate) fn channel_info(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
 #[pyfunction]
 pub(crate) fn controllers(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     let d = PyDict::new(py);
-    d.set_item(
-        "vdc",
-        "adaptive VDC of one arm carrying a payload (scenarios with a single_arm table)",
-    )?;
     for e in REGISTRY {
         d.set_item(e.name, e.description)?;
     }
@@ -59,14 +51,14 @@ pub(crate) fn scenario_keys(py: Python<'_>) -> PyResult<Vec<Bound<'_, PyDict>>> 
     dualarm_sim::scenario::keys::KEYS
         .iter()
         .map(|k| {
-            let e = PyDict::new(py);
-            e.set_item("key", k.path)?;
-            e.set_item("type", k.kind)?;
-            e.set_item("unit", k.unit)?;
-            e.set_item("default", k.default)?;
-            e.set_item("range", k.range.describe())?;
-            e.set_item("meaning", k.meaning)?;
-            Ok(e)
+            Ok(dict!(py, {
+                "key" => k.path,
+                "type" => k.kind,
+                "unit" => k.unit,
+                "default" => k.default,
+                "range" => k.range.describe(),
+                "meaning" => k.meaning,
+            }))
         })
         .collect()
 }

@@ -1,10 +1,11 @@
 //! Bindings of the fluid-power models (`dualarm.hydraulics`).
 
+use crate::convert::{dict, vector};
 use crate::value_error;
 use dualarm_hydraulics::loaded_cylinder::{LoadedCylinder, STANDARD_GRAVITY, Start};
 use dualarm_hydraulics::orifice;
 use dualarm_hydraulics::{ActuatorState, CylinderParams};
-use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
+use numpy::PyReadonlyArray1;
 use pyo3::exceptions::{PyAttributeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -123,28 +124,25 @@ pub(crate) fn cylinder_derivative<'py>(
     command: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
     let a = params.inner.actuator();
-    let d = a.derivative(&ActuatorState::from_array(&state), x, xdot, command);
     let s = ActuatorState::from_array(&state);
-    let out = PyDict::new(py);
-    out.set_item("rates", d.rates.to_array().to_vec().into_pyarray(py))?;
-    out.set_item("pressure_force", d.forces.pressure)?;
-    out.set_item("friction_force", d.forces.friction)?;
-    out.set_item("end_stop_force", d.forces.end_stop)?;
-    out.set_item(
-        "friction_regressor",
-        a.friction
-            .shape
-            .regressor(&s.friction, xdot, d.forces.pressure)
-            .to_vec()
-            .into_pyarray(py),
-    )?;
-    out.set_item("flow_a", d.flows.valve_a)?;
-    out.set_item("flow_b", d.flows.valve_b)?;
-    out.set_item("leakage", d.flows.leakage)?;
-    out.set_item("relief_a", d.flows.relief_a)?;
-    out.set_item("relief_b", d.flows.relief_b)?;
-    out.set_item("stiffness", a.chambers.hydraulic_stiffness(s.pa, s.pb, x))?;
-    Ok(out)
+    let d = a.derivative(&s, x, xdot, command);
+    let friction_regressor = a
+        .friction
+        .shape
+        .regressor(&s.friction, xdot, d.forces.pressure);
+    Ok(dict!(py, {
+        "rates" => vector(py, &d.rates.to_array()),
+        "pressure_force" => d.forces.pressure,
+        "friction_force" => d.forces.friction,
+        "end_stop_force" => d.forces.end_stop,
+        "friction_regressor" => vector(py, &friction_regressor),
+        "flow_a" => d.flows.valve_a,
+        "flow_b" => d.flows.valve_b,
+        "leakage" => d.flows.leakage,
+        "relief_a" => d.flows.relief_a,
+        "relief_b" => d.flows.relief_b,
+        "stiffness" => a.chambers.hydraulic_stiffness(s.pa, s.pb, x),
+    }))
 }
 
 /// Runs a valve-controlled cylinder pushing a mass; returns a dict of numpy arrays.
@@ -206,22 +204,18 @@ pub(crate) fn simulate_cylinder<'py>(
     let trace = py
         .detach(|| system.simulate(&start, commands, loads, dt, substeps))
         .map_err(value_error)?;
-    let out = PyDict::new(py);
-    for (name, v) in [
-        ("t", trace.t),
-        ("x", trace.x),
-        ("v", trace.v),
-        ("pa", trace.pa),
-        ("pb", trace.pb),
-        ("spool", trace.spool),
-        ("friction", trace.friction),
-        ("volume_valve_a", trace.volume_valve_a),
-        ("volume_valve_b", trace.volume_valve_b),
-        ("volume_leakage", trace.volume_leakage),
-        ("volume_relief_a", trace.volume_relief_a),
-        ("volume_relief_b", trace.volume_relief_b),
-    ] {
-        out.set_item(name, PyArray1::from_vec(py, v))?;
-    }
-    Ok(out)
+    Ok(dict!(py, {
+        "t" => vector(py, &trace.t),
+        "x" => vector(py, &trace.x),
+        "v" => vector(py, &trace.v),
+        "pa" => vector(py, &trace.pa),
+        "pb" => vector(py, &trace.pb),
+        "spool" => vector(py, &trace.spool),
+        "friction" => vector(py, &trace.friction),
+        "volume_valve_a" => vector(py, &trace.volume_valve_a),
+        "volume_valve_b" => vector(py, &trace.volume_valve_b),
+        "volume_leakage" => vector(py, &trace.volume_leakage),
+        "volume_relief_a" => vector(py, &trace.volume_relief_a),
+        "volume_relief_b" => vector(py, &trace.volume_relief_b),
+    }))
 }

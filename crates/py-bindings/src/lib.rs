@@ -1,7 +1,9 @@
 //! Thin PyO3 bindings: module `dualarm._core`. All logic lives in the library crates; this layer
-//! converts arguments, maps errors to `ValueError` and releases the GIL around long runs.
+//! converts arguments and results (through [`convert`], its one conversion module), maps errors
+//! to `ValueError` and releases the GIL around long runs.
 
 mod catalogue;
+mod convert;
 mod hydraulics;
 mod model;
 mod plant;

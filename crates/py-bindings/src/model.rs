@@ -1,7 +1,8 @@
 //! Bindings of scenarios and arm models (`dualarm.Scenario`, `dualarm.ArmModel`).
 
+use crate::convert::{self, dict, joints, matrix, poses, rows, vector};
 use crate::scenario_error;
-use dualarm_model::arm_model::{BODIES, CYLINDERS, Cylinder};
+use dualarm_model::arm_model::Cylinder;
 use dualarm_model::body_tree::Coordinate;
 use dualarm_model::machine::{ArmSetup, Drive};
 use dualarm_model::{DOF, JointVector, Pose};
@@ -9,11 +10,10 @@ use dualarm_sim::design_report::{ArmReport, DesignReport};
 use dualarm_sim::scenario::show::annotated;
 use dualarm_sim::setup::Setup;
 use dualarm_sim::{Scenario, ScenarioError};
-use numpy::ndarray::{Array1, Array2, Array3};
-use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3};
+use numpy::{PyArray1, PyArray2, PyArray3};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyList};
 
 /// A validated scenario: the machine, the object, the path, the controller's gains and the
 /// sensors, each number from a TOML file.
@@ -143,20 +143,21 @@ impl PyScenario {
         let r = py
             .detach(|| DesignReport::run(&self.setup, samples))
             .map_err(scenario_error)?;
-        let out = PyDict::new(py);
-        out.set_item("times", r.times.clone().into_pyarray(py))?;
-        out.set_item("min_contact_grasp_moment", r.min_contact_grasp_moment)?;
-        out.set_item("left", arm_report(py, &r.left)?)?;
-        out.set_item("right", arm_report(py, &r.right)?)?;
-        let c = PyDict::new(py);
-        c.set_item("arms_m", r.clearance.arms)?;
         let (a, b) = r.clearance.links;
-        c.set_item("links", vec![a as i64, b as i64].into_pyarray(py))?;
-        c.set_item("time_s", r.clearance.time)?;
-        c.set_item("object_m", r.clearance.object)?;
-        c.set_item("supports_m", r.clearance.supports)?;
-        out.set_item("clearance", c)?;
-        Ok(out)
+        let clearance = dict!(py, {
+            "arms_m" => r.clearance.arms,
+            "links" => vector(py, &[a as i64, b as i64]),
+            "time_s" => r.clearance.time,
+            "object_m" => r.clearance.object,
+            "supports_m" => r.clearance.supports,
+        });
+        Ok(dict!(py, {
+            "times" => vector(py, &r.times),
+            "min_contact_grasp_moment" => r.min_contact_grasp_moment,
+            "left" => arm_report(py, &r.left)?,
+            "right" => arm_report(py, &r.right)?,
+            "clearance" => clearance,
+        }))
     }
 
     fn __repr__(&self) -> String {
@@ -176,53 +177,45 @@ fn override_pairs(overrides: &Bound<'_, PyDict>) -> PyResult<Vec<(String, toml::
     let mut pairs = Vec::with_capacity(overrides.len());
     for (k, v) in overrides.iter() {
         let key: String = k.extract()?;
-        let value = to_toml(&v).map_err(|why| scenario_error(format!("{key}: {why}")))?;
+        let value = convert::to_toml(&v).map_err(|why| scenario_error(format!("{key}: {why}")))?;
         pairs.push((key, value));
     }
     Ok(pairs)
 }
 
+/// One arm's part of the design report.
 fn arm_report<'py>(py: Python<'py>, r: &ArmReport) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    let n = r.joint_angles.len();
-    let q = Array2::from_shape_fn((n, DOF), |(i, j)| r.joint_angles[i][j]);
-    d.set_item("joint_angles", q.into_pyarray(py))?;
-    d.set_item(
-        "min_singular_value",
-        r.min_singular_value.clone().into_pyarray(py),
-    )?;
-    d.set_item("reach_ratio", r.reach_ratio.clone().into_pyarray(py))?;
-    for (name, v) in [
-        ("joint_margin", &r.joint_margin),
-        ("stroke_margin", &r.stroke_margin),
-        ("demand_half_share", &r.demand_half_share),
-        ("demand_min_contact", &r.demand_min_contact),
-        ("capacity_ratio", &r.capacity_ratio),
-    ] {
-        d.set_item(name, v.to_vec().into_pyarray(py))?;
-    }
-    let actuators = pyo3::types::PyList::empty(py);
+    let actuators = PyList::empty(py);
     for a in &r.actuators {
-        let e = PyDict::new(py);
-        e.set_item("kind", if a.cylinder { "cylinder" } else { "rotary" })?;
-        e.set_item(if a.cylinder { "bore" } else { "displacement" }, a.size)?;
-        if a.cylinder {
-            e.set_item("rod_diameter", a.rod_diameter)?;
-        }
-        e.set_item(
-            if a.cylinder {
-                "stroke"
-            } else {
-                "angular_range"
-            },
-            a.stroke,
-        )?;
+        let e = if a.cylinder {
+            dict!(py, {
+                "kind" => "cylinder",
+                "bore" => a.size,
+                "rod_diameter" => a.rod_diameter,
+                "stroke" => a.stroke,
+            })
+        } else {
+            dict!(py, {
+                "kind" => "rotary",
+                "displacement" => a.size,
+                "angular_range" => a.stroke,
+            })
+        };
         e.set_item("valve_flow_lpm_at_70bar", a.valve_flow_lpm)?;
         e.set_item("natural_frequency_hz", a.natural_frequency_hz)?;
         actuators.append(e)?;
     }
-    d.set_item("actuators", actuators)?;
-    Ok(d)
+    Ok(dict!(py, {
+        "joint_angles" => rows(py, r.joint_angles.iter().map(|q| q.as_slice()))?,
+        "min_singular_value" => vector(py, &r.min_singular_value),
+        "reach_ratio" => vector(py, &r.reach_ratio),
+        "joint_margin" => vector(py, &r.joint_margin),
+        "stroke_margin" => vector(py, &r.stroke_margin),
+        "demand_half_share" => vector(py, &r.demand_half_share),
+        "demand_min_contact" => vector(py, &r.demand_min_contact),
+        "capacity_ratio" => vector(py, &r.capacity_ratio),
+        "actuators" => actuators,
+    }))
 }
 
 /// One arm of a scenario (Python class `ArmModel`).
@@ -232,32 +225,6 @@ pub(crate) struct PyArmModel {
     side: &'static str,
     /// Each link's radius for the clearance checks and the URDF's collision geometry (m).
     radii: [f64; DOF],
-}
-
-fn joints(name: &str, v: Vec<f64>) -> PyResult<JointVector> {
-    if v.len() != DOF || v.iter().any(|x| !x.is_finite()) {
-        return Err(PyValueError::new_err(format!(
-            "{name}: needs {DOF} finite values, got {}",
-            v.len()
-        )));
-    }
-    Ok(JointVector::from_vec(v))
-}
-
-fn matrix<'py, const R: usize, const C: usize>(
-    py: Python<'py>,
-    m: &nalgebra::SMatrix<f64, R, C>,
-) -> Bound<'py, PyArray2<f64>> {
-    Array2::from_shape_fn((R, C), |(i, j)| m[(i, j)]).into_pyarray(py)
-}
-
-fn vector<'py>(py: Python<'py>, v: &JointVector) -> Bound<'py, PyArray1<f64>> {
-    Array1::from_iter(v.iter().copied()).into_pyarray(py)
-}
-
-fn poses<'py>(py: Python<'py>, p: &[Pose]) -> Bound<'py, PyArray3<f64>> {
-    let h: Vec<_> = p.iter().map(Pose::to_homogeneous).collect();
-    Array3::from_shape_fn((p.len(), 4, 4), |(b, i, j)| h[b][(i, j)]).into_pyarray(py)
 }
 
 #[pymethods]
@@ -284,26 +251,28 @@ impl PyArmModel {
 
     /// Lower and upper joint limits (rad), shape (7, 2).
     #[getter]
-    fn limits<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        let l = &self.setup.model.links;
-        Array2::from_shape_fn(
-            (DOF, 2),
-            |(j, k)| if k == 0 { l[j].lower } else { l[j].upper },
-        )
-        .into_pyarray(py)
+    fn limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let limits: Vec<[f64; 2]> = self
+            .setup
+            .model
+            .links
+            .iter()
+            .map(|l| [l.lower, l.upper])
+            .collect();
+        rows(py, limits.iter().map(|l| l.as_slice()))
     }
 
     /// The scenario's start posture for inverse kinematics (rad).
     #[getter]
     fn posture<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        vector(py, &self.setup.posture)
+        vector(py, self.setup.posture.as_slice())
     }
 
     /// Indices (0-based) of the cylinder-driven joints.
     #[getter]
     fn cylinder_joints<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<usize>> {
         let joints: Vec<usize> = self.setup.model.cylinders.iter().map(|c| c.joint).collect();
-        joints.into_pyarray(py)
+        vector(py, &joints)
     }
 
     /// 4 × 4 pose of the flange in the world.
@@ -369,10 +338,8 @@ impl PyArmModel {
         cylinders: bool,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (q, qd, qdd) = (joints("q", q)?, joints("qd", qd)?, joints("qdd", qdd)?);
-        Ok(vector(
-            py,
-            &self.setup.model.inverse_dynamics(&q, &qd, &qdd, cylinders),
-        ))
+        let torques = self.setup.model.inverse_dynamics(&q, &qd, &qdd, cylinders);
+        Ok(vector(py, torques.as_slice()))
     }
 
     /// Gravity torques G(q).
@@ -384,7 +351,8 @@ impl PyArmModel {
         cylinders: bool,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let q = joints("q", q)?;
-        Ok(vector(py, &self.setup.model.gravity_torques(&q, cylinders)))
+        let torques = self.setup.model.gravity_torques(&q, cylinders);
+        Ok(vector(py, torques.as_slice()))
     }
 
     /// Pin-to-pin length of each cylinder (m).
@@ -421,57 +389,12 @@ impl PyArmModel {
     /// The model's constant description (base, placements, bodies, pins) as plain numbers.
     fn description<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let m = &self.setup.model;
-        let d = PyDict::new(py);
-        d.set_item("base", matrix(py, &m.base.to_homogeneous()))?;
-        d.set_item("flange", matrix(py, &m.flange.to_homogeneous()))?;
         let placements: Vec<Pose> = m.links.iter().map(|l| l.placement).collect();
-        d.set_item("placements", poses(py, &placements))?;
-        d.set_item("gravity", m.gravity.as_slice().to_vec().into_pyarray(py))?;
         let bodies = m.bodies();
-        d.set_item(
-            "masses",
-            bodies
-                .iter()
-                .map(|b| b.inertia.mass)
-                .collect::<Vec<_>>()
-                .into_pyarray(py),
-        )?;
-        d.set_item(
-            "coms",
-            Array2::from_shape_fn((BODIES, 3), |(b, i)| bodies[b].inertia.com[i]).into_pyarray(py),
-        )?;
-        d.set_item(
-            "inertias",
-            Array3::from_shape_fn((BODIES, 3, 3), |(b, i, j)| {
-                bodies[b].inertia.inertia[(i, j)]
-            })
-            .into_pyarray(py),
-        )?;
-        let cyl = &m.cylinders;
-        d.set_item(
-            "cylinder_joints",
-            cyl.iter()
-                .map(|c| c.joint)
-                .collect::<Vec<_>>()
-                .into_pyarray(py),
-        )?;
-        d.set_item(
-            "barrel_pins",
-            Array2::from_shape_fn((CYLINDERS, 3), |(c, i)| cyl[c].triangle.barrel_pin[i])
-                .into_pyarray(py),
-        )?;
-        d.set_item(
-            "rod_pins",
-            Array2::from_shape_fn((CYLINDERS, 3), |(c, i)| cyl[c].triangle.rod_pin[i])
-                .into_pyarray(py),
-        )?;
-        d.set_item(
-            "lengths_at_zero_stroke",
-            cyl.iter()
-                .map(|c| c.length_at_zero_stroke)
-                .collect::<Vec<_>>()
-                .into_pyarray(py),
-        )?;
+        let cylinders = &m.cylinders;
+        let masses: Vec<f64> = bodies.iter().map(|b| b.inertia.mass).collect();
+        let joints: Vec<usize> = cylinders.iter().map(|c| c.joint).collect();
+        let closed: Vec<f64> = cylinders.iter().map(|c| c.length_at_zero_stroke).collect();
         let drives: Vec<&str> = self
             .setup
             .actuators
@@ -481,8 +404,20 @@ impl PyArmModel {
                 Drive::Cylinder { .. } => "cylinder",
             })
             .collect();
-        d.set_item("drives", drives)?;
-        Ok(d)
+        Ok(dict!(py, {
+            "base" => matrix(py, &m.base.to_homogeneous()),
+            "flange" => matrix(py, &m.flange.to_homogeneous()),
+            "placements" => poses(py, &placements),
+            "gravity" => vector(py, m.gravity.as_slice()),
+            "masses" => vector(py, &masses),
+            "coms" => rows(py, bodies.iter().map(|b| b.inertia.com.as_slice()))?,
+            "inertias" => convert::matrices(py, bodies.iter().map(|b| b.inertia.inertia)),
+            "cylinder_joints" => vector(py, &joints),
+            "barrel_pins" => rows(py, cylinders.iter().map(|c| c.triangle.barrel_pin.as_slice()))?,
+            "rod_pins" => rows(py, cylinders.iter().map(|c| c.triangle.rod_pin.as_slice()))?,
+            "lengths_at_zero_stroke" => vector(py, &closed),
+            "drives" => drives,
+        }))
     }
 
     /// This arm with each cylinder's barrel welded to the link its barrel pin sits on and its
@@ -510,7 +445,7 @@ impl PyArmModel {
     /// Each link's radius as a capsule along its segment (m): the scenario's `arm.link_radii`.
     #[getter]
     fn link_radii<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        self.radii.to_vec().into_pyarray(py)
+        vector(py, &self.radii)
     }
 
     fn __repr__(&self) -> String {
@@ -536,12 +471,13 @@ impl PyArmModel {
         f: impl Fn(&Coordinate, &Cylinder) -> f64,
     ) -> Bound<'py, PyArray1<f64>> {
         let m = &self.setup.model;
-        m.cylinder_lengths(q)
+        let values: Vec<f64> = m
+            .cylinder_lengths(q)
             .iter()
             .zip(&m.cylinders)
             .map(|(l, c)| f(l, c))
-            .collect::<Vec<_>>()
-            .into_pyarray(py)
+            .collect();
+        vector(py, &values)
     }
 
     fn build(scenario: &Setup, arm: &str) -> PyResult<Self> {
@@ -561,61 +497,4 @@ impl PyArmModel {
             _ => Err(PyValueError::new_err("arm: must be \"left\" or \"right\"")),
         }
     }
-}
-
-/// How deep a Python value may nest lists and dicts (a scenario needs four levels).
-const MAX_DEPTH: usize = 64;
-
-/// A Python value as a TOML value: bool, int, float, str, and lists or dicts of them, nested at
-/// most [`MAX_DEPTH`] deep (which also stops a list or dict that contains itself).
-fn to_toml(v: &Bound<'_, PyAny>) -> Result<toml::Value, String> {
-    to_toml_at(v, 0)
-}
-
-fn to_toml_at(v: &Bound<'_, PyAny>, depth: usize) -> Result<toml::Value, String> {
-    use pyo3::types::{PyBool, PyFloat, PyInt, PyList, PyString, PyTuple};
-    if depth > MAX_DEPTH {
-        return Err(format!(
-            "nests lists or dicts deeper than {MAX_DEPTH} levels (one that contains itself?)"
-        ));
-    }
-    let text = |e: PyErr| e.to_string();
-    if v.is_instance_of::<PyBool>() {
-        return Ok(toml::Value::Boolean(v.extract::<bool>().map_err(text)?));
-    }
-    if v.is_instance_of::<PyInt>() {
-        return Ok(toml::Value::Integer(v.extract::<i64>().map_err(text)?));
-    }
-    if v.is_instance_of::<PyFloat>() {
-        return Ok(toml::Value::Float(v.extract::<f64>().map_err(text)?));
-    }
-    if v.is_instance_of::<PyString>() {
-        return Ok(toml::Value::String(v.extract::<String>().map_err(text)?));
-    }
-    if !v.is_instance_of::<PyList>() && v.hasattr("tolist").map_err(text)? {
-        // numpy scalars and arrays: their Python equivalents (int, float, bool, nested lists).
-        return to_toml_at(&v.call_method0("tolist").map_err(text)?, depth);
-    }
-    if v.is_instance_of::<PyList>() || v.is_instance_of::<PyTuple>() {
-        let items: Vec<Bound<'_, PyAny>> = v.extract().map_err(text)?;
-        return items
-            .iter()
-            .map(|x| to_toml_at(x, depth + 1))
-            .collect::<Result<_, _>>()
-            .map(toml::Value::Array);
-    }
-    if let Ok(d) = v.cast::<PyDict>() {
-        let mut t = toml::Table::new();
-        for (k, x) in d.iter() {
-            t.insert(
-                k.extract::<String>().map_err(text)?,
-                to_toml_at(&x, depth + 1)?,
-            );
-        }
-        return Ok(toml::Value::Table(t));
-    }
-    Err(format!(
-        "cannot be set from a {}",
-        v.get_type().name().map_err(|e| e.to_string())?
-    ))
 }

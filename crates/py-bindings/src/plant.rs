@@ -1,5 +1,6 @@
 //! Bindings of the dual-arm environment (`dualarm.Plant`).
 
+use crate::convert::{self, dict, required, rows, vector, vectors};
 use crate::model::PyScenario;
 use crate::scenario_error;
 use dualarm_hydraulics::ActuatorState;
@@ -9,8 +10,7 @@ use dualarm_plant::environment::{Environment, RigidPlant};
 use dualarm_plant::error::PlantError;
 use dualarm_plant::state::{PlantState, RawState};
 use dualarm_sim::setup::plant::environment;
-use numpy::ndarray::{Array1, Array2, Array3};
-use numpy::{IntoPyArray, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3};
+use numpy::{PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3};
 use pyo3::exceptions::{PyKeyboardInterrupt, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -19,10 +19,6 @@ use pyo3::types::PyDict;
 #[pyclass(name = "Plant", module = "dualarm._core")]
 pub(crate) struct PyPlant {
     inner: Box<dyn Environment>,
-}
-
-fn rows<const N: usize>(a: &[[f64; N]; 2]) -> Array2<f64> {
-    Array2::from_shape_fn((2, N), |(i, j)| a[i][j])
 }
 
 /// Bad input is a `ValueError` naming the field; a failure of the dynamics a `RuntimeError`.
@@ -102,21 +98,13 @@ impl PyPlant {
     /// `wrist` wrenches (2, 6), each the wrench arm i applies to the object at {Ti} in {Ti} axes.
     fn measurements<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let m = self.inner.measurements();
-        let d = PyDict::new(py);
-        d.set_item(
-            "q",
-            Array2::from_shape_fn((2, DOF), |(i, j)| m.q[i][j]).into_pyarray(py),
-        )?;
-        d.set_item("strokes", rows(&m.strokes).into_pyarray(py))?;
-        d.set_item(
-            "pressures",
-            Array3::from_shape_fn((2, DOF, 2), |(i, j, k)| m.pressures[i][j][k]).into_pyarray(py),
-        )?;
-        d.set_item(
-            "wrist",
-            Array2::from_shape_fn((2, 6), |(i, k)| m.wrist[i][k]).into_pyarray(py),
-        )?;
-        Ok(d)
+        let pressures: Vec<f64> = m.pressures.as_flattened().as_flattened().to_vec();
+        Ok(dict!(py, {
+            "q" => vectors(py, &m.q)?,
+            "strokes" => rows(py, m.strokes.iter().map(|s| s.as_slice()))?,
+            "pressures" => convert::array(py, &[2, DOF, 2], pressures)?,
+            "wrist" => vectors(py, &m.wrist)?,
+        }))
     }
 
     /// The true state (for analysis): joint angles and rates, actuator states (pa, pb, spool
@@ -124,46 +112,26 @@ impl PyPlant {
     /// quaternion (w, x, y, z) and twist (in {O} axes).
     fn get_state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let s = self.inner.truth();
-        let d = PyDict::new(py);
-        d.set_item(
-            "q",
-            Array2::from_shape_fn((2, DOF), |(i, j)| s.arms[i].q[j]).into_pyarray(py),
-        )?;
-        d.set_item(
-            "qd",
-            Array2::from_shape_fn((2, DOF), |(i, j)| s.arms[i].qd[j]).into_pyarray(py),
-        )?;
-        d.set_item(
-            "actuators",
-            Array3::from_shape_fn((2, DOF, ActuatorState::LEN), |(i, j, k)| {
-                s.arms[i].actuators[j].to_array()[k]
-            })
-            .into_pyarray(py),
-        )?;
-        d.set_item(
-            "object_position",
-            Array1::from_iter(s.object.position.iter().copied()).into_pyarray(py),
-        )?;
+        let actuators: Vec<f64> = s
+            .arms
+            .iter()
+            .flat_map(|arm| arm.actuators.iter().flat_map(|a| a.to_array()))
+            .collect();
         let q = s.object.orientation.quaternion();
-        d.set_item(
-            "object_quaternion",
-            vec![q.w, q.i, q.j, q.k].into_pyarray(py),
-        )?;
-        d.set_item(
-            "object_twist",
-            Array1::from_iter(s.object.twist.iter().copied()).into_pyarray(py),
-        )?;
-        d.set_item("time", self.inner.time())?;
-        Ok(d)
+        Ok(dict!(py, {
+            "q" => rows(py, s.arms.iter().map(|arm| arm.q.as_slice()))?,
+            "qd" => rows(py, s.arms.iter().map(|arm| arm.qd.as_slice()))?,
+            "actuators" => convert::array(py, &[2, DOF, ActuatorState::LEN], actuators)?,
+            "object_position" => vector(py, s.object.position.as_slice()),
+            "object_quaternion" => vector(py, &[q.w, q.i, q.j, q.k]),
+            "object_twist" => vector(py, s.object.twist.as_slice()),
+            "time" => self.inner.time(),
+        }))
     }
 
     /// Replaces the state with a dict of the layout of `get_state()`.
     fn set_state(&mut self, state: &Bound<'_, PyDict>) -> PyResult<()> {
-        let get = |key: &str| -> PyResult<Bound<'_, PyAny>> {
-            state
-                .get_item(key)?
-                .ok_or_else(|| PyValueError::new_err(format!("{key}: missing")))
-        };
+        let get = |key: &str| required(state, key);
         let q: PyReadonlyArray2<f64> = get("q")?.extract()?;
         let qd: PyReadonlyArray2<f64> = get("qd")?.extract()?;
         let act: PyReadonlyArray3<f64> = get("actuators")?.extract()?;
@@ -219,30 +187,19 @@ impl PyPlant {
     /// the joint torques (2, 7) and the closure errors at position, velocity and acceleration level
     /// (each (2, 6)).
     fn true_outputs<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let d = PyDict::new(py);
-        let six = |v: &[nalgebra::Vector6<f64>; 2]| Array2::from_shape_fn((2, 6), |(i, k)| v[i][k]);
-        d.set_item(
-            "grasp_wrenches",
-            six(&self.inner.truth().grasp_wrenches).into_pyarray(py),
-        )?;
+        let d = dict!(py, { "grasp_wrenches" => vectors(py, &self.inner.truth().grasp_wrenches)? });
         // The closure residuals and joint torques are the exact engine's own outputs.
         let Some(exact) = self.inner.as_any().downcast_ref::<RigidPlant>() else {
             return Ok(d);
         };
         let o = exact.outputs();
-        d.set_item("closure_error", six(&o.closure_error).into_pyarray(py))?;
-        d.set_item(
-            "closure_rate_error",
-            six(&o.closure_rate_error).into_pyarray(py),
-        )?;
+        d.set_item("closure_error", vectors(py, &o.closure_error)?)?;
+        d.set_item("closure_rate_error", vectors(py, &o.closure_rate_error)?)?;
         d.set_item(
             "closure_acceleration_residual",
-            six(&o.closure_acceleration_residual).into_pyarray(py),
+            vectors(py, &o.closure_acceleration_residual)?,
         )?;
-        d.set_item(
-            "joint_torques",
-            Array2::from_shape_fn((2, DOF), |(i, j)| o.joint_torques[i][j]).into_pyarray(py),
-        )?;
+        d.set_item("joint_torques", vectors(py, &o.joint_torques)?)?;
         Ok(d)
     }
 

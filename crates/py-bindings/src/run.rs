@@ -2,12 +2,10 @@
 //! and CMC runs, advanced in chunks with the GIL released; the Python layer loops over chunks,
 //! shows progress and handles Ctrl-C.
 
+use crate::convert::{self, dict};
 use crate::model::PyScenario;
 use crate::{scenario_error, value_error};
 use dualarm_sim::closed_loop::ClosedLoop;
-use dualarm_sim::metrics::{MetricValue, Metrics};
-use numpy::IntoPyArray;
-use numpy::ndarray::Array2;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -16,20 +14,6 @@ use pyo3::types::PyDict;
 #[pyclass(name = "Run", module = "dualarm._core")]
 pub(crate) struct PyRun {
     inner: Box<dyn ClosedLoop + Sync>,
-}
-
-/// A run's metrics as a dict: numbers, flags, and None where a metric is undefined.
-pub(crate) fn metrics_dict<'py>(py: Python<'py>, m: &Metrics) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    for (spec, value) in m.iter() {
-        match value {
-            MetricValue::Number(x) => d.set_item(spec.key, x)?,
-            MetricValue::Count(n) => d.set_item(spec.key, n)?,
-            MetricValue::Flag(b) => d.set_item(spec.key, b)?,
-            MetricValue::Missing => d.set_item(spec.key, py.None())?,
-        }
-    }
-    Ok(d)
 }
 
 #[pymethods]
@@ -88,14 +72,14 @@ impl PyRun {
         let Some(e) = self.inner.error() else {
             return Ok(None);
         };
-        let d = PyDict::new(py);
-        d.set_item("time", e.time)?;
-        d.set_item("arm", e.arm)?;
-        d.set_item("joint", e.joint)?;
-        d.set_item("quantity", e.quantity)?;
-        d.set_item("value", e.value)?;
-        d.set_item("reason", &e.reason)?;
-        Ok(Some(d))
+        Ok(Some(dict!(py, {
+            "time" => e.time,
+            "arm" => e.arm,
+            "joint" => e.joint,
+            "quantity" => e.quantity,
+            "value" => e.value,
+            "reason" => &e.reason,
+        })))
     }
 
     /// Wall-clock time spent running (s).
@@ -115,14 +99,13 @@ impl PyRun {
         self.inner.warnings()
     }
 
-    /// Every logged channel as an array of shape (ticks, width).
+    /// Every logged channel as an array of shape (rows, *shape), its declared shape
+    /// (`channel_info`): (rows,) for one number per tick, (rows, 2, 7) for both arms' joints.
     fn log_arrays<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
         let log = self.inner.log();
         for (spec, data) in log.channels() {
-            let a = Array2::from_shape_vec((log.rows(), spec.width()), data.to_vec())
-                .map_err(value_error)?;
-            d.set_item(spec.name, a.into_pyarray(py))?;
+            d.set_item(spec.name, convert::channel(py, spec, log.rows(), data)?)?;
         }
         Ok(d)
     }
@@ -138,21 +121,25 @@ impl PyRun {
     fn channel_info<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
         for (spec, _) in self.inner.log().channels() {
-            let e = PyDict::new(py);
-            e.set_item("shape", spec.shape.to_vec())?;
-            e.set_item("unit", spec.unit)?;
-            e.set_item("description", spec.description)?;
-            d.set_item(spec.name, e)?;
+            d.set_item(spec.name, convert::channel_spec(py, spec)?)?;
         }
         Ok(d)
     }
 
-    /// The single-arm run's estimate bounds: a dict of (lower, upper) lists shaped as the logged
-    /// estimates; empty for dual-arm runs.
+    /// The single-arm run's estimate bounds: estimate channel -> (lower, upper), each array
+    /// of the channel's declared shape; empty for dual-arm runs.
     fn estimate_bounds<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
+        let log = self.inner.log();
         for b in self.inner.estimate_bounds() {
-            d.set_item(b.name, (b.lower.into_pyarray(py), b.upper.into_pyarray(py)))?;
+            let (spec, _) = log
+                .find(b.name)
+                .ok_or_else(|| value_error(format!("{}: no such channel", b.name)))?;
+            let bounds = (
+                convert::array(py, spec.shape, b.lower)?,
+                convert::array(py, spec.shape, b.upper)?,
+            );
+            d.set_item(b.name, bounds)?;
         }
         Ok(d)
     }
@@ -161,7 +148,7 @@ impl PyRun {
     fn metrics<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
         self.inner
             .metrics()
-            .map(|m| metrics_dict(py, &m))
+            .map(|m| convert::metrics(py, &m))
             .transpose()
     }
 }
@@ -198,22 +185,14 @@ pub(crate) fn speed_report<'py>(
     let r = py
         .detach(|| dualarm_sim::speed::report(setup, controller, repeats, runs))
         .map_err(scenario_error)?;
-    let d = PyDict::new(py);
-    for (name, t) in [
-        ("control_tick_us", r.control_tick_us),
-        ("plant_period_us", r.plant_period_us),
-        ("closed_loop_tick_us", r.closed_loop_tick_us),
-        ("run_s", r.run_s),
-    ] {
-        let e = PyDict::new(py);
-        e.set_item("median", t.median)?;
-        e.set_item("min", t.min)?;
-        e.set_item("max", t.max)?;
-        d.set_item(name, e)?;
-    }
-    d.set_item("realtime_factor", r.realtime_factor)?;
-    d.set_item("evaluations_per_period", r.evaluations_per_period)?;
-    d.set_item("engine", &r.engine)?;
-    d.set_item("ticks", r.ticks)?;
-    Ok(d)
+    Ok(dict!(py, {
+        "control_tick_us" => convert::timing(py, &r.control_tick_us)?,
+        "plant_period_us" => convert::timing(py, &r.plant_period_us)?,
+        "closed_loop_tick_us" => convert::timing(py, &r.closed_loop_tick_us)?,
+        "run_s" => convert::timing(py, &r.run_s)?,
+        "realtime_factor" => r.realtime_factor,
+        "evaluations_per_period" => r.evaluations_per_period,
+        "engine" => &r.engine,
+        "ticks" => r.ticks,
+    }))
 }
