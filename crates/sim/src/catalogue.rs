@@ -2,10 +2,10 @@
 //! reports, with the runs (controller names) that report it. Derived from the declarations the
 //! runs compute and log with, so the listing cannot drift from what a run writes.
 
-use crate::controllers::REGISTRY;
-use crate::dual_arm_run::{CHANNELS as DUAL_CHANNELS, CONTACT_CHANNELS, metric as dual};
+use crate::controllers::{REGISTRY, Runs};
+use crate::dual_arm_run::{CHANNELS as DUAL_CHANNELS, contact, metric as dual};
 use crate::log::ChannelSpec;
-use crate::metrics::{MetricSpec, TRACKING};
+use crate::metrics::{MetricSpec, TRACKING, TRUE_MASS};
 
 /// A declaration and the runs that report it (the registry's names). Runs that
 /// declare the same name alike share an entry; a name declared differently (the single arm's
@@ -36,11 +36,14 @@ pub fn metrics() -> Vec<Listed<MetricSpec>> {
     let mut out = Vec::new();
     for e in REGISTRY {
         add(&mut out, TRACKING, e.name);
+        // A single-arm entry declares all of its run's own metrics; a dual-arm one those beyond
+        // the dual-arm run's.
         if e.is_dual_arm() {
             add(&mut out, dual::ALL, e.name);
             add(&mut out, crate::clearance::METRICS, e.name);
         }
         add(&mut out, e.metrics, e.name);
+        add(&mut out, &[&TRUE_MASS], e.name);
     }
     out
 }
@@ -49,12 +52,13 @@ pub fn metrics() -> Vec<Listed<MetricSpec>> {
 pub fn channels() -> Vec<Listed<ChannelSpec>> {
     let mut out = Vec::new();
     for e in REGISTRY {
-        if e.is_dual_arm() {
-            add(&mut out, DUAL_CHANNELS, e.name);
-            add(&mut out, e.channels, e.name);
-            add(&mut out, CONTACT_CHANNELS, e.name);
-        } else {
-            add(&mut out, e.channels, e.name);
+        match e.runs {
+            Runs::SingleArm => add(&mut out, e.channels, e.name),
+            Runs::DualArm(_) => {
+                add(&mut out, DUAL_CHANNELS, e.name);
+                add(&mut out, e.channels, e.name);
+                add(&mut out, contact::CHANNELS, e.name);
+            }
         }
     }
     out
@@ -77,6 +81,20 @@ mod tests {
             ["vdc", "pc-adaptive"]
         );
         assert_eq!(find("mass_converged").runs, ["cmc"]);
+        assert_eq!(
+            find("true_mass_kg").runs,
+            ["vdc", "pc", "pc-adaptive", "cmc"]
+        );
+        assert_eq!(find("estimates_on_bounds_final").runs, ["vdc"]);
+        // The single arm reports its own metrics, not the dual-arm run's.
+        assert_eq!(
+            find("internal_force_max_n").runs,
+            ["pc", "pc-adaptive", "cmc"]
+        );
+        assert_eq!(
+            find("arm_clearance_min_m").runs,
+            ["pc", "pc-adaptive", "cmc"]
+        );
         let mut keys: Vec<_> = m.iter().map(|l| l.spec.key).collect();
         keys.sort();
         keys.dedup();
@@ -87,7 +105,15 @@ mod tests {
         );
         let c = channels();
         let find = |k: &str| -> Vec<_> { c.iter().filter(|l| l.spec.name == k).collect() };
-        assert_eq!(find("time")[0].runs, ["vdc", "pc", "pc-adaptive", "cmc"]);
+        // The shared channels: one declaration for every run, or one per number of arms.
+        for name in ["time", "position_error", "orientation_error_deg"] {
+            assert_eq!(find(name).len(), 1, "{name}");
+            assert_eq!(find(name)[0].runs, ["vdc", "pc", "pc-adaptive", "cmc"]);
+        }
+        let r = find("reference_residual");
+        assert_eq!((r[0].spec.shape, r[1].spec.shape), (&[][..], &[2][..]));
+        assert_eq!(find("support_gap")[0].runs, ["pc", "pc-adaptive", "cmc"]);
+        assert!(find("object_twist")[0].runs.iter().all(|r| *r != "vdc"));
         assert_eq!(find("mass_estimate")[0].runs, ["cmc"]);
         assert_eq!(find("true_grasp_wrenches")[0].spec.shape, [2, 6]);
         // One arm's pressures and both arms' are two declarations of one name.
