@@ -98,7 +98,7 @@ def _check_cell(cell: str, expected: list[float], what: str) -> None:
 
 def test_readme_table_ii_matches_metrics_json():
     rows = _rows(README, "| quantity | PC | PC-adaptive | CMC |")
-    runs = ("pc", "pc_adaptive", "cmc")
+    runs = ("pc", "pc-adaptive", "cmc")
     for (name, keys), row in zip(TABLE_II, rows, strict=False):
         assert name in row[0] or row[0].startswith("…"), row[0]
         for col, run in enumerate(runs, start=1):
@@ -108,24 +108,24 @@ def test_readme_table_ii_matches_metrics_json():
     for col, run in enumerate(runs, start=1):
         _check_cell(z[col], [METRICS[run]["position_error_z_mean_motion_m"] * MM], f"z {run}")
     mass = next(r for r in rows if r[0].startswith("mass estimate"))
-    _check_cell(mass[2], [METRICS["pc_adaptive"]["payload_mass_estimate_final_kg"]], "mass")
+    _check_cell(mass[2], [METRICS["pc-adaptive"]["payload_mass_estimate_final_kg"]], "mass")
     cmc = METRICS["cmc"]
     _check_cell(mass[3], [cmc["mass_estimate_final_kg"], cmc["mass_estimate_error_pct"]], "mass")
 
 
 def test_results_table_ii_matches_metrics_json():
     rows = _rows(RESULTS, "| quantity | PC | PC-adaptive | PC, no object model | CMC |")
-    runs = ("pc", "pc_adaptive", "pc_no_model", "cmc")
+    runs = ("pc", "pc-adaptive", "pc_no_model", "cmc")
     assert len(rows) == len(RESULTS_TABLE_II) + 1
     for keys, row in zip(RESULTS_TABLE_II, rows, strict=False):
         for col, run in enumerate(runs, start=1):
             _check_cell(row[col], [METRICS[run][k] * f for k, f in keys], f"{row[0]} {run}")
-        for col, baseline in ((5, "pc"), (6, "pc_adaptive")):
+        for col, baseline in ((5, "pc"), (6, "pc-adaptive")):
             if row[col]:
                 _check_cell(row[col], [_reduction(k, baseline) for k, _ in keys], row[0])
     mass = rows[-1]
     assert mass[0].startswith("mass estimate")
-    _check_cell(mass[2], [METRICS["pc_adaptive"]["payload_mass_estimate_final_kg"]], "mass")
+    _check_cell(mass[2], [METRICS["pc-adaptive"]["payload_mass_estimate_final_kg"]], "mass")
     cmc = METRICS["cmc"]
     _check_cell(mass[4], [cmc["mass_estimate_final_kg"], cmc["mass_estimate_error_pct"]], "mass")
 
