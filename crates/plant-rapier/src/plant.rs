@@ -16,7 +16,9 @@ use dualarm_plant::sensors::{NoiseSource, SensorModel, measure};
 use dualarm_plant::state::{ArmState, PlantState};
 
 /// The dual-arm environment on rapier: [`Environment`] over a rapier world, the actuators'
-/// states beside it.
+/// states beside it. A clone copies the world's sets with their solver and contact history
+/// (see `World`'s `Clone`).
+#[derive(Clone)]
 pub struct RapierPlant {
     model: PlantModel,
     settings: RapierSettings,
@@ -35,6 +37,8 @@ pub struct RapierPlant {
     contact: Contact,
     sensors: SensorModel,
     noise: NoiseSource,
+    /// The noise generator before `measured` drew from it, for [`Environment::replace_state`].
+    noise_before: NoiseSource,
     measured: Measurements,
     built_flows: [[Edges; DOF]; 2],
 }
@@ -92,6 +96,7 @@ impl RapierPlant {
             wrenches: [Wrench::zeros(); 2],
             contact: Contact::NONE,
             noise: NoiseSource::new(sensors.seed),
+            noise_before: NoiseSource::new(sensors.seed),
             sensors,
             measured: Measurements {
                 q,
@@ -185,6 +190,7 @@ impl RapierPlant {
     }
 
     fn sample(&mut self) {
+        self.noise_before = self.noise.clone();
         let ideal = measure(&self.model, &self.state(), &self.wrenches);
         self.measured = self.sensors.corrupt(&ideal, &mut self.noise);
     }
@@ -305,5 +311,21 @@ impl Environment for RapierPlant {
 
     fn as_any(&self) -> &dyn std::any::Any {
         self
+    }
+
+    fn boxed_clone(&self) -> Box<dyn Environment> {
+        Box::new(self.clone())
+    }
+
+    /// The state goes into the current world, which keeps its solver and contact history; the
+    /// grasp wrenches and the contact stay the last step's until the next step (rapier knows
+    /// them from a step's impulses only, and a probe step as [`Environment::set_state`] takes
+    /// would change that history).
+    fn replace_state(&mut self, state: &PlantState) -> Result<(), PlantError> {
+        state.check()?;
+        self.put(state);
+        self.noise = self.noise_before.clone();
+        self.sample();
+        Ok(())
     }
 }

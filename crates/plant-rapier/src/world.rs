@@ -36,6 +36,41 @@ pub(crate) struct World {
     contact_impulse_time: f64,
 }
 
+/// rapier 0.36 derives `Clone` for every set a step reads and writes (bodies, colliders, both
+/// joint sets, the islands, the broad and narrow phases with their contact manifolds and
+/// warm-start impulses, the CCD solver's cache), and not for its two pipelines, which hold only
+/// the scratch buffers of a step (and a memo the joint set re-primes on a pipeline's first
+/// step). The copy therefore clones the sets and starts new pipelines.
+impl Clone for World {
+    fn clone(&self) -> Self {
+        let p = &self.physics;
+        Self {
+            physics: PhysicsWorld {
+                gravity: p.gravity,
+                integration_parameters: p.integration_parameters,
+                physics_pipeline: PhysicsPipeline::new(),
+                collision_pipeline: CollisionPipeline::new(),
+                islands: p.islands.clone(),
+                broad_phase: p.broad_phase.clone(),
+                narrow_phase: p.narrow_phase.clone(),
+                bodies: p.bodies.clone(),
+                colliders: p.colliders.clone(),
+                impulse_joints: p.impulse_joints.clone(),
+                multibody_joints: p.multibody_joints.clone(),
+                soft_bodies: p.soft_bodies.clone(),
+                ccd_solver: p.ccd_solver.clone(),
+            },
+            arms: self.arms,
+            object: self.object,
+            grasps: self.grasps,
+            substep: self.substep,
+            object_collider: self.object_collider,
+            supports: self.supports.clone(),
+            contact_impulse_time: self.contact_impulse_time,
+        }
+    }
+}
+
 /// rapier's revolute joint turns about its frames' x axis, ours about z: each joint frame is
 /// turned by this rotation (x onto z), which leaves the angle as it is.
 fn x_onto_z() -> Pose {

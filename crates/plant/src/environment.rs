@@ -96,6 +96,25 @@ pub trait Environment: Send + Sync {
     fn set_parameter(&mut self, parameter: Parameter) -> Result<(), PlantError>;
     /// The engine itself, for what only it offers (the exact plant's closure residuals, say).
     fn as_any(&self) -> &dyn std::any::Any;
+    /// A copy of the whole environment: state, time, parameters, held commands, the sensors'
+    /// noise generators and whatever the engine caches, so that the copy and the original step
+    /// on bit for bit alike (a run's snapshot holds one).
+    fn boxed_clone(&self) -> Box<dyn Environment>;
+    /// Replaces the state mid-run (checked as [`Environment::set_state`]), keeping everything
+    /// else: the time and its count of periods, the parameters, the held commands and the
+    /// noise generators. The readings are taken again of the new state with the noise this
+    /// period drew (the same draw, not the next), so that a perturbed state differs from the
+    /// original in its state alone. [`Environment::set_state`] is the other operation, a restart:
+    /// it sets the time anew and draws new noise.
+    fn replace_state(&mut self, state: &PlantState) -> Result<(), PlantError>;
+}
+
+/// A boxed environment copies through [`Environment::boxed_clone`], so that a run over one
+/// (the closed loop's default) can be cloned whole.
+impl Clone for Box<dyn Environment> {
+    fn clone(&self) -> Self {
+        (**self).boxed_clone()
+    }
 }
 
 impl<E: Environment + ?Sized + 'static> Environment for Box<E> {
@@ -122,6 +141,12 @@ impl<E: Environment + ?Sized + 'static> Environment for Box<E> {
     }
     fn as_any(&self) -> &dyn std::any::Any {
         (**self).as_any()
+    }
+    fn boxed_clone(&self) -> Box<dyn Environment> {
+        (**self).boxed_clone()
+    }
+    fn replace_state(&mut self, state: &PlantState) -> Result<(), PlantError> {
+        (**self).replace_state(state)
     }
 }
 
@@ -234,6 +259,9 @@ pub struct RigidPlant {
     last_commands: ValveCommands,
     sensors: SensorModel,
     noise: NoiseSource,
+    /// The noise generator as it was before `measured` drew from it, for
+    /// [`Environment::replace_state`] to draw the same noise again.
+    noise_before: NoiseSource,
     measured: Measurements,
     /// Each valve's flow coefficients as built, which [`Parameter::ValveFlowGain`] scales.
     built_flows: [[Edges; DOF]; 2],
@@ -255,6 +283,7 @@ impl RigidPlant {
         let closed = [[0.0; 7]; 2];
         let (rates, outputs) = derivative(&model, &x, &closed, true)?;
         let mut noise = NoiseSource::new(sensors.seed);
+        let noise_before = noise.clone();
         let measured =
             sensors.corrupt(&measure(&model, state, &outputs.grasp_wrenches), &mut noise);
         let built_flows = [0, 1].map(|i| model.arms[i].actuators.map(|a| a.model.valve.flow));
@@ -270,11 +299,13 @@ impl RigidPlant {
             last_commands: closed,
             sensors,
             noise,
+            noise_before,
             measured,
         })
     }
 
     fn sample(&mut self) {
+        self.noise_before = self.noise.clone();
         let ideal = measure(
             &self.model,
             &PlantState::from_vector(&self.x),
@@ -375,5 +406,21 @@ impl Environment for RigidPlant {
 
     fn as_any(&self) -> &dyn std::any::Any {
         self
+    }
+
+    fn boxed_clone(&self) -> Box<dyn Environment> {
+        Box::new(self.clone())
+    }
+
+    fn replace_state(&mut self, state: &PlantState) -> Result<(), PlantError> {
+        state.check()?;
+        let x = state.to_vector();
+        let (rates, outputs) = derivative(&self.model, &x, &self.last_commands, true)?;
+        self.x = x;
+        self.rates = rates;
+        self.outputs = outputs;
+        self.noise = self.noise_before.clone();
+        self.sample();
+        Ok(())
     }
 }

@@ -94,9 +94,13 @@ pub struct SingleArmPlant {
     outputs: SingleArmOutputs,
     sensors: SensorModel,
     noise: NoiseSource,
+    /// The noise generator before `measured` drew from it, for [`SingleArmPlant::replace_state`].
+    noise_before: NoiseSource,
     measured: ArmMeasurements,
     /// Each valve's flow coefficients as built, which [`Parameter::ValveFlowGain`] scales.
     built_flows: [Edges; DOF],
+    /// The commands of the last step, under which `outputs` were computed.
+    last_commands: [f64; DOF],
 }
 
 impl SingleArmPlant {
@@ -113,6 +117,8 @@ impl SingleArmPlant {
         let mut plant = Self {
             built_flows,
             noise: NoiseSource::new(sensors.seed),
+            noise_before: NoiseSource::new(sensors.seed),
+            last_commands: [0.0; DOF],
             model,
             loaded,
             x,
@@ -161,6 +167,7 @@ impl SingleArmPlant {
     }
 
     fn sample(&mut self) {
+        self.noise_before = self.noise.clone();
         let st = self.state();
         let ideal = ArmMeasurements {
             q: st.q,
@@ -194,6 +201,22 @@ impl SingleArmPlant {
     /// The true flange pose.
     pub fn flange_pose(&self) -> Pose {
         self.loaded.flange_pose(&self.state().q)
+    }
+
+    /// Replaces the state mid-run (checked), keeping the time, the parameters and the noise
+    /// generator: the outputs follow the new state under the last step's commands, and the
+    /// readings are taken again with this period's noise, as
+    /// [`Environment::replace_state`](crate::environment::Environment::replace_state) does for
+    /// the dual-arm engines.
+    pub fn replace_state(&mut self, state: &ArmState) -> Result<(), PlantError> {
+        state.check()?;
+        let mut x = ArmStateVector::zeros();
+        state.write(x.as_mut_slice());
+        self.outputs = self.derivative(&x, &self.last_commands)?.1;
+        self.x = x;
+        self.noise = self.noise_before.clone();
+        self.sample();
+        Ok(())
     }
 }
 
@@ -251,6 +274,7 @@ impl ArmEnvironment for SingleArmPlant {
         }
         self.outputs = self.derivative(&x, commands)?.1;
         self.x = x;
+        self.last_commands = *commands;
         self.steps += 1;
         self.sample();
         Ok(())
@@ -275,6 +299,7 @@ impl ArmEnvironment for SingleArmPlant {
             });
         }
         self.outputs = self.derivative(&x, &[0.0; DOF])?.1;
+        self.last_commands = [0.0; DOF];
         self.x = x;
         self.start_time = time;
         self.steps = 0;

@@ -9,6 +9,7 @@ use crate::log::{Log, LogLayout};
 use crate::metrics::{MetricValue, Metrics};
 use crate::setup::Setup;
 use crate::single_arm_run::SingleArmRun;
+use crate::snapshot::{Snapshot, SnapshotError};
 use std::time::Instant;
 
 /// The share of saturated valve-ticks above which a run warns.
@@ -91,6 +92,28 @@ impl RunRecord {
             error: None,
         })
     }
+
+    /// A copy without the log's rows ([`Log::without_rows`]): what a snapshot keeps.
+    pub fn without_rows(&self) -> Self {
+        Self {
+            log: self.log.without_rows(),
+            ticks: self.ticks,
+            wall_s: self.wall_s,
+            error: self.error.clone(),
+        }
+    }
+
+    /// Becomes `frozen` (a [`RunRecord::without_rows`]) but keeps the log's rows up to its tick
+    /// ([`Log::rewind`]) and this record's wall time, which counts time spent, not the run's
+    /// state. Unchanged, and an error, when `frozen` is of a log with other channels.
+    pub(crate) fn rewind(&mut self, frozen: &RunRecord) -> Result<(), SnapshotError> {
+        self.log.rewind(&frozen.log).ok_or(SnapshotError::OtherRun(
+            "its log has other channels, another log.every or another length",
+        ))?;
+        self.ticks = frozen.ticks;
+        self.error = frozen.error.clone();
+        Ok(())
+    }
 }
 
 /// A run the closed loop advances one control period at a time.
@@ -112,6 +135,18 @@ pub trait ClosedLoop: Send {
 
     /// The metrics of the ticks run so far; `None` before the first tick.
     fn metrics(&self) -> Option<Metrics>;
+
+    /// Everything that decides the run's future, without copying the log's rows
+    /// ([`crate::snapshot`]).
+    fn snapshot(&self) -> Snapshot;
+
+    /// Sets the run to `snapshot` (one of this run, or of a run of the same scenario and
+    /// controller): every part of it, so that it continues bit for bit as the run did from the
+    /// snapshot's tick. The log keeps its rows up to that tick and drops those kept after it,
+    /// so that the finished run's log and metrics are the uninterrupted run's; a log cleared
+    /// after the snapshot (streamed) holds no row, its counts at the snapshot's. The wall time
+    /// counts on. An error, changing nothing, for a snapshot of another kind of run.
+    fn restore(&mut self, snapshot: &Snapshot) -> Result<(), SnapshotError>;
 
     /// The bounds its adaptations clip the logged estimates to (none by default: the dual-arm
     /// runs log no bounded estimate channel).
@@ -234,6 +269,12 @@ mod tests {
         }
         fn metrics(&self) -> Option<Metrics> {
             None
+        }
+        fn snapshot(&self) -> Snapshot {
+            unimplemented!("the test loop takes no snapshot")
+        }
+        fn restore(&mut self, _: &Snapshot) -> Result<(), SnapshotError> {
+            unimplemented!("the test loop takes no snapshot")
         }
     }
 

@@ -21,6 +21,8 @@ use dualarm_plant::environment::Environment;
 use dualarm_plant::model::Grasp;
 use nalgebra::{Matrix6, SVector};
 
+mod snapshot;
+
 crate::log::declare_channels! {
     time: "time", [1], "s", "Simulated time at the start of the period.";
     desired_object_position: "desired_object_position", [3], "m", "x_d: the desired position of {O}, world axes.";
@@ -187,7 +189,7 @@ impl DualArmRun {
     }
 }
 
-impl<E: Environment + Send + Sync> DualArmRun<E> {
+impl<E: Environment + Clone + 'static> DualArmRun<E> {
     /// The run a set-up describes over `plant`, which must hold the scenario's arms and object
     /// at rest at the path's start (the controllers start from its first measurements). The
     /// controllers' nominal models come from the set-up, never from the plant.
@@ -406,7 +408,7 @@ impl WrenchStats {
     }
 }
 
-impl<E: Environment + Send + Sync> ClosedLoop for DualArmRun<E> {
+impl<E: Environment + Clone + 'static> ClosedLoop for DualArmRun<E> {
     fn tick(&mut self) -> Result<(), RunError> {
         let t = self.plant.time();
         let m = self.plant.measurements();
@@ -540,6 +542,17 @@ impl<E: Environment + Send + Sync> ClosedLoop for DualArmRun<E> {
 
     fn metrics(&self) -> Option<Metrics> {
         DualArmRun::metrics(self)
+    }
+
+    fn snapshot(&self) -> crate::snapshot::Snapshot {
+        self.take_snapshot()
+    }
+
+    fn restore(
+        &mut self,
+        snapshot: &crate::snapshot::Snapshot,
+    ) -> Result<(), crate::snapshot::SnapshotError> {
+        self.restore_snapshot(snapshot)
     }
 }
 

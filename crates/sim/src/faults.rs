@@ -26,7 +26,9 @@ fn gaussian(seed: u64, tick: u64, channel: u64) -> f64 {
 }
 
 /// An environment with faults: the wrapped one's physics, its sensors and parameters changed in
-/// each fault's window.
+/// each fault's window. A clone copies the faults' memory too (held readings, stuck valves,
+/// which parameters are applied): a run's snapshot holds one.
+#[derive(Clone)]
 pub struct Faulty<E> {
     inner: E,
     faults: Vec<Fault>,
@@ -116,7 +118,7 @@ impl<E: Environment> Faulty<E> {
     }
 }
 
-impl<E: Environment> Environment for Faulty<E> {
+impl<E: Environment + Clone + 'static> Environment for Faulty<E> {
     fn time(&self) -> f64 {
         self.inner.time()
     }
@@ -237,6 +239,16 @@ impl<E: Environment> Environment for Faulty<E> {
 
     fn as_any(&self) -> &dyn std::any::Any {
         self.inner.as_any()
+    }
+
+    fn boxed_clone(&self) -> Box<dyn Environment> {
+        Box::new(self.clone())
+    }
+
+    /// The faults' memory stays as it is (a perturbed state is the same moment of the run,
+    /// unlike a rewind through [`Environment::set_state`]).
+    fn replace_state(&mut self, state: &PlantState) -> Result<(), PlantError> {
+        self.inner.replace_state(state)
     }
 }
 

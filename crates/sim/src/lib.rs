@@ -25,6 +25,7 @@ pub mod metrics;
 pub mod scenario;
 pub mod setup;
 pub mod single_arm_run;
+pub mod snapshot;
 pub mod speed;
 pub mod trajectory;
 

@@ -89,6 +89,9 @@ pub struct Log {
     ticks: usize,
     every: usize,
     last: usize,
+    /// Rows kept and then forgotten by [`Log::clear_rows`], so that a rewind knows which rows
+    /// the log still holds.
+    cleared: usize,
 }
 
 impl Log {
@@ -132,6 +135,7 @@ impl Log {
             ticks: 0,
             every,
             last: ticks.saturating_sub(1),
+            cleared: 0,
         })
     }
 
@@ -181,7 +185,50 @@ impl Log {
         for d in &mut self.data {
             d.clear();
         }
+        self.cleared += self.rows;
         self.rows = 0;
+    }
+
+    /// This log as [`Log::clear_rows`] would leave it, without copying a row or allocating
+    /// room: its channels, `every` and the ticks and rows counted so far. What a run's snapshot
+    /// keeps of its log.
+    pub fn without_rows(&self) -> Self {
+        Self {
+            specs: self.specs.clone(),
+            data: vec![Vec::new(); self.data.len()],
+            rows: 0,
+            ticks: self.ticks,
+            every: self.every,
+            last: self.last,
+            cleared: self.cleared + self.rows,
+        }
+    }
+
+    /// Takes this log to where `mark` (a [`Log::without_rows`] of a log of the same channels,
+    /// `every` and length) stands: its ticks, and the rows kept up to it. The rows kept since
+    /// are dropped when the log still holds them all (a rewind), so that the log is the one an
+    /// uninterrupted run would have; otherwise (the log was cleared since `mark`, or `mark` is
+    /// ahead of it) no row is left, as after a [`Log::clear_rows`] at `mark`. Between ticks
+    /// only; the room allocated stays. Returns whether the rows were kept; `None`, changing
+    /// nothing, when `mark` is of another log.
+    pub fn rewind(&mut self, mark: &Log) -> Option<bool> {
+        let same = self.specs.len() == mark.specs.len()
+            && self.specs.iter().zip(&mark.specs).all(|(a, b)| a == b)
+            && (self.every, self.last) == (mark.every, mark.last);
+        if !same {
+            return None;
+        }
+        let kept = mark.cleared + mark.rows;
+        let rows = kept
+            .checked_sub(self.cleared)
+            .filter(|&r| r <= self.rows && mark.ticks <= self.ticks);
+        for (s, d) in self.specs.iter().zip(self.data.iter_mut()) {
+            d.truncate(rows.unwrap_or(0) * s.width());
+        }
+        self.rows = rows.unwrap_or(0);
+        self.cleared = kept - self.rows;
+        self.ticks = mark.ticks;
+        Some(rows.is_some())
     }
 
     /// Ticks logged (kept or not).

@@ -21,6 +21,8 @@ use dualarm_plant::single_arm::{ArmEnvironment, SingleArmModel, SingleArmPlant};
 use dualarm_vdc_core::arm_controller::{ArmController, ArmControllerState, FlangeCommand};
 use dualarm_vdc_core::nominal::{Payload, arm_controller};
 
+mod snapshot;
+
 crate::log::declare_channels! {
     time: "time", [1], "s", "Simulated time at the start of the period.";
     desired_flange_position: "desired_flange_position", [3], "m", "The desired flange position, world axes.";
@@ -327,6 +329,17 @@ impl ClosedLoop for SingleArmRun {
 
     fn metrics(&self) -> Option<Metrics> {
         SingleArmRun::metrics(self)
+    }
+
+    fn snapshot(&self) -> crate::snapshot::Snapshot {
+        self.take_snapshot()
+    }
+
+    fn restore(
+        &mut self,
+        snapshot: &crate::snapshot::Snapshot,
+    ) -> Result<(), crate::snapshot::SnapshotError> {
+        self.restore_snapshot(snapshot)
     }
 }
 

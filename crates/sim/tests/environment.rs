@@ -17,6 +17,7 @@ use dualarm_sim::setup::plant::rigid_plant;
 
 /// Forwards to the rigid plant and counts the periods stepped; from `drift.0` s on, its truth
 /// moves the object off the grasps at `drift.1` m/s, as an engine losing its closure would.
+#[derive(Clone)]
 struct Forwarding {
     inner: RigidPlant,
     steps: usize,
@@ -51,6 +52,12 @@ impl Environment for Forwarding {
     }
     fn as_any(&self) -> &dyn std::any::Any {
         self
+    }
+    fn boxed_clone(&self) -> Box<dyn Environment> {
+        Box::new(self.clone())
+    }
+    fn replace_state(&mut self, state: &PlantState) -> Result<(), PlantError> {
+        self.inner.replace_state(state)
     }
 }
 

@@ -4,7 +4,9 @@
 use super::{Controller, ControllerEntry, ControllerSetup, RunFacts, Runs};
 use crate::log::{Channel, ChannelSpec, Log};
 use crate::metrics::{MetricValue, Metrics};
+use crate::snapshot::{StateVisitor, visit_arm_controller, visit_object_controller};
 use dualarm_vdc_core::cmc::Cmc;
+use dualarm_vdc_core::cmc::CmcState;
 use dualarm_vdc_core::dual_arm::DualArmController;
 use dualarm_vdc_core::nominal::GainsError;
 
@@ -61,6 +63,7 @@ crate::metrics::declare_metric!(
     "Whether the run finished with |m̂_O − m| / m ≤ 1.5 % at every tick of its last 2 s."
 );
 
+#[derive(Clone)]
 struct CmcRun {
     cmc: Cmc,
     /// The mass estimate at the last tick observed (kg).
@@ -69,6 +72,14 @@ struct CmcRun {
     /// error.
     last_2s: (f64, usize),
     worst_last_2s: f64,
+}
+
+/// Both arms' states, then the object controller's.
+fn visit_cmc(v: &mut dyn StateVisitor, s: &mut CmcState) {
+    for (i, arm) in s.arms.iter_mut().enumerate() {
+        visit_arm_controller(v, i + 1, arm);
+    }
+    visit_object_controller(v, &mut s.object);
 }
 
 fn build(s: &ControllerSetup<'_>) -> Result<Box<dyn Controller>, GainsError> {
@@ -83,6 +94,20 @@ fn build(s: &ControllerSetup<'_>) -> Result<Box<dyn Controller>, GainsError> {
 impl Controller for CmcRun {
     fn control(&mut self) -> &mut dyn DualArmController {
         &mut self.cmc
+    }
+
+    fn boxed_clone(&self) -> Box<dyn Controller> {
+        Box::new(self.clone())
+    }
+
+    fn states(&self, v: &mut dyn StateVisitor) {
+        // Visited on a copy: the visit takes the states mutably, and the state is plain data.
+        let mut s = self.cmc.state;
+        visit_cmc(v, &mut s);
+    }
+
+    fn set_states(&mut self, v: &mut dyn StateVisitor) {
+        visit_cmc(v, &mut self.cmc.state);
     }
 
     fn warnings(&self) -> Vec<String> {

@@ -15,6 +15,7 @@ use crate::ScenarioError;
 use crate::log::{Channel, ChannelSpec, Log};
 use crate::metrics::{MetricSpec, Metrics};
 use crate::setup::Setup;
+use crate::snapshot::StateVisitor;
 use dualarm_model::machine::ArmSetup;
 use dualarm_model::{ArmMeasurements, Pose};
 use dualarm_plant::model::PlantModel;
@@ -115,6 +116,17 @@ pub trait Controller: Send + Sync {
     fn warnings(&self) -> Vec<String> {
         Vec::new()
     }
+
+    /// A copy of it in its current state, the metric accumulators among it (a run's snapshot
+    /// holds one).
+    fn boxed_clone(&self) -> Box<dyn Controller>;
+
+    /// Visits its continuous states ([`crate::snapshot`]'s names, without the registry name
+    /// the run prefixes): filters' outputs, estimates, integrators, the IK's reference.
+    fn states(&self, v: &mut dyn StateVisitor);
+
+    /// Writes its continuous states, visited in the order of [`Controller::states`].
+    fn set_states(&mut self, v: &mut dyn StateVisitor);
 
     /// One period (the machine's controller's tick).
     fn tick(&mut self, m: &[ArmMeasurements; 2], desired: &ObjectDesired) -> DualTick {

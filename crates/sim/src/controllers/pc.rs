@@ -9,6 +9,7 @@
 use super::{Controller, ControllerEntry, ControllerSetup, RunFacts, Runs};
 use crate::log::{Channel, ChannelSpec, Log};
 use crate::metrics::{Metrics, PAYLOAD_MASS_FINAL};
+use crate::snapshot::{StateVisitor, visit_arm_controller};
 use dualarm_model::DOF;
 use dualarm_vdc_core::dual_arm::DualArmController;
 use dualarm_vdc_core::nominal::GainsError;
@@ -69,6 +70,7 @@ fn check_table(own: &toml::Table) -> Result<(), GainsError> {
     payload(Some(own)).map(|_| ())
 }
 
+#[derive(Clone)]
 struct PcRun {
     pc: Pc,
     /// Each arm's last-link mass in the nominal model, before the payload is added (kg).
@@ -97,6 +99,24 @@ fn build_adaptive(s: &ControllerSetup<'_>) -> Result<Box<dyn Controller>, GainsE
 impl Controller for PcRun {
     fn control(&mut self) -> &mut dyn DualArmController {
         &mut self.pc
+    }
+
+    fn boxed_clone(&self) -> Box<dyn Controller> {
+        Box::new(self.clone())
+    }
+
+    fn states(&self, v: &mut dyn StateVisitor) {
+        // Visited on a copy: the visit takes the states mutably, and the state is plain data.
+        let mut s = self.pc.state;
+        for (i, arm) in s.arms.iter_mut().enumerate() {
+            visit_arm_controller(v, i + 1, arm);
+        }
+    }
+
+    fn set_states(&mut self, v: &mut dyn StateVisitor) {
+        for (i, arm) in self.pc.state.arms.iter_mut().enumerate() {
+            visit_arm_controller(v, i + 1, arm);
+        }
     }
 
     fn log(&self, channels: &[Channel], log: &mut Log) {

@@ -1,0 +1,100 @@
+//! A dual-arm run's snapshot: the run cloned without its log's rows.
+
+use super::DualArmRun;
+use crate::closed_loop::RunRecord;
+use crate::snapshot::{
+    Frozen, Prefixed, Snapshot, SnapshotError, StateVisitor, Writer, visit_plant_state,
+};
+use dualarm_plant::environment::Environment;
+use dualarm_plant::error::PlantError;
+use std::any::Any;
+
+impl<E: Environment + Clone + 'static> DualArmRun<E> {
+    /// Every part cloned but the log's rows. Each field is named, so that a field added to the
+    /// run is a compile error here until its snapshot is decided.
+    fn without_rows(&self) -> Self {
+        Self {
+            plant: self.plant.clone(),
+            control: self.control.boxed_clone(),
+            kind: self.kind,
+            path: self.path.clone(),
+            duration: self.duration,
+            grasp_u: self.grasp_u,
+            eta_opt_map: self.eta_opt_map,
+            object_mass: self.object_mass,
+            ch: self.ch,
+            controller_channels: self.controller_channels.clone(),
+            contact_channels: self.contact_channels,
+            clearance: self.clearance.clone(),
+            watch: self.watch.clone(),
+            window: self.window,
+            tracking: self.tracking.clone(),
+            wrenches: self.wrenches,
+            record: self.record.without_rows(),
+        }
+    }
+
+    pub(super) fn take_snapshot(&self) -> Snapshot {
+        Snapshot::new(Box::new(self.without_rows()))
+    }
+
+    pub(super) fn restore_snapshot(&mut self, snapshot: &Snapshot) -> Result<(), SnapshotError> {
+        let frozen: &Self = snapshot
+            .run()
+            .downcast_ref()
+            .ok_or(SnapshotError::OtherRun(
+                "a snapshot of another kind of run (single-arm, or over another engine type)",
+            ))?;
+        let mut record = std::mem::replace(&mut self.record, frozen.record.without_rows());
+        if let Err(e) = record.rewind(&frozen.record) {
+            self.record = record;
+            return Err(e);
+        }
+        *self = frozen.without_rows();
+        self.record = record;
+        Ok(())
+    }
+}
+
+impl<E: Environment + Clone + 'static> Frozen for DualArmRun<E> {
+    fn duplicate(&self) -> Box<dyn Frozen> {
+        Box::new(self.without_rows())
+    }
+
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+
+    fn record(&self) -> &RunRecord {
+        &self.record
+    }
+
+    fn time(&self) -> f64 {
+        self.plant.time()
+    }
+
+    fn controller(&self) -> &'static str {
+        self.kind
+    }
+
+    fn states(&self, v: &mut dyn StateVisitor) {
+        visit_plant_state(v, &mut self.plant.truth().state());
+        self.control.states(&mut Prefixed {
+            prefix: self.kind,
+            inner: v,
+        });
+    }
+
+    fn set_states(&mut self, w: &mut Writer<'_>) -> Result<(), PlantError> {
+        let mut state = self.plant.truth().state();
+        visit_plant_state(w, &mut state);
+        if w.changed() > 0 {
+            self.plant.replace_state(&state)?;
+        }
+        self.control.set_states(&mut Prefixed {
+            prefix: self.kind,
+            inner: w,
+        });
+        Ok(())
+    }
+}

@@ -1,0 +1,102 @@
+//! A single-arm run's snapshot: the run cloned without its log's rows.
+
+use super::SingleArmRun;
+use crate::closed_loop::RunRecord;
+use crate::snapshot::{
+    Frozen, Prefixed, Snapshot, SnapshotError, StateVisitor, Writer, visit_arm_controller,
+    visit_arm_state,
+};
+use dualarm_plant::error::PlantError;
+use dualarm_plant::single_arm::ArmEnvironment;
+use std::any::Any;
+
+impl SingleArmRun {
+    /// Every part cloned but the log's rows. Each field is named, so that a field added to the
+    /// run is a compile error here until its snapshot is decided.
+    fn without_rows(&self) -> Self {
+        Self {
+            plant: self.plant.clone(),
+            controller: self.controller.clone(),
+            state: self.state,
+            path: self.path.clone(),
+            grasp: self.grasp,
+            ch: self.ch,
+            tracking: self.tracking.clone(),
+            watch: self.watch.clone(),
+            record: self.record.without_rows(),
+            link_mass_nominal: self.link_mass_nominal,
+            payload_mass: self.payload_mass,
+        }
+    }
+
+    pub(super) fn take_snapshot(&self) -> Snapshot {
+        Snapshot::new(Box::new(self.without_rows()))
+    }
+
+    pub(super) fn restore_snapshot(&mut self, snapshot: &Snapshot) -> Result<(), SnapshotError> {
+        let frozen: &Self = snapshot
+            .run()
+            .downcast_ref()
+            .ok_or(SnapshotError::OtherRun("a snapshot of a dual-arm run"))?;
+        let mut record = std::mem::replace(&mut self.record, frozen.record.without_rows());
+        if let Err(e) = record.rewind(&frozen.record) {
+            self.record = record;
+            return Err(e);
+        }
+        *self = frozen.without_rows();
+        self.record = record;
+        Ok(())
+    }
+}
+
+impl Frozen for SingleArmRun {
+    fn duplicate(&self) -> Box<dyn Frozen> {
+        Box::new(self.without_rows())
+    }
+
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+
+    fn record(&self) -> &RunRecord {
+        &self.record
+    }
+
+    fn time(&self) -> f64 {
+        self.plant.time()
+    }
+
+    fn controller(&self) -> &'static str {
+        "vdc"
+    }
+
+    fn states(&self, v: &mut dyn StateVisitor) {
+        visit_arm_state(v, "arm1", &mut self.plant.state());
+        let mut state = self.state;
+        visit_arm_controller(
+            &mut Prefixed {
+                prefix: "vdc",
+                inner: v,
+            },
+            1,
+            &mut state,
+        );
+    }
+
+    fn set_states(&mut self, w: &mut Writer<'_>) -> Result<(), PlantError> {
+        let mut arm = self.plant.state();
+        visit_arm_state(w, "arm1", &mut arm);
+        if w.changed() > 0 {
+            self.plant.replace_state(&arm)?;
+        }
+        visit_arm_controller(
+            &mut Prefixed {
+                prefix: "vdc",
+                inner: w,
+            },
+            1,
+            &mut self.state,
+        );
+        Ok(())
+    }
+}

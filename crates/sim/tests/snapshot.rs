@@ -1,0 +1,259 @@
+//! Snapshots of the whole closed loop: a run restored from a snapshot taken at tick k continues
+//! bit for bit as the uninterrupted run, under every controller, with sensor noise and a fault
+//! active at k, at ticks before, at and inside the step window; its vector names every
+//! continuous state once, and a vector written back changes exactly what it changed.
+#![allow(missing_docs)]
+
+use dualarm_sim::Scenario;
+use dualarm_sim::closed_loop::{self, ClosedLoop};
+use dualarm_sim::setup::Setup;
+use dualarm_sim::snapshot::SnapshotError;
+
+type Run = Box<dyn ClosedLoop + Sync>;
+
+/// `base` run for 2.3 s (through the velocity step at 2 s) with `extra` TOML.
+fn scenario(base: &str, extra: &str) -> Scenario {
+    Scenario::from_toml(
+        &format!("extends = \"{base}\"\n[trajectory]\nduration = 2.3\n{extra}"),
+        None,
+    )
+    .unwrap()
+}
+
+fn run(s: &Scenario, kind: &str) -> Run {
+    closed_loop::run(&Setup::build(s).unwrap(), Some(kind)).unwrap()
+}
+
+/// Every channel's rows as bits, by name.
+fn rows(r: &dyn ClosedLoop) -> Vec<(&'static str, Vec<u64>)> {
+    r.log()
+        .channels()
+        .map(|(spec, d)| (spec.name, d.iter().map(|v| v.to_bits()).collect()))
+        .collect()
+}
+
+/// The metrics but the wall time, as exact text.
+fn metrics(r: &dyn ClosedLoop) -> Vec<String> {
+    r.metrics()
+        .unwrap()
+        .iter()
+        .filter(|(spec, _)| spec.key != "wall_s")
+        .map(|(spec, v)| format!("{} {v:?}", spec.key))
+        .collect()
+}
+
+fn assert_same_tail(
+    got: &[(&str, Vec<u64>)],
+    want: &[(&str, Vec<u64>)],
+    rows: usize,
+    want_rows: usize,
+    what: &str,
+) {
+    assert_eq!(got.len(), want.len());
+    for ((name, g), (_, w)) in got.iter().zip(want) {
+        let width = w.len() / want_rows;
+        assert_eq!(g.len(), rows * width, "{what}: {name}");
+        assert!(
+            g[..] == w[w.len() - g.len()..],
+            "{what}: channel {name} differs after the restore"
+        );
+    }
+}
+
+/// The contract: snapshots at `ticks` of a run of `kind`; the run finished, then restored to each
+/// and finished again, logs and scores as the uninterrupted run, bit for bit; and a new run
+/// restored from the middle one logs the uninterrupted run's rows from it on.
+fn restores_bit_for_bit(s: &Scenario, kind: &str, ticks: [usize; 3]) {
+    let mut r = run(s, kind);
+    let mut snaps = Vec::new();
+    for k in ticks {
+        r.advance(k - r.log().ticks());
+        let snap = r.snapshot();
+        assert_eq!(snap.tick(), k);
+        snaps.push(snap);
+    }
+    r.advance(usize::MAX);
+    assert!(r.finished(), "{kind}: {:?}", r.error());
+    let (want, want_metrics, want_rows) = (rows(&*r), metrics(&*r), r.log().rows());
+    for snap in &snaps {
+        r.restore(snap).unwrap();
+        assert_eq!(r.log().ticks(), snap.tick());
+        r.advance(usize::MAX);
+        let what = format!("{kind} restored at tick {}", snap.tick());
+        assert!(rows(&*r) == want, "{what}: the log differs");
+        assert_eq!(metrics(&*r), want_metrics, "{what}");
+    }
+    let mut fresh = run(s, kind);
+    fresh.restore(&snaps[1]).unwrap();
+    fresh.advance(usize::MAX);
+    let what = format!("a new {kind} run restored at tick {}", snaps[1].tick());
+    assert_same_tail(&rows(&*fresh), &want, fresh.log().rows(), want_rows, &what);
+    assert_eq!(metrics(&*fresh), want_metrics, "{what}");
+}
+
+/// Sensor noise from the plant's generator, and a fault spanning the middle snapshot.
+const NOISY: &str = "[sensors]\nencoder_noise = 1e-5\npressure_noise = 1e4\nforce_noise = 2.0\n";
+
+#[test]
+fn pc_restores_bit_for_bit_with_noise_and_a_wrist_noise_fault() {
+    let s = scenario(
+        "paper",
+        &format!(
+            "{NOISY}[[faults]]\nkind = \"wrist_noise\"\nstart = 1.0\nduration = 1.5\nsize = 5.0\n"
+        ),
+    );
+    restores_bit_for_bit(&s, "pc", [400, 1337, 2100]);
+}
+
+#[test]
+fn pc_adaptive_restores_bit_for_bit_with_a_stuck_valve() {
+    let s = scenario(
+        "paper",
+        &format!(
+            "{NOISY}[[faults]]\nkind = \"valve_stuck\"\nstart = 1.2\nduration = 1.0\narm = 1\njoint = 2\n"
+        ),
+    );
+    restores_bit_for_bit(&s, "pc-adaptive", [600, 1500, 2001]);
+}
+
+#[test]
+fn cmc_restores_bit_for_bit_with_a_decimated_log() {
+    // log.every = 3: the restored run keeps the rows in the uninterrupted run's phase.
+    let s = scenario(
+        "paper",
+        &format!(
+            "{NOISY}[log]\nevery = 3\n[[faults]]\nkind = \"wrist_noise\"\nstart = 1.9\nduration = 0.4\nsize = 5.0\n"
+        ),
+    );
+    restores_bit_for_bit(&s, "cmc", [250, 2000, 2222]);
+}
+
+#[test]
+fn vdc_restores_bit_for_bit() {
+    let s = scenario("single-arm-circle", NOISY);
+    restores_bit_for_bit(&s, "vdc", [300, 1200, 2050]);
+}
+
+#[test]
+fn a_vector_written_back_unchanged_is_the_snapshot_and_a_changed_entry_changes_it_alone() {
+    let s = scenario("paper", NOISY);
+    let mut r = run(&s, "cmc");
+    r.advance(2050);
+    let snap = r.snapshot();
+    let (names, v) = (snap.names(), snap.vector());
+    assert_eq!(names.len(), v.len());
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+
+    // Unchanged: the copy continues as the snapshot does, bit for bit.
+    let same = snap.with_vector(&v).unwrap();
+    assert_eq!(bits(&same.vector()), bits(&v));
+    r.advance(100);
+    let want = rows(&*r);
+    r.restore(&same).unwrap();
+    r.advance(100);
+    assert!(rows(&*r) == want, "with_vector(vector()) runs differently");
+
+    // One entry each of the plant and of the controller: that entry changes, nothing else.
+    for (name, delta) in [
+        ("arm1.J2.p_a", 1.0e4),
+        ("arm2.J7.rate", 1.0e-3),
+        ("object.velocity[y]", 1.0e-3),
+        ("cmc.theta_O[0]", 1.0),
+        ("cmc.arm2.J3.theta_v[1]", 1.0e-9),
+    ] {
+        let i = names.iter().position(|n| n == name).unwrap();
+        let mut p = v.clone();
+        p[i] += delta;
+        let back = snap.with_vector(&p).unwrap().vector();
+        for (j, (a, b)) in back.iter().zip(&p).enumerate() {
+            assert_eq!(a.to_bits(), b.to_bits(), "{name} changed: {}", names[j]);
+        }
+        let mut moved = run(&s, "cmc");
+        moved.restore(&snap.with_vector(&p).unwrap()).unwrap();
+        moved.advance(1);
+        r.restore(&snap).unwrap();
+        r.advance(1);
+        assert!(
+            moved.snapshot().vector() != r.snapshot().vector(),
+            "{name} changed nothing a tick later"
+        );
+    }
+
+    // The orientation: a rotation vector, read back within rounding.
+    let i = names
+        .iter()
+        .position(|n| n == "object.rotation[z]")
+        .unwrap();
+    let mut p = v.clone();
+    p[i] += 1e-4;
+    let back = snap.with_vector(&p).unwrap().vector();
+    assert!((back[i] - p[i]).abs() < 1e-15, "{} vs {}", back[i], p[i]);
+
+    let e = snap.with_vector(&v[1..]).unwrap_err();
+    assert_eq!(
+        e,
+        SnapshotError::Length {
+            expected: v.len(),
+            got: v.len() - 1
+        }
+    );
+    assert!(e.to_string().starts_with("vector:"), "{e}");
+    let mut nan = v.clone();
+    nan[0] = f64::NAN;
+    assert!(matches!(
+        snap.with_vector(&nan),
+        Err(SnapshotError::Plant(_))
+    ));
+}
+
+#[test]
+fn names_are_unique_one_based_and_cover_plant_and_controller() {
+    for (base, kind) in [
+        ("paper", "pc"),
+        ("paper", "pc-adaptive"),
+        ("paper", "cmc"),
+        ("single-arm-circle", "vdc"),
+    ] {
+        let snap = run(&scenario(base, ""), kind).snapshot();
+        let names = snap.names();
+        let unique: std::collections::HashSet<&String> = names.iter().collect();
+        assert_eq!(unique.len(), names.len(), "{kind}: a name twice");
+        assert_eq!(names.len(), snap.vector().len());
+        assert_eq!(names[0], "arm1.J1.angle");
+        for n in &names {
+            assert!(
+                !n.contains("arm0") && !n.contains("J0.") && !n.contains("B0."),
+                "{n}"
+            );
+        }
+        let has = |n: &str| names.iter().any(|m| m == n);
+        assert!(has(&format!("{kind}.arm1.J1.q_d")), "{kind}");
+        assert!(has(&format!("{kind}.arm1.B13.theta[12]")), "{kind}");
+        assert!(has(&format!("{kind}.arm1.J7.friction.speed")), "{kind}");
+        let dual = kind != "vdc";
+        assert_eq!(has("arm2.J7.spool"), dual, "{kind}");
+        assert_eq!(has("object.rotation[x]"), dual, "{kind}");
+        assert_eq!(has("cmc.theta_O[12]"), kind == "cmc");
+        assert_eq!(has("cmc.eta_desired_filtered[5]"), kind == "cmc");
+        assert!(snap.discrete().iter().any(|(k, _)| *k == "tick"));
+    }
+}
+
+#[test]
+fn a_snapshot_of_another_kind_of_run_is_refused_and_changes_nothing() {
+    let single = run(&scenario("single-arm-circle", ""), "vdc").snapshot();
+    let mut dual = run(&scenario("paper", ""), "pc");
+    dual.advance(10);
+    assert!(matches!(
+        dual.restore(&single),
+        Err(SnapshotError::OtherRun(_))
+    ));
+    assert_eq!(dual.log().ticks(), 10);
+    // Another controller has other log channels.
+    let cmc = run(&scenario("paper", ""), "cmc").snapshot();
+    assert!(matches!(
+        dual.restore(&cmc),
+        Err(SnapshotError::OtherRun(_))
+    ));
+    assert_eq!(dual.log().ticks(), 10);
+}
