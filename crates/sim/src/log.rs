@@ -231,6 +231,12 @@ impl Log {
         Some(rows.is_some())
     }
 
+    /// Rows kept since the log's start, those [`Log::clear_rows`] forgot among them: where a
+    /// streamed log's next row goes in the whole run's.
+    pub fn rows_kept_total(&self) -> usize {
+        self.cleared + self.rows
+    }
+
     /// Ticks logged (kept or not).
     pub fn ticks(&self) -> usize {
         self.ticks

@@ -343,6 +343,7 @@ impl Snapshot {
             ("time", self.time().to_string()),
             ("controller", self.run.controller().to_string()),
             ("log.every", log.every().to_string()),
+            ("log.rows_kept_total", log.rows_kept_total().to_string()),
             ("total_ticks", r.ticks.to_string()),
             (
                 "error",

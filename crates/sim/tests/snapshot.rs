@@ -206,6 +206,35 @@ fn a_vector_written_back_unchanged_is_the_snapshot_and_a_changed_entry_changes_i
     ));
 }
 
+/// A streamed log (its rows cleared as they are written elsewhere): restored to a snapshot taken
+/// after a clear, it drops the rows kept since; restored after a clear that followed the
+/// snapshot, it holds none, and the rows it keeps from there on are the uninterrupted run's.
+#[test]
+fn a_streamed_log_restores_to_the_snapshot_s_rows() {
+    let s = scenario("paper", "[log]\nevery = 2\n");
+    let mut r = run(&s, "pc");
+    r.advance(501);
+    r.record_mut().log.clear_rows();
+    r.advance(300);
+    let snap = r.snapshot();
+    let at_snapshot = rows(&*r);
+    r.advance(200);
+    r.restore(&snap).unwrap();
+    assert!(rows(&*r) == at_snapshot);
+    assert_eq!(r.log().rows_kept_total(), 401);
+    r.advance(usize::MAX);
+    let (want, want_rows) = (rows(&*r), r.log().rows());
+    r.restore(&snap).unwrap();
+    r.advance(100);
+    r.record_mut().log.clear_rows();
+    r.restore(&snap).unwrap();
+    assert_eq!((r.log().rows(), r.log().ticks()), (0, 801));
+    assert_eq!(r.log().rows_kept_total(), 401);
+    r.advance(usize::MAX);
+    assert_same_tail(&rows(&*r), &want, r.log().rows(), want_rows, "streamed");
+    assert_eq!(r.log().rows(), want_rows - at_snapshot[0].1.len());
+}
+
 #[test]
 fn names_are_unique_one_based_and_cover_plant_and_controller() {
     for (base, kind) in [
@@ -256,4 +285,17 @@ fn a_snapshot_of_another_kind_of_run_is_refused_and_changes_nothing() {
         Err(SnapshotError::OtherRun(_))
     ));
     assert_eq!(dual.log().ticks(), 10);
+}
+
+/// rapier's world clones whole (its sets with their solver and contact history; new pipelines,
+/// which hold a step's scratch alone): a rapier run restored continues bit for bit too.
+#[test]
+fn a_rapier_run_restores_bit_for_bit() {
+    let s = scenario(
+        "paper",
+        "[plant]\nengine = \"rapier\"\nlumped_cylinders = true\n",
+    )
+    .with_overrides(&[("trajectory.duration".into(), toml::Value::Float(2.1))])
+    .unwrap();
+    restores_bit_for_bit(&s, "cmc", [300, 1000, 2020]);
 }
