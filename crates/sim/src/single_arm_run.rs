@@ -25,6 +25,8 @@ use dualarm_vdc_core::arm_controller::{ArmController, ArmControllerState, Flange
 use dualarm_vdc_core::hydraulic_control::ActuatorEstimates;
 use dualarm_vdc_core::nominal::{Payload, arm_controller};
 
+mod snapshot;
+
 crate::log::declare_channels! {
     time = crate::log::shared::TIME;
     desired_flange_position: "desired_flange_position", [3], "m", "The desired flange position, world axes.";
@@ -382,6 +384,17 @@ impl ClosedLoop for SingleArmRun {
 
     fn metrics(&self) -> Option<Metrics> {
         SingleArmRun::metrics(self)
+    }
+
+    fn snapshot(&self) -> crate::snapshot::Snapshot {
+        self.take_snapshot()
+    }
+
+    fn restore(
+        &mut self,
+        snapshot: &crate::snapshot::Snapshot,
+    ) -> Result<(), crate::snapshot::SnapshotError> {
+        self.restore_snapshot(snapshot)
     }
 }
 
