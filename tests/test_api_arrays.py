@@ -74,6 +74,11 @@ def calls() -> dict[str, object]:
             dualarm.Scenario.load("single-arm-circle"), "vdc"
         ).estimate_bounds(),
         "Run.metrics": run.metrics(),
+        "Run.snapshot": run.snapshot().vector,
+        "Snapshot.vector": run.snapshot().vector,
+        "Snapshot.names": run.snapshot().names,
+        "Snapshot.discrete": run.snapshot().discrete,
+        "Snapshot.with_vector": run.snapshot().with_vector(run.snapshot().vector).vector,
         "Scenario.design_report": s.design_report(samples=5),
         "Result.metrics": result.metrics(),
         "Result.manifest": result.manifest(),
@@ -104,7 +109,7 @@ def test_the_high_level_api_returns_arrays(calls) -> None:
 
 def test_every_public_method_of_the_classes_is_walked(calls) -> None:
     walked = {name.split(".")[1] for name in calls if "." in name}
-    for cls in (dualarm.ArmModel, dualarm.Plant, core.Run):
+    for cls in (dualarm.ArmModel, dualarm.Plant, core.Run, core.Snapshot):
         methods = {
             n
             for n, m in inspect.getmembers(cls)
@@ -114,7 +119,7 @@ def test_every_public_method_of_the_classes_is_walked(calls) -> None:
         skip = {"load", "from_scenario", "arm", "to_urdf", "step", "set_state", "advance"}
         skip |= {"clear_log", "lumped"}
         skip |= {"controller", "error", "finished", "ticks", "total_ticks", "time", "wall_s"}
-        skip |= {"true_mass", "warnings", "control_period"}
+        skip |= {"true_mass", "warnings", "control_period", "restore", "tick"}
         assert methods - skip - walked == set(), cls.__name__
 
 

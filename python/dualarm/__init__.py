@@ -10,6 +10,7 @@ from dualarm._core import (  # noqa: E402
     ArmModel,
     Plant,
     Scenario,
+    Snapshot,
     __version__,
     channel_info,
     controllers,
@@ -21,6 +22,7 @@ from dualarm.errors import Error, HeldInterrupt, ResultFileError, ScenarioError 
 from dualarm.hydraulics import CylinderParams, CylinderRun, simulate_cylinder  # noqa: E402
 from dualarm.simulation import (  # noqa: E402
     Result,
+    Run,
     SimulationError,
     Simulator,
     metrics_table,
@@ -38,10 +40,12 @@ __all__ = [
     "Plant",
     "Result",
     "ResultFileError",
+    "Run",
     "Scenario",
     "ScenarioError",
     "SimulationError",
     "Simulator",
+    "Snapshot",
     "__version__",
     "channel_info",
     "compare",

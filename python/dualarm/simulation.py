@@ -24,9 +24,10 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from dualarm._core import Run as CoreRun
 from dualarm._core import (
-    Run,
     Scenario,
+    Snapshot,
     __git_dirty__,
     __git_revision__,
     __version__,
@@ -340,7 +341,7 @@ class _Stream:
         self.names: list[str] = []
         self.ends: dict[str, np.ndarray] = {}
 
-    def write(self, loop: Run) -> None:
+    def write(self, loop: CoreRun) -> None:
         """Writes the rows the run kept since the last chunk, then drops them from the run (only
         once they are on disk: an interrupted write loses nothing)."""
         part = loop.log_arrays()
@@ -380,7 +381,7 @@ def _result_files(path: Path | str) -> tuple[Path, Path]:
     return Path(f"{path}.npz"), Path(f"{path}.json")
 
 
-def _estimate_report(run: Run, arrays: dict[str, np.ndarray]) -> dict:
+def _estimate_report(run: CoreRun, arrays: dict[str, np.ndarray]) -> dict:
     """Initial and final value of every arm estimate, and which sit on a bound at the end, each
     list flat (entry by entry in the channel's row-major order)."""
     report: dict[str, dict[str, list[float]]] = {}
@@ -441,7 +442,7 @@ class Simulator:
         saved there as ``run`` (its ``arrays`` empty; ``Result.load(folder / "run")`` joins the
         chunks). A Ctrl-C while the last chunk and ``run`` are written is held until they are,
         then raised as :class:`~dualarm.errors.HeldInterrupt`."""
-        loop = Run(self.scenario, controller)
+        loop = CoreRun(self.scenario, controller)
         created = datetime.now(UTC).isoformat(timespec="seconds")
         completed = True
         start = time.perf_counter()
@@ -483,7 +484,9 @@ class Simulator:
             raise SimulationError(loop.stop, result)
         return result
 
-    def _result(self, loop: Run, created: str, completed: bool, stream: _Stream | None) -> Result:
+    def _result(
+        self, loop: CoreRun, created: str, completed: bool, stream: _Stream | None
+    ) -> Result:
         """The result of `loop`, whose log is in memory or, with `stream`, in its chunk files."""
         arrays = {} if stream is not None else loop.log_arrays()
         ends = stream.ends if stream is not None else arrays
@@ -506,6 +509,85 @@ class Simulator:
             stop=loop.stop,
             chunks=stream.names if stream is not None else [],
         )
+
+
+class Run:
+    """One closed loop of a scenario, advanced from Python: the loop :meth:`Simulator.run`
+    drives, for stepping it, taking :class:`Snapshot` s of it and restoring them.
+
+    ``run = dualarm.Run("paper", controller="cmc"); run.advance(1500); s = run.snapshot()``;
+    ``run.restore(s)`` sets every part of the loop (plant, sensors' noise, faults, controller,
+    path, metric accumulators, the log's counts) back, so that it continues bit for bit as it did
+    from ``s``. ``s.vector`` holds the continuous states in SI units, named by ``s.names``
+    (``arm1.J2.p_a``, ``object.rotation[x]``, ``cmc.theta_O[0]``); ``s.with_vector(v)`` is a
+    perturbed copy to restore.
+    """
+
+    def __init__(self, scenario: Scenario | str, controller: str | None = None) -> None:
+        self.scenario = Scenario.load(scenario) if isinstance(scenario, str) else scenario
+        self._loop = CoreRun(self.scenario, controller)
+        self._created = datetime.now(UTC).isoformat(timespec="seconds")
+
+    def __repr__(self) -> str:
+        return (
+            f"Run({self.scenario.name!r}, controller={self.controller!r}, "
+            f"t={self.time:.3f} s, {self.ticks} of {self.total_ticks} ticks)"
+        )
+
+    @property
+    def controller(self) -> str:
+        """The controller in effect."""
+        return self._loop.controller
+
+    @property
+    def time(self) -> float:
+        """Simulated time at the start of the next tick (s)."""
+        return self._loop.time
+
+    @property
+    def ticks(self) -> int:
+        """Control periods run so far."""
+        return self._loop.ticks
+
+    @property
+    def total_ticks(self) -> int:
+        """Control periods of the whole run."""
+        return self._loop.total_ticks
+
+    @property
+    def finished(self) -> bool:
+        """Whether the scenario's duration has been run."""
+        return self._loop.finished
+
+    @property
+    def error(self) -> str | None:
+        """The failure that stopped the run, or None."""
+        return self._loop.error
+
+    def advance(self, ticks: int) -> int:
+        """Runs up to `ticks` more control periods (the GIL released) and returns how many ran:
+        fewer at the run's end or a failure. A Ctrl-C stops it between chunks of ticks, the run
+        consistent at the tick it reached."""
+        done = 0
+        while done < ticks:
+            n = self._loop.advance(min(CHUNK, ticks - done))
+            if n == 0:
+                break
+            done += n
+        return done
+
+    def snapshot(self) -> Snapshot:
+        """Everything that decides the run's future (its log's rows aside)."""
+        return self._loop.snapshot()
+
+    def restore(self, snapshot: Snapshot) -> None:
+        """Sets the run to `snapshot` (of this run, or of a run of the same scenario and
+        controller); the log drops the rows after the snapshot's tick where it holds them."""
+        self._loop.restore(snapshot)
+
+    def result(self) -> Result:
+        """The :class:`Result` of the ticks run so far (``completed`` once the run is finished)."""
+        return Simulator(self.scenario)._result(self._loop, self._created, True, None)
 
 
 def run(

@@ -62,6 +62,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<model::PyArmModel>()?;
     m.add_class::<plant::PyPlant>()?;
     m.add_class::<run::PyRun>()?;
+    m.add_class::<run::PySnapshot>()?;
     for f in [
         wrap_pyfunction!(vdc::u_transform, m)?,
         wrap_pyfunction!(vdc::body_regressor, m)?,

@@ -6,6 +6,8 @@ use crate::convert::{self, dict};
 use crate::model::PyScenario;
 use crate::{scenario_error, value_error};
 use dualarm_sim::closed_loop::ClosedLoop;
+use dualarm_sim::snapshot::Snapshot;
+use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -33,6 +35,26 @@ impl PyRun {
     #[getter]
     fn controller(&self) -> &'static str {
         self.inner.controller_name()
+    }
+
+    /// Simulated time at the start of the next tick (s).
+    #[getter]
+    fn time(&self) -> f64 {
+        self.inner.time()
+    }
+
+    /// Everything that decides the run's future (its log's rows aside): restored, the run
+    /// continues bit for bit as it would have from here.
+    fn snapshot(&self) -> PySnapshot {
+        PySnapshot {
+            inner: self.inner.snapshot(),
+        }
+    }
+
+    /// Sets the run to `snapshot`, one of this run's (or of a run of the same scenario and
+    /// controller): the log drops the rows after its tick where it still holds them.
+    fn restore(&mut self, snapshot: &PySnapshot) -> PyResult<()> {
+        self.inner.restore(&snapshot.inner).map_err(value_error)
     }
 
     /// Runs up to `ticks` more control periods with the GIL released; returns how many ran.
@@ -195,4 +217,72 @@ pub(crate) fn speed_report<'py>(
         "engine" => &r.engine,
         "ticks" => r.ticks,
     }))
+}
+
+/// A closed loop's state at one tick (`Run.snapshot()`): the continuous states as a vector with
+/// one name per entry, and the rest (generators, counters, bookkeeping) kept whole for a restore.
+#[pyclass(name = "Snapshot", module = "dualarm._core", frozen)]
+pub(crate) struct PySnapshot {
+    inner: Snapshot,
+}
+
+#[pymethods]
+impl PySnapshot {
+    /// The tick it was taken at (ticks run before it).
+    #[getter]
+    fn tick(&self) -> usize {
+        self.inner.tick()
+    }
+
+    /// Simulated time (s).
+    #[getter]
+    fn time(&self) -> f64 {
+        self.inner.time()
+    }
+
+    /// The continuous states in SI units, in the order of `names`.
+    #[getter]
+    fn vector<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        convert::vector(py, &self.inner.vector())
+    }
+
+    /// One name per entry of `vector` (`arm1.J2.p_a`, `object.rotation[x]`, `cmc.theta_O[0]`).
+    #[getter]
+    fn names(&self) -> Vec<String> {
+        self.inner.names()
+    }
+
+    /// What is not in the vector, as name -> text (the tick, the log's counts, what the copy
+    /// holds besides the vector).
+    #[getter]
+    fn discrete<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for (name, value) in self.inner.discrete() {
+            d.set_item(name, value)?;
+        }
+        Ok(d)
+    }
+
+    /// A copy whose continuous states are `vector` (as `vector` orders them); the entries equal
+    /// to this snapshot's bit for bit are left as they are.
+    fn with_vector(&self, vector: PyReadonlyArray1<'_, f64>) -> PyResult<Self> {
+        let v = vector.as_slice().map_err(value_error)?;
+        self.inner
+            .with_vector(v)
+            .map(|inner| Self { inner })
+            .map_err(value_error)
+    }
+
+    fn __len__(&self) -> usize {
+        self.inner.vector().len()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Snapshot(tick={}, time={:.3} s, {} states)",
+            self.inner.tick(),
+            self.inner.time(),
+            self.inner.vector().len()
+        )
+    }
 }

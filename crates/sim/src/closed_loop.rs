@@ -133,6 +133,9 @@ pub trait ClosedLoop: Send {
     /// The true mass of what the controller estimates: the payload (vdc) or the object (kg).
     fn true_mass(&self) -> f64;
 
+    /// Simulated time at the start of the next tick (s).
+    fn time(&self) -> f64;
+
     /// The metrics of the ticks run so far; `None` before the first tick.
     fn metrics(&self) -> Option<Metrics>;
 
@@ -266,6 +269,9 @@ mod tests {
         }
         fn true_mass(&self) -> f64 {
             0.0
+        }
+        fn time(&self) -> f64 {
+            self.record.log.ticks() as f64 * 0.1
         }
         fn metrics(&self) -> Option<Metrics> {
             None

@@ -543,6 +543,10 @@ impl<E: Environment + Clone + 'static> ClosedLoop for DualArmRun<E> {
         self.object_mass
     }
 
+    fn time(&self) -> f64 {
+        self.plant.time()
+    }
+
     fn metrics(&self) -> Option<Metrics> {
         DualArmRun::metrics(self)
     }

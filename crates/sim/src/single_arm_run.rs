@@ -339,6 +339,10 @@ impl ClosedLoop for SingleArmRun {
         self.payload_mass
     }
 
+    fn time(&self) -> f64 {
+        self.plant.time()
+    }
+
     /// The body estimates' bounds, then the actuators' friction, cylinder and valve estimates'.
     fn estimate_bounds(&self) -> Vec<EstimateBounds> {
         let c = &self.controller;
