@@ -132,7 +132,7 @@ impl Controller for CmcRun {
         if t >= run.duration - 2.0 {
             self.last_2s = (self.last_2s.0 + mass, self.last_2s.1 + 1);
             let m = run.object_mass;
-            // NaN-propagating, as the old all(≤ 1.5 %) over the logged estimates was.
+            // A NaN estimate counts as the worst error, so that it can never read as converged.
             let e = (mass - m).abs() / m;
             if e.is_nan() || e > self.worst_last_2s {
                 self.worst_last_2s = e;
