@@ -8,6 +8,7 @@
 //! - [`faults`]: a scenario's `[[faults]]`, around any environment;
 //! - [`closed_loop`], [`dual_arm_run`], [`single_arm_run`]: the runs;
 //! - [`log`], [`metrics`], [`catalogue`]: declared channels and metrics, and their listing;
+//! - [`linearize`]: the loop linearised about a point of a run (A by central differences);
 //! - [`design_report`]: kinematic and static sizing along a scenario's path.
 #![deny(missing_docs)]
 
@@ -20,6 +21,7 @@ pub mod dual_arm_run;
 mod error;
 pub mod faults;
 pub mod health;
+pub mod linearize;
 pub mod log;
 pub mod metrics;
 pub mod scenario;
