@@ -223,6 +223,13 @@ def speed_report(
     scenario: Scenario, controller: str = "cmc", repeats: int = 7, runs: int = 3
 ) -> dict[str, object]: ...
 def closed_loop_tick_us(scenario: Scenario, controller: str = "cmc") -> float: ...
+def linearize(
+    scenario: Scenario,
+    controller: str | None = None,
+    at: float = 1.5,
+    relative_step: float = 1e-6,
+    threads: int = 2,
+) -> dict[str, object]: ...
 def u_transform(rotation: npt.ArrayLike, translation: list[float]) -> npt.NDArray[np.float64]: ...
 def body_regressor(
     vr: list[float], dvr: list[float], omega: list[float], g_up: list[float]

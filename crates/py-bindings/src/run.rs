@@ -6,6 +6,7 @@ use crate::convert::{self, dict};
 use crate::model::PyScenario;
 use crate::{scenario_error, value_error};
 use dualarm_sim::closed_loop::ClosedLoop;
+use dualarm_sim::linearize::LinearizeOptions;
 use dualarm_sim::snapshot::Snapshot;
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
@@ -285,4 +286,37 @@ impl PySnapshot {
             self.inner.vector().len()
         )
     }
+}
+
+/// The loop of `scenario` under `controller` linearised about its snapshot at the tick nearest
+/// `at` (s), with the GIL released: {"A" (n × n, one control period, on the snapshot vector in
+/// SI units), "names", "x0", "steps", "period", "at", "controller", "wall_s"}.
+#[pyfunction]
+#[pyo3(signature = (scenario, controller = None, at = 1.5, relative_step = 1e-6, threads = 2))]
+pub(crate) fn linearize<'py>(
+    py: Python<'py>,
+    scenario: &PyScenario,
+    controller: Option<&str>,
+    at: f64,
+    relative_step: f64,
+    threads: usize,
+) -> PyResult<Bound<'py, PyDict>> {
+    let setup = scenario.setup();
+    let options = LinearizeOptions {
+        relative_step,
+        threads,
+    };
+    let m = py
+        .detach(|| dualarm_sim::linearize::linearize(setup, controller, at, &options))
+        .map_err(scenario_error)?;
+    Ok(dict!(py, {
+        "A" => convert::array(py, &[m.n, m.n], m.a)?,
+        "names" => m.names,
+        "x0" => convert::vector(py, &m.x0),
+        "steps" => convert::vector(py, &m.steps),
+        "period" => m.period,
+        "at" => m.at,
+        "controller" => m.controller,
+        "wall_s" => m.wall_s,
+    }))
 }
