@@ -20,6 +20,7 @@ from dualarm._core import (  # noqa: E402
 from dualarm.comparison import Comparison, compare, variants  # noqa: E402
 from dualarm.errors import Error, HeldInterrupt, ResultFileError, ScenarioError  # noqa: E402
 from dualarm.hydraulics import CylinderParams, CylinderRun, simulate_cylinder  # noqa: E402
+from dualarm.linear import LinearModel, linearize  # noqa: E402
 from dualarm.simulation import (  # noqa: E402
     Result,
     Run,
@@ -37,6 +38,7 @@ __all__ = [
     "CylinderRun",
     "Error",
     "HeldInterrupt",
+    "LinearModel",
     "Plant",
     "Result",
     "ResultFileError",
@@ -51,6 +53,7 @@ __all__ = [
     "compare",
     "controllers",
     "hydraulics",
+    "linearize",
     "metric_info",
     "metrics_table",
     "run_many",

@@ -343,6 +343,15 @@ def main(argv: list[str] | None = None) -> int:
     export.add_argument("--arm", choices=["left", "right"], default="left", help="urdf: which arm")
     export.add_argument("--out", type=Path, required=True, help="the file to write")
     export.add_argument("--force", action="store_true", help="replace an existing --out")
+    modes = sub.add_parser(
+        "modes", help="the closed loop linearised at a time: its least damped modes"
+    )
+    modes.add_argument("scenario", help="a built-in name or a .toml file")
+    modes.add_argument("--controller", default=None, help="overrides controller.kind")
+    modes.add_argument("--at", type=float, required=True, help="the time to linearise at (s)")
+    modes.add_argument("--top", type=int, default=10, help="how many modes to list (default 10)")
+    modes.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+    modes.add_argument("--json", action="store_true", help="one JSON object instead of text")
     sub.add_parser("scenarios", help="the built-in scenarios, each with its description")
     show = sub.add_parser(
         "show", help="a scenario resolved (extends, --set) as TOML with units and sources"
@@ -449,6 +458,15 @@ def _dispatch(args: argparse.Namespace) -> int:
             mujoco=args.mujoco,
         )
         print(json.dumps(r, indent=2) + "\n" if args.json else bench.text(r), end="")
+    elif args.command == "modes":
+        from dualarm import linear
+
+        scenario = _scenario(args.scenario, args.set)
+        if args.json:
+            report = linear.modes_report(scenario, args.controller, args.at, args.top)
+            print(json.dumps(report, indent=2))
+        else:
+            print(linear.modes_text(scenario, args.controller, args.at, args.top), end="")
     elif args.command == "export":
         from dualarm._core import ArmModel
         from dualarm.files import write_new
