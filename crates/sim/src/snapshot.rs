@@ -1,6 +1,5 @@
 //! Snapshots of a whole closed loop: what decides a run's future, taken at a tick and set back
-//! later ([`ClosedLoop::snapshot`](crate::closed_loop::ClosedLoop::snapshot),
-//! [`ClosedLoop::restore`](crate::closed_loop::ClosedLoop::restore)).
+//! later ([`ClosedLoop::snapshot`], [`ClosedLoop::restore`]).
 //!
 //! A [`Snapshot`] is the run itself, cloned, except its log's rows: the environment (the plant's
 //! state, its noise generators and caches, the faults' memory), the controller (estimates,
@@ -41,7 +40,7 @@
 //! solver and contact history, the time and the count of periods, the metric accumulators, the
 //! watch and the clearance watch, and the log's counts.
 
-use crate::closed_loop::RunRecord;
+use crate::closed_loop::ClosedLoop;
 use dualarm_model::DOF;
 use dualarm_plant::error::PlantError;
 use dualarm_plant::state::{ArmState, PlantState};
@@ -258,23 +257,41 @@ impl fmt::Display for SnapshotError {
 
 impl std::error::Error for SnapshotError {}
 
-/// A run frozen at a tick (the run minus its log's rows), as a snapshot holds it.
-pub(crate) trait Frozen: Send + Sync + 'static {
+/// A run frozen at a tick (the run minus its log's rows), as a snapshot holds it; its
+/// bookkeeping, time and controller's name are the run's own ([`ClosedLoop`]).
+pub(crate) trait Frozen: ClosedLoop + Sync + 'static {
     /// A copy (the log's rows are already gone).
     fn duplicate(&self) -> Box<dyn Frozen>;
     /// For the run's restore to find its own type.
     fn as_any(&self) -> &dyn Any;
-    /// Its bookkeeping.
-    fn record(&self) -> &RunRecord;
-    /// Simulated time (s).
-    fn time(&self) -> f64;
-    /// Its controller's name.
-    fn controller(&self) -> &'static str;
     /// Visits its continuous states, the plant's then the controller's.
     fn states(&self, v: &mut dyn StateVisitor);
     /// Writes them in the order of [`Frozen::states`]; the plant takes a state only if one of
     /// its entries changed.
     fn set_states(&mut self, w: &mut Writer<'_>) -> Result<(), PlantError>;
+}
+
+/// Sets `run` to the one `snapshot` froze, which must be of its type (`other` names what else it
+/// may be, for the error): every part of it from the copy `without_rows` makes, its log rewound
+/// to the snapshot's tick. Nothing changes on an error.
+pub(crate) fn restore_run<R: Frozen>(
+    run: &mut R,
+    snapshot: &Snapshot,
+    other: &'static str,
+    without_rows: fn(&R) -> R,
+) -> Result<(), SnapshotError> {
+    let frozen: &R = snapshot
+        .run()
+        .downcast_ref()
+        .ok_or(SnapshotError::OtherRun(other))?;
+    let mut record = std::mem::replace(run.record_mut(), frozen.record().without_rows());
+    if let Err(e) = record.rewind(frozen.record()) {
+        *run.record_mut() = record;
+        return Err(e);
+    }
+    *run = without_rows(frozen);
+    *run.record_mut() = record;
+    Ok(())
 }
 
 /// Everything that decides a closed loop's future, taken at a tick (see the module's
@@ -294,7 +311,7 @@ impl Clone for Snapshot {
 impl fmt::Debug for Snapshot {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.debug_struct("Snapshot")
-            .field("controller", &self.run.controller())
+            .field("controller", &self.run.controller_name())
             .field("tick", &self.tick())
             .finish_non_exhaustive()
     }
@@ -341,7 +358,7 @@ impl Snapshot {
         vec![
             ("tick", self.tick().to_string()),
             ("time", self.time().to_string()),
-            ("controller", self.run.controller().to_string()),
+            ("controller", self.run.controller_name().to_string()),
             ("log.every", log.every().to_string()),
             ("log.rows_kept_total", log.rows_kept_total().to_string()),
             ("total_ticks", r.ticks.to_string()),

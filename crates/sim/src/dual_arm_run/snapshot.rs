@@ -1,9 +1,8 @@
 //! A dual-arm run's snapshot: the run cloned without its log's rows.
 
 use super::DualArmRun;
-use crate::closed_loop::RunRecord;
 use crate::snapshot::{
-    Frozen, Prefixed, Snapshot, SnapshotError, StateVisitor, Writer, visit_plant_state,
+    Frozen, Prefixed, Snapshot, SnapshotError, StateVisitor, Writer, restore_run, visit_plant_state,
 };
 use dualarm_plant::environment::Environment;
 use dualarm_plant::error::PlantError;
@@ -39,20 +38,12 @@ impl<E: Environment + Clone + 'static> DualArmRun<E> {
     }
 
     pub(super) fn restore_snapshot(&mut self, snapshot: &Snapshot) -> Result<(), SnapshotError> {
-        let frozen: &Self = snapshot
-            .run()
-            .downcast_ref()
-            .ok_or(SnapshotError::OtherRun(
-                "a snapshot of another kind of run (single-arm, or over another engine type)",
-            ))?;
-        let mut record = std::mem::replace(&mut self.record, frozen.record.without_rows());
-        if let Err(e) = record.rewind(&frozen.record) {
-            self.record = record;
-            return Err(e);
-        }
-        *self = frozen.without_rows();
-        self.record = record;
-        Ok(())
+        restore_run(
+            self,
+            snapshot,
+            "a snapshot of another kind of run (single-arm, or over another engine type)",
+            Self::without_rows,
+        )
     }
 }
 
@@ -63,18 +54,6 @@ impl<E: Environment + Clone + 'static> Frozen for DualArmRun<E> {
 
     fn as_any(&self) -> &dyn Any {
         self
-    }
-
-    fn record(&self) -> &RunRecord {
-        &self.record
-    }
-
-    fn time(&self) -> f64 {
-        self.plant.time()
-    }
-
-    fn controller(&self) -> &'static str {
-        self.kind
     }
 
     fn states(&self, v: &mut dyn StateVisitor) {

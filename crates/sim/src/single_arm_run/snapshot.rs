@@ -1,13 +1,11 @@
 //! A single-arm run's snapshot: the run cloned without its log's rows.
 
 use super::SingleArmRun;
-use crate::closed_loop::RunRecord;
 use crate::snapshot::{
-    Frozen, Prefixed, Snapshot, SnapshotError, StateVisitor, Writer, visit_arm_controller,
-    visit_arm_state,
+    Frozen, Prefixed, Snapshot, SnapshotError, StateVisitor, Writer, restore_run,
+    visit_arm_controller, visit_arm_state,
 };
 use dualarm_plant::error::PlantError;
-use dualarm_plant::single_arm::ArmEnvironment;
 use std::any::Any;
 
 impl SingleArmRun {
@@ -34,18 +32,12 @@ impl SingleArmRun {
     }
 
     pub(super) fn restore_snapshot(&mut self, snapshot: &Snapshot) -> Result<(), SnapshotError> {
-        let frozen: &Self = snapshot
-            .run()
-            .downcast_ref()
-            .ok_or(SnapshotError::OtherRun("a snapshot of a dual-arm run"))?;
-        let mut record = std::mem::replace(&mut self.record, frozen.record.without_rows());
-        if let Err(e) = record.rewind(&frozen.record) {
-            self.record = record;
-            return Err(e);
-        }
-        *self = frozen.without_rows();
-        self.record = record;
-        Ok(())
+        restore_run(
+            self,
+            snapshot,
+            "a snapshot of a dual-arm run",
+            Self::without_rows,
+        )
     }
 }
 
@@ -56,18 +48,6 @@ impl Frozen for SingleArmRun {
 
     fn as_any(&self) -> &dyn Any {
         self
-    }
-
-    fn record(&self) -> &RunRecord {
-        &self.record
-    }
-
-    fn time(&self) -> f64 {
-        self.plant.time()
-    }
-
-    fn controller(&self) -> &'static str {
-        "vdc"
     }
 
     fn states(&self, v: &mut dyn StateVisitor) {
