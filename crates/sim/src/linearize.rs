@@ -4,10 +4,10 @@
 //! The run is advanced to the tick nearest `at`, its snapshot s0 taken, and each continuous
 //! state i perturbed by ±h_i in a copy (`s0.with_vector`); a run restored from the copy runs one
 //! tick, and column i of A is the difference of the two vectors read after it over 2 h_i. The
-//! states outside the vector ([`crate::snapshot::Snapshot::discrete`]: the filters' internal
-//! states, the held commands) are restored from s0 unperturbed, so A is the Jacobian of the
-//! vector's one-period map with those held at s0's values: a model of the loop, not of the
-//! filters' memory. The valve commands' B is not computed (it needs a hook into the tick).
+//! vector holds every continuous state of the loop, the controller's filters' delays among them;
+//! what is outside it ([`crate::snapshot::Snapshot::discrete`]: counters, generators, flags) is
+//! restored from s0 unperturbed. The valve commands' B is not computed (it needs a hook into the
+//! tick).
 //!
 //! # The steps
 //!
@@ -28,6 +28,9 @@
 //! | `object.velocity[·]` | 1 | m/s |
 //! | `.theta[k]`, `.theta_f[k]`, `.theta_c[k]`, `.theta_v[k]`, `theta_O[k]` | max(\|x0\|, 1) | the estimate's unit |
 //! | `eta_filtered[k]`, `eta_desired_filtered[k]` | max(\|x0\|, 100) | N or N·m |
+//! | `.p_a_filter[k]`, `.p_b_filter[k]` | max(\|x0\|, 1e7) | Pa (a pressure low-pass's delays) |
+//! | `.force_rate_filter[k]` | max(\|x0\|, 1e4) | N (a force's filtered derivative's delays) |
+//! | `.rate_filter[k]`, `.stroke_rate_filter[k]`, `.required_rate_filter[k]` | max(\|x0\|, 1) | the input's unit times the filter's gain |
 //! | anything else | max(\|x0\|, 1) | |
 //!
 //! Linearising builds its own runs from the [`Setup`] and leaves no trace on any other.
@@ -103,7 +106,16 @@ pub fn typical_size(name: &str, x0: f64) -> f64 {
         return 1.0;
     }
     let base = name.rsplit('.').next().unwrap_or(name);
-    let floor = if base.starts_with("eta_") { 100.0 } else { 1.0 };
+    let floors: &[(&str, f64)] = &[
+        ("eta_", 100.0),
+        ("p_a_filter", 1e7),
+        ("p_b_filter", 1e7),
+        ("force_rate_filter", 1e4),
+    ];
+    let floor = floors
+        .iter()
+        .find(|(start, _)| base.starts_with(start))
+        .map_or(1.0, |(_, floor)| *floor);
     x0.abs().max(floor)
 }
 
@@ -158,37 +170,14 @@ pub fn linearize(
         .zip(&x0)
         .map(|(name, &x)| options.relative_step * typical_size(name, x))
         .collect();
-    let threads = options.threads.max(1).min(n.max(1));
-    let columns = std::thread::scope(|scope| {
-        let workers: Vec<_> = (0..threads)
-            .map(|t| {
-                let (s0, x0, steps, names) = (&s0, &x0, &steps, &names);
-                scope.spawn(move || -> Result<Vec<(usize, Vec<f64>)>, ScenarioError> {
-                    let mut run = closed_loop::run(setup, kind)?;
-                    (t..n)
-                        .step_by(threads)
-                        .map(|i| {
-                            column(&mut *run, s0, x0, steps[i], i)
-                                .map(|c| (i, c))
-                                .map_err(|why| {
-                                    ScenarioError::new("at", format!("{}: {why}", names[i]))
-                                })
-                        })
-                        .collect()
-                })
-            })
-            .collect();
-        workers
-            .into_iter()
-            .map(|w| w.join().expect("a linearisation thread panicked"))
-            .collect::<Result<Vec<_>, _>>()
-    })?;
-    let mut a = vec![0.0; n * n];
-    for (i, col) in columns.into_iter().flatten() {
-        for (r, v) in col.into_iter().enumerate() {
-            a[r * n + i] = v;
-        }
-    }
+    let a = central_differences(
+        &x0,
+        &steps,
+        options.threads,
+        || closed_loop::run(setup, kind).map_err(|e| e.to_string()),
+        |run, x| after_one_tick(&mut **run, &s0, x),
+    )
+    .map_err(|(i, why)| ScenarioError::new("at", format!("{}: {why}", names[i])))?;
     Ok(LinearModel {
         names,
         a,
@@ -202,35 +191,75 @@ pub fn linearize(
     })
 }
 
-/// Column `i` of A: the vectors one tick after s0 with state i at x0_i ± h, differenced.
-fn column(
-    run: &mut dyn ClosedLoop,
-    s0: &Snapshot,
+/// The snapshot vector one tick after `s0` with its vector set to `x`.
+fn after_one_tick(run: &mut dyn ClosedLoop, s0: &Snapshot, x: &[f64]) -> Result<Vec<f64>, String> {
+    let start = s0.with_vector(x).map_err(|e| e.to_string())?;
+    run.restore(&start).map_err(|e| e.to_string())?;
+    if run.advance(1) != 1 {
+        let why = run
+            .error()
+            .map_or_else(|| "the run ended".to_string(), |e| e.to_string());
+        return Err(format!("the perturbed tick failed: {why}"));
+    }
+    Ok(run.snapshot().vector())
+}
+
+/// The Jacobian of `f` at `x0` by central differences with the steps `steps`, row-major (m × n
+/// for an `f` of m outputs): column i is (f(x0 + h_i e_i) − f(x0 − h_i e_i)) over the step
+/// actually taken (rounding makes it differ from 2 h_i in the last bits). Columns go to
+/// `threads` threads, each evaluating `f` with a worker of its own that `worker` makes (a run to
+/// restore and advance). An error names the column whose evaluation failed (or, for a worker
+/// that could not be made, its thread's first column).
+pub fn central_differences<W, E>(
     x0: &[f64],
-    h: f64,
-    i: usize,
-) -> Result<Vec<f64>, String> {
-    let mut after = |xi: f64| -> Result<Vec<f64>, String> {
+    steps: &[f64],
+    threads: usize,
+    worker: impl Fn() -> Result<W, E> + Sync,
+    f: impl Fn(&mut W, &[f64]) -> Result<Vec<f64>, E> + Sync,
+) -> Result<Vec<f64>, (usize, E)>
+where
+    E: Send,
+{
+    let n = x0.len();
+    let threads = threads.max(1).min(n.max(1));
+    let column = |w: &mut W, i: usize| -> Result<Vec<f64>, E> {
         let mut x = x0.to_vec();
-        x[i] = xi;
-        let start = s0.with_vector(&x).map_err(|e| e.to_string())?;
-        run.restore(&start).map_err(|e| e.to_string())?;
-        if run.advance(1) != 1 {
-            let why = run
-                .error()
-                .map_or_else(|| "the run ended".to_string(), |e| e.to_string());
-            return Err(format!("the perturbed tick failed: {why}"));
-        }
-        Ok(run.snapshot().vector())
+        let (up, down) = (x0[i] + steps[i], x0[i] - steps[i]);
+        x[i] = up;
+        let plus = f(w, &x)?;
+        x[i] = down;
+        let minus = f(w, &x)?;
+        let inv = 1.0 / (up - down);
+        Ok(plus
+            .iter()
+            .zip(&minus)
+            .map(|(p, m)| (p - m) * inv)
+            .collect())
     };
-    // The step actually taken, which rounding makes differ from 2 h in the last bits.
-    let (up, down) = (x0[i] + h, x0[i] - h);
-    let plus = after(up)?;
-    let minus = after(down)?;
-    let inv = 1.0 / (up - down);
-    Ok(plus
-        .iter()
-        .zip(&minus)
-        .map(|(p, m)| (p - m) * inv)
-        .collect())
+    let columns = std::thread::scope(|scope| {
+        let workers: Vec<_> = (0..threads)
+            .map(|t| {
+                let (worker, column) = (&worker, &column);
+                scope.spawn(move || -> Result<Vec<(usize, Vec<f64>)>, (usize, E)> {
+                    let mut w = worker().map_err(|e| (t, e))?;
+                    (t..n)
+                        .step_by(threads)
+                        .map(|i| column(&mut w, i).map(|c| (i, c)).map_err(|e| (i, e)))
+                        .collect()
+                })
+            })
+            .collect();
+        workers
+            .into_iter()
+            .map(|w| w.join().expect("a differencing thread panicked"))
+            .collect::<Result<Vec<_>, _>>()
+    })?;
+    let m = columns.iter().flatten().next().map_or(0, |(_, c)| c.len());
+    let mut jacobian = vec![0.0; m * n];
+    for (i, col) in columns.into_iter().flatten() {
+        for (r, v) in col.into_iter().enumerate() {
+            jacobian[r * n + i] = v;
+        }
+    }
+    Ok(jacobian)
 }

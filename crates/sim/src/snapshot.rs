@@ -24,7 +24,8 @@
 //! | each joint of each arm | `arm1.J2.angle` (rad), `.rate` (rad/s), `.p_a`, `.p_b` (Pa), `.spool`, `.spool_rate`, `.spool_reference`, `.friction.bristle`, `.friction.speed` |
 //! | the object (dual-arm runs) | `object.position[x]` (m, world), `object.rotation[x]` (rad, see below), `object.velocity[x]` (m/s, {O} axes), `object.angular_velocity[x]` (rad/s, {O} axes) |
 //! | each arm's controller | `pc.arm1.J2.q_d`, `.qd_d` (the IK's reference), `pc.arm1.B5.theta[k]` (θ̂ of body 1..13: the seven links, then each cylinder's barrel and rod), `pc.arm1.J2.theta_f[k]`, `.theta_c[k]`, `.theta_v[k]` (friction, cylinder, valve estimates), `pc.arm1.J2.friction.bristle`, `.friction.speed` (the controller's friction states) |
-//! | the object controller (`cmc`) | `cmc.theta_O[k]` (θ̂_O), `cmc.eta_filtered[k]`, `cmc.eta_desired_filtered[k]` (η̃, η̃_d: the filters of eqs. 18–19) |
+//! | each arm controller's filters | `pc.arm1.J2.force_rate_filter[k]` (the actuator's required-force rate), `pc.arm1.J2.rate_filter[k]`, `.stroke_rate_filter[k]`, `.p_a_filter[k]`, `.p_b_filter[k]` (the measured rates and pressures), `pc.arm1.B5.required_rate_filter[k]` (the body's required-twist rate; the six channels' first delays, then their second): each biquad's two delays, in the units of its input times the filter's gains |
+//! | the object controller (`cmc`) | `cmc.theta_O[k]` (θ̂_O), `cmc.eta_filtered[k]`, `cmc.eta_desired_filtered[k]` (η̃, η̃_d: the filters of eqs. 18–19), `cmc.rate_filter[k]` (the required twist's rate, as the arms' `required_rate_filter`) |
 //!
 //! The object's orientation is three entries, the rotation vector of its quaternion (the log
 //! map, world axes): minimal coordinates, smooth about the run's orientations (far from a half
@@ -34,9 +35,8 @@
 //!
 //! # Not in the vector (in [`Snapshot::discrete`], restored from the clone)
 //!
-//! The filters' internal states (the biquads of the joint and stroke rates, the pressures, the
-//! required rates and the required force rate, the object controller's rate filter), the IK's
-//! residual, the held commands, the noise generators, the faults' memory, a rapier world's
+//! Whether each filter has started (taken its first input), the IK's residual, the noise
+//! generators, the faults' memory, a rapier world's
 //! solver and contact history, the time and the count of periods, the metric accumulators, the
 //! watch and the clearance watch, and the log's counts.
 
@@ -46,7 +46,7 @@ use dualarm_plant::error::PlantError;
 use dualarm_plant::state::{ArmState, PlantState};
 use dualarm_vdc_core::arm_controller::ArmControllerState;
 use dualarm_vdc_core::object_controller::ObjectControllerState;
-use nalgebra::UnitQuaternion;
+use nalgebra::{SVector, UnitQuaternion};
 use std::any::Any;
 use std::fmt;
 
@@ -210,6 +210,54 @@ pub fn visit_arm_controller(v: &mut dyn StateVisitor, arm: usize, s: &mut ArmCon
             &mut f.bristle,
         );
         v.state(&|| format!("arm{arm}.J{n}.friction.speed"), &mut f.speed);
+        visit_array(
+            v,
+            &|| format!("arm{arm}.J{n}.force_rate_filter"),
+            a.force_rate.state_mut(),
+        );
+    }
+    for j in 0..DOF {
+        let n = j + 1;
+        visit_array(
+            v,
+            &|| format!("arm{arm}.J{n}.rate_filter"),
+            s.joint_rate[j].state_mut(),
+        );
+        visit_array(
+            v,
+            &|| format!("arm{arm}.J{n}.stroke_rate_filter"),
+            s.stroke_rate[j].state_mut(),
+        );
+        for (k, chamber) in ["a", "b"].into_iter().enumerate() {
+            visit_array(
+                v,
+                &|| format!("arm{arm}.J{n}.p_{chamber}_filter"),
+                s.pressure[j][k].state_mut(),
+            );
+        }
+    }
+    for (b, filter) in s.required_rate.iter_mut().enumerate() {
+        let n = b + 1;
+        visit_bank(
+            v,
+            &|| format!("arm{arm}.B{n}.required_rate_filter"),
+            filter.state_mut(),
+        );
+    }
+}
+
+/// Visits a bank of biquads' delays as `name[k]`: the first delay of every channel, then the
+/// second.
+fn visit_bank<const N: usize>(
+    v: &mut dyn StateVisitor,
+    name: &dyn Fn() -> String,
+    z: &mut [SVector<f64, N>; 2],
+) {
+    for (d, delay) in z.iter_mut().enumerate() {
+        for (c, x) in delay.iter_mut().enumerate() {
+            let k = d * N + c;
+            v.state(&|| format!("{}[{k}]", name()), x);
+        }
     }
 }
 
@@ -223,6 +271,7 @@ pub fn visit_object_controller(v: &mut dyn StateVisitor, s: &mut ObjectControlle
         &|| "eta_desired_filtered".into(),
         s.eta_desired_filtered.as_mut_slice(),
     );
+    visit_bank(v, &|| "rate_filter".into(), s.rate_filter.state_mut());
 }
 
 /// Why a snapshot could not be restored or rewritten.
@@ -397,8 +446,7 @@ impl Snapshot {
 }
 
 /// The parts of a snapshot held only in its clone.
-const NOT_IN_VECTOR: &str = "the controller's filter states (biquads of the rates, pressures, \
-     required rates and force rates; the object's rate filter), the IK's residual, the held \
-     commands, the noise generators, the faults' memory, the engine's caches (a rapier world's \
+const NOT_IN_VECTOR: &str = "whether each of the controller's filters has started, the IK's \
+     residual, the noise generators, the faults' memory, the engine's caches (a rapier world's \
      solver and contact history), the time's count of periods, the metric accumulators, the \
      watch, the clearance watch";

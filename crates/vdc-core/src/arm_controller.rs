@@ -102,10 +102,14 @@ pub struct ArmControllerState {
     pub bodies: [Parameters; BODIES],
     /// Each actuator controller's state (its estimates among them).
     pub actuators: [ActuatorControllerState; DOF],
-    joint_rate: [Biquad; DOF],
-    stroke_rate: [Biquad; DOF],
-    pressure: [[Biquad; 2]; DOF],
-    required_rate: [BiquadBank<6>; BODIES],
+    /// The filtered derivative of each encoder: the joint rates q̇.
+    pub joint_rate: [Biquad; DOF],
+    /// The filtered derivative of each actuator's stroke.
+    pub stroke_rate: [Biquad; DOF],
+    /// The low-pass of each actuator's two chamber pressures (A, B).
+    pub pressure: [[Biquad; 2]; DOF],
+    /// The filtered derivative of each body's required twist.
+    pub required_rate: [BiquadBank<6>; BODIES],
 }
 
 /// What a tick computed, for the valves and for the log.

@@ -56,6 +56,12 @@ impl Biquad {
         advance(&self.b, &self.a, &mut self.z, &mut self.started, x)
     }
 
+    /// The transposed direct form's two delays: with the input, all the filter remembers (a
+    /// snapshot's entries; writing them sets the filter's memory).
+    pub fn state_mut(&mut self) -> &mut [f64; 2] {
+        &mut self.z
+    }
+
     /// A new, unstarted bank of `N` channels with this filter's coefficients.
     pub fn bank<const N: usize>(&self) -> BiquadBank<N> {
         BiquadBank {
@@ -81,6 +87,11 @@ impl<const N: usize> BiquadBank<N> {
     /// Filters the next sample of every channel.
     pub fn step(&mut self, x: &SVector<f64, N>) -> SVector<f64, N> {
         advance(&self.b, &self.a, &mut self.z, &mut self.started, *x)
+    }
+
+    /// Every channel's two delays ([`Biquad::state_mut`]).
+    pub fn state_mut(&mut self) -> &mut [SVector<f64, N>; 2] {
+        &mut self.z
     }
 }
 

@@ -144,7 +144,8 @@ pub struct ObjectControllerState {
     pub eta_filtered: Wrench,
     /// η̃_d: the filtered desired internal wrench (eq. 18).
     pub eta_desired_filtered: Wrench,
-    rate_filter: BiquadBank<6>,
+    /// The filtered derivative of the required twist ^O V_r.
+    pub rate_filter: BiquadBank<6>,
     started: bool,
 }
 
