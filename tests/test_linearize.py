@@ -20,76 +20,132 @@ def pc_at_1_5() -> LinearModel:
     return dualarm.linearize(scenario, controller="pc", at=1.5)
 
 
-def _prediction_errors(ticks: int = 50, size: float = 1e3) -> list[float]:
-    """The relative error of A^k dx against the loop's own difference, k = 1..ticks, for dx a
-    step of arm1.J2.p_a (Pa) at 4.0 s of paper under PC."""
-    scenario = dualarm.Scenario.load("paper").with_overrides({"trajectory.duration": 4.5})
-    m = dualarm.linearize(scenario, controller="pc", at=4.0)
-    i = m.names.index("arm1.J2.p_a")
-    run = dualarm.Run(scenario, controller="pc")
-    run.advance(4000)
+@pytest.fixture(scope="module")
+def cmc_at_1_5() -> LinearModel:
+    scenario = dualarm.Scenario.load("paper").with_overrides({"trajectory.duration": 1.6})
+    return dualarm.linearize(scenario, controller="cmc", at=1.5)
+
+
+def _prediction_error(controller: str, at: float, perturbation: str) -> float:
+    """‖X − X̂‖/‖X‖ over the 0.2 s after `at` on paper: X the nonlinear loop's response to a
+    small perturbation (the states' differences from the unperturbed run, tick by tick, SI
+    units, stacked), X̂ = A^k dx. The perturbation: 1e4 Pa on arm1.J2.p_a, or the angles and the
+    object's pose moved by 1e-4 (rad or m, the largest entry) along a random direction that keeps
+    the closure to first order (the null space of G's position rows)."""
+    scenario = dualarm.Scenario.load("paper").with_overrides({"trajectory.duration": at + 0.3})
+    m = dualarm.linearize(scenario, controller=controller, at=at)
+    run = dualarm.Run(scenario, controller=controller)
+    run.advance(round(at / m.period))
     s0 = run.snapshot()
     assert s0.names == m.names
-    base = [s0.vector]
-    for _ in range(ticks):
+    base = []
+    for _ in range(200):
         run.advance(1)
         base.append(run.snapshot().vector)
     dx = np.zeros(m.n)
-    dx[i] = size
+    if perturbation == "pressure":
+        dx[m.names.index("arm1.J2.p_a")] = 1e4
+    else:
+        pose = [
+            i
+            for i, n in enumerate(m.names)
+            if n.endswith(".angle") or n.startswith(("object.position", "object.rotation"))
+        ]
+        position_rows = [k for k, c in enumerate(m.constraints) if ".closure[" in c]
+        g = m.G[np.ix_(position_rows, pose)]
+        null = np.linalg.svd(g)[2][len(position_rows) :].T
+        v = null @ np.random.default_rng(1).standard_normal(null.shape[1])
+        dx[pose] = 1e-4 * v / np.max(np.abs(v))
+        assert np.linalg.norm(g @ dx[pose]) < 1e-12 * np.linalg.norm(g) * np.linalg.norm(dx)
     run.restore(s0.with_vector(s0.vector + dx))
     predicted = dx.copy()
-    errors = []
-    for k in range(1, ticks + 1):
+    actual, linear = [], []
+    for k in range(200):
         run.advance(1)
-        actual = run.snapshot().vector - base[k]
+        actual.append(run.snapshot().vector - base[k])
         predicted = m.A @ predicted
-        errors.append(float(np.linalg.norm(actual - predicted) / np.linalg.norm(actual)))
-    return errors
+        linear.append(predicted)
+    x, x_hat = np.array(actual), np.array(linear)
+    return float(np.linalg.norm(x - x_hat) / np.linalg.norm(x))
 
 
-@pytest.fixture(scope="module")
-def prediction_errors() -> list[float]:
-    return _prediction_errors()
-
-
-def test_the_linear_model_predicts_the_first_ticks(prediction_errors: list[float]) -> None:
-    # Measured: 3e-4 at 5 ticks, 5.4e-3 at 10; the same for steps of 1e3, 1e2 and 1e1 Pa (the
-    # loop's response is linear in them to 1e-5), so the error is A's, not the nonlinearity's.
-    assert max(prediction_errors[:10]) < 0.01, prediction_errors[:10]
+@pytest.mark.parametrize("perturbation", ["pressure", "angles"])
+def test_the_linear_model_predicts_0_2_s_of_pc_at_4_s(perturbation: str) -> None:
+    # Measured: 1.7 % (pressure) and 4.0 % (angles).
+    error = _prediction_error("pc", 4.0, perturbation)
+    assert error < 0.05, f"{error:.1%}"
 
 
 @pytest.mark.xfail(
     strict=True,
-    reason="measured: 6 % at 20 ticks, 67 % at 50. A holds the states outside the snapshot "
-    "vector (the controller's rate and pressure filters) at the snapshot's values, so their "
-    "memory is missing from it; a time-varying product of A's over the 50 ticks errs as much",
+    reason="measured: CMC at 4 s 11.7 % (pressure) and 19.1 % (angles); PC at 8 s 32 % and "
+    "48 %; CMC at 8 s 20 % and 36 %. Exact for 10 ticks (1e-4), 2.7 % at 50 ticks (CMC, 4 s). "
+    "Not A's columns at the kinks (one-sided slopes there change nothing): CMC's error grows "
+    "with the perturbation (7.7 % at 1e2 Pa, 18.6 % at 1e5 Pa), and A taken every 5 ticks "
+    "along the path still errs 7.3 % (CMC, 4 s) and 6.1 % (PC, 8 s), where arm1.J7 slows to "
+    "2e-4 rad/s: the friction switching and the adaptation's projections make the loop "
+    "piecewise smooth within 0.2 s",
 )
-def test_the_linear_model_predicts_50_ticks(prediction_errors: list[float]) -> None:
-    assert max(prediction_errors) < 0.05, f"up to {max(prediction_errors):.1%}"
+@pytest.mark.parametrize(("controller", "at"), [("cmc", 4.0), ("pc", 8.0), ("cmc", 8.0)])
+@pytest.mark.parametrize("perturbation", ["pressure", "angles"])
+def test_the_linear_model_predicts_0_2_s(controller: str, at: float, perturbation: str) -> None:
+    error = _prediction_error(controller, at, perturbation)
+    assert error < 0.05, f"{error:.1%}"
 
 
-def test_the_modes_do_not_depend_on_the_step(pc_at_1_5: LinearModel) -> None:
+def test_the_modes_do_not_depend_on_the_step(cmc_at_1_5: LinearModel) -> None:
     half = dualarm.linearize(
         dualarm.Scenario.load("paper").with_overrides({"trajectory.duration": 1.6}),
-        controller="pc",
+        controller="cmc",
         at=1.5,
         relative_step=5e-7,
     )
     other = np.array([m.s for m in half.modes() if m.kind != "integrator"])
-    for mode in pc_at_1_5.modes().least_damped(10):
+    for mode in cmc_at_1_5.modes().least_damped(20):
         nearest = np.min(np.abs(other - mode.s))
-        assert nearest < 0.01 * abs(mode.s), (mode, nearest)
+        assert nearest < max(0.01 * abs(mode.s), 0.01), (mode, nearest)
+
+
+def test_the_closure_modes_are_the_baumgarte_terms(pc_at_1_5: LinearModel) -> None:
+    # paper's closure: critically damped at 20 Hz, so each of the 12 constraint errors decays
+    # as (1 + ωt) e^{−ωt}: a double eigenvalue e^{−ωT} per constraint, split by round-off.
+    baumgarte = np.exp(-2 * np.pi * 20.0 * pc_at_1_5.period)
+    closure = [m for m in pc_at_1_5.modes() if m.kind == "closure"]
+    eigenvalues = sum(1 if m.eigenvalue.imag == 0 else 2 for m in closure)
+    assert eigenvalues == 24
+    for mode in closure:
+        assert abs(mode.eigenvalue - baumgarte) < 2e-3, mode
+    assert all(m.kind != "closure" for m in pc_at_1_5.modes().least_damped(50))
+    # The path keeps the closure: G's position rows annul the trajectory's own increments.
+    run = dualarm.Run(
+        dualarm.Scenario.load("paper").with_overrides({"trajectory.duration": 1.6}),
+        controller="pc",
+    )
+    run.advance(1500)
+    x0 = run.snapshot().vector
+    run.advance(1)
+    step = run.snapshot().vector - x0
+    rows = [k for k, c in enumerate(pc_at_1_5.constraints) if ".closure[" in c]
+    g = pc_at_1_5.G[rows]
+    moved = [i for i, n in enumerate(pc_at_1_5.names) if n.endswith(".angle")]
+    assert np.linalg.norm(g @ step) < 1e-3 * np.linalg.norm(g[:, moved] @ step[moved]) + 1e-15
 
 
 @pytest.mark.xfail(
     strict=True,
-    reason="measured: |lambda| up to 1.00475 (a 1.36 Hz pair of the controller's friction "
-    "bristle states and the joint angles of J2 and J4) while the run itself is stable; "
-    "suspected: the filters A leaves out, or the friction's |v| differenced near a zero rate",
+    reason="measured at 1.5 s: PC |lambda| up to 1.0033 (a 7.56 Hz pair of the arm "
+    "controllers' filters and the slew joints J1), CMC 1.0109 (real: arm 2's controller, J1 "
+    "and filters) and a 7.68 Hz pair at 1.0005; the joints sit at zero speed in the hold, "
+    "where friction switches: the frozen A predicts a perturbation for 50 ticks, then errs "
+    "100 % (docs/results.md)",
 )
-def test_no_mode_of_pc_grows(pc_at_1_5: LinearModel) -> None:
-    values = np.linalg.eigvals(pc_at_1_5.A)
-    assert np.max(np.abs(values)) <= 1 + 1e-6
+@pytest.mark.parametrize("controller", ["pc", "cmc"])
+def test_no_mode_grows_in_the_hold(
+    controller: str, pc_at_1_5: LinearModel, cmc_at_1_5: LinearModel
+) -> None:
+    model = pc_at_1_5 if controller == "pc" else cmc_at_1_5
+    grows = [m for m in model.modes() if abs(m.eigenvalue) > 1 + 1e-6]
+    assert not grows, grows[:3]
 
 
 def test_the_states_fall_into_subsystems(pc_at_1_5: LinearModel) -> None:

@@ -288,9 +288,12 @@ impl PySnapshot {
     }
 }
 
-/// The loop of `scenario` under `controller` linearised about its snapshot at the tick nearest
-/// `at` (s), with the GIL released: {"A" (n × n, one control period, on the snapshot vector in
-/// SI units), "names", "x0", "steps", "period", "at", "controller", "wall_s"}.
+/// The loop of `scenario` under `controller` (`"none"`: the environment alone, its commands
+/// held) linearised about its snapshot at the tick nearest `at` (s), with the GIL released:
+/// {"A" (n × n, one control period, on the snapshot vector in SI units), "B" (n × 14, the valve
+/// commands), "C" (the outputs × n), "G" (the closure's constraints × n), "names", "inputs",
+/// "outputs", "constraints", "kinks" ([(name, why, asymmetry)]), "u0", "x0", "steps", "period",
+/// "at", "controller", "wall_s"}.
 #[pyfunction]
 #[pyo3(signature = (scenario, controller = None, at = 1.5, relative_step = 1e-6, threads = 2))]
 pub(crate) fn linearize<'py>(
@@ -309,9 +312,23 @@ pub(crate) fn linearize<'py>(
     let m = py
         .detach(|| dualarm_sim::linearize::linearize(setup, controller, at, &options))
         .map_err(scenario_error)?;
+    let (p, q, k) = (m.outputs.len(), m.inputs.len(), m.constraints.len());
+    let kinks: Vec<(String, &str, f64)> = m
+        .kinks
+        .into_iter()
+        .map(|k| (k.name, k.why, k.asymmetry))
+        .collect();
     Ok(dict!(py, {
         "A" => convert::array(py, &[m.n, m.n], m.a)?,
+        "B" => convert::array(py, &[m.n, q], m.b)?,
+        "C" => convert::array(py, &[p, m.n], m.c)?,
+        "G" => convert::array(py, &[k, m.n], m.closure)?,
         "names" => m.names,
+        "inputs" => m.inputs,
+        "outputs" => m.outputs,
+        "constraints" => m.constraints,
+        "kinks" => kinks,
+        "u0" => convert::vector(py, &m.u0),
         "x0" => convert::vector(py, &m.x0),
         "steps" => convert::vector(py, &m.steps),
         "period" => m.period,

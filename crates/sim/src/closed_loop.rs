@@ -116,6 +116,65 @@ impl RunRecord {
     }
 }
 
+/// What the valves receive instead of the controller's commands, or on top of them: the input
+/// a linearisation's B perturbs, a learning agent's residual. The log shows the controller's
+/// commands; the valves get the override's.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub enum ValveOverride {
+    /// The controller's commands, as in every run.
+    #[default]
+    Controller,
+    /// The controller's saturated commands plus these (arm by arm, joint by joint), clamped to
+    /// ±1.
+    Offset(Vec<f64>),
+    /// These commands (clamped to ±1), the controller's discarded: it still runs, its states
+    /// move on, but the valves do not hear it.
+    Hold(Vec<f64>),
+}
+
+impl ValveOverride {
+    /// Checks the override against a run of `valves` valves (the error names `field`).
+    pub fn check(&self, valves: usize, field: &str) -> Result<(), ScenarioError> {
+        let values = match self {
+            Self::Controller => return Ok(()),
+            Self::Offset(v) | Self::Hold(v) => v,
+        };
+        if values.len() != valves {
+            return Err(ScenarioError::new(
+                field,
+                format!(
+                    "must have the run's {valves} valve commands (arm by arm), got {}",
+                    values.len()
+                ),
+            ));
+        }
+        if let Some(x) = values.iter().find(|x| !x.is_finite()) {
+            return Err(ScenarioError::new(
+                field,
+                format!("must be finite, got {x}"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Applies the override to the commands the controller gave, flattened arm by arm.
+    pub fn apply(&self, commands: &mut [f64]) {
+        match self {
+            Self::Controller => {}
+            Self::Offset(d) => {
+                for (u, d) in commands.iter_mut().zip(d) {
+                    *u = (*u + d).clamp(-1.0, 1.0);
+                }
+            }
+            Self::Hold(h) => {
+                for (u, h) in commands.iter_mut().zip(h) {
+                    *u = h.clamp(-1.0, 1.0);
+                }
+            }
+        }
+    }
+}
+
 /// A run the closed loop advances one control period at a time.
 pub trait ClosedLoop: Send {
     /// One control period: sensors, controller, log row, the watch's checks, plant step.
@@ -150,6 +209,10 @@ pub trait ClosedLoop: Send {
     /// after the snapshot (streamed) holds no row, its counts at the snapshot's. The wall time
     /// counts on. An error, changing nothing, for a snapshot of another kind of run.
     fn restore(&mut self, snapshot: &Snapshot) -> Result<(), SnapshotError>;
+
+    /// Sets what the valves receive from the next tick on ([`ValveOverride`]); checked against
+    /// the run's valves. A snapshot keeps the run's override, and a restore sets it back.
+    fn set_valve_override(&mut self, valves: ValveOverride) -> Result<(), ScenarioError>;
 
     /// The bounds its adaptations clip the logged estimates to (none by default: the dual-arm
     /// runs log no bounded estimate channel).
@@ -275,6 +338,9 @@ mod tests {
         }
         fn metrics(&self) -> Option<Metrics> {
             None
+        }
+        fn set_valve_override(&mut self, _: ValveOverride) -> Result<(), ScenarioError> {
+            unimplemented!("the test loop has no valves")
         }
         fn snapshot(&self) -> Snapshot {
             unimplemented!("the test loop takes no snapshot")

@@ -6,7 +6,7 @@
 
 use crate::ScenarioError;
 use crate::clearance::ClearanceWatch;
-use crate::closed_loop::{ClosedLoop, RunRecord};
+use crate::closed_loop::{ClosedLoop, RunRecord, ValveOverride};
 use crate::controllers::{self, ControlledMachine, Controller, RunFacts, Runs};
 use crate::health::{RunError, Watch, finite_commands};
 use crate::log::{Channel, LogLayout};
@@ -171,6 +171,7 @@ pub struct DualArmRun<E = Box<dyn Environment>> {
     tracking: Tracking,
     wrenches: WrenchStats,
     record: RunRecord,
+    valves: ValveOverride,
 }
 
 impl DualArmRun {
@@ -274,6 +275,7 @@ impl<E: Environment + Clone + 'static> DualArmRun<E> {
             clearance: ClearanceWatch::new(setup),
             watch: Watch::new(machine.arms.to_vec(), rigid.then_some(grasp), dt),
             record: RunRecord::new(layout, s.trajectory.duration, dt, s.log.every)?,
+            valves: ValveOverride::Controller,
         })
     }
 
@@ -513,9 +515,17 @@ impl<E: Environment + Clone + 'static> ClosedLoop for DualArmRun<E> {
         self.watch.check(t, &truth.arms, Some(&object))?;
         self.clearance
             .observe(t, &[truth.arms[0].q, truth.arms[1].q], &object);
+        let mut commands = out.commands();
+        self.valves.apply(commands.as_flattened_mut());
         self.plant
-            .step(&out.commands())
+            .step(&commands)
             .map_err(|e| RunError::plant(t, e))
+    }
+
+    fn set_valve_override(&mut self, valves: ValveOverride) -> Result<(), ScenarioError> {
+        valves.check(2 * DOF, "valves")?;
+        self.valves = valves;
+        Ok(())
     }
 
     fn record(&self) -> &RunRecord {

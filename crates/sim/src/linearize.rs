@@ -6,8 +6,28 @@
 //! tick, and column i of A is the difference of the two vectors read after it over 2 h_i. The
 //! vector holds every continuous state of the loop, the controller's filters' delays among them;
 //! what is outside it ([`crate::snapshot::Snapshot::discrete`]: counters, generators, flags) is
-//! restored from s0 unperturbed. The valve commands' B is not computed (it needs a hook into the
-//! tick).
+//! restored from s0 unperturbed.
+//!
+//! The same differences give the rest of the model:
+//!
+//! - B, the valve commands' columns: each command offset by ±h_u on top of the controller's
+//!   ([`ValveOverride::Offset`]), h_u = `relative_step` (a command's full opening is 1).
+//! - C, the outputs of the tick that starts from x (its log row): the object's position error
+//!   (m) and orientation error (rad), and the internal force and moment beyond the
+//!   minimum-contact share (η − η_opt, N and N·m): [`OUTPUTS`].
+//! - G, the closure: the 24 constraints the welds keep (each flange's pose error against its
+//!   grasp frame and its rate, [`dualarm_plant::dynamics::derivative`]'s outputs) against the
+//!   plant's entries. The plant's state is redundant: its modes that violate G are the Baumgarte
+//!   terms' decay, not the machine's ([`LinearModel::closure`]).
+//! - Kinks: a map that is not differentiable within a step (friction at zero speed, the valve's
+//!   clip, an estimate on its projection bound) shows as one-sided slopes that disagree; each
+//!   column's disagreement is measured against the unperturbed tick and the columns beyond
+//!   [`KINK`] are listed ([`LinearModel::kinks`]), with every valve whose command is clipped at
+//!   the point. Central differences average the two slopes there.
+//!
+//! `kind = "none"` ([`ENVIRONMENT_ALONE`]) linearises the environment alone: the scenario's
+//! controller runs to the point, its commands there are held ([`ValveOverride::Hold`]), and the
+//! vector is the plant's entries.
 //!
 //! # The steps
 //!
@@ -35,16 +55,66 @@
 //!
 //! Linearising builds its own runs from the [`Setup`] and leaves no trace on any other.
 
-use crate::closed_loop::{self, ClosedLoop};
+use crate::closed_loop::{self, ClosedLoop, ValveOverride};
 use crate::error::ScenarioError;
 use crate::setup::Setup;
-use crate::snapshot::Snapshot;
+use crate::snapshot::{Snapshot, StateVisitor, Writer, visit_plant_state};
+use dualarm_model::DOF;
+use dualarm_plant::dynamics::derivative;
 use std::time::Instant;
+
+/// The controller name that linearises the environment alone, its commands held.
+pub const ENVIRONMENT_ALONE: &str = "none";
+
+/// One-sided slopes of a column that disagree by more than this share of their mean (in the
+/// typical sizes' units) mark a kink: a smooth map's disagree by about the relative step.
+pub const KINK: f64 = 1e-3;
+
+/// C's outputs: a log channel, the factor to SI units, and the outputs' names.
+pub const OUTPUTS: [(&str, f64, [&str; 3]); 4] = [
+    (
+        "position_error",
+        1.0,
+        [
+            "position_error[x]",
+            "position_error[y]",
+            "position_error[z]",
+        ],
+    ),
+    (
+        "orientation_error_deg",
+        std::f64::consts::PI / 180.0,
+        [
+            "orientation_error[x]",
+            "orientation_error[y]",
+            "orientation_error[z]",
+        ],
+    ),
+    (
+        "internal_wrench_excess",
+        1.0,
+        [
+            "internal_force[x]",
+            "internal_force[y]",
+            "internal_force[z]",
+        ],
+    ),
+    (
+        "internal_wrench_excess",
+        1.0,
+        [
+            "internal_moment[x]",
+            "internal_moment[y]",
+            "internal_moment[z]",
+        ],
+    ),
+];
 
 /// How [`linearize`] differentiates.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LinearizeOptions {
-    /// Each state's step as a fraction of its typical size (the module's table).
+    /// Each state's step as a fraction of its typical size (the module's table), and each valve
+    /// command's step.
     pub relative_step: f64,
     /// Threads differentiating columns in parallel, each with a run of its own.
     pub threads: usize,
@@ -59,26 +129,55 @@ impl Default for LinearizeOptions {
     }
 }
 
-/// The discrete-time linear model of one control period about a snapshot: x(k+1) − x0' ≈
-/// A (x(k) − x0) on the snapshot vector, SI units.
+/// A state or input where the map is not differentiable at the point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Kink {
+    /// The state's name ([`Snapshot::names`]) or the input's ([`LinearModel::inputs`]).
+    pub name: String,
+    /// What kinks there: `"one-sided slopes differ"` or `"valve command clipped"`.
+    pub why: &'static str,
+    /// The one-sided slopes' disagreement as a share of their mean ([`KINK`]); 1 for a clip.
+    pub asymmetry: f64,
+}
+
+/// The discrete-time linear model of one control period about a snapshot, SI units:
+/// x(k+1) − x0' ≈ A (x(k) − x0) + B Δu(k) and y(k) − y0 ≈ C (x(k) − x0).
 #[derive(Clone, Debug, PartialEq)]
 pub struct LinearModel {
-    /// The states, as [`Snapshot::names`].
+    /// The states, as [`Snapshot::names`] (the plant's entries alone for
+    /// [`ENVIRONMENT_ALONE`]).
     pub names: Vec<String>,
     /// A, n × n, row-major: `a[r * n + c]` is ∂x_r(k+1)/∂x_c(k).
     pub a: Vec<f64>,
     /// The number of states.
     pub n: usize,
+    /// The valve commands, arm by arm (`arm1.J2.valve`).
+    pub inputs: Vec<String>,
+    /// B, n × m, row-major: ∂x(k+1)/∂u(k).
+    pub b: Vec<f64>,
+    /// The outputs ([`OUTPUTS`]; none when the log keeps not every tick's row).
+    pub outputs: Vec<String>,
+    /// C, p × n, row-major: ∂y(k)/∂x(k).
+    pub c: Vec<f64>,
+    /// The closure's constraints (`arm1.closure[x]`, …, `arm2.closure_rate[rz]`): none for a
+    /// single arm.
+    pub constraints: Vec<String>,
+    /// G, 24 × n, row-major: the constraints' Jacobian (zero in the controller's columns).
+    pub closure: Vec<f64>,
+    /// Where the map kinks at the point.
+    pub kinks: Vec<Kink>,
     /// The control period A spans (s).
     pub period: f64,
     /// The time of the snapshot linearised about (s): the tick nearest the requested time.
     pub at: f64,
-    /// The controller's registry name.
+    /// The controller's registry name, or [`ENVIRONMENT_ALONE`].
     pub controller: String,
     /// The state linearised about, x0.
     pub x0: Vec<f64>,
     /// Each state's step h_i.
     pub steps: Vec<f64>,
+    /// The valve commands at the point, u0 (what the valves receive).
+    pub u0: Vec<f64>,
     /// Wall-clock time the linearisation took (s), the run up to `at` included.
     pub wall_s: f64,
 }
@@ -119,10 +218,11 @@ pub fn typical_size(name: &str, x0: f64) -> f64 {
     x0.abs().max(floor)
 }
 
-/// The loop of `setup` under `kind` (the scenario's controller when `None`), linearised about
-/// its snapshot at the tick nearest `at` (s): see the module's documentation. An error names
-/// `at` when that tick is not followed by one more within the duration or the run stops before
-/// it, and the state whose perturbed tick failed.
+/// The loop of `setup` under `kind` (the scenario's controller when `None`, the environment
+/// alone for [`ENVIRONMENT_ALONE`]), linearised about its snapshot at the tick nearest `at` (s):
+/// see the module's documentation. An error names `at` when that tick is not followed by one
+/// more within the duration or the run stops before it, and the state whose perturbed tick
+/// failed.
 pub fn linearize(
     setup: &Setup,
     kind: Option<&str>,
@@ -137,6 +237,8 @@ pub fn linearize(
             format!("must be positive, got {}", options.relative_step),
         ));
     }
+    let alone = kind == Some(ENVIRONMENT_ALONE);
+    let kind = if alone { None } else { kind };
     let mut run = closed_loop::run(setup, kind)?;
     let total = run.total_ticks();
     let tick = (at / period).round();
@@ -162,46 +264,251 @@ pub fn linearize(
         ));
     }
     let s0 = run.snapshot();
-    let x0 = s0.vector();
-    let names = s0.names();
-    let n = x0.len();
-    let steps: Vec<f64> = names
+    let controller = run.controller_name();
+    let (u0, unsaturated) = commands_at(&mut *run, &s0)?;
+    let full = s0.vector();
+    let all_names = s0.names();
+    let prefix = format!("{controller}.");
+    let n = if alone {
+        all_names
+            .iter()
+            .take_while(|n| !n.starts_with(&prefix))
+            .count()
+    } else {
+        full.len()
+    };
+    let names = all_names[..n].to_vec();
+    let x0 = full[..n].to_vec();
+    let sizes: Vec<f64> = names
         .iter()
         .zip(&x0)
-        .map(|(name, &x)| options.relative_step * typical_size(name, x))
+        .map(|(name, &x)| typical_size(name, x))
         .collect();
-    let a = central_differences(
+    let steps: Vec<f64> = sizes.iter().map(|s| options.relative_step * s).collect();
+    let held = |offset: &[f64]| {
+        if alone {
+            ValveOverride::Hold(u0.iter().zip(offset).map(|(u, d)| u + d).collect())
+        } else {
+            ValveOverride::Offset(offset.to_vec())
+        }
+    };
+    let no_offset = vec![0.0; u0.len()];
+    // One tick from s0 with the first n entries set to x and the valves offset: the vector
+    // after it, then the tick's outputs.
+    let tick_from = |run: &mut Box<dyn ClosedLoop + Sync>,
+                     x: &[f64],
+                     offset: &[f64]|
+     -> Result<Vec<f64>, String> {
+        let mut v = full.clone();
+        v[..n].copy_from_slice(x);
+        let start = s0.with_vector(&v).map_err(|e| e.to_string())?;
+        run.restore(&start).map_err(|e| e.to_string())?;
+        run.set_valve_override(held(offset))
+            .map_err(|e| e.to_string())?;
+        let rows = run.log().rows();
+        if run.advance(1) != 1 {
+            let why = run
+                .error()
+                .map_or_else(|| "the run ended".to_string(), |e| e.to_string());
+            return Err(format!("the perturbed tick failed: {why}"));
+        }
+        let mut out = run.snapshot().vector();
+        out.truncate(n);
+        if run.log().rows() > rows {
+            out.extend(outputs(run.log(), rows).into_iter().flatten());
+        }
+        Ok(out)
+    };
+    let worker = || closed_loop::run(setup, kind).map_err(|e| e.to_string());
+    let at_error = |what: &str| {
+        let what = what.to_string();
+        move |(i, why): (usize, String)| ScenarioError::new("at", format!("{what} {i}: {why}"))
+    };
+    let f0 = tick_from(
+        &mut worker().map_err(|e| ScenarioError::new("at", e))?,
+        &x0,
+        &no_offset,
+    )
+    .map_err(|why| ScenarioError::new("at", why))?;
+    let p = f0.len() - n;
+    let weights: Vec<f64> = sizes
+        .iter()
+        .map(|s| 1.0 / s)
+        .chain(std::iter::repeat_n(1.0, p))
+        .collect();
+    let states = differences(
         &x0,
         &steps,
         options.threads,
-        || closed_loop::run(setup, kind).map_err(|e| e.to_string()),
-        |run, x| after_one_tick(&mut **run, &s0, x),
+        worker,
+        |run, x| tick_from(run, x, &no_offset),
+        Some((&f0, &weights)),
     )
     .map_err(|(i, why)| ScenarioError::new("at", format!("{}: {why}", names[i])))?;
+    let input_steps = vec![options.relative_step; u0.len()];
+    let inputs = differences(
+        &no_offset,
+        &input_steps,
+        options.threads,
+        worker,
+        |run, u| tick_from(run, &x0, u),
+        Some((&f0, &weights)),
+    )
+    .map_err(at_error("valve command"))?;
+    let m = u0.len();
+    let input_names: Vec<String> = (0..m)
+        .map(|k| format!("arm{}.J{}.valve", k / DOF + 1, k % DOF + 1))
+        .collect();
+    let (a, c) = states.jacobian.split_at(n * n);
+    let b: Vec<f64> = inputs.jacobian[..n * m].to_vec();
+    let mut kinks: Vec<Kink> = names
+        .iter()
+        .chain(&input_names)
+        .zip(states.asymmetry.iter().chain(&inputs.asymmetry))
+        .filter(|(_, a)| **a > KINK)
+        .map(|(name, &asymmetry)| Kink {
+            name: name.clone(),
+            why: "one-sided slopes differ",
+            asymmetry,
+        })
+        .collect();
+    kinks.extend(
+        input_names
+            .iter()
+            .zip(&unsaturated)
+            .filter(|(_, u)| u.abs() > 1.0)
+            .map(|(name, _)| Kink {
+                name: name.clone(),
+                why: "valve command clipped",
+                asymmetry: 1.0,
+            }),
+    );
+    let (constraints, closure) = closure_jacobian(setup, &s0, n, &steps)?;
+    let output_names = if p > 0 {
+        OUTPUTS
+            .iter()
+            .flat_map(|(_, _, names)| names.iter().map(|s| s.to_string()))
+            .collect()
+    } else {
+        Vec::new()
+    };
     Ok(LinearModel {
         names,
-        a,
+        a: a.to_vec(),
         n,
+        inputs: input_names,
+        b,
+        outputs: output_names,
+        c: c.to_vec(),
+        constraints,
+        closure,
+        kinks,
         period,
         at: s0.time(),
-        controller: run.controller_name().to_string(),
+        controller: if alone {
+            ENVIRONMENT_ALONE.to_string()
+        } else {
+            controller.to_string()
+        },
         x0,
         steps,
+        u0,
         wall_s: begin.elapsed().as_secs_f64(),
     })
 }
 
-/// The snapshot vector one tick after `s0` with its vector set to `x`.
-fn after_one_tick(run: &mut dyn ClosedLoop, s0: &Snapshot, x: &[f64]) -> Result<Vec<f64>, String> {
-    let start = s0.with_vector(x).map_err(|e| e.to_string())?;
-    run.restore(&start).map_err(|e| e.to_string())?;
-    if run.advance(1) != 1 {
-        let why = run
-            .error()
-            .map_or_else(|| "the run ended".to_string(), |e| e.to_string());
-        return Err(format!("the perturbed tick failed: {why}"));
+/// The valve commands the tick from `s0` gives the valves, and the controller's before the clip
+/// (the run is left one tick on).
+fn commands_at(
+    run: &mut dyn ClosedLoop,
+    s0: &Snapshot,
+) -> Result<(Vec<f64>, Vec<f64>), ScenarioError> {
+    let rows = run.log().rows();
+    if run.advance(1) != 1 || run.log().rows() == rows {
+        return Err(ScenarioError::new(
+            "at",
+            "the tick at it must run and be logged (log.every = 1)",
+        ));
     }
-    Ok(run.snapshot().vector())
+    let row = |name| run.log().row_by_name(name, rows).map(<[f64]>::to_vec);
+    let commands = row("valve_commands").zip(row("valve_commands_unsaturated"));
+    run.restore(s0)
+        .map_err(|e| ScenarioError::new("at", e.to_string()))?;
+    commands.ok_or_else(|| ScenarioError::new("at", "the run logs no valve commands"))
+}
+
+/// [`OUTPUTS`] of log row `row`, in SI units (empty where the run logs no such channel).
+fn outputs(log: &crate::log::Log, row: usize) -> Vec<Vec<f64>> {
+    let mut internal = 0;
+    OUTPUTS
+        .iter()
+        .map(|(channel, factor, _)| {
+            let values = log.row_by_name(channel, row).unwrap_or(&[]);
+            // The internal wrench's channel serves two outputs: its force, then its moment.
+            let part = if values.len() == 6 {
+                internal += 1;
+                &values[3 * (internal - 1)..3 * internal]
+            } else {
+                values
+            };
+            part.iter().map(|v| v * factor).collect()
+        })
+        .collect()
+}
+
+/// The closure's constraints and their Jacobian G (24 × n, zero beyond the plant's entries)
+/// about the plant's state in `s0`; none for a single arm.
+fn closure_jacobian(
+    setup: &Setup,
+    s0: &Snapshot,
+    n: usize,
+    steps: &[f64],
+) -> Result<(Vec<String>, Vec<f64>), ScenarioError> {
+    let Some(state) = s0.plant_state() else {
+        return Ok((Vec::new(), Vec::new()));
+    };
+    let mut count = Counter(0);
+    visit_plant_state(&mut count, &mut { state });
+    let plant = count.0;
+    let x0 = &s0.vector()[..plant];
+    let model = setup.plant();
+    let errors = |(): &mut (), x: &[f64]| -> Result<Vec<f64>, String> {
+        let mut s = state;
+        visit_plant_state(&mut Writer::new(x), &mut s);
+        let (_, out) =
+            derivative(model, &s.to_vector(), &[[0.0; DOF]; 2], true).map_err(|e| e.to_string())?;
+        Ok(out
+            .closure_error
+            .iter()
+            .chain(&out.closure_rate_error)
+            .flat_map(|e| e.iter().copied())
+            .collect())
+    };
+    let g = central_differences(x0, &steps[..plant], 1, || Ok(()), errors)
+        .map_err(|(i, why)| ScenarioError::new("at", format!("closure, entry {i}: {why}")))?;
+    let rows = g.len() / plant;
+    let mut closure = vec![0.0; rows * n];
+    for r in 0..rows {
+        closure[r * n..r * n + plant].copy_from_slice(&g[r * plant..(r + 1) * plant]);
+    }
+    let mut constraints = Vec::with_capacity(rows);
+    for kind in ["closure", "closure_rate"] {
+        for arm in 1..=2 {
+            for axis in ["x", "y", "z", "rx", "ry", "rz"] {
+                constraints.push(format!("arm{arm}.{kind}[{axis}]"));
+            }
+        }
+    }
+    Ok((constraints, closure))
+}
+
+/// Counts the states it visits.
+struct Counter(usize);
+
+impl StateVisitor for Counter {
+    fn state(&mut self, _name: &dyn Fn() -> String, _value: &mut f64) {
+        self.0 += 1;
+    }
 }
 
 /// The Jacobian of `f` at `x0` by central differences with the steps `steps`, row-major (m × n
@@ -210,19 +517,40 @@ fn after_one_tick(run: &mut dyn ClosedLoop, s0: &Snapshot, x: &[f64]) -> Result<
 /// `threads` threads, each evaluating `f` with a worker of its own that `worker` makes (a run to
 /// restore and advance). An error names the column whose evaluation failed (or, for a worker
 /// that could not be made, its thread's first column).
-pub fn central_differences<W, E>(
+pub fn central_differences<W, E: Send>(
     x0: &[f64],
     steps: &[f64],
     threads: usize,
     worker: impl Fn() -> Result<W, E> + Sync,
     f: impl Fn(&mut W, &[f64]) -> Result<Vec<f64>, E> + Sync,
-) -> Result<Vec<f64>, (usize, E)>
-where
-    E: Send,
-{
+) -> Result<Vec<f64>, (usize, E)> {
+    differences(x0, steps, threads, worker, f, None).map(|d| d.jacobian)
+}
+
+/// Central differences, and how far each column's one-sided slopes disagree.
+struct Differences {
+    /// Row-major, outputs × inputs.
+    jacobian: Vec<f64>,
+    /// Per column: ‖w ∘ (forward − backward)‖ over ‖w ∘ central‖ (0 without a check).
+    asymmetry: Vec<f64>,
+}
+
+/// A column's index, its central differences and their asymmetry.
+type Column = (usize, (Vec<f64>, f64));
+
+/// [`central_differences`], checked against `f(x0)` with the rows weighted by `w` when `check`
+/// is `Some((f0, w))`: see [`Differences::asymmetry`].
+fn differences<W, E: Send>(
+    x0: &[f64],
+    steps: &[f64],
+    threads: usize,
+    worker: impl Fn() -> Result<W, E> + Sync,
+    f: impl Fn(&mut W, &[f64]) -> Result<Vec<f64>, E> + Sync,
+    check: Option<(&[f64], &[f64])>,
+) -> Result<Differences, (usize, E)> {
     let n = x0.len();
     let threads = threads.max(1).min(n.max(1));
-    let column = |w: &mut W, i: usize| -> Result<Vec<f64>, E> {
+    let column = |w: &mut W, i: usize| -> Result<(Vec<f64>, f64), E> {
         let mut x = x0.to_vec();
         let (up, down) = (x0[i] + steps[i], x0[i] - steps[i]);
         x[i] = up;
@@ -230,23 +558,36 @@ where
         x[i] = down;
         let minus = f(w, &x)?;
         let inv = 1.0 / (up - down);
-        Ok(plus
+        let central: Vec<f64> = plus
             .iter()
             .zip(&minus)
             .map(|(p, m)| (p - m) * inv)
-            .collect())
+            .collect();
+        let asymmetry = check.map_or(0.0, |(f0, weights)| {
+            let (mut gap, mut size) = (0.0, 0.0);
+            for (r, w) in weights.iter().enumerate() {
+                let forward = (plus[r] - f0[r]) / (up - x0[i]);
+                let backward = (f0[r] - minus[r]) / (x0[i] - down);
+                gap += (w * (forward - backward)).powi(2);
+                size += (w * central[r]).powi(2);
+            }
+            if size > 0.0 { (gap / size).sqrt() } else { 0.0 }
+        });
+        Ok((central, asymmetry))
     };
     let columns = std::thread::scope(|scope| {
         let workers: Vec<_> = (0..threads)
             .map(|t| {
                 let (worker, column) = (&worker, &column);
-                scope.spawn(move || -> Result<Vec<(usize, Vec<f64>)>, (usize, E)> {
-                    let mut w = worker().map_err(|e| (t, e))?;
-                    (t..n)
-                        .step_by(threads)
-                        .map(|i| column(&mut w, i).map(|c| (i, c)).map_err(|e| (i, e)))
-                        .collect()
-                })
+                scope.spawn(
+                    move || -> Result<Vec<Column>, (usize, E)> {
+                        let mut w = worker().map_err(|e| (t, e))?;
+                        (t..n)
+                            .step_by(threads)
+                            .map(|i| column(&mut w, i).map(|c| (i, c)).map_err(|e| (i, e)))
+                            .collect()
+                    },
+                )
             })
             .collect();
         workers
@@ -254,12 +595,21 @@ where
             .map(|w| w.join().expect("a differencing thread panicked"))
             .collect::<Result<Vec<_>, _>>()
     })?;
-    let m = columns.iter().flatten().next().map_or(0, |(_, c)| c.len());
+    let m = columns
+        .iter()
+        .flatten()
+        .next()
+        .map_or(0, |(_, (c, _))| c.len());
     let mut jacobian = vec![0.0; m * n];
-    for (i, col) in columns.into_iter().flatten() {
+    let mut asymmetry = vec![0.0; n];
+    for (i, (col, a)) in columns.into_iter().flatten() {
+        asymmetry[i] = a;
         for (r, v) in col.into_iter().enumerate() {
             jacobian[r * n + i] = v;
         }
     }
-    Ok(jacobian)
+    Ok(Differences {
+        jacobian,
+        asymmetry,
+    })
 }

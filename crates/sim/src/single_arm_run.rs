@@ -6,7 +6,7 @@
 //! The controller sees only the measurements; the log's errors come from the plant's true pose.
 
 use crate::ScenarioError;
-use crate::closed_loop::{ClosedLoop, EstimateBounds, RunRecord};
+use crate::closed_loop::{ClosedLoop, EstimateBounds, RunRecord, ValveOverride};
 use crate::dual_arm_run::metric::RAMP_IN;
 use crate::health::{RunError, Watch, finite_commands};
 use crate::metrics::{
@@ -68,6 +68,7 @@ pub struct SingleArmRun {
     record: RunRecord,
     link_mass_nominal: f64,
     payload_mass: f64,
+    valves: ValveOverride,
 }
 
 impl SingleArmRun {
@@ -164,6 +165,7 @@ impl SingleArmRun {
             // The payload is part of the arm's last body: there is no closure to watch.
             watch: Watch::new(vec![arm.clone()], None, dt),
             record: RunRecord::new(layout, s.trajectory.duration, dt, s.log.every)?,
+            valves: ValveOverride::Controller,
         })
     }
 
@@ -315,13 +317,21 @@ impl ClosedLoop for SingleArmRun {
         let checked = finite_commands(t, 0, &out.commands_unsaturated)
             .and_then(|()| self.watch.check(t, std::slice::from_ref(&truth), None))
             .and_then(|()| {
+                let mut commands = out.commands;
+                self.valves.apply(&mut commands);
                 self.plant
-                    .step(&out.commands)
+                    .step(&commands)
                     .map_err(|e| RunError::plant(t, e))
             });
         // The row of the tick a run stops at is kept whatever log.every keeps.
         self.record.log.end_row_keeping(checked.is_err());
         checked
+    }
+
+    fn set_valve_override(&mut self, valves: ValveOverride) -> Result<(), ScenarioError> {
+        valves.check(DOF, "valves")?;
+        self.valves = valves;
+        Ok(())
     }
 
     fn record(&self) -> &RunRecord {

@@ -110,7 +110,16 @@ pub(crate) struct Writer<'a> {
     changed: usize,
 }
 
-impl Writer<'_> {
+impl<'a> Writer<'a> {
+    /// A writer of `values` from their first entry on.
+    pub(crate) fn new(values: &'a [f64]) -> Self {
+        Self {
+            values,
+            at: 0,
+            changed: 0,
+        }
+    }
+
     /// Entries written so far whose bits differed from the state's.
     pub(crate) fn changed(&self) -> usize {
         self.changed
@@ -318,6 +327,8 @@ pub(crate) trait Frozen: ClosedLoop + Sync + 'static {
     /// Writes them in the order of [`Frozen::states`]; the plant takes a state only if one of
     /// its entries changed.
     fn set_states(&mut self, w: &mut Writer<'_>) -> Result<(), PlantError>;
+    /// The dual-arm plant's state, whose entries lead the vector (`None` for a single arm).
+    fn plant_state(&self) -> Option<PlantState>;
 }
 
 /// Sets `run` to the one `snapshot` froze, which must be of its type (`other` names what else it
@@ -392,6 +403,12 @@ impl Snapshot {
         v.0
     }
 
+    /// The dual-arm plant's state (`None` for a single-arm run): the first entries of the
+    /// vector, [`visit_plant_state`]'s.
+    pub fn plant_state(&self) -> Option<PlantState> {
+        self.run.plant_state()
+    }
+
     /// One name per entry of [`Snapshot::vector`], unique (see the module's documentation).
     pub fn names(&self) -> Vec<String> {
         let mut v = Names(Vec::new());
@@ -435,11 +452,7 @@ impl Snapshot {
             });
         }
         let mut run = self.run.duplicate();
-        let mut w = Writer {
-            values: vector,
-            at: 0,
-            changed: 0,
-        };
+        let mut w = Writer::new(vector);
         run.set_states(&mut w).map_err(SnapshotError::Plant)?;
         Ok(Snapshot { run })
     }

@@ -6,6 +6,7 @@ use crate::snapshot::{
 };
 use dualarm_plant::environment::Environment;
 use dualarm_plant::error::PlantError;
+use dualarm_plant::state::PlantState;
 use std::any::Any;
 
 impl<E: Environment + Clone + 'static> DualArmRun<E> {
@@ -30,6 +31,7 @@ impl<E: Environment + Clone + 'static> DualArmRun<E> {
             tracking: self.tracking.clone(),
             wrenches: self.wrenches,
             record: self.record.without_rows(),
+            valves: self.valves.clone(),
         }
     }
 
@@ -75,5 +77,9 @@ impl<E: Environment + Clone + 'static> Frozen for DualArmRun<E> {
             inner: w,
         });
         Ok(())
+    }
+
+    fn plant_state(&self) -> Option<PlantState> {
+        Some(self.plant.truth().state())
     }
 }

@@ -6,6 +6,7 @@ use crate::snapshot::{
     visit_arm_controller, visit_arm_state,
 };
 use dualarm_plant::error::PlantError;
+use dualarm_plant::state::PlantState;
 use std::any::Any;
 
 impl SingleArmRun {
@@ -22,6 +23,7 @@ impl SingleArmRun {
             tracking: self.tracking.clone(),
             watch: self.watch.clone(),
             record: self.record.without_rows(),
+            valves: self.valves.clone(),
             link_mass_nominal: self.link_mass_nominal,
             payload_mass: self.payload_mass,
         }
@@ -78,5 +80,9 @@ impl Frozen for SingleArmRun {
             &mut self.state,
         );
         Ok(())
+    }
+
+    fn plant_state(&self) -> Option<PlantState> {
+        None
     }
 }
