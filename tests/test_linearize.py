@@ -11,7 +11,7 @@ import pytest
 
 import dualarm
 from dualarm import cli
-from dualarm.linear import LinearModel, subsystem
+from dualarm.linear import LinearModel, Mode, subsystem
 
 
 @pytest.fixture(scope="module")
@@ -174,3 +174,25 @@ def test_a_time_beyond_the_run_is_refused() -> None:
     scenario = dualarm.Scenario.load("paper").with_overrides({"trajectory.duration": 0.3})
     with pytest.raises(ValueError, match="at"):
         dualarm.linearize(scenario, controller="pc", at=1.0)
+
+
+def _least_damped_ring(model: LinearModel) -> Mode:
+    """The least damped oscillation above 1 Hz (the slow pairs are the estimates' drift)."""
+    return min(
+        (m for m in model.modes() if m.kind == "pair" and m.frequency_hz > 1.0),
+        key=lambda m: m.damping,
+    )
+
+
+def test_ten_times_the_object_adaptation_gain_pushes_the_ring_out(
+    cmc_at_1_5: LinearModel,
+) -> None:
+    # Measured: 7.68 Hz at damping -0.0103 as shipped; 9.11 Hz at -0.0313 with rho_O x 10,
+    # the run that stops at 3.59 s on a non-finite valve command.
+    scenario = dualarm.Scenario.load("paper").with_overrides(
+        {"trajectory.duration": 1.6, "controller.object.adaptation_gain": [1000.0] * 13}
+    )
+    shipped = _least_damped_ring(cmc_at_1_5)
+    ten = _least_damped_ring(dualarm.linearize(scenario, controller="cmc", at=1.5))
+    assert ten.damping < shipped.damping - 0.01, (shipped, ten)
+    assert abs(ten.eigenvalue) > abs(shipped.eigenvalue) > 1.0
