@@ -10,6 +10,7 @@ use crate::metrics::{MetricValue, Metrics};
 use crate::setup::Setup;
 use crate::single_arm_run::SingleArmRun;
 use crate::snapshot::{Snapshot, SnapshotError};
+use dualarm_model::COMMAND_RANGE;
 use std::time::Instant;
 
 /// The share of saturated valve-ticks above which a run warns.
@@ -124,10 +125,11 @@ pub enum ValveOverride {
     /// The controller's commands, as in every run.
     #[default]
     Controller,
-    /// The controller's saturated commands plus these (arm by arm, joint by joint), clamped to
-    /// ±1.
+    /// These added to the controller's commands before the valves' clip to ±1 (arm by arm,
+    /// joint by joint): a residual. An entry exactly zero leaves its command untouched, bit for
+    /// bit.
     Offset(Vec<f64>),
-    /// These commands (clamped to ±1), the controller's discarded: it still runs, its states
+    /// These commands (clipped to ±1), the controller's discarded: it still runs, its states
     /// move on, but the valves do not hear it.
     Hold(Vec<f64>),
 }
@@ -157,18 +159,21 @@ impl ValveOverride {
         Ok(())
     }
 
-    /// Applies the override to the commands the controller gave, flattened arm by arm.
-    pub fn apply(&self, commands: &mut [f64]) {
+    /// Applies the override to the commands the controller gave the valves (`commands`, clipped
+    /// to ±1) from its `unsaturated` ones, both flattened arm by arm.
+    pub fn apply(&self, commands: &mut [f64], unsaturated: &[f64]) {
         match self {
             Self::Controller => {}
             Self::Offset(d) => {
-                for (u, d) in commands.iter_mut().zip(d) {
-                    *u = (*u + d).clamp(-1.0, 1.0);
+                for ((u, d), raw) in commands.iter_mut().zip(d).zip(unsaturated) {
+                    if *d != 0.0 {
+                        *u = (raw + d).clamp(-COMMAND_RANGE, COMMAND_RANGE);
+                    }
                 }
             }
             Self::Hold(h) => {
                 for (u, h) in commands.iter_mut().zip(h) {
-                    *u = h.clamp(-1.0, 1.0);
+                    *u = h.clamp(-COMMAND_RANGE, COMMAND_RANGE);
                 }
             }
         }

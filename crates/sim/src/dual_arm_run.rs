@@ -516,7 +516,9 @@ impl<E: Environment + Clone + 'static> ClosedLoop for DualArmRun<E> {
         self.clearance
             .observe(t, &[truth.arms[0].q, truth.arms[1].q], &object);
         let mut commands = out.commands();
-        self.valves.apply(commands.as_flattened_mut());
+        let unsaturated = out.arms.map(|a| a.commands_unsaturated);
+        self.valves
+            .apply(commands.as_flattened_mut(), unsaturated.as_flattened());
         self.plant
             .step(&commands)
             .map_err(|e| RunError::plant(t, e))

@@ -10,7 +10,7 @@
 //!
 //! The same differences give the rest of the model:
 //!
-//! - B, the valve commands' columns: each command offset by ±h_u on top of the controller's
+//! - B, the valve commands' columns: each command offset by ±h_u before the clip
 //!   ([`ValveOverride::Offset`]), h_u = `relative_step` (a command's full opening is 1).
 //! - C, the outputs of the tick that starts from x (its log row): the object's position error
 //!   (m) and orientation error (rad), and the internal force and moment beyond the
@@ -579,15 +579,13 @@ fn differences<W, E: Send>(
         let workers: Vec<_> = (0..threads)
             .map(|t| {
                 let (worker, column) = (&worker, &column);
-                scope.spawn(
-                    move || -> Result<Vec<Column>, (usize, E)> {
-                        let mut w = worker().map_err(|e| (t, e))?;
-                        (t..n)
-                            .step_by(threads)
-                            .map(|i| column(&mut w, i).map(|c| (i, c)).map_err(|e| (i, e)))
-                            .collect()
-                    },
-                )
+                scope.spawn(move || -> Result<Vec<Column>, (usize, E)> {
+                    let mut w = worker().map_err(|e| (t, e))?;
+                    (t..n)
+                        .step_by(threads)
+                        .map(|i| column(&mut w, i).map(|c| (i, c)).map_err(|e| (i, e)))
+                        .collect()
+                })
             })
             .collect();
         workers

@@ -318,7 +318,7 @@ impl ClosedLoop for SingleArmRun {
             .and_then(|()| self.watch.check(t, std::slice::from_ref(&truth), None))
             .and_then(|()| {
                 let mut commands = out.commands;
-                self.valves.apply(&mut commands);
+                self.valves.apply(&mut commands, &out.commands_unsaturated);
                 self.plant
                     .step(&commands)
                     .map_err(|e| RunError::plant(t, e))

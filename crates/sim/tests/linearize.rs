@@ -213,3 +213,48 @@ fn a_valve_override_of_the_wrong_length_is_refused_by_name() {
         .unwrap_err();
     assert_eq!(e.key, "valves");
 }
+
+#[test]
+fn a_zero_valve_offset_changes_no_bit_and_a_large_one_is_clipped() {
+    let setup = setup(0.3);
+    let bits = |run: &dyn closed_loop::ClosedLoop| -> Vec<u64> {
+        run.log()
+            .channels()
+            .flat_map(|(_, d)| d.iter().map(|v| v.to_bits()))
+            .chain(run.snapshot().vector().iter().map(|v| v.to_bits()))
+            .collect()
+    };
+    let mut plain = closed_loop::run(&setup, Some("cmc")).unwrap();
+    plain.advance(300);
+    let mut zero = closed_loop::run(&setup, Some("cmc")).unwrap();
+    let mut offset = vec![0.0; 14];
+    offset[3] = -0.0;
+    zero.set_valve_override(ValveOverride::Offset(offset))
+        .unwrap();
+    zero.advance(300);
+    assert!(
+        bits(&*plain) == bits(&*zero),
+        "a zero residual changed the run"
+    );
+
+    // Any offset beyond the valve's range opens it fully: 3 and 30 give the same tick.
+    let mut run = closed_loop::run(&setup, Some("cmc")).unwrap();
+    run.advance(100);
+    let s0 = run.snapshot();
+    let after = |run: &mut Box<dyn closed_loop::ClosedLoop + Sync>, d: f64| {
+        run.restore(&s0).unwrap();
+        let mut offset = vec![0.0; 14];
+        offset[9] = d;
+        run.set_valve_override(ValveOverride::Offset(offset))
+            .unwrap();
+        run.advance(1);
+        run.snapshot().vector()
+    };
+    let (three, thirty, none) = (
+        after(&mut run, 3.0),
+        after(&mut run, 30.0),
+        after(&mut run, 0.0),
+    );
+    assert!(three == thirty, "a clipped residual depends on its size");
+    assert!(three != none, "the residual did not reach the valve");
+}
