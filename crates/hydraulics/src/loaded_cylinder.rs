@@ -68,12 +68,49 @@ pub struct Trace {
     pub volume_relief_b: Vec<f64>,
 }
 
+impl Start {
+    /// Number of scalars in the state.
+    pub const LEN: usize = MECH + ActuatorState::LEN;
+
+    /// The states' names, in the order of [`Start::to_array`] (the closed loop's snapshot names
+    /// of a joint's actuator, with the stroke for the angle).
+    pub const NAMES: [&'static str; Self::LEN] = [
+        "stroke",
+        "rate",
+        "p_a",
+        "p_b",
+        "spool",
+        "spool_rate",
+        "spool_reference",
+        "friction.bristle",
+        "friction.speed",
+    ];
+
+    /// The state as a flat array: x, ẋ, then [`ActuatorState::to_array`].
+    pub fn to_array(&self) -> [f64; Self::LEN] {
+        let mut y = [0.0; Self::LEN];
+        y[0] = self.x;
+        y[1] = self.v;
+        y[MECH..].copy_from_slice(&self.actuator.to_array());
+        y
+    }
+
+    /// The state from the layout of [`Start::to_array`].
+    pub fn from_array(y: &[f64; Self::LEN]) -> Self {
+        let mut a = [0.0; ActuatorState::LEN];
+        a.copy_from_slice(&y[MECH..]);
+        Self {
+            x: y[0],
+            v: y[1],
+            actuator: ActuatorState::from_array(&a),
+        }
+    }
+}
+
 /// The flat run state of `start`, with the flow quadratures at zero.
 fn pack(start: &Start) -> [f64; N] {
     let mut y = [0.0; N];
-    y[0] = start.x;
-    y[1] = start.v;
-    y[MECH..MECH + ActuatorState::LEN].copy_from_slice(&start.actuator.to_array());
+    y[..Start::LEN].copy_from_slice(&start.to_array());
     y
 }
 
@@ -119,11 +156,7 @@ impl LoadedCylinder {
         dt: f64,
         substeps: usize,
     ) -> Result<Trace, ParamError> {
-        positive("dt", dt)?;
-        positive("load_mass", self.mass)?;
-        if substeps == 0 {
-            return Err(ParamError::new("substeps", "must be at least 1"));
-        }
+        self.check_period(dt, substeps)?;
         if !(loads.len() == 1 || loads.len() == commands.len()) {
             return Err(ParamError::new(
                 "load_force",
@@ -156,6 +189,16 @@ impl LoadedCylinder {
         Ok(trace)
     }
 
+    /// Checks the mass, a period `dt` and its `substeps`; the error names the field.
+    pub fn check_period(&self, dt: f64, substeps: usize) -> Result<(), ParamError> {
+        positive("dt", dt)?;
+        positive("load_mass", self.mass)?;
+        if substeps == 0 {
+            return Err(ParamError::new("substeps", "must be at least 1"));
+        }
+        Ok(())
+    }
+
     /// Advances `state` by one period `dt` under a held `command` and `load`, with `substeps` RK4
     /// steps: the building block of a closed loop around the cylinder.
     pub fn advance(&self, state: &mut Start, command: f64, load: f64, dt: f64, substeps: usize) {
@@ -164,13 +207,9 @@ impl LoadedCylinder {
         for _ in 0..substeps {
             rk4_step(&mut y, h, |y, _| self.rates(y, command, load));
         }
-        let mut a = [0.0; ActuatorState::LEN];
-        a.copy_from_slice(&y[MECH..MECH + ActuatorState::LEN]);
-        *state = Start {
-            x: y[0],
-            v: y[1],
-            actuator: ActuatorState::from_array(&a),
-        };
+        let mut s = [0.0; Start::LEN];
+        s.copy_from_slice(&y[..Start::LEN]);
+        *state = Start::from_array(&s);
     }
 
     fn record(&self, trace: &mut Trace, t: f64, y: &[f64; N]) {

@@ -329,3 +329,39 @@ fn a_new_command_changes_only_the_spool_rates() {
         }
     }
 }
+
+/// The flat state is the state, in the order of its names, and a period of `advance` is a
+/// period of `simulate`, to the bit.
+#[test]
+fn the_flat_state_round_trips_and_advance_is_simulate() {
+    let p = CylinderParams::default();
+    let sys = system(&p, 300.0, true);
+    let mut start = sys.rest(0.2, 1e3, low_side(&p));
+    start.v = 0.01;
+    start.actuator.spool.reference = 0.3;
+    start.actuator.friction.bristle = 1e-5;
+    let flat = start.to_array();
+    assert_eq!(Start::from_array(&flat), start);
+    assert_eq!(
+        flat[Start::NAMES.iter().position(|&n| n == "p_b").unwrap()],
+        start.actuator.pb
+    );
+    let trace = run(&sys, &start, &[0.4], &[1e3], DT, 20);
+    let mut state = start;
+    sys.advance(&mut state, 0.4, 1e3, DT, 20);
+    let samples = [
+        trace.x[1],
+        trace.v[1],
+        trace.pa[1],
+        trace.pb[1],
+        trace.spool[1],
+    ];
+    let advanced = [
+        state.x,
+        state.v,
+        state.actuator.pa,
+        state.actuator.pb,
+        state.actuator.spool.position,
+    ];
+    assert_eq!(samples.map(f64::to_bits), advanced.map(f64::to_bits));
+}
