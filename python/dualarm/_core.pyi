@@ -86,6 +86,21 @@ def simulate_cylinder(
     pb0: float | None = None,
     low_side_fraction: float = 0.25,
 ) -> dict[str, npt.NDArray[np.float64]]: ...
+def linearize_cylinder(
+    params: CylinderParams,
+    dt: float,
+    load_mass: float,
+    gravity: bool,
+    substeps: int,
+    command: float = 0.0,
+    load_force: float = 0.0,
+    x0: float | None = None,
+    pa0: float | None = None,
+    pb0: float | None = None,
+    low_side_fraction: float = 0.25,
+    relative_step: float = 1e-6,
+    threads: int = 1,
+) -> dict[str, object]: ...
 
 class Scenario:
     """A validated scenario: a built-in name or a TOML file, with `extends` resolved."""

@@ -6,7 +6,7 @@ arguments, numpy arrays and a result object.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field, fields
 
 import numpy as np
 import numpy.typing as npt
@@ -15,10 +15,12 @@ from dualarm import _core
 from dualarm._core import CylinderParams, cylinder_derivative, flow_coefficient, nu
 
 __all__ = [
+    "CylinderLinearization",
     "CylinderParams",
     "CylinderRun",
     "cylinder_derivative",
     "flow_coefficient",
+    "linearize_cylinder",
     "nu",
     "simulate_cylinder",
 ]
@@ -108,3 +110,61 @@ def simulate_cylinder(
         low_side_fraction=float(low_side_fraction),
     )
     return CylinderRun(**{f.name: raw[f.name] for f in fields(CylinderRun)})
+
+
+@dataclass(frozen=True)
+class CylinderLinearization:
+    """The loaded cylinder's one-period map about its start: x(k+1) − x0' ≈ A (x(k) − x0)."""
+
+    A: Array = field(repr=False)
+    """9 × 9, discrete time over one period, on ``names`` in SI units."""
+    names: list[str]
+    """The states: ``cylinder.stroke``, ``.rate``, ``.p_a``, ``.p_b``, ``.spool``,
+    ``.spool_rate``, ``.spool_reference``, ``.friction.bristle``, ``.friction.speed``."""
+    period: float
+    """The period A spans (s)."""
+    x0: Array = field(repr=False)
+    """The state linearised about."""
+    steps: Array = field(repr=False)
+    """Each state's finite-difference step."""
+
+
+def linearize_cylinder(
+    dt: float = 1e-3,
+    load_mass: float = 100.0,
+    load_force: float = 0.0,
+    params: CylinderParams | None = None,
+    gravity: bool = False,
+    x0: float | None = None,
+    pa0: float | None = None,
+    pb0: float | None = None,
+    substeps: int = 20,
+    low_side_fraction: float = 0.25,
+    command: float = 0.0,
+    relative_step: float = 1e-6,
+) -> CylinderLinearization:
+    """The map of one period ``dt`` of :func:`simulate_cylinder`'s cylinder (a held
+    ``command`` and ``load_force``, ``substeps`` RK4 steps) linearised about the state such a
+    run starts from, by the closed loop's central differences (each state stepped by
+    ``relative_step`` times its typical size, ``crates/sim/src/linearize.rs``)."""
+    raw = _core.linearize_cylinder(
+        params if params is not None else CylinderParams(),
+        float(dt),
+        float(load_mass),
+        bool(gravity),
+        int(substeps),
+        command=float(command),
+        load_force=float(load_force),
+        x0=x0,
+        pa0=pa0,
+        pb0=pb0,
+        low_side_fraction=float(low_side_fraction),
+        relative_step=float(relative_step),
+    )
+    return CylinderLinearization(
+        A=np.asarray(raw["A"]),
+        names=list(raw["names"]),  # type: ignore[call-overload]
+        period=float(raw["period"]),  # type: ignore[arg-type]
+        x0=np.asarray(raw["x0"]),
+        steps=np.asarray(raw["steps"]),
+    )

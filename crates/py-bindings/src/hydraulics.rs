@@ -1,10 +1,11 @@
 //! Bindings of the fluid-power models (`dualarm.hydraulics`).
 
-use crate::convert::{dict, vector};
+use crate::convert::{self, dict, vector};
 use crate::value_error;
 use dualarm_hydraulics::loaded_cylinder::{LoadedCylinder, STANDARD_GRAVITY, Start};
 use dualarm_hydraulics::orifice;
 use dualarm_hydraulics::{ActuatorState, CylinderParams};
+use dualarm_sim::linearize::{central_differences, typical_size};
 use numpy::PyReadonlyArray1;
 use pyo3::exceptions::{PyAttributeError, PyValueError};
 use pyo3::prelude::*;
@@ -163,44 +164,11 @@ pub(crate) fn simulate_cylinder<'py>(
     pb0: Option<f64>,
     low_side_fraction: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let p = params.inner;
-    let system = LoadedCylinder {
-        actuator: p.actuator(),
-        mass: load_mass,
-        gravity: if gravity { STANDARD_GRAVITY } else { 0.0 },
-    };
-    let substeps = usize::try_from(substeps).map_err(|_| {
-        PyValueError::new_err(format!("substeps: must be at least 1, got {substeps}"))
-    })?;
+    let (system, substeps) = loaded_cylinder(params, load_mass, gravity, substeps)?;
     let commands = command.as_slice()?;
     let loads = load_force.as_slice()?;
-    let x = x0.unwrap_or(0.5 * p.geometry.stroke);
-    if !(x.is_finite() && (0.0..=p.geometry.stroke).contains(&x)) {
-        return Err(PyValueError::new_err(format!(
-            "x0: must lie in [0, stroke], got {x}"
-        )));
-    }
-    if !(low_side_fraction > 0.0 && low_side_fraction < 1.0) {
-        return Err(PyValueError::new_err(
-            "low_side_fraction: must lie in (0, 1)",
-        ));
-    }
     let first_load = loads.first().copied().unwrap_or(0.0);
-    let mut start: Start =
-        system.rest(x, first_load, low_side_fraction * p.circuit.supply_pressure);
-    if let Some(pa) = pa0 {
-        start.actuator.pa = pa;
-    }
-    if let Some(pb) = pb0 {
-        start.actuator.pb = pb;
-    }
-    for (name, value) in [("pa0", start.actuator.pa), ("pb0", start.actuator.pb)] {
-        if !value.is_finite() || value <= 0.0 {
-            return Err(PyValueError::new_err(format!(
-                "{name}: must be finite and > 0, got {value}"
-            )));
-        }
-    }
+    let start = rest(params, &system, first_load, x0, pa0, pb0, low_side_fraction)?;
     let trace = py
         .detach(|| system.simulate(&start, commands, loads, dt, substeps))
         .map_err(value_error)?;
@@ -217,5 +185,140 @@ pub(crate) fn simulate_cylinder<'py>(
         "volume_leakage" => vector(py, &trace.volume_leakage),
         "volume_relief_a" => vector(py, &trace.volume_relief_a),
         "volume_relief_b" => vector(py, &trace.volume_relief_b),
+    }))
+}
+
+/// The cylinder of `params` carrying `load_mass`, and `substeps` as a count.
+fn loaded_cylinder(
+    params: &PyCylinderParams,
+    load_mass: f64,
+    gravity: bool,
+    substeps: i64,
+) -> PyResult<(LoadedCylinder, usize)> {
+    let system = LoadedCylinder {
+        actuator: params.inner.actuator(),
+        mass: load_mass,
+        gravity: if gravity { STANDARD_GRAVITY } else { 0.0 },
+    };
+    let substeps = usize::try_from(substeps).map_err(|_| {
+        PyValueError::new_err(format!("substeps: must be at least 1, got {substeps}"))
+    })?;
+    Ok((system, substeps))
+}
+
+/// The state at rest at `x0` (mid-stroke by default) holding `load`, with the chamber against
+/// the load at `low_side_fraction` of the supply pressure unless `pa0`/`pb0` are given.
+fn rest(
+    params: &PyCylinderParams,
+    system: &LoadedCylinder,
+    load: f64,
+    x0: Option<f64>,
+    pa0: Option<f64>,
+    pb0: Option<f64>,
+    low_side_fraction: f64,
+) -> PyResult<Start> {
+    let p = params.inner;
+    let x = x0.unwrap_or(0.5 * p.geometry.stroke);
+    if !(x.is_finite() && (0.0..=p.geometry.stroke).contains(&x)) {
+        return Err(PyValueError::new_err(format!(
+            "x0: must lie in [0, stroke], got {x}"
+        )));
+    }
+    if !(low_side_fraction > 0.0 && low_side_fraction < 1.0) {
+        return Err(PyValueError::new_err(
+            "low_side_fraction: must lie in (0, 1)",
+        ));
+    }
+    let mut start = system.rest(x, load, low_side_fraction * p.circuit.supply_pressure);
+    if let Some(pa) = pa0 {
+        start.actuator.pa = pa;
+    }
+    if let Some(pb) = pb0 {
+        start.actuator.pb = pb;
+    }
+    for (name, value) in [("pa0", start.actuator.pa), ("pb0", start.actuator.pb)] {
+        if !value.is_finite() || value <= 0.0 {
+            return Err(PyValueError::new_err(format!(
+                "{name}: must be finite and > 0, got {value}"
+            )));
+        }
+    }
+    Ok(start)
+}
+
+/// The loaded cylinder's map over one period `dt` (a held `command` and `load_force`,
+/// `substeps` RK4 steps) linearised by central differences about its rest state (as
+/// `simulate_cylinder` starts), with the GIL released: {"A" (9 × 9, on `names`, SI units),
+/// "names", "x0", "steps", "period"}. The steps are the closed loop's (`relative_step` times
+/// the typical size of each state, `dualarm_sim::linearize::typical_size`).
+#[pyfunction]
+#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (params, dt, load_mass, gravity, substeps, command=0.0, load_force=0.0, x0=None, pa0=None, pb0=None, low_side_fraction=0.25, relative_step=1e-6, threads=1))]
+pub(crate) fn linearize_cylinder<'py>(
+    py: Python<'py>,
+    params: &PyCylinderParams,
+    dt: f64,
+    load_mass: f64,
+    gravity: bool,
+    substeps: i64,
+    command: f64,
+    load_force: f64,
+    x0: Option<f64>,
+    pa0: Option<f64>,
+    pb0: Option<f64>,
+    low_side_fraction: f64,
+    relative_step: f64,
+    threads: usize,
+) -> PyResult<Bound<'py, PyDict>> {
+    let (system, substeps) = loaded_cylinder(params, load_mass, gravity, substeps)?;
+    system.check_period(dt, substeps).map_err(value_error)?;
+    for (name, value) in [("command", command), ("load_force", load_force)] {
+        if !value.is_finite() {
+            return Err(PyValueError::new_err(format!(
+                "{name}: must be finite, got {value}"
+            )));
+        }
+    }
+    if !(relative_step.is_finite() && relative_step > 0.0) {
+        return Err(PyValueError::new_err(format!(
+            "relative_step: must be finite and > 0, got {relative_step}"
+        )));
+    }
+    let start = rest(params, &system, load_force, x0, pa0, pb0, low_side_fraction)?;
+    // Named like a joint's actuator in the closed loop's snapshot, so that the steps follow the
+    // same table of typical sizes.
+    let names: Vec<String> = Start::NAMES
+        .iter()
+        .map(|n| format!("cylinder.{n}"))
+        .collect();
+    let x0 = start.to_array();
+    let steps: Vec<f64> = names
+        .iter()
+        .zip(&x0)
+        .map(|(name, &x)| relative_step * typical_size(name, x))
+        .collect();
+    let one_period = |(): &mut (), x: &[f64]| -> Result<Vec<f64>, String> {
+        let mut s = [0.0; Start::LEN];
+        s.copy_from_slice(x);
+        let mut state = Start::from_array(&s);
+        system.advance(&mut state, command, load_force, dt, substeps);
+        let after = state.to_array();
+        if after.iter().all(|v| v.is_finite()) {
+            Ok(after.to_vec())
+        } else {
+            Err("the perturbed period ended in a non-finite state".to_string())
+        }
+    };
+    let a = py
+        .detach(|| central_differences(&x0, &steps, threads, || Ok(()), one_period))
+        .map_err(|(i, why): (usize, String)| {
+            PyValueError::new_err(format!("{}: {why}", names[i]))
+        })?;
+    Ok(dict!(py, {
+        "A" => convert::array(py, &[Start::LEN, Start::LEN], a)?,
+        "names" => names,
+        "x0" => vector(py, &x0),
+        "steps" => vector(py, &steps),
+        "period" => dt,
     }))
 }

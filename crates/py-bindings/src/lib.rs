@@ -90,5 +90,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(hydraulics::flow_coefficient, m)?)?;
     m.add_function(wrap_pyfunction!(hydraulics::cylinder_derivative, m)?)?;
     m.add_function(wrap_pyfunction!(hydraulics::simulate_cylinder, m)?)?;
+    m.add_function(wrap_pyfunction!(hydraulics::linearize_cylinder, m)?)?;
     Ok(())
 }
