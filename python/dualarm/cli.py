@@ -17,7 +17,7 @@ from dualarm._core import Scenario, __version__, controllers, metric_info
 from dualarm.demo import demo
 from dualarm.design_report import design_report
 from dualarm.errors import HeldInterrupt
-from dualarm.files import deferred_interrupt, write_json, write_text
+from dualarm.files import deferred_interrupt, refuse_existing, write_json, write_new, write_text
 from dualarm.reproduce import Reproduction, reproduce
 from dualarm.simulation import Result
 
@@ -63,6 +63,17 @@ def _stopped(result: Result) -> int:
         return STOPPED
     print(f"interrupted at t = {t:.3f} s; the log keeps what was computed")
     return INTERRUPTED
+
+
+def _check_figure_path(path: Path, overwrite: bool) -> None:
+    """Refuses, before the work that makes the figure, a path matplotlib would not write as
+    PNG, SVG or PDF, and an existing file unless `overwrite`."""
+    if path.suffix.lower() not in (".png", ".svg", ".pdf"):
+        raise ValueError(
+            f"{path}: cannot write {path.suffix or 'no suffix'!r}; use .png, .svg or .pdf"
+        )
+    if not overwrite:
+        refuse_existing(path)
 
 
 def _held(written: Path, folder: bool = True) -> int:
@@ -352,6 +363,14 @@ def main(argv: list[str] | None = None) -> int:
     modes.add_argument("--top", type=int, default=10, help="how many modes to list (default 10)")
     modes.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     modes.add_argument("--json", action="store_true", help="one JSON object instead of text")
+    modes.add_argument(
+        "--plot",
+        type=Path,
+        default=None,
+        metavar="FILE",
+        help="also draw the --top poles, frequency against damping (.png, .svg or .pdf)",
+    )
+    modes.add_argument("--force", action="store_true", help="replace an existing --plot")
     sub.add_parser("scenarios", help="the built-in scenarios, each with its description")
     show = sub.add_parser(
         "show", help="a scenario resolved (extends, --set) as TOML with units and sources"
@@ -462,14 +481,25 @@ def _dispatch(args: argparse.Namespace) -> int:
         from dualarm import linear
 
         scenario = _scenario(args.scenario, args.set)
+        if args.plot is not None:
+            _check_figure_path(args.plot, args.force)
+        modes = linear.linearize(scenario, args.controller, at=args.at).modes()
         if args.json:
-            report = linear.modes_report(scenario, args.controller, args.at, args.top)
-            print(json.dumps(report, indent=2))
+            print(json.dumps(linear.modes_report(modes, scenario.name, args.top), indent=2))
         else:
-            print(linear.modes_text(scenario, args.controller, args.at, args.top), end="")
+            print(linear.modes_text(modes, args.top), end="")
+        if args.plot is not None:
+            from dualarm import plots
+
+            figure = plots.plot_modes(modes, top=args.top)
+            try:
+                write_new(args.plot, figure.savefig, overwrite=args.force)
+            except HeldInterrupt:
+                return _held(args.plot, folder=False)
+            if not args.json:
+                print(f"wrote {args.plot}")
     elif args.command == "export":
         from dualarm._core import ArmModel
-        from dualarm.files import write_new
 
         scenario = Scenario.load(args.scenario)
         if args.format == "mjcf":

@@ -331,16 +331,13 @@ def linearize(
     )
 
 
-def modes_report(
-    scenario: Scenario | str, controller: str | None, at: float, top: int = 10
-) -> dict[str, Any]:
-    """What ``dualarm modes --json`` prints: scenario, controller, at, n_states, wall_s,
-    integrators and the `top` least damped modes (:meth:`Mode.as_dict`)."""
-    s = Scenario.load(scenario) if isinstance(scenario, str) else scenario
-    m = linearize(s, controller, at=at)
-    modes = m.modes()
+def modes_report(modes: Modes, scenario: str, top: int = 10) -> dict[str, Any]:
+    """What ``dualarm modes --json`` prints for `modes` of the loop of `scenario` (its name):
+    scenario, controller, at, n_states, wall_s, integrators, closure_modes, kinks and the `top`
+    least damped modes (:meth:`Mode.as_dict`)."""
+    m = modes.model
     return {
-        "scenario": s.name,
+        "scenario": scenario,
         "controller": m.controller,
         "at": m.at,
         "n_states": m.n,
@@ -352,10 +349,10 @@ def modes_report(
     }
 
 
-def modes_text(scenario: Scenario | str, controller: str | None, at: float, top: int = 10) -> str:
-    """What ``dualarm modes`` prints: the `top` least damped modes as a table."""
-    m = linearize(scenario, controller, at=at)
-    return f"{m.modes().table(top)}\n{kinks_text(m)}\nlinearised in {m.wall_s:.2f} s\n"
+def modes_text(modes: Modes, top: int = 10) -> str:
+    """What ``dualarm modes`` prints: the `top` least damped of `modes` as a table."""
+    m = modes.model
+    return f"{modes.table(top)}\n{kinks_text(m)}\nlinearised in {m.wall_s:.2f} s\n"
 
 
 def kinks_text(m: LinearModel) -> str:

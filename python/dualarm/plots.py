@@ -17,6 +17,8 @@ from dualarm.hydraulics import CylinderRun
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
+    from dualarm.linear import Modes
+
 
 def _figure(rows: int, size: tuple[float, float], sharex: bool = True) -> tuple[Figure, Any]:
     from matplotlib.figure import Figure
@@ -256,3 +258,65 @@ def plot_contact(
         ax[4, col].set_xlabel("time [s]")
         ax[4, col].legend(fontsize=7)
     return _finish(fig, path, 110)
+
+
+def plot_modes(
+    modes: Modes, top: int | None = None, path: Path | str | None = None, labels: int = 5
+) -> Figure:
+    """The poles of a linearised loop: frequency (Hz) against damping ratio, one colour per
+    dominant subsystem, the `labels` least damped numbered as in :meth:`Modes.table`. Only the
+    `top` least damped modes when given, else all; integrators (no damping) and closure modes
+    (:meth:`Modes.least_damped` leaves both out) are counted in the title. A real mode sits at
+    0 Hz and damping 1; a negative one (an alternation from tick to tick) at the Nyquist
+    frequency, the dashed line. The frequency axis is linear up to 1 Hz and logarithmic above."""
+    from matplotlib import colormaps
+
+    shown = modes.least_damped(len(modes) if top is None else top)
+    fig, ax = _figure(1, (7, 4.5))
+    groups: dict[str, list[int]] = {}
+    for k, mode in enumerate(shown):
+        groups.setdefault(mode.dominant, []).append(k)
+    # A loop has a few dozen subsystems: 20 colours, then the same colours with other markers.
+    palette = colormaps["tab20"]
+    for g, (name, members) in enumerate(sorted(groups.items())):
+        ax.scatter(
+            [shown[k].damping for k in members],
+            [shown[k].frequency_hz for k in members],
+            s=18,
+            color=palette(g % 20),
+            marker="os^D"[g // 20 % 4],
+            label=name,
+        )
+    for k, mode in enumerate(shown[:labels]):
+        ax.annotate(
+            str(k + 1),
+            (mode.damping, mode.frequency_hz),
+            xytext=(4, 4),
+            textcoords="offset points",
+            fontsize=8,
+        )
+    m = modes.model
+    ax.axhline(0.5 / m.period, color="0.5", lw=0.8, ls="--")
+    ax.text(
+        0.99, 0.5 / m.period, "Nyquist", transform=ax.get_yaxis_transform(), ha="right", va="top"
+    )
+    ax.set_xlabel("damping ratio [-]")
+    # Logarithmic above 1 Hz, where the pairs spread over decades, linear below to keep 0 Hz.
+    ax.set_yscale("symlog", linthresh=1.0)
+    ax.set_ylim(bottom=0.0)
+    ax.set_ylabel("frequency [Hz]")
+    ax.grid(True, alpha=0.3)
+    if groups:
+        ax.legend(
+            title="dominant",
+            fontsize=7,
+            ncol=1 + len(groups) // 16,
+            loc="upper left",
+            bbox_to_anchor=(1.01, 1.0),
+        )
+    ax.set_title(
+        f"{m.controller} at {m.at:.3f} s: {len(shown)} of {len(modes)} modes "
+        f"({modes.integrators} integrators, {modes.closure_modes} closure modes not shown)",
+        fontsize=10,
+    )
+    return _finish(fig, path, 120)
