@@ -11,6 +11,7 @@
 //! - [`cholesky`]: the small fixed-size factorisations the plant and the controllers solve with;
 //! - [`internal_force`]: the grasp-wrench algebra of the paper's eqs. (6)–(7), (12), (24)–(27);
 //! - [`machine`]: each arm with its joints' actuators, and the held object with its grasps;
+//! - [`bits`]: a run's state as exact bits, to save and load it;
 //! - [`io`]: what a machine and its controller exchange every period (sensor readings in, valve
 //!   commands out).
 //!
@@ -18,6 +19,7 @@
 #![deny(missing_docs)]
 
 pub mod arm_model;
+pub mod bits;
 pub mod body_tree;
 pub mod cholesky;
 pub mod ik;

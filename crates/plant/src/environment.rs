@@ -10,6 +10,7 @@ use crate::model::PlantModel;
 use crate::sensors::{NoiseSource, SensorModel, measure};
 use crate::state::{ArmState, ObjectState, PlantState, StateVector};
 use dualarm_hydraulics::valve::Edges;
+use dualarm_model::bits::{BitsVisitor, visit_f64, visit_f64s};
 use dualarm_model::machine::JointActuator;
 use dualarm_model::{DOF, Measurements, RigidBody, ValveCommands, Wrench};
 
@@ -107,6 +108,17 @@ pub trait Environment: Send + Sync {
     /// original in its state alone. [`Environment::set_state`] is the other operation, a restart:
     /// it sets the time anew and draws new noise.
     fn replace_state(&mut self, state: &PlantState) -> Result<(), PlantError>;
+    /// Visits every value that decides the environment's future beyond its construction from
+    /// the scenario, as exact bits ([`dualarm_model::bits`]), then computes again what follows
+    /// from them (on a visit that loads them: the environment continues as the one they were
+    /// saved from). An engine whose state cannot be saved refuses, naming `plant.engine` (the
+    /// default).
+    fn visit_bits(&mut self, _v: &mut dyn BitsVisitor) -> Result<(), PlantError> {
+        Err(PlantError::InvalidInput {
+            field: "plant.engine",
+            requirement: "an engine whose state can be saved (\"exact\") to resume a run",
+        })
+    }
 }
 
 /// A boxed environment copies through [`Environment::boxed_clone`], so that a run over one
@@ -147,6 +159,9 @@ impl<E: Environment + ?Sized + 'static> Environment for Box<E> {
     }
     fn replace_state(&mut self, state: &PlantState) -> Result<(), PlantError> {
         (**self).replace_state(state)
+    }
+    fn visit_bits(&mut self, v: &mut dyn BitsVisitor) -> Result<(), PlantError> {
+        (**self).visit_bits(v)
     }
 }
 
@@ -422,5 +437,62 @@ impl Environment for RigidPlant {
         self.noise = self.noise_before.clone();
         self.sample();
         Ok(())
+    }
+
+    fn visit_bits(&mut self, v: &mut dyn BitsVisitor) -> Result<(), PlantError> {
+        visit_f64s(v, &|| "plant.x".into(), self.x.as_mut_slice());
+        visit_f64(v, &|| "plant.start_time".into(), &mut self.start_time);
+        v.word(&|| "plant.steps".into(), &mut self.steps);
+        visit_f64s(
+            v,
+            &|| "plant.last_commands".into(),
+            self.last_commands.as_flattened_mut(),
+        );
+        self.noise_before.visit_bits(v, "plant.noise");
+        // The parameters a fault changes mid-run (Environment::set_parameter).
+        for (i, arm) in self.model.arms.iter_mut().enumerate() {
+            visit_actuator_parameters(v, &format!("plant.arm{}", i + 1), &mut arm.actuators);
+        }
+        let body = &mut self.model.object.body;
+        visit_f64(v, &|| "plant.object.mass".into(), &mut body.mass);
+        visit_f64s(v, &|| "plant.object.com".into(), body.com.as_mut_slice());
+        visit_f64s(
+            v,
+            &|| "plant.object.inertia".into(),
+            body.inertia.as_mut_slice(),
+        );
+        // What a step leaves computed from the state, computed again as the step computes it.
+        self.object_terms = ObjectTerms::new(&self.model.object)?;
+        (self.rates, self.outputs) = derivative(&self.model, &self.x, &self.last_commands, true)?;
+        self.noise = self.noise_before.clone();
+        self.sample();
+        Ok(())
+    }
+}
+
+/// Visits the parameters of one arm's actuators that can change mid-run, as `{arm}.J{j}.…`:
+/// the supply pressure and the valve's four flow coefficients.
+pub(crate) fn visit_actuator_parameters(
+    v: &mut dyn BitsVisitor,
+    arm: &str,
+    actuators: &mut [JointActuator; DOF],
+) {
+    for (j, a) in actuators.iter_mut().enumerate() {
+        let n = j + 1;
+        let m = &mut a.model;
+        visit_f64(
+            v,
+            &|| format!("{arm}.J{n}.supply_pressure"),
+            &mut m.supply.supply_pressure,
+        );
+        let e = &mut m.valve.flow;
+        for (edge, x) in [
+            ("p1", &mut e.p1),
+            ("n1", &mut e.n1),
+            ("p2", &mut e.p2),
+            ("n2", &mut e.n2),
+        ] {
+            visit_f64(v, &|| format!("{arm}.J{n}.flow.{edge}"), x);
+        }
     }
 }

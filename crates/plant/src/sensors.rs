@@ -3,6 +3,7 @@
 
 use crate::model::PlantModel;
 use crate::state::PlantState;
+use dualarm_model::bits::{BitsVisitor, visit_f64, visit_option};
 use dualarm_model::{ArmMeasurements, DOF, Measurements, Wrench};
 
 /// Reads every sensor at a state whose grasp wrenches are `wrist` (noise-free): any engine's
@@ -45,6 +46,14 @@ pub struct NoiseSource {
 }
 
 impl NoiseSource {
+    /// Visits the generator's state and its spare number, as `{name}.state`, `{name}.spare`.
+    pub(crate) fn visit_bits(&mut self, v: &mut dyn BitsVisitor, name: &str) {
+        v.word(&|| format!("{name}.state"), &mut self.state);
+        visit_option(v, &|| format!("{name}.spare"), &mut self.spare, |v, g| {
+            visit_f64(v, &|| format!("{name}.spare"), g)
+        });
+    }
+
     /// A source seeded with `seed`.
     pub fn new(seed: u64) -> Self {
         Self {

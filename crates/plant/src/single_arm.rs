@@ -8,7 +8,9 @@
 //! ```
 
 use crate::dynamics::{actuator_torques, all_finite};
-use crate::environment::{Parameter, check_parameter, set_actuator_parameter};
+use crate::environment::{
+    Parameter, check_parameter, set_actuator_parameter, visit_actuator_parameters,
+};
 use crate::error::PlantError;
 use crate::integrator::rk4;
 use crate::model::PlantSettings;
@@ -16,6 +18,7 @@ use crate::sensors::{NoiseSource, SensorModel};
 use crate::state::{ARM_LEN, ArmState};
 use dualarm_hydraulics::ActuatorForces;
 use dualarm_hydraulics::valve::Edges;
+use dualarm_model::bits::{BitsVisitor, visit_f64, visit_f64s};
 use dualarm_model::cholesky::Cholesky;
 use dualarm_model::ik::{IkFailure, IkSettings, solve};
 use dualarm_model::machine::ArmSetup;
@@ -201,6 +204,23 @@ impl SingleArmPlant {
     /// The true flange pose.
     pub fn flange_pose(&self) -> Pose {
         self.loaded.flange_pose(&self.state().q)
+    }
+
+    /// Visits every value that decides the plant's future beyond its construction, as exact
+    /// bits ([`dualarm_model::bits`]), then computes the outputs and the readings again as a step
+    /// computes them (as [`crate::environment::Environment::visit_bits`] for the dual-arm
+    /// engines).
+    pub fn visit_bits(&mut self, v: &mut dyn BitsVisitor) -> Result<(), PlantError> {
+        visit_f64s(v, &|| "plant.x".into(), self.x.as_mut_slice());
+        visit_f64(v, &|| "plant.start_time".into(), &mut self.start_time);
+        v.word(&|| "plant.steps".into(), &mut self.steps);
+        visit_f64s(v, &|| "plant.last_commands".into(), &mut self.last_commands);
+        self.noise_before.visit_bits(v, "plant.noise");
+        visit_actuator_parameters(v, "plant.arm1", &mut self.model.arm.actuators);
+        self.outputs = self.derivative(&self.x, &self.last_commands)?.1;
+        self.noise = self.noise_before.clone();
+        self.sample();
+        Ok(())
     }
 
     /// Replaces the state mid-run (checked), keeping the time, the parameters and the noise

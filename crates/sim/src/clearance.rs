@@ -6,6 +6,7 @@
 use crate::metrics::{MetricSpec, MetricValue, Metrics};
 use crate::setup::Setup;
 use crate::setup::plant::surroundings;
+use dualarm_model::bits::{BitsVisitor, visit_count, visit_f64, visit_option};
 use dualarm_model::{JointVector, Pose};
 use dualarm_plant_rapier::clearance::Clearance;
 
@@ -51,7 +52,7 @@ pub fn shapes(setup: &Setup) -> Clearance {
 }
 
 /// The smallest arm-to-arm clearance so far: where and when.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 struct Pair {
     distance: f64,
     time: f64,
@@ -83,6 +84,24 @@ impl ClearanceWatch {
             object: f64::INFINITY,
             supports: f64::INFINITY,
         }
+    }
+
+    /// Visits the minima so far as exact bits ([`crate::snapshot::Snapshot::bits`]).
+    pub fn visit_bits(&mut self, v: &mut dyn BitsVisitor) {
+        visit_count(v, &|| "clearance.ticks".into(), &mut self.ticks);
+        for (name, slot) in [
+            ("clearance.arms", &mut self.arms),
+            ("clearance.overlap", &mut self.overlap),
+        ] {
+            visit_option(v, &|| name.into(), slot, |v, p| {
+                visit_f64(v, &|| format!("{name}.distance"), &mut p.distance);
+                visit_f64(v, &|| format!("{name}.time"), &mut p.time);
+                visit_count(v, &|| format!("{name}.link1"), &mut p.links.0);
+                visit_count(v, &|| format!("{name}.link2"), &mut p.links.1);
+            });
+        }
+        visit_f64(v, &|| "clearance.object".into(), &mut self.object);
+        visit_f64(v, &|| "clearance.supports".into(), &mut self.supports);
     }
 
     /// One tick's true joint angles and pose of {O} at `time`.

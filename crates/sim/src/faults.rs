@@ -4,6 +4,7 @@
 
 use crate::ScenarioError;
 use crate::scenario::faults::{Fault, FaultKind};
+use dualarm_model::bits::{BitsVisitor, visit_f64, visit_f64s, visit_flag, visit_option};
 use dualarm_model::{DOF, Measurements, RigidBody, ValveCommands};
 use dualarm_plant::environment::{Environment, Parameter, Truth};
 use dualarm_plant::error::PlantError;
@@ -239,6 +240,27 @@ impl<E: Environment + Clone + 'static> Environment for Faulty<E> {
 
     fn as_any(&self) -> &dyn std::any::Any {
         self.inner.as_any()
+    }
+
+    fn visit_bits(&mut self, v: &mut dyn BitsVisitor) -> Result<(), PlantError> {
+        self.inner.visit_bits(v)?;
+        for i in 0..self.faults.len() {
+            let name = |f: &'static str| move || format!("faults[{i}].{f}");
+            visit_option(v, &name("held"), &mut self.held[i], |v, (q, x)| {
+                visit_f64(v, &name("held.angle"), q);
+                visit_f64(v, &name("held.stroke"), x);
+            });
+            visit_option(v, &name("stuck"), &mut self.stuck[i], |v, u| {
+                visit_f64(v, &name("stuck.command"), u)
+            });
+            visit_flag(v, &name("applied"), &mut self.applied[i]);
+        }
+        visit_f64s(
+            v,
+            &|| "faults.last_commands".into(),
+            self.last.as_flattened_mut(),
+        );
+        Ok(())
     }
 
     fn boxed_clone(&self) -> Box<dyn Environment> {

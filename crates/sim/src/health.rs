@@ -7,6 +7,7 @@
 //! warning, with its first occurrence: a chamber pressure outside [cavitation, relief +
 //! [`RELIEF_MARGIN`]], an actuator resting on an end stop for longer than [`END_STOP_DWELL`].
 
+use dualarm_model::bits::{BitsVisitor, visit_count, visit_f64, visit_option};
 use dualarm_model::machine::ArmSetup;
 use dualarm_model::spatial::rotation_vector;
 use dualarm_model::{DOF, Pose};
@@ -103,7 +104,7 @@ pub fn finite_commands(time: f64, arm: usize, unsaturated: &[f64]) -> Result<(),
 }
 
 /// The first time something happened, where, and how often it did since.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 struct Occurrence {
     time: f64,
     arm: usize,
@@ -112,6 +113,9 @@ struct Occurrence {
     value: f64,
     ticks: usize,
 }
+
+/// What an [`Occurrence`] can be of.
+const OCCURRENCE_QUANTITIES: [&str; 3] = ["p_a", "p_b", "stroke"];
 
 /// The watch over one run's arms (and, for a dual-arm run with a rigid grasp, its closure).
 #[derive(Clone, Debug)]
@@ -140,6 +144,36 @@ impl Watch {
             resting: vec![[0; DOF]; n],
             pressure: None,
             end_stop: None,
+        }
+    }
+
+    /// Visits what it has seen as exact bits ([`crate::snapshot::Snapshot::bits`]).
+    pub fn visit_bits(&mut self, v: &mut dyn BitsVisitor) {
+        visit_count(v, &|| "watch.ticks".into(), &mut self.ticks);
+        for (i, arm) in self.resting.iter_mut().enumerate() {
+            for (j, n) in arm.iter_mut().enumerate() {
+                visit_count(v, &|| format!("watch.arm{}.J{}.resting", i + 1, j + 1), n);
+            }
+        }
+        for (name, slot) in [
+            ("watch.pressure", &mut self.pressure),
+            ("watch.end_stop", &mut self.end_stop),
+        ] {
+            visit_option(v, &|| name.into(), slot, |v, o| {
+                let field = |f: &'static str| move || format!("{name}.{f}");
+                visit_f64(v, &field("time"), &mut o.time);
+                visit_count(v, &field("arm"), &mut o.arm);
+                visit_count(v, &field("joint"), &mut o.joint);
+                // The quantity as its index among those the watch notes.
+                let mut k = OCCURRENCE_QUANTITIES
+                    .iter()
+                    .position(|q| *q == o.quantity)
+                    .unwrap_or(0);
+                visit_count(v, &field("quantity"), &mut k);
+                o.quantity = OCCURRENCE_QUANTITIES.get(k).copied().unwrap_or("unknown");
+                visit_f64(v, &field("value"), &mut o.value);
+                visit_count(v, &field("ticks"), &mut o.ticks);
+            });
         }
     }
 

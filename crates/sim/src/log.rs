@@ -237,6 +237,14 @@ impl Log {
         Some(rows.is_some())
     }
 
+    /// Sets the counts of a log that holds no row (a snapshot's): `ticks` logged, `kept` rows
+    /// kept before (written elsewhere).
+    pub(crate) fn set_counts(&mut self, ticks: usize, kept: usize) {
+        self.clear_rows();
+        self.ticks = ticks;
+        self.cleared = kept;
+    }
+
     /// Rows kept since the log's start, those [`Log::clear_rows`] forgot among them: where a
     /// streamed log's next row goes in the whole run's.
     pub fn rows_kept_total(&self) -> usize {

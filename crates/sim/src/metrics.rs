@@ -10,6 +10,7 @@
 
 use crate::log::{Channel, Log};
 use dualarm_model::COMMAND_RANGE;
+use dualarm_model::bits::{BitsVisitor, visit_count, visit_f64};
 
 /// The declaration of one metric.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -270,6 +271,32 @@ impl Tracking {
             motion: (0.0, 0),
             saturated: 0,
             valves: 0,
+        }
+    }
+
+    /// Visits the accumulators as exact bits ([`crate::snapshot::Snapshot::bits`]).
+    pub fn visit_bits(&mut self, v: &mut dyn BitsVisitor) {
+        visit_count(v, &|| "tracking.ticks".into(), &mut self.ticks);
+        for (name, x) in [
+            ("max", &mut self.max),
+            ("step_max", &mut self.step_max),
+            ("other_max", &mut self.other_max),
+            ("rot_max", &mut self.rot_max),
+            ("rot_other_max", &mut self.rot_other_max),
+            ("p2", &mut self.p2),
+            ("r2", &mut self.r2),
+            ("hold.sum", &mut self.hold.0),
+            ("motion.sum", &mut self.motion.0),
+        ] {
+            visit_f64(v, &|| format!("tracking.{name}"), x);
+        }
+        for (name, n) in [
+            ("hold.ticks", &mut self.hold.1),
+            ("motion.ticks", &mut self.motion.1),
+            ("saturated", &mut self.saturated),
+            ("valves", &mut self.valves),
+        ] {
+            visit_count(v, &|| format!("tracking.{name}"), n);
         }
     }
 

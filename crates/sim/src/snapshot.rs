@@ -40,8 +40,14 @@
 //! solver and contact history, the time and the count of periods, the metric accumulators, the
 //! watch and the clearance watch, and the log's counts.
 
+mod bits;
+
 use crate::closed_loop::ClosedLoop;
+pub(crate) use bits::{
+    PrefixedBits, visit_arm_controller_bits, visit_object_controller_bits, visit_record,
+};
 use dualarm_model::DOF;
+use dualarm_model::bits::BitsVisitor;
 use dualarm_plant::error::PlantError;
 use dualarm_plant::state::{ArmState, PlantState};
 use dualarm_vdc_core::arm_controller::ArmControllerState;
@@ -289,6 +295,9 @@ pub enum SnapshotError {
     },
     /// The plant refused the vector's state (its field named).
     Plant(PlantError),
+    /// Saved bits ([`Snapshot::bits`]) that cannot be read or written: of another run, or of a
+    /// run that cannot be continued.
+    Bits(String),
 }
 
 impl fmt::Display for SnapshotError {
@@ -300,6 +309,7 @@ impl fmt::Display for SnapshotError {
                 "vector: must have the snapshot's {expected} entries (Snapshot.names), got {got}"
             ),
             Self::Plant(e) => write!(f, "vector: {e}"),
+            Self::Bits(why) => write!(f, "saved state: {why}"),
         }
     }
 }
@@ -318,6 +328,9 @@ pub(crate) trait Frozen: ClosedLoop + Sync + 'static {
     /// Writes them in the order of [`Frozen::states`]; the plant takes a state only if one of
     /// its entries changed.
     fn set_states(&mut self, w: &mut Writer<'_>) -> Result<(), PlantError>;
+    /// Visits every value of the run its scenario does not give, as exact bits
+    /// ([`Snapshot::bits`]), then has its parts compute again what follows from them.
+    fn visit_bits(&mut self, v: &mut dyn BitsVisitor) -> Result<(), SnapshotError>;
 }
 
 /// Sets `run` to the one `snapshot` froze, which must be of its type (`other` names what else it

@@ -91,6 +91,36 @@ fn restores_bit_for_bit(s: &Scenario, kind: &str, ticks: [usize; 3]) {
     assert_eq!(metrics(&*fresh), want_metrics, "{what}");
 }
 
+/// The run's state at tick `k` as saved bits, loaded onto a run built anew: it finishes with
+/// the uninterrupted run's rows from tick `k` on and its metrics, bit for bit.
+fn continues_from_saved_bits(s: &Scenario, kind: &str, k: usize) {
+    let mut whole = run(s, kind);
+    whole.advance(k);
+    let (names, words) = whole.snapshot().bits().unwrap();
+    whole.advance(usize::MAX);
+    assert!(whole.finished(), "{kind}: {:?}", whole.error());
+    let mut fresh = run(s, kind);
+    let saved = fresh.snapshot().with_bits(&names, &words).unwrap();
+    fresh.restore(&saved).unwrap();
+    assert_eq!((fresh.log().ticks(), fresh.log().rows()), (k, 0));
+    fresh.advance(usize::MAX);
+    let what = format!("a new {kind} run loaded with the bits of tick {k}");
+    let want_rows = whole.log().rows();
+    assert_same_tail(
+        &rows(&*fresh),
+        &rows(&*whole),
+        fresh.log().rows(),
+        want_rows,
+        &what,
+    );
+    assert_eq!(
+        fresh.log().rows_kept_total(),
+        want_rows,
+        "{what}: the rows count on"
+    );
+    assert_eq!(metrics(&*fresh), metrics(&*whole), "{what}");
+}
+
 /// Sensor noise from the plant's generator, and a fault spanning the middle snapshot.
 const NOISY: &str = "[sensors]\nencoder_noise = 1e-5\npressure_noise = 1e4\nforce_noise = 2.0\n";
 
@@ -103,6 +133,7 @@ fn pc_restores_bit_for_bit_with_noise_and_a_wrist_noise_fault() {
         ),
     );
     restores_bit_for_bit(&s, "pc", [400, 1337, 2100]);
+    continues_from_saved_bits(&s, "pc", 1337);
 }
 
 #[test]
@@ -114,6 +145,7 @@ fn pc_adaptive_restores_bit_for_bit_with_a_stuck_valve() {
         ),
     );
     restores_bit_for_bit(&s, "pc-adaptive", [600, 1500, 2001]);
+    continues_from_saved_bits(&s, "pc-adaptive", 1500);
 }
 
 #[test]
@@ -126,12 +158,54 @@ fn cmc_restores_bit_for_bit_with_a_decimated_log() {
         ),
     );
     restores_bit_for_bit(&s, "cmc", [250, 2000, 2222]);
+    continues_from_saved_bits(&s, "cmc", 2000);
 }
 
 #[test]
 fn vdc_restores_bit_for_bit() {
     let s = scenario("single-arm-circle", NOISY);
     restores_bit_for_bit(&s, "vdc", [300, 1200, 2050]);
+    continues_from_saved_bits(&s, "vdc", 1201);
+    continues_from_saved_bits(&s, "vdc", 0);
+}
+
+/// The faults that change the plant's parameters (a valve's flow, the supply's ramp, the
+/// object's mass) and hold readings, active at the saved tick: their memory and the changed
+/// parameters are in the bits.
+#[test]
+fn a_run_with_parameter_faults_continues_from_saved_bits() {
+    let faults = "[[faults]]\nkind = \"valve_flow_drop\"\nstart = 0.8\nduration = 1.0\narm = 1\njoint = 2\nsize = 0.5\n\
+                  [[faults]]\nkind = \"supply_drop\"\nstart = 1.0\nduration = 0.6\nsize = 150e5\n\
+                  [[faults]]\nkind = \"mass_added\"\nstart = 1.1\nduration = 1.0\nsize = 20.0\n\
+                  [[faults]]\nkind = \"encoder_freeze\"\nstart = 1.2\nduration = 0.5\narm = 2\njoint = 4\n";
+    let s = scenario("paper", &format!("{NOISY}{faults}"));
+    continues_from_saved_bits(&s, "cmc", 1300);
+}
+
+#[test]
+fn saved_bits_of_another_run_or_a_rapier_run_are_refused() {
+    let s = scenario("paper", "");
+    let (names, words) = run(&s, "pc").snapshot().bits().unwrap();
+    let cmc = run(&s, "cmc").snapshot();
+    let e = cmc.with_bits(&names, &words).unwrap_err().to_string();
+    assert!(e.contains("not of this run"), "{e}");
+    let mut shorter = names.clone();
+    shorter.pop();
+    let e = run(&s, "pc")
+        .snapshot()
+        .with_bits(&shorter, &words)
+        .unwrap_err();
+    assert!(e.to_string().contains("names for"), "{e}");
+    let rapier = scenario(
+        "paper",
+        "[plant]\nengine = \"rapier\"\nlumped_cylinders = true\n",
+    );
+    let e = run(&rapier, "cmc")
+        .snapshot()
+        .bits()
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("plant.engine"), "{e}");
 }
 
 #[test]

@@ -62,6 +62,12 @@ impl Biquad {
         &mut self.z
     }
 
+    /// Whether it has taken its first input (before, the next input starts it in steady
+    /// state): with the delays, what a saved run's filter must get back.
+    pub fn started_mut(&mut self) -> &mut bool {
+        &mut self.started
+    }
+
     /// A new, unstarted bank of `N` channels with this filter's coefficients.
     pub fn bank<const N: usize>(&self) -> BiquadBank<N> {
         BiquadBank {
@@ -92,6 +98,11 @@ impl<const N: usize> BiquadBank<N> {
     /// Every channel's two delays ([`Biquad::state_mut`]).
     pub fn state_mut(&mut self) -> &mut [SVector<f64, N>; 2] {
         &mut self.z
+    }
+
+    /// Whether the bank has taken its first input ([`Biquad::started_mut`]).
+    pub fn started_mut(&mut self) -> &mut bool {
+        &mut self.started
     }
 }
 

@@ -149,6 +149,14 @@ pub struct ObjectControllerState {
     started: bool,
 }
 
+impl ObjectControllerState {
+    /// Whether the filters (18)–(19) have taken their first input: with the filtered wrenches,
+    /// what a saved run's object controller must get back.
+    pub fn started_mut(&mut self) -> &mut bool {
+        &mut self.started
+    }
+}
+
 /// What one tick of the object controller computed.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ObjectTick {

@@ -4,7 +4,11 @@
 use super::{Controller, ControllerEntry, ControllerSetup, RunFacts, Runs};
 use crate::log::{Channel, Log};
 use crate::metrics::{MetricValue, Metrics};
-use crate::snapshot::{StateVisitor, visit_arm_controller, visit_object_controller};
+use crate::snapshot::{
+    StateVisitor, visit_arm_controller, visit_arm_controller_bits, visit_object_controller,
+    visit_object_controller_bits,
+};
+use dualarm_model::bits::{BitsVisitor, visit_count, visit_f64};
 use dualarm_vdc_core::cmc::Cmc;
 use dualarm_vdc_core::cmc::CmcState;
 use dualarm_vdc_core::dual_arm::DualArmController;
@@ -100,6 +104,18 @@ impl Controller for CmcRun {
 
     fn set_states(&mut self, v: &mut dyn StateVisitor) {
         visit_cmc(v, &mut self.cmc.state);
+    }
+
+    fn visit_bits(&mut self, v: &mut dyn BitsVisitor) {
+        let s = &mut self.cmc.state;
+        for (i, arm) in s.arms.iter_mut().enumerate() {
+            visit_arm_controller_bits(v, i + 1, arm);
+        }
+        visit_object_controller_bits(v, &mut s.object);
+        visit_f64(v, &|| "final_mass".into(), &mut self.final_mass);
+        visit_f64(v, &|| "last_2s.sum".into(), &mut self.last_2s.0);
+        visit_count(v, &|| "last_2s.ticks".into(), &mut self.last_2s.1);
+        visit_f64(v, &|| "worst_last_2s".into(), &mut self.worst_last_2s);
     }
 
     fn warnings(&self) -> Vec<String> {

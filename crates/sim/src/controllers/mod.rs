@@ -16,6 +16,7 @@ use crate::log::{Channel, ChannelSpec, Log};
 use crate::metrics::{MetricSpec, Metrics};
 use crate::setup::Setup;
 use crate::snapshot::StateVisitor;
+use dualarm_model::bits::BitsVisitor;
 use dualarm_model::machine::ArmSetup;
 use dualarm_model::{ArmMeasurements, Pose};
 use dualarm_plant::model::PlantModel;
@@ -127,6 +128,10 @@ pub trait Controller: Send + Sync {
 
     /// Writes its continuous states, visited in the order of [`Controller::states`].
     fn set_states(&mut self, v: &mut dyn StateVisitor);
+
+    /// Visits its whole state as exact bits ([`crate::snapshot::Snapshot::bits`]): the
+    /// controller's memory and the metric accumulators it keeps.
+    fn visit_bits(&mut self, v: &mut dyn BitsVisitor);
 
     /// One period (the machine's controller's tick).
     fn tick(&mut self, m: &[ArmMeasurements; 2], desired: &ObjectDesired) -> DualTick {

@@ -9,8 +9,9 @@
 use super::{Controller, ControllerEntry, ControllerSetup, RunFacts, Runs};
 use crate::log::{Channel, Log};
 use crate::metrics::{Metrics, PAYLOAD_MASS_FINAL};
-use crate::snapshot::{StateVisitor, visit_arm_controller};
+use crate::snapshot::{StateVisitor, visit_arm_controller, visit_arm_controller_bits};
 use dualarm_model::DOF;
+use dualarm_model::bits::{BitsVisitor, visit_f64, visit_option};
 use dualarm_vdc_core::dual_arm::DualArmController;
 use dualarm_vdc_core::nominal::GainsError;
 use dualarm_vdc_core::pc::{Pc, PcPayload};
@@ -115,6 +116,18 @@ impl Controller for PcRun {
         for (i, arm) in self.pc.state.arms.iter_mut().enumerate() {
             visit_arm_controller(v, i + 1, arm);
         }
+    }
+
+    fn visit_bits(&mut self, v: &mut dyn BitsVisitor) {
+        for (i, arm) in self.pc.state.arms.iter_mut().enumerate() {
+            visit_arm_controller_bits(v, i + 1, arm);
+        }
+        visit_option(
+            v,
+            &|| "final_payload".into(),
+            &mut self.final_payload,
+            |v, p| visit_f64(v, &|| "final_payload".into(), p),
+        );
     }
 
     fn log(&self, channels: &[Channel], log: &mut Log) {

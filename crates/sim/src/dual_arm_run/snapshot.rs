@@ -2,8 +2,10 @@
 
 use super::DualArmRun;
 use crate::snapshot::{
-    Frozen, Prefixed, Snapshot, SnapshotError, StateVisitor, Writer, restore_run, visit_plant_state,
+    Frozen, Prefixed, PrefixedBits, Snapshot, SnapshotError, StateVisitor, Writer, restore_run,
+    visit_plant_state, visit_record,
 };
+use dualarm_model::bits::{BitsVisitor, visit_count, visit_f64};
 use dualarm_plant::environment::Environment;
 use dualarm_plant::error::PlantError;
 use std::any::Any;
@@ -74,6 +76,37 @@ impl<E: Environment + Clone + 'static> Frozen for DualArmRun<E> {
             prefix: self.kind,
             inner: w,
         });
+        Ok(())
+    }
+
+    fn visit_bits(&mut self, v: &mut dyn BitsVisitor) -> Result<(), SnapshotError> {
+        visit_record(v, &mut self.record)?;
+        self.plant
+            .visit_bits(v)
+            .map_err(|e| SnapshotError::Bits(e.to_string()))?;
+        self.control.visit_bits(&mut PrefixedBits {
+            prefix: self.kind,
+            inner: v,
+        });
+        self.tracking.visit_bits(v);
+        let w = &mut self.wrenches;
+        for (name, x) in [
+            ("force_max", &mut w.force_max),
+            ("moment_max", &mut w.moment_max),
+            ("force_max_excl_step", &mut w.force_max_excl_step),
+            ("moment_max_excl_step", &mut w.moment_max_excl_step),
+            ("force_norm2", &mut w.force_norm2),
+            ("moment_norm2", &mut w.moment_norm2),
+            ("eta_force_max", &mut w.eta_force_max),
+            ("eta_moment_max", &mut w.eta_moment_max),
+            ("grasp_force_max", &mut w.grasp_force_max),
+            ("grasp_moment_max", &mut w.grasp_moment_max),
+        ] {
+            visit_f64(v, &|| format!("wrenches.{name}"), x);
+        }
+        visit_count(v, &|| "wrenches.ticks".into(), &mut w.ticks);
+        self.watch.visit_bits(v);
+        self.clearance.visit_bits(v);
         Ok(())
     }
 }

@@ -2,9 +2,10 @@
 
 use super::SingleArmRun;
 use crate::snapshot::{
-    Frozen, Prefixed, Snapshot, SnapshotError, StateVisitor, Writer, restore_run,
-    visit_arm_controller, visit_arm_state,
+    Frozen, Prefixed, PrefixedBits, Snapshot, SnapshotError, StateVisitor, Writer, restore_run,
+    visit_arm_controller, visit_arm_controller_bits, visit_arm_state, visit_record,
 };
+use dualarm_model::bits::BitsVisitor;
 use dualarm_plant::error::PlantError;
 use std::any::Any;
 
@@ -77,6 +78,24 @@ impl Frozen for SingleArmRun {
             1,
             &mut self.state,
         );
+        Ok(())
+    }
+
+    fn visit_bits(&mut self, v: &mut dyn BitsVisitor) -> Result<(), SnapshotError> {
+        visit_record(v, &mut self.record)?;
+        self.plant
+            .visit_bits(v)
+            .map_err(|e| SnapshotError::Bits(e.to_string()))?;
+        visit_arm_controller_bits(
+            &mut PrefixedBits {
+                prefix: "vdc",
+                inner: v,
+            },
+            1,
+            &mut self.state,
+        );
+        self.tracking.visit_bits(v);
+        self.watch.visit_bits(v);
         Ok(())
     }
 }
