@@ -24,9 +24,11 @@ from dualarm.linear import LinearModel, linearize  # noqa: E402
 from dualarm.simulation import (  # noqa: E402
     Result,
     Run,
+    SavedState,
     SimulationError,
     Simulator,
     metrics_table,
+    resume,
     run_many,
 )
 from dualarm.sweeps import Sweep, sweep  # noqa: E402
@@ -43,6 +45,7 @@ __all__ = [
     "Result",
     "ResultFileError",
     "Run",
+    "SavedState",
     "Scenario",
     "ScenarioError",
     "SimulationError",
@@ -56,6 +59,7 @@ __all__ = [
     "linearize",
     "metric_info",
     "metrics_table",
+    "resume",
     "run_many",
     "scenario_keys",
     "simulate_cylinder",

@@ -84,16 +84,29 @@ def _run_metrics(
 
 
 def _run(
-    scenario: Scenario, controller: str | None, out: Path, plots: bool, stream: bool = False
+    scenario: Scenario | None,
+    controller: str | None,
+    out: Path,
+    plots: bool,
+    stream: bool = False,
 ) -> tuple[dict, int]:
-    from dualarm.simulation import Simulator
+    """Runs `scenario` into `out`, or with no scenario continues the run saved in `out`."""
+    from dualarm.simulation import Simulator, resume
 
-    sim = Simulator(scenario)
+    if scenario is None:
+        stream = bool(Result.load(out / "run").chunks)
     if stream:
         # The chunks and run.json go straight into the folder; a whole log is never in memory.
         try:
-            result = sim.run(
-                controller=controller, raise_on_error=False, stream_to=out, stream_overwrite=True
+            result = (
+                resume(out / "run", raise_on_error=False)
+                if scenario is None
+                else Simulator(scenario).run(
+                    controller=controller,
+                    raise_on_error=False,
+                    stream_to=out,
+                    stream_overwrite=True,
+                )
             )
         except HeldInterrupt:
             # Held while run.json was written: it is whole, and metrics.json is made from it.
@@ -104,8 +117,10 @@ def _run(
             write_json(out / "metrics.json", summary)
             raise
         plots = False
+    elif scenario is None:
+        result = resume(out / "run", raise_on_error=False)
     else:
-        result = sim.run(controller=controller, raise_on_error=False)
+        result = Simulator(scenario).run(controller=controller, raise_on_error=False)
     metrics = _run_metrics(result.metrics(), result.completed, result.error, result.warnings)
     with deferred_interrupt():
         if not stream:
@@ -268,7 +283,9 @@ def main(argv: list[str] | None = None) -> int:
     design.add_argument("--out", type=Path, default=Path("dualarm-design"))
     design.add_argument("--no-plots", action="store_true")
     run = sub.add_parser("run", help="run a scenario's closed loop, write its log and metrics")
-    run.add_argument("scenario", help="a built-in scenario name or a TOML file")
+    run.add_argument(
+        "scenario", nargs="?", default=None, help="a built-in scenario name or a TOML file"
+    )
     run.add_argument(
         "--controller",
         choices=tuple(controllers()),
@@ -289,6 +306,14 @@ def main(argv: list[str] | None = None) -> int:
         "--stream",
         action="store_true",
         help="write the log to --out in 10 s chunks instead of keeping it (long runs; no plot)",
+    )
+    run.add_argument(
+        "--resume",
+        type=Path,
+        default=None,
+        metavar="DIR",
+        help="continue the interrupted run saved in DIR (an --out of dualarm run) to its "
+        "scenario's end, writing its results there",
     )
     reproduce = sub.add_parser("reproduce", help="the paper's experiment: PC and CMC, Table II")
     reproduce.add_argument("--out", type=Path, default=None, help="output folder (default: new)")
@@ -412,8 +437,28 @@ def _dispatch(args: argparse.Namespace) -> int:
         print(text, end="")
         print(f"wrote {args.out}/")
     elif args.command == "run":
-        scenario = _scenario(args.scenario, args.set)
-        out = _output_folder(args.out, f"dualarm-run-{Path(args.scenario).stem}", args.force)
+        if args.resume is not None:
+            given = [
+                flag
+                for flag, value in (
+                    ("SCENARIO", args.scenario),
+                    ("--set", args.set),
+                    ("--controller", args.controller),
+                    ("--out", args.out),
+                    ("--stream", args.stream),
+                )
+                if value
+            ]
+            if given:
+                raise ValueError(
+                    f"--resume continues the saved run as it was: without {', '.join(given)}"
+                )
+            scenario, out = None, args.resume
+        elif args.scenario is None:
+            raise ValueError("run: give a SCENARIO, or --resume DIR")
+        else:
+            scenario = _scenario(args.scenario, args.set)
+            out = _output_folder(args.out, f"dualarm-run-{Path(args.scenario).stem}", args.force)
         try:
             metrics, status = _run(
                 scenario, args.controller, out, plots=not args.no_plots, stream=args.stream

@@ -8,6 +8,7 @@ checks for Ctrl-C, which stops the run cleanly and keeps what was computed.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 import platform
@@ -81,6 +82,26 @@ class SimulationError(Error, RuntimeError):
         return (SimulationError, (self.stop, self.result))
 
 
+@dataclass(eq=False)
+class SavedState:
+    """A run that did not finish, at the tick it reached, as exact bits (``Snapshot.bits()``):
+    every value that decides its future beyond its scenario, each named. :meth:`Result.save`
+    writes it beside the log, and :func:`resume` continues the run from it."""
+
+    tick: int
+    names: list[str]
+    #: One uint64 per name: a float's bits, a count, a flag.
+    words: np.ndarray
+
+    def checksum(self, scenario_toml: str, controller: str) -> str:
+        """SHA-256 of the state with the scenario and controller it belongs to, which the result
+        keeps, so that a state file edited or swapped is refused."""
+        h = hashlib.sha256(f"{scenario_toml}\0{controller}\0{self.tick}\0".encode())
+        h.update("\0".join(self.names).encode())
+        h.update(np.ascontiguousarray(self.words, dtype="<u8").tobytes())
+        return h.hexdigest()
+
+
 @dataclass
 class Result:
     """The arrays, metrics and provenance of one run."""
@@ -112,6 +133,10 @@ class Result:
     #: A log streamed to disk: its chunk files, in order, beside the result's JSON (`arrays` is
     #: then empty in the run's own result; :meth:`load` joins them).
     chunks: list[str] = field(default_factory=list)
+    #: The state of a run that did not finish (interrupted, stopped, or a :class:`Run` part way)
+    #: at its last tick, for :func:`resume`; None for a finished or failed run, or an engine
+    #: whose state cannot be saved (rapier).
+    state: SavedState | None = None
 
     def manifest(self) -> dict[str, object]:
         """The run's provenance: format version, time, host, platform, package version, git
@@ -204,8 +229,10 @@ class Result:
         :class:`~dualarm.errors.HeldInterrupt` (a ``KeyboardInterrupt``); a second one stops the
         write at once, and leaves no part of the file it was writing."""
         npz, meta_file = _result_files(path)
+        state_file = _state_file(meta_file)
         if not overwrite:
-            refuse_existing(npz, meta_file)  # both, before either is written
+            # All, before any is written.
+            refuse_existing(npz, meta_file, *([state_file] if self.state else []))
         meta = {
             "format_version": FORMAT_VERSION,
             "manifest": self.manifest(),
@@ -219,8 +246,24 @@ class Result:
             # A streamed run's own result points at its chunks; once loaded, the arrays are whole.
             "chunks": self.chunks if not self.arrays else [],
         }
+        state = self.state
+        if state is not None:
+            meta["state"] = {
+                "file": state_file.name,
+                "tick": state.tick,
+                "sha256": state.checksum(self.scenario_toml, self.controller),
+            }
         with deferred_interrupt():
             write_new(npz, lambda p: np.savez_compressed(p, **self.arrays), overwrite=True)
+            if state is not None:
+                write_new(
+                    state_file,
+                    lambda p: np.savez(p, names=np.array(state.names), words=state.words),
+                    overwrite=True,
+                )
+            else:
+                # A state left from the partial run this result completes would resume it again.
+                state_file.unlink(missing_ok=True)
             write_text(meta_file, json.dumps(meta, indent=2) + "\n")
 
     @classmethod
@@ -261,6 +304,7 @@ class Result:
         arrays = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]} if parts else {}
         if fmt < 4:
             arrays = _shaped(arrays, meta["controller"])
+        state = _load_state(meta_file, meta) if meta.get("state") else None
         if "internal_wrench_excess" not in arrays and "eta_opt" in arrays:
             arrays["internal_wrench_excess"] = arrays["eta"] - arrays["eta_opt"]
         return cls(
@@ -282,6 +326,7 @@ class Result:
             local_changes=meta.get("local_changes"),
             stop=meta.get("stop"),
             chunks=list(chunks),
+            state=state,
         )
 
 
@@ -372,6 +417,45 @@ def _bound_warnings(estimates: dict) -> list[str]:
     return out
 
 
+def _state_file(meta_file: Path) -> Path:
+    """Where a result's :class:`SavedState` goes: ``run.state.npz`` beside ``run.json``."""
+    return meta_file.with_suffix(".state.npz")
+
+
+def _load_state(meta_file: Path, meta: dict) -> SavedState:
+    """The saved state `meta` (a result's JSON, read from `meta_file`) points at, checked
+    against its checksum."""
+    entry = meta["state"]
+    f = meta_file.parent / str(entry.get("file", ""))
+    try:
+        with np.load(f) as data:
+            names, words = [str(n) for n in data["names"]], data["words"]
+        state = SavedState(int(entry["tick"]), names, words)
+        good = words.dtype == np.uint64 and state.checksum(
+            meta["scenario"], meta["controller"]
+        ) == entry.get("sha256")
+    except (OSError, EOFError, KeyError, TypeError, ValueError, zipfile.BadZipFile) as e:
+        raise ResultFileError(f"{f}: {' '.join(str(e).split())}") from e
+    if not good:
+        raise ResultFileError(
+            f"{f}: does not match {meta_file} (its checksum differs): edited, or of another run"
+        )
+    return state
+
+
+def _saved_state(loop: CoreRun) -> SavedState | None:
+    """The state of `loop` to save, when it can go on: not finished, not failed, over an engine
+    whose state can be saved."""
+    if loop.finished or loop.error is not None:
+        return None
+    try:
+        names, words = loop.snapshot().bits()
+    except ValueError:
+        # An engine whose state cannot be saved (rapier): resume() says so.
+        return None
+    return SavedState(loop.ticks, names, words)
+
+
 def _result_files(path: Path | str) -> tuple[Path, Path]:
     """The ``.npz`` and ``.json`` of a result's path: its own ``.npz``/``.json`` suffix replaced,
     any other suffix kept."""
@@ -444,11 +528,27 @@ class Simulator:
         then raised as :class:`~dualarm.errors.HeldInterrupt`."""
         loop = CoreRun(self.scenario, controller)
         created = datetime.now(UTC).isoformat(timespec="seconds")
+        stream = _Stream(Path(stream_to), stream_overwrite) if stream_to is not None else None
+        return self._drive(loop, created, progress, stop, label, raise_on_error, stream, None)
+
+    def _drive(
+        self,
+        loop: CoreRun,
+        created: str,
+        progress: bool | None,
+        stop: threading.Event | None,
+        label: str | None,
+        raise_on_error: bool,
+        stream: _Stream | None,
+        before: Result | None,
+    ) -> Result:
+        """Runs `loop` on as :meth:`run` describes; `before` is the saved part of a resumed run,
+        whose log comes first."""
         completed = True
         start = time.perf_counter()
         name = label or f"{self.scenario.name} ({loop.controller})"
-        stream = _Stream(Path(stream_to), stream_overwrite) if stream_to is not None else None
         bar = progress_bar(loop.total_ticks, name, "tick", progress)
+        bar.update(loop.ticks)
         try:
             while not loop.finished and loop.error is None:
                 if stop is not None and stop.is_set():
@@ -473,22 +573,30 @@ class Simulator:
             f", stopped: {loop.error}" if loop.error else "",
         )
         if stream is None:
-            result = self._result(loop, created, completed, None)
+            result = self._result(loop, created, completed, None, before)
         else:
             # The log's last rows and the result that lists its chunks are written as one.
             with deferred_interrupt():
                 stream.write(loop)
-                result = self._result(loop, created, completed, stream)
-                result.save(stream.folder / "run")
+                result = self._result(loop, created, completed, stream, before)
+                result.save(stream.folder / "run", overwrite=before is not None)
         if raise_on_error and loop.stop is not None:
             raise SimulationError(loop.stop, result)
         return result
 
     def _result(
-        self, loop: CoreRun, created: str, completed: bool, stream: _Stream | None
+        self,
+        loop: CoreRun,
+        created: str,
+        completed: bool,
+        stream: _Stream | None,
+        before: Result | None = None,
     ) -> Result:
-        """The result of `loop`, whose log is in memory or, with `stream`, in its chunk files."""
+        """The result of `loop`, whose log is in memory or, with `stream`, in its chunk files;
+        `before` the saved part of a resumed run, whose rows come first."""
         arrays = {} if stream is not None else loop.log_arrays()
+        if before is not None and stream is None:
+            arrays = {k: np.concatenate([before.arrays[k], a]) for k, a in arrays.items()}
         ends = stream.ends if stream is not None else arrays
         estimates = _estimate_report(loop, ends) if loop.ticks and ends else {}
         return Result(
@@ -508,6 +616,7 @@ class Simulator:
             f"{platform.python_version()}",
             stop=loop.stop,
             chunks=stream.names if stream is not None else [],
+            state=_saved_state(loop),
         )
 
 
@@ -588,6 +697,48 @@ class Run:
     def result(self) -> Result:
         """The :class:`Result` of the ticks run so far (``completed`` once the run is finished)."""
         return Simulator(self.scenario)._result(self._loop, self._created, True, None)
+
+
+def resume(
+    path: Path | str,
+    progress: bool | None = None,
+    stop: threading.Event | None = None,
+    raise_on_error: bool = True,
+) -> Result:
+    """Continues the run saved at `path` (:meth:`Result.save` of a run that did not finish: one
+    interrupted, stopped, or a :class:`Run` part way) to its scenario's end, and returns the
+    whole run's :class:`Result`: its log and metrics are those the uninterrupted run would have
+    had, bit for bit (the wall time counts on). The run is built anew from the saved scenario
+    and controller and takes the saved state (:attr:`Result.state`). A streamed run (its chunks
+    beside it) streams on into its folder and saves its result there again (``run``);
+    otherwise the caller saves the result. Interrupted again, the result keeps the new state.
+
+    Raises :class:`~dualarm.errors.ResultFileError` for a result without a state (finished,
+    failed, or over the rapier engine, whose state cannot be saved) or a state that does not
+    match it; `progress`, `stop` and `raise_on_error` are those of :meth:`Simulator.run`."""
+    saved = Result.load(path)
+    where = _result_files(path)[1]
+    sim = Simulator(saved.scenario)
+    loop = CoreRun(sim.scenario, saved.controller)
+    try:
+        if saved.state is None:
+            if saved.completed or saved.error:
+                why = "the run finished" if saved.completed else f"it failed: {saved.error}"
+                raise ResultFileError(f"{where}: no saved state to resume ({why})")
+            # Why the run could not save one (its engine), or that it did not.
+            loop.snapshot().bits()
+            raise ResultFileError(f"{where}: no saved state to resume")
+        loop.restore(loop.snapshot().with_bits(saved.state.names, saved.state.words))
+    except ValueError as e:
+        if isinstance(e, ResultFileError):
+            raise
+        raise ResultFileError(f"{where}: {e}") from e
+    stream = None
+    if saved.chunks:
+        stream = _Stream(where.parent, overwrite=True)
+        stream.names = list(saved.chunks)
+        stream.ends = {k: np.stack([a[0], a[-1]]) for k, a in saved.arrays.items() if len(a)}
+    return sim._drive(loop, saved.created, progress, stop, None, raise_on_error, stream, saved)
 
 
 def run(

@@ -274,6 +274,28 @@ impl PySnapshot {
             .map_err(value_error)
     }
 
+    /// Every value that decides the run's future beyond its scenario as exact bits, to save:
+    /// (names, words as uint64). A ValueError for an engine whose state cannot be saved (naming
+    /// `plant.engine`) or a run stopped by a failure.
+    fn bits<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Vec<String>, Bound<'py, PyArray1<u64>>)> {
+        let (names, words) = self.inner.bits().map_err(value_error)?;
+        Ok((names, convert::vector(py, &words)))
+    }
+
+    /// This snapshot (of a run built anew from a scenario) with saved `bits` of a run of the
+    /// same scenario and controller: restored, the run continues as that one. A ValueError,
+    /// naming the first entry that differs, for the bits of another run.
+    fn with_bits(&self, names: Vec<String>, words: PyReadonlyArray1<'_, u64>) -> PyResult<Self> {
+        let w = words.as_slice().map_err(value_error)?;
+        self.inner
+            .with_bits(&names, w)
+            .map(|inner| Self { inner })
+            .map_err(value_error)
+    }
+
     fn __len__(&self) -> usize {
         self.inner.vector().len()
     }
