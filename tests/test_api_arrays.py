@@ -79,6 +79,8 @@ def calls() -> dict[str, object]:
         "Snapshot.names": run.snapshot().names,
         "Snapshot.discrete": run.snapshot().discrete,
         "Snapshot.with_vector": run.snapshot().with_vector(run.snapshot().vector).vector,
+        "Snapshot.bits": run.snapshot().bits(),
+        "Snapshot.with_bits": run.snapshot().with_bits(*run.snapshot().bits()).vector,
         "Scenario.design_report": s.design_report(samples=5),
         "Result.metrics": result.metrics(),
         "Result.manifest": result.manifest(),

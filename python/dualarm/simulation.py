@@ -221,7 +221,9 @@ class Result:
     def save(self, path: Path | str, overwrite: bool = False) -> None:
         """Writes ``path.npz`` (the arrays) and ``path.json`` (metrics and provenance); a path
         ending in ``.npz`` or ``.json`` names the pair too, and any other suffix is kept
-        (``exp.1`` writes ``exp.1.npz``). An existing file is replaced only with `overwrite`,
+        (``exp.1`` writes ``exp.1.npz``); a result with a :attr:`state` (a run that did not
+        finish) also writes it as ``path.state.npz``, for :func:`resume`, and one without removes
+        a state left there. An existing file is replaced only with `overwrite`,
         and then by an atomic rename: never written through, so a symlink there is replaced, not
         followed. Raises :class:`~dualarm.errors.ResultFileError` naming the file.
 

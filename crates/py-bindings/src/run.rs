@@ -277,10 +277,7 @@ impl PySnapshot {
     /// Every value that decides the run's future beyond its scenario as exact bits, to save:
     /// (names, words as uint64). A ValueError for an engine whose state cannot be saved (naming
     /// `plant.engine`) or a run stopped by a failure.
-    fn bits<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<(Vec<String>, Bound<'py, PyArray1<u64>>)> {
+    fn bits<'py>(&self, py: Python<'py>) -> PyResult<(Vec<String>, Bound<'py, PyArray1<u64>>)> {
         let (names, words) = self.inner.bits().map_err(value_error)?;
         Ok((names, convert::vector(py, &words)))
     }

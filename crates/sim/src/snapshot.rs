@@ -13,6 +13,10 @@
 //! finite-difference linearisation (perturb, restore, advance one tick, read). What is not in the
 //! vector is restored all the same, from the clone; [`Snapshot::discrete`] lists it.
 //!
+//! To continue a run in another process, [`Snapshot::bits`] names every value of the snapshot
+//! that its scenario does not give as exact 64-bit words, and [`Snapshot::with_bits`] writes them
+//! into a snapshot of a run built anew from the same scenario ([`bits`]).
+//!
 //! # The names
 //!
 //! Arms and joints count from 1, as the error messages do (`arm1`, `J1`), array entries from 0
@@ -40,7 +44,7 @@
 //! solver and contact history, the time and the count of periods, the metric accumulators, the
 //! watch and the clearance watch, and the log's counts.
 
-mod bits;
+pub mod bits;
 
 use crate::closed_loop::ClosedLoop;
 pub(crate) use bits::{

@@ -163,8 +163,8 @@ impl BitsVisitor for Loader<'_> {
 
 impl Snapshot {
     /// Every value the snapshot holds that its run's scenario does not give, as named exact
-    /// bits (see [`bits`](self)). An error for a run over an engine whose state cannot be saved,
-    /// or one that stopped on a failure.
+    /// bits (see [`crate::snapshot::bits`]). An error for a run over an engine whose state cannot be
+    /// saved, or one that stopped on a failure.
     pub fn bits(&self) -> Result<(Vec<String>, Vec<u64>), SnapshotError> {
         let mut run = self.run.duplicate();
         let mut reader = Reader::default();
