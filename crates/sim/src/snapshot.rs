@@ -13,6 +13,10 @@
 //! finite-difference linearisation (perturb, restore, advance one tick, read). What is not in the
 //! vector is restored all the same, from the clone; [`Snapshot::discrete`] lists it.
 //!
+//! To continue a run in another process, [`Snapshot::bits`] names every value of the snapshot
+//! that its scenario does not give as exact 64-bit words, and [`Snapshot::with_bits`] writes them
+//! into a snapshot of a run built anew from the same scenario ([`bits`]).
+//!
 //! # The names
 //!
 //! Arms and joints count from 1, as the error messages do (`arm1`, `J1`), array entries from 0
@@ -40,8 +44,14 @@
 //! solver and contact history, the time and the count of periods, the metric accumulators, the
 //! watch and the clearance watch, and the log's counts.
 
+pub mod bits;
+
 use crate::closed_loop::ClosedLoop;
+pub(crate) use bits::{
+    PrefixedBits, visit_arm_controller_bits, visit_object_controller_bits, visit_record,
+};
 use dualarm_model::DOF;
+use dualarm_model::bits::BitsVisitor;
 use dualarm_plant::error::PlantError;
 use dualarm_plant::state::{ArmState, PlantState};
 use dualarm_vdc_core::arm_controller::ArmControllerState;
@@ -298,6 +308,9 @@ pub enum SnapshotError {
     },
     /// The plant refused the vector's state (its field named).
     Plant(PlantError),
+    /// Saved bits ([`Snapshot::bits`]) that cannot be read or written: of another run, or of a
+    /// run that cannot be continued.
+    Bits(String),
 }
 
 impl fmt::Display for SnapshotError {
@@ -309,6 +322,7 @@ impl fmt::Display for SnapshotError {
                 "vector: must have the snapshot's {expected} entries (Snapshot.names), got {got}"
             ),
             Self::Plant(e) => write!(f, "vector: {e}"),
+            Self::Bits(why) => write!(f, "saved state: {why}"),
         }
     }
 }
@@ -329,6 +343,9 @@ pub(crate) trait Frozen: ClosedLoop + Sync + 'static {
     fn set_states(&mut self, w: &mut Writer<'_>) -> Result<(), PlantError>;
     /// The dual-arm plant's state, whose entries lead the vector (`None` for a single arm).
     fn plant_state(&self) -> Option<PlantState>;
+    /// Visits every value of the run its scenario does not give, as exact bits
+    /// ([`Snapshot::bits`]), then has its parts compute again what follows from them.
+    fn visit_bits(&mut self, v: &mut dyn BitsVisitor) -> Result<(), SnapshotError>;
 }
 
 /// Sets `run` to the one `snapshot` froze, which must be of its type (`other` names what else it
