@@ -29,7 +29,7 @@
 //! | the object (dual-arm runs) | `object.position[x]` (m, world), `object.rotation[x]` (rad, see below), `object.velocity[x]` (m/s, {O} axes), `object.angular_velocity[x]` (rad/s, {O} axes) |
 //! | each arm's controller | `pc.arm1.J2.q_d`, `.qd_d` (the IK's reference), `pc.arm1.B5.theta[k]` (θ̂ of body 1..13: the seven links, then each cylinder's barrel and rod), `pc.arm1.J2.theta_f[k]`, `.theta_c[k]`, `.theta_v[k]` (friction, cylinder, valve estimates), `pc.arm1.J2.friction.bristle`, `.friction.speed` (the controller's friction states) |
 //! | each arm controller's filters | `pc.arm1.J2.force_rate_filter[k]` (the actuator's required-force rate), `pc.arm1.J2.rate_filter[k]`, `.stroke_rate_filter[k]`, `.p_a_filter[k]`, `.p_b_filter[k]` (the measured rates and pressures), `pc.arm1.B5.required_rate_filter[k]` (the body's required-twist rate; the six channels' first delays, then their second): each biquad's two delays, in the units of its input times the filter's gains |
-//! | the object controller (`cmc`) | `cmc.theta_O[k]` (θ̂_O), `cmc.eta_filtered[k]`, `cmc.eta_desired_filtered[k]` (η̃, η̃_d: the filters of eqs. 18–19), `cmc.rate_filter[k]` (the required twist's rate, as the arms' `required_rate_filter`) |
+//! | the object controller (`cmc`) | `cmc.theta_O[k]` (θ̂_O), `cmc.eta_filtered[k]`, `cmc.eta_desired_filtered[k]` (η̃, η̃_d: the filters of eqs. 18–19), `cmc.rate_filter[k]` (the required twist's rate, as the arms' `required_rate_filter`); with the wrist estimator `cmc.wrist.twist[k]`, `cmc.wrist.regressor[k]` (column-major, 6 × 13), `cmc.wrist.wrench[k]` (its filters' outputs) |
 //!
 //! The object's orientation is three entries, the rotation vector of its quaternion (the log
 //! map, world axes): minimal coordinates, smooth about the run's orientations (far from a half
@@ -291,6 +291,11 @@ pub fn visit_object_controller(v: &mut dyn StateVisitor, s: &mut ObjectControlle
         s.eta_desired_filtered.as_mut_slice(),
     );
     visit_bank(v, &|| "rate_filter".into(), s.rate_filter.state_mut());
+    if let Some(w) = &mut s.wrist {
+        visit_array(v, &|| "wrist.twist".into(), w.twist.as_mut_slice());
+        visit_array(v, &|| "wrist.regressor".into(), w.regressor.as_mut_slice());
+        visit_array(v, &|| "wrist.wrench".into(), w.wrench.as_mut_slice());
+    }
 }
 
 /// Why a snapshot could not be restored or rewritten.

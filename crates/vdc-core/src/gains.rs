@@ -137,10 +137,40 @@ pub struct ObjectControlSpec {
     /// body's (false, the default).
     #[serde(default)]
     pub analytic_feedforward: bool,
+    /// How θ_O adapts: the paper's law (eq. 21's tracking error alone, the default) or with the
+    /// wrist-sensor estimator's prediction error beside it.
+    #[serde(default)]
+    pub estimator: Estimator,
+    /// The wrist-sensor estimator's filter rate a of H = a/(s + a) (1/s).
+    #[serde(default = "wrist_filter_rate")]
+    pub wrist_filter_rate: f64,
+    /// The wrist-sensor estimator's γ, (m/s)/N: its prediction error's weight beside the
+    /// tracking error.
+    #[serde(default = "wrist_gain")]
+    pub wrist_gain: f64,
+}
+
+/// Which estimate of the object adapts ([`ObjectControlSpec::estimator`]).
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum Estimator {
+    /// The paper's: eq. (21)'s tracking error.
+    #[default]
+    Paper,
+    /// The paper's with the wrist sensors' prediction error: a composite law.
+    Wrist,
 }
 
 fn yes() -> bool {
     true
+}
+
+fn wrist_filter_rate() -> f64 {
+    10.0
+}
+
+fn wrist_gain() -> f64 {
+    5e-4
 }
 
 /// The controller's initial estimate of the object (CMC's θ̂_O(0); PC's payloads are half of it).

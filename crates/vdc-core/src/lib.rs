@@ -28,3 +28,4 @@ pub mod nominal;
 pub mod object_controller;
 pub mod pc;
 pub mod virtual_decomposition;
+pub mod wrist_estimator;

@@ -5,13 +5,14 @@
 
 use crate::adaptation::Adaptation;
 use crate::arm_controller::{ArmController, ArmEstimates, FilterSettings};
-use crate::gains::{AdaptationSpec, ControllerSpec};
+use crate::gains::{AdaptationSpec, ControllerSpec, Estimator};
 use crate::hydraulic_control::{
     ActuatorAdaptation, ActuatorController, ActuatorEstimates, ActuatorGains, ActuatorGeometry,
     CylinderParameters, ValveParameters,
 };
 use crate::joint_reference::RedundancySettings;
 use crate::object_controller::{ObjectController, ObjectGains, RequiredRate};
+use crate::wrist_estimator::WristEstimator;
 use dualarm_hydraulics::Actuator;
 use dualarm_hydraulics::friction::FRICTION_PARAMETERS;
 use dualarm_model::arm_model::BODIES;
@@ -286,5 +287,13 @@ pub fn object_controller(
         key: "controller.object.weight",
         message: "W_eta must be symmetric positive definite",
     })?;
+    let controller = match o.estimator {
+        Estimator::Paper => controller,
+        Estimator::Wrist => controller.with_wrist(WristEstimator {
+            filter_rate: o.wrist_filter_rate,
+            gain: o.wrist_gain,
+            dt,
+        }),
+    };
     Ok((controller, theta))
 }

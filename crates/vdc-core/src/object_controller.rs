@@ -35,7 +35,8 @@
 
 use crate::adaptation::Adaptation;
 use crate::filters::{Biquad, BiquadBank};
-use dualarm_model::internal_force::{Weight, internal_wrench, optimal_internal_map};
+use crate::wrist_estimator::{WristEstimator, WristEstimatorState, WristTick};
+use dualarm_model::internal_force::{Weight, internal_wrench, net_wrench, optimal_internal_map};
 use dualarm_model::regressor::{Parameters, regressor, regressor_times, regressor_transpose_times};
 use dualarm_model::spatial::{Pose, Twist, Wrench, join, split};
 use nalgebra::{Matrix3, Matrix6, Rotation3, UnitQuaternion, Vector3, Vector6};
@@ -130,6 +131,9 @@ pub struct ObjectController {
     pub rate_damping: f64,
     /// Control period (s).
     pub dt: f64,
+    /// The wrist-sensor estimator whose prediction error joins the adaptation's signal (`None`:
+    /// the paper's law, eq. (21)'s tracking error alone).
+    pub wrist: Option<WristEstimator>,
     u: [Matrix6<f64>; 2],
     u_inverse: [Matrix6<f64>; 2],
     eta_map: Matrix6<f64>,
@@ -146,6 +150,8 @@ pub struct ObjectControllerState {
     pub eta_desired_filtered: Wrench,
     /// The filtered derivative of the required twist ^O V_r.
     pub rate_filter: BiquadBank<6>,
+    /// The wrist-sensor estimator's filters (with [`ObjectController::wrist`]).
+    pub wrist: Option<WristEstimatorState>,
     started: bool,
 }
 
@@ -180,6 +186,8 @@ pub struct ObjectTick {
     pub eta_filtered: Wrench,
     /// η̃_d used in eq. (17) this tick.
     pub eta_desired_filtered: Wrench,
+    /// The wrist-sensor estimator's tick (with [`ObjectController::wrist`]).
+    pub wrist: Option<WristTick>,
 }
 
 /// μ of eq. (16): the vector part of the unit quaternion of ^O R_D, with a non-negative scalar.
@@ -217,10 +225,19 @@ impl ObjectController {
             rate_cutoff_hz,
             rate_damping,
             dt,
+            wrist: None,
             u,
             u_inverse,
             eta_map,
         })
+    }
+
+    /// This controller with the wrist-sensor estimator `wrist` beside the paper's law.
+    pub fn with_wrist(self, wrist: WristEstimator) -> Self {
+        Self {
+            wrist: Some(wrist),
+            ..self
+        }
     }
 
     /// ^O U_Ti: moves arm i's wrench at {Ti} to {O}.
@@ -245,6 +262,7 @@ impl ObjectController {
             eta_filtered: Wrench::zeros(),
             eta_desired_filtered: Wrench::zeros(),
             rate_filter: Biquad::derivative(self.rate_cutoff_hz, self.rate_damping, self.dt).bank(),
+            wrist: self.wrist.map(|w| w.start()),
             started: false,
         }
     }
@@ -316,7 +334,7 @@ impl ObjectController {
             .internal_force
             .component_mul(&(state.eta_desired_filtered - state.eta_filtered))
             * 0.5;
-        let out = ObjectTick {
+        let mut out = ObjectTick {
             required_twist: asked,
             required_twist_rate: required_rate,
             velocity_error: error,
@@ -333,16 +351,26 @@ impl ObjectController {
             eta_desired,
             eta_filtered: state.eta_filtered,
             eta_desired_filtered: state.eta_desired_filtered,
+            wrist: None,
         };
         let c = &g.internal_filter;
         state.eta_desired_filtered +=
             c.component_mul(&(eta_desired - state.eta_desired_filtered)) * self.dt;
         state.eta_filtered += c.component_mul(&(eta - state.eta_filtered)) * self.dt;
-        self.adaptation.update(
-            &mut state.estimate,
-            &regressor_transpose_times(&y, &error),
-            self.dt,
-        );
+        let mut signal = regressor_transpose_times(&y, &error);
+        if let (Some(w), Some(ws)) = (&self.wrist, &mut state.wrist) {
+            let measured_net = net_wrench(
+                &self.u[0],
+                &self.u[1],
+                &measured.wrist[0],
+                &measured.wrist[1],
+            );
+            let tick = w.step(ws, &v, &g_up, &measured_net, &state.estimate);
+            signal += tick.signal;
+            out.wrist = Some(tick);
+        }
+        self.adaptation
+            .update(&mut state.estimate, &signal, self.dt);
         out
     }
 }

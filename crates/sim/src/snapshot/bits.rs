@@ -90,6 +90,9 @@ pub(crate) fn visit_object_controller_bits(v: &mut dyn BitsVisitor, s: &mut Obje
         &|| "rate_filter.started".into(),
         s.rate_filter.started_mut(),
     );
+    if let Some(w) = &mut s.wrist {
+        visit_flag(v, &|| "wrist.started".into(), w.started_mut());
+    }
 }
 
 /// Visits a run's bookkeeping: the log's counts (it holds no row in a snapshot) and the wall
