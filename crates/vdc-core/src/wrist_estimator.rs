@@ -11,7 +11,7 @@
 //! with V the object's twist from the measured joint angles through the arms' kinematics (no
 //! acceleration is measured). Both sides pass through the low-pass H = a/(s + a). The first term
 //! is linear in V̇ with constant coefficients ({O} is the body's own frame), so its filtered value
-//! is Y(0, a (V − H[V]), 0, 0): the filtered regressor
+//! is `Y(0, a (V − H[V]), 0, 0)`: the filtered regressor
 //!
 //! ```text
 //! Y_f = Y(0, a (V − H[V]), 0, 0) + H[Y(V, 0, ω, g)],      F_f = H[^O F]
@@ -44,11 +44,11 @@ pub struct WristEstimator {
 /// What the estimator remembers between ticks: its filters' outputs.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WristEstimatorState {
-    /// H[V], {O} axes.
+    /// `H[V]`, {O} axes.
     pub twist: Twist,
-    /// H[Y(V, 0, ω, g)].
+    /// `H[Y(V, 0, ω, g)]`.
     pub regressor: Regressor,
-    /// H[^O F], {O} axes.
+    /// `H[^O F]`, {O} axes.
     pub wrench: Wrench,
     started: bool,
 }
