@@ -82,3 +82,17 @@ def test_a_run_with_it_restores_bit_for_bit() -> None:
     run.restore(snap)
     run.advance(600)
     assert np.array_equal(run.result().arrays["mass_estimate"], whole)
+
+
+def test_a_bias_on_the_weights_axis_costs_at_most_its_weight() -> None:
+    # 50 N on arm 1's wrist force x ({T1}'s x carries the weight on paper) from 1 s to the end:
+    # the estimate may be off by 50 N / g of mass, plus the 0.5 % the clean sensors allow.
+    scenario = dualarm.Scenario.from_toml(
+        'extends = "paper"\n[controller.object]\nestimator = "wrist"\n'
+        '[[faults]]\nkind = "wrist_bias"\nstart = 1.0\nduration = 11.0\narm = 1\n'
+        'size = 50.0\naxis = "x"\n'
+    )
+    a = dualarm.Simulator(scenario).run(controller="cmc").arrays
+    assert a["time"][-1] > 11.99
+    error = np.abs(a["mass_estimate"] - TRUE_MASS)[a["time"] >= 2.0]
+    assert np.max(error) < 50.0 / 9.81 + 0.005 * TRUE_MASS, np.max(error)

@@ -159,7 +159,7 @@ impl<E: Environment + Clone + 'static> Environment for Faulty<E> {
                         m.pressures[arm][j][0] += f.size;
                         m.pressures[arm][j][1] += f.size;
                     }
-                    FaultKind::WristBias => m.wrist[arm][2] += f.size,
+                    FaultKind::WristBias => m.wrist[arm][f.axis] += f.size,
                     FaultKind::EncoderFreeze | FaultKind::StrokeFreeze => {
                         if let Some((q, x)) = self.held[i] {
                             if f.kind == FaultKind::EncoderFreeze {

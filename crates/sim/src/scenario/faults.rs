@@ -8,7 +8,7 @@
 //! |---|---|---|
 //! | `encoder_noise`, `stroke_noise`, `pressure_noise`, `wrist_noise` | extra white noise on that sensor of one arm (both without `arm`) | standard deviation (rad, m or rad, Pa, N and N·m) |
 //! | `encoder_bias`, `pressure_bias` | a step on one joint's reading (both chambers for pressure) | rad, Pa |
-//! | `wrist_bias` | a step on one wrist's force z | N |
+//! | `wrist_bias` | a step on one wrist's force along `axis` ("x", "y" or "z" of {Ti}, default z) | N |
 //! | `encoder_freeze`, `stroke_freeze` | one joint's reading held at its value at `start` | — |
 //! | `wrist_dropout` | one wrist sensor reads zero | — |
 //! | `valve_flow_drop` | one valve's flow coefficients × `size` | factor |
@@ -39,6 +39,9 @@ pub struct FaultSpec {
     /// Its size, in the units of its kind.
     #[serde(default)]
     pub size: Option<f64>,
+    /// The wrist force's axis a `wrist_bias` steps ("x", "y" or "z" of {Ti}; z by default).
+    #[serde(default)]
+    pub axis: Option<String>,
 }
 
 /// What goes wrong (the module's table).
@@ -159,6 +162,8 @@ pub struct Fault {
     pub joint: usize,
     /// Its size, in the units of its kind (0 for a kind without one).
     pub size: f64,
+    /// The wrist force's component a `wrist_bias` steps (0, 1, 2: x, y, z of {Ti}).
+    pub axis: usize,
 }
 
 impl Fault {
@@ -226,6 +231,24 @@ pub fn check(specs: &[FaultSpec]) -> Result<Vec<Fault>, ScenarioError> {
                     "must be >= 0 for this kind",
                 ));
             }
+            let axis = match (f.axis.as_deref(), props.kind) {
+                (None, _) => 2,
+                (Some(a), FaultKind::WristBias) => ["x", "y", "z"]
+                    .iter()
+                    .position(|x| *x == a)
+                    .ok_or_else(|| {
+                        ScenarioError::new(
+                            key("axis"),
+                            format!("must be \"x\", \"y\" or \"z\", got {a:?}"),
+                        )
+                    })?,
+                (Some(_), _) => {
+                    return Err(ScenarioError::new(
+                        key("axis"),
+                        "is taken by wrist_bias only",
+                    ));
+                }
+            };
             let end = if props.permanent {
                 f64::INFINITY
             } else {
@@ -238,6 +261,7 @@ pub fn check(specs: &[FaultSpec]) -> Result<Vec<Fault>, ScenarioError> {
                 arms,
                 joint,
                 size,
+                axis,
             })
         })
         .collect()
@@ -269,5 +293,30 @@ mod tests {
             .map(|(names, _)| names.split(", ").collect::<Vec<_>>())
             .expect("a list of names");
         assert_eq!(listed, KINDS.iter().map(|k| k.name).collect::<Vec<_>>());
+    }
+
+    fn spec(kind: &str, axis: Option<&str>) -> FaultSpec {
+        FaultSpec {
+            kind: kind.into(),
+            start: 1.0,
+            duration: 1.0,
+            arm: Some(1),
+            joint: Some(2),
+            size: Some(50.0),
+            axis: axis.map(Into::into),
+        }
+    }
+
+    #[test]
+    fn a_wrist_bias_takes_an_axis_and_no_other_kind_does() {
+        let axis = |a| check(&[spec("wrist_bias", a)]).map(|f| f[0].axis);
+        assert_eq!(axis(None), Ok(2));
+        assert_eq!(axis(Some("x")), Ok(0));
+        assert_eq!(axis(Some("y")), Ok(1));
+        let e = axis(Some("up")).unwrap_err();
+        assert_eq!(e.key, "faults[0].axis");
+        assert!(e.message.contains("\"x\""), "{e}");
+        let e = check(&[spec("encoder_bias", Some("x"))]).unwrap_err();
+        assert_eq!(e.key, "faults[0].axis");
     }
 }

@@ -980,6 +980,14 @@ pub const KEYS: &[Key] = &[
         Other("finite; >= 0 for noise, valve_flow_drop, supply_drop, mass_added"),
         "Its size in the units of its kind: a noise's standard deviation, a bias, a valve's flow factor, the supply pressure it drops to (Pa), the mass added (kg).",
     ),
+    key(
+        "faults[i].axis",
+        "text",
+        "",
+        None,
+        Other("\"x\", \"y\" or \"z\"; wrist_bias only"),
+        "The wrist force's axis a wrist_bias steps, in the sensor's {Ti} axes: z when absent (the squeeze direction on paper); x carries the weight there.",
+    ),
 ];
 
 /// The value at a dotted key without indices, if present.
