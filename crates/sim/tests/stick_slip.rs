@@ -19,8 +19,10 @@ struct Chatter {
     band_share: f64,
 }
 
-fn chatter(states: &str, kind: &str) -> Chatter {
-    let text = format!("extends = \"paper\"\n[controller.arm]\nfriction_states = \"{states}\"\n");
+/// `paper` under `kind` with the friction compensation's states on `states`, and `extra` TOML.
+fn chatter(states: &str, kind: &str, extra: &str) -> Chatter {
+    let text =
+        format!("extends = \"paper\"\n{extra}\n[controller.arm]\nfriction_states = \"{states}\"\n");
     let scenario = Scenario::from_toml(&text, None).unwrap();
     let mut r = DualArmRun::new(&Setup::build(&scenario).unwrap(), Some(kind)).unwrap();
     r.advance(usize::MAX);
@@ -80,8 +82,8 @@ fn chatter(states: &str, kind: &str) -> Chatter {
 #[test]
 fn friction_states_on_the_required_rate_remove_the_28_hz_cycle() {
     for kind in ["pc", "cmc"] {
-        let before = chatter("measured", kind);
-        let after = chatter("required", kind);
+        let before = chatter("measured", kind, "");
+        let after = chatter("required", kind, "");
         println!(
             "{kind}: 20-40 Hz share {:.1} % -> {:.1} %, reversals per 100 ms {} -> {}",
             100.0 * before.band_share,
@@ -102,4 +104,20 @@ fn friction_states_on_the_required_rate_remove_the_28_hz_cycle() {
             "{kind}"
         );
     }
+}
+
+/// The wrist-sensor estimator does not bring the cycle back: measured 1.13 % (the bound
+/// is 2 %).
+#[test]
+fn the_wrist_estimator_keeps_the_cycle_away() {
+    let c = chatter(
+        "required",
+        "cmc",
+        "[controller.object]\nestimator = \"wrist\"",
+    );
+    println!(
+        "cmc, wrist estimator: 20-40 Hz share {:.2} %",
+        100.0 * c.band_share
+    );
+    assert!(c.band_share < 0.02, "{:.2} %", 100.0 * c.band_share);
 }
