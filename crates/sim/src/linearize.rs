@@ -70,44 +70,62 @@ pub const ENVIRONMENT_ALONE: &str = "none";
 /// typical sizes' units) mark a kink: a smooth map's disagree by about the relative step.
 pub const KINK: f64 = 1e-3;
 
-/// C's outputs: a log channel, the factor to SI units, and the outputs' names.
-pub const OUTPUTS: [(&str, f64, [&str; 3]); 4] = [
-    (
-        "position_error",
-        1.0,
-        [
+/// One of C's groups of outputs: three entries of a log channel, from `first` on, times `factor`
+/// (to SI units).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Output {
+    /// The log channel.
+    pub channel: &'static str,
+    /// Its first entry taken.
+    pub first: usize,
+    /// The factor to SI units.
+    pub factor: f64,
+    /// The three outputs' names.
+    pub names: [&'static str; 3],
+}
+
+/// C's outputs.
+pub const OUTPUTS: [Output; 4] = [
+    Output {
+        channel: "position_error",
+        first: 0,
+        factor: 1.0,
+        names: [
             "position_error[x]",
             "position_error[y]",
             "position_error[z]",
         ],
-    ),
-    (
-        "orientation_error_deg",
-        std::f64::consts::PI / 180.0,
-        [
+    },
+    Output {
+        channel: "orientation_error_deg",
+        first: 0,
+        factor: std::f64::consts::PI / 180.0,
+        names: [
             "orientation_error[x]",
             "orientation_error[y]",
             "orientation_error[z]",
         ],
-    ),
-    (
-        "internal_wrench_excess",
-        1.0,
-        [
+    },
+    Output {
+        channel: "internal_wrench_excess",
+        first: 0,
+        factor: 1.0,
+        names: [
             "internal_force[x]",
             "internal_force[y]",
             "internal_force[z]",
         ],
-    ),
-    (
-        "internal_wrench_excess",
-        1.0,
-        [
+    },
+    Output {
+        channel: "internal_wrench_excess",
+        first: 3,
+        factor: 1.0,
+        names: [
             "internal_moment[x]",
             "internal_moment[y]",
             "internal_moment[z]",
         ],
-    ),
+    },
 ];
 
 /// How [`linearize`] differentiates.
@@ -315,7 +333,7 @@ pub fn linearize(
         let mut out = run.snapshot().vector();
         out.truncate(n);
         if run.log().rows() > rows {
-            out.extend(outputs(run.log(), rows).into_iter().flatten());
+            out.extend(outputs(run.log(), rows));
         }
         Ok(out)
     };
@@ -384,14 +402,13 @@ pub fn linearize(
             }),
     );
     let (constraints, closure) = closure_jacobian(setup, &s0, n, &steps)?;
-    let output_names = if p > 0 {
-        OUTPUTS
-            .iter()
-            .flat_map(|(_, _, names)| names.iter().map(|s| s.to_string()))
-            .collect()
-    } else {
-        Vec::new()
-    };
+    // The outputs the run logs (a single arm logs no internal wrench), whose values close f0.
+    let output_names: Vec<String> = OUTPUTS
+        .iter()
+        .filter(|o| p > 0 && run.log().find(o.channel).is_some())
+        .flat_map(|o| o.names.iter().map(|s| s.to_string()))
+        .collect();
+    debug_assert_eq!(output_names.len(), p);
     Ok(LinearModel {
         names,
         a: a.to_vec(),
@@ -437,22 +454,15 @@ fn commands_at(
     commands.ok_or_else(|| ScenarioError::new("at", "the run logs no valve commands"))
 }
 
-/// [`OUTPUTS`] of log row `row`, in SI units (empty where the run logs no such channel).
-fn outputs(log: &crate::log::Log, row: usize) -> Vec<Vec<f64>> {
-    let mut internal = 0;
+/// [`OUTPUTS`] of log row `row`, in SI units, those of the channels the run logs.
+fn outputs(log: &crate::log::Log, row: usize) -> Vec<f64> {
     OUTPUTS
         .iter()
-        .map(|(channel, factor, _)| {
-            let values = log.row_by_name(channel, row).unwrap_or(&[]);
-            // The internal wrench's channel serves two outputs: its force, then its moment.
-            let part = if values.len() == 6 {
-                internal += 1;
-                &values[3 * (internal - 1)..3 * internal]
-            } else {
-                values
-            };
-            part.iter().map(|v| v * factor).collect()
+        .filter_map(|o| {
+            let values = log.row_by_name(o.channel, row)?.get(o.first..o.first + 3)?;
+            Some(values.iter().map(move |v| v * o.factor))
         })
+        .flatten()
         .collect()
 }
 

@@ -258,3 +258,24 @@ fn a_zero_valve_offset_changes_no_bit_and_a_large_one_is_clipped() {
     assert!(three == thirty, "a clipped residual depends on its size");
     assert!(three != none, "the residual did not reach the valve");
 }
+
+#[test]
+fn a_single_arm_has_its_own_outputs_and_no_closure() {
+    let scenario = Scenario::from_toml(
+        "extends = \"single-arm-circle\"\n[trajectory]\nduration = 0.3\n",
+        None,
+    )
+    .unwrap();
+    let m = linearize(
+        &Setup::build(&scenario).unwrap(),
+        None,
+        0.2,
+        &LinearizeOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(m.controller, "vdc");
+    assert_eq!(m.inputs.len(), 7);
+    assert_eq!(m.outputs.len(), 6, "{:?}", m.outputs);
+    assert_eq!(m.c.len(), 6 * m.n);
+    assert!(m.constraints.is_empty() && m.closure.is_empty());
+}
