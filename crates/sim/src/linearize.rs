@@ -173,7 +173,8 @@ pub struct LinearModel {
     pub inputs: Vec<String>,
     /// B, n × m, row-major: ∂x(k+1)/∂u(k).
     pub b: Vec<f64>,
-    /// The outputs ([`OUTPUTS`]; none when the log keeps not every tick's row).
+    /// The outputs ([`OUTPUTS`] whose channels the run logs: all of them for two arms, the
+    /// errors alone for one).
     pub outputs: Vec<String>,
     /// C, p × n, row-major: ∂y(k)/∂x(k).
     pub c: Vec<f64>,
