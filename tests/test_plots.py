@@ -99,3 +99,15 @@ def test_cli_run_writes_a_figure_for_a_dual_arm_run(tmp_path: Path) -> None:
     args = ["run", "paper", "--controller", "cmc", "--set", "trajectory.duration=0.5"]
     assert main([*args, "--out", str(out)]) == 0
     assert (out / "run.png").stat().st_size > 10_000
+
+
+def test_fig9_draws_the_wrist_estimators_mass_beside_cmcs() -> None:
+    t = np.linspace(0.0, 12.0, 121)
+    cmc = {"time": t, "mass_estimate": 300.0 + 8.0 * t}
+    wrist = {"time": t, "mass_estimate": np.full_like(t, 402.0)}
+    fig = plots.plot_fig9(cmc, 402.726, wrist=wrist)
+    lines = {line.get_label(): line for line in fig.axes[0].get_lines()}
+    assert np.array_equal(
+        lines["estimate (CMC, wrist estimator)"].get_ydata(), wrist["mass_estimate"]
+    )
+    assert np.array_equal(lines["estimate (CMC)"].get_ydata(), cmc["mass_estimate"])

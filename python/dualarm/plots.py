@@ -176,11 +176,15 @@ def plot_fig9(
     true_mass: float,
     path: Path | str | None = None,
     hold: float = 2.0,
+    wrist: dict[str, np.ndarray] | None = None,
 ) -> Figure:
-    """The paper's Fig. 9: the estimated object mass against the true mass."""
+    """The paper's Fig. 9: the estimated object mass against the true mass; with `wrist`, the
+    wrist-sensor estimator's too (CMC with ``controller.object.estimator = "wrist"``)."""
     fig, ax = _figure(1, (7, 3.5))
     _shade(ax, hold, float(cmc["time"][-1]))
     ax.plot(cmc["time"], cmc["mass_estimate"], label="estimate (CMC)")
+    if wrist is not None:
+        ax.plot(wrist["time"], wrist["mass_estimate"], label="estimate (CMC, wrist estimator)")
     ax.axhline(true_mass, color="k", ls="--", lw=0.8, label=f"true {true_mass:.3f} kg")
     ax.fill_between(
         cmc["time"], 0.985 * true_mass, 1.015 * true_mass, color="C2", alpha=0.15, label="±1.5 %"

@@ -111,5 +111,5 @@ def reproduce(out: Path, plots: bool = True) -> Reproduction:
             hold = runs["cmc"].scenario.motion_start
             plot_fig7(pc, cmc, out / "fig7.png", hold)
             plot_fig8(pc, cmc, out / "fig8.png", hold)
-            plot_fig9(cmc, true_mass, out / "fig9.png", hold)
+            plot_fig9(cmc, true_mass, out / "fig9.png", hold, wrist=runs["cmc_wrist"].arrays)
     return Reproduction(runs, summary, table)

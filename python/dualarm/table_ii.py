@@ -82,6 +82,14 @@ VARIANTS = (
         "the paper's PC with no object model at all",
     ),
     Variant("cmc", "cmc", {}, "CMC", "compliance motion control, the paper's method"),
+    Variant(
+        "cmc_wrist",
+        "cmc",
+        {"controller.object.estimator": "wrist"},
+        "CMC, wrist estimator",
+        "CMC with the wrist-sensor estimator beside the paper's adaptation (docs/theory.md §5.8; "
+        "not the paper's method, and not in the reductions)",
+    ),
 )
 
 #: The rows: (metric, label, unit shown, factor from the metric's unit, reduced). Reductions are
