@@ -14,6 +14,7 @@ use crate::metrics::{Metrics, Tracking, TrackingChannels, step_window};
 use crate::setup::Setup;
 use crate::setup::plant::environment;
 use crate::trajectory::Path;
+use dualarm_model::bits::{BitsVisitor, visit_count, visit_f64};
 use dualarm_model::internal_force::{Weight, internal_wrench, net_wrench, optimal_internal_map};
 use dualarm_model::spatial::{quaternion_wxyz, rotation_vector};
 use dualarm_model::{DOF, Pose};
@@ -338,6 +339,27 @@ struct WrenchStats {
     eta_moment_max: f64,
     grasp_force_max: f64,
     grasp_moment_max: f64,
+}
+
+impl WrenchStats {
+    /// Visits the accumulators as exact bits ([`crate::snapshot::Snapshot::bits`]).
+    fn visit_bits(&mut self, v: &mut dyn BitsVisitor) {
+        for (name, x) in [
+            ("force_max", &mut self.force_max),
+            ("moment_max", &mut self.moment_max),
+            ("force_max_excl_step", &mut self.force_max_excl_step),
+            ("moment_max_excl_step", &mut self.moment_max_excl_step),
+            ("force_norm2", &mut self.force_norm2),
+            ("moment_norm2", &mut self.moment_norm2),
+            ("eta_force_max", &mut self.eta_force_max),
+            ("eta_moment_max", &mut self.eta_moment_max),
+            ("grasp_force_max", &mut self.grasp_force_max),
+            ("grasp_moment_max", &mut self.grasp_moment_max),
+        ] {
+            visit_f64(v, &|| format!("wrenches.{name}"), x);
+        }
+        visit_count(v, &|| "wrenches.ticks".into(), &mut self.ticks);
+    }
 }
 
 /// The shared `_max_` rule on the 3-vector at `offset` of a row: its largest absolute component.

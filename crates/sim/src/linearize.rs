@@ -58,7 +58,7 @@
 use crate::closed_loop::{self, ClosedLoop, ValveOverride};
 use crate::error::ScenarioError;
 use crate::setup::Setup;
-use crate::snapshot::{Snapshot, StateVisitor, Writer, visit_plant_state};
+use crate::snapshot::{Snapshot, Writer, visit_plant_state};
 use dualarm_model::DOF;
 use dualarm_plant::dynamics::derivative;
 use std::time::Instant;
@@ -287,15 +287,13 @@ pub fn linearize(
     let (u0, unsaturated) = commands_at(&mut *run, &s0)?;
     let full = s0.vector();
     let all_names = s0.names();
+    // The plant's entries lead the vector; the controller's carry its name.
     let prefix = format!("{controller}.");
-    let n = if alone {
-        all_names
-            .iter()
-            .take_while(|n| !n.starts_with(&prefix))
-            .count()
-    } else {
-        full.len()
-    };
+    let plant = all_names
+        .iter()
+        .take_while(|n| !n.starts_with(&prefix))
+        .count();
+    let n = if alone { plant } else { full.len() };
     let names = all_names[..n].to_vec();
     let x0 = full[..n].to_vec();
     let sizes: Vec<f64> = names
@@ -402,7 +400,7 @@ pub fn linearize(
                 asymmetry: 1.0,
             }),
     );
-    let (constraints, closure) = closure_jacobian(setup, &s0, n, &steps)?;
+    let (constraints, closure) = closure_jacobian(setup, &s0, &full[..plant], n, &steps)?;
     // The outputs the run logs (a single arm logs no internal wrench), whose values close f0.
     let output_names: Vec<String> = OUTPUTS
         .iter()
@@ -467,21 +465,19 @@ fn outputs(log: &crate::log::Log, row: usize) -> Vec<f64> {
         .collect()
 }
 
-/// The closure's constraints and their Jacobian G (24 × n, zero beyond the plant's entries)
-/// about the plant's state in `s0`; none for a single arm.
+/// The closure's constraints and their Jacobian G (24 × n, zero beyond the plant's entries
+/// `x0`) about the plant's state in `s0`; none for a single arm.
 fn closure_jacobian(
     setup: &Setup,
     s0: &Snapshot,
+    x0: &[f64],
     n: usize,
     steps: &[f64],
 ) -> Result<(Vec<String>, Vec<f64>), ScenarioError> {
     let Some(state) = s0.plant_state() else {
         return Ok((Vec::new(), Vec::new()));
     };
-    let mut count = Counter(0);
-    visit_plant_state(&mut count, &mut { state });
-    let plant = count.0;
-    let x0 = &s0.vector()[..plant];
+    let plant = x0.len();
     let model = setup.plant();
     let errors = |(): &mut (), x: &[f64]| -> Result<Vec<f64>, String> {
         let mut s = state;
@@ -511,15 +507,6 @@ fn closure_jacobian(
         }
     }
     Ok((constraints, closure))
-}
-
-/// Counts the states it visits.
-struct Counter(usize);
-
-impl StateVisitor for Counter {
-    fn state(&mut self, _name: &dyn Fn() -> String, _value: &mut f64) {
-        self.0 += 1;
-    }
 }
 
 /// The Jacobian of `f` at `x0` by central differences with the steps `steps`, row-major (m × n

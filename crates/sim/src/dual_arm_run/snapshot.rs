@@ -5,7 +5,7 @@ use crate::snapshot::{
     Frozen, Prefixed, PrefixedBits, Snapshot, SnapshotError, StateVisitor, Writer, restore_run,
     visit_plant_state, visit_record,
 };
-use dualarm_model::bits::{BitsVisitor, visit_count, visit_f64};
+use dualarm_model::bits::BitsVisitor;
 use dualarm_plant::environment::Environment;
 use dualarm_plant::error::PlantError;
 use dualarm_plant::state::PlantState;
@@ -95,22 +95,7 @@ impl<E: Environment + Clone + 'static> Frozen for DualArmRun<E> {
             inner: v,
         });
         self.tracking.visit_bits(v);
-        let w = &mut self.wrenches;
-        for (name, x) in [
-            ("force_max", &mut w.force_max),
-            ("moment_max", &mut w.moment_max),
-            ("force_max_excl_step", &mut w.force_max_excl_step),
-            ("moment_max_excl_step", &mut w.moment_max_excl_step),
-            ("force_norm2", &mut w.force_norm2),
-            ("moment_norm2", &mut w.moment_norm2),
-            ("eta_force_max", &mut w.eta_force_max),
-            ("eta_moment_max", &mut w.eta_moment_max),
-            ("grasp_force_max", &mut w.grasp_force_max),
-            ("grasp_moment_max", &mut w.grasp_moment_max),
-        ] {
-            visit_f64(v, &|| format!("wrenches.{name}"), x);
-        }
-        visit_count(v, &|| "wrenches.ticks".into(), &mut w.ticks);
+        self.wrenches.visit_bits(v);
         self.watch.visit_bits(v);
         self.clearance.visit_bits(v);
         Ok(())
