@@ -1,6 +1,6 @@
 """The loaded cylinder's one-period map, differenced by the closed loop's central differences:
 with the valve closed and friction and leakage off, its oil column rings at the frequency of
-the locked chambers' spring on the mass (issue 26 §3)."""
+the locked chambers' spring on the mass."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""θ̂_O stays a physically consistent body at every tick (issue 27 §1): a positive mass, the inertia
+"""θ̂_O stays a physically consistent body at every tick: a positive mass, the inertia
 about the centre of mass positive definite and within the triangle inequalities, the centre of mass
 within controller.object.com_bound_m of {O}; checked in NumPy from the 13 logged parameters, under
 both estimators, for the shipped gains, a tenth of ρ_O and guesses of 50 % and 150 %."""

@@ -1,4 +1,4 @@
-"""Resuming a run (issue 26, §1): a run saved part way (`Result.save` keeps its state as exact
+"""Resuming a run (docs/usage.md): a run saved part way (`Result.save` keeps its state as exact
 bits) continues in a new process, `dualarm.resume` or `dualarm run --resume DIR`, to its
 scenario's end, with the log and metrics of the uninterrupted run bit for bit: under PC, CMC
 and the single arm's VDC, with faults active at the saved tick, a decimated log and a streamed

@@ -1,6 +1,6 @@
-"""The wrist-sensor estimator (controller.object.estimator = "wrist", issue 27 §2) on paper under
-CMC: it weighs the object in the hold and keeps the mass within the issue's bounds, with noisy
-sensors, from poor guesses, and places an offset centre of mass across gravity."""
+"""The wrist-sensor estimator (controller.object.estimator = "wrist", docs/theory.md §5.8) on
+paper under CMC: it weighs the object in the hold and keeps the mass within its bounds, with
+noisy sensors, from poor guesses, and places an offset centre of mass across gravity."""
 
 from __future__ import annotations
 
