@@ -1,7 +1,8 @@
 """θ̂_O stays a physically consistent body at every tick: a positive mass, the inertia
 about the centre of mass positive definite and within the triangle inequalities, the centre of mass
 within controller.object.com_bound_m of {O}; checked in NumPy from the 13 logged parameters, under
-both estimators, for the shipped gains, a tenth of ρ_O and guesses of 50 % and 150 %."""
+both estimators, for the shipped gains, a tenth of ρ_O and guesses of 50 % and 150 %, and with
+ρ_O × 10 under the consistent projection (docs/theory.md §5.9)."""
 
 from __future__ import annotations
 
@@ -92,22 +93,45 @@ def test_the_estimate_is_a_body_at_every_tick(case: str) -> None:
     )
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="measured: with rho_O x 10 the run stops at 3.59 s (paper's estimator; 3.60 s with "
-    "the wrist's) on a non-finite valve command, the mass on its upper bound (1288.7 kg), the "
-    "inertia not positive definite at 1513 ticks and the centre of mass up to 1.6 m off: the "
-    "hold's ring grows (docs/results.md, the hold's modes); the per-parameter projection "
-    "cannot keep a body",
-)
-@pytest.mark.parametrize("estimator", ["paper", "wrist"])
-def test_ten_times_rho_o_keeps_a_body(estimator: str) -> None:
+def ten_times_rho_o(estimator: str, projection: str) -> dualarm.Result:
     scenario = dualarm.Scenario.load("paper").with_overrides(
         {
             "controller.object.estimator": estimator,
             "controller.object.adaptation_gain": [1000.0] * 13,
+            "controller.object.projection": projection,
         }
     )
-    r = dualarm.Simulator(scenario).run(controller="cmc", raise_on_error=False)
+    return dualarm.Simulator(scenario).run(controller="cmc", raise_on_error=False)
+
+
+@pytest.mark.parametrize("estimator", ["paper", "wrist"])
+def test_the_consistent_projection_keeps_a_body_where_the_box_does_not(estimator: str) -> None:
+    box = ten_times_rho_o(estimator, "box").arrays["object_estimates"]
+    assert inconsistent(box)["inertia not positive definite"] > 500
+    consistent = ten_times_rho_o(estimator, "consistent").arrays["object_estimates"]
+    assert sum(inconsistent(consistent).values()) == 0
+
+
+def test_the_consistent_projection_leaves_a_run_that_stays_a_body_bit_for_bit() -> None:
+    scenario = dualarm.Scenario.load("paper").with_overrides({"trajectory.duration": 3.0})
+    box = dualarm.Simulator(scenario).run(controller="cmc").arrays
+    consistent = dualarm.Simulator(
+        scenario.with_overrides({"controller.object.projection": "consistent"})
+    ).run(controller="cmc")
+    assert consistent.scenario.to_toml() != scenario.to_toml()
+    for name, values in consistent.arrays.items():
+        np.testing.assert_array_equal(values, box[name], err_msg=name)
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="measured: with rho_O x 10 the run stops at 3.59 s with the box (paper's estimator; "
+    "3.60 s with the wrist's), at 5.36 s (4.62 s) with the consistent projection, the mass on "
+    "its upper bound (1288.7 kg), on a non-finite valve command. With the arms' inertia "
+    "adaptation frozen the same gains run to 12 s: the object's and the arms' integrators share "
+    "one error (docs/results.md, the paper's estimator as good as it gets here)",
+)
+@pytest.mark.parametrize("estimator", ["paper", "wrist"])
+def test_ten_times_rho_o_runs_to_the_end(estimator: str) -> None:
+    r = ten_times_rho_o(estimator, "consistent")
     assert r.arrays["time"][-1] > 11.99
-    assert sum(inconsistent(r.arrays["object_estimates"]).values()) == 0

@@ -148,6 +148,23 @@ pub struct ObjectControlSpec {
     /// tracking error.
     #[serde(default = "wrist_gain")]
     pub wrist_gain: f64,
+    /// What keeps θ̂_O within bounds: the box alone, each parameter between its bounds (the
+    /// default), or the box and then the nearest consistent body.
+    #[serde(default)]
+    pub projection: Projection,
+}
+
+/// How θ̂_O is kept within bounds ([`ObjectControlSpec::projection`]).
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum Projection {
+    /// Each parameter between its bounds, alone (docs/theory.md §1.5).
+    #[default]
+    Box,
+    /// The box, then the nearest body with its centre of mass within the bound and a central
+    /// inertia that is positive definite and satisfies the triangle inequalities
+    /// ([`crate::consistent_body`]).
+    Consistent,
 }
 
 /// Which estimate of the object adapts ([`ObjectControlSpec::estimator`]).

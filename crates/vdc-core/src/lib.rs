@@ -5,6 +5,7 @@
 //! - [`virtual_decomposition`], [`arm_controller`]: the adaptive VDC of one arm (`docs/theory.md` §1.5–§1.7);
 //! - [`hydraulic_control`]: VDC of each valve-controlled actuator (§2.2–§2.3);
 //! - [`adaptation`], [`filters`], [`joint_reference`]: projection, signal filters, IK modes;
+//! - [`consistent_body`]: the projection that keeps the object's estimate a body (a departure);
 //! - [`object_controller`]: compliance motion control of the held object (eqs. 14–28, §5);
 //! - [`dual_arm`]: the contract every dual-arm controller keeps ([`dual_arm::DualArmController`]),
 //!   and its two implementations, [`pc`] (separate position control) and [`cmc`] (compliance
@@ -19,6 +20,7 @@
 pub mod adaptation;
 pub mod arm_controller;
 pub mod cmc;
+pub mod consistent_body;
 pub mod dual_arm;
 pub mod filters;
 pub mod gains;

@@ -5,7 +5,8 @@
 
 use crate::adaptation::Adaptation;
 use crate::arm_controller::{ArmController, ArmEstimates, FilterSettings};
-use crate::gains::{AdaptationSpec, ControllerSpec, Estimator};
+use crate::consistent_body::ConsistentBody;
+use crate::gains::{AdaptationSpec, ControllerSpec, Estimator, Projection};
 use crate::hydraulic_control::{
     ActuatorAdaptation, ActuatorController, ActuatorEstimates, ActuatorGains, ActuatorGeometry,
     CylinderParameters, ValveParameters,
@@ -294,6 +295,17 @@ pub fn object_controller(
             gain: o.wrist_gain,
             dt,
         }),
+    };
+    let controller = match o.projection {
+        Projection::Box => controller,
+        Projection::Consistent => {
+            let lower = &controller.adaptation.lower;
+            let inertia_floor = lower[10].min(lower[11]).min(lower[12]);
+            controller.with_consistent_body(ConsistentBody {
+                com_bound: o.com_bound_m,
+                inertia_floor,
+            })
+        }
     };
     Ok((controller, theta))
 }

@@ -34,6 +34,7 @@
 //! the rest.
 
 use crate::adaptation::Adaptation;
+use crate::consistent_body::ConsistentBody;
 use crate::filters::{Biquad, BiquadBank};
 use crate::wrist_estimator::{WristEstimator, WristEstimatorState, WristTick};
 use dualarm_model::internal_force::{Weight, internal_wrench, net_wrench, optimal_internal_map};
@@ -134,6 +135,9 @@ pub struct ObjectController {
     /// The wrist-sensor estimator whose prediction error joins the adaptation's signal (`None`:
     /// the paper's law, eq. (21)'s tracking error alone).
     pub wrist: Option<WristEstimator>,
+    /// The set θ̂_O is projected into after each step of the box (`None`: the box alone, the
+    /// paper's projection).
+    pub consistent: Option<ConsistentBody>,
     u: [Matrix6<f64>; 2],
     u_inverse: [Matrix6<f64>; 2],
     eta_map: Matrix6<f64>,
@@ -226,6 +230,7 @@ impl ObjectController {
             rate_damping,
             dt,
             wrist: None,
+            consistent: None,
             u,
             u_inverse,
             eta_map,
@@ -236,6 +241,14 @@ impl ObjectController {
     pub fn with_wrist(self, wrist: WristEstimator) -> Self {
         Self {
             wrist: Some(wrist),
+            ..self
+        }
+    }
+
+    /// This controller with θ̂_O kept a consistent body ([`ConsistentBody`]) after each step.
+    pub fn with_consistent_body(self, consistent: ConsistentBody) -> Self {
+        Self {
+            consistent: Some(consistent),
             ..self
         }
     }
@@ -371,6 +384,9 @@ impl ObjectController {
         }
         self.adaptation
             .update(&mut state.estimate, &signal, self.dt);
+        if let Some(c) = &self.consistent {
+            c.project(&mut state.estimate);
+        }
         out
     }
 }

@@ -765,6 +765,14 @@ pub const KEYS: &[Key] = &[
         "The wrist-sensor estimator's γ: its prediction error's weight beside the tracking error.",
     ),
     key(
+        "controller.object.projection",
+        "\"box\" or \"consistent\"",
+        "",
+        Some("\"box\""),
+        Other("\"box\" or \"consistent\""),
+        "What keeps θ̂_O within bounds: each parameter between its bounds alone (\"box\", the default), or the box and then the nearest physically consistent body, its centre of mass within com_bound_m and its central inertia positive definite within the triangle inequalities (docs/theory.md §5.9).",
+    ),
+    key(
         "controller.object_initial.mass",
         "number",
         "kg",
