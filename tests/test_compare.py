@@ -146,7 +146,11 @@ def test_the_summary_statistics_are_right_on_a_hand_made_table(tmp_path):
     assert "6 of 7 variants counted" in text and f"{rows[6]['variant']} (cmc failed" in text
     assert "| position error, max | mm | 1.5e+04 | 7.5e+03 | 4 of 6 | **50.0 %** |" in text
     assert "12.5 % to 65.0 %" in text
-    assert "PC 10 % and 10 %; CMC 2.5 % and 5 %" in text
+    # Within ±1.5 % at the end: CMC's 0 and −1 % of the six counted, none of PC's +10 %.
+    assert (
+        "PC 10 % and 10 %, within ±1.5 % at the end in 0 of 6; "
+        "CMC 2.5 % and 5 %, within ±1.5 % at the end in 2 of 6"
+    ) in text
     comparison.to_csv(tmp_path / "rows.csv")
     comparison.summary_csv(tmp_path / "summary.csv")
     with (tmp_path / "rows.csv").open() as f:
@@ -162,7 +166,8 @@ def test_the_summary_statistics_are_right_on_a_hand_made_table(tmp_path):
 def test_a_short_comparison_runs_the_right_scenarios_and_writes_four_files(tmp_path, capsys):
     chosen = variants()[:3]
     comparison = dualarm.compare(chosen, workers=2, duration=0.3, progress=True)
-    assert "6/6" in capsys.readouterr().err  # the progress bar: two runs per variant
+    # The progress bar: three runs per variant, PC, CMC and CMC with the wrist estimator.
+    assert "9/9" in capsys.readouterr().err
     assert comparison.excluded == [] and comparison.duration == 0.3
     # Every metric the core declares for both controllers; at least Table II's and the RMS.
     keys = [m.key for m in comparison.metrics]
@@ -170,14 +175,21 @@ def test_a_short_comparison_runs_the_right_scenarios_and_writes_four_files(tmp_p
     for key in ("internal_moment_max_nm", "internal_force_rms_n", "position_error_max_excl_step_m"):
         assert key in keys
     # The first variant is the paper itself: the same metrics as a run of its own, per controller.
-    for kind in ("pc", "cmc"):
+    for label, kind, overrides in (
+        ("pc", "pc", {}),
+        ("cmc", "cmc", {}),
+        ("cmc-wrist", "cmc", {"controller.object.estimator": "wrist"}),
+    ):
         alone = dualarm.Simulator(
-            dualarm.Scenario.load("paper").with_overrides({"trajectory.duration": 0.3})
+            dualarm.Scenario.load("paper").with_overrides({"trajectory.duration": 0.3, **overrides})
         ).run(controller=kind, progress=False)
-        got = comparison.runs[kind][0]
+        got = comparison.runs[label][0]
         assert got.completed
         for m in comparison.metrics:
             assert got.metrics[m.key] == alone.metrics()[m.key], (kind, m.key)
+    # The wrist sensors weigh the object within the hold; the paper's law has barely moved.
+    wrist, paper = (comparison.runs[c][0].mass_error_pct() for c in ("cmc-wrist", "cmc"))
+    assert abs(wrist) < 0.5 * abs(paper)
     for i, v in enumerate(chosen):
         assert comparison.runs["cmc"][i].value("true_mass_kg") == v.mass_kg
         assert "mass_estimate_final_kg" in comparison.runs["cmc"][i].metrics
@@ -189,11 +201,13 @@ def test_a_short_comparison_runs_the_right_scenarios_and_writes_four_files(tmp_p
     for name in ("compare.csv", "compare-summary.csv", "compare.md", "compare.png"):
         assert (tmp_path / name).stat().st_size > 200, name
     rows = comparison.rows()
-    for s in comparison.summary():
-        key = s["metric"]
-        lower = sum(r[f"cmc_{key}"] < r[f"pc_{key}"] for r in rows)
+    summary = comparison.summary()
+    assert {s["controller"] for s in summary} == {"cmc", "cmc-wrist"}
+    for s in summary:
+        key, c = s["metric"], s["controller"]
+        lower = sum(r[f"{c}_{key}"] < r[f"pc_{key}"] for r in rows)
         assert s["n"] == 3 and s["lower"] == lower
-        reductions = [100 * (1 - r[f"cmc_{key}"] / r[f"pc_{key}"]) for r in rows]
+        reductions = [100 * (1 - r[f"{c}_{key}"] / r[f"pc_{key}"]) for r in rows]
         assert s["median_reduction_pct"] == pytest.approx(statistics.median(reductions))
     # 0.3 s in the hold: the estimate has barely left its guess (80 %, 50 %, 75 %).
     for row, v in zip(rows, chosen, strict=True):

@@ -330,7 +330,9 @@ def main(argv: list[str] | None = None) -> int:
     reproduce.add_argument("--out", type=Path, default=None, help="output folder (default: new)")
     reproduce.add_argument("--no-plots", action="store_true")
     comp = sub.add_parser(
-        "compare", help="PC against CMC over a built-in set of object variants, in parallel"
+        "compare",
+        help="PC against CMC, with the paper's and the wrist-sensor estimator, over a built-in "
+        "set of object variants, in parallel",
     )
     comp.add_argument("--out", type=Path, default=None, help="output folder (default: a new one)")
     comp.add_argument("--workers", type=int, default=None, help="parallel runs (default: CPUs)")

@@ -1,12 +1,15 @@
-"""The comparison over many objects: PC against CMC on a built-in set of object variants.
+"""The comparison over many objects: PC against CMC, with each of its estimators of the object, on a
+built-in set of object variants.
 
 ``dualarm.compare()`` runs every controller on every :class:`Variant` of :func:`variants` (object
 masses of 200-600 kg with the inertia scaled with the mass, centres of mass up to 5 cm off {O},
 initial guesses at 50-150 % of each variant's truth, sensor noise off and on with different
-seeds) in parallel with :func:`dualarm.run_many`, and returns a :class:`Comparison`: one row per
-variant, and per metric in how many variants CMC is lower than PC, the median reduction
-``1 - cmc / pc`` and its spread (25th and 75th percentiles). It writes them as CSV and markdown
-and draws one panel per metric, PC against CMC per variant with the diagonal.
+seeds) in parallel with :func:`dualarm.run_many` (by default PC, CMC and ``cmc-wrist``: CMC with
+the wrist-sensor estimator, a label of :data:`.objects.CONFIGURATIONS`), and returns a
+:class:`Comparison`: one row per variant, and per metric in how many variants CMC is lower than
+PC, the median reduction ``1 - cmc / pc`` and its spread (25th and 75th percentiles). It writes
+them as CSV and markdown and draws one panel per metric, PC against CMC per variant with the
+diagonal.
 
 ``dualarm compare --out DIR`` does the same from the command line.
 
@@ -46,12 +49,13 @@ __all__ = [
 
 def compare(
     variants: Iterable[Variant] | None = None,
-    controllers: Sequence[str] = ("pc", "cmc"),
+    controllers: Sequence[str] = ("pc", "cmc", "cmc-wrist"),
     workers: int | None = None,
     progress: bool | None = None,
     duration: float | None = None,
 ) -> Comparison:
-    """Runs every controller on every variant (default: :func:`variants` of ``paper``) with
+    """Runs every controller (a registry name or a :data:`.objects.CONFIGURATIONS` label; the
+    first is the baseline) on every variant (default: :func:`variants` of ``paper``) with
     :func:`dualarm.run_many`, `workers` at a time (default one per CPU), with a tqdm progress bar
     on stderr (`progress` None: only on a terminal); `duration` (s), when given, replaces every
     run's length. Only the metrics of each run are kept. Ctrl-C stops the runs and returns what

@@ -6,6 +6,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 from dualarm._core import metric_info
+from dualarm.comparison.objects import controller_kind
 
 
 @dataclass(frozen=True)
@@ -49,6 +50,7 @@ def available_metrics(controllers: Sequence[str] = ("pc", "cmc")) -> tuple[Metri
     """The :data:`METRICS` that ``dualarm.metric_info()`` declares for every one of
     `controllers` (an older core lacks some of the "outside the step" maxima)."""
     info = metric_info()
+    kinds = [controller_kind(c) for c in controllers]
     return tuple(
-        m for m in METRICS if m.key in info and all(c in info[m.key]["runs"] for c in controllers)
+        m for m in METRICS if m.key in info and all(c in info[m.key]["runs"] for c in kinds)
     )

@@ -32,6 +32,28 @@ COM_OFFSETS: tuple[tuple[float, float, float], ...] = (
 )
 
 
+#: The runs a comparison may name beside the registry's controllers: a label, its controller
+#: (``controller.kind``) and the overrides that make it. ``cmc-wrist`` is CMC with the
+#: wrist-sensor estimator beside the paper's law (docs/theory.md §5.8).
+CONFIGURATIONS: dict[str, tuple[str, dict[str, object]]] = {
+    "cmc-wrist": ("cmc", {"controller.object.estimator": "wrist"}),
+}
+
+#: How the reports name a run's controller or configuration.
+LABELS: dict[str, str] = {"cmc-wrist": "CMC (wrist)"}
+
+
+def controller_kind(controller: str) -> str:
+    """The registry controller a comparison's `controller` (a controller or a
+    :data:`CONFIGURATIONS` label) runs."""
+    return CONFIGURATIONS.get(controller, (controller, {}))[0]
+
+
+def label(controller: str) -> str:
+    """How the reports name `controller`: ``PC``, ``CMC``, ``CMC (wrist)``."""
+    return LABELS.get(controller, controller.upper())
+
+
 @dataclass(frozen=True)
 class Variant:
     """One object the controllers carry, and the controller's initial guess of it.
@@ -74,12 +96,15 @@ class Variant:
         return math.hypot(*self.com_m)
 
     def scenario(self, controller: str | None = None, duration: float | None = None) -> Scenario:
-        """The base with the overrides, the controller (``controller.kind``) and the run's
-        length (``trajectory.duration``, s) when given. Raises ValueError naming a bad key."""
+        """The base with the overrides, the controller (``controller.kind``, or a
+        :data:`CONFIGURATIONS` label and its overrides) and the run's length
+        (``trajectory.duration``, s) when given. Raises ValueError naming a bad key."""
         base = Scenario.load(self.base) if isinstance(self.base, str) else self.base
         overrides = dict(self.overrides)
         if controller is not None:
-            overrides["controller.kind"] = controller
+            kind, extra = CONFIGURATIONS.get(controller, (controller, {}))
+            overrides.update(extra)
+            overrides["controller.kind"] = kind
         if duration is not None:
             overrides["trajectory.duration"] = float(duration)
         return base.with_overrides(overrides)

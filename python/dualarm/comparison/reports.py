@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from dualarm.comparison.objects import label
 from dualarm.comparison.runs import ComparisonRuns
 
 if TYPE_CHECKING:
@@ -32,7 +33,7 @@ class Comparison(ComparisonRuns):
 
     def summary_markdown(self) -> str:
         """The summary table in markdown, with the variants left out and the mass errors."""
-        names = {c: c.upper() for c in self.controllers}
+        names = {c: label(c) for c in self.controllers}
         lines = []
         for c in self.controllers[1:]:
             b, o = names[self.baseline], names[c]
@@ -59,10 +60,13 @@ class Comparison(ComparisonRuns):
         parts = []
         for c in estimating:
             part = f"{names[c]} {_fmt(mass[c][0], 2)} % and {_fmt(mass[c][1], 2)} %"
+            errors = [self.runs[c][i].mass_error_pct() for i in self.counted()]
+            within = sum(abs(e) <= 1.5 for e in errors if math.isfinite(e))
+            part += f", within ±1.5 % at the end in {within} of {len(errors)}"
             flags = [self.runs[c][i].metrics.get("mass_converged") for i in self.counted()]
             if any(f is not None for f in flags):
                 part += (
-                    f", within ±1.5 % over the last 2 s (mass_converged) in "
+                    f", over the last 2 s (mass_converged) in "
                     f"{sum(f is True for f in flags)} of {len(flags)}"
                 )
             parts.append(part)
@@ -97,11 +101,11 @@ class Comparison(ComparisonRuns):
 
     def to_markdown(self) -> str:
         """The summary table, then one row per variant (each metric as baseline / other)."""
-        names = [c.upper() for c in self.controllers]
+        names = [label(c) for c in self.controllers]
         head = ["variant", "mass (kg)", "com (mm)", "guess", "noise seed"]
         head += [f"{m.label} ({m.shown_unit}) {' / '.join(names)}" for m in self.metrics]
         estimating = self.estimating()
-        head += [f"{c.upper()} mass error (%)" for c in estimating] + ["status"]
+        head += [f"{label(c)} mass error (%)" for c in estimating] + ["status"]
         lines = [
             "## Summary",
             "",
@@ -180,12 +184,12 @@ class Comparison(ComparisonRuns):
                 ax.set_aspect("equal", adjustable="box")
             s = summary[m.key]
             ax.set_title(
-                f"{m.label}\n{other.upper()} lower in {s['lower']} of {s['n']}, median "
+                f"{m.label}\n{label(other)} lower in {s['lower']} of {s['n']}, median "
                 f"{_pct(float(s['median_reduction_pct']))}",
                 fontsize=9,
             )
-            ax.set_xlabel(f"{self.baseline.upper()} [{m.shown_unit}]")
-            ax.set_ylabel(f"{other.upper()} [{m.shown_unit}]")
+            ax.set_xlabel(f"{label(self.baseline)} [{m.shown_unit}]")
+            ax.set_ylabel(f"{label(other)} [{m.shown_unit}]")
             ax.grid(True, alpha=0.3, which="both")
         for ax in axes[len(self.metrics) :]:
             ax.set_visible(False)
@@ -196,7 +200,7 @@ class Comparison(ComparisonRuns):
             shrink=0.6,
         )
         fig.suptitle(
-            f"{other.upper()} against {self.baseline.upper()} over {int(ok.sum())} variants "
+            f"{label(other)} against {label(self.baseline)} over {int(ok.sum())} variants "
             "(below the diagonal: lower)"
         )
         if path is not None:
