@@ -6,9 +6,12 @@ Timings are not asserted against targets: speed is measured by criterion (docs/s
 from __future__ import annotations
 
 import json
+import shutil
+
+import pytest
 
 import dualarm
-from dualarm import _native, bench
+from dualarm import _native, bench, instructions
 from dualarm.cli import main
 
 KEYS = {
@@ -83,3 +86,36 @@ def test_the_cli_prints_one_json_object(capsys) -> None:
     assert main(args) == 0
     r = json.loads(capsys.readouterr().out)
     assert KEYS <= r.keys() and r["scenario"] == "paper" and r["controller"] == "cmc"
+
+
+INSTRUCTIONS = (
+    "plant_period_instructions",
+    "control_tick_instructions",
+    "closed_loop_tick_instructions",
+)
+
+
+@pytest.mark.skipif(shutil.which("valgrind") is None, reason="valgrind is not on PATH")
+def test_callgrind_counts_a_period_and_the_ticks() -> None:
+    r = instructions.count("paper", "cmc")
+    assert r["instructions_reason"] is None
+    plant, control, closed = (r[k] for k in INSTRUCTIONS)
+    # docs/speed.md's counts: about 216 k, 74 k and 300 k. A closed-loop tick is a plant period,
+    # a controller tick (in other states here) and the watch and the log.
+    assert 1e5 < plant < 1e6 and 2e4 < control < 5e5
+    assert 0.9 * (plant + control) < closed < 2 * plant + control
+
+
+def test_without_valgrind_the_counts_are_none_and_say_why(monkeypatch) -> None:
+    monkeypatch.setattr(instructions.shutil, "which", lambda _: None)
+    r = instructions.count("paper", "cmc")
+    assert all(r[k] is None for k in INSTRUCTIONS)
+    assert r["instructions_reason"] == "valgrind is not on PATH"
+    short = dualarm.Scenario.load("paper").with_overrides({"trajectory.duration": 0.2})
+    report = bench.report(short, "cmc", repeats=1, runs=1, reproduce=False, instructions=True)
+    assert "not counted: valgrind is not on PATH" in bench.text(report)
+
+
+def test_a_bad_quantity_names_its_field() -> None:
+    with pytest.raises(ValueError, match="what"):
+        dualarm._core.instruction_batch(dualarm.Scenario.load("paper"), "cmc", "tick", 1)

@@ -28,6 +28,7 @@ from dualarm._core import (
     closed_loop_tick_us,
     speed_report,
 )
+from dualarm.instructions import count as count_instructions
 from dualarm.reproduce import reproduce as reproduce_paper
 from dualarm.simulation import Simulator
 
@@ -52,6 +53,7 @@ def report(
     runs: int = 3,
     reproduce: bool = True,
     mujoco: bool = False,
+    instructions: bool = False,
 ) -> dict[str, object]:
     """The speed report of `controller` on `scenario` as one flat dict (µs, s, MB): the
     medians ``control_tick_us``, ``plant_period_us``, ``closed_loop_tick_us`` with their
@@ -60,7 +62,11 @@ def report(
     ``python_run_s`` against ``rust_run_s``, ``reproduce_wall_s`` (None without `reproduce`),
     ``peak_rss_mb``, and the machine and build. With `mujoco`, :func:`mujoco_comparison`'s
     ``mujoco_step_us`` (MuJoCo's rigid step on the MJCF export) and ``mujoco_ratio``, our full
-    closed-loop tick over it (the project's target: at most 2), from `repeats` paired timings."""
+    closed-loop tick over it (the project's target: at most 2), from `repeats` paired timings.
+    With `instructions`, :func:`dualarm.instructions.count`'s callgrind counts
+    (``plant_period_instructions``, ``control_tick_instructions``,
+    ``closed_loop_tick_instructions``, None with ``instructions_reason`` without valgrind), of
+    the build this package loads (``build``)."""
     s = Scenario.load(scenario) if isinstance(scenario, str) else scenario
     core = speed_report(s, controller, repeats, runs)
     out: dict[str, object] = {}
@@ -78,6 +84,8 @@ def report(
     out["reproduce_wall_s"] = _reproduce_wall() if reproduce else None
     if mujoco:
         out.update(mujoco_comparison(s, controller, repeats))
+    if instructions:
+        out.update(count_instructions(s, controller))
     out["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     out.update(
         scenario=s.name,
@@ -199,6 +207,16 @@ def text(r: dict[str, object]) -> str:
             f"max {r['mujoco_ratio_max']:.2f}; median over {len(r['mujoco_pairs'])} pairs "
             "of our run and MuJoCo's, each timed back to back)"
         )
+    if "closed_loop_tick_instructions" in r:
+        if r["instructions_reason"] is None:
+            for label, key in (
+                ("controller tick", "control_tick_instructions"),
+                ("plant period", "plant_period_instructions"),
+                ("closed-loop tick", "closed_loop_tick_instructions"),
+            ):
+                lines.append(f"  {label:<22}{r[key]:>9,} instructions (callgrind)")
+        else:
+            lines.append(f"  {'instructions':<22}not counted: {r['instructions_reason']}")
     if r["reproduce_wall_s"] is not None:
         lines.append(f"  {'reproduce --no-plots':<22}{r['reproduce_wall_s']:>9.2f} s")
     lines.append(f"  {'peak memory':<22}{r['peak_rss_mb']:>9.1f} MB")

@@ -192,6 +192,24 @@ pub(crate) fn closed_loop_tick_us(
     Ok(1e6 * wall / ticks.max(1) as f64)
 }
 
+/// `n` plant periods, controller ticks or closed-loop ticks (`what`: "plant_period",
+/// "control_tick", "closed_loop_tick") of `controller` on `scenario`, each set up afresh: what
+/// `dualarm bench --instructions` has callgrind count (GIL released).
+#[pyfunction]
+#[pyo3(signature = (scenario, controller, what, n))]
+pub(crate) fn instruction_batch(
+    py: Python<'_>,
+    scenario: &PyScenario,
+    controller: &str,
+    what: &str,
+    n: usize,
+) -> PyResult<()> {
+    let what = dualarm_sim::speed::Counted::parse(what).map_err(scenario_error)?;
+    let setup = scenario.setup();
+    py.detach(|| dualarm_sim::speed::instruction_batch(setup, controller, what, n))
+        .map_err(scenario_error)
+}
+
 /// The speed report's timings of `controller` on `scenario` (GIL released): per controller tick,
 /// plant period and closed-loop tick, the median, smallest and largest over `repeats` batches
 /// (µs), whole runs over `runs` (s), the real-time factor and the evaluations per period.

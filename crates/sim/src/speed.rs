@@ -200,3 +200,68 @@ pub fn timed_run(setup: &Setup, kind: &str) -> Result<(f64, usize), ScenarioErro
     r.advance(usize::MAX);
     Ok((start.elapsed().as_secs_f64(), r.log().ticks()))
 }
+
+/// What [`instruction_batch`] repeats: one of the three things the report times.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Counted {
+    /// Plant periods with the valves closed, from rest ([`plant_case`]).
+    PlantPeriod,
+    /// Controller ticks on the readings of [`tick_case`] 500 ticks in.
+    ControlTick,
+    /// Ticks of a whole closed-loop run (plant, controller, watch, log) from its start.
+    ClosedLoopTick,
+}
+
+impl Counted {
+    /// The name `dualarm bench --instructions` reports it under.
+    pub fn parse(name: &str) -> Result<Self, ScenarioError> {
+        match name {
+            "plant_period" => Ok(Self::PlantPeriod),
+            "control_tick" => Ok(Self::ControlTick),
+            "closed_loop_tick" => Ok(Self::ClosedLoopTick),
+            _ => Err(ScenarioError::new(
+                "what",
+                format!(
+                    "must be \"plant_period\", \"control_tick\" or \"closed_loop_tick\", got {name:?}"
+                ),
+            )),
+        }
+    }
+}
+
+/// Sets up `what` for `kind` on `setup` and runs `n` of it, for an instruction counter: callgrind
+/// collecting inside this function only (`--toggle-collect`), twice with different `n`, so that
+/// the set-up, counted in both, cancels in the difference. Never inlined, so that its name stays
+/// in the binary.
+#[inline(never)]
+pub fn instruction_batch(
+    setup: &Setup,
+    kind: &str,
+    what: Counted,
+    n: usize,
+) -> Result<(), ScenarioError> {
+    match what {
+        Counted::PlantPeriod => {
+            let mut plant = plant_case(setup)?;
+            let closed = [[0.0; 7]; 2];
+            for _ in 0..n {
+                let _ = black_box(plant.step(black_box(&closed)));
+            }
+        }
+        Counted::ControlTick => {
+            let mut case = tick_case(setup, kind, 500)?;
+            for _ in 0..n {
+                black_box(
+                    case.control
+                        .control()
+                        .tick(black_box(&case.readings), &case.desired),
+                );
+            }
+        }
+        Counted::ClosedLoopTick => {
+            let mut r = DualArmRun::new(setup, Some(kind))?;
+            black_box(r.advance(n));
+        }
+    }
+    Ok(())
+}
