@@ -61,11 +61,9 @@ impl ConsistentBody {
             return false;
         }
         let i = inertia.unwrap_or(body.inertia);
-        if moved_com {
-            for k in 0..3 {
-                if com[k] != body.com[k] {
-                    theta[1 + k] = m * com[k];
-                }
+        for k in 0..3 {
+            if com[k] != body.com[k] {
+                theta[1 + k] = m * com[k];
             }
         }
         theta[7] = m * com.x * com.y - i[(0, 1)];
