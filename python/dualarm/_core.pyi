@@ -212,6 +212,73 @@ class Run:
     def time(self) -> float: ...
     def snapshot(self) -> Snapshot: ...
     def restore(self, snapshot: Snapshot) -> None: ...
+    def set_residual(self, residual: npt.NDArray[np.float64]) -> None:
+        """Adds `residual` (14, arm by arm) to the controller's commands before the valves'
+        clip from the next tick on; an exact zero leaves a command bit for bit."""
+    def hold_valves(self, commands: npt.NDArray[np.float64]) -> None:
+        """Holds these valve commands (14, clipped to ±1); the controller runs on unheard."""
+    def release_valves(self) -> None:
+        """The controller's commands reach the valves again."""
+    def agent_view(
+        self,
+    ) -> tuple[
+        npt.NDArray[np.float64],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.float64],
+    ]:
+        """(observation, truth, last tick's applied commands, measured η − η_opt), named by
+        :func:`agent_names`, without copying the log."""
+
+class AgentSpec:
+    """How a learning agent's steps run and are scored (``dualarm.gym``): action mode
+    ("residual" or "valves"), ticks per step, residual bound, reward weights (w_p 1/m², w_o
+    1/rad², w_f 1/N², w_u) and termination bounds (m, N)."""
+
+    def __init__(
+        self,
+        action: str,
+        ticks_per_step: int,
+        residual_bound: float,
+        weights: list[float],
+        max_position_error: float,
+        max_internal_force: float,
+    ) -> None: ...
+    def step(
+        self,
+        run: Run,
+        action: npt.NDArray[np.float64],
+        previous: npt.NDArray[np.float64],
+    ) -> tuple[
+        npt.NDArray[np.float64],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.float64],
+        float,
+        npt.NDArray[np.float64],
+        str | None,
+        bool,
+    ]:
+        """One step: (observation, truth, applied, reward, reward terms, termination reason or
+        None, truncated)."""
+    def step_many(
+        self,
+        runs: list[Run],
+        actions: npt.NDArray[np.float64],
+        previous: npt.NDArray[np.float64],
+        threads: int = 2,
+    ) -> tuple[
+        npt.NDArray[np.float64],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.float64],
+        list[str | None],
+        list[bool],
+    ]:
+        """Each run's step, the runs spread over `threads` threads, stacked row by row."""
+
+def agent_names() -> tuple[list[str], list[str]]:
+    """The names of an agent's observation and of its truth."""
 
 class Snapshot:
     """A closed loop's state at one tick: the continuous states, named, and the rest kept whole."""

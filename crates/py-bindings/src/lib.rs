@@ -2,6 +2,7 @@
 //! converts arguments and results (through [`convert`], its one conversion module), maps errors
 //! to `ValueError` and releases the GIL around long runs.
 
+mod agent;
 mod catalogue;
 mod convert;
 mod hydraulics;
@@ -63,6 +64,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<plant::PyPlant>()?;
     m.add_class::<run::PyRun>()?;
     m.add_class::<run::PySnapshot>()?;
+    m.add_class::<agent::PyAgentSpec>()?;
     for f in [
         wrap_pyfunction!(vdc::u_transform, m)?,
         wrap_pyfunction!(vdc::body_regressor, m)?,
@@ -86,6 +88,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run::speed_report, m)?)?;
     m.add_function(wrap_pyfunction!(run::closed_loop_tick_us, m)?)?;
     m.add_function(wrap_pyfunction!(run::linearize, m)?)?;
+    m.add_function(wrap_pyfunction!(agent::agent_names, m)?)?;
     m.add_function(wrap_pyfunction!(hydraulics::nu, m)?)?;
     m.add_function(wrap_pyfunction!(hydraulics::flow_coefficient, m)?)?;
     m.add_function(wrap_pyfunction!(hydraulics::cylinder_derivative, m)?)?;

@@ -5,7 +5,7 @@
 use crate::convert::{self, dict};
 use crate::model::PyScenario;
 use crate::{scenario_error, value_error};
-use dualarm_sim::closed_loop::ClosedLoop;
+use dualarm_sim::closed_loop::{ClosedLoop, ValveOverride};
 use dualarm_sim::linearize::LinearizeOptions;
 use dualarm_sim::snapshot::Snapshot;
 use numpy::{PyArray1, PyReadonlyArray1};
@@ -16,7 +16,7 @@ use pyo3::types::PyDict;
 /// a dual-arm one (`pc`, `pc-adaptive`, `cmc`).
 #[pyclass(name = "Run", module = "dualarm._core")]
 pub(crate) struct PyRun {
-    inner: Box<dyn ClosedLoop + Sync>,
+    pub(crate) inner: Box<dyn ClosedLoop + Sync>,
 }
 
 #[pymethods]
@@ -56,6 +56,41 @@ impl PyRun {
     /// controller): the log drops the rows after its tick where it still holds them.
     fn restore(&mut self, snapshot: &PySnapshot) -> PyResult<()> {
         self.inner.restore(&snapshot.inner).map_err(value_error)
+    }
+
+    /// Adds `residual` (14 entries, arm by arm) to the controller's commands before the valves'
+    /// clip, from the next tick on; an entry exactly zero leaves its command untouched, bit for
+    /// bit.
+    fn set_residual(&mut self, residual: PyReadonlyArray1<'_, f64>) -> PyResult<()> {
+        let v = residual.as_slice().map_err(value_error)?.to_vec();
+        self.inner
+            .set_valve_override(ValveOverride::Offset(v))
+            .map_err(scenario_error)
+    }
+
+    /// Holds the valve commands `commands` (14 entries, arm by arm, clipped to ±1) from the next
+    /// tick on; the controller runs on, unheard.
+    fn hold_valves(&mut self, commands: PyReadonlyArray1<'_, f64>) -> PyResult<()> {
+        let v = commands.as_slice().map_err(value_error)?.to_vec();
+        self.inner
+            .set_valve_override(ValveOverride::Hold(v))
+            .map_err(scenario_error)
+    }
+
+    /// Gives the valves the controller's commands again (no residual, nothing held).
+    fn release_valves(&mut self) -> PyResult<()> {
+        self.inner
+            .set_valve_override(ValveOverride::Controller)
+            .map_err(scenario_error)
+    }
+
+    /// What a learning agent sees now, without copying the log: (observation, truth, the last
+    /// tick's applied valve commands, η − η_opt from the measured wrist wrenches), named by
+    /// `agent_names()`. A ScenarioError for a single-arm run.
+    #[allow(clippy::type_complexity)]
+    fn agent_view<'py>(&self, py: Python<'py>) -> PyResult<crate::agent::ViewArrays<'py>> {
+        let v = dualarm_sim::agent::view(&*self.inner).map_err(scenario_error)?;
+        Ok(crate::agent::view_arrays(py, &v))
     }
 
     /// Runs up to `ticks` more control periods with the GIL released; returns how many ran.

@@ -219,6 +219,12 @@ pub trait ClosedLoop: Send {
     /// the run's valves. A snapshot keeps the run's override, and a restore sets it back.
     fn set_valve_override(&mut self, valves: ValveOverride) -> Result<(), ScenarioError>;
 
+    /// What a learning agent sees of the run now ([`crate::agent`]); `None` for a run that
+    /// offers no view (the single arm's).
+    fn agent_view(&self) -> Option<crate::agent::AgentView> {
+        None
+    }
+
     /// The bounds its adaptations clip the logged estimates to (none by default: the dual-arm
     /// runs log no bounded estimate channel).
     fn estimate_bounds(&self) -> Vec<EstimateBounds> {

@@ -22,6 +22,7 @@ use dualarm_plant::environment::Environment;
 use dualarm_plant::model::Grasp;
 use nalgebra::{Matrix6, SVector};
 
+mod agent;
 mod snapshot;
 
 crate::log::declare_channels! {
@@ -173,6 +174,8 @@ pub struct DualArmRun<E = Box<dyn Environment>> {
     wrenches: WrenchStats,
     record: RunRecord,
     valves: ValveOverride,
+    /// What a learning agent's view needs ([`crate::agent`]); no part of the loop's results.
+    agent: agent::AgentParts,
 }
 
 impl DualArmRun {
@@ -277,6 +280,7 @@ impl<E: Environment + Clone + 'static> DualArmRun<E> {
             watch: Watch::new(machine.arms.to_vec(), rigid.then_some(grasp), dt),
             record: RunRecord::new(layout, s.trajectory.duration, dt, s.log.every)?,
             valves: ValveOverride::Controller,
+            agent: agent::AgentParts::of(setup),
         })
     }
 
@@ -431,6 +435,7 @@ impl<E: Environment + Clone + 'static> ClosedLoop for DualArmRun<E> {
         let t = self.plant.time();
         let m = self.plant.measurements();
         let ms = [m.arm(0), m.arm(1)];
+        self.agent.rates.feed(&m.q);
         let desired = self.path.at(t);
         let out = self.control.tick(&ms, &desired);
         let truth = self.plant.truth();
@@ -541,6 +546,7 @@ impl<E: Environment + Clone + 'static> ClosedLoop for DualArmRun<E> {
         let unsaturated = out.arms.map(|a| a.commands_unsaturated);
         self.valves
             .apply(commands.as_flattened_mut(), unsaturated.as_flattened());
+        self.agent.applied.copy_from_slice(commands.as_flattened());
         self.plant
             .step(&commands)
             .map_err(|e| RunError::plant(t, e))
@@ -583,6 +589,10 @@ impl<E: Environment + Clone + 'static> ClosedLoop for DualArmRun<E> {
 
     fn metrics(&self) -> Option<Metrics> {
         DualArmRun::metrics(self)
+    }
+
+    fn agent_view(&self) -> Option<crate::agent::AgentView> {
+        Some(self.view())
     }
 
     fn snapshot(&self) -> crate::snapshot::Snapshot {

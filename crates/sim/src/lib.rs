@@ -9,9 +9,11 @@
 //! - [`closed_loop`], [`dual_arm_run`], [`single_arm_run`]: the runs;
 //! - [`log`], [`metrics`], [`catalogue`]: declared channels and metrics, and their listing;
 //! - [`linearize`]: the loop linearised about a point of a run (A by central differences);
+//! - [`agent`]: a learning agent's observation, reward and steps over a dual-arm run;
 //! - [`design_report`]: kinematic and static sizing along a scenario's path.
 #![deny(missing_docs)]
 
+pub mod agent;
 pub mod catalogue;
 pub mod clearance;
 pub mod closed_loop;

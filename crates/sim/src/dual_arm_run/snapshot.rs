@@ -34,6 +34,7 @@ impl<E: Environment + Clone + 'static> DualArmRun<E> {
             wrenches: self.wrenches,
             record: self.record.without_rows(),
             valves: self.valves.clone(),
+            agent: self.agent.clone(),
         }
     }
 
