@@ -14,7 +14,7 @@ step "python environment ($VENV)"
 # run here, none skipped.
 "$VENV/bin/python" -m pip install --quiet "maturin>=1.9,<2" numpy tqdm pytest hypothesis matplotlib \
     ruff "pandas>=2" "pyarrow>=14" "rerun-sdk>=0.46,<0.47" "dask[distributed]>=2024" \
-    "imageio-ffmpeg>=0.5" "mujoco>=3"
+    "imageio-ffmpeg>=0.5" "mujoco>=3" "gymnasium>=1.1"
 
 step "cargo fmt --check"
 cargo fmt --all --check

@@ -69,3 +69,10 @@ __all__ = [
     "variants",
     "vdc",
 ]
+
+# Gymnasium ≥ 1.0 loads no entry-point plugins: the environment registers itself on import of
+# dualarm where Gymnasium is already imported (importing it here would slow every `dualarm`
+# command by its ~0.3 s import); `import dualarm.gym` or the id "dualarm.gym:dualarm/Carry-v0"
+# registers it otherwise (docs/gym.md).
+if "gymnasium" in __import__("sys").modules:
+    from dualarm import gym as _gym  # noqa: E402, F401

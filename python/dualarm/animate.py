@@ -285,6 +285,15 @@ def _scene(result: RunRecord, frames: dict[str, np.ndarray], dpi: int) -> tuple[
     return fig, update
 
 
+def frame(result: RunRecord, tick: int, dpi: int = 80) -> np.ndarray:
+    """The picture :func:`animate` draws at `tick`, as an RGB array (height, width, 3) of
+    uint8: what a Gymnasium environment's ``render()`` returns."""
+    fig, update = _scene(result, machine_frames(result, [tick]), dpi)
+    update(0)
+    fig.canvas.draw()
+    return np.asarray(fig.canvas.buffer_rgba())[..., :3].copy()
+
+
 def _ffmpeg() -> str | None:
     """The ffmpeg an .mp4 is written with: the one matplotlib finds (a system install), else
     the binary the imageio-ffmpeg package ships, else None."""

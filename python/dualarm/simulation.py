@@ -137,12 +137,15 @@ class Result:
     #: at its last tick, for :func:`resume`; None for a finished or failed run, or an engine
     #: whose state cannot be saved (rapier).
     state: SavedState | None = None
+    #: What made the run besides its scenario, when something did: a ``dualarm.gym`` episode's
+    #: action mode, ticks per step, residual bound, reward weights and termination bounds.
+    environment: dict | None = None
 
     def manifest(self) -> dict[str, object]:
         """The run's provenance: format version, time, host, platform, package version, git
         revision and local changes of the build, seed, scenario name and controller (the full
-        scenario is :attr:`scenario_toml`)."""
-        return {
+        scenario is :attr:`scenario_toml`), and the :attr:`environment` where there is one."""
+        out: dict[str, object] = {
             "format_version": FORMAT_VERSION,
             "created": self.created,
             "host": self.host,
@@ -154,6 +157,9 @@ class Result:
             "scenario_name": self.scenario_name,
             "controller": self.controller,
         }
+        if self.environment is not None:
+            out["environment"] = self.environment
+        return out
 
     def to_dataframe(self) -> pd.DataFrame:
         """The time series as a pandas DataFrame indexed by ``time`` (s): one column per entry
@@ -329,6 +335,7 @@ class Result:
             stop=meta.get("stop"),
             chunks=list(chunks),
             state=state,
+            environment=meta.get("environment"),
         )
 
 
@@ -695,6 +702,22 @@ class Run:
         """Sets the run to `snapshot` (of this run, or of a run of the same scenario and
         controller); the log drops the rows after the snapshot's tick where it holds them."""
         self._loop.restore(snapshot)
+
+    def set_residual(self, residual: np.ndarray) -> None:
+        """Adds `residual` (14 entries: arm 1's J1…J7, then arm 2's) to the controller's valve
+        commands before the valves' clip to ±1, from the next tick on; an entry exactly zero
+        leaves its command bit for bit as the controller gave it. The log shows the
+        controller's commands."""
+        self._loop.set_residual(np.asarray(residual, dtype=np.float64))
+
+    def hold_valves(self, commands: np.ndarray) -> None:
+        """Gives the valves `commands` (14, arm-major, clipped to ±1) from the next tick on; the
+        controller runs on, its commands unheard."""
+        self._loop.hold_valves(np.asarray(commands, dtype=np.float64))
+
+    def release_valves(self) -> None:
+        """Gives the valves the controller's commands again."""
+        self._loop.release_valves()
 
     def result(self) -> Result:
         """The :class:`Result` of the ticks run so far (``completed`` once the run is finished)."""
