@@ -327,19 +327,29 @@ pub fn step_many(
     let n = runs.len();
     let per = n.div_ceil(threads.max(1)).max(1);
     let mut out: Vec<Option<Result<Step, ScenarioError>>> = (0..n).map(|_| None).collect();
+    let step_chunk = |runs: &mut [&mut Box<dyn ClosedLoop + Sync>],
+                      slots: &mut [Option<Result<Step, ScenarioError>>],
+                      actions: &[&[f64]],
+                      previous: &[[f64; 2 * DOF]]| {
+        for (((run, slot), action), previous) in
+            runs.iter_mut().zip(slots).zip(actions).zip(previous)
+        {
+            *slot = Some(step(&mut ***run, spec, action, previous));
+        }
+    };
     std::thread::scope(|scope| {
-        for ((runs, slots), (actions, previous)) in runs
+        let mut chunks = runs
             .chunks_mut(per)
             .zip(out.chunks_mut(per))
-            .zip(actions.chunks(per).zip(previous.chunks(per)))
-        {
-            scope.spawn(move || {
-                for (((run, slot), action), previous) in
-                    runs.iter_mut().zip(slots).zip(actions).zip(previous)
-                {
-                    *slot = Some(step(&mut ***run, spec, action, previous));
-                }
-            });
+            .zip(actions.chunks(per).zip(previous.chunks(per)));
+        // The calling thread steps the first chunk itself: a thread spawned on a busy machine
+        // can wait milliseconds for a core, longer than a step.
+        let first = chunks.next();
+        for ((runs, slots), (actions, previous)) in chunks {
+            scope.spawn(move || step_chunk(runs, slots, actions, previous));
+        }
+        if let Some(((runs, slots), (actions, previous))) = first {
+            step_chunk(runs, slots, actions, previous);
         }
     });
     out.into_iter()
