@@ -6,6 +6,7 @@ Timings are not asserted against targets: speed is measured by criterion (docs/s
 from __future__ import annotations
 
 import json
+import math
 
 import dualarm
 from dualarm import _native, bench
@@ -45,13 +46,24 @@ def test_the_report_holds_every_figure_and_they_agree() -> None:
     assert r["build"] == _native.choose()
     assert r["version"] == dualarm.__version__ and r["cores"] >= 1
     assert "controller tick" in bench.text(r) and "µs" in bench.text(r)
+    # The Gymnasium figures: positive numbers (speed is measured, never asserted).
+    per_s = r["gym_steps_per_s"]
+    assert set(per_s) == {"1", "10"} and all(v > 0 for v in per_s.values())
+    for k in ("gym_vector2_steps_per_s", "gym_vector8_steps_per_s"):
+        assert isinstance(r[k], float) and r[k] > 0, k
+    for k in ("gym_overhead_us", "gym_overhead_us_own_ticks"):
+        assert isinstance(r[k], float) and math.isfinite(r[k]), k
+    # Beyond the ticks' own time the step does work: overhead, not a difference of timings.
+    assert r["gym_overhead_us_own_ticks"] > 0
+    assert 0 < r["gym_reset_ms"] and 0 < r["gym_randomized_reset_ms"]
+    assert "gym steps/s" in bench.text(r) and "gym reset" in bench.text(r)
 
 
 def test_the_report_times_the_engine_the_scenario_names() -> None:
     short = dualarm.Scenario.load("paper").with_overrides(
         {"trajectory.duration": 0.2, "plant.engine": "rapier", "plant.rapier.step": 1.25e-4}
     )
-    r = bench.report(short, "cmc", repeats=1, runs=1, reproduce=False)
+    r = bench.report(short, "cmc", repeats=1, runs=1, reproduce=False, gym=False)
     # Eight 0.125 ms rapier steps per 1 ms period, where the exact engine counts 4 evaluations.
     assert r["engine"] == "rapier" and r["evaluations_per_period"] == 8
     assert "plant period (rapier)" in bench.text(r) and "rapier steps" in bench.text(r)
@@ -59,7 +71,7 @@ def test_the_report_times_the_engine_the_scenario_names() -> None:
 
 def test_the_mujoco_comparison_times_its_step_on_the_export() -> None:
     short = dualarm.Scenario.load("paper").with_overrides({"trajectory.duration": 1.0})
-    r = bench.report(short, "cmc", repeats=3, runs=1, reproduce=False, mujoco=True)
+    r = bench.report(short, "cmc", repeats=3, runs=1, reproduce=False, mujoco=True, gym=False)
     assert 0 < r["mujoco_step_us_min"] <= r["mujoco_step_us"] <= r["mujoco_step_us_max"]
     # The ratio is the median over pairs of our run and MuJoCo's, each pair timed back to back.
     pairs = r["mujoco_pairs"]
@@ -76,10 +88,12 @@ def test_the_mujoco_comparison_times_its_step_on_the_export() -> None:
 
 
 def test_the_cli_prints_one_json_object(capsys) -> None:
-    args = ["bench", "--json", "--repeats", "1", "--runs", "1", "--no-reproduce"]
+    # The Gymnasium timings are tested on a short scenario (the first test), not on the whole path.
+    args = ["bench", "--json", "--repeats", "1", "--runs", "1", "--no-reproduce", "--no-gym"]
     # The report times a dual-arm controller: a single-arm scenario is refused, naming the fix.
     assert main([*args, "--scenario", "single-arm-circle", "--controller", "cmc"]) == 2
     assert 'run it with "vdc"' in capsys.readouterr().err
     assert main(args) == 0
     r = json.loads(capsys.readouterr().out)
     assert KEYS <= r.keys() and r["scenario"] == "paper" and r["controller"] == "cmc"
+    assert all(r[k] is None for k in bench.GYM_KEYS)

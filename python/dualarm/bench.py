@@ -19,6 +19,8 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
+import numpy as np
+
 from dualarm._core import (
     Scenario,
     __build__,
@@ -52,6 +54,7 @@ def report(
     runs: int = 3,
     reproduce: bool = True,
     mujoco: bool = False,
+    gym: bool = True,
 ) -> dict[str, object]:
     """The speed report of `controller` on `scenario` as one flat dict (µs, s, MB): the
     medians ``control_tick_us``, ``plant_period_us``, ``closed_loop_tick_us`` with their
@@ -60,7 +63,8 @@ def report(
     ``python_run_s`` against ``rust_run_s``, ``reproduce_wall_s`` (None without `reproduce`),
     ``peak_rss_mb``, and the machine and build. With `mujoco`, :func:`mujoco_comparison`'s
     ``mujoco_step_us`` (MuJoCo's rigid step on the MJCF export) and ``mujoco_ratio``, our full
-    closed-loop tick over it (the project's target: at most 2), from `repeats` paired timings."""
+    closed-loop tick over it (the project's target: at most 2), from `repeats` paired timings.
+    With `gym` (and Gymnasium installed; None otherwise), :func:`gym_speed`'s figures."""
     s = Scenario.load(scenario) if isinstance(scenario, str) else scenario
     core = speed_report(s, controller, repeats, runs)
     out: dict[str, object] = {}
@@ -78,6 +82,7 @@ def report(
     out["reproduce_wall_s"] = _reproduce_wall() if reproduce else None
     if mujoco:
         out.update(mujoco_comparison(s, controller, repeats))
+    out.update(gym_speed(s, controller, float(out["closed_loop_tick_us"]), gym))
     out["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     out.update(
         scenario=s.name,
@@ -156,6 +161,67 @@ def mujoco_comparison(
     }
 
 
+GYM_KEYS = (
+    "gym_steps_per_s",
+    "gym_vector2_steps_per_s",
+    "gym_vector8_steps_per_s",
+    "gym_overhead_us",
+    "gym_overhead_us_own_ticks",
+    "gym_reset_ms",
+    "gym_randomized_reset_ms",
+)
+
+
+def gym_speed(
+    scenario: Scenario, controller: str, tick_us: float, enabled: bool = True
+) -> dict[str, object]:
+    """``dualarm.gym``'s speed on `scenario` (zero residuals on `controller`, whole episodes):
+    ``gym_steps_per_s`` of one environment by ticks per step ({"1": …, "10": …}),
+    ``gym_vector2_steps_per_s`` and ``gym_vector8_steps_per_s`` (environment steps per second
+    of the vector environment, 10 ticks a step, 2 threads), and ``gym_overhead_us``: the time
+    per step of 10 ticks beyond 10 × `tick_us` (this process's ``closed_loop_tick_us``);
+    ``gym_overhead_us_own_ticks`` the same beyond the ticks' own time in the run;
+    ``gym_reset_ms`` a reset that restores the start's snapshot and ``gym_randomized_reset_ms``
+    one that rebuilds the run with everything randomised (medians of 5). All None without
+    Gymnasium or `enabled`."""
+    try:
+        if not enabled:
+            raise ImportError
+        from dualarm.gym import CarryEnv, CarryVectorEnv
+    except ImportError:
+        return dict.fromkeys(GYM_KEYS)
+    out: dict[str, object] = {"gym_steps_per_s": {}}
+    for ticks in (1, 10):
+        env = CarryEnv(scenario, controller=controller, ticks_per_step=ticks)
+        env.reset(seed=0)
+        zero = np.zeros(14)
+        ticks_wall = env._run._loop.wall_s
+        start, steps, done = time.perf_counter(), 0, False
+        while not done:
+            _, _, terminated, truncated, _ = env.step(zero)
+            done, steps = terminated or truncated, steps + 1
+        wall = time.perf_counter() - start
+        out["gym_steps_per_s"][str(ticks)] = steps / wall
+        if ticks == 10:
+            out["gym_overhead_us"] = 1e6 * wall / steps - 10 * tick_us
+            own = env._run._loop.wall_s - ticks_wall
+            out["gym_overhead_us_own_ticks"] = 1e6 * (wall - own) / steps
+    env = CarryEnv(scenario, controller=controller)
+    for key, options in (("gym_reset_ms", None), ("gym_randomized_reset_ms", {"randomize": True})):
+        times = [1e3 * env.reset(seed=k, options=options)[1]["reset_s"] for k in range(5)]
+        out[key] = float(statistics.median(times))
+    for n in (2, 8):
+        vec = CarryVectorEnv(n, threads=2, scenario=scenario, controller=controller)
+        vec.reset(seed=0)
+        zeros = np.zeros((n, 14))
+        start, steps, done = time.perf_counter(), 0, False
+        while not done:
+            _, _, terminated, truncated, _ = vec.step(zeros)
+            done, steps = bool((terminated | truncated).all()), steps + 1
+        out[f"gym_vector{n}_steps_per_s"] = n * steps / (time.perf_counter() - start)
+    return out
+
+
 def _reproduce_wall() -> float:
     """Wall time of ``dualarm reproduce --no-plots`` (its output into a temporary folder)."""
     with tempfile.TemporaryDirectory() as tmp:
@@ -198,6 +264,18 @@ def text(r: dict[str, object]) -> str:
             f"  {'ours / MuJoCo':<22}{r['mujoco_ratio']:>9.2f}   (min {r['mujoco_ratio_min']:.2f}, "
             f"max {r['mujoco_ratio_max']:.2f}; median over {len(r['mujoco_pairs'])} pairs "
             "of our run and MuJoCo's, each timed back to back)"
+        )
+    if r.get("gym_overhead_us") is not None:
+        per_s = r["gym_steps_per_s"]
+        lines.append(
+            f"  {'gym steps/s':<22}{per_s['10']:>9.0f}   (10 ticks a step; 1 tick: "
+            f"{per_s['1']:.0f}; vector of 2: {r['gym_vector2_steps_per_s']:.0f}, of 8: "
+            f"{r['gym_vector8_steps_per_s']:.0f})"
+        )
+        lines.append(f"  {'gym overhead':<22}{r['gym_overhead_us']:>9.2f} µs a step")
+        lines.append(
+            f"  {'gym reset':<22}{r['gym_reset_ms']:>9.2f} ms   (randomised, rebuilt: "
+            f"{r['gym_randomized_reset_ms']:.1f} ms)"
         )
     if r["reproduce_wall_s"] is not None:
         lines.append(f"  {'reproduce --no-plots':<22}{r['reproduce_wall_s']:>9.2f} s")

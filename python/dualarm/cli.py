@@ -373,6 +373,9 @@ def main(argv: list[str] | None = None) -> int:
     bench.add_argument(
         "--mujoco", action="store_true", help="also time MuJoCo's step on the MJCF export"
     )
+    bench.add_argument(
+        "--no-gym", action="store_true", help="skip timing the Gymnasium environment"
+    )
     export = sub.add_parser("export", help="the machine in another tool's format")
     export.add_argument("format", choices=["mjcf", "urdf"], help="mjcf: both arms and the object")
     export.add_argument("--scenario", default="paper", help="a built-in name or a .toml file")
@@ -520,6 +523,7 @@ def _dispatch(args: argparse.Namespace) -> int:
             args.runs,
             not args.no_reproduce,
             mujoco=args.mujoco,
+            gym=not args.no_gym,
         )
         print(json.dumps(r, indent=2) + "\n" if args.json else bench.text(r), end="")
     elif args.command == "modes":
