@@ -50,6 +50,17 @@ def test_a_fresh_interpreter_makes_it_without_importing_dualarm_first():
     assert out.stdout.strip() == "(14,)"
 
 
+def test_importing_dualarm_after_gymnasium_registers_it_and_not_before():
+    code = (
+        "import sys, dualarm; print('gymnasium' in sys.modules); import gymnasium; "
+        "print('dualarm/Carry-v0' in gymnasium.registry); import importlib; "
+        "importlib.reload(dualarm); print('dualarm/Carry-v0' in gymnasium.registry)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    # dualarm alone leaves Gymnasium unimported; imported after it, it registers.
+    assert out.stdout.split() == ["False", "False", "True"]
+
+
 def test_the_entry_point_is_declared_where_dualarm_is_installed():
     try:
         dist = importlib.metadata.distribution("dualarm")
