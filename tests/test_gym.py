@@ -123,6 +123,8 @@ def test_the_observation_is_what_the_controller_reads_and_the_truth_stays_in_inf
     )
     assert reward == pytest.approx(expected, rel=1e-12)
     assert terms[0] == pytest.approx(np.sum(error**2), rel=1e-12)
+    # A zero residual: the valves got the controller's commands, which the log shows.
+    assert info["applied"].tobytes() == r.arrays["valve_commands"][-1].ravel().tobytes()
 
 
 def test_a_random_valve_episode_ends_cleanly_with_a_reason():
@@ -130,8 +132,11 @@ def test_a_random_valve_episode_ends_cleanly_with_a_reason():
     env.reset(seed=1)
     env.action_space.seed(1)
     for _ in range(400):
-        _, reward, terminated, truncated, info = env.step(env.action_space.sample())
+        action = env.action_space.sample()
+        _, reward, terminated, truncated, info = env.step(action)
         assert np.isfinite(reward)
+        # Held over the step: the valves got the action, not the controller's commands.
+        assert info["applied"].tobytes() == action.tobytes()
         if terminated or truncated:
             break
     assert terminated or truncated

@@ -159,7 +159,8 @@ class CarryEnv(gymnasium.Env):
       Box, or with ``observation="dict"`` a Dict of the groups of :data:`GROUPS`. The truth is
       in ``info["truth"]``, named by :data:`TRUTH_NAMES`.
     - Reward: see :data:`REWARD_WEIGHTS` (`reward_weights` overrides entries); its unweighted
-      terms are in ``info["reward_terms"]``.
+      terms are in ``info["reward_terms"]``. The valve commands the step's last tick applied
+      are ``info["applied"]``: the episode's log (:meth:`result`) shows the controller's.
     - ``terminated`` when the loop's watch stops the run or the truth passes
       `max_position_error` (m) or `max_internal_force` (N), the reason in
       ``info["termination"]``; ``truncated`` at the scenario's duration.
@@ -286,7 +287,7 @@ class CarryEnv(gymnasium.Env):
         self._previous = applied
         terminated = reason is not None
         self._done = terminated or truncated
-        info: dict[str, Any] = {"truth": truth, "reward_terms": terms}
+        info: dict[str, Any] = {"truth": truth, "reward_terms": terms, "applied": applied}
         if terminated:
             info["termination"] = reason
         return self._observe(observation), reward, terminated, truncated, info
@@ -400,9 +401,11 @@ class CarryVectorEnv(VectorEnv):
                 reasons[i] = why[k]
                 e._done = terminated[i] or truncated[i]
         self._autoreset = terminated | truncated
+        applied_all = np.stack([e._previous for e in self.envs])
         info = {
             "truth": truths,
             "reward_terms": terms,
+            "applied": applied_all,
             "termination": reasons,
             "_termination": terminated.copy(),
         }
