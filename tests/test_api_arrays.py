@@ -74,6 +74,7 @@ def calls() -> dict[str, object]:
             dualarm.Scenario.load("single-arm-circle"), "vdc"
         ).estimate_bounds(),
         "Run.metrics": run.metrics(),
+        "Run.agent_view": run.agent_view(),
         "Run.snapshot": run.snapshot().vector,
         "Snapshot.vector": run.snapshot().vector,
         "Snapshot.names": run.snapshot().names,
@@ -122,6 +123,7 @@ def test_every_public_method_of_the_classes_is_walked(calls) -> None:
         skip |= {"clear_log", "lumped"}
         skip |= {"controller", "error", "finished", "ticks", "total_ticks", "time", "wall_s"}
         skip |= {"true_mass", "warnings", "control_period", "restore", "tick"}
+        skip |= {"set_residual", "hold_valves", "release_valves"}
         assert methods - skip - walked == set(), cls.__name__
 
 
