@@ -259,6 +259,15 @@ def test_the_vector_environment_resets_on_the_step_after_an_episode_ends():
     assert reward.tolist() == [0.0, 0.0] and not terminated.any() and not truncated.any()
     obs, *_ = vec.step(zero)
     assert obs.tobytes() != first.tobytes()
+
+
+def test_the_autoreset_draws_anew_with_the_last_resets_options():
+    vec = dgym.CarryVectorEnv(num_envs=1, overrides={"trajectory.duration": 0.01})
+    vec.reset(seed=0, options={"randomize": ["object_mass"]})
+    drawn = vec.envs[0]._drawn["object.mass"]
+    vec.step(np.zeros((1, 14)))
+    vec.step(np.zeros((1, 14)))
+    assert vec.envs[0]._drawn["object.mass"] != drawn
     with pytest.raises(ValueError, match="^actions"):
         vec.step(np.zeros((3, 14)))
 

@@ -318,7 +318,8 @@ class CarryVectorEnv(VectorEnv):
     (``gymnasium.make_vec("dualarm/Carry-v0", num_envs=n,
     vectorization_mode="vector_entry_point")``): each environment's steps are bit for bit those
     it takes alone. Gymnasium's next-step autoreset: the step after an environment's episode
-    ends resets it (its action ignored, reward 0)."""
+    ends resets it (its action ignored, reward 0), with the options of the last :meth:`reset`,
+    so that a randomised episode is followed by another drawn anew."""
 
     metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
 
@@ -340,6 +341,7 @@ class CarryVectorEnv(VectorEnv):
         )
         self.observation_names = first.observation_names
         self._autoreset = np.zeros(num_envs, dtype=bool)
+        self._options: dict[str, Any] | None = None
 
     def _stack(self, flats: np.ndarray) -> np.ndarray | dict[str, np.ndarray]:
         if self.envs[0].observation_form == "flat":
@@ -363,6 +365,7 @@ class CarryVectorEnv(VectorEnv):
             flats.append(o)
             truths.append(t)
         self._autoreset[:] = False
+        self._options = options
         return self._stack(np.stack(flats)), {"truth": np.stack(truths)}
 
     def step(self, actions: np.ndarray) -> tuple[Any, np.ndarray, np.ndarray, np.ndarray, dict]:
@@ -382,7 +385,7 @@ class CarryVectorEnv(VectorEnv):
         reasons = np.full(n, None, dtype=object)
         for i in np.flatnonzero(self._autoreset):
             env = self.envs[i]
-            env.reset()
+            env.reset(options=self._options)
             flats[i], truths[i], _, _ = env._run._loop.agent_view()
         live = np.flatnonzero(~self._autoreset)
         if len(live):
