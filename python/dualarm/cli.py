@@ -376,6 +376,9 @@ def main(argv: list[str] | None = None) -> int:
         "--mujoco", action="store_true", help="also time MuJoCo's step on the MJCF export"
     )
     bench.add_argument(
+        "--no-gym", action="store_true", help="skip timing the Gymnasium environment"
+    )
+    bench.add_argument(
         "--instructions",
         action="store_true",
         help="also count instructions per period and tick under callgrind (needs valgrind)",
@@ -527,6 +530,7 @@ def _dispatch(args: argparse.Namespace) -> int:
             args.runs,
             not args.no_reproduce,
             mujoco=args.mujoco,
+            gym=not args.no_gym,
             instructions=args.instructions,
         )
         print(json.dumps(r, indent=2) + "\n" if args.json else bench.text(r), end="")
