@@ -42,6 +42,11 @@ const CRATES: &[(&str, &str, &[&str])] = &[
             "dualarm-plant-rapier",
         ],
     ),
+    (
+        "dualarm-fmi",
+        include_str!("../../fmi/Cargo.toml"),
+        &["dualarm-model", "dualarm-plant", "dualarm-sim"],
+    ),
 ];
 
 /// The workspace crates named in every dependency table of `manifest`.
