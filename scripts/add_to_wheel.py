@@ -1,6 +1,8 @@
-"""Adds a second build of the core to a wheel: `add_to_wheel.py WHEEL LIBRARY MODULE` stores
-LIBRARY as dualarm/MODULE<the interpreter's extension suffix> and lists it in the wheel's RECORD
-(path, sha256, size), as the wheel format asks of every file."""
+"""Adds a library to a wheel: `add_to_wheel.py WHEEL LIBRARY MODULE` stores LIBRARY as
+dualarm/MODULE<the interpreter's extension suffix> (a second build of the core), or as
+dualarm/MODULE when MODULE ends in `.so` (a library that is not a Python module: the FMUs'
+binary), and lists it in the wheel's RECORD (path, sha256, size), as the wheel format asks of every
+file."""
 
 import base64
 import hashlib
@@ -17,7 +19,8 @@ def record_line(name: str, data: bytes) -> str:
 
 def main() -> None:
     wheel, library, module = Path(sys.argv[1]), Path(sys.argv[2]), sys.argv[3]
-    name = f"dualarm/{module}{sysconfig.get_config_var('EXT_SUFFIX')}"
+    suffix = "" if module.endswith(".so") else sysconfig.get_config_var("EXT_SUFFIX")
+    name = f"dualarm/{module}{suffix}"
     data = library.read_bytes()
     rebuilt = wheel.with_suffix(".tmp")
     with zipfile.ZipFile(wheel) as src, zipfile.ZipFile(rebuilt, "w", zipfile.ZIP_DEFLATED) as dst:

@@ -1,5 +1,8 @@
 """Type stubs of the compiled module ``dualarm._core`` (kept in step with crates/py-bindings)."""
 
+import os
+from pathlib import Path
+
 import numpy as np
 import numpy.typing as npt
 
@@ -126,6 +129,7 @@ class Scenario:
     @staticmethod
     def annotated(name_or_path: str, overrides: dict[str, object] | None = None) -> str: ...
     def to_mjcf(self) -> str: ...
+    def to_fmu(self, path: str | os.PathLike[str], controller: str | None = None) -> Path: ...
     def design_report(self, samples: int = 241) -> dict[str, object]: ...
 
 class ArmModel:

@@ -374,9 +374,17 @@ def main(argv: list[str] | None = None) -> int:
         "--mujoco", action="store_true", help="also time MuJoCo's step on the MJCF export"
     )
     export = sub.add_parser("export", help="the machine in another tool's format")
-    export.add_argument("format", choices=["mjcf", "urdf"], help="mjcf: both arms and the object")
+    export.add_argument(
+        "format",
+        choices=["mjcf", "urdf", "fmu"],
+        help="mjcf: both arms and the object; fmu: an FMI 2.0 co-simulation FMU (docs/fmi.md)",
+    )
     export.add_argument("--scenario", default="paper", help="a built-in name or a .toml file")
     export.add_argument("--arm", choices=["left", "right"], default="left", help="urdf: which arm")
+    export.add_argument(
+        "--controller",
+        help="fmu: the FMU of this dual-arm controller (cmc, pc, pc-adaptive) instead of the plant",
+    )
     export.add_argument("--out", type=Path, required=True, help="the file to write")
     export.add_argument("--force", action="store_true", help="replace an existing --out")
     modes = sub.add_parser(
@@ -547,12 +555,25 @@ def _dispatch(args: argparse.Namespace) -> int:
         from dualarm._core import ArmModel
 
         scenario = Scenario.load(args.scenario)
-        if args.format == "mjcf":
-            text = scenario.to_mjcf()
+        if args.controller is not None and args.format != "fmu":
+            raise ValueError("--controller: only for `dualarm export fmu`")
+        if args.format == "fmu":
+            controller = args.controller
+
+            def write(p: Path) -> None:
+                scenario.to_fmu(p, controller)
+
         else:
-            text = ArmModel.from_scenario(scenario, arm=args.arm).to_urdf()
+            if args.format == "mjcf":
+                text = scenario.to_mjcf()
+            else:
+                text = ArmModel.from_scenario(scenario, arm=args.arm).to_urdf()
+
+            def write(p: Path) -> None:
+                p.write_text(text)
+
         try:
-            write_new(args.out, lambda p: p.write_text(text), overwrite=args.force)
+            write_new(args.out, write, overwrite=args.force)
         except HeldInterrupt:
             return _held(args.out, folder=False)
         print(f"wrote {args.out}")

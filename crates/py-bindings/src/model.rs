@@ -2,6 +2,7 @@
 
 use crate::convert::{self, dict, joints, matrix, poses, rows, vector};
 use crate::scenario_error;
+use dualarm_fmi::{Fmu, Role};
 use dualarm_model::arm_model::Cylinder;
 use dualarm_model::body_tree::Coordinate;
 use dualarm_model::machine::{ArmSetup, Drive};
@@ -138,6 +139,40 @@ impl PyScenario {
     /// period. No hydraulics: the joints are unactuated.
     fn to_mjcf(&self) -> PyResult<String> {
         dualarm_sim::setup::plant::mjcf(&self.setup).map_err(scenario_error)
+    }
+
+    /// Writes the scenario as an FMI 2.0 co-simulation FMU at `path`: the plant (the exact
+    /// environment: valve commands in, sensor readings and the truth out), or with
+    /// `controller` ("cmc", "pc", "pc-adaptive") that controller (readings in, valve commands
+    /// out); docs/fmi.md lists the variables. Returns the path. The FMU's binary is the one the
+    /// package ships (`dualarm.fmu.library()`); a `ValueError` names a controller that is not a
+    /// dual-arm one.
+    #[pyo3(signature = (path, controller = None))]
+    fn to_fmu<'py>(
+        &self,
+        py: Python<'py>,
+        path: Bound<'py, PyAny>,
+        controller: Option<&str>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let role = match controller {
+            None => Role::Plant,
+            Some(name) => Role::Controller(name.to_owned()),
+        };
+        let scenario = self.inner().clone();
+        let scenario_toml = scenario.to_toml();
+        let fmu = py
+            .detach(|| Fmu::new(role.clone(), scenario))
+            .map_err(PyValueError::new_err)?;
+        py.import("dualarm.fmu")?.call_method1(
+            "write",
+            (
+                path,
+                role.model_identifier(),
+                fmu.model_description(),
+                role.to_toml(),
+                scenario_toml,
+            ),
+        )
     }
 
     /// The kinematic and static design check of both arms along the path.
