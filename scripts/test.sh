@@ -10,11 +10,12 @@ step() { printf '\n==> %s\n' "$*"; }
 step "python environment ($VENV)"
 [ -x "$VENV/bin/python" ] || python3 -m venv "$VENV"
 "$VENV/bin/python" -m pip install --quiet --upgrade pip
-# The optional extras too (pandas, pyarrow, rerun-sdk, dask, imageio-ffmpeg, mujoco): their tests
-# run here, none skipped.
+# The optional extras too (pandas, pyarrow, rerun-sdk, dask, imageio-ffmpeg, mujoco, and fmpy, the
+# standard Python FMI tool, which validates and steps the FMUs): their tests run here, none
+# skipped.
 "$VENV/bin/python" -m pip install --quiet "maturin>=1.9,<2" numpy tqdm pytest hypothesis matplotlib \
     ruff "pandas>=2" "pyarrow>=14" "rerun-sdk>=0.46,<0.47" "dask[distributed]>=2024" \
-    "imageio-ffmpeg>=0.5" "mujoco>=3"
+    "imageio-ffmpeg>=0.5" "mujoco>=3" "fmpy>=0.3.20"
 
 step "cargo fmt --check"
 cargo fmt --all --check
