@@ -199,11 +199,17 @@ def test_the_plant_fmu_under_the_logged_commands_reproduces_the_cmc_run(fmus, cm
         assert e <= 1e-9, (key, errors)
 
 
-def closed_loop(fmus: dict[str, Path], folder: Path, ticks: int) -> dict[str, np.ndarray]:
-    """Plant and CMC FMUs wired as the closed loop: each period, the readings go to the
+def closed_loop(
+    plant_fmu: Path,
+    controller_fmu: Path,
+    folder: Path,
+    ticks: int,
+    estimates: tuple[str, ...] = ("object.mass_estimate",),
+) -> dict[str, np.ndarray]:
+    """Plant and controller FMUs wired as the closed loop: each period, the readings go to the
     controller, its step gives the commands for the period, the plant steps under them."""
-    plant = Slave(fmus["plant"], folder, "plant")
-    control = Slave(fmus["cmc"], folder, "cmc")
+    plant = Slave(plant_fmu, folder, "plant")
+    control = Slave(controller_fmu, folder, controller_fmu.stem)
     plant.start()
     control.start()
     logged = {
@@ -214,7 +220,7 @@ def closed_loop(fmus: dict[str, Path], folder: Path, ticks: int) -> dict[str, np
     }
     out = {key: np.empty((ticks, len(n))) for key, n in logged.items()}
     out["commands"] = np.empty((ticks, 14))
-    out["mass"] = np.empty(ticks)
+    out["mass"] = np.empty((ticks, len(estimates)))
     out["desired"] = np.empty((ticks, 3))
     desired = [f"object.desired_position.{x}" for x in XYZ]
     for k in range(ticks):
@@ -223,7 +229,7 @@ def closed_loop(fmus: dict[str, Path], folder: Path, ticks: int) -> dict[str, np
         control.set(READINGS, plant.get(READINGS))
         control.step()
         out["commands"][k] = control.get(VALVES)
-        out["mass"][k] = control.get(["object.mass_estimate"])[0]
+        out["mass"][k] = control.get(list(estimates))
         out["desired"][k] = control.get(desired)
         plant.set(VALVES, out["commands"][k])
         plant.step()
@@ -236,12 +242,12 @@ def test_plant_and_controller_fmus_in_a_master_loop_reproduce_the_cmc_run(fmus, 
     a, m = cmc_run.arrays, cmc_run.metrics()
     ticks = len(a["time"])
     begin = time.perf_counter()
-    out = closed_loop(fmus, tmp_path, ticks)
+    out = closed_loop(fmus["plant"], fmus["cmc"], tmp_path, ticks)
     wall = time.perf_counter() - begin
     excess, grasp = out["excess"], out["grasp"].reshape(ticks, 2, 6)
     dp = out["desired"] - out["position"]
     reproduced = {
-        "mass_estimate_final_kg": out["mass"][-1],
+        "mass_estimate_final_kg": out["mass"][-1, 0],
         "internal_force_max_n": np.abs(excess[:, :3]).max(),
         "internal_moment_max_nm": np.abs(excess[:, 3:]).max(),
         "grasp_force_max_n": np.linalg.norm(grasp[:, :, :3], axis=2).max(),
@@ -254,12 +260,36 @@ def test_plant_and_controller_fmus_in_a_master_loop_reproduce_the_cmc_run(fmus, 
     errors = {k: abs(v - m[k]) / abs(m[k]) for k, v in reproduced.items()}
     series = {
         "commands": relative_error(out["commands"], a["valve_commands"]),
-        "mass_estimate": relative_error(out["mass"][:, None], a["mass_estimate"][:, None]),
+        "mass_estimate": relative_error(out["mass"], a["mass_estimate"][:, None]),
         "position_error": relative_error(dp, a["position_error"]),
     }
     print(f"master loop, 12 000 periods in {wall:.1f} s; metrics {errors}; series {series}")
     for key, e in {**errors, **series}.items():
         assert e <= 1e-9, (key, errors, series)
+
+
+@pytest.mark.parametrize("controller", ["pc", "pc-adaptive"])
+def test_the_pc_controller_fmus_in_the_master_loop_reproduce_their_runs(fmus, controller, tmp_path):
+    """The baselines' FMUs close the same loop: 4 s of paper (the step and a third of the
+    circle), their commands and pc-adaptive's payload estimates within 1e-9."""
+    short = dualarm.Scenario.load("paper").with_overrides({"trajectory.duration": 4.0})
+    run = dualarm.Simulator(short).run(controller, progress=False)
+    fmu = dualarm.Scenario.load("paper").to_fmu(tmp_path / f"{controller}.fmu", controller)
+    estimates = (
+        ("arm1.payload_mass_estimate", "arm2.payload_mass_estimate")
+        if controller == "pc-adaptive"
+        else ()
+    )
+    ticks = len(run.arrays["time"])
+    out = closed_loop(fmus["plant"], fmu, tmp_path, ticks, estimates)
+    assert relative_error(out["commands"], run.arrays["valve_commands"]) <= 1e-9
+    assert relative_error(out["position"], run.arrays["object_position"]) <= 1e-9
+    if estimates:
+        expected = run.arrays["payload_mass_estimates"]
+        assert relative_error(out["mass"], expected) <= 1e-9
+        assert (
+            np.ptp(expected[:, 0]) > 1.0
+        )  # the estimates move: the comparison is not of constants
 
 
 def test_fmu_states_continue_bit_for_bit_and_serialised_states_round_trip(fmus, tmp_path):
