@@ -558,88 +558,33 @@ fn no_variables(c: *mut c_void, function: &str, kind: &str, nvr: usize) -> Statu
     })
 }
 
-/// `fmi2GetInteger`: no Integer variables.
-///
-/// # Safety
-/// `c` is a live component.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2GetInteger(
-    c: *mut c_void,
-    _vr: *const u32,
-    nvr: usize,
-    _value: *mut c_int,
-) -> Status {
-    no_variables(c, "fmi2GetInteger", "Integer", nvr)
+/// The get and set functions of the types the FMUs have no variable of, each refusing any value
+/// reference ([`no_variables`]): (name, type, the values' C type).
+macro_rules! without_variables {
+    ($($name:ident, $kind:literal, $value:ty;)*) => {$(
+        #[doc = concat!("`", stringify!($name), "`: no ", $kind, " variables.")]
+        ///
+        /// # Safety
+        /// `c` is a live component.
+        #[unsafe(no_mangle)]
+        pub unsafe extern "C" fn $name(
+            c: *mut c_void,
+            _vr: *const u32,
+            nvr: usize,
+            _value: $value,
+        ) -> Status {
+            no_variables(c, stringify!($name), $kind, nvr)
+        }
+    )*};
 }
 
-/// `fmi2SetInteger`: no Integer variables.
-///
-/// # Safety
-/// `c` is a live component.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2SetInteger(
-    c: *mut c_void,
-    _vr: *const u32,
-    nvr: usize,
-    _value: *const c_int,
-) -> Status {
-    no_variables(c, "fmi2SetInteger", "Integer", nvr)
-}
-
-/// `fmi2GetBoolean`: no Boolean variables.
-///
-/// # Safety
-/// `c` is a live component.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2GetBoolean(
-    c: *mut c_void,
-    _vr: *const u32,
-    nvr: usize,
-    _value: *mut c_int,
-) -> Status {
-    no_variables(c, "fmi2GetBoolean", "Boolean", nvr)
-}
-
-/// `fmi2SetBoolean`: no Boolean variables.
-///
-/// # Safety
-/// `c` is a live component.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2SetBoolean(
-    c: *mut c_void,
-    _vr: *const u32,
-    nvr: usize,
-    _value: *const c_int,
-) -> Status {
-    no_variables(c, "fmi2SetBoolean", "Boolean", nvr)
-}
-
-/// `fmi2GetString`: no String variables.
-///
-/// # Safety
-/// `c` is a live component.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2GetString(
-    c: *mut c_void,
-    _vr: *const u32,
-    nvr: usize,
-    _value: *mut *const c_char,
-) -> Status {
-    no_variables(c, "fmi2GetString", "String", nvr)
-}
-
-/// `fmi2SetString`: no String variables.
-///
-/// # Safety
-/// `c` is a live component.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2SetString(
-    c: *mut c_void,
-    _vr: *const u32,
-    nvr: usize,
-    _value: *const *const c_char,
-) -> Status {
-    no_variables(c, "fmi2SetString", "String", nvr)
+without_variables! {
+    fmi2GetInteger, "Integer", *mut c_int;
+    fmi2SetInteger, "Integer", *const c_int;
+    fmi2GetBoolean, "Boolean", *mut c_int;
+    fmi2SetBoolean, "Boolean", *const c_int;
+    fmi2GetString, "String", *mut *const c_char;
+    fmi2SetString, "String", *const *const c_char;
 }
 
 /// `fmi2GetFMUstate`: a copy of the slave (a new state, or `*state` overwritten).
