@@ -12,7 +12,8 @@ rm -rf "$OUT"
 "$VENV/bin/maturin" build --release --locked --out "$OUT" --interpreter "$VENV/bin/python"
 # The FMUs' binary (crates/fmi, docs/fmi.md) as dualarm/dualarm_fmi.so, which `dualarm export fmu`
 # copies into each FMU: the same target folder and profile as maturin's build, so that only the
-# crate itself and its link are built again.
+# crate itself and its link are built again. Alone: built with -p dualarm-py, its features would
+# unify and the core would export the fmi2 functions too.
 cargo build --release --locked -p dualarm-fmi
 "$VENV/bin/python" scripts/add_to_wheel.py "$OUT"/dualarm-*.whl \
     target/release/libdualarm_fmi.so dualarm_fmi.so

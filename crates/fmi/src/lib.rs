@@ -15,6 +15,7 @@
 
 pub mod controller;
 pub mod description;
+#[cfg(feature = "c-api")]
 pub mod ffi;
 pub mod plant;
 pub mod variables;
