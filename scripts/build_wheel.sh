@@ -16,7 +16,7 @@ rm -rf "$OUT"
 # unify and the core would export the fmi2 functions too.
 cargo build --release --locked -p dualarm-fmi
 "$VENV/bin/python" scripts/add_to_wheel.py "$OUT"/dualarm-*.whl \
-    target/release/libdualarm_fmi.so dualarm_fmi.so
+    "${CARGO_TARGET_DIR:-target}/release/libdualarm_fmi.so" dualarm_fmi.so
 # Linux on x86-64 only: the triple below, and _native.py reads /proc/cpuinfo.
 [ "$(uname -s)-$(uname -m)" = Linux-x86_64 ] || exit 0
 # An explicit --target keeps the flags off the build scripts, which run on the building machine.
