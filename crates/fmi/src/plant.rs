@@ -1,6 +1,8 @@
-//! The plant FMU: the scenario's environment (the exact engine, faults included) stepped one
-//! control period per tick, its valve commands held over it
-//! ([`Environment::step`]), as `Simulator.run` with `controller="none"` runs it.
+//! The plant FMU: the scenario's environment (on the engine `plant.engine` names, faults
+//! included) stepped one control period per tick, its valve commands held over it
+//! ([`Environment::step`]), as the closed loop steps it ([`dualarm_sim::dual_arm_run`]) with the
+//! importer's commands in the controller's place. An engine whose state cannot be saved (rapier)
+//! refuses to serialise its FMU state, naming `plant.engine`.
 //!
 //! Inputs: the 14 valve commands. Outputs: what the sensors read
 //! ([`variables::visit_readings`]), then the truth: the object's pose and twist, the true grasp
