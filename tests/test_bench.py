@@ -112,7 +112,12 @@ INSTRUCTIONS = (
 @pytest.mark.skipif(shutil.which("valgrind") is None, reason="valgrind is not on PATH")
 def test_callgrind_counts_a_period_and_the_ticks() -> None:
     r = instructions.count("paper", "cmc")
-    assert r["instructions_reason"] is None
+    # The build counted is the one loaded, unless valgrind cannot run it, which the reason says.
+    if r["instructions_build"] == dualarm._core.__build__:
+        assert r["instructions_reason"] is None
+    else:
+        assert r["instructions_build"] == "portable"
+        assert "the portable core was counted" in r["instructions_reason"]
     plant, control, closed = (r[k] for k in INSTRUCTIONS)
     # docs/speed.md's counts: about 216 k, 74 k and 300 k. A closed-loop tick is a plant period,
     # a controller tick (in other states here) and the watch and the log.

@@ -69,7 +69,7 @@ def report(
     With `instructions`, :func:`dualarm.instructions.count`'s callgrind counts
     (``plant_period_instructions``, ``control_tick_instructions``,
     ``closed_loop_tick_instructions``, None with ``instructions_reason`` without valgrind), of
-    the build this package loads (``build``).
+    the build this package loads (``build``) where valgrind runs it (``instructions_build``).
     With `gym` (and Gymnasium installed; None otherwise), :func:`gym_speed`'s figures."""
     s = Scenario.load(scenario) if isinstance(scenario, str) else scenario
     core = speed_report(s, controller, repeats, runs)
@@ -286,15 +286,20 @@ def text(r: dict[str, object]) -> str:
             f"{r['gym_randomized_reset_ms']:.1f} ms)"
         )
     if "closed_loop_tick_instructions" in r:
-        if r["instructions_reason"] is None:
+        if r["closed_loop_tick_instructions"] is None:
+            lines.append(f"  {'instructions':<22}not counted: {r['instructions_reason']}")
+        else:
             for label, key in (
                 ("controller tick", "control_tick_instructions"),
                 ("plant period", "plant_period_instructions"),
                 ("closed-loop tick", "closed_loop_tick_instructions"),
             ):
-                lines.append(f"  {label:<22}{r[key]:>9,} instructions (callgrind)")
-        else:
-            lines.append(f"  {'instructions':<22}not counted: {r['instructions_reason']}")
+                lines.append(
+                    f"  {label:<22}{r[key]:>9,} instructions (callgrind, "
+                    f"{r['instructions_build']} build)"
+                )
+            if r["instructions_reason"] is not None:
+                lines.append(f"  {'':<22}{r['instructions_reason']}")
     if r["reproduce_wall_s"] is not None:
         lines.append(f"  {'reproduce --no-plots':<22}{r['reproduce_wall_s']:>9.2f} s")
     lines.append(f"  {'peak memory':<22}{r['peak_rss_mb']:>9.1f} MB")
