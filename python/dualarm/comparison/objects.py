@@ -43,10 +43,15 @@ CONFIGURATIONS: dict[str, tuple[str, dict[str, object]]] = {
 LABELS: dict[str, str] = {"cmc-wrist": "CMC (wrist)"}
 
 
-def controller_kind(controller: str) -> str:
+def configuration(controller: str) -> tuple[str, dict[str, object]]:
     """The registry controller a comparison's `controller` (a controller or a
-    :data:`CONFIGURATIONS` label) runs."""
-    return CONFIGURATIONS.get(controller, (controller, {}))[0]
+    :data:`CONFIGURATIONS` label) runs, and the overrides it adds (none for a controller)."""
+    return CONFIGURATIONS.get(controller, (controller, {}))
+
+
+def controller_kind(controller: str) -> str:
+    """The registry controller a comparison's `controller` runs (:func:`configuration`)."""
+    return configuration(controller)[0]
 
 
 def label(controller: str) -> str:
@@ -102,7 +107,7 @@ class Variant:
         base = Scenario.load(self.base) if isinstance(self.base, str) else self.base
         overrides = dict(self.overrides)
         if controller is not None:
-            kind, extra = CONFIGURATIONS.get(controller, (controller, {}))
+            kind, extra = configuration(controller)
             overrides.update(extra)
             overrides["controller.kind"] = kind
         if duration is not None:
