@@ -7,7 +7,8 @@
 
 use crate::body_tree::{
     Axis, BodyCoordinate, Coordinate, DOF, Jacobian, JointMatrix, JointVector, TreeBody,
-    TreeMotion, forward_pass, generalized_force, mass_matrix, tree_dynamics, twist_in_frame,
+    TreeMotion, TreePositions, forward_pass, generalized_force, mass_matrix, tree_positions,
+    tree_velocities, twist_in_frame,
 };
 use crate::rigid_body::RigidBody;
 use crate::spatial::{Pose, Twist};
@@ -49,7 +50,7 @@ pub struct Cylinder {
     pub rod: RigidBody,
 }
 
-/// Everything a simulator needs of one arm at (q, q̇), from one pass of [`tree_dynamics`].
+/// Everything a simulator needs of one arm at (q, q̇): [`ArmModel::terms`].
 #[derive(Clone, Debug)]
 pub struct ArmTerms {
     /// Mass matrix M(q), cylinder bodies included.
@@ -66,6 +67,50 @@ pub struct ArmTerms {
     pub flange_pose: Pose,
     /// Length and barrel angle of each cylinder.
     pub triangles: [TriangleState; CYLINDERS],
+}
+
+/// The part of [`ArmTerms`] that depends on the angles q alone ([`ArmModel::positions`]).
+#[derive(Clone, Debug)]
+pub struct ArmPositions {
+    /// Flange pose in the world.
+    pub flange_pose: Pose,
+    /// Flange Jacobian in flange axes.
+    pub jacobian: Jacobian,
+    /// Length and barrel angle of each cylinder.
+    pub triangles: [TriangleState; CYLINDERS],
+    /// The flange in the arm's base frame.
+    flange: Pose,
+    tree: TreePositions<BODIES>,
+}
+
+impl Default for ArmPositions {
+    fn default() -> Self {
+        Self {
+            flange_pose: Pose::identity(),
+            jacobian: Jacobian::zeros(),
+            triangles: [TriangleState::default(); CYLINDERS],
+            flange: Pose::identity(),
+            tree: TreePositions::default(),
+        }
+    }
+}
+
+impl ArmPositions {
+    /// Mass matrix M(q), cylinder bodies included.
+    pub fn mass(&self) -> &JointMatrix {
+        &self.tree.mass
+    }
+}
+
+/// The part of [`ArmTerms`] that depends on the rates q̇ ([`ArmModel::rate_terms`]).
+#[derive(Clone, Copy, Debug)]
+pub struct ArmRateTerms {
+    /// Bias h(q, q̇) = C(q, q̇) q̇ + G(q).
+    pub bias: JointVector,
+    /// Velocity-product acceleration J̇ q̇ of the flange, in flange axes.
+    pub flange_bias_acceleration: Twist,
+    /// Flange twist J q̇, in flange axes.
+    pub flange_twist: Twist,
 }
 
 /// An invalid arm description: what is wrong with which cylinder.
@@ -418,26 +463,53 @@ impl ArmModel {
     }
 
     /// Mass matrix, bias, flange Jacobian and flange motion at (q, q̇). The plant needs them in
-    /// every derivative, so they come from the recursive algorithms of [`tree_dynamics`] (RNEA and
-    /// CRBA) rather than from [`ArmModel::motion`] with its Jacobian per body; both agree to
-    /// rounding.
+    /// every derivative, so they come from the recursive algorithms of [`tree_positions`] and
+    /// [`tree_velocities`] (CRBA and RNEA) rather than from [`ArmModel::motion`] with its Jacobian
+    /// per body; both agree to rounding. [`ArmModel::positions`] then [`ArmModel::terms_at`].
     pub fn terms(&self, q: &JointVector, qd: &JointVector) -> ArmTerms {
+        let mut p = ArmPositions::default();
+        self.positions(q, &mut p);
+        self.terms_at(&p, qd)
+    }
+
+    /// The part of [`ArmModel::terms`] that depends on the angles `q` alone, written into `out`:
+    /// an integrator whose stages share their angles computes it once for them.
+    pub fn positions(&self, q: &JointVector, out: &mut ArmPositions) {
         let (coords, triangles) = self.coordinates(q);
-        let d = tree_dynamics(&self.bodies, &coords, qd, &self.g_up_base(), DOF - 1);
-        let flange = d.pose.compose(&self.flange);
-        let mut jacobian = d.jacobian;
-        for mut col in jacobian.column_iter_mut() {
-            let in_flange = twist_in_frame(&flange, &col.clone_owned());
+        tree_positions(&self.bodies, &coords, DOF - 1, &mut out.tree);
+        out.flange = out.tree.pose.compose(&self.flange);
+        out.jacobian = out.tree.jacobian;
+        for mut col in out.jacobian.column_iter_mut() {
+            let in_flange = twist_in_frame(&out.flange, &col.clone_owned());
             col.copy_from(&in_flange);
         }
+        out.flange_pose = self.base.compose(&out.flange);
+        out.triangles = triangles;
+    }
+
+    /// [`ArmModel::terms`] at the angles of `positions` and the rates `qd`.
+    pub fn terms_at(&self, positions: &ArmPositions, qd: &JointVector) -> ArmTerms {
+        let p = positions;
+        let v = self.rate_terms(p, qd);
         ArmTerms {
-            mass: d.mass,
-            bias: d.bias,
-            jacobian,
-            flange_bias_acceleration: twist_in_frame(&flange, &d.bias_acceleration),
-            flange_twist: twist_in_frame(&flange, &d.velocity),
-            flange_pose: self.base.compose(&flange),
-            triangles,
+            mass: p.tree.mass,
+            bias: v.bias,
+            jacobian: p.jacobian,
+            flange_bias_acceleration: v.flange_bias_acceleration,
+            flange_twist: v.flange_twist,
+            flange_pose: p.flange_pose,
+            triangles: p.triangles,
+        }
+    }
+
+    /// The rate-dependent part of [`ArmModel::terms`] at the angles of `positions`.
+    pub fn rate_terms(&self, positions: &ArmPositions, qd: &JointVector) -> ArmRateTerms {
+        let p = positions;
+        let v = tree_velocities(&self.bodies, &p.tree, qd, &self.g_up_base());
+        ArmRateTerms {
+            bias: v.bias,
+            flange_bias_acceleration: twist_in_frame(&p.flange, &v.bias_acceleration),
+            flange_twist: twist_in_frame(&p.flange, &v.velocity),
         }
     }
 

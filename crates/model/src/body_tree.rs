@@ -11,7 +11,7 @@
 //! ```
 //! with s = z_τ or x_f, and a the body-frame derivative of the twist (the V̇ of §1.3).
 //!
-//! [`forward_pass`] follows it literally, with a Jacobian per body; [`tree_dynamics`] gets the mass
+//! [`forward_pass`] follows it literally, with a Jacobian per body; [`tree_positions`] and [`tree_velocities`] get the mass
 //! matrix and bias a simulator needs in every derivative from the recursive algorithms instead.
 
 use crate::rigid_body::RigidBody;
@@ -296,6 +296,12 @@ struct SpatialInertia {
 }
 
 impl SpatialInertia {
+    const ZERO: Self = Self {
+        mass: 0.0,
+        moment: Vector3::new(0.0, 0.0, 0.0),
+        rotational: Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+    };
+
     /// `body` with its frame at `pose` in the base: Ī = R I Rᵀ + m (|c|² 1 − c cᵀ) (parallel axes),
     /// of which only the upper triangle is computed.
     fn of(body: &RigidBody, pose: &Pose) -> Self {
@@ -339,26 +345,54 @@ impl SpatialInertia {
     }
 }
 
-/// What a simulator needs of the tree at (q, q̇): the joint-space terms, and the motion of one
-/// body in base coordinates (spatial vectors at the base origin, in base axes).
+/// The part of the tree's dynamics that depends on the coordinates alone ([`tree_positions`]):
+/// every body's pose, joint axis (unit and times c′) and spatial inertia in base coordinates, the
+/// CRBA mass matrix and one body's Jacobian. An integrator whose stages share their angles
+/// computes it once for them, then [`tree_velocities`] per stage.
 #[derive(Clone, Debug)]
-pub struct TreeDynamics {
+pub struct TreePositions<const N: usize> {
+    d2: [f64; N],
+    unit_axis: [Twist; N],
+    axis: [Twist; N],
+    inertia: [SpatialInertia; N],
     /// Joint-space mass matrix `Σ_b J_bᵀ M_b J_b`.
     pub mass: JointMatrix,
-    /// Bias `h(q, q̇) = C(q, q̇) q̇ + G(q)`: the generalised force at q̈ = 0.
-    pub bias: JointVector,
-    /// The body's pose in the base frame.
+    /// The target body's pose in the base frame.
     pub pose: Pose,
     /// Its Jacobian: spatial velocity per unit joint rate.
     pub jacobian: Jacobian,
-    /// Its spatial velocity.
+    target: usize,
+}
+
+impl<const N: usize> Default for TreePositions<N> {
+    fn default() -> Self {
+        Self {
+            d2: [0.0; N],
+            unit_axis: [Twist::zeros(); N],
+            axis: [Twist::zeros(); N],
+            inertia: [SpatialInertia::ZERO; N],
+            mass: JointMatrix::zeros(),
+            pose: Pose::identity(),
+            jacobian: Jacobian::zeros(),
+            target: 0,
+        }
+    }
+}
+
+/// The rate-dependent part of the tree's dynamics at given positions ([`tree_velocities`]).
+#[derive(Clone, Copy, Debug)]
+pub struct TreeVelocities {
+    /// Bias `h(q, q̇) = C(q, q̇) q̇ + G(q)`: the generalised force at q̈ = 0.
+    pub bias: JointVector,
+    /// The target body's spatial velocity.
     pub velocity: Twist,
     /// Its spatial velocity-product acceleration (q̈ = 0, gravity left out).
     pub bias_acceleration: Twist,
 }
 
-/// Mass matrix, bias and the motion of body `target` at (q, q̇), with `g_up` (the negative of
-/// gravity) in base axes, in O(N) passes plus the O(N·depth) mass-matrix sums.
+/// The position half of the tree's mass matrix, bias and the motion of body `target`, written
+/// into `out`; [`tree_velocities`] is the other half. Together, in O(N) passes plus the
+/// O(N·depth) mass-matrix sums.
 ///
 /// All spatial vectors are in base coordinates, where a joint's axis stays fixed in both the bodies
 /// it joins, composite inertias are plain sums, and (Featherstone, *Rigid Body Dynamics
@@ -373,87 +407,99 @@ pub struct TreeDynamics {
 /// with ċ_b = c′_b q̇_k. A pair of bodies on one joint (a barrel and its rod) adds both ways to
 /// the diagonal. The result equals `mass_matrix` and `generalized_force` of a forward pass at
 /// q̈ = 0, without its 6 × 7 Jacobian per body.
-pub fn tree_dynamics<const N: usize>(
+pub fn tree_positions<const N: usize>(
     bodies: &[TreeBody; N],
     coords: &[BodyCoordinate; N],
-    qd: &JointVector,
-    g_up_base: &Vector3<f64>,
     target: usize,
-) -> TreeDynamics {
-    // One array per quantity: each is then cleared at once rather than body by body.
+    out: &mut TreePositions<N>,
+) {
+    // The poses only serve this pass; every other array is the output's own.
     let mut pose = [Pose::identity(); N];
-    let mut axis = [Twist::zeros(); N];
-    let mut velocity = [Twist::zeros(); N];
-    let mut acceleration = [Twist::zeros(); N];
-    let mut force = [Wrench::zeros(); N];
-    let mut inertia = [SpatialInertia {
-        mass: 0.0,
-        moment: Vector3::zeros(),
-        rotational: Matrix3::zeros(),
-    }; N];
-    let gravity = join(g_up_base, &Vector3::zeros());
     for (b, body) in bodies.iter().enumerate() {
         let c = coords[b];
-        let (frame, v_parent, a_parent) = match body.parent {
+        let frame = match body.parent {
             // A body whose joint frame is its parent's (a rod's is its barrel's, free to slide):
             // the composition would return it unchanged but for the sign of zero entries, at the
             // cost of a 3 × 3 product.
-            Some(p) if body.placement == Pose::identity() => {
-                (pose[p], velocity[p], acceleration[p])
-            }
-            Some(p) => (
-                pose[p].compose(&body.placement),
-                velocity[p],
-                acceleration[p],
-            ),
-            None => (body.placement, Twist::zeros(), Twist::zeros()),
+            Some(p) if body.placement == Pose::identity() => pose[p],
+            Some(p) => pose[p].compose(&body.placement),
+            None => body.placement,
         };
-        let s = body.axis.spatial(&frame);
-        let rate = qd[body.joint];
-        axis[b] = s * c.d1;
-        let sdot = axis[b] * rate;
-        velocity[b] = v_parent + sdot;
-        acceleration[b] = a_parent + s * (c.d2 * rate * rate) + motion_cross(&velocity[b], &sdot);
+        out.unit_axis[b] = body.axis.spatial(&frame);
+        out.axis[b] = out.unit_axis[b] * c.d1;
+        out.d2[b] = c.d2;
         pose[b] = body.axis.moved(&frame, &c);
-        inertia[b] = SpatialInertia::of(&body.inertia, &pose[b]);
-        force[b] = inertia[b].apply(&(acceleration[b] + gravity))
-            + force_cross(&velocity[b], &inertia[b].apply(&velocity[b]));
+        out.inertia[b] = SpatialInertia::of(&body.inertia, &pose[b]);
     }
-    let mut bias = JointVector::zeros();
     // Children come after their parents, so a reverse sweep completes each subtree first.
+    let mut composite = out.inertia;
     for (b, body) in bodies.iter().enumerate().rev() {
-        bias[body.joint] += axis[b].dot(&force[b]);
         if let Some(p) = body.parent {
-            let (f, i) = (force[b], inertia[b]);
-            force[p] += f;
-            inertia[p].add(&i);
+            let i = composite[b];
+            composite[p].add(&i);
         }
     }
-    let mut mass = JointMatrix::zeros();
+    let mass = &mut out.mass;
+    *mass = JointMatrix::zeros();
     for (b, body) in bodies.iter().enumerate() {
-        let y = inertia[b].apply(&axis[b]);
-        mass[(body.joint, body.joint)] += axis[b].dot(&y);
+        let y = composite[b].apply(&out.axis[b]);
+        mass[(body.joint, body.joint)] += out.axis[b].dot(&y);
         let mut a = body.parent;
         while let Some(i) = a {
-            let m = axis[i].dot(&y);
+            let m = out.axis[i].dot(&y);
             mass[(bodies[i].joint, body.joint)] += m;
             mass[(body.joint, bodies[i].joint)] += m;
             a = bodies[i].parent;
         }
     }
-    let mut jacobian = Jacobian::zeros();
+    out.jacobian = Jacobian::zeros();
     let mut a = Some(target);
     while let Some(i) = a {
-        let mut col = jacobian.column_mut(bodies[i].joint);
-        col += axis[i];
+        let mut col = out.jacobian.column_mut(bodies[i].joint);
+        col += out.axis[i];
         a = bodies[i].parent;
     }
-    TreeDynamics {
-        mass,
+    out.pose = pose[target];
+    out.target = target;
+}
+
+/// The rate half of [`tree_positions`]: the RNEA at the positions `p` with rates `qd` and `g_up`
+/// (the negative of gravity) in base axes, giving the bias and the target body's motion.
+pub fn tree_velocities<const N: usize>(
+    bodies: &[TreeBody; N],
+    p: &TreePositions<N>,
+    qd: &JointVector,
+    g_up_base: &Vector3<f64>,
+) -> TreeVelocities {
+    let mut velocity = [Twist::zeros(); N];
+    let mut acceleration = [Twist::zeros(); N];
+    let mut force = [Wrench::zeros(); N];
+    let gravity = join(g_up_base, &Vector3::zeros());
+    for (b, body) in bodies.iter().enumerate() {
+        let (v_parent, a_parent) = match body.parent {
+            Some(k) => (velocity[k], acceleration[k]),
+            None => (Twist::zeros(), Twist::zeros()),
+        };
+        let rate = qd[body.joint];
+        let sdot = p.axis[b] * rate;
+        velocity[b] = v_parent + sdot;
+        acceleration[b] =
+            a_parent + p.unit_axis[b] * (p.d2[b] * rate * rate) + motion_cross(&velocity[b], &sdot);
+        let i = &p.inertia[b];
+        force[b] = i.apply(&(acceleration[b] + gravity))
+            + force_cross(&velocity[b], &i.apply(&velocity[b]));
+    }
+    let mut bias = JointVector::zeros();
+    for (b, body) in bodies.iter().enumerate().rev() {
+        bias[body.joint] += p.axis[b].dot(&force[b]);
+        if let Some(k) = body.parent {
+            let f = force[b];
+            force[k] += f;
+        }
+    }
+    TreeVelocities {
         bias,
-        pose: pose[target],
-        jacobian,
-        velocity: velocity[target],
-        bias_acceleration: acceleration[target],
+        velocity: velocity[p.target],
+        bias_acceleration: acceleration[p.target],
     }
 }

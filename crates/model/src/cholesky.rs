@@ -8,10 +8,21 @@ use nalgebra::{SMatrix, SVector};
 /// for the substitutions. Factor and substitutions are fixed-size loops that multiply by the
 /// stored reciprocals, where nalgebra's walk dynamic views and divide in series: the solve takes
 /// less than half nalgebra's time, and the three factors of a derivative evaluation 0.2 µs less.
+#[derive(Clone, Copy, Debug)]
 pub struct Cholesky<const N: usize> {
     /// L in the lower triangle (the upper one keeps A's entries, unused).
     l: SMatrix<f64, N, N>,
     inv_diag: SVector<f64, N>,
+}
+
+/// The factor of the identity: a placeholder for a workspace before its first factorisation.
+impl<const N: usize> Default for Cholesky<N> {
+    fn default() -> Self {
+        Self {
+            l: SMatrix::identity(),
+            inv_diag: SVector::repeat(1.0),
+        }
+    }
 }
 
 impl<const N: usize> Cholesky<N> {

@@ -15,13 +15,13 @@ use crate::error::PlantError;
 use crate::model::{Grasp, PlantModel};
 use crate::state::{ARM_LEN, ArmState, PlantState, StateVector, actuator_block};
 use dualarm_hydraulics::ActuatorForces;
-use dualarm_model::arm_model::CYLINDERS;
+use dualarm_model::arm_model::{ArmPositions, CYLINDERS};
 use dualarm_model::body_tree::force_cross;
 use dualarm_model::cholesky::Cholesky;
 use dualarm_model::machine::{ArmSetup, ObjectModel};
 use dualarm_model::spatial::rotation_vector;
 use dualarm_model::triangle::TriangleState;
-use dualarm_model::{DOF, Jacobian, JointMatrix, JointVector, Pose, Twist, ValveCommands, Wrench};
+use dualarm_model::{DOF, JointVector, Pose, Twist, ValveCommands, Wrench};
 use nalgebra::{Matrix6, Quaternion, SMatrix, SVector, Vector6};
 
 /// Everything a derivative evaluation computes besides the state rates.
@@ -146,6 +146,57 @@ impl<'a> Dynamics<'a> {
         stabilise: bool,
         out: &mut PlantOutputs,
     ) -> Result<StateVector, PlantError> {
+        let mut work = PositionWork::default();
+        self.positions(x, &mut work)?;
+        self.rates(x, &work, commands, stabilise, out)
+    }
+
+    /// The part of an evaluation at `x` that depends on the arms' angles alone, written into
+    /// `work`: each arm's poses, mass matrix M_i = L_i L_iᵀ and its factor, Jacobian J_i,
+    /// B_i = L_i⁻¹ J_iᵀ, and the factor of the closure matrix diag(B_iᵀ B_i) + Uᵀ M_O⁻¹ U (Λ_i⁻¹ =
+    /// B_iᵀ B_i). An integrator whose stages share their angles computes it once for them.
+    pub(crate) fn positions(
+        &self,
+        x: &StateVector,
+        work: &mut PositionWork,
+    ) -> Result<(), PlantError> {
+        for (i, arm) in self.model.arms.iter().enumerate() {
+            let q = &x.as_slice()[i * ARM_LEN..i * ARM_LEN + DOF];
+            if !q.iter().all(|v| v.is_finite()) {
+                return Err(PlantError::NonFinite);
+            }
+            let w = &mut work.arms[i];
+            arm.model
+                .positions(&JointVector::from_column_slice(q), &mut w.positions);
+            w.factor = Cholesky::new(*w.positions.mass()).ok_or(PlantError::SingularClosure)?;
+            w.b = w.factor.forward(&w.positions.jacobian.transpose());
+        }
+        if let Grasp::Rigid = self.model.grasp {
+            let mut a = self.object.object_block;
+            for (i, w) in work.arms.iter().enumerate() {
+                // The factor reads the lower triangle only.
+                for r in 0..6 {
+                    for c in 0..=r {
+                        a[(6 * i + r, 6 * i + c)] += w.b.column(r).dot(&w.b.column(c));
+                    }
+                }
+            }
+            work.closure = Cholesky::new(a).ok_or(PlantError::SingularClosure)?;
+        }
+        Ok(())
+    }
+
+    /// The rest of an evaluation at `x`, given the position work of its angles: the arms' rate
+    /// terms and actuators, y_i = L_i⁻¹(τ_i − h_i), then J_i M_i⁻¹(τ_i − h_i) = B_iᵀ y_i, the
+    /// grasp wrenches F and q̈_i = L_i⁻ᵀ(y_i − B_i F_i), so that no inverse is formed.
+    pub(crate) fn rates(
+        &self,
+        x: &StateVector,
+        work: &PositionWork,
+        commands: &ValveCommands,
+        stabilise: bool,
+        out: &mut PlantOutputs,
+    ) -> Result<StateVector, PlantError> {
         if !all_finite(x) {
             return Err(PlantError::NonFinite);
         }
@@ -167,13 +218,13 @@ impl<'a> Dynamics<'a> {
         );
         let u = &terms.u;
 
-        let mut arm_part = |i: usize| -> Result<ArmPart, PlantError> {
-            let (arm, st) = (&model.arms[i], &s.arms[i]);
-            let t = arm.model.terms(&st.q, &st.qd);
+        let mut arm_part = |i: usize| -> ArmPart {
+            let (arm, st, p) = (&model.arms[i], &s.arms[i], &work.arms[i]);
+            let t = arm.model.rate_terms(&p.positions, &st.qd);
             let tau = actuator_torques(
                 arm,
                 st,
-                &t.triangles,
+                &p.positions.triangles,
                 &commands[i],
                 &mut dx.as_mut_slice()[i * ARM_LEN..(i + 1) * ARM_LEN],
                 &mut out.actuator_forces[i],
@@ -181,49 +232,34 @@ impl<'a> Dynamics<'a> {
             out.joint_torques[i] = tau;
             let target = pose_o.compose(obj.grasp(i));
             let rt = target.rotation.inverse();
-            let ep = rt * (t.flange_pose.translation - target.translation);
-            let er = rotation_vector(&(rt * t.flange_pose.rotation));
+            let flange = &p.positions.flange_pose;
+            let ep = rt * (flange.translation - target.translation);
+            let er = rotation_vector(&(rt * flange.rotation));
             let e = Vector6::new(ep.x, ep.y, ep.z, er.x, er.y, er.z);
             let edot = t.flange_twist - u[i].tr_mul(&v_o);
             out.closure_error[i] = e;
             out.closure_rate_error[i] = edot;
             dx.fixed_rows_mut::<DOF>(i * ARM_LEN).copy_from(&st.qd);
-            let factor = Cholesky::new(t.mass).ok_or(PlantError::SingularClosure)?;
-            let mut rhs = JointMatrix::zeros();
-            rhs.fixed_columns_mut::<6>(0)
-                .copy_from(&t.jacobian.transpose());
-            rhs.set_column(6, &(tau - t.bias));
-            Ok(ArmPart {
-                solved: factor.forward(&rhs),
-                factor,
-                jacobian: t.jacobian,
+            ArmPart {
+                y: p.factor.forward(&(tau - t.bias)),
                 bias_acceleration: t.flange_bias_acceleration,
                 baumgarte: if stabilise {
                     -2.0 * z * w * edot - w * w * e
                 } else {
                     Vector6::zeros()
                 },
-            })
+            }
         };
-        let arms = [arm_part(0)?, arm_part(1)?];
+        let arms = [arm_part(0), arm_part(1)];
         let fi = match model.grasp {
             Grasp::Rigid => {
-                let mut a = terms.object_block;
                 let mut rhs = SVector::<f64, 12>::zeros();
-                for (i, p) in arms.iter().enumerate() {
-                    // With [B y]: Λ⁻¹ = BᵀB, of which the factor reads the lower triangle only,
-                    // and J M⁻¹(τ − h) = Bᵀy.
-                    let b = &p.solved;
-                    for r in 0..6 {
-                        for c in 0..=r {
-                            a[(6 * i + r, 6 * i + c)] += b.column(r).dot(&b.column(c));
-                        }
-                    }
-                    let bty = Vector6::from_fn(|r, _| b.column(r).dot(&b.column(6)));
+                for (i, (p, w)) in arms.iter().zip(&work.arms).enumerate() {
+                    let bty = Vector6::from_fn(|r, _| w.b.column(r).dot(&p.y));
                     let r = bty + p.bias_acceleration + u[i].tr_mul(&m_inv_bias) - p.baumgarte;
                     rhs.fixed_rows_mut::<6>(6 * i).copy_from(&r);
                 }
-                let a = Cholesky::new(a).ok_or(PlantError::SingularClosure)?;
+                let a = &work.closure;
                 let f = a.back(&a.forward(&rhs));
                 [
                     f.fixed_rows::<6>(0).into_owned(),
@@ -236,13 +272,13 @@ impl<'a> Dynamics<'a> {
             }),
         };
         let vdot = terms.m_o_inv_u[0] * fi[0] + terms.m_o_inv_u[1] * fi[1] - m_inv_bias;
-        for (i, p) in arms.iter().enumerate() {
-            let y = p.solved.column(6) - p.solved.fixed_columns::<6>(0) * fi[i];
-            let qdd = p.factor.back(&y);
+        for (i, (p, w)) in arms.iter().zip(&work.arms).enumerate() {
+            let y = p.y - w.b * fi[i];
+            let qdd = w.factor.back(&y);
             out.grasp_wrenches[i] = fi[i];
             out.joint_accelerations[i] = qdd;
             out.closure_acceleration_residual[i] =
-                p.jacobian * qdd + p.bias_acceleration - u[i].tr_mul(&vdot) - p.baumgarte;
+                w.positions.jacobian * qdd + p.bias_acceleration - u[i].tr_mul(&vdot) - p.baumgarte;
             dx.fixed_rows_mut::<DOF>(i * ARM_LEN + DOF).copy_from(&qdd);
         }
         out.object_acceleration = vdot;
@@ -315,14 +351,29 @@ pub(crate) fn all_finite<const N: usize>(x: &SVector<f64, N>) -> bool {
     x.as_slice().iter().all(|v| v.is_finite())
 }
 
-/// One arm's share of the closure solve.
-struct ArmPart {
+/// The position work of an evaluation ([`Dynamics::positions`]).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct PositionWork {
+    arms: [ArmPositionWork; 2],
+    /// The factor of the closure matrix (rigid grasp; unused with a compliant one).
+    closure: Cholesky<12>,
+}
+
+/// One arm's position work.
+#[derive(Clone, Debug, Default)]
+struct ArmPositionWork {
+    /// Poses, M, J and the triangles at the angles.
+    positions: ArmPositions,
     /// M = L Lᵀ.
     factor: Cholesky<DOF>,
-    /// [B y] = L⁻¹ [Jᵀ (τ − h)].
-    solved: JointMatrix,
-    /// Flange Jacobian J.
-    jacobian: Jacobian,
+    /// B = L⁻¹ Jᵀ.
+    b: SMatrix<f64, DOF, 6>,
+}
+
+/// One arm's rate-dependent share of the closure solve.
+struct ArmPart {
+    /// y = L⁻¹ (τ − h).
+    y: JointVector,
     /// J̇ q̇ of the flange.
     bias_acceleration: Twist,
     /// The Baumgarte term b (zero unless stabilising).

@@ -6,6 +6,7 @@
 
 use crate::dynamics::{Dynamics, ObjectTerms, PlantOutputs, derivative};
 use crate::error::PlantError;
+use crate::integrator::Workspace;
 use crate::model::PlantModel;
 use crate::sensors::{NoiseSource, SensorModel, measure};
 use crate::state::{ArmState, ObjectState, PlantState, StateVector};
@@ -280,6 +281,8 @@ pub struct RigidPlant {
     measured: Measurements,
     /// Each valve's flow coefficients as built, which [`Parameter::ValveFlowGain`] scales.
     built_flows: [[Edges; DOF]; 2],
+    /// The integrator's scratch, kept so that no period clears it anew.
+    workspace: Workspace,
 }
 
 impl RigidPlant {
@@ -316,6 +319,7 @@ impl RigidPlant {
             noise,
             noise_before,
             measured,
+            workspace: Workspace::default(),
         })
     }
 
@@ -363,11 +367,11 @@ impl Environment for RigidPlant {
         let s = &self.model.settings;
         let dynamics = Dynamics::prepared(&self.model, &self.object_terms);
         let k1 = dynamics.rates_under(&self.x, &self.rates, commands);
-        let x = dynamics.advance_from(&self.x, &k1, commands, s.control_period, s.substeps)?;
-        let (rates, outputs) = dynamics.derivative(&x, commands, true)?;
+        let ws = &mut self.workspace;
+        let x = dynamics.advance_from(&self.x, &k1, commands, s.control_period, s.substeps, ws)?;
+        self.rates = dynamics.evaluate_in(&x, commands, ws)?;
         self.x = x;
-        self.rates = rates;
-        self.outputs = outputs;
+        self.outputs = ws.outputs;
         self.last_commands = *commands;
         self.steps += 1;
         self.sample();

@@ -1,34 +1,76 @@
-//! Fixed-step RK4 over the whole plant state, the command held over each control period.
+//! The plant's fixed step: fourth order, the command held over each control period, with
+//! Runge–Kutta–Nyström stage positions so that two of the four stages share their position work.
 //!
-//! Mechanics, pressures, spools and friction states advance together in one state vector. After
-//! each step the object's quaternion is renormalised (a projection onto the unit sphere).
+//! Mechanics, pressures, spools and friction states advance together in one state vector. Every
+//! rate, pressure and other first-order state takes classical RK4's stages; every position-level
+//! coordinate — the arms' angles and the object's position and quaternion — takes the Nyström
+//! stages (docs/theory.md §7, "Integration")
+//! ```text
+//! Q₂ = Q₃ = P + h/2 Ṗ + h²/8 P̈₁,      Q₄ = P + h Ṗ + h²/2 P̈₃
+//! ```
+//! with Ṗ the position rates at the step's start and P̈ₖ their derivative at stage k, so that
+//! stage 3 reuses stage 2's angle-only work (poses, mass matrices and their factors, Jacobians,
+//! the closure matrix's factor). The update is RK4's on every state, which for the positions is
+//! Nyström's P + h Ṗ + h²/6 (P̈₁ + P̈₂ + P̈₃). After each step the object's quaternion is
+//! renormalised (a projection onto the unit sphere).
 
-use crate::dynamics::{Dynamics, PlantOutputs, all_finite};
+use crate::dynamics::{Dynamics, PlantOutputs, PositionWork, all_finite};
 use crate::error::PlantError;
 use crate::model::PlantModel;
 use crate::state::{ARM_LEN, StateVector};
-use dualarm_model::ValveCommands;
-use nalgebra::SVector;
+use dualarm_model::{DOF, ValveCommands};
+use nalgebra::{Quaternion, SVector, UnitQuaternion, Vector3};
+
+/// Where the object's state starts in the flat layout: position, quaternion, then twist.
+const OBJECT: usize = 2 * ARM_LEN;
+
+/// What an integration step writes besides the state, kept from one step to the next so that no
+/// step clears or copies it anew: the stages' position work and their outputs.
+#[derive(Clone, Debug, Default)]
+pub struct Workspace {
+    pub(crate) positions: PositionWork,
+    pub(crate) outputs: PlantOutputs,
+}
 
 impl Dynamics<'_> {
-    /// One RK4 step of size `h` whose first stage is `k1`, the rates at `x` under `commands`.
-    fn rk4_step(
+    /// The rates at `x` under `commands`, the position work and the outputs left in `ws`.
+    pub(crate) fn evaluate_in(
+        &self,
+        x: &StateVector,
+        commands: &ValveCommands,
+        ws: &mut Workspace,
+    ) -> Result<StateVector, PlantError> {
+        self.positions(x, &mut ws.positions)?;
+        self.rates(x, &ws.positions, commands, true, &mut ws.outputs)
+    }
+
+    /// One step of size `h` whose first stage is `k1`, the rates at `x` under `commands`.
+    fn step(
         &self,
         x: &StateVector,
         k1: &StateVector,
         commands: &ValveCommands,
         h: f64,
+        ws: &mut Workspace,
     ) -> Result<StateVector, PlantError> {
-        let mut scratch = PlantOutputs::default();
-        let mut y = rk4_from(
-            |y: &StateVector| self.evaluate(y, commands, true, &mut scratch),
-            x,
-            k1,
-            h,
-        )?;
-        let o = 2 * ARM_LEN + 3;
-        let norm = y.fixed_rows::<4>(o).norm();
-        y.fixed_rows_mut::<4>(o).unscale_mut(norm);
+        let rk4_stage = |k: &StateVector, c: f64| {
+            let mut y = StateVector::zeros();
+            stage_point(&mut y, x, k, c);
+            y
+        };
+        let mut y2 = rk4_stage(k1, 0.5 * h);
+        nystrom_positions(&mut y2, x, k1, &second_derivatives(x, k1), 0.5 * h);
+        let k2 = self.evaluate_in(&y2, commands, ws)?;
+        let mut y3 = rk4_stage(&k2, 0.5 * h);
+        copy_positions(&mut y3, &y2);
+        let k3 = self.rates(&y3, &ws.positions, commands, true, &mut ws.outputs)?;
+        let mut y4 = rk4_stage(&k3, h);
+        nystrom_positions(&mut y4, x, k1, &second_derivatives(&y3, &k3), h);
+        let k4 = self.evaluate_in(&y4, commands, ws)?;
+        let mut y = y4;
+        rk4_update(&mut y, x, [k1, &k2, &k3, &k4], h);
+        let norm = y.fixed_rows::<4>(OBJECT + 3).norm();
+        y.fixed_rows_mut::<4>(OBJECT + 3).unscale_mut(norm);
         if all_finite(&y) {
             Ok(y)
         } else {
@@ -36,7 +78,7 @@ impl Dynamics<'_> {
         }
     }
 
-    /// Advances one control period with `substeps` RK4 steps.
+    /// Advances one control period with `substeps` steps.
     pub fn advance(
         &self,
         x: &StateVector,
@@ -44,13 +86,14 @@ impl Dynamics<'_> {
         period: f64,
         substeps: usize,
     ) -> Result<StateVector, PlantError> {
-        let (k1, _) = self.derivative(x, commands, true)?;
-        self.advance_from(x, &k1, commands, period, substeps)
+        let mut ws = Workspace::default();
+        let k1 = self.evaluate_in(x, commands, &mut ws)?;
+        self.advance_from(x, &k1, commands, period, substeps, &mut ws)
     }
 
     /// [`Dynamics::advance`] given the rates `k1` at `x` under `commands`: a plant that evaluated
     /// them at the end of its last period (for its sensors) saves the first stage, with
-    /// [`Dynamics::rates_under`] for the new commands.
+    /// [`Dynamics::rates_under`] for the new commands. `ws` is the plant's own workspace.
     pub fn advance_from(
         &self,
         x: &StateVector,
@@ -58,14 +101,72 @@ impl Dynamics<'_> {
         commands: &ValveCommands,
         period: f64,
         substeps: usize,
+        ws: &mut Workspace,
     ) -> Result<StateVector, PlantError> {
         let h = period / substeps as f64;
-        let mut y = self.rk4_step(x, k1, commands, h)?;
+        let mut y = self.step(x, k1, commands, h, ws)?;
         for _ in 1..substeps {
-            let (k, _) = self.derivative(&y, commands, true)?;
-            y = self.rk4_step(&y, &k, commands, h)?;
+            let k = self.evaluate_in(&y, commands, ws)?;
+            y = self.step(&y, &k, commands, h, ws)?;
         }
         Ok(y)
+    }
+}
+
+/// The position-level coordinates' second derivatives P̈ at the state `y` with rates `k`: the
+/// arms' q̈ (read from `k`), and for the object d/dt(R v) = R (v̇ + ω × v) and
+/// d/dt(½ q ⊗ ω) = ½ (q̇ ⊗ ω + q ⊗ ω̇), the twist and its rate in {O} axes.
+fn second_derivatives(y: &StateVector, k: &StateVector) -> SVector<f64, { 2 * DOF + 7 }> {
+    let mut a = SVector::<f64, { 2 * DOF + 7 }>::zeros();
+    for i in 0..2 {
+        a.fixed_rows_mut::<DOF>(i * DOF)
+            .copy_from(&k.fixed_rows::<DOF>(i * ARM_LEN + DOF));
+    }
+    let q = UnitQuaternion::from_quaternion(Quaternion::new(
+        y[OBJECT + 3],
+        y[OBJECT + 4],
+        y[OBJECT + 5],
+        y[OBJECT + 6],
+    ));
+    let v = Vector3::new(y[OBJECT + 7], y[OBJECT + 8], y[OBJECT + 9]);
+    let w = Vector3::new(y[OBJECT + 10], y[OBJECT + 11], y[OBJECT + 12]);
+    let vd = Vector3::new(k[OBJECT + 7], k[OBJECT + 8], k[OBJECT + 9]);
+    let wd = Vector3::new(k[OBJECT + 10], k[OBJECT + 11], k[OBJECT + 12]);
+    let p_dd = q * (vd + w.cross(&v));
+    let q_d = Quaternion::new(k[OBJECT + 3], k[OBJECT + 4], k[OBJECT + 5], k[OBJECT + 6]);
+    let q_dd = (q_d * Quaternion::from_imag(w) + q.quaternion() * Quaternion::from_imag(wd)) * 0.5;
+    a.fixed_rows_mut::<3>(2 * DOF).copy_from(&p_dd);
+    a.fixed_rows_mut::<4>(2 * DOF + 3)
+        .copy_from_slice(&[q_dd.w, q_dd.i, q_dd.j, q_dd.k]);
+    a
+}
+
+/// The rows of the position-level coordinates in the flat layout, in the order of
+/// [`second_derivatives`].
+fn position_rows() -> impl Iterator<Item = usize> {
+    (0..DOF)
+        .chain(ARM_LEN..ARM_LEN + DOF)
+        .chain(OBJECT..OBJECT + 7)
+}
+
+/// Writes the Nyström stage positions P + c Ṗ + c²/2 P̈ into `y`, with P and Ṗ from `x` and its
+/// rates `k1`.
+fn nystrom_positions(
+    y: &mut StateVector,
+    x: &StateVector,
+    k1: &StateVector,
+    p_dd: &SVector<f64, { 2 * DOF + 7 }>,
+    c: f64,
+) {
+    for (n, r) in position_rows().enumerate() {
+        y[r] = x[r] + c * k1[r] + 0.5 * c * c * p_dd[n];
+    }
+}
+
+/// Gives `y` the position-level coordinates of `from`.
+fn copy_positions(y: &mut StateVector, from: &StateVector) {
+    for r in position_rows() {
+        y[r] = from[r];
     }
 }
 
@@ -90,40 +191,50 @@ fn rk4_from<const N: usize>(
     k1: &SVector<f64, N>,
     h: f64,
 ) -> Result<SVector<f64, N>, PlantError> {
-    // Over slices: nalgebra's element iterators track (row, column) at every step.
     let mut y = SVector::<f64, N>::zeros();
-    let stage = |y: &mut SVector<f64, N>, k: &SVector<f64, N>, c: f64| {
-        for ((yi, xi), ki) in y
-            .as_mut_slice()
-            .iter_mut()
-            .zip(x.as_slice())
-            .zip(k.as_slice())
-        {
-            *yi = xi + ki * c;
-        }
-    };
-    stage(&mut y, k1, 0.5 * h);
+    stage_point(&mut y, x, k1, 0.5 * h);
     let k2 = f(&y)?;
-    stage(&mut y, &k2, 0.5 * h);
+    stage_point(&mut y, x, &k2, 0.5 * h);
     let k3 = f(&y)?;
-    stage(&mut y, &k3, h);
+    stage_point(&mut y, x, &k3, h);
     let k4 = f(&y)?;
-    let w = h / 6.0;
-    let (x, k1, k2, k3, k4) = (
-        x.as_slice(),
-        k1.as_slice(),
-        k2.as_slice(),
-        k3.as_slice(),
-        k4.as_slice(),
-    );
-    for (i, yi) in y.as_mut_slice().iter_mut().enumerate() {
-        *yi = x[i] + (k1[i] + k2[i] * 2.0 + k3[i] * 2.0 + k4[i]) * w;
-    }
+    rk4_update(&mut y, x, [k1, &k2, &k3, &k4], h);
     Ok(y)
 }
 
-/// Advances one control period with `substeps` RK4 steps, the object's terms prepared once for all
-/// of its evaluations.
+/// y = x + c k. Over slices: nalgebra's element iterators track (row, column) at every step.
+fn stage_point<const N: usize>(
+    y: &mut SVector<f64, N>,
+    x: &SVector<f64, N>,
+    k: &SVector<f64, N>,
+    c: f64,
+) {
+    for ((yi, xi), ki) in y
+        .as_mut_slice()
+        .iter_mut()
+        .zip(x.as_slice())
+        .zip(k.as_slice())
+    {
+        *yi = xi + ki * c;
+    }
+}
+
+/// RK4's update y = x + h/6 (k₁ + 2k₂ + 2k₃ + k₄).
+fn rk4_update<const N: usize>(
+    y: &mut SVector<f64, N>,
+    x: &SVector<f64, N>,
+    k: [&SVector<f64, N>; 4],
+    h: f64,
+) {
+    let w = h / 6.0;
+    let (x, [k1, k2, k3, k4]) = (x.as_slice(), k.map(|k| k.as_slice()));
+    for (i, yi) in y.as_mut_slice().iter_mut().enumerate() {
+        *yi = x[i] + (k1[i] + k2[i] * 2.0 + k3[i] * 2.0 + k4[i]) * w;
+    }
+}
+
+/// Advances one control period with `substeps` steps, the object's terms prepared once for all of
+/// its evaluations.
 pub fn advance(
     model: &PlantModel,
     x: &StateVector,
