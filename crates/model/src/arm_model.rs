@@ -198,38 +198,32 @@ impl ArmModel {
             }
         }
         let parent = |j: usize| if j == 0 { None } else { Some(j - 1) };
-        let mut bodies = [TreeBody {
-            parent: None,
-            placement: Pose::identity(),
-            axis: Axis::RevoluteZ,
-            joint: 0,
-            inertia: RigidBody::massless(),
-        }; BODIES];
+        let mut bodies = [TreeBody::new(
+            None,
+            Pose::identity(),
+            Axis::RevoluteZ,
+            0,
+            RigidBody::massless(),
+        ); BODIES];
         for (j, link) in links.iter().enumerate() {
-            bodies[j] = TreeBody {
-                parent: parent(j),
-                placement: link.placement,
-                axis: Axis::RevoluteZ,
-                joint: j,
-                inertia: link.body,
-            };
+            bodies[j] = TreeBody::new(parent(j), link.placement, Axis::RevoluteZ, j, link.body);
         }
         for (i, c) in cylinders.iter().enumerate() {
             let pin = Pose::new(Rotation3::identity(), c.triangle.barrel_pin);
-            bodies[DOF + 2 * i] = TreeBody {
-                parent: parent(c.joint),
-                placement: links[c.joint].placement.compose(&pin),
-                axis: Axis::RevoluteZ,
-                joint: c.joint,
-                inertia: c.barrel,
-            };
-            bodies[DOF + 2 * i + 1] = TreeBody {
-                parent: Some(DOF + 2 * i),
-                placement: Pose::identity(),
-                axis: Axis::PrismaticX,
-                joint: c.joint,
-                inertia: c.rod,
-            };
+            bodies[DOF + 2 * i] = TreeBody::new(
+                parent(c.joint),
+                links[c.joint].placement.compose(&pin),
+                Axis::RevoluteZ,
+                c.joint,
+                c.barrel,
+            );
+            bodies[DOF + 2 * i + 1] = TreeBody::new(
+                Some(DOF + 2 * i),
+                Pose::identity(),
+                Axis::PrismaticX,
+                c.joint,
+                c.rod,
+            );
         }
         Ok(Self {
             base,

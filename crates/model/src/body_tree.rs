@@ -200,6 +200,93 @@ pub struct TreeBody {
     pub joint: usize,
     /// Inertial parameters in the body frame.
     pub inertia: RigidBody,
+    /// The placement's rotation as a signed permutation of axes, when it is one (every joint
+    /// frame of the shipped arms is turned by multiples of 90°): composing with it then moves and
+    /// negates columns instead of multiplying 3 × 3 matrices.
+    quarter_turn: Option<SignedPermutation>,
+}
+
+/// A rotation whose column j is `signs[j]` times the unit vector of axis `axes[j]`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct SignedPermutation {
+    axes: [usize; 3],
+    signs: [f64; 3],
+}
+
+impl SignedPermutation {
+    /// The signed permutation within 1e-12 of `r`, if there is one: a rotation given through
+    /// angles of exactly 90° carries their cosines' rounding (6e-17), which this drops.
+    fn near(r: &Rotation3<f64>) -> Option<Self> {
+        let m = r.matrix();
+        let mut axes = [0; 3];
+        let mut signs = [0.0; 3];
+        for j in 0..3 {
+            let col = m.column(j);
+            let k = col.iamax();
+            if (col[k].abs() - 1.0).abs() > 1e-12 || (0..3).any(|i| i != k && col[i].abs() > 1e-12)
+            {
+                return None;
+            }
+            axes[j] = k;
+            signs[j] = col[k].signum();
+        }
+        Some(Self { axes, signs })
+    }
+
+    fn matrix(&self) -> Matrix3<f64> {
+        Matrix3::from_fn(|i, j| {
+            if i == self.axes[j] {
+                self.signs[j]
+            } else {
+                0.0
+            }
+        })
+    }
+}
+
+impl TreeBody {
+    /// A body hanging from `parent` (`None`: the base) through `placement` and a joint about
+    /// `axis` driven by arm joint `joint`. A placement within 1e-12 of a quarter-turn rotation is
+    /// taken as that exact rotation.
+    pub fn new(
+        parent: Option<usize>,
+        placement: Pose,
+        axis: Axis,
+        joint: usize,
+        inertia: RigidBody,
+    ) -> Self {
+        let quarter_turn = SignedPermutation::near(&placement.rotation);
+        let placement = match quarter_turn {
+            Some(p) => Pose::new(
+                Rotation3::from_matrix_unchecked(p.matrix()),
+                placement.translation,
+            ),
+            None => placement,
+        };
+        Self {
+            parent,
+            placement,
+            axis,
+            joint,
+            inertia,
+            quarter_turn,
+        }
+    }
+
+    /// `parent`'s pose composed with this body's placement.
+    fn placed_in(&self, parent: &Pose) -> Pose {
+        match self.quarter_turn {
+            Some(p) => {
+                let r = parent.rotation.matrix();
+                let rotation = Matrix3::from_fn(|i, j| r[(i, p.axes[j])] * p.signs[j]);
+                Pose::new(
+                    Rotation3::from_matrix_unchecked(rotation),
+                    parent.translation + parent.rotation * self.placement.translation,
+                )
+            }
+            None => parent.compose(&self.placement),
+        }
+    }
 }
 
 /// Forward pass over bodies in topological order (parents before children).
@@ -308,7 +395,15 @@ impl SpatialInertia {
         let r = pose.rotation.matrix();
         let c = pose.transform_point(&body.com);
         let h = c * body.mass;
-        let ri = r * body.inertia;
+        let i = &body.inertia;
+        // Every body of the shipped arms has its axes principal: R I is then R's columns scaled
+        // (the same products, less the zero ones).
+        let diagonal = [i.m12, i.m13, i.m21, i.m23, i.m31, i.m32] == [0.0; 6];
+        let ri = if diagonal {
+            Matrix3::from_fn(|a, b| r[(a, b)] * i[(b, b)])
+        } else {
+            r * i
+        };
         let ch = c.dot(&h);
         let e = |i: usize, j: usize| ri.row(i).dot(&r.row(j)) - c[i] * h[j];
         let (xy, xz, yz) = (e(0, 1), e(0, 2), e(1, 2));
@@ -422,7 +517,7 @@ pub fn tree_positions<const N: usize>(
             // the composition would return it unchanged but for the sign of zero entries, at the
             // cost of a 3 × 3 product.
             Some(p) if body.placement == Pose::identity() => pose[p],
-            Some(p) => pose[p].compose(&body.placement),
+            Some(p) => body.placed_in(&pose[p]),
             None => body.placement,
         };
         out.unit_axis[b] = body.axis.spatial(&frame);
@@ -501,5 +596,42 @@ pub fn tree_velocities<const N: usize>(
         bias,
         velocity: velocity[p.target],
         bias_acceleration: acceleration[p.target],
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_quarter_turn_placement_composes_as_the_matrix_product_and_others_are_left_general() {
+        let turn =
+            Rotation3::from_euler_angles(std::f64::consts::FRAC_PI_2, 0.0, -std::f64::consts::PI);
+        let placement = Pose::new(turn, Vector3::new(0.1, -0.3, 0.7));
+        let body = TreeBody::new(None, placement, Axis::RevoluteZ, 0, RigidBody::massless());
+        assert!(body.quarter_turn.is_some());
+        // The rounding of the angles' cosines is gone, the rotation otherwise the same.
+        assert!((body.placement.rotation.matrix() - turn.matrix()).amax() < 1e-15);
+        assert!(
+            body.placement
+                .rotation
+                .matrix()
+                .iter()
+                .all(|v| [-1.0, 0.0, 1.0].contains(v))
+        );
+        let parent = Pose::new(
+            Rotation3::from_euler_angles(0.3, -1.1, 2.0),
+            Vector3::new(1.0, 2.0, -0.5),
+        );
+        let (fast, product) = (body.placed_in(&parent), parent.compose(&body.placement));
+        assert!((fast.rotation.matrix() - product.rotation.matrix()).amax() < 1e-15);
+        assert!((fast.translation - product.translation).amax() < 1e-15);
+        let oblique = Pose::new(
+            Rotation3::from_euler_angles(0.2, 0.0, 0.0),
+            Vector3::zeros(),
+        );
+        let general = TreeBody::new(None, oblique, Axis::RevoluteZ, 0, RigidBody::massless());
+        assert_eq!(general.quarter_turn, None);
+        assert_eq!(general.placement, oblique);
     }
 }
