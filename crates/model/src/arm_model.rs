@@ -10,7 +10,7 @@ use crate::body_tree::{
     TreeMotion, forward_pass, generalized_force, mass_matrix, tree_dynamics, twist_in_frame,
 };
 use crate::rigid_body::RigidBody;
-use crate::spatial::{Pose, Twist};
+use crate::spatial::{Pose, Twist, join};
 use crate::triangle::{Triangle, TriangleState};
 use nalgebra::{Rotation3, Vector3};
 
@@ -372,10 +372,15 @@ impl ArmModel {
     /// The flange's world pose and flange-axes Jacobian from the links' frames in the base.
     fn flange_of(&self, link: &[Pose]) -> (Pose, Jacobian) {
         let flange = link[DOF - 1].compose(&self.flange);
+        // ^F U_kᵀ s_k from the frames' axes and origins: link k turns about its z axis z_k through
+        // its origin p_k, so its column is [z_k × (p_F − p_k); z_k] in base axes, turned into
+        // flange axes (about 40 flops, where the inverse, compose and twist move took 150).
+        let to_flange = flange.rotation.inverse();
         let mut jacobian = Jacobian::zeros();
-        for (j, body) in self.bodies[..DOF].iter().enumerate() {
-            let column = twist_in_frame(&link[j].inverse().compose(&flange), &body.axis.unit());
-            jacobian.set_column(j, &column);
+        for (j, l) in link.iter().enumerate() {
+            let z = l.rotation.matrix().column(2).into_owned();
+            let v = z.cross(&(flange.translation - l.translation));
+            jacobian.set_column(j, &join(&(to_flange * v), &(to_flange * z)));
         }
         (self.base.compose(&flange), jacobian)
     }
