@@ -47,6 +47,13 @@ impl<const N: usize> Cholesky<N> {
         Some(Self { l, inv_diag })
     }
 
+    /// tr(A⁻¹) = ‖L⁻¹‖_F² = Σ 1/λ_i: A's smallest eigenvalue is at least its reciprocal, a bound
+    /// from the factor alone.
+    pub fn inverse_trace(&self) -> f64 {
+        self.forward(&SMatrix::<f64, N, N>::identity())
+            .norm_squared()
+    }
+
     /// L (its strict upper triangle zero).
     pub fn factor(&self) -> SMatrix<f64, N, N> {
         self.l.lower_triangle()

@@ -48,14 +48,31 @@ pub fn regularised_pseudo_inverse(
     w_inv: &JointVector,
     mu2: f64,
 ) -> nalgebra::SMatrix<f64, 7, 6> {
-    // W⁻¹ Jᵀ row by row: the diagonal's product without its 7 × 7 × 6 multiplications.
+    let wjt = weighted_transpose(j, w_inv);
+    pseudo_inverse_from(
+        Cholesky::new(j * wjt + Matrix6::identity() * mu2).as_ref(),
+        &wjt,
+    )
+}
+
+/// W⁻¹ Jᵀ for the diagonal `w_inv` = W⁻¹, row by row: the diagonal's product without its
+/// 7 × 7 × 6 multiplications.
+pub fn weighted_transpose(j: &Jacobian, w_inv: &JointVector) -> nalgebra::SMatrix<f64, 7, 6> {
     let mut wjt = j.transpose();
     for (mut row, w) in wjt.row_iter_mut().zip(w_inv.iter()) {
         row *= *w;
     }
-    let core = j * wjt + Matrix6::identity() * mu2;
+    wjt
+}
+
+/// W⁻¹ Jᵀ core⁻¹ from `wjt` = W⁻¹ Jᵀ and the factor of the symmetric core (J W⁻¹ Jᵀ + μ² I);
+/// zeros without a factor.
+pub fn pseudo_inverse_from(
+    core: Option<&Cholesky<6>>,
+    wjt: &nalgebra::SMatrix<f64, 7, 6>,
+) -> nalgebra::SMatrix<f64, 7, 6> {
     // W⁻¹ Jᵀ core⁻¹ = (core⁻¹ J W⁻¹)ᵀ for the symmetric core: two substitutions, no inverse.
-    Cholesky::new(core).map_or_else(nalgebra::SMatrix::zeros, |c| {
+    core.map_or_else(nalgebra::SMatrix::zeros, |c| {
         c.back(&c.forward(&wjt.transpose())).transpose()
     })
 }

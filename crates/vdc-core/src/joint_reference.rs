@@ -14,7 +14,9 @@
 use dualarm_model::arm_model::ArmModel;
 use dualarm_model::body_tree::{DOF, Jacobian, JointVector};
 use dualarm_model::cholesky::Cholesky;
-use dualarm_model::ik::{pose_error, regularised_pseudo_inverse};
+use dualarm_model::ik::{
+    pose_error, pseudo_inverse_from, regularised_pseudo_inverse, weighted_transpose,
+};
 use dualarm_model::spatial::{Pose, Twist};
 use nalgebra::SMatrix;
 
@@ -35,9 +37,21 @@ pub struct RedundancySettings {
 
 /// The weighted, damped pseudo-inverse J^#.
 pub fn weighted_pseudo_inverse(j: &Jacobian, s: &RedundancySettings) -> SMatrix<f64, DOF, 6> {
-    // σ_min ≥ σ_0 exactly when J Jᵀ − σ_0² I is positive semi-definite: a 6 × 6 Cholesky settles
-    // the common case, and the SVD (a third of a tick) runs only near a singularity.
     let threshold2 = s.damping_threshold.powi(2);
+    let w_inv = s.weights.map(|w| 1.0 / w);
+    let wjt = weighted_transpose(j, &w_inv);
+    // The undamped core J W⁻¹ Jᵀ ≼ max(W⁻¹) J Jᵀ, so σ_min² = λ_min(J Jᵀ) is at least
+    // λ_min(J W⁻¹ Jᵀ) / max(W⁻¹) ≥ 1 / (tr((J W⁻¹ Jᵀ)⁻¹) max(W⁻¹)): where that clears σ_0², the
+    // factor the solve needs has shown σ_min ≥ σ_0 (μ = 0): one product and one factor in all.
+    // The bound is within a factor 6 of λ_min, so it clears whenever σ_min ≥ √6 σ_0 (with
+    // W = I; on `paper` σ_min is near 0.4 against σ_0 = 0.05).
+    if let Some(c) = Cholesky::new(j * wjt)
+        && c.inverse_trace() * w_inv.max() * threshold2 <= 1.0
+    {
+        return pseudo_inverse_from(Some(&c), &wjt);
+    }
+    // Otherwise the exact test: σ_min ≥ σ_0 exactly when J Jᵀ − σ_0² I is positive
+    // semi-definite, a 6 × 6 Cholesky, and the SVD (a third of a tick) only below.
     let clear =
         Cholesky::new(j * j.transpose() - nalgebra::Matrix6::identity() * threshold2).is_some();
     let mu2 = if clear {
@@ -46,7 +60,7 @@ pub fn weighted_pseudo_inverse(j: &Jacobian, s: &RedundancySettings) -> SMatrix<
         let sigma = j.singular_values().min();
         s.damping_max.powi(2) * (1.0 - (sigma / s.damping_threshold).powi(2)).max(0.0)
     };
-    regularised_pseudo_inverse(j, &s.weights.map(|w| 1.0 / w), mu2)
+    regularised_pseudo_inverse(j, &w_inv, mu2)
 }
 
 /// The desired joint motion and its task residual.
