@@ -358,7 +358,7 @@ fn virtual_stability(scenario: &Scenario) -> Stability {
         let mass = body.mass_matrix();
         let theta = body.parameters();
         let rho = controller.body_adaptation[b].gain;
-        let k_b: Matrix6<f64> = controller.body_gains[b];
+        let k_b = Matrix6::from_diagonal(&controller.body_gains[b]);
         let adapted: Vec<usize> = (0..13).filter(|&i| rho[i] > 0.0).collect();
         let kinetic = |s: &Sample| 0.5 * s.e.dot(&(mass * s.e));
         // At tick j: the ideal bound −eᵀ K e + p, Δ, and the unprojected law's estimates part

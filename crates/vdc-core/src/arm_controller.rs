@@ -25,7 +25,7 @@ use dualarm_model::arm_model::{ArmModel, BODIES, BodyFrames};
 use dualarm_model::body_tree::{DOF, JointVector};
 use dualarm_model::regressor::Parameters;
 use dualarm_model::spatial::{Pose, Twist, Wrench};
-use nalgebra::Matrix6;
+use nalgebra::Vector6;
 
 /// What the flange is asked to do this tick.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -63,8 +63,9 @@ pub struct ArmController {
     pub model: ArmModel,
     /// The controller of each joint's actuator.
     pub actuators: [ActuatorController; DOF],
-    /// K_b of every body (links, then barrel and rod of each cylinder).
-    pub body_gains: [Matrix6<f64>; BODIES],
+    /// K_b of every body (links, then barrel and rod of each cylinder), diagonal: its diagonal,
+    /// so that eq. (21)'s K_b (V_r − V) is six products, not a 6 × 6 matrix's 36.
+    pub body_gains: [Vector6<f64>; BODIES],
     /// Adaptation gains and bounds of every body's 13 parameters.
     pub body_adaptation: [Adaptation<13>; BODIES],
     /// The parameters (last link's frame) of a payload the last body carries and the controller

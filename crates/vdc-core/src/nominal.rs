@@ -172,7 +172,7 @@ pub fn arm_controller(
     let f = &spec.filters;
     let controller = ArmController {
         actuators: pairs.map(|p| p.0),
-        body_gains: [Matrix6::from_diagonal(&k); BODIES],
+        body_gains: [k; BODIES],
         body_adaptation: bodies.map(|t| bounded(&t, d.inertia_bounds, d.inertia_gain)),
         fixed_payload,
         joint_gain: a.joint_gain,

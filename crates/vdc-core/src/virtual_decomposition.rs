@@ -18,7 +18,7 @@ use dualarm_model::arm_model::{ArmModel, BODIES, BodyFrames};
 use dualarm_model::body_tree::{Axis, DOF, JointVector, wrench_to_parent};
 use dualarm_model::regressor::{Parameters, regressor, regressor_times, regressor_transpose_times};
 use dualarm_model::spatial::{Twist, Wrench};
-use nalgebra::{Matrix6, Vector3};
+use nalgebra::{Vector3, Vector6};
 
 /// The required forces of one arm at one instant.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -32,8 +32,8 @@ pub struct RequiredForces {
 }
 
 /// Eq. (21) for every body: F*_r,b = Y_b θ̂_b + K_b (V_r,b − V_b), with ω_b from the measured
-/// `twist` V_b and g_b from the body's pose in `frames`. Returns the required net forces and the
-/// adaptation signals s_b = Y_bᵀ (V_r − V).
+/// `twist` V_b, g_b from the body's pose in `frames` and K_b diagonal (`gains`, its diagonal).
+/// Returns the required net forces and the adaptation signals s_b = Y_bᵀ (V_r − V).
 pub fn required_net_forces(
     model: &ArmModel,
     frames: &BodyFrames,
@@ -41,7 +41,7 @@ pub fn required_net_forces(
     required: &[Twist; BODIES],
     required_rate: &[Twist; BODIES],
     estimates: &[Parameters; BODIES],
-    gains: &[Matrix6<f64>; BODIES],
+    gains: &[Vector6<f64>; BODIES],
 ) -> ([Wrench; BODIES], [Parameters; BODIES]) {
     let g_up_base = -(model.base.rotation.inverse() * model.gravity);
     let mut net = [Wrench::zeros(); BODIES];
@@ -52,7 +52,7 @@ pub fn required_net_forces(
         let g = frames.pose[b].rotation.inverse() * g_up_base;
         let y = regressor(&required[b], &required_rate[b], &omega, &g);
         let e = required[b] - v;
-        net[b] = regressor_times(&y, &estimates[b]) + gains[b] * e;
+        net[b] = regressor_times(&y, &estimates[b]) + gains[b].component_mul(&e);
         signals[b] = regressor_transpose_times(&y, &e);
     }
     (net, signals)

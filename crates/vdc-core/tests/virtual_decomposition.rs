@@ -19,7 +19,7 @@ fn vdc_recursion_with_exact_parameters_is_the_inverse_dynamics() {
         let (q, qd, qdd) = (rng.joints(1.5), rng.joints(1.0), rng.joints(2.0));
         let m = arm.motion(&q, &qd, &qdd);
         let theta = arm.bodies().map(|b| b.inertia.parameters());
-        let gains = [Matrix6::identity() * 5.0; BODIES];
+        let gains = [nalgebra::Vector6::repeat(5.0); BODIES];
         let f = arm.frames(&q);
         let v = &m.tree.twist;
         let (net, _) = required_net_forces(&arm, &f, v, v, &m.tree.accel, &theta, &gains);
@@ -43,7 +43,7 @@ fn required_net_forces_are_linear_in_the_required_twist() {
     let (q, qd) = (rng.joints(1.5), rng.joints(1.0));
     let m = arm.motion(&q, &qd, &JointVector::zeros());
     let theta = arm.bodies().map(|b| b.inertia.parameters());
-    let gains = [Matrix6::identity() * 7.0; BODIES];
+    let gains = [nalgebra::Vector6::repeat(7.0); BODIES];
     let delta = nalgebra::Vector6::new(0.0, 0.0, 0.01, 0.0, 0.02, 0.0);
     let mut required = m.tree.twist;
     required[4] += delta;
@@ -56,7 +56,9 @@ fn required_net_forces_are_linear_in_the_required_twist() {
     );
     let v = m.tree.twist[4];
     let omega = nalgebra::Vector3::new(v[3], v[4], v[5]);
-    let expect = (arm.bodies()[4].inertia.coriolis_matrix(&omega) + gains[4]) * delta;
+    let expect = (arm.bodies()[4].inertia.coriolis_matrix(&omega)
+        + Matrix6::from_diagonal(&gains[4]))
+        * delta;
     assert!((net[4] - exact[4] - expect).norm() < 1e-12 * expect.norm());
     for b in (0..BODIES).filter(|&b| b != 4) {
         assert_eq!(net[b], exact[b]);
