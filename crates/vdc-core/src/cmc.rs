@@ -58,7 +58,7 @@ impl CmcController {
     ) -> DualTick {
         let qd = [0, 1].map(|i| self.arms[i].joint_rates(&mut state.arms[i], &m[i]));
         let (frames, k) = flanges(&self.arms, m);
-        let o = estimate_object(&k, &qd, &self.object.grasp);
+        let o = estimate_object(&k, &qd, self.object.grasp_inverse());
         let arm_feedback = if self.arm_feedback {
             // c_i = λ J_i(q_i)(q_d,i − q_i) with the q_d this tick's q̇_r will use, moved to {O}.
             let c = [0, 1].map(|i| {

@@ -6,7 +6,7 @@
 //! (compliance motion control of the held object, the paper's method).
 
 use crate::arm_controller::{ArmController, ArmTick};
-use crate::object_controller::{ObjectDesired, ObjectEstimate, ObjectTick, object_from_flanges};
+use crate::object_controller::{ObjectDesired, ObjectEstimate, ObjectTick, object_from_grasps};
 use dualarm_model::arm_model::BodyFrames;
 use dualarm_model::body_tree::Jacobian;
 use dualarm_model::spatial::Pose;
@@ -56,14 +56,16 @@ pub(crate) fn flanges(
     (frames, flanges)
 }
 
+/// The object's estimate from the flanges' kinematics `k`, the joint rates `qd` and {O} in each
+/// flange frame (`object_in_flange`).
 pub(crate) fn estimate_object(
     k: &[(Pose, Jacobian); 2],
     qd: &[JointVector; 2],
-    grasp: &[Pose; 2],
+    object_in_flange: &[Pose; 2],
 ) -> ObjectEstimate {
     let flange = [k[0].0, k[1].0];
     let twist = [0, 1].map(|i| k[i].1 * qd[i]);
-    object_from_flanges(&flange, &twist, grasp)
+    object_from_grasps(&flange, &twist, object_in_flange)
 }
 
 pub(crate) fn quaternion(r: &nalgebra::Rotation3<f64>) -> [f64; 4] {

@@ -37,6 +37,7 @@ use crate::adaptation::Adaptation;
 use crate::consistent_body::ConsistentBody;
 use crate::filters::{Biquad, BiquadBank};
 use crate::wrist_estimator::{WristEstimator, WristEstimatorState, WristTick};
+use dualarm_model::body_tree::twist_in_frame;
 use dualarm_model::internal_force::{Weight, internal_wrench, net_wrench, optimal_internal_map};
 use dualarm_model::regressor::{Parameters, regressor, regressor_times, regressor_transpose_times};
 use dualarm_model::spatial::{Pose, Twist, Wrench, join, split};
@@ -139,6 +140,7 @@ pub struct ObjectController {
     /// paper's projection).
     pub consistent: Option<ConsistentBody>,
     u: [Matrix6<f64>; 2],
+    grasp_inverse: [Pose; 2],
     u_inverse: [Matrix6<f64>; 2],
     eta_map: Matrix6<f64>,
 }
@@ -217,7 +219,8 @@ impl ObjectController {
         dt: f64,
     ) -> Option<Self> {
         let u = grasp.map(|g| g.u());
-        let u_inverse = grasp.map(|g| g.inverse().u());
+        let grasp_inverse = grasp.map(|g| g.inverse());
+        let u_inverse = grasp_inverse.map(|g| g.u());
         // Eq. (27) is eq. (26) for the required net wrench.
         let eta_map = optimal_internal_map(&u[0], &u[1], weight)?;
         Some(Self {
@@ -232,6 +235,7 @@ impl ObjectController {
             wrist: None,
             consistent: None,
             u,
+            grasp_inverse,
             u_inverse,
             eta_map,
         })
@@ -256,6 +260,11 @@ impl ObjectController {
     /// ^O U_Ti: moves arm i's wrench at {Ti} to {O}.
     pub fn grasp_transform(&self, i: usize) -> &Matrix6<f64> {
         &self.u[i]
+    }
+
+    /// {O} in {Ti}: grasp i inverted, as [`object_from_grasps`] takes it.
+    pub fn grasp_inverse(&self) -> &[Pose; 2] {
+        &self.grasp_inverse
     }
 
     /// A twist of flange i (at {Ti}, {Ti} axes) moved to {O}: ^{Ti}U_Oᵀ ^{Ti}V.
@@ -414,7 +423,17 @@ pub fn object_from_flanges(
     flange_twist: &[Twist; 2],
     grasp: &[Pose; 2],
 ) -> ObjectEstimate {
-    let o = [0, 1].map(|i| flange[i].compose(&grasp[i].inverse()));
+    object_from_grasps(flange, flange_twist, &grasp.map(|g| g.inverse()))
+}
+
+/// [`object_from_flanges`] from {O} in each {Ti} (`object_in_flange`, the grasps inverted once
+/// by the controller that holds them).
+pub fn object_from_grasps(
+    flange: &[Pose; 2],
+    flange_twist: &[Twist; 2],
+    object_in_flange: &[Pose; 2],
+) -> ObjectEstimate {
+    let o = [0, 1].map(|i| flange[i].compose(&object_in_flange[i]));
     let q = o.map(|p| UnitQuaternion::from_rotation_matrix(&p.rotation));
     let q1 = if q[0].coords.dot(&q[1].coords) < 0.0 {
         -q[1].coords
@@ -422,8 +441,9 @@ pub fn object_from_flanges(
         q[1].coords
     };
     let mean = UnitQuaternion::from_quaternion(nalgebra::Quaternion::from(q[0].coords + q1));
-    // ^{Ti}V = ^O U_Tiᵀ ^O V, so ^O V = (^O U_Tiᵀ)⁻¹ ^{Ti}V = ^{Ti}U_Oᵀ ^{Ti}V.
-    let twist = [0, 1].map(|i| grasp[i].inverse().u().tr_mul(&flange_twist[i]));
+    // ^{Ti}V = ^O U_Tiᵀ ^O V, so ^O V = (^O U_Tiᵀ)⁻¹ ^{Ti}V = ^{Ti}U_Oᵀ ^{Ti}V, from U's
+    // structure rather than as a 6 × 6 product.
+    let twist = [0, 1].map(|i| twist_in_frame(&object_in_flange[i], &flange_twist[i]));
     ObjectEstimate {
         position: (o[0].translation + o[1].translation) * 0.5,
         rotation: mean.to_rotation_matrix(),

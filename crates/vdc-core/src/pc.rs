@@ -47,7 +47,7 @@ impl PcController {
     ) -> DualTick {
         let qd = [0, 1].map(|i| self.arms[i].joint_rates(&mut state.arms[i], &m[i]));
         let (frames, k) = flanges(&self.arms, m);
-        let o = estimate_object(&k, &qd, &self.grasp);
+        let o = estimate_object(&k, &qd, &self.grasp.map(|g| g.inverse()));
         let target = Pose::new(desired.rotation, desired.position);
         let mut out = DualTick {
             object_position: o.position,
