@@ -20,6 +20,7 @@ use dualarm_model::spatial::{quaternion_wxyz, rotation_vector};
 use dualarm_model::{DOF, Pose};
 use dualarm_plant::environment::Environment;
 use dualarm_plant::model::Grasp;
+use dualarm_vdc_core::dual_arm::DualTick;
 use nalgebra::{Matrix6, SVector};
 
 mod agent;
@@ -176,6 +177,8 @@ pub struct DualArmRun<E = Box<dyn Environment>> {
     valves: ValveOverride,
     /// What a learning agent's view needs ([`crate::agent`]); no part of the loop's results.
     agent: agent::AgentParts,
+    /// The controller's latest tick, written in place every period.
+    last_tick: DualTick,
 }
 
 impl DualArmRun {
@@ -281,6 +284,7 @@ impl<E: Environment + Clone + 'static> DualArmRun<E> {
             record: RunRecord::new(layout, s.trajectory.duration, dt, s.log.every)?,
             valves: ValveOverride::Controller,
             agent: agent::AgentParts::of(setup),
+            last_tick: DualTick::default(),
         })
     }
 
@@ -437,7 +441,10 @@ impl<E: Environment + Clone + 'static> ClosedLoop for DualArmRun<E> {
         let ms = [m.arm(0), m.arm(1)];
         self.agent.rates.feed(&m.q);
         let desired = self.path.at(t);
-        let out = self.control.tick(&ms, &desired);
+        self.control
+            .control()
+            .tick_into(&ms, &desired, &mut self.last_tick);
+        let out = &self.last_tick;
         let truth = self.plant.truth();
         let object = Pose::new(
             truth.object.orientation.to_rotation_matrix(),

@@ -11,6 +11,7 @@ use crate::setup::Setup;
 use crate::setup::plant::engine;
 use dualarm_model::ArmMeasurements;
 use dualarm_plant::environment::Environment;
+use dualarm_vdc_core::dual_arm::DualTick;
 use dualarm_vdc_core::object_controller::ObjectDesired;
 use std::hint::black_box;
 use std::time::Instant;
@@ -143,14 +144,15 @@ pub fn report(
                 .collect(),
         )
     };
+    // The tick is written into one kept between periods, as a machine's loop keeps it.
+    let mut out = DualTick::default();
     let control_tick_us = per_batch(
         1000,
         Box::new(|| {
-            black_box(
-                case.control
-                    .control()
-                    .tick(black_box(&case.readings), &case.desired),
-            );
+            case.control
+                .control()
+                .tick_into(black_box(&case.readings), &case.desired, &mut out);
+            black_box(&out);
         }),
     );
     let mut plant = plant_case(setup)?;
@@ -250,12 +252,14 @@ pub fn instruction_batch(
         }
         Counted::ControlTick => {
             let mut case = tick_case(setup, kind, 500)?;
+            let mut out = DualTick::default();
             for _ in 0..n {
-                black_box(
-                    case.control
-                        .control()
-                        .tick(black_box(&case.readings), &case.desired),
+                case.control.control().tick_into(
+                    black_box(&case.readings),
+                    &case.desired,
+                    &mut out,
                 );
+                black_box(&out);
             }
         }
         Counted::ClosedLoopTick => {

@@ -182,7 +182,9 @@ impl ArmController {
     ) -> ArmTick {
         let qd = self.joint_rates(state, m);
         let frames = self.model.frames(&m.q);
-        self.control(state, m, &frames, &qd, command, tip)
+        let mut out = ArmTick::default();
+        self.control(state, m, &frames, &qd, command, tip, &mut out);
+        out
     }
 
     /// The first half of a tick: the filtered joint rates from the encoders (once per tick; an
@@ -193,7 +195,9 @@ impl ArmController {
 
     /// The rest of a tick, given the bodies' `frames` at the measured angles (an object
     /// controller reads the flange from them first) and this tick's filtered joint rates `qd`
-    /// from [`ArmController::joint_rates`].
+    /// from [`ArmController::joint_rates`], written into `out` (every field): a dual-arm tick
+    /// holds its arms' ticks in its own, which a returned value (1.6 kB) would be copied into.
+    #[allow(clippy::too_many_arguments)]
     pub fn control(
         &self,
         state: &mut ArmControllerState,
@@ -202,7 +206,8 @@ impl ArmController {
         qd: &JointVector,
         command: &FlangeCommand,
         tip: &Wrench,
-    ) -> ArmTick {
+        out: &mut ArmTick,
+    ) {
         let dt = self.dt;
         let q = m.q;
         let qd = *qd;
@@ -226,8 +231,14 @@ impl ArmController {
 
         // Forward recursion of V and V_r in one pass (§1.6).
         let (twist, required) = self.model.velocities(frames, &qd, &qr);
-        let required_rate: [Twist; BODIES] =
-            std::array::from_fn(|b| state.required_rate[b].step(&required[b]));
+        for ((rate, filter), r) in out
+            .required_twist_rates
+            .iter_mut()
+            .zip(&mut state.required_rate)
+            .zip(&required)
+        {
+            *rate = filter.step(r);
+        }
         let with_payload;
         let estimates = match &self.fixed_payload {
             Some(p) => {
@@ -243,7 +254,7 @@ impl ArmController {
             frames,
             &twist,
             &required,
-            &required_rate,
+            &out.required_twist_rates,
             estimates,
             &self.body_gains,
         );
@@ -257,16 +268,12 @@ impl ArmController {
         }
         let forces = backward_recursion(&self.model, frames, &net, tip);
 
-        let mut out = ArmTick {
-            joint_rates: qd,
-            desired_angles,
-            required_rates: qr,
-            required_torques: forces.joint_torques,
-            reference_residual: state.reference.residual,
-            required_net_forces: net,
-            required_twist_rates: required_rate,
-            ..ArmTick::default()
-        };
+        out.joint_rates = qd;
+        out.desired_angles = desired_angles;
+        out.required_rates = qr;
+        out.required_torques = forces.joint_torques;
+        out.reference_residual = state.reference.residual;
+        out.required_net_forces = net;
         for j in 0..DOF {
             let l = lever(&self.model, j, &frames.triangles);
             let x = m.strokes[j];
@@ -282,6 +289,5 @@ impl ArmController {
             out.commands[j] = a.command;
             out.commands_unsaturated[j] = a.command_unsaturated;
         }
-        out
     }
 }

@@ -49,13 +49,14 @@ impl CmcController {
         }
     }
 
-    /// One control period towards the desired object motion.
+    /// One control period towards the desired object motion, written into `out` (every field).
     pub fn tick(
         &self,
         state: &mut CmcState,
         m: &[ArmMeasurements; 2],
         desired: &ObjectDesired,
-    ) -> DualTick {
+        out: &mut DualTick,
+    ) {
         let qd = [0, 1].map(|i| self.arms[i].joint_rates(&mut state.arms[i], &m[i]));
         let (frames, k) = flanges(&self.arms, m);
         let o = estimate_object(&k, &qd, self.object.grasp_inverse());
@@ -77,25 +78,22 @@ impl CmcController {
             wrist: [m[0].wrist, m[1].wrist],
             arm_feedback,
         };
-        let object = self.object.tick(&mut state.object, &measured, desired);
-        let mut out = DualTick {
-            object,
-            object_position: o.position,
-            object_quaternion: quaternion(&o.rotation),
-            disagreement: (o.disagreement_m, o.disagreement_rad),
-            ..DualTick::default()
-        };
+        out.object = self.object.tick(&mut state.object, &measured, desired);
+        out.object_position = o.position;
+        out.object_quaternion = quaternion(&o.rotation);
+        out.disagreement = (o.disagreement_m, o.disagreement_rad);
+        let object = &out.object;
         for i in 0..2 {
-            out.arms[i] = self.arms[i].control(
+            self.arms[i].control(
                 &mut state.arms[i],
                 &m[i],
                 &frames[i],
                 &qd[i],
                 &FlangeCommand::Twist(object.required_flange_twists[i]),
                 &object.required_grasp_wrenches[i],
+                &mut out.arms[i],
             );
         }
-        out
     }
 }
 
@@ -132,7 +130,7 @@ impl Cmc {
 }
 
 impl DualArmController for Cmc {
-    fn tick(&mut self, m: &[ArmMeasurements; 2], desired: &ObjectDesired) -> DualTick {
-        self.controller.tick(&mut self.state, m, desired)
+    fn tick_into(&mut self, m: &[ArmMeasurements; 2], desired: &ObjectDesired, out: &mut DualTick) {
+        self.controller.tick(&mut self.state, m, desired, out);
     }
 }

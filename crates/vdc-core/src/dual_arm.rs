@@ -14,12 +14,21 @@ use dualarm_model::{ArmMeasurements, JointVector, ValveCommands};
 use nalgebra::Vector3;
 
 /// A started dual-arm controller: its constant description and its state together, ticked once
-/// per control period. Implementations allocate nothing in [`DualArmController::tick`], so that a
-/// machine can run them at 1 kHz.
+/// per control period. Implementations allocate nothing in [`DualArmController::tick_into`], so
+/// that a machine can run them at 1 kHz.
 pub trait DualArmController: Send + Sync + std::fmt::Debug {
     /// One control period: both arms' readings (arm 1 first) and {O}'s desired motion in; the
-    /// valve commands and what the controller computed on the way out.
-    fn tick(&mut self, m: &[ArmMeasurements; 2], desired: &ObjectDesired) -> DualTick;
+    /// valve commands and what the controller computed on the way out, written into `out` (every
+    /// field): a loop that keeps its tick between periods has none of its 4 kB cleared and
+    /// copied per period.
+    fn tick_into(&mut self, m: &[ArmMeasurements; 2], desired: &ObjectDesired, out: &mut DualTick);
+
+    /// [`DualArmController::tick_into`] into a new tick.
+    fn tick(&mut self, m: &[ArmMeasurements; 2], desired: &ObjectDesired) -> DualTick {
+        let mut out = DualTick::default();
+        self.tick_into(m, desired, &mut out);
+        out
+    }
 }
 
 /// What a dual-arm tick computed.

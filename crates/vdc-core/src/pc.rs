@@ -9,7 +9,7 @@ use crate::arm_controller::{ArmController, ArmControllerState, ArmEstimates, Fla
 use crate::dual_arm::{DualArmController, DualTick, estimate_object, flanges, quaternion};
 use crate::gains::ControllerSpec;
 use crate::nominal::{Payload, arm_controller, initial_object};
-use crate::object_controller::ObjectDesired;
+use crate::object_controller::{ObjectDesired, ObjectTick};
 use dualarm_model::ArmMeasurements;
 use dualarm_model::machine::ArmSetup;
 use dualarm_model::spatial::{Pose, Wrench, join};
@@ -38,23 +38,22 @@ impl PcController {
         }
     }
 
-    /// One control period towards the desired object motion.
+    /// One control period towards the desired object motion, written into `out` (every field).
     pub fn tick(
         &self,
         state: &mut PcState,
         m: &[ArmMeasurements; 2],
         desired: &ObjectDesired,
-    ) -> DualTick {
+        out: &mut DualTick,
+    ) {
         let qd = [0, 1].map(|i| self.arms[i].joint_rates(&mut state.arms[i], &m[i]));
         let (frames, k) = flanges(&self.arms, m);
         let o = estimate_object(&k, &qd, &self.grasp.map(|g| g.inverse()));
         let target = Pose::new(desired.rotation, desired.position);
-        let mut out = DualTick {
-            object_position: o.position,
-            object_quaternion: quaternion(&o.rotation),
-            disagreement: (o.disagreement_m, o.disagreement_rad),
-            ..DualTick::default()
-        };
+        out.object = ObjectTick::default();
+        out.object_position = o.position;
+        out.object_quaternion = quaternion(&o.rotation);
+        out.disagreement = (o.disagreement_m, o.disagreement_rad);
         for i in 0..2 {
             // The grasp moves with the object: v_i = ẋ_d + ω_d × (R_d p_i), ω_i = ω_d.
             let pose = target.compose(&self.grasp[i]);
@@ -64,16 +63,16 @@ impl PcController {
                 pose,
                 twist: join(&(desired.velocity + w.cross(&lever)), &w),
             };
-            out.arms[i] = self.arms[i].control(
+            self.arms[i].control(
                 &mut state.arms[i],
                 &m[i],
                 &frames[i],
                 &qd[i],
                 &command,
                 &Wrench::zeros(),
+                &mut out.arms[i],
             );
         }
-        out
     }
 }
 
@@ -131,7 +130,7 @@ impl Pc {
 }
 
 impl DualArmController for Pc {
-    fn tick(&mut self, m: &[ArmMeasurements; 2], desired: &ObjectDesired) -> DualTick {
-        self.controller.tick(&mut self.state, m, desired)
+    fn tick_into(&mut self, m: &[ArmMeasurements; 2], desired: &ObjectDesired, out: &mut DualTick) {
+        self.controller.tick(&mut self.state, m, desired, out);
     }
 }

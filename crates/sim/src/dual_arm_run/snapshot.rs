@@ -35,6 +35,8 @@ impl<E: Environment + Clone + 'static> DualArmRun<E> {
             record: self.record.without_rows(),
             valves: self.valves.clone(),
             agent: self.agent.clone(),
+            // Written before it is read in every period: nothing a restored run needs.
+            last_tick: self.last_tick,
         }
     }
 
