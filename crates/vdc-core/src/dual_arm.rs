@@ -6,7 +6,7 @@
 //! (compliance motion control of the held object, the paper's method).
 
 use crate::arm_controller::{ArmController, ArmTick};
-use crate::object_controller::{ObjectDesired, ObjectEstimate, ObjectTick, object_from_flanges};
+use crate::object_controller::{ObjectDesired, ObjectEstimate, ObjectTick, object_from_grasps};
 use dualarm_model::arm_model::BodyFrames;
 use dualarm_model::body_tree::Jacobian;
 use dualarm_model::spatial::Pose;
@@ -14,12 +14,21 @@ use dualarm_model::{ArmMeasurements, JointVector, ValveCommands};
 use nalgebra::Vector3;
 
 /// A started dual-arm controller: its constant description and its state together, ticked once
-/// per control period. Implementations allocate nothing in [`DualArmController::tick`], so that a
-/// machine can run them at 1 kHz.
+/// per control period. Implementations allocate nothing in [`DualArmController::tick_into`], so
+/// that a machine can run them at 1 kHz.
 pub trait DualArmController: Send + Sync + std::fmt::Debug {
     /// One control period: both arms' readings (arm 1 first) and {O}'s desired motion in; the
-    /// valve commands and what the controller computed on the way out.
-    fn tick(&mut self, m: &[ArmMeasurements; 2], desired: &ObjectDesired) -> DualTick;
+    /// valve commands and what the controller computed on the way out, written into `out` (every
+    /// field): a loop that keeps its tick between periods has none of its 4 kB cleared and
+    /// copied per period.
+    fn tick_into(&mut self, m: &[ArmMeasurements; 2], desired: &ObjectDesired, out: &mut DualTick);
+
+    /// [`DualArmController::tick_into`] into a new tick.
+    fn tick(&mut self, m: &[ArmMeasurements; 2], desired: &ObjectDesired) -> DualTick {
+        let mut out = DualTick::default();
+        self.tick_into(m, desired, &mut out);
+        out
+    }
 }
 
 /// What a dual-arm tick computed.
@@ -56,14 +65,16 @@ pub(crate) fn flanges(
     (frames, flanges)
 }
 
+/// The object's estimate from the flanges' kinematics `k`, the joint rates `qd` and {O} in each
+/// flange frame (`object_in_flange`).
 pub(crate) fn estimate_object(
     k: &[(Pose, Jacobian); 2],
     qd: &[JointVector; 2],
-    grasp: &[Pose; 2],
+    object_in_flange: &[Pose; 2],
 ) -> ObjectEstimate {
     let flange = [k[0].0, k[1].0];
     let twist = [0, 1].map(|i| k[i].1 * qd[i]);
-    object_from_flanges(&flange, &twist, grasp)
+    object_from_grasps(&flange, &twist, object_in_flange)
 }
 
 pub(crate) fn quaternion(r: &nalgebra::Rotation3<f64>) -> [f64; 4] {
