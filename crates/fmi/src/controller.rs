@@ -93,12 +93,13 @@ impl Clone for ControllerFmu {
     }
 }
 
-fn zero_readings() -> Measurements {
+fn zero_readings(supply: f64) -> Measurements {
     Measurements {
         q: [Default::default(); 2],
         strokes: [[0.0; DOF]; 2],
         pressures: [[[0.0; 2]; DOF]; 2],
         wrist: [Wrench::zeros(); 2],
+        supply,
     }
 }
 
@@ -131,6 +132,12 @@ impl ControllerFmu {
             })
             .collect();
         let machine = ControlledMachine::of(&setup);
+        // The supply reading starts at the machine's nominal supply: an importer that leaves it
+        // unconnected gets the controller of a constant supply.
+        let nominal_supply = setup.plant().arms[0].actuators[0]
+            .model
+            .supply
+            .supply_pressure;
         Ok(Self {
             stroke_units: variables::stroke_units(&setup),
             dt: machine.dt,
@@ -139,8 +146,8 @@ impl ControllerFmu {
             setup,
             entry,
             control: None,
-            first: zero_readings(),
-            readings: zero_readings(),
+            first: zero_readings(nominal_supply),
+            readings: zero_readings(nominal_supply),
             commands: [[0.0; DOF]; 2],
             desired: [0.0; 7],
             ticks: 0,

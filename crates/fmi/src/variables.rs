@@ -147,7 +147,8 @@ pub fn visit_valves(p: &mut dyn Ports, commands: &mut [[f64; DOF]; 2]) {
 }
 
 /// Visits what the sensors read, arm by arm: each joint's `angle` (rad), `stroke` (m for a
-/// cylinder, rad for a vane), `p_a`, `p_b` (Pa), then the wrist's wrench `wrist.Fx` … `Mz`.
+/// cylinder, rad for a vane), `p_a`, `p_b` (Pa), then the wrist's wrench `wrist.Fx` … `Mz`; last
+/// the machine's supply pressure reading `supply.pressure` (Pa).
 pub fn visit_readings(p: &mut dyn Ports, units: &[[&'static str; DOF]; 2], m: &mut Measurements) {
     for (i, arm_units) in units.iter().enumerate() {
         let n = i + 1;
@@ -195,6 +196,15 @@ pub fn visit_readings(p: &mut dyn Ports, units: &[[&'static str; DOF]; 2], m: &m
             m.wrist[i].as_mut_slice(),
         );
     }
+    p.port(
+        &|| Port {
+            name: "supply.pressure".into(),
+            unit: "Pa",
+            description: "Supply pressure transducer reading p_S (absolute), both arms' one supply"
+                .into(),
+        },
+        &mut m.supply,
+    );
 }
 
 /// Collects the declarations of a visit, with the values it saw as start values.

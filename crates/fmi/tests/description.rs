@@ -22,11 +22,11 @@ fn count(fmu: &Fmu, causality: Causality) -> usize {
 fn the_plant_has_the_valves_in_the_readings_and_truth_out_and_five_parameters() {
     let fmu = Fmu::new(Role::Plant, paper()).unwrap();
     assert_eq!(count(&fmu, Causality::Input), 14);
-    // Per arm 7 joints × (angle, stroke, p_a, p_b) + a wrist wrench; then the object's pose
-    // (3 + 4), twist (6), two grasp wrenches, η and η − η_opt.
+    // Per arm 7 joints × (angle, stroke, p_a, p_b) + a wrist wrench, the supply reading; then
+    // the object's pose (3 + 4), twist (6), two grasp wrenches, η and η − η_opt.
     assert_eq!(
         count(&fmu, Causality::Output),
-        2 * (7 * 4 + 6) + 7 + 6 + 12 + 6 + 6
+        2 * (7 * 4 + 6) + 1 + 7 + 6 + 12 + 6 + 6
     );
     assert_eq!(count(&fmu, Causality::Parameter), 5);
     let mut names: Vec<&str> = fmu.variables.iter().map(|v| v.name.as_str()).collect();

@@ -20,6 +20,9 @@ pub struct ArmMeasurements {
     pub pressures: [[f64; 2]; DOF],
     /// Wrist force/torque sensor: the wrench the flange applies to what it holds, flange axes.
     pub wrist: Wrench,
+    /// Supply pressure transducer p_S (Pa, absolute): the pressure the valves' P ports see, which
+    /// the actuator controllers use in the valve map instead of the nominal value.
+    pub supply: f64,
 }
 
 /// One sample of both arms' sensors; arm 1 (index 0) is the left arm, holding the object at {T1}.
@@ -33,6 +36,9 @@ pub struct Measurements {
     pub pressures: [[[f64; 2]; DOF]; 2],
     /// Wrist force/torque sensors: ^{Ti}F, the wrench arm i applies to the object, in {Ti} axes.
     pub wrist: [Wrench; 2],
+    /// Supply pressure transducer p_S (Pa, absolute): one for the machine, both arms sharing
+    /// one supply.
+    pub supply: f64,
 }
 
 impl Measurements {
@@ -43,10 +49,11 @@ impl Measurements {
             strokes: self.strokes[i],
             pressures: self.pressures[i],
             wrist: self.wrist[i],
+            supply: self.supply,
         }
     }
 
-    /// Replaces the sensors of arm `i` with `m`.
+    /// Replaces the sensors of arm `i` with `m`; the supply reading, which the arms share, stays.
     pub fn set_arm(&mut self, i: usize, m: &ArmMeasurements) {
         self.q[i] = m.q;
         self.strokes[i] = m.strokes;

@@ -103,6 +103,7 @@ impl RapierPlant {
                 strokes: [[0.0; DOF]; 2],
                 pressures: [[[0.0; 2]; DOF]; 2],
                 wrist: [Wrench::zeros(); 2],
+                supply: 0.0,
             },
             built_flows,
             settings,
@@ -304,6 +305,11 @@ impl Environment for RapierPlant {
             let state = self.state();
             self.put(&state);
             self.probe_wrenches(&state);
+            self.sample();
+        }
+        if let Parameter::SupplyPressure(_) = parameter {
+            // The transducer reads the new supply at once, with the period's own noise.
+            self.noise = self.noise_before.clone();
             self.sample();
         }
         Ok(())

@@ -416,6 +416,12 @@ impl Environment for RigidPlant {
         let (rates, outputs) = derivative(&self.model, &self.x, &self.last_commands, true)?;
         self.rates = rates;
         self.outputs = outputs;
+        if let Parameter::SupplyPressure(_) = parameter {
+            // The transducer reads the new supply at once, with the period's own noise: the
+            // readings a resumed run takes of the restored parameters.
+            self.noise = self.noise_before.clone();
+            self.sample();
+        }
         Ok(())
     }
 

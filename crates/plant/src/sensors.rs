@@ -18,6 +18,8 @@ pub fn measure(model: &PlantModel, s: &PlantState, wrist: &[Wrench; 2]) -> Measu
             std::array::from_fn(|j| [s.arms[i].actuators[j].pa, s.arms[i].actuators[j].pb])
         }),
         wrist: *wrist,
+        // Both arms share one supply (the environment's parameter sets every valve's).
+        supply: model.arms[0].actuators[0].model.supply.supply_pressure,
     }
 }
 
@@ -36,6 +38,8 @@ pub struct SensorModel {
     pub force: (f64, f64),
     /// Wrist torque noise and bias (N·m), per component.
     pub torque: (f64, f64),
+    /// Supply pressure transducer noise and bias (Pa).
+    pub supply: (f64, f64),
 }
 
 /// Gaussian numbers from SplitMix64 and the Box–Muller transform: deterministic for a seed.
@@ -87,16 +91,10 @@ impl NoiseSource {
 impl SensorModel {
     /// Applies noise and bias to one arm's ideal measurements (encoders, strokes and pressures
     /// joint by joint, then the wrist's six components).
+    /// The supply reading is not touched: [`SensorModel::corrupt_supply`] does it once per sample.
     pub fn corrupt_arm(&self, ideal: &ArmMeasurements, noise: &mut NoiseSource) -> ArmMeasurements {
         let mut m = *ideal;
-        let mut add = |v: &mut f64, (sigma, bias): (f64, f64)| {
-            *v += bias
-                + if sigma > 0.0 {
-                    sigma * noise.gaussian()
-                } else {
-                    0.0
-                };
-        };
+        let mut add = |v: &mut f64, sensor: (f64, f64)| add_error(v, sensor, noise);
         for j in 0..DOF {
             add(&mut m.q[j], self.encoder);
             add(&mut m.strokes[j], self.stroke);
@@ -112,6 +110,14 @@ impl SensorModel {
         m
     }
 
+    /// Applies noise and bias to the ideal supply reading `p`, after the arms' sensors: a noise
+    /// of zero draws no number, so that the other sensors' noise stays what it was without this one.
+    pub fn corrupt_supply(&self, p: f64, noise: &mut NoiseSource) -> f64 {
+        let mut p = p;
+        add_error(&mut p, self.supply, noise);
+        p
+    }
+
     /// Applies noise and bias to ideal measurements.
     pub fn corrupt(&self, ideal: &Measurements, noise: &mut NoiseSource) -> Measurements {
         let mut m = *ideal;
@@ -119,6 +125,17 @@ impl SensorModel {
             let arm = self.corrupt_arm(&m.arm(i), noise);
             m.set_arm(i, &arm);
         }
+        m.supply = self.corrupt_supply(m.supply, noise);
         m
     }
+}
+
+/// Adds a sensor's `(sigma, bias)` to `v`; a zero sigma draws no number.
+fn add_error(v: &mut f64, (sigma, bias): (f64, f64), noise: &mut NoiseSource) {
+    *v += bias
+        + if sigma > 0.0 {
+            sigma * noise.gaussian()
+        } else {
+            0.0
+        };
 }

@@ -177,8 +177,10 @@ impl SingleArmPlant {
             strokes: std::array::from_fn(|j| self.model.arm.stroke(j, st.q[j], 0.0).0),
             pressures: std::array::from_fn(|j| [st.actuators[j].pa, st.actuators[j].pb]),
             wrist: self.outputs.wrist,
+            supply: self.model.arm.actuators[0].model.supply.supply_pressure,
         };
         self.measured = self.sensors.corrupt_arm(&ideal, &mut self.noise);
+        self.measured.supply = self.sensors.corrupt_supply(ideal.supply, &mut self.noise);
     }
 
     /// The true state (for analysis, never for the controller).

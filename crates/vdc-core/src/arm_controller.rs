@@ -276,6 +276,7 @@ impl ArmController {
                 pb: state.pressure[j][1].step(m.pressures[j][1]),
                 xdot_required: l * qr[j],
                 force_required: forces.joint_torques[j] / l,
+                supply: m.supply,
             };
             let a = self.actuators[j].tick(&mut state.actuators[j], &input, dt);
             out.commands[j] = a.command;

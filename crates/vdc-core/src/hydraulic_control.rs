@@ -231,6 +231,9 @@ pub struct ActuatorInputs {
     pub xdot_required: f64,
     /// Required net actuator force f_cr from the mechanical VDC.
     pub force_required: f64,
+    /// Measured supply pressure p_S (Pa), which the root terms of Y_v and the inverse valve map
+    /// take in place of the geometry's nominal one.
+    pub supply: f64,
 }
 
 /// What one actuator control step produced.
@@ -264,7 +267,12 @@ impl ActuatorController {
         input: &ActuatorInputs,
         dt: f64,
     ) -> ActuatorOutputs {
-        let g = &self.geometry;
+        // The valve's flow follows the supply the machine has, not the one it was built for: a
+        // sagging supply met with the nominal p_S asks too little opening (docs/theory.md §2.5).
+        let g = &ActuatorGeometry {
+            supply_pressure: input.supply,
+            ..self.geometry
+        };
         let (x, xdot, pa, pb) = (input.x, input.xdot, input.pa, input.pb);
         let est = &mut state.estimates;
         let f_p = g.area_a * pa - g.area_b * pb;

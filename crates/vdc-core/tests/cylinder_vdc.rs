@@ -119,6 +119,7 @@ fn run(valve_truth_scale: f64, seconds: f64) -> Run {
                 pb,
                 xdot_required: xdot_r,
                 force_required: f_cr,
+                supply: geometry.supply_pressure,
             },
             DT,
         );

@@ -397,6 +397,22 @@ pub const KEYS: &[Key] = &[
         "Wrist torque bias (N·m).",
     ),
     key(
+        "sensors.supply_noise",
+        "number",
+        "Pa",
+        Some("0"),
+        NonNegative,
+        "Supply pressure transducer noise (Pa); the controllers' valve map takes the reading.",
+    ),
+    key(
+        "sensors.supply_bias",
+        "number",
+        "Pa",
+        Some("0"),
+        Finite,
+        "Supply pressure transducer bias (Pa).",
+    ),
+    key(
         "controller.kind",
         "text",
         "",

@@ -225,6 +225,12 @@ pub struct SensorSpec {
     pub torque_noise: f64,
     /// Wrist torque bias (N·m).
     pub torque_bias: f64,
+    /// Supply pressure transducer noise (Pa).
+    #[serde(default)]
+    pub supply_noise: f64,
+    /// Supply pressure transducer bias (Pa).
+    #[serde(default)]
+    pub supply_bias: f64,
 }
 
 /// The single-arm experiment: the left arm alone with part of the object welded to its flange.

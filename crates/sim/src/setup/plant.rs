@@ -274,6 +274,7 @@ pub fn sensor_model(scenario: &Scenario) -> SensorModel {
         pressure: (n.pressure_noise, n.pressure_bias),
         force: (n.force_noise, n.force_bias),
         torque: (n.torque_noise, n.torque_bias),
+        supply: (n.supply_noise, n.supply_bias),
     }
 }
 
