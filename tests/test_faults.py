@@ -11,6 +11,7 @@ import pytest
 import dualarm
 from dualarm import faults
 from dualarm.cli import main
+from dualarm.simulation import run
 
 
 def test_recovery_is_the_first_window_from_which_every_later_one_is_within_the_factor() -> None:
@@ -39,12 +40,42 @@ def test_the_faults_command_runs_every_case_under_pc_and_cmc(tmp_path: Path, cap
     assert len(rows) == 24 and all(r["completed"] for r in rows)
     by = {(r["case"], r["controller"]): r for r in rows}
     # As crates/sim/tests/faults.rs measures: a noise burst leaves no trace; a 100 ms frozen
-    # encoder is the worst case under both (3.15x and 4.02x the peak error).
+    # encoder, replaced by its stroke 10 ms in, none either (6.8x and 14.3x the peak error without
+    # the sensor monitor); the valve's flow loss is the worst case under both (3.57x and 3.67x).
     for c in ("pc", "cmc"):
-        burst = by["encoder noise burst", c]
-        assert burst["peak_error_ratio"] == pytest.approx(1.0, abs=0.01)
-        assert burst["recovery_s"] is not None and burst["recovery_s"] <= 3.0
-        assert by["encoder frozen", c]["peak_error_ratio"] > 3.0
+        for case in ("encoder noise burst", "encoder frozen"):
+            assert by[case, c]["peak_error_ratio"] == pytest.approx(1.0, abs=0.01), case
+            assert by[case, c]["recovery_s"] is not None and by[case, c]["recovery_s"] <= 1.0
+        assert by["valve flow -30 %", c]["peak_error_ratio"] > 3.0
     table = capsys.readouterr().out
     rows_shown = [line for line in table.splitlines() if line.startswith("| ")]
     assert len(rows_shown) == 13 and any(line.startswith("| valve stuck |") for line in rows_shown)
+
+
+@pytest.mark.parametrize("controller", ["pc", "cmc"])
+def test_the_sensor_monitor_raises_nothing_on_paper_with_sensor_noise(controller: str) -> None:
+    # docs/results.md's false-alarm check: the disagreement's largest standard deviation is about
+    # 2.1e-4 rad (J6's stroke noise over its shortest lever), a tenth of the threshold.
+    noisy = dualarm.Scenario.load("paper").with_overrides(
+        {
+            "sensors.encoder_noise": 2e-5,
+            "sensors.stroke_noise": 2e-5,
+            "sensors.pressure_noise": 0.5e5,
+            "sensors.force_noise": 20.0,
+            "sensors.torque_noise": 5.0,
+        }
+    )
+    r = run(noisy, controller)
+    assert r.completed
+    assert not np.any(r.arrays["sensor_flags"])
+    assert not [w for w in r.warnings if w.startswith("sensor monitor")]
+
+
+def test_a_frozen_encoder_is_named_in_the_result_s_warnings_10_ms_in() -> None:
+    entry = dict(dualarm._core.fault_cases())["encoder frozen"]
+    s = dualarm.Scenario.from_toml(f'extends = "paper"\n[[faults]]\n{entry}\n')
+    r = run(s.with_overrides({"trajectory.duration": 4.5}), "pc")
+    flagged = r.arrays["time"][r.arrays["sensor_flags"].reshape(len(r.arrays["time"]), -1).any(1)]
+    assert flagged[0] == pytest.approx(4.010, abs=1e-9) and flagged[-1] < 4.1
+    (w,) = [w for w in r.warnings if w.startswith("sensor monitor")]
+    assert "at 4.010 s arm 1 J2 encoder stopped changing" in w and "until 4.100 s" in w

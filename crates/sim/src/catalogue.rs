@@ -48,7 +48,8 @@ pub fn metrics() -> Vec<Listed<MetricSpec>> {
     out
 }
 
-/// Every log channel, in the order runs log them (the contact channels only with supports).
+/// Every log channel, in the order runs log them (the contact channels only with supports, the
+/// sensor monitor's only with `monitor.enabled`).
 pub fn channels() -> Vec<Listed<ChannelSpec>> {
     let mut out = Vec::new();
     for e in REGISTRY {
@@ -58,6 +59,7 @@ pub fn channels() -> Vec<Listed<ChannelSpec>> {
                 add(&mut out, DUAL_CHANNELS, e.name);
                 add(&mut out, e.channels, e.name);
                 add(&mut out, contact::CHANNELS, e.name);
+                add(&mut out, crate::sensor_monitor::channels::CHANNELS, e.name);
             }
         }
     }

@@ -11,6 +11,7 @@ use crate::controllers::{self, ControlledMachine, Controller, RunFacts, Runs};
 use crate::health::{RunError, Watch, finite_commands};
 use crate::log::{Channel, LogLayout};
 use crate::metrics::{Metrics, Tracking, TrackingChannels, step_window};
+use crate::sensor_monitor::{self, RunMonitor};
 use crate::setup::Setup;
 use crate::setup::plant::environment;
 use crate::trajectory::Path;
@@ -176,6 +177,8 @@ pub struct DualArmRun<E = Box<dyn Environment>> {
     valves: ValveOverride,
     /// What a learning agent's view needs ([`crate::agent`]); no part of the loop's results.
     agent: agent::AgentParts,
+    /// The sensor monitor and its channels, when the scenario's `monitor.enabled`.
+    monitor: Option<(RunMonitor, sensor_monitor::channels::Channels)>,
 }
 
 impl DualArmRun {
@@ -253,6 +256,10 @@ impl<E: Environment + Clone + 'static> DualArmRun<E> {
         let controller_channels = layout.add_all(entry.channels);
         let contact_channels = (!s.supports.is_empty())
             .then(|| contact::Channels::of(&layout.add_all(contact::CHANNELS)));
+        let monitor = RunMonitor::of(setup).map(|m| {
+            let c = layout.add_all(sensor_monitor::channels::CHANNELS);
+            (m, sensor_monitor::channels::Channels::of(&c))
+        });
         let path = setup.path().clone();
         let window = step_window(path.motion_start());
         let tracking = TrackingChannels {
@@ -281,6 +288,7 @@ impl<E: Environment + Clone + 'static> DualArmRun<E> {
             record: RunRecord::new(layout, s.trajectory.duration, dt, s.log.every)?,
             valves: ValveOverride::Controller,
             agent: agent::AgentParts::of(setup),
+            monitor,
         })
     }
 
@@ -302,6 +310,11 @@ impl<E: Environment + Clone + 'static> DualArmRun<E> {
     /// The true object mass (kg).
     pub fn object_mass(&self) -> f64 {
         self.object_mass
+    }
+
+    /// The sensor monitor, when the scenario's `monitor.enabled`.
+    pub fn monitor(&self) -> Option<&RunMonitor> {
+        self.monitor.as_ref().map(|(m, _)| m)
     }
 
     /// The metrics of the ticks run so far (the step window is the half second after the hold;
@@ -437,7 +450,20 @@ impl<E: Environment + Clone + 'static> ClosedLoop for DualArmRun<E> {
         let ms = [m.arm(0), m.arm(1)];
         self.agent.rates.feed(&m.q);
         let desired = self.path.at(t);
-        let out = self.control.tick(&ms, &desired);
+        // The controller sees the readings the monitor passed or replaced; the log keeps the
+        // sensors' own.
+        let mut used = ms;
+        let mut before = None;
+        if let Some((monitor, _)) = self.monitor.as_mut() {
+            monitor.check(t, &mut used);
+            if monitor.any_held() {
+                before = Some(*self.control.control().arm_states());
+            }
+        }
+        let out = self.control.tick(&used, &desired);
+        if let (Some((monitor, _)), Some(before)) = (&self.monitor, before) {
+            monitor.hold(&before, self.control.control().arm_states());
+        }
         let truth = self.plant.truth();
         let object = Pose::new(
             truth.object.orientation.to_rotation_matrix(),
@@ -524,6 +550,9 @@ impl<E: Environment + Clone + 'static> ClosedLoop for DualArmRun<E> {
             log.push(contact.support_forces, &[c.normal_force, c.friction_force]);
             log.push(contact.support_gap, &[c.gap]);
         }
+        if let Some((monitor, c)) = &self.monitor {
+            log.push(c.sensor_flags, &monitor.flags());
+        }
         self.control.log(&self.controller_channels, log);
         self.tracking.observe(log);
         self.wrenches.observe(
@@ -574,6 +603,9 @@ impl<E: Environment + Clone + 'static> ClosedLoop for DualArmRun<E> {
             .into_iter()
             .collect();
         out.extend(self.control.warnings());
+        if let Some((monitor, _)) = &self.monitor {
+            out.extend(monitor.warnings());
+        }
         out.extend(self.watch.warnings());
         out.extend(self.clearance.warning());
         out

@@ -48,20 +48,16 @@ fn outcome(scenario: &Scenario, kind: &str, from: f64) -> Outcome {
 
 /// The (controller, case) pairs outside the bounds, with what was measured (peak error and peak
 /// internal force from 4 s on, and the worst 1 s RMS from 2 s after the fault, each against the
-/// fault-free run's; docs/results.md, "Faults"). A frozen encoder drives the joint's reference
-/// through a jump whose adaptation stays; a frozen stroke and a valve's flow loss spike the
-/// force loop; a mass that stays is permanent; a wrist force bias shifts CMC's internal-force
-/// loop. The supply drop is measured, so that it is within the bounds.
+/// fault-free run's; docs/results.md, "Faults"). A valve's flow loss spikes the force loop (and
+/// CMC's valve estimates follow it and return slowly); a mass that stays is permanent; a wrist
+/// force bias shifts CMC's internal-force loop. The frozen sensors are caught by the sensor
+/// monitor and the supply drop is measured, so that those are within the bounds.
 const OUT_OF_BOUNDS: &[(&str, &str)] = &[
-    ("pc", "stroke sensor frozen"), // 2.54x peak error, 2.17x force, 1.01x RMS
-    ("cmc", "stroke sensor frozen"), // 3.14x, 3.11x, 1.08x
-    ("pc", "encoder frozen"),       // 6.76x, 6.77x, 3.38x
-    ("cmc", "encoder frozen"),      // 14.2x, 7.46x, 3.78x
-    ("pc", "valve flow -30 %"),     // 3.57x, 2.08x, 1.06x
-    ("cmc", "valve flow -30 %"),    // 3.67x, 2.64x, 1.71x
-    ("pc", "50 kg added"),          // 1.89x, 1.13x, 2.31x
-    ("cmc", "50 kg added"),         // 1.67x, 0.92x, 1.45x
-    ("cmc", "wrist bias step"),     // 0.98x, 1.57x, 1.31x
+    ("pc", "valve flow -30 %"),  // 3.57x, 2.08x, 1.06x
+    ("cmc", "valve flow -30 %"), // 3.67x, 2.64x, 1.71x
+    ("pc", "50 kg added"),       // 1.89x, 1.13x, 2.31x
+    ("cmc", "50 kg added"),      // 1.67x, 0.92x, 1.45x
+    ("cmc", "wrist bias step"),  // 0.98x, 1.57x, 1.31x
 ];
 
 #[test]

@@ -5,7 +5,7 @@
 //! The controllers: [`crate::pc`] (separate position control, the baseline) and [`crate::cmc`]
 //! (compliance motion control of the held object, the paper's method).
 
-use crate::arm_controller::{ArmController, ArmTick};
+use crate::arm_controller::{ArmController, ArmControllerState, ArmTick};
 use crate::object_controller::{ObjectDesired, ObjectEstimate, ObjectTick, object_from_flanges};
 use dualarm_model::arm_model::BodyFrames;
 use dualarm_model::body_tree::Jacobian;
@@ -20,6 +20,10 @@ pub trait DualArmController: Send + Sync + std::fmt::Debug {
     /// One control period: both arms' readings (arm 1 first) and {O}'s desired motion in; the
     /// valve commands and what the controller computed on the way out.
     fn tick(&mut self, m: &[ArmMeasurements; 2], desired: &ObjectDesired) -> DualTick;
+
+    /// Both arms' states: a sensor monitor ([`crate::monitor`]) holds their estimates over a
+    /// period whose reading it replaced.
+    fn arm_states(&mut self) -> &mut [ArmControllerState; 2];
 }
 
 /// What a dual-arm tick computed.

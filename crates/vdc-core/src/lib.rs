@@ -5,6 +5,7 @@
 //! - [`virtual_decomposition`], [`arm_controller`]: the adaptive VDC of one arm (`docs/theory.md` §1.5–§1.7);
 //! - [`hydraulic_control`]: VDC of each valve-controlled actuator (§2.2–§2.3);
 //! - [`adaptation`], [`filters`], [`joint_reference`]: projection, signal filters, IK modes;
+//! - [`monitor`]: each joint's encoder and stroke checked against each other, a failed one replaced;
 //! - [`consistent_body`]: the projection that keeps the object's estimate a body (a departure);
 //! - [`object_controller`]: compliance motion control of the held object (eqs. 14–28, §5);
 //! - [`dual_arm`]: the contract every dual-arm controller keeps ([`dual_arm::DualArmController`]),
@@ -26,6 +27,7 @@ pub mod filters;
 pub mod gains;
 pub mod hydraulic_control;
 pub mod joint_reference;
+pub mod monitor;
 pub mod nominal;
 pub mod object_controller;
 pub mod pc;

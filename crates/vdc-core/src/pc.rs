@@ -134,4 +134,8 @@ impl DualArmController for Pc {
     fn tick(&mut self, m: &[ArmMeasurements; 2], desired: &ObjectDesired) -> DualTick {
         self.controller.tick(&mut self.state, m, desired)
     }
+
+    fn arm_states(&mut self) -> &mut [ArmControllerState; 2] {
+        &mut self.state.arms
+    }
 }

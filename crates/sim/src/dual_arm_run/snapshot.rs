@@ -35,6 +35,7 @@ impl<E: Environment + Clone + 'static> DualArmRun<E> {
             record: self.record.without_rows(),
             valves: self.valves.clone(),
             agent: self.agent.clone(),
+            monitor: self.monitor.clone(),
         }
     }
 
@@ -99,6 +100,9 @@ impl<E: Environment + Clone + 'static> Frozen for DualArmRun<E> {
         self.wrenches.visit_bits(v);
         self.watch.visit_bits(v);
         self.clearance.visit_bits(v);
+        if let Some((monitor, _)) = self.monitor.as_mut() {
+            monitor.visit_bits(v);
+        }
         Ok(())
     }
 }

@@ -309,6 +309,42 @@ pub const KEYS: &[Key] = &[
          divided by N. The metrics still cover every tick.",
     ),
     key(
+        "monitor.enabled",
+        "boolean",
+        "",
+        Some("true"),
+        Other("true or false"),
+        "Check each joint's encoder against its actuator's stroke in the dual-arm runs, and \
+         replace a reading that froze or departed by its partner (docs/usage.md, \"The sensor \
+         monitor\").",
+    ),
+    key(
+        "monitor.angle_threshold",
+        "number",
+        "rad",
+        Some("0.002"),
+        Positive,
+        "Largest disagreement (x − x̂(q))/l′ of a joint's encoder and stroke readings, in joint \
+         angle, before one of them is flagged.",
+    ),
+    key(
+        "monitor.freeze_ticks",
+        "integer",
+        "periods",
+        Some("10"),
+        Other("an integer from 1 to 1000"),
+        "Periods a reading must repeat itself exactly, its partner moving, to be flagged frozen.",
+    ),
+    key(
+        "monitor.freeze_motion",
+        "number",
+        "rad",
+        Some("0.0001"),
+        NonNegative,
+        "How far the partner reading must move (joint angle) while a reading repeats itself for \
+         the reading to be frozen.",
+    ),
+    key(
         "sensors.seed",
         "integer",
         "",

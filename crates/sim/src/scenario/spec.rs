@@ -292,6 +292,41 @@ pub struct ScenarioSpec {
     /// What the run's log keeps.
     #[serde(default)]
     pub log: LogSpec,
+    /// The sensor monitor of the dual-arm runs ([`dualarm_vdc_core::monitor`]).
+    #[serde(default)]
+    pub monitor: MonitorSpec,
+}
+
+/// The sensor monitor: each joint's encoder and stroke checked against each other (docs/usage.md,
+/// "The sensor monitor").
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct MonitorSpec {
+    /// Whether the dual-arm runs check their readings.
+    pub enabled: bool,
+    /// Largest disagreement of two consistent readings (rad).
+    pub angle_threshold: f64,
+    /// Periods a reading must repeat itself, its partner moving, to be frozen.
+    pub freeze_ticks: u32,
+    /// How far its partner must move meanwhile (rad).
+    pub freeze_motion: f64,
+}
+
+impl Default for MonitorSpec {
+    /// 2 mrad: about ten standard deviations of the disagreement of `paper`'s readings under the
+    /// noise of docs/results.md's false-alarm check (its largest, J6's near a limit: a stroke
+    /// noise of 2e-5 m over a lever of 0.095 m/rad, 2.1e-4 rad), and a fifth of the encoder bias
+    /// step the monitor must see (0.01 rad). Ten periods (10 ms) frozen over a partner's motion
+    /// of 0.1 mrad: a noisy reading never repeats itself bit for bit, and a noise-free one at
+    /// rest leaves its partner at rest too.
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            angle_threshold: 2e-3,
+            freeze_ticks: 10,
+            freeze_motion: 1e-4,
+        }
+    }
 }
 
 /// A fixed box the object can rest on, its faces aligned with the world's axes.

@@ -86,6 +86,15 @@ impl Scenario {
                 format!("must be an integer from 1 to 1000000, got {}", s.log.every),
             ));
         }
+        if !(1..=1000).contains(&s.monitor.freeze_ticks) {
+            return Err(ScenarioError::new(
+                "monitor.freeze_ticks",
+                format!(
+                    "must be an integer from 1 to 1000, got {}",
+                    s.monitor.freeze_ticks
+                ),
+            ));
+        }
         let c = &s.controller;
         // Eqs. (18)–(19) run as forward-Euler filters: C_fη Δt < 1 keeps them monotone.
         if c.object

@@ -1,0 +1,218 @@
+//! The sensor monitor of a dual-arm run ([`dualarm_vdc_core::monitor`], the scenario's
+//! `[monitor]`): each period it checks the readings the controller is about to see, hands the
+//! controller the replaced ones, and keeps what it flagged, with the time, for the log and the
+//! run's warnings.
+
+use crate::setup::Setup;
+use dualarm_model::bits::{BitsVisitor, visit_count, visit_f64, visit_option};
+use dualarm_model::{ArmMeasurements, DOF};
+use dualarm_vdc_core::arm_controller::ArmControllerState;
+use dualarm_vdc_core::monitor::{
+    Cause, JointWatch, MonitorEvent, MonitorSettings, MonitorState, Sensor, SensorMonitor,
+};
+
+/// The channels of a run whose monitor is on.
+pub mod channels {
+    crate::log::declare_channels! {
+        sensor_flags: "sensor_flags", [2, 7], "1", "The sensor monitor's flag per joint: 0 readings consistent, 1 encoder replaced by the angle its stroke implies, 2 stroke replaced by the one its encoder implies.";
+    }
+}
+
+/// What the monitor flagged on one joint over a run: its first flag (time, event), when the
+/// last flag cleared, and how many were raised. Fixed in size, so that a saved state carries it.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct JointRecord {
+    /// The first flag raised: its time (s) and event.
+    pub first: Option<(f64, MonitorEvent)>,
+    /// When the last flag cleared (s).
+    pub cleared: Option<f64>,
+    /// How many flags were raised.
+    pub raised: usize,
+}
+
+/// A run's monitor: the checks, their memory, and what it flagged on each joint.
+#[derive(Clone, Debug)]
+pub struct RunMonitor {
+    monitor: SensorMonitor,
+    state: MonitorState,
+    records: [[JointRecord; DOF]; 2],
+    held: [[bool; DOF]; 2],
+}
+
+impl RunMonitor {
+    /// The monitor a set-up's `[monitor]` describes, over the arms the controllers know; `None`
+    /// when it is off.
+    pub fn of(setup: &Setup) -> Option<Self> {
+        let spec = &setup.scenario().spec.monitor;
+        spec.enabled.then(|| Self {
+            monitor: SensorMonitor {
+                arms: setup.plant().arms.clone(),
+                settings: MonitorSettings {
+                    angle_threshold: spec.angle_threshold,
+                    freeze_ticks: spec.freeze_ticks,
+                    freeze_motion: spec.freeze_motion,
+                },
+            },
+            state: [[JointWatch::default(); DOF]; 2],
+            records: [[JointRecord::default(); DOF]; 2],
+            held: [[false; DOF]; 2],
+        })
+    }
+
+    /// Checks the readings `m` of the period at `t`, replacing the flagged ones in place.
+    pub fn check(&mut self, t: f64, m: &mut [ArmMeasurements; 2]) {
+        let records = &mut self.records;
+        self.held = self.monitor.check(&mut self.state, m, |e| {
+            let r = &mut records[e.arm][e.joint];
+            if e.cause.is_some() {
+                r.first.get_or_insert((t, e));
+                r.raised += 1;
+            } else {
+                r.cleared = Some(t);
+            }
+        });
+    }
+
+    /// Whether a reading is replaced this period.
+    pub fn any_held(&self) -> bool {
+        self.held.iter().flatten().any(|&h| h)
+    }
+
+    /// Puts back the estimates the period's tick adapted from a replaced reading: every body of
+    /// an arm with one (its kinematics use every joint's angle), and that joint's actuator's.
+    /// `before` is both arms' states before the tick.
+    pub fn hold(&self, before: &[ArmControllerState; 2], after: &mut [ArmControllerState; 2]) {
+        for (arm, held) in self.held.iter().enumerate() {
+            if !held.iter().any(|&h| h) {
+                continue;
+            }
+            after[arm].bodies = before[arm].bodies;
+            for j in (0..DOF).filter(|&j| held[j]) {
+                after[arm].actuators[j].estimates = before[arm].actuators[j].estimates;
+            }
+        }
+    }
+
+    /// This period's flags, as [`channels::channel::sensor_flags`] logs them.
+    pub fn flags(&self) -> [f64; 2 * DOF] {
+        std::array::from_fn(|k| match self.state[k / DOF][k % DOF].flag {
+            None => 0.0,
+            Some((Sensor::Encoder, _)) => 1.0,
+            Some((Sensor::Stroke, _)) => 2.0,
+        })
+    }
+
+    /// What it flagged on each joint so far (arm 1 first).
+    pub fn records(&self) -> &[[JointRecord; DOF]; 2] {
+        &self.records
+    }
+
+    /// One sentence per joint flagged: when first, which reading, what disagreed, until when.
+    pub fn warnings(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        for r in self.records.iter().flatten() {
+            let Some((t, e)) = r.first else { continue };
+            let what = match e.cause {
+                Some(Cause::Frozen) => format!(
+                    "stopped changing for {} periods while its partner moved",
+                    self.monitor.settings.freeze_ticks
+                ),
+                _ => format!(
+                    "departed from its partner by {:.3e} rad (threshold {:.1e} rad)",
+                    e.disagreement, self.monitor.settings.angle_threshold
+                ),
+            };
+            let partner = match e.sensor {
+                Sensor::Encoder => "the angle its stroke implies",
+                Sensor::Stroke => "the stroke its encoder implies",
+            };
+            let cleared = match (r.cleared, self.state[e.arm][e.joint].flag) {
+                (Some(tc), None) => format!("{tc:.3} s"),
+                _ => "the end of the run".to_owned(),
+            };
+            let times = if r.raised > 1 {
+                format!(" (flagged {} times)", r.raised)
+            } else {
+                String::new()
+            };
+            out.push(format!(
+                "sensor monitor: at {t:.3} s arm {} J{} {} {what}; replaced by {partner}, its \
+                 adaptation held, until {cleared}{times}",
+                e.arm + 1,
+                e.joint + 1,
+                e.sensor.name(),
+            ));
+        }
+        out
+    }
+
+    /// Visits the monitor's memory and records as exact bits.
+    pub fn visit_bits(&mut self, v: &mut dyn BitsVisitor) {
+        for (i, (arm, records)) in self.state.iter_mut().zip(&mut self.records).enumerate() {
+            for (j, (w, r)) in arm.iter_mut().zip(records).enumerate() {
+                let name = |f: &'static str| move || format!("monitor.arm{}.J{}.{f}", i + 1, j + 1);
+                visit_option(v, &name("first"), &mut r.first, |v, (t, e)| {
+                    visit_f64(v, &name("first.time"), t);
+                    visit_f64(v, &name("first.disagreement"), &mut e.disagreement);
+                    let mut flag = flag_code(Some((e.sensor, e.cause.unwrap_or(Cause::Departed))));
+                    v.word(&name("first.flag"), &mut flag);
+                    let (sensor, cause) =
+                        flag_of(flag).unwrap_or((Sensor::Encoder, Cause::Departed));
+                    (e.arm, e.joint, e.sensor, e.cause) = (i, j, sensor, Some(cause));
+                });
+                visit_option(v, &name("cleared"), &mut r.cleared, |v, t| {
+                    visit_f64(v, &name("cleared.time"), t)
+                });
+                visit_count(v, &name("raised"), &mut r.raised);
+                visit_option(v, &name("last"), &mut w.last, |v, (q, x)| {
+                    visit_f64(v, &name("last.encoder"), q);
+                    visit_f64(v, &name("last.stroke"), x);
+                });
+                for (f, x) in [
+                    ("increments.encoder", &mut w.increments.0),
+                    ("increments.stroke", &mut w.increments.1),
+                    ("jumps.encoder", &mut w.jumps.0),
+                    ("jumps.stroke", &mut w.jumps.1),
+                    ("partner_at_change.encoder", &mut w.partner_at_change.0),
+                    ("partner_at_change.stroke", &mut w.partner_at_change.1),
+                    ("angle", &mut w.angle),
+                ] {
+                    visit_f64(v, &name(f), x);
+                }
+                for (f, n) in [
+                    ("still.encoder", &mut w.still.0),
+                    ("still.stroke", &mut w.still.1),
+                ] {
+                    let mut word = u64::from(*n);
+                    v.word(&name(f), &mut word);
+                    *n = word as u32;
+                }
+                let mut flag = flag_code(w.flag);
+                v.word(&name("flag"), &mut flag);
+                w.flag = flag_of(flag);
+            }
+        }
+    }
+}
+
+/// A flag as one word for the saved state: 0 none, 1–4 (sensor, cause).
+fn flag_code(flag: Option<(Sensor, Cause)>) -> u64 {
+    match flag {
+        None => 0,
+        Some((Sensor::Encoder, Cause::Frozen)) => 1,
+        Some((Sensor::Encoder, Cause::Departed)) => 2,
+        Some((Sensor::Stroke, Cause::Frozen)) => 3,
+        Some((Sensor::Stroke, Cause::Departed)) => 4,
+    }
+}
+
+/// The flag of a word of [`flag_code`].
+fn flag_of(code: u64) -> Option<(Sensor, Cause)> {
+    match code {
+        1 => Some((Sensor::Encoder, Cause::Frozen)),
+        2 => Some((Sensor::Encoder, Cause::Departed)),
+        3 => Some((Sensor::Stroke, Cause::Frozen)),
+        4 => Some((Sensor::Stroke, Cause::Departed)),
+        _ => None,
+    }
+}
