@@ -133,4 +133,8 @@ impl DualArmController for Pc {
     fn tick_into(&mut self, m: &[ArmMeasurements; 2], desired: &ObjectDesired, out: &mut DualTick) {
         self.controller.tick(&mut self.state, m, desired, out);
     }
+
+    fn arm_states(&mut self) -> &mut [ArmControllerState; 2] {
+        &mut self.state.arms
+    }
 }

@@ -37,6 +37,7 @@ impl<E: Environment + Clone + 'static> DualArmRun<E> {
             agent: self.agent.clone(),
             // Written before it is read in every period: nothing a restored run needs.
             last_tick: self.last_tick,
+            monitor: self.monitor.clone(),
         }
     }
 
@@ -101,6 +102,9 @@ impl<E: Environment + Clone + 'static> Frozen for DualArmRun<E> {
         self.wrenches.visit_bits(v);
         self.watch.visit_bits(v);
         self.clearance.visit_bits(v);
+        if let Some((monitor, _)) = self.monitor.as_mut() {
+            monitor.visit_bits(v);
+        }
         Ok(())
     }
 }
