@@ -40,7 +40,7 @@ fn plant(c: &mut Criterion) {
     let steps = model.settings.substeps;
     c.bench_function(
         &format!(
-            "plant 1 ms control period ({steps} RK4 step{} and the sensor read, {} evaluations)",
+            "plant 1 ms control period ({steps} step{} and the sensor read, {} evaluations)",
             if steps == 1 { "" } else { "s" },
             4 * steps
         ),

@@ -110,9 +110,9 @@ pub struct SpeedReport {
     pub run_s: Timing,
     /// Simulated time over wall time, for the median run.
     pub realtime_factor: f64,
-    /// Derivative evaluations per control period on the exact engine (RK4 stages and the sensor
-    /// read, whose evaluation serves as the next period's first stage); rapier steps per period
-    /// on the rapier engine.
+    /// Derivative evaluations per control period on the exact engine (the step's stages and the
+    /// sensor read, whose evaluation serves as the next period's first stage; stage 3 reuses
+    /// stage 2's position work); rapier steps per period on the rapier engine.
     pub evaluations_per_period: usize,
     /// The engine timed (`plant.engine`).
     pub engine: String,
@@ -182,8 +182,8 @@ pub fn report(
             let p = &scenario.spec.plant;
             (p.control_period / p.rapier.step).round() as usize
         } else {
-            // Four RK4 stages per integrator step and one for the sensors' read, less the first
-            // stage, which is the last period's read with the spools' rates redone.
+            // Four stages per integrator step and one for the sensors' read, less the first stage,
+            // which is the last period's read with the spools' rates redone.
             4 * model.settings.substeps
         },
         engine: scenario.spec.plant.engine.clone(),

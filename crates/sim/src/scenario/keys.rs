@@ -229,7 +229,7 @@ pub const KEYS: &[Key] = &[
         "s",
         None,
         Positive,
-        "Fixed RK4 step of the plant integrator (s); a whole number of steps per control period, from 1 to 10 000.",
+        "Fixed step of the plant integrator (s; fourth order: RK4 with Nyström stage positions); a whole number of steps per control period, from 1 to 10 000.",
     ),
     key(
         "plant.baumgarte_frequency_hz",

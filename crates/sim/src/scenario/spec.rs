@@ -174,7 +174,8 @@ pub struct TrajectorySpec {
 pub struct PlantSpec {
     /// Control period: the valve commands are held over it (s).
     pub control_period: f64,
-    /// Fixed RK4 step of the plant integrator (s); a whole number of steps per control period.
+    /// Fixed step of the plant integrator (s, fourth order: RK4 with Nyström stage positions); a
+    /// whole number of steps per control period.
     pub integrator_step: f64,
     /// Natural frequency of the Baumgarte stabilisation of the closure (Hz).
     pub baumgarte_frequency_hz: f64,
