@@ -98,7 +98,7 @@ fn without_the_arm_feedback_the_mass_is_not_identified() {
 }
 
 /// The paper run's metrics do not depend on the integrator step it ships with: every metric of
-/// the run (Table II's among them) within 0.1 % of RK4 at a sixteenth of it (62.5 µs).
+/// the run (Table II's among them) within 0.1 % of the same step at a sixteenth of it (62.5 µs).
 #[test]
 fn paper_run_is_converged_in_the_integrator_step() {
     let shipped = Scenario::load("paper").unwrap().spec.plant.integrator_step;
