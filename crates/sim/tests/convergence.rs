@@ -113,16 +113,18 @@ fn convergence(kind: &str, tolerance: f64) -> Vec<(u32, f64, f64)> {
 fn table_ii_at_the_shipped_step_is_within_a_thousandth_of_a_sixteen_times_finer_one() {
     for (kind, tolerance) in [("pc", 1e-3), ("cmc", 1e-3), ("pc-adaptive", 1e-2)] {
         let table = convergence(kind, tolerance);
-        // The state converges as the step shrinks, at an order of at least one: a bug in a stage
-        // (a wrong weight, a stale reused stage) leaves an error that refinement does not remove.
+        // The state converges as the step shrinks, at an order of at least two (measured 2.87,
+        // 2.21 and 2.95: the kinks of friction, the valves' clip and the projections cap the
+        // fourth order): a bug in a stage (a wrong weight, a stale reused stage, a first-order
+        // Nyström position) leaves an error that refinement removes more slowly or not at all.
         let (e1, e4) = (table[0].2, table[2].2);
         println!(
             "{kind}: observed order of the state, h to h/4: {:.2}",
             (e1 / e4).log2() / 2.0
         );
         assert!(
-            e4 < e1 / 4.0,
-            "{kind}: the state does not converge: {e1:.2e} → {e4:.2e}"
+            e4 < e1 / 16.0,
+            "{kind}: the state converges below second order: {e1:.2e} → {e4:.2e}"
         );
     }
 }
