@@ -10,8 +10,8 @@
 //! ```
 //! with Ṗ the position rates at the step's start and P̈ₖ their derivative at stage k, so that
 //! stage 3 reuses stage 2's angle-only work (poses, mass matrices and their factors, Jacobians,
-//! the closure matrix's factor). The update is RK4's on every state, which for the positions is
-//! Nyström's P + h Ṗ + h²/6 (P̈₁ + P̈₂ + P̈₃). After each step the object's quaternion is
+//! the closure matrix's factor). The update is RK4's on every state, which for the arms' angles is
+//! Nyström's q + h q̇ + h²/6 (q̈₁ + q̈₂ + q̈₃). After each step the object's quaternion is
 //! renormalised (a projection onto the unit sphere).
 
 use crate::dynamics::{Dynamics, PlantOutputs, PositionWork, all_finite};
