@@ -70,6 +70,8 @@ pub struct ActuatorDerivative {
 impl ActuatorState {
     /// Number of scalars in the state.
     pub const LEN: usize = 7;
+    /// Where the spool's three scalars start in [`ActuatorState::to_array`]'s layout.
+    pub const SPOOL: usize = 2;
 
     /// The state as a flat array (p_a, p_b, spool position, spool velocity, spool reference,
     /// bristle deflection, filtered speed).

@@ -22,8 +22,10 @@ pub mod loaded_cylinder;
 pub mod orifice;
 pub mod params;
 pub mod relief;
+pub mod spool_motion;
 pub mod valve;
 
 pub use actuator::{Actuator, ActuatorDerivative, ActuatorForces, ActuatorState};
 pub use error::ParamError;
 pub use params::{CircuitParams, CylinderGeometry, CylinderParams, RotaryGeometry, RotaryParams};
+pub use spool_motion::SpoolMotion;

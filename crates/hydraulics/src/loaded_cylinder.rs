@@ -9,6 +9,8 @@
 use crate::actuator::{Actuator, ActuatorState};
 use crate::error::{ParamError, positive};
 use crate::integrate::rk4_step;
+use crate::spool_motion::SpoolMotion;
+use crate::valve::SpoolState;
 
 /// Gravitational acceleration (m/s²): the 9.81 that the project's world frame uses.
 pub const STANDARD_GRAVITY: f64 = 9.81;
@@ -115,6 +117,14 @@ fn pack(start: &Start) -> [f64; N] {
 }
 
 impl LoadedCylinder {
+    /// One RK4 step of `h` (the spool's states exact, from `motion`).
+    fn step(&self, y: &mut [f64; N], motion: &SpoolMotion, command: f64, load: f64, h: f64) {
+        const S: usize = MECH + ActuatorState::SPOOL;
+        let path = motion.path(&SpoolState::read(&y[S..]), command);
+        let rates = |y: &[f64; N], _| self.rates(y, command, load);
+        rk4_step(y, h, rates, |y, s| path.at(s).write(&mut y[S..]));
+    }
+
     /// State derivative of the flat run state `y` under `command` and load force `load`.
     fn rates(&self, y: &[f64; N], command: f64, load: f64) -> [f64; N] {
         let (x, v) = (y[0], y[1]);
@@ -178,11 +188,12 @@ impl LoadedCylinder {
         let mut y = pack(start);
         let mut trace = Trace::default();
         let h = dt / substeps as f64;
+        let motion = SpoolMotion::new(&self.actuator.valve, h);
         self.record(&mut trace, 0.0, &y);
         for (k, &u) in commands.iter().enumerate() {
             let load = loads[if loads.len() == 1 { 0 } else { k }];
             for _ in 0..substeps {
-                rk4_step(&mut y, h, |y, _| self.rates(y, u, load));
+                self.step(&mut y, &motion, u, load, h);
             }
             self.record(&mut trace, (k + 1) as f64 * dt, &y);
         }
@@ -204,8 +215,9 @@ impl LoadedCylinder {
     pub fn advance(&self, state: &mut Start, command: f64, load: f64, dt: f64, substeps: usize) {
         let mut y = pack(state);
         let h = dt / substeps as f64;
+        let motion = SpoolMotion::new(&self.actuator.valve, h);
         for _ in 0..substeps {
-            rk4_step(&mut y, h, |y, _| self.rates(y, command, load));
+            self.step(&mut y, &motion, command, load, h);
         }
         let mut s = [0.0; Start::LEN];
         s.copy_from_slice(&y[..Start::LEN]);

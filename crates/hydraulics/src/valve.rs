@@ -82,6 +82,23 @@ pub struct PortFlows {
     pub b: f64,
 }
 
+impl SpoolState {
+    /// The state from (position, velocity, reference), the first three entries of `a`.
+    pub fn read(a: &[f64]) -> Self {
+        Self {
+            position: a[0],
+            velocity: a[1],
+            reference: a[2],
+        }
+    }
+
+    /// Writes (position, velocity, reference) into `out`'s first three entries, the spool's part of
+    /// [`crate::ActuatorState::to_array`]'s layout.
+    pub fn write(&self, out: &mut [f64]) {
+        out[..3].copy_from_slice(&[self.position, self.velocity, self.reference]);
+    }
+}
+
 impl Valve {
     /// Time derivative of the spool state for a command `u` (saturated here to ±1).
     pub fn spool_rates(&self, s: &SpoolState, command: f64) -> SpoolState {

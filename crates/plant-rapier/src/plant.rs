@@ -4,6 +4,7 @@ use crate::settings::RapierSettings;
 use crate::surroundings::Surroundings;
 use crate::world::World;
 use dualarm_hydraulics::ActuatorState;
+use dualarm_hydraulics::SpoolMotion;
 use dualarm_hydraulics::integrate::rk4_step;
 use dualarm_hydraulics::valve::Edges;
 use dualarm_model::{DOF, Measurements, ValveCommands, Wrench};
@@ -41,6 +42,8 @@ pub struct RapierPlant {
     noise_before: NoiseSource,
     measured: Measurements,
     built_flows: [[Edges; DOF]; 2],
+    /// The valves' spool motions for the rapier step.
+    spools: [[SpoolMotion; DOF]; 2],
 }
 
 /// Gauss–Seidel sweeps per substep of the step that reads a set state's grasp wrenches: enough
@@ -90,6 +93,7 @@ impl RapierPlant {
             steps,
             world,
             actuators: [state.arms[0].actuators, state.arms[1].actuators],
+            spools: Default::default(),
             start_time: 0.0,
             periods: 0,
             last_commands: [[0.0; DOF]; 2],
@@ -136,7 +140,7 @@ impl RapierPlant {
 
     /// One rapier step under `commands`: the actuators' forces at the step's start act over it;
     /// then their states advance by one RK4 step, the stroke and its rate linear in time between
-    /// the step's ends.
+    /// the step's ends, the spool's states exact ([`SpoolMotion`]).
     fn substep(&mut self, commands: &ValveCommands, start: &Strokes) -> Strokes {
         let h = self.settings.step;
         for i in 0..2 {
@@ -156,6 +160,9 @@ impl RapierPlant {
         for i in 0..2 {
             for j in 0..DOF {
                 let actuator = &self.model.arms[i].actuators[j].model;
+                let motion = &mut self.spools[i][j];
+                motion.refit(&actuator.valve, h);
+                let path = motion.path(&self.actuators[i][j].spool, commands[i][j]);
                 let ((x0, xd0), (x1, xd1)) = (start[i][j], end[i][j]);
                 let rates = |y: &[f64; ActuatorState::LEN], s: f64| {
                     let d = actuator.derivative(
@@ -167,7 +174,10 @@ impl RapierPlant {
                     d.rates.to_array()
                 };
                 let mut y = self.actuators[i][j].to_array();
-                rk4_step(&mut y, h, rates);
+                let spool = |y: &mut [f64; ActuatorState::LEN], s: f64| {
+                    path.at(s).write(&mut y[ActuatorState::SPOOL..]);
+                };
+                rk4_step(&mut y, h, rates, spool);
                 self.actuators[i][j] = ActuatorState::from_array(&y);
             }
         }

@@ -98,7 +98,7 @@ impl ObjectTerms {
 /// derivative evaluations of an integration.
 #[derive(Clone, Debug)]
 pub struct Dynamics<'a> {
-    model: &'a PlantModel,
+    pub(crate) model: &'a PlantModel,
     object: std::borrow::Cow<'a, ObjectTerms>,
 }
 

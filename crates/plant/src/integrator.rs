@@ -13,11 +13,17 @@
 //! the closure matrix's factor). The update is RK4's on every state, which for the arms' angles is
 //! Nyström's q + h q̇ + h²/6 (q̈₁ + q̈₂ + q̈₃). After each step the object's quaternion is
 //! renormalised (a projection onto the unit sphere).
+//!
+//! The valves' slew limiters and spools are linear under the held command, so they are not left to
+//! RK4: each stage point and the step's end take their exact states ([`SpoolMotion`]), and the
+//! pressures' stages see the spools where they are at those times.
 
 use crate::dynamics::{Dynamics, PlantOutputs, PositionWork, all_finite};
 use crate::error::PlantError;
 use crate::model::PlantModel;
-use crate::state::{ARM_LEN, StateVector};
+use crate::state::{ARM_LEN, StateVector, actuator_block};
+use dualarm_hydraulics::valve::SpoolState;
+use dualarm_hydraulics::{ActuatorState, SpoolMotion, spool_motion::SpoolPath};
 use dualarm_model::{DOF, ValveCommands};
 use nalgebra::{Quaternion, SVector, UnitQuaternion, Vector3};
 
@@ -25,11 +31,38 @@ use nalgebra::{Quaternion, SVector, UnitQuaternion, Vector3};
 const OBJECT: usize = 2 * ARM_LEN;
 
 /// What an integration step writes besides the state, kept from one step to the next so that no
-/// step clears or copies it anew: the stages' position work and their outputs.
+/// step clears or copies it anew: the stages' position work and their outputs, and the valves'
+/// spool motions for the step size.
 #[derive(Clone, Debug, Default)]
 pub struct Workspace {
     pub(crate) positions: PositionWork,
     pub(crate) outputs: PlantOutputs,
+    spools: [[SpoolMotion; DOF]; 2],
+}
+
+/// Where the spool of actuator `j` of the arm whose layout starts at `arm` sits in a flat state.
+pub(crate) fn spool_row(arm: usize, j: usize) -> usize {
+    arm + actuator_block(j).start + ActuatorState::SPOOL
+}
+
+/// The exact paths over a step of the spools of an arm's actuators (`motions`), from the state
+/// `x` whose arm layout starts at `arm`, under `commands`.
+pub(crate) fn spool_paths(
+    motions: &[SpoolMotion; DOF],
+    x: &[f64],
+    arm: usize,
+    commands: &[f64; DOF],
+) -> [SpoolPath; DOF] {
+    std::array::from_fn(|j| {
+        motions[j].path(&SpoolState::read(&x[spool_row(arm, j)..]), commands[j])
+    })
+}
+
+/// Writes the spools' states at the fraction `s` of the step (½ or 1) into `y`.
+pub(crate) fn put_spools(y: &mut [f64], arm: usize, paths: &[SpoolPath; DOF], s: f64) {
+    for (j, path) in paths.iter().enumerate() {
+        path.at(s).write(&mut y[spool_row(arm, j)..]);
+    }
 }
 
 impl Dynamics<'_> {
@@ -53,9 +86,15 @@ impl Dynamics<'_> {
         h: f64,
         ws: &mut Workspace,
     ) -> Result<StateVector, PlantError> {
+        let paths: [[SpoolPath; DOF]; 2] = std::array::from_fn(|i| {
+            spool_paths(&ws.spools[i], x.as_slice(), i * ARM_LEN, &commands[i])
+        });
         let rk4_stage = |k: &StateVector, c: f64| {
             let mut y = StateVector::zeros();
             stage_point(&mut y, x, k, c);
+            for (i, p) in paths.iter().enumerate() {
+                put_spools(y.as_mut_slice(), i * ARM_LEN, p, c / h);
+            }
             y
         };
         let mut y2 = rk4_stage(k1, 0.5 * h);
@@ -69,6 +108,9 @@ impl Dynamics<'_> {
         let k4 = self.evaluate_in(&y4, commands, ws)?;
         let mut y = y4;
         rk4_update(&mut y, x, [k1, &k2, &k3, &k4], h);
+        for (i, p) in paths.iter().enumerate() {
+            put_spools(y.as_mut_slice(), i * ARM_LEN, p, 1.0);
+        }
         let norm = y.fixed_rows::<4>(OBJECT + 3).norm();
         y.fixed_rows_mut::<4>(OBJECT + 3).unscale_mut(norm);
         if all_finite(&y) {
@@ -104,6 +146,11 @@ impl Dynamics<'_> {
         ws: &mut Workspace,
     ) -> Result<StateVector, PlantError> {
         let h = period / substeps as f64;
+        for (motions, arm) in ws.spools.iter_mut().zip(&self.model.arms) {
+            for (m, a) in motions.iter_mut().zip(&arm.actuators) {
+                m.refit(&a.model.valve, h);
+            }
+        }
         let mut y = self.step(x, k1, commands, h, ws)?;
         for _ in 1..substeps {
             let k = self.evaluate_in(&y, commands, ws)?;
@@ -170,35 +217,31 @@ fn copy_positions(y: &mut StateVector, from: &StateVector) {
     }
 }
 
-/// One classical RK4 step of size `h` of dx/dt = f(x).
-pub(crate) fn rk4<const N: usize>(
-    f: impl Fn(&SVector<f64, N>) -> Result<SVector<f64, N>, PlantError>,
-    x: &SVector<f64, N>,
-    h: f64,
-) -> Result<SVector<f64, N>, PlantError> {
-    let k1 = f(x)?;
-    rk4_from(f, x, &k1, h)
-}
-
-/// [`rk4`] with its first stage `k1 = f(x)` given.
+/// One classical RK4 step of size `h` of dx/dt = f(x), with the states known exactly over the
+/// step written by `exact(y, s)` into the stage points (s = ½, 1) and the result.
 ///
 /// The stage points and the update are written element by element into one buffer: as whole
 /// vector expressions each of them made temporaries of the state (for the dual-arm plant, a
 /// kilobyte copied per operation), for the same arithmetic, term by term.
-fn rk4_from<const N: usize>(
+pub(crate) fn rk4<const N: usize>(
     mut f: impl FnMut(&SVector<f64, N>) -> Result<SVector<f64, N>, PlantError>,
     x: &SVector<f64, N>,
-    k1: &SVector<f64, N>,
     h: f64,
+    exact: impl Fn(&mut SVector<f64, N>, f64),
 ) -> Result<SVector<f64, N>, PlantError> {
+    let k1 = f(x)?;
     let mut y = SVector::<f64, N>::zeros();
-    stage_point(&mut y, x, k1, 0.5 * h);
+    stage_point(&mut y, x, &k1, 0.5 * h);
+    exact(&mut y, 0.5);
     let k2 = f(&y)?;
     stage_point(&mut y, x, &k2, 0.5 * h);
+    exact(&mut y, 0.5);
     let k3 = f(&y)?;
     stage_point(&mut y, x, &k3, h);
+    exact(&mut y, 1.0);
     let k4 = f(&y)?;
-    rk4_update(&mut y, x, [k1, &k2, &k3, &k4], h);
+    rk4_update(&mut y, x, [&k1, &k2, &k3, &k4], h);
+    exact(&mut y, 1.0);
     Ok(y)
 }
 

@@ -12,12 +12,12 @@ use crate::environment::{
     Parameter, check_parameter, set_actuator_parameter, visit_actuator_parameters,
 };
 use crate::error::PlantError;
-use crate::integrator::rk4;
+use crate::integrator::{put_spools, rk4, spool_paths};
 use crate::model::PlantSettings;
 use crate::sensors::{NoiseSource, SensorModel};
 use crate::state::{ARM_LEN, ArmState};
-use dualarm_hydraulics::ActuatorForces;
 use dualarm_hydraulics::valve::Edges;
+use dualarm_hydraulics::{ActuatorForces, SpoolMotion};
 use dualarm_model::bits::{BitsVisitor, visit_f64, visit_f64s};
 use dualarm_model::cholesky::Cholesky;
 use dualarm_model::ik::{IkFailure, IkSettings, solve};
@@ -104,6 +104,8 @@ pub struct SingleArmPlant {
     built_flows: [Edges; DOF],
     /// The commands of the last step, under which `outputs` were computed.
     last_commands: [f64; DOF],
+    /// The valves' spool motions for the step size.
+    spools: [SpoolMotion; DOF],
 }
 
 impl SingleArmPlant {
@@ -122,6 +124,7 @@ impl SingleArmPlant {
             noise: NoiseSource::new(sensors.seed),
             noise_before: NoiseSource::new(sensors.seed),
             last_commands: [0.0; DOF],
+            spools: Default::default(),
             model,
             loaded,
             x,
@@ -290,9 +293,16 @@ impl ArmEnvironment for SingleArmPlant {
     fn step(&mut self, commands: &[f64; DOF]) -> Result<(), PlantError> {
         let s = &self.model.settings;
         let h = s.control_period / s.substeps as f64;
+        for (m, a) in self.spools.iter_mut().zip(&self.model.arm.actuators) {
+            m.refit(&a.model.valve, h);
+        }
         let mut x = self.x;
         for _ in 0..s.substeps {
-            x = rk4(|y| self.derivative(y, commands).map(|(d, _)| d), &x, h)?;
+            let paths = spool_paths(&self.spools, x.as_slice(), 0, commands);
+            let rates = |y: &ArmStateVector| self.derivative(y, commands).map(|(d, _)| d);
+            x = rk4(rates, &x, h, |y, s| {
+                put_spools(y.as_mut_slice(), 0, &paths, s)
+            })?;
         }
         self.outputs = self.derivative(&x, commands)?.1;
         self.x = x;
