@@ -446,7 +446,7 @@ def test_the_command_exports_either_fmu_and_names_what_is_wrong(tmp_path, capsys
     assert "controller.kind" in capsys.readouterr().err
     assert main(["export", "mjcf", "--controller", "cmc", "--out", str(tmp_path / "x.xml")]) == 2
     assert "--controller: only for `dualarm export fmu`" in capsys.readouterr().err
-    # An install without the library (`pip install .`) says how to build it, writing nothing.
+    # An install without the library (an editable one) says how to build it, writing nothing.
     monkeypatch.setattr(fmu_module, "LIBRARY_NAME", "absent.so")
     assert main(["export", "fmu", "--out", str(tmp_path / "y.fmu")]) == 2
     assert "cargo build --release --locked -p dualarm-fmi" in capsys.readouterr().err

@@ -1,12 +1,12 @@
 """Which build of the Rust core this process runs.
 
-A wheel built by ``scripts/build_wheel.sh`` carries the core twice: ``_core`` for any x86-64 CPU
-and ``_core_v3`` compiled for x86-64-v3 (AVX2, FMA, BMI2: Intel since 2013, AMD since 2015). On a
-CPU with those features the package loads ``_core_v3`` in the place of ``_core``, so every
-``dualarm._core`` import in the package, a pickle and a stub see the one module. The two builds
-give the same numbers bit for bit (the compiler fuses no multiply-add that the source does not
-ask for; ``tests/test_native.py`` compares them), only faster. ``DUALARM_CORE=portable`` (or
-``x86-64-v3``) chooses by hand.
+On Linux x86-64 the wheel of ``pip install .`` has the core twice (``scripts/build_backend.py``):
+``_core`` for any x86-64 CPU and ``_core_v3`` compiled for x86-64-v3 (AVX2, FMA, BMI2: Intel since
+2013, AMD since 2015). On a CPU with those features the package loads ``_core_v3`` in the place of
+``_core``, so every ``dualarm._core`` import in the package, a pickle and a stub see the one module.
+The two builds give the same numbers bit for bit (the compiler fuses no multiply-add that the source
+does not ask for; ``tests/test_native.py`` compares them), only faster. ``DUALARM_CORE=portable``
+(or ``x86-64-v3``) chooses by hand.
 """
 
 from __future__ import annotations

@@ -23,14 +23,13 @@ PLATFORM = "linux64"
 
 def library() -> Path:
     """The FMU library this install ships; a `FileNotFoundError` saying how to build it when it
-    has none (an install from source with `pip install .`: only scripts/build_wheel.sh adds
-    it)."""
+    has none (an editable install: `pip install .`'s wheel carries it, scripts/build_backend.py)."""
     path = Path(__file__).with_name(LIBRARY_NAME)
     if not path.is_file():
         raise FileNotFoundError(
-            f"this install of dualarm has no FMU library ({path}): the wheels built by "
-            "scripts/build_wheel.sh carry it; from a source checkout run `cargo build --release "
-            f"--locked -p dualarm-fmi` and copy target/release/libdualarm_fmi.so to {path}"
+            f"this install of dualarm has no FMU library ({path}): `pip install .` puts it there; "
+            "from a source checkout run `cargo build --release --locked -p dualarm-fmi` and copy "
+            f"target/release/libdualarm_fmi.so to {path}"
         )
     return path
 
