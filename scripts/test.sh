@@ -29,17 +29,16 @@ RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --workspace --exclude dualarm-py 
 step "cargo test"
 cargo test --locked
 
-step "build and install the wheel (the core portable and for x86-64-v3)"
-VENV="$VENV" ./scripts/build_wheel.sh
-"$VENV/bin/python" -m pip install --quiet --force-reinstall --no-deps target/wheels/dualarm-*.whl
+step "pip install . (the README's command: the core portable and for x86-64-v3, the FMU library)"
+"$VENV/bin/python" -m pip install --quiet --force-reinstall --no-deps .
 
 step "ruff"
-"$VENV/bin/ruff" check python tests
+"$VENV/bin/ruff" check python tests scripts
 "$VENV/bin/ruff" format --check python tests
 
 step "pytest"
 # Run from outside the source tree so that the installed wheel, not python/, is imported.
 cd tests
-# The wheel carries both builds of the core: the test comparing them must not skip.
+# The install carries both builds of the core: the tests of them must not skip.
 [ "$(uname -s)-$(uname -m)" = Linux-x86_64 ] && export DUALARM_EXPECT_V3=1
 "../$VENV/bin/python" -m pytest -q -p no:cacheprovider .

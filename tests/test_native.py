@@ -1,6 +1,7 @@
 """The two builds of the core in one wheel (python/dualarm/_native.py): which one loads, and that
 they compute the same numbers bit for bit."""
 
+import importlib.metadata
 import os
 import pickle
 import subprocess
@@ -37,8 +38,20 @@ def test_a_wrong_choice_names_the_variable(monkeypatch: pytest.MonkeyPatch) -> N
 def has_v3() -> bool:
     present = _native.importlib.util.find_spec("dualarm._core_v3") is not None
     if not present and os.environ.get("DUALARM_EXPECT_V3") == "1":
-        pytest.fail("the wheel has no dualarm._core_v3 (build it with scripts/build_wheel.sh)")
+        pytest.fail("the install has no dualarm._core_v3 (`pip install .` builds it)")
     return present
+
+
+def test_the_wheel_lists_what_the_build_backend_adds() -> None:
+    # scripts/build_backend.py writes both into maturin's wheel and its RECORD, which pip installs
+    # and uninstalls by; the second core under the first one's extension suffix, which the
+    # interpreter imports.
+    if not has_v3():
+        pytest.skip("a build without dualarm._core_v3 (maturin develop, DUALARM_PORTABLE_ONLY=1)")
+    files = {f.as_posix() for f in importlib.metadata.files("dualarm") or ()}
+    core = next(f for f in files if f.startswith("dualarm/_core.") and f.endswith(".so"))
+    assert core.replace("/_core.", "/_core_v3.") in files
+    assert "dualarm/dualarm_fmi.so" in files
 
 
 def test_the_cpu_gets_the_build_it_runs_best() -> None:
