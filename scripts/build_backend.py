@@ -8,9 +8,9 @@ then gains what maturin's one cargo build cannot give it:
   python/dualarm/_native.py loads in the place of `_core` on a CPU that runs it. Both give the same
   numbers bit for bit (tests/test_native.py).
 
-`DUALARM_PORTABLE_ONLY=1` leaves out the second core: the same results, in a build about half as
-long. An editable install (`pip install -e .`, `maturin develop`) is maturin's alone: the portable
-core and no FMU library.
+`DUALARM_PORTABLE_ONLY=1` leaves out the second core: the same results, in a build about a third
+shorter. An editable install (`pip install -e .`, `maturin develop`) is maturin's alone: the
+portable core and no FMU library.
 """
 
 from __future__ import annotations
