@@ -127,6 +127,50 @@ def test_the_observation_is_what_the_controller_reads_and_the_truth_stays_in_inf
     assert info["applied"].tobytes() == r.arrays["valve_commands"][-1].ravel().tobytes()
 
 
+#: paper's supply pressure (Pa): the cylinders' default, which paper keeps.
+SUPPLY = dualarm.CylinderParams().supply_pressure
+
+
+def _supply_readings(extra: str, steps: int) -> np.ndarray:
+    """The observation's supply reading at the reset and after each of `steps` zero residuals
+    on 1 s of paper with the TOML `extra`, from the flat and the Dict form (which agree)."""
+    scenario = dualarm.Scenario.from_toml(
+        f'extends = "paper"\n[trajectory]\nduration = 1.0\n{extra}'
+    )
+    flat = dgym.CarryEnv(scenario)
+    grouped = dgym.CarryEnv(scenario, observation="dict")
+    at = flat.observation_names.index("supply.pressure")
+    obs, _ = flat.reset(seed=0)
+    d, _ = grouped.reset(seed=0)
+    out = [obs[at]]
+    assert d["supply_pressure"].shape == (1,) and d["supply_pressure"][0] == obs[at]
+    for _ in range(steps):
+        obs, *_ = flat.step(np.zeros(14))
+        d, *_ = grouped.step(np.zeros(14))
+        assert d["supply_pressure"][0] == obs[at]
+        out.append(obs[at])
+    return np.array(out)
+
+
+def test_the_observation_holds_the_supply_transducer_s_reading():
+    names = dgym.OBSERVATION_NAMES
+    # After both arms' readings, before the path's desired pose.
+    assert names[names.index("supply.pressure") + 1] == "desired.position[x]"
+    assert len(names) == 102
+    # Noise-free, the reading is the supply itself, bit for bit.
+    assert set(_supply_readings("", 5)) == {SUPPLY}
+    # A transducer of 0.1 bar noise and 3 bar bias: 101 readings of mean p_S + 3 bar (within
+    # 4 standard errors, 4e3 Pa) and standard deviation 0.1 bar (within 20 %).
+    noisy = _supply_readings("[sensors]\nsupply_noise = 1e4\nsupply_bias = 3e5\n", 100)
+    assert abs(noisy.mean() - (SUPPLY + 3e5)) < 4e3
+    assert np.std(noisy) == pytest.approx(1e4, rel=0.2)
+    # Read every tick, not held: a supply drop to 150 bar from 0.2 s over 0.5 s shows in it.
+    drop = _supply_readings(
+        '[[faults]]\nkind = "supply_drop"\nstart = 0.2\nduration = 0.5\nsize = 1.5e7\n', 90
+    )
+    assert drop[20] == SUPPLY and drop[-1] == pytest.approx(1.5e7, rel=1e-12)
+
+
 def test_a_random_valve_episode_ends_cleanly_with_a_reason():
     env = dgym.CarryEnv(action="valves", overrides={"trajectory.duration": 3.0})
     env.reset(seed=1)

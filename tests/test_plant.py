@@ -19,6 +19,8 @@ def test_the_wrists_push_the_held_object_up_with_half_its_weight_each(scenario):
     m = plant.measurements()
     assert m["q"].shape == (2, 7) and m["strokes"].shape == (2, 7)
     assert m["pressures"].shape == (2, 7, 2) and m["wrist"].shape == (2, 6)
+    # One transducer for the machine: paper's supply (the cylinders' default), noise-free.
+    assert m["supply"] == dualarm.CylinderParams().supply_pressure == 190e5
     # ^{Ti}F is the wrench arm i applies to the object, in {Ti} axes: rotate it to the world.
     grasp = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])  # {T1} in {O} = world
     mirror = np.diag([-1.0, 1.0, 1.0])
@@ -101,3 +103,18 @@ def test_sensor_noise_is_seeded_and_has_the_configured_spread():
     assert np.std(np.array([s["wrist"][:, :3] for s in runs[0]]), axis=0).mean() == pytest.approx(
         2.0, rel=0.15
     )
+
+
+def test_the_supply_reading_carries_its_transducer_s_noise_and_bias():
+    noisy = dualarm.Scenario.load("paper").with_overrides(
+        {"sensors.seed": 3, "sensors.supply_noise": 1e5, "sensors.supply_bias": -2e5}
+    )
+    plant = dualarm.Plant(noisy)
+    readings = []
+    for _ in range(400):
+        plant.step(np.zeros((2, 7)))
+        readings.append(plant.measurements()["supply"])
+    p = np.array(readings)
+    # 400 readings of 1 bar noise: the mean within 4 standard errors (2e4 Pa) of p_S − 2 bar.
+    assert abs(p.mean() - (190e5 - 2e5)) < 2e4
+    assert np.std(p) == pytest.approx(1e5, rel=0.15)

@@ -83,6 +83,7 @@ def _groups() -> dict[str, tuple[np.ndarray, tuple[int, ...]]]:
         for x in "xyz"
     ]
     out["wrist_wrenches"] = (np.array(idx), (2, 6))
+    out["supply_pressure"] = (np.array([where["supply.pressure"]]), (1,))
     for key, prefix in (
         ("desired_position", "desired.position"),
         ("desired_quaternion", "desired.quaternion"),

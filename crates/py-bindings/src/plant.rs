@@ -94,8 +94,9 @@ impl PyPlant {
         Ok(())
     }
 
-    /// The sensors: encoders `q` (2, 7), actuator `strokes` (2, 7), `pressures` (2, 7, 2) and the
-    /// `wrist` wrenches (2, 6), each the wrench arm i applies to the object at {Ti} in {Ti} axes.
+    /// The sensors: encoders `q` (2, 7), actuator `strokes` (2, 7), `pressures` (2, 7, 2), the
+    /// `wrist` wrenches (2, 6), each the wrench arm i applies to the object at {Ti} in {Ti} axes,
+    /// and the `supply` pressure transducer's reading (Pa, absolute; a float: one for the machine).
     fn measurements<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let m = self.inner.measurements();
         let pressures: Vec<f64> = m.pressures.as_flattened().as_flattened().to_vec();
@@ -104,6 +105,7 @@ impl PyPlant {
             "strokes" => rows(py, m.strokes.iter().map(|s| s.as_slice()))?,
             "pressures" => convert::array(py, &[2, DOF, 2], pressures)?,
             "wrist" => vectors(py, &m.wrist)?,
+            "supply" => m.supply,
         }))
     }
 

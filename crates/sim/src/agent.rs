@@ -4,8 +4,9 @@
 //! The observation is what a machine's controller has, read at the start of the next tick: the
 //! encoders and their rates through the controllers' filtered derivative (the scenario's
 //! `controller.filters.rate_cutoff_hz` and `damping`), the strokes, both chamber pressures per
-//! actuator, the wrist wrenches, the desired pose and twist of {O}, and {O}'s pose error from
-//! the forward kinematics of the measured angles ([`observation_names`]). The truth (object
+//! actuator, the wrist wrenches, the supply pressure reading, the desired pose and twist of {O},
+//! and {O}'s pose error from the forward kinematics of the measured angles
+//! ([`observation_names`]). The truth (object
 //! pose and twist, true grasp wrenches, η − η_opt from them, the true pose error) is apart
 //! ([`truth_names`]): an agent is scored on it only through the termination bounds.
 //!
@@ -35,6 +36,8 @@ pub struct AgentView {
 /// Entries of the observation per arm and joint, in order.
 const JOINT_ENTRIES: [&str; 5] = ["angle", "rate", "stroke", "p_a", "p_b"];
 const XYZ: [&str; 3] = ["x", "y", "z"];
+/// The supply pressure reading's name, after both arms' readings.
+const SUPPLY: &str = "supply.pressure";
 const WXYZ: [&str; 4] = ["w", "x", "y", "z"];
 
 fn vector_names(out: &mut Vec<String>, name: &str, axes: &[&str]) {
@@ -50,7 +53,8 @@ fn all_vector_names(out: &mut Vec<String>, vectors: &[(&str, &[&str])]) {
 
 /// The observation's names, in the snapshot's scheme: `arm1.J2.angle` (rad), `.rate` (rad/s,
 /// filtered), `.stroke` (m or rad), `.p_a`, `.p_b` (Pa) per arm and joint; `arm1.wrist.force[x]`
-/// (N) and `.moment[x]` (N·m), {Ti} axes; `desired.position[x]` (m), `desired.quaternion[w]`,
+/// (N) and `.moment[x]` (N·m), {Ti} axes; `supply.pressure` (Pa, absolute: the transducer's
+/// reading, the FMUs' name); `desired.position[x]` (m), `desired.quaternion[w]`,
 /// `desired.velocity[x]` (m/s), `desired.angular_velocity[x]` (rad/s), world axes;
 /// `error.position[x]` (m) and `error.orientation[x]` (rad, a rotation vector): the desired pose
 /// against {O} from the measured angles' kinematics.
@@ -65,6 +69,7 @@ pub fn observation_names() -> Vec<String> {
         vector_names(&mut out, &format!("arm{arm}.wrist.force"), &XYZ);
         vector_names(&mut out, &format!("arm{arm}.wrist.moment"), &XYZ);
     }
+    out.push(SUPPLY.into());
     all_vector_names(
         &mut out,
         &[
@@ -106,7 +111,7 @@ pub fn truth_names() -> Vec<String> {
 pub(crate) const TRUTH_INTERNAL_FORCE: usize = 3 + 4 + 6 + 12;
 pub(crate) const TRUTH_POSITION_ERROR: usize = TRUTH_INTERNAL_FORCE + 6;
 /// Where the observation's pose errors start.
-const OBSERVATION_ERROR: usize = 2 * (DOF * JOINT_ENTRIES.len() + 6) + 3 + 4 + 3 + 3;
+const OBSERVATION_ERROR: usize = 2 * (DOF * JOINT_ENTRIES.len() + 6) + 1 + 3 + 4 + 3 + 3;
 
 /// What the agent's actions are.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -412,6 +417,7 @@ mod tests {
     #[test]
     fn the_names_match_the_offsets_the_reward_reads() {
         let o = observation_names();
+        assert_eq!(o[2 * (DOF * JOINT_ENTRIES.len() + 6)], SUPPLY);
         assert_eq!(o[OBSERVATION_ERROR], "error.position[x]");
         assert_eq!(o[OBSERVATION_ERROR + 5], "error.orientation[z]");
         assert_eq!(o.len(), OBSERVATION_ERROR + 6);

@@ -46,7 +46,7 @@ impl<E: Environment + Clone + 'static> DualArmRun<E> {
         let parts = &self.agent;
         let m = self.plant.measurements();
         let rates = parts.rates.peek(&m.q);
-        let mut o = Vec::with_capacity(2 * (5 * DOF + 6) + 22);
+        let mut o = Vec::with_capacity(2 * (5 * DOF + 6) + 1 + 19);
         for (i, arm_rates) in rates.iter().enumerate() {
             for (j, rate) in arm_rates.iter().enumerate() {
                 let [p_a, p_b] = m.pressures[i][j];
@@ -54,6 +54,7 @@ impl<E: Environment + Clone + 'static> DualArmRun<E> {
             }
             o.extend(m.wrist[i].iter());
         }
+        o.push(m.supply);
         let desired = self.path.at(self.plant.time());
         o.extend(desired.position.iter());
         o.extend(quaternion_wxyz(&desired.rotation));
