@@ -32,6 +32,10 @@ def joint_names(field: str) -> list[str]:
     return [f"arm{i}.J{j}.{field}" for i in (1, 2) for j in range(1, JOINTS + 1)]
 
 
+#: The controller FMU's sensor monitor flags (0 consistent, 1 encoder replaced, 2 stroke).
+FLAGS = joint_names("sensor_flag")
+
+
 #: The sensor readings, the controller FMU's inputs (arm by arm, as docs/fmi.md lists them).
 READINGS = [
     name
@@ -205,9 +209,12 @@ def closed_loop(
     folder: Path,
     ticks: int,
     estimates: tuple[str, ...] = ("object.mass_estimate",),
+    frozen: tuple[str, range] | None = None,
 ) -> dict[str, np.ndarray]:
     """Plant and controller FMUs wired as the closed loop: each period, the readings go to the
-    controller, its step gives the commands for the period, the plant steps under them."""
+    controller, its step gives the commands for the period, the plant steps under them. A
+    `frozen` (reading, periods) hands the controller that reading as it was at the first of the
+    periods, over them (an `encoder_freeze` fault's)."""
     plant = Slave(plant_fmu, folder, "plant")
     control = Slave(controller_fmu, folder, controller_fmu.stem)
     plant.start()
@@ -222,12 +229,20 @@ def closed_loop(
     out["commands"] = np.empty((ticks, 14))
     out["mass"] = np.empty((ticks, len(estimates)))
     out["desired"] = np.empty((ticks, 3))
+    out["flags"] = np.empty((ticks, len(FLAGS)))
     desired = [f"object.desired_position.{x}" for x in XYZ]
+    held = None
     for k in range(ticks):
         for key, names in logged.items():
             out[key][k] = plant.get(names)
-        control.set(READINGS, plant.get(READINGS))
+        readings = plant.get(READINGS)
+        if frozen is not None and k in frozen[1]:
+            at = READINGS.index(frozen[0])
+            held = readings[at] if held is None else held
+            readings[at] = held
+        control.set(READINGS, readings)
         control.step()
+        out["flags"][k] = control.get(FLAGS)
         out["commands"][k] = control.get(VALVES)
         out["mass"][k] = control.get(list(estimates))
         out["desired"][k] = control.get(desired)
@@ -266,6 +281,32 @@ def test_plant_and_controller_fmus_in_a_master_loop_reproduce_the_cmc_run(fmus, 
     print(f"master loop, 12 000 periods in {wall:.1f} s; metrics {errors}; series {series}")
     for key, e in {**errors, **series}.items():
         assert e <= 1e-9, (key, errors, series)
+    # The controller FMU runs the run's sensor monitor: on a fault-free loop it raises nothing.
+    assert not out["flags"].any()
+
+
+def test_the_controller_fmu_s_monitor_flags_a_frozen_encoder_input_within_20_ms(fmus, tmp_path):
+    """Arm 1's J2 encoder handed to the CMC FMU frozen from 4 s for 100 ms (the `encoder frozen`
+    case of `dualarm faults`, fed by the master instead of the plant) is flagged 10 ms in, that
+    joint's alone, and the loop is the run's with that fault: the same flags period by period and
+    the same commands within 1e-9, the monitor's replacement and held adaptation included."""
+    entry = dict(dualarm._core.fault_cases())["encoder frozen"]
+    s = dualarm.Scenario.from_toml(f'extends = "paper"\n[[faults]]\n{entry}\n')
+    run = dualarm.Simulator(s.with_overrides({"trajectory.duration": 4.2})).run(
+        "cmc", progress=False
+    )
+    ticks = len(run.arrays["time"])
+    out = closed_loop(
+        fmus["plant"], fmus["cmc"], tmp_path, ticks, frozen=("arm1.J2.angle", range(4000, 4100))
+    )
+    flagged = np.flatnonzero(out["flags"].any(axis=1))
+    assert 4010 <= flagged[0] <= 4020, flagged[0]
+    assert set(np.flatnonzero(out["flags"].any(axis=0))) == {FLAGS.index("arm1.J2.sensor_flag")}
+    assert set(out["flags"][flagged, FLAGS.index("arm1.J2.sensor_flag")]) == {1.0}
+    # Cleared once the readings agree again, from the freeze's end (4.1 s) on.
+    assert 4100 <= flagged[-1] + 1 < 4200
+    assert out["flags"].tobytes() == run.arrays["sensor_flags"].reshape(ticks, -1).tobytes()
+    assert relative_error(out["commands"], run.arrays["valve_commands"]) <= 1e-9
 
 
 @pytest.mark.parametrize("controller", ["pc", "pc-adaptive"])

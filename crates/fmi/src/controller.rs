@@ -8,6 +8,11 @@
 //! that sets the plant's valves from these outputs and then steps the plant from t runs the
 //! closed loop of `Simulator.run`. The controller is built from the readings of its first step
 //! (as a run builds it from the plant's first measurements).
+//!
+//! The scenario's sensor monitor ([`dualarm_sim::sensor_monitor`], `[monitor]`) checks the
+//! readings of every step before the controller sees them, as in the closed loop: a frozen or
+//! departed reading is replaced by its partner's and its arm's adaptation held, and the flags
+//! are outputs (`arm1.J2.sensor_flag`).
 
 use crate::Slave;
 use crate::variables::{self, BitsPorts, Causality, GroupVisitor, Port, visit_axes, visit_valves};
@@ -17,6 +22,7 @@ use dualarm_model::{DOF, Measurements, ValveCommands, Wrench};
 use dualarm_sim::Scenario;
 use dualarm_sim::controllers::{self, ControlledMachine, Controller, ControllerEntry, Runs};
 use dualarm_sim::log::{Channel, Log, LogLayout};
+use dualarm_sim::sensor_monitor::{self, RunMonitor};
 use dualarm_sim::setup::Setup;
 use dualarm_sim::trajectory::Path;
 
@@ -68,6 +74,10 @@ pub struct ControllerFmu {
     estimates: Vec<Estimate>,
     estimate_values: Vec<f64>,
     stroke_units: [[&'static str; DOF]; 2],
+    /// The sensor monitor, when the scenario's `monitor.enabled`, and its flags of the last step
+    /// (zeros without it).
+    monitor: Option<RunMonitor>,
+    flags: [[f64; DOF]; 2],
 }
 
 impl Clone for ControllerFmu {
@@ -89,6 +99,8 @@ impl Clone for ControllerFmu {
             estimates: self.estimates.clone(),
             estimate_values: self.estimate_values.clone(),
             stroke_units: self.stroke_units,
+            monitor: self.monitor.clone(),
+            flags: self.flags,
         }
     }
 }
@@ -140,6 +152,8 @@ impl ControllerFmu {
             .supply_pressure;
         Ok(Self {
             stroke_units: variables::stroke_units(&setup),
+            monitor: RunMonitor::of(&setup),
+            flags: [[0.0; DOF]; 2],
             dt: machine.dt,
             path: setup.path().clone(),
             machine,
@@ -217,6 +231,10 @@ impl Slave for ControllerFmu {
                 quaternion,
             );
         });
+        let flags = &mut self.flags;
+        v(Causality::Output, &mut |p| {
+            variables::visit_sensor_flags(p, flags)
+        });
     }
 
     fn control_period(&self) -> f64 {
@@ -239,8 +257,20 @@ impl Slave for ControllerFmu {
         let t = self.ticks as f64 * self.dt;
         let desired = self.path.at(t);
         let m = self.readings;
-        let out = control.tick(&[m.arm(0), m.arm(1)], &desired);
+        // A DualTick, the monitored tick's.
+        let mut out = Default::default();
+        sensor_monitor::tick(
+            self.monitor.as_mut(),
+            t,
+            &[m.arm(0), m.arm(1)],
+            &desired,
+            control.control(),
+            &mut out,
+        );
         self.commands = out.commands();
+        if let Some(monitor) = &self.monitor {
+            self.flags = monitor.flags();
+        }
         self.desired[..3].copy_from_slice(desired.position.as_slice());
         self.desired[3..].copy_from_slice(&quaternion_wxyz(&desired.rotation));
         control.log(&self.channels, &mut self.log);
@@ -266,6 +296,11 @@ impl Slave for ControllerFmu {
         );
         visit_f64s(v, &|| "fmu.desired".into(), &mut self.desired);
         visit_f64s(v, &|| "fmu.estimates".into(), &mut self.estimate_values);
+        visit_f64s(
+            v,
+            &|| "fmu.sensor_flags".into(),
+            self.flags.as_flattened_mut(),
+        );
         let mut built = self.control.is_some();
         visit_flag(v, &|| "fmu.built".into(), &mut built);
         if !built {
@@ -285,6 +320,9 @@ impl Slave for ControllerFmu {
         }
         if let Some(control) = self.control.as_mut() {
             control.visit_bits(v);
+        }
+        if let Some(monitor) = self.monitor.as_mut() {
+            monitor.visit_bits(v);
         }
         Ok(())
     }

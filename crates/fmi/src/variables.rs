@@ -126,24 +126,51 @@ pub fn stroke_units(setup: &Setup) -> [[&'static str; DOF]; 2] {
     })
 }
 
-/// Visits the valve commands as `arm{i}.J{j}.valve` (normalised spool openings in [−1, 1]).
-pub fn visit_valves(p: &mut dyn Ports, commands: &mut [[f64; DOF]; 2]) {
-    for (i, arm) in commands.iter_mut().enumerate() {
-        for (j, u) in arm.iter_mut().enumerate() {
+/// Visits one number per arm and joint as `arm{i}.J{j}.{field}` (dimensionless), described by
+/// `what(i, j)` (arms and joints from 1).
+fn visit_joints(
+    p: &mut dyn Ports,
+    field: &str,
+    what: &dyn Fn(usize, usize) -> String,
+    values: &mut [[f64; DOF]; 2],
+) {
+    for (i, arm) in values.iter_mut().enumerate() {
+        for (j, x) in arm.iter_mut().enumerate() {
             let (i, j) = (i + 1, j + 1);
             p.port(
                 &|| Port {
-                    name: format!("arm{i}.J{j}.valve"),
+                    name: format!("arm{i}.J{j}.{field}"),
                     unit: "1",
-                    description: format!(
-                        "Valve command of arm {i}'s joint {j}: normalised spool opening in \
-                         [-1, 1] (clipped), held over each control period"
-                    ),
+                    description: what(i, j),
                 },
-                u,
+                x,
             );
         }
     }
+}
+
+/// Visits the valve commands as `arm{i}.J{j}.valve` (normalised spool openings in [−1, 1]).
+pub fn visit_valves(p: &mut dyn Ports, commands: &mut [[f64; DOF]; 2]) {
+    let what = |i, j| {
+        format!(
+            "Valve command of arm {i}'s joint {j}: normalised spool opening in [-1, 1] (clipped), \
+             held over each control period"
+        )
+    };
+    visit_joints(p, "valve", &what, commands);
+}
+
+/// Visits the sensor monitor's flags as `arm{i}.J{j}.sensor_flag` (the closed loop's
+/// `sensor_flags` channel, joint by joint).
+pub fn visit_sensor_flags(p: &mut dyn Ports, flags: &mut [[f64; DOF]; 2]) {
+    let what = |i, j| {
+        format!(
+            "Arm {i}, joint {j}: the sensor monitor's flag of the step's readings: 0 consistent \
+             (or the scenario's monitor.enabled false), 1 encoder replaced by the angle its \
+             stroke implies, 2 stroke replaced by the one its encoder implies"
+        )
+    };
+    visit_joints(p, "sensor_flag", &what, flags);
 }
 
 /// Visits what the sensors read, arm by arm: each joint's `angle` (rad), `stroke` (m for a

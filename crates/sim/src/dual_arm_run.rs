@@ -456,20 +456,14 @@ impl<E: Environment + Clone + 'static> ClosedLoop for DualArmRun<E> {
         let desired = self.path.at(t);
         // The controller sees the readings the monitor passed or replaced; the log keeps the
         // sensors' own.
-        let mut used = ms;
-        let mut before = None;
-        if let Some((monitor, _)) = self.monitor.as_mut() {
-            monitor.check(t, &mut used);
-            if monitor.any_held() {
-                before = Some(*self.control.control().arm_states());
-            }
-        }
-        self.control
-            .control()
-            .tick_into(&used, &desired, &mut self.last_tick);
-        if let (Some((monitor, _)), Some(before)) = (&self.monitor, before) {
-            monitor.hold(&before, self.control.control().arm_states());
-        }
+        sensor_monitor::tick(
+            self.monitor.as_mut().map(|(m, _)| m),
+            t,
+            &ms,
+            &desired,
+            self.control.control(),
+            &mut self.last_tick,
+        );
         let out = &self.last_tick;
         let truth = self.plant.truth();
         let object = Pose::new(
@@ -558,7 +552,7 @@ impl<E: Environment + Clone + 'static> ClosedLoop for DualArmRun<E> {
             log.push(contact.support_gap, &[c.gap]);
         }
         if let Some((monitor, c)) = &self.monitor {
-            log.push(c.sensor_flags, &monitor.flags());
+            log.push(c.sensor_flags, monitor.flags().as_flattened());
         }
         self.control.log(&self.controller_channels, log);
         self.tracking.observe(log);

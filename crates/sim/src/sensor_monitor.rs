@@ -7,9 +7,11 @@ use crate::setup::Setup;
 use dualarm_model::bits::{BitsVisitor, visit_count, visit_f64, visit_option};
 use dualarm_model::{ArmMeasurements, DOF};
 use dualarm_vdc_core::arm_controller::ArmControllerState;
+use dualarm_vdc_core::dual_arm::{DualArmController, DualTick};
 use dualarm_vdc_core::monitor::{
     Cause, JointWatch, MonitorEvent, MonitorSettings, MonitorState, Sensor, SensorMonitor,
 };
+use dualarm_vdc_core::object_controller::ObjectDesired;
 
 /// The channels of a run whose monitor is on.
 pub mod channels {
@@ -60,7 +62,7 @@ impl RunMonitor {
     }
 
     /// Checks the readings `m` of the period at `t`, replacing the flagged ones in place.
-    pub fn check(&mut self, t: f64, m: &mut [ArmMeasurements; 2]) {
+    fn check(&mut self, t: f64, m: &mut [ArmMeasurements; 2]) {
         let records = &mut self.records;
         self.held = self.monitor.check(&mut self.state, m, |e| {
             let r = &mut records[e.arm][e.joint];
@@ -74,14 +76,14 @@ impl RunMonitor {
     }
 
     /// Whether a reading is replaced this period.
-    pub fn any_held(&self) -> bool {
+    fn any_held(&self) -> bool {
         self.held.iter().flatten().any(|&h| h)
     }
 
     /// Puts back the estimates the period's tick adapted from a replaced reading: every body of
     /// an arm with one (its kinematics use every joint's angle), and that joint's actuator's.
     /// `before` is both arms' states before the tick.
-    pub fn hold(&self, before: &[ArmControllerState; 2], after: &mut [ArmControllerState; 2]) {
+    fn hold(&self, before: &[ArmControllerState; 2], after: &mut [ArmControllerState; 2]) {
         for (arm, held) in self.held.iter().enumerate() {
             if !held.iter().any(|&h| h) {
                 continue;
@@ -94,11 +96,13 @@ impl RunMonitor {
     }
 
     /// This period's flags, as [`channels::channel::sensor_flags`] logs them.
-    pub fn flags(&self) -> [f64; 2 * DOF] {
-        std::array::from_fn(|k| match self.state[k / DOF][k % DOF].flag {
-            None => 0.0,
-            Some((Sensor::Encoder, _)) => 1.0,
-            Some((Sensor::Stroke, _)) => 2.0,
+    pub fn flags(&self) -> [[f64; DOF]; 2] {
+        self.state.map(|arm| {
+            arm.map(|w| match w.flag {
+                None => 0.0,
+                Some((Sensor::Encoder, _)) => 1.0,
+                Some((Sensor::Stroke, _)) => 2.0,
+            })
         })
     }
 
@@ -192,6 +196,31 @@ impl RunMonitor {
                 w.flag = flag_of(flag);
             }
         }
+    }
+}
+
+/// One period of a dual-arm `control` at `t` on the sensors' readings `m`, through `monitor`
+/// when there is one: the controller sees the readings it passed or replaced, and the estimates
+/// the period adapted from a replaced one are put back. The closed loop and the controller FMU
+/// tick through it, so that a machine running the FMU has the run's monitor.
+pub fn tick(
+    monitor: Option<&mut RunMonitor>,
+    t: f64,
+    m: &[ArmMeasurements; 2],
+    desired: &ObjectDesired,
+    control: &mut dyn DualArmController,
+    out: &mut DualTick,
+) {
+    let Some(monitor) = monitor else {
+        control.tick_into(m, desired, out);
+        return;
+    };
+    let mut used = *m;
+    monitor.check(t, &mut used);
+    let before = monitor.any_held().then(|| *control.arm_states());
+    control.tick_into(&used, desired, out);
+    if let Some(before) = before {
+        monitor.hold(&before, control.arm_states());
     }
 }
 
