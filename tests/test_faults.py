@@ -52,11 +52,17 @@ def test_the_faults_command_runs_every_case_under_pc_and_cmc(tmp_path: Path, cap
     assert len(rows_shown) == 13 and any(line.startswith("| valve stuck |") for line in rows_shown)
 
 
-@pytest.mark.parametrize("controller", ["pc", "cmc"])
-def test_the_sensor_monitor_raises_nothing_on_paper_with_sensor_noise(controller: str) -> None:
+@pytest.mark.parametrize(
+    ("scenario", "controller"),
+    [("paper", "pc"), ("paper", "cmc"), ("single-arm-circle", "vdc")],
+)
+def test_the_sensor_monitor_raises_nothing_with_sensor_noise(
+    scenario: str, controller: str
+) -> None:
     # docs/results.md's false-alarm check: the disagreement's largest standard deviation is about
-    # 2.1e-4 rad (J6's stroke noise over its shortest lever), a tenth of the threshold.
-    noisy = dualarm.Scenario.load("paper").with_overrides(
+    # 2.1e-4 rad (J6's stroke noise over its shortest lever), a tenth of the threshold. The single
+    # arm is paper's left arm, its monitor the same.
+    noisy = dualarm.Scenario.load(scenario).with_overrides(
         {
             "sensors.encoder_noise": 2e-5,
             "sensors.stroke_noise": 2e-5,
@@ -67,6 +73,8 @@ def test_the_sensor_monitor_raises_nothing_on_paper_with_sensor_noise(controller
     )
     r = run(noisy, controller)
     assert r.completed
+    arms = (7,) if controller == "vdc" else (2, 7)
+    assert r.arrays["sensor_flags"].shape == (12000, *arms)
     assert not np.any(r.arrays["sensor_flags"])
     assert not [w for w in r.warnings if w.startswith("sensor monitor")]
 

@@ -54,7 +54,14 @@ pub fn channels() -> Vec<Listed<ChannelSpec>> {
     let mut out = Vec::new();
     for e in REGISTRY {
         match e.runs {
-            Runs::SingleArm => add(&mut out, e.channels, e.name),
+            Runs::SingleArm => {
+                add(&mut out, e.channels, e.name);
+                add(
+                    &mut out,
+                    crate::sensor_monitor::channels::one_arm::CHANNELS,
+                    e.name,
+                );
+            }
             Runs::DualArm(_) => {
                 add(&mut out, DUAL_CHANNELS, e.name);
                 add(&mut out, e.channels, e.name);
@@ -129,5 +136,9 @@ mod tests {
             (p[1].spec.shape, &p[1].runs[..]),
             (&[2, 7, 2][..], &["pc", "pc-adaptive", "cmc"][..])
         );
+        // Every run's monitor flags its joints: the single arm's and both arms'.
+        let f = find("sensor_flags");
+        assert_eq!((f[0].spec.shape, &f[0].runs[..]), (&[7][..], &["vdc"][..]));
+        assert_eq!(f[1].spec.shape, [2, 7]);
     }
 }

@@ -6,7 +6,7 @@
 //! - [`controllers`]: the dual-arm controllers a scenario can name, behind one contract;
 //! - [`trajectory`]: the path of {O};
 //! - [`faults`]: a scenario's `[[faults]]`, around any environment;
-//! - [`sensor_monitor`]: the dual-arm runs' check of each joint's encoder against its stroke;
+//! - [`sensor_monitor`]: the runs' check of each joint's encoder against its stroke;
 //! - [`closed_loop`], [`dual_arm_run`], [`single_arm_run`]: the runs;
 //! - [`log`], [`metrics`], [`catalogue`]: declared channels and metrics, and their listing;
 //! - [`linearize`]: the loop linearised about a point of a run (A by central differences);

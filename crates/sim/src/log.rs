@@ -428,6 +428,7 @@ pub mod shared {
             VALVE_COMMANDS: "valve_commands", [7], "1", "Valve commands after the clip to the valve's range.";
             VALVE_COMMANDS_UNSATURATED: "valve_commands_unsaturated", [7], "1", "Valve commands before the clip.";
             REFERENCE_RESIDUAL: "reference_residual", [], "1", "The joint reference's residual (IK task error norm).";
+            SENSOR_FLAGS: "sensor_flags", [7], "1", "The sensor monitor's flag per joint: 0 readings consistent, 1 encoder replaced by the angle its stroke implies, 2 stroke replaced by the one its encoder implies (logged while monitor.enabled).";
         }
     }
 }
@@ -492,6 +493,7 @@ mod tests {
             (one_arm::PRESSURES, two_arms::PRESSURES),
             (one_arm::REFERENCE_RESIDUAL, two_arms::REFERENCE_RESIDUAL),
             (one_arm::JOINT_ANGLES, two_arms::JOINT_ANGLES),
+            (one_arm::SENSOR_FLAGS, two_arms::SENSOR_FLAGS),
         ] {
             assert_eq!((one.name, one.unit), (two.name, two.unit));
             assert_eq!(two.shape[0], 2);

@@ -1,22 +1,31 @@
-//! The sensor monitor of a dual-arm run ([`dualarm_vdc_core::monitor`], the scenario's
-//! `[monitor]`): each period it checks the readings the controller is about to see, hands the
-//! controller the replaced ones, and keeps what it flagged, with the time, for the log and the
-//! run's warnings.
+//! The sensor monitor of a run ([`dualarm_vdc_core::monitor`], the scenario's `[monitor]`), of
+//! both arms of a dual-arm run or of the single arm's: each period it checks the readings the
+//! controller is about to see, hands the controller the replaced ones, and keeps what it
+//! flagged, with the time, for the log and the run's warnings.
 
+use crate::scenario::spec::MonitorSpec;
 use crate::setup::Setup;
 use dualarm_model::bits::{BitsVisitor, visit_count, visit_f64, visit_option};
-use dualarm_model::{ArmMeasurements, DOF};
-use dualarm_vdc_core::arm_controller::ArmControllerState;
+use dualarm_model::machine::ArmSetup;
+use dualarm_model::{ArmMeasurements, DOF, Wrench};
+use dualarm_vdc_core::arm_controller::{ArmController, ArmControllerState, ArmTick, FlangeCommand};
 use dualarm_vdc_core::dual_arm::{DualArmController, DualTick};
 use dualarm_vdc_core::monitor::{
     Cause, JointWatch, MonitorEvent, MonitorSettings, MonitorState, Sensor, SensorMonitor,
 };
 use dualarm_vdc_core::object_controller::ObjectDesired;
 
-/// The channels of a run whose monitor is on.
+/// The channels of a dual-arm run whose monitor is on.
 pub mod channels {
     crate::log::declare_channels! {
-        sensor_flags: "sensor_flags", [2, 7], "1", "The sensor monitor's flag per joint: 0 readings consistent, 1 encoder replaced by the angle its stroke implies, 2 stroke replaced by the one its encoder implies.";
+        sensor_flags = crate::log::shared::two_arms::SENSOR_FLAGS;
+    }
+
+    /// The channels of a single-arm run whose monitor is on.
+    pub mod one_arm {
+        crate::log::declare_channels! {
+            sensor_flags = crate::log::shared::one_arm::SENSOR_FLAGS;
+        }
     }
 }
 
@@ -32,37 +41,44 @@ pub struct JointRecord {
     pub raised: usize,
 }
 
-/// A run's monitor: the checks, their memory, and what it flagged on each joint.
+/// A run's monitor of its `ARMS` arms: the checks, their memory, and what it flagged on each
+/// joint.
 #[derive(Clone, Debug)]
-pub struct RunMonitor {
-    monitor: SensorMonitor,
-    state: MonitorState,
-    records: [[JointRecord; DOF]; 2],
-    held: [[bool; DOF]; 2],
+pub struct RunMonitor<const ARMS: usize = 2> {
+    monitor: SensorMonitor<ARMS>,
+    state: MonitorState<ARMS>,
+    records: [[JointRecord; DOF]; ARMS],
+    held: [[bool; DOF]; ARMS],
 }
 
 impl RunMonitor {
-    /// The monitor a set-up's `[monitor]` describes, over the arms the controllers know; `None`
-    /// when it is off.
+    /// The monitor of a dual-arm set-up's `[monitor]`, over both arms as the controllers know
+    /// them; `None` when it is off.
     pub fn of(setup: &Setup) -> Option<Self> {
-        let spec = &setup.scenario().spec.monitor;
+        Self::new(&setup.scenario().spec.monitor, setup.plant().arms.clone())
+    }
+}
+
+impl<const ARMS: usize> RunMonitor<ARMS> {
+    /// The monitor `spec` describes over `arms` (arm 1 first); `None` when it is off.
+    pub fn new(spec: &MonitorSpec, arms: [ArmSetup; ARMS]) -> Option<Self> {
         spec.enabled.then(|| Self {
             monitor: SensorMonitor {
-                arms: setup.plant().arms.clone(),
+                arms,
                 settings: MonitorSettings {
                     angle_threshold: spec.angle_threshold,
                     freeze_ticks: spec.freeze_ticks,
                     freeze_motion: spec.freeze_motion,
                 },
             },
-            state: [[JointWatch::default(); DOF]; 2],
-            records: [[JointRecord::default(); DOF]; 2],
-            held: [[false; DOF]; 2],
+            state: [[JointWatch::default(); DOF]; ARMS],
+            records: [[JointRecord::default(); DOF]; ARMS],
+            held: [[false; DOF]; ARMS],
         })
     }
 
     /// Checks the readings `m` of the period at `t`, replacing the flagged ones in place.
-    fn check(&mut self, t: f64, m: &mut [ArmMeasurements; 2]) {
+    fn check(&mut self, t: f64, m: &mut [ArmMeasurements; ARMS]) {
         let records = &mut self.records;
         self.held = self.monitor.check(&mut self.state, m, |e| {
             let r = &mut records[e.arm][e.joint];
@@ -82,8 +98,8 @@ impl RunMonitor {
 
     /// Puts back the estimates the period's tick adapted from a replaced reading: every body of
     /// an arm with one (its kinematics use every joint's angle), and that joint's actuator's.
-    /// `before` is both arms' states before the tick.
-    fn hold(&self, before: &[ArmControllerState; 2], after: &mut [ArmControllerState; 2]) {
+    /// `before` is the arms' states before the tick.
+    fn hold(&self, before: &[ArmControllerState; ARMS], after: &mut [ArmControllerState; ARMS]) {
         for (arm, held) in self.held.iter().enumerate() {
             if !held.iter().any(|&h| h) {
                 continue;
@@ -95,8 +111,8 @@ impl RunMonitor {
         }
     }
 
-    /// This period's flags, as [`channels::channel::sensor_flags`] logs them.
-    pub fn flags(&self) -> [[f64; DOF]; 2] {
+    /// This period's flags, as the `sensor_flags` channel logs them.
+    pub fn flags(&self) -> [[f64; DOF]; ARMS] {
         self.state.map(|arm| {
             arm.map(|w| match w.flag {
                 None => 0.0,
@@ -107,7 +123,7 @@ impl RunMonitor {
     }
 
     /// What it flagged on each joint so far (arm 1 first).
-    pub fn records(&self) -> &[[JointRecord; DOF]; 2] {
+    pub fn records(&self) -> &[[JointRecord; DOF]; ARMS] {
         &self.records
     }
 
@@ -199,10 +215,33 @@ impl RunMonitor {
     }
 }
 
+/// One period of a controller `target` at `t` on the sensors' readings `m`, through `monitor`
+/// when there is one: `tick` sees the readings it passed or replaced, and the estimates the
+/// period adapted from a replaced one are put back in the arms' states `states` reaches.
+fn monitored<T: ?Sized, R, const ARMS: usize>(
+    monitor: Option<&mut RunMonitor<ARMS>>,
+    t: f64,
+    m: &[ArmMeasurements; ARMS],
+    target: &mut T,
+    states: fn(&mut T) -> &mut [ArmControllerState; ARMS],
+    tick: impl FnOnce(&mut T, &[ArmMeasurements; ARMS]) -> R,
+) -> R {
+    let Some(monitor) = monitor else {
+        return tick(target, m);
+    };
+    let mut used = *m;
+    monitor.check(t, &mut used);
+    let before = monitor.any_held().then(|| *states(target));
+    let out = tick(target, &used);
+    if let Some(before) = before {
+        monitor.hold(&before, states(target));
+    }
+    out
+}
+
 /// One period of a dual-arm `control` at `t` on the sensors' readings `m`, through `monitor`
-/// when there is one: the controller sees the readings it passed or replaced, and the estimates
-/// the period adapted from a replaced one are put back. The closed loop and the controller FMU
-/// tick through it, so that a machine running the FMU has the run's monitor.
+/// when there is one ([`RunMonitor`]). The closed loop and the controller FMU tick through it,
+/// so that a machine running the FMU has the run's monitor.
 pub fn tick(
     monitor: Option<&mut RunMonitor>,
     t: f64,
@@ -211,17 +250,35 @@ pub fn tick(
     control: &mut dyn DualArmController,
     out: &mut DualTick,
 ) {
-    let Some(monitor) = monitor else {
-        control.tick_into(m, desired, out);
-        return;
-    };
-    let mut used = *m;
-    monitor.check(t, &mut used);
-    let before = monitor.any_held().then(|| *control.arm_states());
-    control.tick_into(&used, desired, out);
-    if let Some(before) = before {
-        monitor.hold(&before, control.arm_states());
-    }
+    monitored(
+        monitor,
+        t,
+        m,
+        control,
+        |c| c.arm_states(),
+        |c, m| c.tick_into(m, desired, out),
+    );
+}
+
+/// One period of the single arm's `controller` (its `state`) at `t` on the readings `m`,
+/// through `monitor` when there is one, towards `command` with the flange wrench `tip`.
+pub fn tick_one_arm(
+    monitor: Option<&mut RunMonitor<1>>,
+    t: f64,
+    m: &ArmMeasurements,
+    controller: &ArmController,
+    state: &mut ArmControllerState,
+    command: &FlangeCommand,
+    tip: &Wrench,
+) -> ArmTick {
+    monitored(
+        monitor,
+        t,
+        std::array::from_ref(m),
+        state,
+        std::array::from_mut,
+        |s, [m]| controller.tick(s, m, command, tip),
+    )
 }
 
 /// A flag as one word for the saved state: 0 none, 1–4 (sensor, cause).

@@ -4,6 +4,7 @@
 //!
 //! Per 1 ms tick: read the sensors, run the controller, log, hold the commands over one period.
 //! The controller sees only the measurements; the log's errors come from the plant's true pose.
+//! The sensor monitor the dual-arm runs have (`[monitor]`) checks the arm's readings first.
 
 use crate::ScenarioError;
 use crate::closed_loop::{ClosedLoop, EstimateBounds, RunRecord, ValveOverride};
@@ -13,6 +14,7 @@ use crate::metrics::{
     ESTIMATES_ON_BOUNDS_FINAL, MetricSpec, MetricValue, Metrics, PAYLOAD_MASS_FINAL, TRUE_MASS,
     Tracking, TrackingChannels, step_window,
 };
+use crate::sensor_monitor::{self, RunMonitor, channels::one_arm as monitor_channels};
 use crate::setup::Setup;
 use crate::setup::plant::{invalid_start, sensor_model};
 use crate::trajectory::Path;
@@ -69,6 +71,8 @@ pub struct SingleArmRun {
     link_mass_nominal: f64,
     payload_mass: f64,
     valves: ValveOverride,
+    /// The sensor monitor and its channel, when the scenario's `monitor.enabled`.
+    monitor: Option<(RunMonitor<1>, monitor_channels::Channels)>,
 }
 
 impl SingleArmRun {
@@ -142,8 +146,13 @@ impl SingleArmRun {
         let state = controller.start(&plant.measurements(), &estimates);
         let mut layout = crate::log::LogLayout::new();
         let channels = Channels::of(&layout.add_all(CHANNELS));
+        let monitor = RunMonitor::new(&s.monitor, [arm.clone()]).map(|m| {
+            let c = layout.add_all(monitor_channels::CHANNELS);
+            (m, monitor_channels::Channels::of(&c))
+        });
         let window = step_window(path.motion_start());
         Ok(Self {
+            monitor,
             channels,
             link_mass_nominal: s.controller.uncertainty.inertia
                 * arm.model.links[DOF - 1].body.mass,
@@ -209,6 +218,11 @@ impl SingleArmRun {
         &self.plant
     }
 
+    /// The sensor monitor, when the scenario's `monitor.enabled`.
+    pub fn monitor(&self) -> Option<&RunMonitor<1>> {
+        self.monitor.as_ref().map(|(m, _)| m)
+    }
+
     /// The metrics of the ticks run so far, the step window being the half second after the
     /// hold; `None` before the first tick.
     pub fn metrics(&self) -> Option<Metrics> {
@@ -265,9 +279,14 @@ impl ClosedLoop for SingleArmRun {
         let t = self.plant.time();
         let m = self.plant.measurements();
         let (pose, twist) = self.desired(t);
-        let out = self.controller.tick(
-            &mut self.state,
+        // The controller sees the readings the monitor passed or replaced; the log keeps the
+        // sensors' own.
+        let out = sensor_monitor::tick_one_arm(
+            self.monitor.as_mut().map(|(m, _)| m),
+            t,
             &m,
+            &self.controller,
+            &mut self.state,
             &FlangeCommand::Pose { pose, twist },
             &Wrench::zeros(),
         );
@@ -313,6 +332,9 @@ impl ClosedLoop for SingleArmRun {
             log.push(channels.valve_estimates, a.estimates.valve.as_slice());
         }
         log.push(channels.payload_mass_estimate, &[payload_mass]);
+        if let Some((monitor, c)) = &self.monitor {
+            log.push(c.sensor_flags, monitor.flags().as_flattened());
+        }
         self.tracking.observe(log);
         let checked = finite_commands(t, 0, &out.commands_unsaturated)
             .and_then(|()| self.watch.check(t, std::slice::from_ref(&truth), None))
@@ -343,6 +365,16 @@ impl ClosedLoop for SingleArmRun {
     }
     fn controller_name(&self) -> &'static str {
         "vdc"
+    }
+
+    fn warnings(&self) -> Vec<String> {
+        let mut out: Vec<String> = crate::closed_loop::saturation_warning(self.metrics().as_ref())
+            .into_iter()
+            .collect();
+        if let Some((monitor, _)) = &self.monitor {
+            out.extend(monitor.warnings());
+        }
+        out
     }
 
     fn true_mass(&self) -> f64 {

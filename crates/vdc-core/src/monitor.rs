@@ -103,19 +103,20 @@ pub struct JointWatch {
     pub angle: f64,
 }
 
-/// The monitor's state: one watch per joint of each arm.
-pub type MonitorState = [[JointWatch; DOF]; 2];
+/// The monitor's state: one watch per joint of each of `ARMS` arms.
+pub type MonitorState<const ARMS: usize = 2> = [[JointWatch; DOF]; ARMS];
 
-/// The monitor of both arms: their drives and geometry, and the thresholds.
+/// The monitor of a machine's `ARMS` arms (both of the dual-arm machine; the one of the
+/// single-arm experiment): their drives and geometry, and the thresholds.
 #[derive(Clone, Debug, PartialEq)]
-pub struct SensorMonitor {
-    /// Arm 1 (left) and arm 2 (right), as the controllers know them.
-    pub arms: [ArmSetup; 2],
+pub struct SensorMonitor<const ARMS: usize = 2> {
+    /// The arms as the controllers know them: arm 1 (left) first.
+    pub arms: [ArmSetup; ARMS],
     /// The thresholds.
     pub settings: MonitorSettings,
 }
 
-impl SensorMonitor {
+impl<const ARMS: usize> SensorMonitor<ARMS> {
     /// The stroke the encoder angle `q` implies and its lever l′ = dx̂/dq.
     fn implied_stroke(&self, arm: usize, joint: usize, q: f64) -> (f64, f64) {
         let (x, _, lever) = self.arms[arm].stroke(joint, q, 0.0);
@@ -138,14 +139,14 @@ impl SensorMonitor {
     /// reading (their adaptation is to be held).
     pub fn check(
         &self,
-        state: &mut MonitorState,
-        m: &mut [ArmMeasurements; 2],
+        state: &mut MonitorState<ARMS>,
+        m: &mut [ArmMeasurements; ARMS],
         mut event: impl FnMut(MonitorEvent),
-    ) -> [[bool; DOF]; 2] {
+    ) -> [[bool; DOF]; ARMS] {
         let s = &self.settings;
         // A jump stays visible over the freeze window, then fades.
         let decay = 1.0 - 1.0 / f64::from(s.freeze_ticks.max(1));
-        let mut flagged = [[false; DOF]; 2];
+        let mut flagged = [[false; DOF]; ARMS];
         for (arm, readings) in m.iter_mut().enumerate() {
             for joint in 0..DOF {
                 let w = &mut state[arm][joint];

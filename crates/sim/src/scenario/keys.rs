@@ -314,9 +314,9 @@ pub const KEYS: &[Key] = &[
         "",
         Some("true"),
         Other("true or false"),
-        "Check each joint's encoder against its actuator's stroke in the dual-arm runs, and \
-         replace a reading that froze or departed by its partner (docs/usage.md, \"The sensor \
-         monitor\").",
+        "Check each joint's encoder against its actuator's stroke in the runs (dual-arm and \
+         single-arm), and replace a reading that froze or departed by its partner (docs/usage.md, \
+         \"The sensor monitor\").",
     ),
     key(
         "monitor.angle_threshold",

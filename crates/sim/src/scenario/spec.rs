@@ -293,7 +293,7 @@ pub struct ScenarioSpec {
     /// What the run's log keeps.
     #[serde(default)]
     pub log: LogSpec,
-    /// The sensor monitor of the dual-arm runs ([`dualarm_vdc_core::monitor`]).
+    /// The sensor monitor of the runs, dual-arm and single-arm ([`dualarm_vdc_core::monitor`]).
     #[serde(default)]
     pub monitor: MonitorSpec,
 }

@@ -27,6 +27,7 @@ impl SingleArmRun {
             valves: self.valves.clone(),
             link_mass_nominal: self.link_mass_nominal,
             payload_mass: self.payload_mass,
+            monitor: self.monitor.clone(),
         }
     }
 
@@ -102,6 +103,9 @@ impl Frozen for SingleArmRun {
         );
         self.tracking.visit_bits(v);
         self.watch.visit_bits(v);
+        if let Some((monitor, _)) = self.monitor.as_mut() {
+            monitor.visit_bits(v);
+        }
         Ok(())
     }
 }
