@@ -16,6 +16,7 @@ docs:
 	$(DUALARM) reproduce --out docs/reproduce --force
 	$(DUALARM) compare --out docs/compare --force
 	$(DUALARM) faults --out docs/faults --force
+	$(DUALARM) faults --combinations --out docs/faults-combinations --force
 	$(DUALARM) run single-arm-circle --out docs/single-arm-circle --force
 	./.venv/bin/python scripts/stick_slip.py --out docs/figures
 	./.venv/bin/python scripts/engines_fig7.py --out docs/figures --force

@@ -52,6 +52,30 @@ def test_the_faults_command_runs_every_case_under_pc_and_cmc(tmp_path: Path, cap
     assert len(rows_shown) == 13 and any(line.startswith("| valve stuck |") for line in rows_shown)
 
 
+def test_the_faults_command_runs_two_at_once_against_twice_the_bounds(
+    tmp_path: Path, capsys
+) -> None:
+    assert main(["faults", "--combinations", "--no-plots", "--out", str(tmp_path)]) == 0
+    rows = json.loads((tmp_path / "faults.json").read_text())
+    assert len(rows) == 6 and all(r["completed"] for r in rows)
+    by = {(r["case"], r["controller"]): r for r in rows}
+    # As crates/sim/tests/faults.rs measures: within twice the bounds but for CMC's frozen encoder
+    # with the valve's flow loss, whose last second's RMS is 1.66x the fault-free run's (the flow
+    # loss alone's: 1.71x), so that it never recovers by the rule.
+    outside = [(r["case"], r["controller"]) for r in rows if not r["within_bounds"]]
+    assert outside == [("encoder frozen + valve flow -30 %", "cmc")]
+    assert by["encoder frozen + valve flow -30 %", "cmc"]["recovery_s"] is None
+    for c in ("pc", "cmc"):
+        # The frozen encoder, replaced 10 ms in, adds little to the flow loss (3.57x and 3.67x
+        # alone); the frozen stroke and the stuck valve leave no trace.
+        assert 3.5 < by["encoder frozen + valve flow -30 %", c]["peak_error_ratio"] < 3.8
+        pair = by["stroke sensor frozen + valve stuck", c]
+        assert pair["peak_error_ratio"] == pytest.approx(1.0, abs=0.02)
+        assert pair["peak_internal_force_ratio"] == pytest.approx(1.0, abs=0.02)
+    table = capsys.readouterr().out
+    assert sum(line.startswith("| ") for line in table.splitlines()) == 4
+
+
 @pytest.mark.parametrize(
     ("scenario", "controller"),
     [("paper", "pc"), ("paper", "cmc"), ("single-arm-circle", "vdc")],

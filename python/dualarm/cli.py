@@ -255,16 +255,17 @@ def _sweep(args: argparse.Namespace, out: Path) -> int:
     return STOPPED if failed else 0
 
 
-def _faults(out: Path, workers: int | None, plots: bool) -> int:
+def _faults(out: Path, workers: int | None, plots: bool, combinations: bool) -> int:
     from dualarm import faults
 
-    outcomes = faults.study(workers=workers)
+    outcomes = faults.study(workers=workers, combinations=combinations)
     text = faults.markdown(outcomes)
     with deferred_interrupt():
         write_text(out / "faults.md", text)
         write_json(out / "faults.json", [o.__dict__ for o in outcomes])
         if plots:
-            faults.plot(outcomes, str(out / "faults.png"))
+            factor = faults.COMBINED_FACTOR if combinations else 1.0
+            faults.plot(outcomes, str(out / "faults.png"), factor)
     print(text, end="")
     if any(o.interrupted for o in outcomes):
         print("interrupted: the runs not finished are marked (stopped)", file=sys.stderr)
@@ -346,6 +347,11 @@ def main(argv: list[str] | None = None) -> int:
     flt.add_argument("--out", type=Path, default=None, help="output folder (default: a new one)")
     flt.add_argument("--workers", type=int, default=None, help="parallel runs (default: CPUs)")
     flt.add_argument("--no-plots", action="store_true")
+    flt.add_argument(
+        "--combinations",
+        action="store_true",
+        help="two faults at once (a sensor's, a valve's or the supply's), against twice the bounds",
+    )
     swp = sub.add_parser("sweep", help="a scenario over a grid of overrides: one row per variant")
     swp.add_argument("scenario", help="a built-in name or a .toml file")
     swp.add_argument(
@@ -622,7 +628,9 @@ def _dispatch(args: argparse.Namespace) -> int:
     elif args.command == "faults":
         out = _output_folder(args.out, "dualarm-faults", args.force)
         try:
-            status = _faults(out, args.workers, plots=not args.no_plots)
+            status = _faults(
+                out, args.workers, plots=not args.no_plots, combinations=args.combinations
+            )
         except HeldInterrupt:
             return _held(out)
         print(f"wrote {out}/")

@@ -9,6 +9,10 @@ fault-free run's over the same time, and the recovery time: from the fault's end
 its arrival), the time after which every 1 s window's RMS position error is within 1.2 × the
 fault-free run's in the same window. A case is within the bounds of ``crates/sim/tests/faults.rs``
 when the peaks stay within 3 × and 2 × and it recovers within 2 s.
+
+``study(combinations=True)`` (``dualarm faults --combinations``) runs instead the combinations of
+``fault_combinations()``, two cases at once (a sensor's fault and a valve's or the supply's), from
+the first one's start to the last one's end, against twice the bounds (:data:`COMBINED_FACTOR`).
 """
 
 from __future__ import annotations
@@ -18,11 +22,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from dualarm._core import Scenario, fault_cases
+from dualarm._core import Scenario, fault_cases, fault_combinations
 from dualarm.simulation import Result, run_many
 
 #: A window's RMS counts as recovered within this factor of the fault-free run's.
 RECOVERY_FACTOR = 1.2
+#: The bounds of one fault: peak position error and peak internal force against the fault-free
+#: run's, and the recovery time (s).
+BOUNDS = (3.0, 2.0, 2.0)
+#: Two faults at once are held to this multiple of :data:`BOUNDS`.
+COMBINED_FACTOR = 2.0
 
 
 @dataclass(frozen=True)
@@ -40,6 +49,8 @@ class FaultOutcome:
     peak_internal_force_ratio: float
     #: Seconds from the fault's end until every later 1 s window is recovered; None if never.
     recovery_s: float | None
+    #: Whether it completed within :data:`BOUNDS` (times :data:`COMBINED_FACTOR` for two faults).
+    within_bounds: bool
 
 
 def _windows(result: Result) -> np.ndarray:
@@ -76,27 +87,48 @@ def _recovery(windows: np.ndarray, clean: np.ndarray, end: float) -> float | Non
     return None
 
 
+def cases(combinations: bool = False) -> list[tuple[str, list[str]]]:
+    """The built-in cases as (name, their ``[[faults]]`` entries): each of ``fault_cases()``
+    alone, or the combinations of ``fault_combinations()``, named by their cases joined by
+    " + "."""
+    entries = dict(fault_cases())
+    if not combinations:
+        return [(name, [entry]) for name, entry in entries.items()]
+    return [(" + ".join(pair), [entries[n] for n in pair]) for pair in fault_combinations()]
+
+
+def _window(entries: list[str]) -> tuple[float, float]:
+    """The first fault's start and the last one's end (an added mass: its arrival)."""
+    faults = [tomllib.loads(e) for e in entries]
+    ends = [f["start"] if f["kind"] == "mass_added" else f["start"] + f["duration"] for f in faults]
+    return min(f["start"] for f in faults), max(ends)
+
+
 def study(
     base: str = "paper",
     controllers: tuple[str, ...] = ("pc", "cmc"),
     workers: int | None = None,
     progress: bool | None = None,
+    combinations: bool = False,
 ) -> list[FaultOutcome]:
-    """Runs every built-in fault case on `base` under each controller, and the fault-free runs;
-    `progress` shows a bar of the runs (None: only on a terminal)."""
-    cases = fault_cases()
+    """Runs every built-in fault case on `base` under each controller (or, with
+    `combinations`, every combination of two), and the fault-free runs; `progress` shows a bar
+    of the runs (None: only on a terminal)."""
+    chosen = cases(combinations)
     scenarios = [Scenario.load(base)] + [
-        Scenario.from_toml(f'extends = "{base}"\n[[faults]]\n{entry}\n') for _, entry in cases
+        Scenario.from_toml(f'extends = "{base}"\n' + "".join(f"[[faults]]\n{e}\n" for e in entries))
+        for _, entries in chosen
     ]
+    bounds = [(COMBINED_FACTOR if combinations else 1.0) * b for b in BOUNDS]
     out = []
     for controller in controllers:
         results = run_many(scenarios, controller, workers, progress=progress)
         clean, clean_windows = results[0], _windows(results[0])
-        for (name, entry), r in zip(cases, results[1:], strict=True):
-            fault = tomllib.loads(entry)
-            start = fault["start"]
-            end = start if fault["kind"] == "mass_added" else start + fault["duration"]
+        for (name, entries), r in zip(chosen, results[1:], strict=True):
+            start, end = _window(entries)
             peaks, clean_peaks = _peaks(r, start), _peaks(clean, start)
+            ratios = (peaks[0] / clean_peaks[0], peaks[1] / clean_peaks[1])
+            recovery = _recovery(_windows(r), clean_windows, end)
             out.append(
                 FaultOutcome(
                     case=name,
@@ -104,10 +136,15 @@ def study(
                     completed=r.completed,
                     interrupted=not r.completed and r.error is None,
                     peak_error_m=peaks[0],
-                    peak_error_ratio=peaks[0] / clean_peaks[0],
+                    peak_error_ratio=ratios[0],
                     peak_internal_force_n=peaks[1],
-                    peak_internal_force_ratio=peaks[1] / clean_peaks[1],
-                    recovery_s=_recovery(_windows(r), clean_windows, end),
+                    peak_internal_force_ratio=ratios[1],
+                    recovery_s=recovery,
+                    within_bounds=r.completed
+                    and ratios[0] <= bounds[0]
+                    and ratios[1] <= bounds[1]
+                    and recovery is not None
+                    and recovery <= bounds[2],
                 )
             )
     return out
@@ -137,9 +174,11 @@ def markdown(outcomes: list[FaultOutcome]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def plot(outcomes: list[FaultOutcome], path: str | None = None):  # noqa: ANN201 (a Figure)
+def plot(  # noqa: ANN201 (a Figure)
+    outcomes: list[FaultOutcome], path: str | None = None, factor: float = 1.0
+):
     """Peak position error and peak internal force of every case against the fault-free run's,
-    one bar per controller; the bounds 3× and 2× dashed."""
+    one bar per controller; the bounds (3× and 2×, times `factor`) dashed."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -153,8 +192,13 @@ def plot(outcomes: list[FaultOutcome], path: str | None = None):  # noqa: ANN201
     y = np.arange(len(cases))
     height = 0.8 / len(controllers)
     for ax, field, bound, label in (
-        (axes[0], "peak_error_ratio", 3.0, "peak position error / fault-free"),
-        (axes[1], "peak_internal_force_ratio", 2.0, "peak internal force / fault-free"),
+        (axes[0], "peak_error_ratio", factor * BOUNDS[0], "peak position error / fault-free"),
+        (
+            axes[1],
+            "peak_internal_force_ratio",
+            factor * BOUNDS[1],
+            "peak internal force / fault-free",
+        ),
     ):
         for k, c in enumerate(controllers):
             values = [getattr(by[case, c], field) for case in cases]

@@ -68,3 +68,9 @@ pub(crate) fn scenario_keys(py: Python<'_>) -> PyResult<Vec<Bound<'_, PyDict>>> 
 pub(crate) fn fault_cases() -> Vec<(&'static str, &'static str)> {
     dualarm_sim::faults::CASES.to_vec()
 }
+
+/// The built-in combinations of two fault cases at once: a list of their case names.
+#[pyfunction]
+pub(crate) fn fault_combinations() -> Vec<[&'static str; 2]> {
+    dualarm_sim::faults::COMBINATIONS.to_vec()
+}

@@ -85,6 +85,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(catalogue::controllers, m)?)?;
     m.add_function(wrap_pyfunction!(catalogue::scenario_keys, m)?)?;
     m.add_function(wrap_pyfunction!(catalogue::fault_cases, m)?)?;
+    m.add_function(wrap_pyfunction!(catalogue::fault_combinations, m)?)?;
     m.add_function(wrap_pyfunction!(run::speed_report, m)?)?;
     m.add_function(wrap_pyfunction!(run::closed_loop_tick_us, m)?)?;
     m.add_function(wrap_pyfunction!(run::instruction_batch, m)?)?;

@@ -327,10 +327,62 @@ pub const CASES: &[(&str, &str)] = &[
     ),
 ];
 
+/// The built-in combinations `dualarm faults --combinations` and the tests run on `paper`: two
+/// cases of [`CASES`] at once, by name, a sensor's fault and a valve's or the supply's, both at
+/// arm 1's J2 where they name a joint. A combination is named by its cases joined with " + ".
+pub const COMBINATIONS: &[[&str; 2]] = &[
+    ["encoder frozen", "valve flow -30 %"],
+    ["stroke sensor frozen", "valve stuck"],
+    ["encoder bias step", "supply to 150 bar"],
+];
+
+/// The `[[faults]]` entries of the cases named `names` ([`CASES`]); the error names the
+/// unknown one.
+pub fn case_entries(names: &[&str]) -> Result<Vec<&'static str>, ScenarioError> {
+    names
+        .iter()
+        .map(|name| {
+            CASES
+                .iter()
+                .find(|(n, _)| n == name)
+                .map(|&(_, entry)| entry)
+                .ok_or_else(|| {
+                    ScenarioError::new(
+                        "faults",
+                        format!("no built-in fault case is called {name:?}"),
+                    )
+                })
+        })
+        .collect()
+}
+
 /// The scenario `base` (a built-in name) with fault case `entry` ([`CASES`]).
 pub fn case_scenario(base: &str, entry: &str) -> Result<crate::Scenario, ScenarioError> {
-    crate::Scenario::from_toml(
-        &format!("extends = \"{base}\"\n[[faults]]\n{entry}\n"),
-        None,
-    )
+    cases_scenario(base, &[entry])
+}
+
+/// The scenario `base` (a built-in name) with the fault entries `entries`, all at once.
+pub fn cases_scenario(base: &str, entries: &[&str]) -> Result<crate::Scenario, ScenarioError> {
+    let faults: String = entries
+        .iter()
+        .map(|e| format!("[[faults]]\n{e}\n"))
+        .collect();
+    crate::Scenario::from_toml(&format!("extends = \"{base}\"\n{faults}"), None)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_combination_names_built_in_cases_and_an_unknown_one_is_refused() {
+        for pair in COMBINATIONS {
+            let entries = case_entries(pair).unwrap();
+            let s = cases_scenario("paper", &entries).unwrap();
+            assert_eq!(s.spec.faults.len(), 2, "{pair:?}");
+        }
+        let e = case_entries(&["encoder frozen", "gremlins"]).unwrap_err();
+        assert_eq!(e.key, "faults");
+        assert!(e.to_string().contains("\"gremlins\""), "{e}");
+    }
 }

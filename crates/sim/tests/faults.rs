@@ -1,11 +1,11 @@
 //! The built-in faults on `paper` under PC and CMC: every run completes, and the peaks and the
-//! recovery are bounded against the fault-free run.
+//! recovery are bounded against the fault-free run; two at once within twice the bounds.
 #![allow(missing_docs)]
 
 use dualarm_sim::Scenario;
 use dualarm_sim::closed_loop::ClosedLoop;
 use dualarm_sim::dual_arm_run::DualArmRun;
-use dualarm_sim::faults::{CASES, case_scenario};
+use dualarm_sim::faults::{CASES, COMBINATIONS, case_entries, case_scenario, cases_scenario};
 use dualarm_sim::scenario::faults::check;
 use dualarm_sim::setup::Setup;
 
@@ -46,6 +46,52 @@ fn outcome(scenario: &Scenario, kind: &str, from: f64) -> Outcome {
     }
 }
 
+/// The (controller, case) pairs whose runs disagree with `outside` (those listed outside
+/// `factor` times the bounds) against the fault-free runs: peak error within 3×, peak internal
+/// force within 2× from 4 s on, and every 1 s RMS from 2 s after the faults' end within 1.2×
+/// (the time doubled with the factor). Each case, (name, scenario), starts at 4 s: the peaks
+/// compare from there on, past the velocity step. Prints every run's figures.
+fn mismatches(cases: &[(String, Scenario)], factor: f64, outside: &[(&str, &str)]) -> Vec<String> {
+    let base = Scenario::load("paper").unwrap();
+    let mut out = Vec::new();
+    for kind in ["pc", "cmc"] {
+        let clean = outcome(&base, kind, 4.0);
+        for (name, s) in cases {
+            let faults = check(&s.spec.faults).unwrap();
+            assert!(faults.iter().all(|f| f.start == 4.0), "{name}");
+            // An added mass stays: its recovery is judged from 2 s after it arrives.
+            let end = faults
+                .iter()
+                .map(|f| if f.end.is_finite() { f.end } else { f.start })
+                .fold(0.0, f64::max);
+            let o = outcome(s, kind, 4.0);
+            let first = (end + 2.0 * factor).ceil() as usize;
+            let worst = (first..o.windows.len())
+                .map(|w| o.windows[w] / clean.windows[w])
+                .fold(0.0, f64::max);
+            println!(
+                "{kind:3} {name:38} finished {} peak error {:.2} mm ({:.2}x), peak internal force {:.0} N ({:.2}x), worst 1 s RMS after {first} s {:.2}x",
+                o.finished,
+                1e3 * o.peak_error,
+                o.peak_error / clean.peak_error,
+                o.peak_force,
+                o.peak_force / clean.peak_force,
+                worst
+            );
+            assert!(o.finished, "{kind} {name}");
+            let within = o.peak_error <= 3.0 * factor * clean.peak_error
+                && o.peak_force <= 2.0 * factor * clean.peak_force
+                && worst <= 1.2;
+            if within == outside.contains(&(kind, name.as_str())) {
+                out.push(format!(
+                    "{kind} {name}: within {factor} x the bounds = {within}"
+                ));
+            }
+        }
+    }
+    out
+}
+
 /// The (controller, case) pairs outside the bounds, with what was measured (peak error and peak
 /// internal force from 4 s on, and the worst 1 s RMS from 2 s after the fault, each against the
 /// fault-free run's; docs/results.md, "Faults"). A valve's flow loss spikes the force loop (and
@@ -62,44 +108,36 @@ const OUT_OF_BOUNDS: &[(&str, &str)] = &[
 
 #[test]
 fn every_built_in_fault_is_survived_by_pc_and_cmc() {
-    let base = Scenario::load("paper").unwrap();
-    let mut mismatches = Vec::new();
-    for kind in ["pc", "cmc"] {
-        // Every case starts at 4 s: the peaks compare from there on, past the velocity step.
-        let clean = outcome(&base, kind, 4.0);
-        for (name, entry) in CASES {
-            let s = case_scenario("paper", entry).unwrap();
-            let fault = check(&s.spec.faults).unwrap()[0];
-            assert_eq!(fault.start, 4.0);
-            // An added mass stays: its recovery is judged from 2 s after it arrives.
-            let (start, end) = (fault.start, fault.end);
-            let end = if end.is_finite() { end } else { start };
-            let o = outcome(&s, kind, 4.0);
-            let first = (end + 2.0).ceil() as usize;
-            let worst = (first..o.windows.len())
-                .map(|w| o.windows[w] / clean.windows[w])
-                .fold(0.0, f64::max);
-            println!(
-                "{kind:3} {name:22} finished {} peak error {:.2} mm ({:.2}x), peak internal force {:.0} N ({:.2}x), worst 1 s RMS after {first} s {:.2}x",
-                o.finished,
-                1e3 * o.peak_error,
-                o.peak_error / clean.peak_error,
-                o.peak_force,
-                o.peak_force / clean.peak_force,
-                worst
-            );
-            assert!(o.finished, "{kind} {name}");
-            let within = o.peak_error <= 3.0 * clean.peak_error
-                && o.peak_force <= 2.0 * clean.peak_force
-                && worst <= 1.2;
-            if within == OUT_OF_BOUNDS.contains(&(kind, *name)) {
-                mismatches.push(format!("{kind} {name}: within the bounds = {within}"));
-            }
-        }
-    }
+    let cases: Vec<_> = CASES
+        .iter()
+        .map(|(name, entry)| (name.to_string(), case_scenario("paper", entry).unwrap()))
+        .collect();
+    let m = mismatches(&cases, 1.0, OUT_OF_BOUNDS);
+    assert!(m.is_empty(), "OUT_OF_BOUNDS is out of date: {m:#?}");
+}
+
+/// The (controller, combination) pairs outside twice the bounds (peaks 6× and 4×, recovered
+/// 4 s after the faults' end), with what was measured as in [`OUT_OF_BOUNDS`] (the RMS from 4 s
+/// after the end). CMC's valve estimates follow the valve's flow loss and return slowly, as with
+/// the flow loss alone (1.71x in the last second, as here): the frozen encoder, replaced 10 ms
+/// in, adds 0.06x to the loss's peak error and 0.05x to its peak force.
+const OUT_OF_TWICE_THE_BOUNDS: &[(&str, &str)] = &[
+    ("cmc", "encoder frozen + valve flow -30 %"), // 3.73x, 2.69x, 1.66x
+];
+
+#[test]
+fn two_faults_at_once_are_survived_within_twice_the_bounds() {
+    let cases: Vec<_> = COMBINATIONS
+        .iter()
+        .map(|pair| {
+            let entries = case_entries(pair).unwrap();
+            (pair.join(" + "), cases_scenario("paper", &entries).unwrap())
+        })
+        .collect();
+    let m = mismatches(&cases, 2.0, OUT_OF_TWICE_THE_BOUNDS);
     assert!(
-        mismatches.is_empty(),
-        "OUT_OF_BOUNDS is out of date: {mismatches:#?}"
+        m.is_empty(),
+        "OUT_OF_TWICE_THE_BOUNDS is out of date: {m:#?}"
     );
 }
 
