@@ -119,7 +119,7 @@ def test_callgrind_counts_a_period_and_the_ticks() -> None:
         assert r["instructions_build"] == "portable"
         assert "the portable core was counted" in r["instructions_reason"]
     plant, control, closed = (r[k] for k in INSTRUCTIONS)
-    # docs/speed.md's counts: about 216 k, 74 k and 300 k. A closed-loop tick is a plant period,
+    # docs/speed.md's counts: about 182 k, 68 k and 265 k. A closed-loop tick is a plant period,
     # a controller tick (in other states here) and the watch and the log.
     assert 1e5 < plant < 1e6 and 2e4 < control < 5e5
     assert 0.9 * (plant + control) < closed < 2 * plant + control

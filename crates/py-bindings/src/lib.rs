@@ -1,5 +1,5 @@
 //! Thin PyO3 bindings: module `dualarm._core`. All logic lives in the library crates; this layer
-//! converts arguments and results (through [`convert`], its one conversion module), maps errors
+//! converts arguments and results (through `convert`, its one conversion module), maps errors
 //! to `ValueError` and releases the GIL around long runs.
 
 mod agent;
