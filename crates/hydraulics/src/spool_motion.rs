@@ -118,7 +118,9 @@ impl SpoolMotion {
             middle: at(e[0] * z),
             end: at(e[1] * z),
         };
-        if gap.abs() <= band {
+        // A NaN gap (a NaN command or reference) takes this branch too: its states come out NaN,
+        // for the plant's finiteness check, where the switch's exponentials would not be defined.
+        if gap.abs() <= band || gap.is_nan() {
             return both(&self.following_exp, z0(u));
         }
         let z = z0(rate * gap.signum());

@@ -142,3 +142,31 @@ fn a_changed_valve_is_refitted() {
     assert_eq!(motion.path(&s, u), SpoolMotion::new(&slower, H).path(&s, u));
     assert_ne!(motion.path(&s, u), SpoolMotion::new(&valve, H).path(&s, u));
 }
+
+#[test]
+fn a_non_finite_command_or_state_gives_non_finite_states_without_a_panic() {
+    let motion = SpoolMotion::new(&valve(), H);
+    let finite = SpoolState::default();
+    let nan = SpoolState {
+        reference: f64::NAN,
+        ..finite
+    };
+    let infinite = SpoolState {
+        reference: f64::INFINITY,
+        ..finite
+    };
+    for (s, u) in [(finite, f64::NAN), (nan, 0.3), (infinite, 0.3)] {
+        let path = motion.path(&s, u);
+        for p in [path.middle, path.end] {
+            assert!(
+                !(p.position.is_finite() && p.reference.is_finite()),
+                "{s:?} {u}: {p:?}"
+            );
+        }
+    }
+    // An infinite command saturates like any other.
+    assert_eq!(
+        motion.path(&finite, f64::INFINITY),
+        motion.path(&finite, 1.0)
+    );
+}
