@@ -17,6 +17,7 @@ docs:
 	$(DUALARM) compare --out docs/compare --force
 	$(DUALARM) faults --out docs/faults --force
 	$(DUALARM) faults --combinations --out docs/faults-combinations --force
+	$(DUALARM) faults --controllers cmc-wrist --out docs/faults-wrist --force
 	$(DUALARM) run single-arm-circle --out docs/single-arm-circle --force
 	./.venv/bin/python scripts/stick_slip.py --out docs/figures
 	./.venv/bin/python scripts/engines_fig7.py --out docs/figures --force

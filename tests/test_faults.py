@@ -28,7 +28,7 @@ def test_recovery_is_the_first_window_from_which_every_later_one_is_within_the_f
 
 def test_every_case_is_a_valid_fault_entry() -> None:
     cases = dualarm._core.fault_cases()
-    assert len(cases) == 12
+    assert len(cases) == 14
     for name, entry in cases:
         s = dualarm.Scenario.from_toml(f'extends = "paper"\n[[faults]]\n{entry}\n')
         assert "[[faults]]" in s.to_toml(), name
@@ -37,7 +37,7 @@ def test_every_case_is_a_valid_fault_entry() -> None:
 def test_the_faults_command_runs_every_case_under_pc_and_cmc(tmp_path: Path, capsys) -> None:
     assert main(["faults", "--no-plots", "--out", str(tmp_path)]) == 0
     rows = json.loads((tmp_path / "faults.json").read_text())
-    assert len(rows) == 24 and all(r["completed"] for r in rows)
+    assert len(rows) == 28 and all(r["completed"] for r in rows)
     by = {(r["case"], r["controller"]): r for r in rows}
     # As crates/sim/tests/faults.rs measures: a noise burst leaves no trace; a 100 ms frozen
     # encoder, replaced by its stroke 10 ms in, none either (6.8x and 14.3x the peak error without
@@ -47,9 +47,12 @@ def test_the_faults_command_runs_every_case_under_pc_and_cmc(tmp_path: Path, cap
             assert by[case, c]["peak_error_ratio"] == pytest.approx(1.0, abs=0.01), case
             assert by[case, c]["recovery_s"] is not None and by[case, c]["recovery_s"] <= 1.0
         assert by["valve flow -30 %", c]["peak_error_ratio"] > 3.0
+        # A frozen chamber pressure transducer, replaced 10 ms in by the pressure the required
+        # force implies, leaves no trace.
+        assert by["pressure sensor frozen", c]["peak_error_ratio"] == pytest.approx(1.0, abs=0.01)
     table = capsys.readouterr().out
     rows_shown = [line for line in table.splitlines() if line.startswith("| ")]
-    assert len(rows_shown) == 13 and any(line.startswith("| valve stuck |") for line in rows_shown)
+    assert len(rows_shown) == 15 and any(line.startswith("| valve stuck |") for line in rows_shown)
 
 
 def test_the_faults_command_runs_two_at_once_against_twice_the_bounds(
@@ -100,6 +103,9 @@ def test_the_sensor_monitor_raises_nothing_with_sensor_noise(
     arms = (7,) if controller == "vdc" else (2, 7)
     assert r.arrays["sensor_flags"].shape == (12000, *arms)
     assert not np.any(r.arrays["sensor_flags"])
+    if controller != "vdc":
+        assert r.arrays["wrist_flags"].shape == (12000, 2)
+        assert not np.any(r.arrays["wrist_flags"])
     assert not [w for w in r.warnings if w.startswith("sensor monitor")]
 
 
@@ -111,3 +117,17 @@ def test_a_frozen_encoder_is_named_in_the_result_s_warnings_10_ms_in() -> None:
     assert flagged[0] == pytest.approx(4.010, abs=1e-9) and flagged[-1] < 4.1
     (w,) = [w for w in r.warnings if w.startswith("sensor monitor")]
     assert "at 4.010 s arm 1 J2 encoder stopped changing" in w and "until 4.100 s" in w
+
+
+def test_the_wrist_estimator_recovers_from_the_added_mass_and_rides_out_a_dead_wrist() -> None:
+    # docs/results.md, "The unknown-object estimator under the faults": CMC with the wrist-sensor
+    # estimator weighs the 50 kg (recovered in 1.0 s, where the paper's law does not recover), and
+    # the wrist check keeps its dropout within the bounds (3.00x the peak error without it).
+    rows = faults.study(controllers=("cmc-wrist",), workers=2)
+    by = {r.case: r for r in rows}
+    assert len(rows) == 14 and all(r.completed for r in rows)
+    added = by["50 kg added"]
+    assert added.within_bounds and added.recovery_s == pytest.approx(1.0)
+    dropout = by["wrist sensor dropout"]
+    assert dropout.within_bounds and dropout.peak_error_ratio < 2.0
+    assert not by["valve flow -30 %"].within_bounds

@@ -14,6 +14,7 @@ from pathlib import Path
 
 from dualarm import reference
 from dualarm._core import Scenario, __version__, controllers, metric_info
+from dualarm.comparison.objects import CONFIGURATIONS
 from dualarm.demo import demo
 from dualarm.design_report import design_report
 from dualarm.errors import HeldInterrupt
@@ -255,10 +256,12 @@ def _sweep(args: argparse.Namespace, out: Path) -> int:
     return STOPPED if failed else 0
 
 
-def _faults(out: Path, workers: int | None, plots: bool, combinations: bool) -> int:
+def _faults(
+    out: Path, workers: int | None, plots: bool, combinations: bool, names: list[str]
+) -> int:
     from dualarm import faults
 
-    outcomes = faults.study(workers=workers, combinations=combinations)
+    outcomes = faults.study(controllers=tuple(names), workers=workers, combinations=combinations)
     text = faults.markdown(outcomes)
     with deferred_interrupt():
         write_text(out / "faults.md", text)
@@ -351,6 +354,14 @@ def main(argv: list[str] | None = None) -> int:
         "--combinations",
         action="store_true",
         help="two faults at once (a sensor's, a valve's or the supply's), against twice the bounds",
+    )
+    flt.add_argument(
+        "--controllers",
+        nargs="+",
+        default=["pc", "cmc"],
+        choices=(*controllers(), *CONFIGURATIONS),
+        help="controllers (dualarm.controllers()) or configurations (cmc-wrist: CMC with the "
+        "wrist-sensor estimator); default: pc cmc",
     )
     swp = sub.add_parser("sweep", help="a scenario over a grid of overrides: one row per variant")
     swp.add_argument("scenario", help="a built-in name or a .toml file")
@@ -629,7 +640,11 @@ def _dispatch(args: argparse.Namespace) -> int:
         out = _output_folder(args.out, "dualarm-faults", args.force)
         try:
             status = _faults(
-                out, args.workers, plots=not args.no_plots, combinations=args.combinations
+                out,
+                args.workers,
+                plots=not args.no_plots,
+                combinations=args.combinations,
+                names=args.controllers,
             )
         except HeldInterrupt:
             return _held(out)

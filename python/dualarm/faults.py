@@ -10,6 +10,10 @@ its arrival), the time after which every 1 s window's RMS position error is with
 fault-free run's in the same window. A case is within the bounds of ``crates/sim/tests/faults.rs``
 when the peaks stay within 3 × and 2 × and it recovers within 2 s.
 
+`controllers` are registry names or the comparison's configurations (``"cmc-wrist"``: CMC with the
+wrist-sensor estimator of the object, :data:`dualarm.comparison.objects.CONFIGURATIONS`); each is
+compared with its own fault-free run.
+
 ``study(combinations=True)`` (``dualarm faults --combinations``) runs instead the combinations of
 ``fault_combinations()``, two cases at once (a sensor's fault and a valve's or the supply's), from
 the first one's start to the last one's end, against twice the bounds (:data:`COMBINED_FACTOR`).
@@ -111,9 +115,12 @@ def study(
     progress: bool | None = None,
     combinations: bool = False,
 ) -> list[FaultOutcome]:
-    """Runs every built-in fault case on `base` under each controller (or, with
-    `combinations`, every combination of two), and the fault-free runs; `progress` shows a bar
-    of the runs (None: only on a terminal)."""
+    """Runs every built-in fault case on `base` under each controller (a registry name or a
+    comparison configuration such as ``"cmc-wrist"``; or, with `combinations`, every combination
+    of two), and the fault-free runs; `progress` shows a bar of the runs (None: only on a
+    terminal)."""
+    from dualarm.comparison.objects import configuration
+
     chosen = cases(combinations)
     scenarios = [Scenario.load(base)] + [
         Scenario.from_toml(f'extends = "{base}"\n' + "".join(f"[[faults]]\n{e}\n" for e in entries))
@@ -122,7 +129,9 @@ def study(
     bounds = [(COMBINED_FACTOR if combinations else 1.0) * b for b in BOUNDS]
     out = []
     for controller in controllers:
-        results = run_many(scenarios, controller, workers, progress=progress)
+        kind, overrides = configuration(controller)
+        runs = [s.with_overrides(overrides) for s in scenarios] if overrides else scenarios
+        results = run_many(runs, kind, workers, progress=progress)
         clean, clean_windows = results[0], _windows(results[0])
         for (name, entries), r in zip(chosen, results[1:], strict=True):
             start, end = _window(entries)
@@ -150,15 +159,21 @@ def study(
     return out
 
 
+def _label(controller: str) -> str:
+    """How the table and the figure name a controller or configuration: PC, CMC, CMC (wrist)."""
+    from dualarm.comparison.objects import LABELS
+
+    return LABELS.get(controller, controller.upper())
+
+
 def markdown(outcomes: list[FaultOutcome]) -> str:
     """The table ``dualarm faults`` prints: fault | PC | CMC, each its peak error, peak internal
     force (with their ratios to the fault-free run's) and recovery time."""
     controllers = list(dict.fromkeys(o.controller for o in outcomes))
     cases = list(dict.fromkeys(o.case for o in outcomes))
     by = {(o.case, o.controller): o for o in outcomes}
-    head = " | ".join(
-        f"{c.upper()}: peak error, peak internal force, recovery" for c in controllers
-    )
+    what = "peak error, peak internal force, recovery"
+    head = " | ".join(f"{_label(c)}: {what}" for c in controllers)
     lines = [f"| fault | {head} |", "|---|" + "---|" * len(controllers)]
     for case in cases:
         cells = []
@@ -202,7 +217,7 @@ def plot(  # noqa: ANN201 (a Figure)
     ):
         for k, c in enumerate(controllers):
             values = [getattr(by[case, c], field) for case in cases]
-            ax.barh(y + k * height, values, height, label=c.upper())
+            ax.barh(y + k * height, values, height, label=_label(c))
         ax.axvline(1.0, color="k", lw=0.6)
         ax.axvline(bound, color="k", ls="--", lw=0.8)
         ax.set_xlabel(label)

@@ -553,6 +553,7 @@ impl<E: Environment + Clone + 'static> ClosedLoop for DualArmRun<E> {
         }
         if let Some((monitor, c)) = &self.monitor {
             log.push(c.sensor_flags, monitor.flags().as_flattened());
+            log.push(c.wrist_flags, &monitor.wrist_flags());
         }
         self.control.log(&self.controller_channels, log);
         self.tracking.observe(log);

@@ -37,7 +37,8 @@ pub struct Faulty<E> {
     /// The supply pressure and the object the environment was built with.
     supply: f64,
     object: RigidBody,
-    /// Readings held by a freeze, taken at its start: (encoder, stroke) per fault.
+    /// Readings held by a freeze, taken at its start: (encoder, stroke), or a pressure freeze's
+    /// (p_a, p_b), per fault.
     held: Vec<Option<(f64, f64)>>,
     /// The commands of the last tick, for a stuck valve.
     last: ValveCommands,
@@ -169,6 +170,11 @@ impl<E: Environment + Clone + 'static> Environment for Faulty<E> {
                             }
                         }
                     }
+                    FaultKind::PressureFreeze => {
+                        if let Some((pa, _)) = self.held[i] {
+                            m.pressures[arm][j][0] = pa;
+                        }
+                    }
                     FaultKind::WristDropout => m.wrist[arm] = Default::default(),
                     _ => {}
                 }
@@ -194,6 +200,10 @@ impl<E: Environment + Clone + 'static> Environment for Faulty<E> {
                     // The reading it freezes at, taken once, at its first tick.
                     let r = self.inner.measurements();
                     self.held[i] = Some((r.q[arm][f.joint], r.strokes[arm][f.joint]));
+                }
+                FaultKind::PressureFreeze if active && self.held[i].is_none() => {
+                    let [pa, pb] = self.inner.measurements().pressures[arm][f.joint];
+                    self.held[i] = Some((pa, pb));
                 }
                 _ => {}
             }
@@ -304,6 +314,14 @@ pub const CASES: &[(&str, &str)] = &[
     (
         "encoder frozen",
         "kind = \"encoder_freeze\"\nstart = 4.0\nduration = 0.1\narm = 1\njoint = 2",
+    ),
+    (
+        "pressure sensor frozen",
+        "kind = \"pressure_freeze\"\nstart = 4.0\nduration = 0.1\narm = 1\njoint = 2",
+    ),
+    (
+        "pressure bias step",
+        "kind = \"pressure_bias\"\nstart = 4.0\nduration = 1.0\narm = 1\njoint = 2\nsize = 2e6",
     ),
     (
         "wrist sensor dropout",

@@ -5,13 +5,17 @@
 
 use crate::scenario::spec::MonitorSpec;
 use crate::setup::Setup;
-use dualarm_model::bits::{BitsVisitor, visit_count, visit_f64, visit_option};
+use dualarm_model::bits::{
+    BitsVisitor, visit_count, visit_f64, visit_f64s, visit_flag, visit_option,
+};
 use dualarm_model::machine::ArmSetup;
+use dualarm_model::regressor::Parameters;
 use dualarm_model::{ArmMeasurements, DOF, Wrench};
 use dualarm_vdc_core::arm_controller::{ArmController, ArmControllerState, ArmTick, FlangeCommand};
 use dualarm_vdc_core::dual_arm::{DualArmController, DualTick};
 use dualarm_vdc_core::monitor::{
-    Cause, JointWatch, MonitorEvent, MonitorSettings, MonitorState, Sensor, SensorMonitor,
+    Cause, Held, JointWatch, MonitorEvent, MonitorSettings, MonitorState, Sensor, SensorMonitor,
+    WristPair, WristWatch,
 };
 use dualarm_vdc_core::object_controller::ObjectDesired;
 
@@ -19,6 +23,7 @@ use dualarm_vdc_core::object_controller::ObjectDesired;
 pub mod channels {
     crate::log::declare_channels! {
         sensor_flags = crate::log::shared::two_arms::SENSOR_FLAGS;
+        wrist_flags: "wrist_flags", [2], "1", "The sensor monitor's flag per wrist sensor, arm 1 then arm 2: 0 read, 1 dead (repeated itself while the other changed) and replaced by the one the other implies with the last net wrench (logged while monitor.enabled).";
     }
 
     /// The channels of a single-arm run whose monitor is on.
@@ -29,8 +34,9 @@ pub mod channels {
     }
 }
 
-/// What the monitor flagged on one joint over a run: its first flag (time, event), when the
-/// last flag cleared, and how many were raised. Fixed in size, so that a saved state carries it.
+/// What the monitor flagged on one joint's angle readings (or its chamber pressures) over a run:
+/// its first flag (time, event), when the last flag cleared, and how many were raised. Fixed in
+/// size, so that a saved state carries it.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct JointRecord {
     /// The first flag raised: its time (s) and event.
@@ -41,21 +47,73 @@ pub struct JointRecord {
     pub raised: usize,
 }
 
+impl JointRecord {
+    /// Until when its reading was replaced, for a warning: the last clearing's time, or the
+    /// end of the run while it is `still_flagged`, and how many flags if more than one.
+    fn until(&self, still_flagged: bool) -> String {
+        let cleared = match (self.cleared, still_flagged) {
+            (Some(tc), false) => format!("{tc:.3} s"),
+            _ => "the end of the run".to_owned(),
+        };
+        if self.raised > 1 {
+            format!("{cleared} (flagged {} times)", self.raised)
+        } else {
+            cleared
+        }
+    }
+}
+
 /// A run's monitor of its `ARMS` arms: the checks, their memory, and what it flagged on each
 /// joint.
 #[derive(Clone, Debug)]
 pub struct RunMonitor<const ARMS: usize = 2> {
     monitor: SensorMonitor<ARMS>,
     state: MonitorState<ARMS>,
-    records: [[JointRecord; DOF]; ARMS],
-    held: [[bool; DOF]; ARMS],
+    /// Per joint: its angle readings' record and its pressures'.
+    records: [[[JointRecord; 2]; DOF]; ARMS],
+    held: [[Held; DOF]; ARMS],
+    /// The wrist sensors of a held object (a dual-arm run's).
+    wrists: Option<WristMonitor>,
+}
+
+/// The wrist check of a dual-arm run: the pair, its memory, what it flagged on each wrist, and
+/// whether a wrist is replaced this period.
+#[derive(Clone, Debug)]
+struct WristMonitor {
+    pair: WristPair,
+    watch: WristWatch,
+    records: [JointRecord; 2],
+    held: bool,
 }
 
 impl RunMonitor {
     /// The monitor of a dual-arm set-up's `[monitor]`, over both arms as the controllers know
     /// them; `None` when it is off.
     pub fn of(setup: &Setup) -> Option<Self> {
-        Self::new(&setup.scenario().spec.monitor, setup.plant().arms.clone())
+        let object = &setup.plant().object;
+        Self::new(&setup.scenario().spec.monitor, setup.plant().arms.clone()).map(|m| Self {
+            wrists: Some(WristMonitor {
+                pair: WristPair::new(&[*object.grasp(0), *object.grasp(1)]),
+                watch: WristWatch::default(),
+                records: [JointRecord::default(); 2],
+                held: false,
+            }),
+            ..m
+        })
+    }
+
+    /// This period's wrist flags, as the `wrist_flags` channel logs them.
+    pub fn wrist_flags(&self) -> [f64; 2] {
+        self.wrists
+            .as_ref()
+            .map_or([0.0; 2], |w| w.watch.flagged.map(f64::from))
+    }
+
+    /// What it flagged on each wrist so far (arm 1 first).
+    pub fn wrist_records(&self) -> [JointRecord; 2] {
+        self.wrists
+            .as_ref()
+            .map_or([JointRecord::default(); 2], |w| w.records)
     }
 }
 
@@ -69,11 +127,14 @@ impl<const ARMS: usize> RunMonitor<ARMS> {
                     angle_threshold: spec.angle_threshold,
                     freeze_ticks: spec.freeze_ticks,
                     freeze_motion: spec.freeze_motion,
+                    pressure_threshold: spec.pressure_threshold,
+                    wrist_threshold: spec.wrist_threshold,
                 },
             },
             state: [[JointWatch::default(); DOF]; ARMS],
-            records: [[JointRecord::default(); DOF]; ARMS],
-            held: [[false; DOF]; ARMS],
+            records: [[[JointRecord::default(); 2]; DOF]; ARMS],
+            held: [[Held::default(); DOF]; ARMS],
+            wrists: None,
         })
     }
 
@@ -81,7 +142,7 @@ impl<const ARMS: usize> RunMonitor<ARMS> {
     fn check(&mut self, t: f64, m: &mut [ArmMeasurements; ARMS]) {
         let records = &mut self.records;
         self.held = self.monitor.check(&mut self.state, m, |e| {
-            let r = &mut records[e.arm][e.joint];
+            let r = &mut records[e.arm][e.joint][usize::from(is_pressure(e.sensor))];
             if e.cause.is_some() {
                 r.first.get_or_insert((t, e));
                 r.raised += 1;
@@ -89,79 +150,146 @@ impl<const ARMS: usize> RunMonitor<ARMS> {
                 r.cleared = Some(t);
             }
         });
+        let both: Option<&mut [ArmMeasurements; 2]> = (&mut m[..]).try_into().ok();
+        if let (Some(w), Some(m)) = (&mut self.wrists, both) {
+            let records = &mut w.records;
+            w.held = w.pair.check(&self.monitor.settings, &mut w.watch, m, |e| {
+                let r = &mut records[e.arm];
+                if e.cause.is_some() {
+                    r.first.get_or_insert((t, e));
+                    r.raised += 1;
+                } else {
+                    r.cleared = Some(t);
+                }
+            });
+        }
     }
 
     /// Whether a reading is replaced this period.
     fn any_held(&self) -> bool {
-        self.held.iter().flatten().any(|&h| h)
+        self.held.iter().flatten().any(|h| h.any()) || self.wrists.as_ref().is_some_and(|w| w.held)
     }
 
     /// Puts back the estimates the period's tick adapted from a replaced reading: every body of
-    /// an arm with one (its kinematics use every joint's angle), and that joint's actuator's.
-    /// `before` is the arms' states before the tick.
-    fn hold(&self, before: &[ArmControllerState; ARMS], after: &mut [ArmControllerState; ARMS]) {
+    /// an arm with a replaced angle (its kinematics use every joint's angle), and the actuator's
+    /// of a joint with a replaced angle or pressure. `before` is the arms' states before the tick.
+    fn hold(
+        &self,
+        before: &([ArmControllerState; ARMS], Option<Parameters>),
+        after: (&mut [ArmControllerState; ARMS], Option<&mut Parameters>),
+    ) {
+        let (before, object_before) = before;
+        let (after, object_after) = after;
+        if let (true, Some(b), Some(a)) = (
+            self.wrists.as_ref().is_some_and(|w| w.held),
+            object_before,
+            object_after,
+        ) {
+            *a = *b;
+        }
         for (arm, held) in self.held.iter().enumerate() {
-            if !held.iter().any(|&h| h) {
-                continue;
+            if held.iter().any(|h| h.angle) {
+                after[arm].bodies = before[arm].bodies;
             }
-            after[arm].bodies = before[arm].bodies;
-            for j in (0..DOF).filter(|&j| held[j]) {
+            for j in (0..DOF).filter(|&j| held[j].any()) {
                 after[arm].actuators[j].estimates = before[arm].actuators[j].estimates;
             }
         }
     }
 
-    /// This period's flags, as the `sensor_flags` channel logs them.
+    /// Keeps each actuator's required pressure force of the period's tick (arm 1 first), which
+    /// the next period's pressure check replaces a flagged chamber pressure from.
+    fn required_forces(&mut self, ticks: [&ArmTick; ARMS]) {
+        for (watches, tick) in self.state.iter_mut().zip(ticks) {
+            for (w, &f) in watches.iter_mut().zip(&tick.required_pressure_forces) {
+                w.required_force = Some(f);
+            }
+        }
+    }
+
+    /// This period's flags, as the `sensor_flags` channel logs them: 1 the encoder, 2 the
+    /// stroke, 3 chamber A's pressure, 4 chamber B's (an angle's flag before a pressure's).
     pub fn flags(&self) -> [[f64; DOF]; ARMS] {
         self.state.map(|arm| {
-            arm.map(|w| match w.flag {
-                None => 0.0,
-                Some((Sensor::Encoder, _)) => 1.0,
-                Some((Sensor::Stroke, _)) => 2.0,
+            arm.map(|w| match (w.flag, w.chambers.map(|c| c.flag.is_some())) {
+                (Some((Sensor::Encoder, _)), _) => 1.0,
+                (Some(_), _) => 2.0,
+                (None, [true, _]) => 3.0,
+                (None, [false, true]) => 4.0,
+                (None, [false, false]) => 0.0,
             })
         })
     }
 
-    /// What it flagged on each joint so far (arm 1 first).
-    pub fn records(&self) -> &[[JointRecord; DOF]; ARMS] {
+    /// What it flagged on each joint so far (arm 1 first): its angle readings' record and its
+    /// chamber pressures'.
+    pub fn records(&self) -> &[[[JointRecord; 2]; DOF]; ARMS] {
         &self.records
     }
 
     /// One sentence per joint flagged: when first, which reading, what disagreed, until when.
     pub fn warnings(&self) -> Vec<String> {
         let mut out = Vec::new();
-        for r in self.records.iter().flatten() {
+        let settings = &self.monitor.settings;
+        for r in self.records.iter().flatten().flatten() {
             let Some((t, e)) = r.first else { continue };
-            let what = match e.cause {
-                Some(Cause::Frozen) => format!(
+            let what = match (e.cause, is_pressure(e.sensor)) {
+                (Some(Cause::Frozen), false) => format!(
                     "stopped changing for {} periods while its partner moved",
-                    self.monitor.settings.freeze_ticks
+                    settings.freeze_ticks
                 ),
-                _ => format!(
+                (Some(Cause::Frozen), true) => format!(
+                    "stopped changing for {} periods while the joint moved",
+                    settings.freeze_ticks
+                ),
+                (_, false) => format!(
                     "departed from its partner by {:.3e} rad (threshold {:.1e} rad)",
-                    e.disagreement, self.monitor.settings.angle_threshold
+                    e.disagreement, settings.angle_threshold
+                ),
+                (_, true) => format!(
+                    "stepped by {:.3e} Pa in one period, more than any flow makes (threshold \
+                     {:.1e} Pa)",
+                    e.disagreement, settings.pressure_threshold
                 ),
             };
             let partner = match e.sensor {
                 Sensor::Encoder => "the angle its stroke implies",
                 Sensor::Stroke => "the stroke its encoder implies",
+                Sensor::PressureA | Sensor::PressureB => {
+                    "the pressure the required force implies with the other chamber"
+                }
+                Sensor::Wrist => "the one the other wrist implies",
             };
-            let cleared = match (r.cleared, self.state[e.arm][e.joint].flag) {
-                (Some(tc), None) => format!("{tc:.3} s"),
-                _ => "the end of the run".to_owned(),
+            let w = &self.state[e.arm][e.joint];
+            let still_flagged = match e.sensor {
+                Sensor::Encoder | Sensor::Stroke => w.flag.is_some(),
+                Sensor::PressureA => w.chambers[0].flag.is_some(),
+                Sensor::PressureB => w.chambers[1].flag.is_some(),
+                // The wrists keep records of their own.
+                Sensor::Wrist => false,
             };
-            let times = if r.raised > 1 {
-                format!(" (flagged {} times)", r.raised)
-            } else {
-                String::new()
-            };
+            let until = r.until(still_flagged);
             out.push(format!(
                 "sensor monitor: at {t:.3} s arm {} J{} {} {what}; replaced by {partner}, its \
-                 adaptation held, until {cleared}{times}",
+                 adaptation held, until {until}",
                 e.arm + 1,
                 e.joint + 1,
                 e.sensor.name(),
             ));
+        }
+        if let Some(w) = &self.wrists {
+            for (i, r) in w.records.iter().enumerate() {
+                let Some((t, _)) = r.first else { continue };
+                let until = r.until(w.watch.flagged[i]);
+                out.push(format!(
+                    "sensor monitor: at {t:.3} s arm {} wrist sensor stopped changing for {} \
+                     periods while the other arm's changed; replaced by the one the other wrist \
+                     implies with the last net wrench, the object's adaptation held, until \
+                     {until}",
+                    i + 1,
+                    settings.freeze_ticks
+                ));
+            }
         }
         out
     }
@@ -169,21 +297,10 @@ impl<const ARMS: usize> RunMonitor<ARMS> {
     /// Visits the monitor's memory and records as exact bits.
     pub fn visit_bits(&mut self, v: &mut dyn BitsVisitor) {
         for (i, (arm, records)) in self.state.iter_mut().zip(&mut self.records).enumerate() {
-            for (j, (w, r)) in arm.iter_mut().zip(records).enumerate() {
+            for (j, (w, [r, rp])) in arm.iter_mut().zip(records).enumerate() {
                 let name = |f: &'static str| move || format!("monitor.arm{}.J{}.{f}", i + 1, j + 1);
-                visit_option(v, &name("first"), &mut r.first, |v, (t, e)| {
-                    visit_f64(v, &name("first.time"), t);
-                    visit_f64(v, &name("first.disagreement"), &mut e.disagreement);
-                    let mut flag = flag_code(Some((e.sensor, e.cause.unwrap_or(Cause::Departed))));
-                    v.word(&name("first.flag"), &mut flag);
-                    let (sensor, cause) =
-                        flag_of(flag).unwrap_or((Sensor::Encoder, Cause::Departed));
-                    (e.arm, e.joint, e.sensor, e.cause) = (i, j, sensor, Some(cause));
-                });
-                visit_option(v, &name("cleared"), &mut r.cleared, |v, t| {
-                    visit_f64(v, &name("cleared.time"), t)
-                });
-                visit_count(v, &name("raised"), &mut r.raised);
+                visit_record(v, "", i, j, r);
+                visit_record(v, "pressure.", i, j, rp);
                 visit_option(v, &name("last"), &mut w.last, |v, (q, x)| {
                     visit_f64(v, &name("last.encoder"), q);
                     visit_f64(v, &name("last.stroke"), x);
@@ -203,17 +320,111 @@ impl<const ARMS: usize> RunMonitor<ARMS> {
                     ("still.encoder", &mut w.still.0),
                     ("still.stroke", &mut w.still.1),
                 ] {
-                    let mut word = u64::from(*n);
-                    v.word(&name(f), &mut word);
-                    *n = word as u32;
+                    visit_u32(v, &name(f), n);
                 }
                 let mut flag = flag_code(w.flag);
                 v.word(&name("flag"), &mut flag);
                 w.flag = flag_of(flag);
+                visit_option(v, &name("required_force"), &mut w.required_force, |v, f| {
+                    visit_f64(v, &name("required_force.value"), f)
+                });
+                for (k, c) in w.chambers.iter_mut().enumerate() {
+                    let name = |f: &'static str| {
+                        move || format!("monitor.arm{}.J{}.chamber{}.{f}", i + 1, j + 1, k + 1)
+                    };
+                    visit_option(v, &name("last"), &mut c.last, |v, p| {
+                        visit_f64(v, &name("last.value"), p)
+                    });
+                    visit_f64(v, &name("used"), &mut c.used);
+                    visit_f64(v, &name("increment"), &mut c.increment);
+                    visit_f64(v, &name("raw_increment"), &mut c.raw_increment);
+                    visit_u32(v, &name("smooth"), &mut c.smooth);
+                    visit_f64(v, &name("angle_at_change"), &mut c.angle_at_change);
+                    visit_u32(v, &name("still"), &mut c.still);
+                    let mut flag = match c.flag {
+                        None => 0,
+                        Some(Cause::Frozen) => 1,
+                        Some(Cause::Departed) => 2,
+                    };
+                    v.word(&name("flag"), &mut flag);
+                    c.flag = match flag {
+                        1 => Some(Cause::Frozen),
+                        2 => Some(Cause::Departed),
+                        _ => None,
+                    };
+                }
             }
+        }
+        if let Some(w) = &mut self.wrists {
+            w.visit_bits(v);
         }
     }
 }
+
+impl WristMonitor {
+    /// Visits its memory and records as exact bits.
+    fn visit_bits(&mut self, v: &mut dyn BitsVisitor) {
+        let watch = &mut self.watch;
+        for i in 0..2 {
+            let name = |f: &'static str| move || format!("monitor.wrist{}.{f}", i + 1);
+            let record = |f: &str| format!("monitor.wrist{}.{f}", i + 1);
+            visit_record_named(v, &record, (i, DOF), &mut self.records[i]);
+            visit_option(v, &name("last"), &mut watch.last, |v, last| {
+                visit_f64s(v, &name("last.wrench"), last[i].as_mut_slice())
+            });
+            visit_u32(v, &name("still"), &mut watch.still[i]);
+            visit_u32(v, &name("moving"), &mut watch.moving[i]);
+            visit_flag(v, &name("flagged"), &mut watch.flagged[i]);
+            visit_f64s(v, &name("used"), watch.used[i].as_mut_slice());
+        }
+        visit_f64s(v, &|| "monitor.wrists.net".into(), watch.net.as_mut_slice());
+        visit_flag(v, &|| "monitor.wrists.held".into(), &mut self.held);
+    }
+}
+
+/// Whether `sensor` is a chamber pressure's transducer (its record is the joint's second).
+fn is_pressure(sensor: Sensor) -> bool {
+    matches!(sensor, Sensor::PressureA | Sensor::PressureB)
+}
+
+/// A count of periods as one word.
+fn visit_u32(v: &mut dyn BitsVisitor, name: &dyn Fn() -> String, n: &mut u32) {
+    let mut word = u64::from(*n);
+    v.word(name, &mut word);
+    *n = word as u32;
+}
+
+/// Visits one record of arm `i`'s joint `j`, its names after `prefix`.
+fn visit_record(v: &mut dyn BitsVisitor, prefix: &str, i: usize, j: usize, r: &mut JointRecord) {
+    let name = |f: &str| format!("monitor.arm{}.J{}.{prefix}{f}", i + 1, j + 1);
+    visit_record_named(v, &name, (i, j), r);
+}
+
+/// Visits a record of (arm, joint) `at`, each field named by `name`.
+fn visit_record_named(
+    v: &mut dyn BitsVisitor,
+    name: &dyn Fn(&str) -> String,
+    at: (usize, usize),
+    r: &mut JointRecord,
+) {
+    let n = |f: &'static str| move || name(f);
+    visit_option(v, &n("first"), &mut r.first, |v, (t, e)| {
+        visit_f64(v, &n("first.time"), t);
+        visit_f64(v, &n("first.disagreement"), &mut e.disagreement);
+        let mut flag = flag_code(Some((e.sensor, e.cause.unwrap_or(Cause::Departed))));
+        v.word(&n("first.flag"), &mut flag);
+        let (sensor, cause) = flag_of(flag).unwrap_or((Sensor::Encoder, Cause::Departed));
+        (e.arm, e.joint, e.sensor, e.cause) = (at.0, at.1, sensor, Some(cause));
+    });
+    visit_option(v, &n("cleared"), &mut r.cleared, |v, t| {
+        visit_f64(v, &n("cleared.time"), t)
+    });
+    visit_count(v, &n("raised"), &mut r.raised);
+}
+
+/// What a monitor holds of a controller `T`: its arms' states and θ̂_O where it has one.
+type Estimates<T, const ARMS: usize> =
+    fn(&mut T) -> (&mut [ArmControllerState; ARMS], Option<&mut Parameters>);
 
 /// One period of a controller `target` at `t` on the sensors' readings `m`, through `monitor`
 /// when there is one: `tick` sees the readings it passed or replaced, and the estimates the
@@ -223,19 +434,24 @@ fn monitored<T: ?Sized, R, const ARMS: usize>(
     t: f64,
     m: &[ArmMeasurements; ARMS],
     target: &mut T,
-    states: fn(&mut T) -> &mut [ArmControllerState; ARMS],
+    states: Estimates<T, ARMS>,
     tick: impl FnOnce(&mut T, &[ArmMeasurements; ARMS]) -> R,
+    arm_ticks: impl FnOnce(&R) -> [&ArmTick; ARMS],
 ) -> R {
     let Some(monitor) = monitor else {
         return tick(target, m);
     };
     let mut used = *m;
     monitor.check(t, &mut used);
-    let before = monitor.any_held().then(|| *states(target));
+    let before = monitor.any_held().then(|| {
+        let (arms, object) = states(target);
+        (*arms, object.copied())
+    });
     let out = tick(target, &used);
     if let Some(before) = before {
         monitor.hold(&before, states(target));
     }
+    monitor.required_forces(arm_ticks(&out));
     out
 }
 
@@ -255,8 +471,12 @@ pub fn tick(
         t,
         m,
         control,
-        |c| c.arm_states(),
-        |c, m| c.tick_into(m, desired, out),
+        |c| c.estimates(),
+        move |c, m| {
+            c.tick_into(m, desired, out);
+            out
+        },
+        |out| [&out.arms[0], &out.arms[1]],
     );
 }
 
@@ -276,29 +496,35 @@ pub fn tick_one_arm(
         t,
         std::array::from_ref(m),
         state,
-        std::array::from_mut,
+        |s| (std::array::from_mut(s), None),
         |s, [m]| controller.tick(s, m, command, tip),
+        |out| [out],
     )
 }
 
-/// A flag as one word for the saved state: 0 none, 1–4 (sensor, cause).
+/// The (sensor, cause) pairs a flag can be, in the order of its word ([`flag_code`]).
+const FLAGS: [(Sensor, Cause); 9] = [
+    (Sensor::Encoder, Cause::Frozen),
+    (Sensor::Encoder, Cause::Departed),
+    (Sensor::Stroke, Cause::Frozen),
+    (Sensor::Stroke, Cause::Departed),
+    (Sensor::PressureA, Cause::Frozen),
+    (Sensor::PressureA, Cause::Departed),
+    (Sensor::PressureB, Cause::Frozen),
+    (Sensor::PressureB, Cause::Departed),
+    (Sensor::Wrist, Cause::Frozen),
+];
+
+/// A flag as one word for the saved state: 0 none, 1–9 (sensor, cause) in [`FLAGS`]' order.
 fn flag_code(flag: Option<(Sensor, Cause)>) -> u64 {
-    match flag {
-        None => 0,
-        Some((Sensor::Encoder, Cause::Frozen)) => 1,
-        Some((Sensor::Encoder, Cause::Departed)) => 2,
-        Some((Sensor::Stroke, Cause::Frozen)) => 3,
-        Some((Sensor::Stroke, Cause::Departed)) => 4,
-    }
+    flag.and_then(|f| FLAGS.iter().position(|&g| g == f))
+        .map_or(0, |k| k as u64 + 1)
 }
 
 /// The flag of a word of [`flag_code`].
 fn flag_of(code: u64) -> Option<(Sensor, Cause)> {
-    match code {
-        1 => Some((Sensor::Encoder, Cause::Frozen)),
-        2 => Some((Sensor::Encoder, Cause::Departed)),
-        3 => Some((Sensor::Stroke, Cause::Frozen)),
-        4 => Some((Sensor::Stroke, Cause::Departed)),
-        _ => None,
-    }
+    (code as usize)
+        .checked_sub(1)
+        .and_then(|k| FLAGS.get(k))
+        .copied()
 }

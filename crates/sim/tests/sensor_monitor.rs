@@ -1,6 +1,6 @@
-//! The sensor monitor on `paper`: a frozen encoder, a frozen stroke sensor and an encoder bias
-//! step are each flagged within 20 ms of their start, naming the reading, and cleared once the
-//! reading is consistent again; fault-free runs raise nothing and log what they logged without it,
+//! The sensor monitor on `paper`: a frozen encoder, a frozen stroke sensor, an encoder bias
+//! step, a frozen chamber pressure transducer and a pressure bias step are each flagged within
+//! 20 ms of their start, naming the reading, and cleared once the reading is consistent again; fault-free runs raise nothing and log what they logged without it,
 //! the single arm's (`single-arm-circle`) too, whose frozen encoder is flagged as the dual arm's.
 #![allow(missing_docs)]
 
@@ -28,13 +28,51 @@ fn run(edit: &str, duration: f64, kind: &str) -> DualArmRun {
 
 #[test]
 fn each_sensor_fault_is_flagged_within_20_ms_naming_the_reading() {
-    for (fault, sensor, cause) in [
-        ("kind = \"encoder_freeze\"", Sensor::Encoder, Cause::Frozen),
-        ("kind = \"stroke_freeze\"", Sensor::Stroke, Cause::Frozen),
+    // (fault, the reading flagged first, why, which record: 0 the angles', 1 the pressures',
+    // how many flags it raises, the latest it clears).
+    for (fault, sensor, cause, which, raised, clears_by) in [
+        (
+            "kind = \"encoder_freeze\"",
+            Sensor::Encoder,
+            Cause::Frozen,
+            0,
+            1,
+            4.2,
+        ),
+        (
+            "kind = \"stroke_freeze\"",
+            Sensor::Stroke,
+            Cause::Frozen,
+            0,
+            1,
+            4.2,
+        ),
         (
             "kind = \"encoder_bias\"\nsize = 0.01",
             Sensor::Encoder,
             Cause::Departed,
+            0,
+            1,
+            4.2,
+        ),
+        (
+            "kind = \"pressure_freeze\"",
+            Sensor::PressureA,
+            Cause::Frozen,
+            1,
+            1,
+            4.2,
+        ),
+        // Both chambers step by 20 bar at 4.0 s and back at 4.1 s, each flagged once; handed
+        // back once a reading has moved without a jump for 100 ms after its last step (an
+        // offset that persists cannot be told from the pressure): 4.201 s.
+        (
+            "kind = \"pressure_bias\"\nsize = 2e6",
+            Sensor::PressureA,
+            Cause::Departed,
+            1,
+            2,
+            4.21,
         ),
     ] {
         for kind in ["pc", "cmc"] {
@@ -45,15 +83,18 @@ fn each_sensor_fault_is_flagged_within_20_ms_naming_the_reading() {
             );
             let records = r.monitor().unwrap().records();
             for (arm, joints) in records.iter().enumerate() {
-                for (joint, rec) in joints.iter().enumerate() {
-                    assert_eq!(
-                        rec.raised,
-                        usize::from((arm, joint) == (0, 1)),
-                        "{kind} {fault}"
-                    );
+                for (joint, recs) in joints.iter().enumerate() {
+                    for (k, rec) in recs.iter().enumerate() {
+                        let at = (arm, joint, k) == (0, 1, which);
+                        assert_eq!(
+                            rec.raised,
+                            if at { raised } else { 0 },
+                            "{kind} {fault}: arm {arm} joint {joint} record {k}: {rec:?}"
+                        );
+                    }
                 }
             }
-            let rec = records[0][1];
+            let rec = records[0][1][which];
             let (t, first) = rec.first.unwrap();
             assert_eq!(
                 (first.sensor, first.cause),
@@ -67,8 +108,9 @@ fn each_sensor_fault_is_flagged_within_20_ms_naming_the_reading() {
             // Cleared after the fault's end (4.1 s), once the readings agree again.
             let cleared = rec.cleared.unwrap();
             assert!(
-                (4.1..4.2).contains(&cleared),
-                "{kind} {fault}: cleared at {cleared}"
+                (4.09..clears_by).contains(&cleared),
+                "{kind} {fault}: cleared at {cleared}: {rec:?} {:?}",
+                r.warnings()
             );
             let warnings = r.warnings();
             let named = format!("arm 1 J2 {}", sensor.name());
@@ -80,7 +122,55 @@ fn each_sensor_fault_is_flagged_within_20_ms_naming_the_reading() {
     }
 }
 
-/// The channels of `on` are those of `off` bit for bit, and its `sensor_flags`, all zeros.
+/// A wrist sensor that drops out (reads zero) is flagged 10 ms in, named, replaced by the one the
+/// other wrist implies with the last net wrench, and handed back once it reads again.
+#[test]
+fn a_dead_wrist_is_flagged_10_ms_in_and_handed_back_when_it_reads_again() {
+    for kind in ["pc", "cmc"] {
+        let r = run(
+            "[[faults]]\nkind = \"wrist_dropout\"\nstart = 4.0\nduration = 0.2\narm = 1\n",
+            4.5,
+            kind,
+        );
+        let m = r.monitor().unwrap();
+        let [w1, w2] = m.wrist_records();
+        assert_eq!((w1.raised, w2.raised), (1, 0), "{kind}");
+        let (t, e) = w1.first.unwrap();
+        assert_eq!(
+            (e.arm, e.sensor, e.cause),
+            (0, Sensor::Wrist, Some(Cause::Frozen))
+        );
+        assert!((t - 4.010).abs() < 1e-9, "{kind}: flagged at {t} s");
+        let cleared = w1.cleared.unwrap();
+        assert!(
+            (4.2..4.22).contains(&cleared),
+            "{kind}: cleared at {cleared} s"
+        );
+        assert!(
+            m.records()
+                .iter()
+                .flatten()
+                .flatten()
+                .all(|r| r.raised == 0)
+        );
+        let (_, flags) = r.log().find("wrist_flags").unwrap();
+        let flagged: Vec<usize> = (0..flags.len() / 2)
+            .filter(|&k| flags[2 * k] != 0.0)
+            .collect();
+        assert_eq!(flagged.first(), Some(&4010), "{kind}");
+        assert!(flags.iter().skip(1).step_by(2).all(|&f| f == 0.0));
+        let warnings = r.warnings();
+        assert!(
+            warnings
+                .iter()
+                .any(|w| w.contains("arm 1 wrist sensor stopped changing")),
+            "{kind}: {warnings:?}"
+        );
+    }
+}
+
+/// The channels of `on` are those of `off` bit for bit, and its monitor's flags (`sensor_flags`,
+/// and a dual-arm run's `wrist_flags`), all zeros.
 fn same_but_the_flags(on: &Log, off: &Log) {
     let logged: Vec<_> = on.channels().collect();
     for (spec, values) in off.channels() {
@@ -95,9 +185,16 @@ fn same_but_the_flags(on: &Log, off: &Log) {
             spec.name
         );
     }
-    let (_, flags) = on.find("sensor_flags").unwrap();
-    assert!(flags.iter().all(|&f| f == 0.0));
-    assert_eq!(logged.len(), off.channels().count() + 1);
+    let flag_channels = ["sensor_flags", "wrist_flags"];
+    let mut added = 0;
+    for name in flag_channels {
+        if let Some((_, flags)) = on.find(name) {
+            assert!(flags.iter().all(|&f| f == 0.0), "{name}");
+            added += 1;
+        }
+    }
+    assert!(on.find("sensor_flags").is_some());
+    assert_eq!(logged.len(), off.channels().count() + added);
 }
 
 #[test]
@@ -105,8 +202,17 @@ fn a_fault_free_run_raises_nothing_and_logs_what_it_logged_without_the_monitor()
     // Past the velocity step (2 s) and into the circle.
     let on = run("", 3.0, "cmc");
     let off = run("[monitor]\nenabled = false\n", 3.0, "cmc");
-    let records = on.monitor().unwrap().records();
-    assert!(records.iter().flatten().all(|r| r.raised == 0));
+    let monitor = on.monitor().unwrap();
+    assert!(
+        monitor
+            .records()
+            .iter()
+            .flatten()
+            .flatten()
+            .all(|r| r.raised == 0)
+    );
+    assert!(monitor.wrist_records().iter().all(|r| r.raised == 0));
+    assert!(on.log().find("wrist_flags").is_some());
     assert!(off.monitor().is_none());
     same_but_the_flags(on.log(), off.log());
 }
@@ -130,54 +236,93 @@ fn a_fault_free_single_arm_run_raises_nothing_and_logs_what_it_logged_without_th
     let off = single_arm("[monitor]\nenabled = false\n");
     let records = on.monitor().unwrap().records();
     assert_eq!(records.len(), 1);
-    assert!(records[0].iter().all(|r| r.raised == 0));
+    assert!(records[0].iter().flatten().all(|r| r.raised == 0));
     assert!(off.monitor().is_none());
     same_but_the_flags(on.log(), off.log());
     assert_eq!(on.log().find("sensor_flags").unwrap().0.shape, [7]);
 }
 
-/// The single arm's joints fit the monitor as the dual arm's do: its encoders and strokes of a
-/// run (noise-free: the logged angles are the encoders'), J2's encoder held from 2.5 s (on the
-/// circle), are flagged 10 ms in, and the angle its stroke implies replaces it to rounding.
+/// The single arm's joints fit the monitor as the dual arm's do: its encoders, strokes and
+/// chamber pressures of a run (noise-free: the logged values are the readings), J2's encoder
+/// held from 2.5 s (on the circle), are flagged 10 ms in, and the angle its stroke implies
+/// replaces it to rounding. J4's chamber A transducer held from 2.7 s is flagged 10 ms in too, and
+/// the pressure the required force implies with chamber B replaces it: given the force the true
+/// pressures make (A_a p_a − A_b p_b), that is the true pressure to rounding. Nothing else is
+/// flagged.
 #[test]
-fn the_single_arm_s_frozen_encoder_is_flagged_10_ms_in_and_replaced_by_its_stroke_s_angle() {
+fn the_single_arm_s_frozen_encoder_and_pressure_are_flagged_10_ms_in_and_replaced() {
     let r = single_arm("");
     let log = r.log();
-    let (q, x) = (
+    let (q, x, p) = (
         log.find("joint_angles").unwrap().1,
         log.find("strokes").unwrap().1,
+        log.find("pressures").unwrap().1,
     );
     let s = Scenario::load("single-arm-circle").unwrap();
     let setup = Setup::build(&s).unwrap();
+    let arm = setup.plant().arms[0].clone();
+    let chambers = arm.actuators[3].model.chambers;
     let monitor = SensorMonitor::<1> {
-        arms: [setup.plant().arms[0].clone()],
+        arms: [arm],
         settings: MonitorSettings {
             angle_threshold: 2e-3,
             freeze_ticks: 10,
             freeze_motion: 1e-4,
+            pressure_threshold: 1e6,
+            wrist_threshold: 200.0,
         },
     };
     let mut state = [[JointWatch::default(); DOF]; 1];
-    let (freeze, ticks) = (2500, log.rows());
+    let (freeze, frozen_pressure, ticks) = (2500, 2700, log.rows());
+    let pressures = |k: usize| -> [[f64; 2]; DOF] {
+        std::array::from_fn(|j| [p[2 * (DOF * k + j)], p[2 * (DOF * k + j) + 1]])
+    };
     let mut events = Vec::new();
-    let mut worst: f64 = 0.0;
+    let (mut worst, mut worst_pressure): (f64, f64) = (0.0, 0.0);
     for k in 0..ticks {
+        let truth = pressures(k);
         let mut m = [ArmMeasurements {
             q: JointVector::from_column_slice(&q[DOF * k..DOF * (k + 1)]),
             strokes: x[DOF * k..DOF * (k + 1)].try_into().unwrap(),
+            pressures: truth,
             ..Default::default()
         }];
         if k >= freeze {
             m[0].q[1] = q[DOF * freeze + 1];
         }
+        if k >= frozen_pressure {
+            m[0].pressures[3][0] = pressures(frozen_pressure)[3][0];
+        }
+        // The force the pressures make, as a controller tracking it perfectly would require.
+        state[0][3].required_force =
+            Some(chambers.area_a * truth[3][0] - chambers.area_b * truth[3][1]);
         let flagged = monitor.check(&mut state, &mut m, |e| events.push((k, e)));
-        if flagged[0][1] {
+        if flagged[0][1].any() {
             worst = worst.max((m[0].q[1] - q[DOF * k + 1]).abs());
         }
+        if flagged[0][3].pressure {
+            worst_pressure = worst_pressure.max((m[0].pressures[3][0] - truth[3][0]).abs());
+        }
     }
+    assert_eq!(events.len(), 2, "{events:?}");
     let (k, e) = events[0];
-    assert_eq!(events.len(), 1, "{events:?}");
     assert_eq!((k, e.arm, e.joint), (freeze + 10, 0, 1));
     assert_eq!((e.sensor, e.cause), (Sensor::Encoder, Some(Cause::Frozen)));
     assert!(worst < 1e-9, "the replacement is {worst:.3e} rad off");
+    let (k, e) = events[1];
+    assert_eq!((k, e.arm, e.joint), (frozen_pressure + 10, 0, 3));
+    assert_eq!(
+        (e.sensor, e.cause),
+        (Sensor::PressureA, Some(Cause::Frozen))
+    );
+    assert!(worst_pressure > 0.0);
+    assert!(
+        worst_pressure < 1e-6 * truth_scale(p),
+        "the replacement is {worst_pressure:.3e} Pa off"
+    );
+}
+
+/// The largest logged pressure (Pa), the scale of a pressure's rounding.
+fn truth_scale(p: &[f64]) -> f64 {
+    p.iter().fold(0.0, |m, x| m.max(x.abs()))
 }

@@ -128,6 +128,9 @@ pub struct ArmTick {
     pub required_rates: JointVector,
     /// Required joint torques τ_r (N·m).
     pub required_torques: JointVector,
+    /// Required pressure-induced force f_pr of each joint's actuator (N, or N·m for a vane): the
+    /// force its chamber pressures are to make, which the sensor monitor checks them against.
+    pub required_pressure_forces: [f64; DOF],
     /// ‖J(q_d) q̇_d − V‖ of the IK.
     pub reference_residual: f64,
     /// F*_r,b of every body (body axes).
@@ -289,6 +292,7 @@ impl ArmController {
             let a = self.actuators[j].tick(&mut state.actuators[j], &input, dt);
             out.commands[j] = a.command;
             out.commands_unsaturated[j] = a.command_unsaturated;
+            out.required_pressure_forces[j] = a.force_pressure_required;
         }
     }
 }

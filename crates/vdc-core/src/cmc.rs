@@ -134,7 +134,7 @@ impl DualArmController for Cmc {
         self.controller.tick(&mut self.state, m, desired, out);
     }
 
-    fn arm_states(&mut self) -> &mut [ArmControllerState; 2] {
-        &mut self.state.arms
+    fn estimates(&mut self) -> (&mut [ArmControllerState; 2], Option<&mut Parameters>) {
+        (&mut self.state.arms, Some(&mut self.state.object.estimate))
     }
 }

@@ -9,6 +9,7 @@ use crate::arm_controller::{ArmController, ArmControllerState, ArmTick};
 use crate::object_controller::{ObjectDesired, ObjectEstimate, ObjectTick, object_from_grasps};
 use dualarm_model::arm_model::BodyFrames;
 use dualarm_model::body_tree::Jacobian;
+use dualarm_model::regressor::Parameters;
 use dualarm_model::spatial::Pose;
 use dualarm_model::{ArmMeasurements, JointVector, ValveCommands};
 use nalgebra::Vector3;
@@ -30,9 +31,9 @@ pub trait DualArmController: Send + Sync + std::fmt::Debug {
         out
     }
 
-    /// Both arms' states: a sensor monitor ([`crate::monitor`]) holds their estimates over a
-    /// period whose reading it replaced.
-    fn arm_states(&mut self) -> &mut [ArmControllerState; 2];
+    /// Both arms' states, and θ̂_O where the controller estimates the object: a sensor monitor
+    /// ([`crate::monitor`]) holds these estimates over a period whose reading it replaced.
+    fn estimates(&mut self) -> (&mut [ArmControllerState; 2], Option<&mut Parameters>);
 }
 
 /// What a dual-arm tick computed.

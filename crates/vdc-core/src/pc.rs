@@ -12,6 +12,7 @@ use crate::nominal::{Payload, arm_controller, initial_object};
 use crate::object_controller::{ObjectDesired, ObjectTick};
 use dualarm_model::ArmMeasurements;
 use dualarm_model::machine::ArmSetup;
+use dualarm_model::regressor::Parameters;
 use dualarm_model::spatial::{Pose, Wrench, join};
 
 /// Separate position control: two arm controllers, unchanged.
@@ -134,7 +135,7 @@ impl DualArmController for Pc {
         self.controller.tick(&mut self.state, m, desired, out);
     }
 
-    fn arm_states(&mut self) -> &mut [ArmControllerState; 2] {
-        &mut self.state.arms
+    fn estimates(&mut self) -> (&mut [ArmControllerState; 2], Option<&mut Parameters>) {
+        (&mut self.state.arms, None)
     }
 }

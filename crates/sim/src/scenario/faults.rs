@@ -10,6 +10,7 @@
 //! | `encoder_bias`, `pressure_bias` | a step on one joint's reading (both chambers for pressure) | rad, Pa |
 //! | `wrist_bias` | a step on one wrist's force along `axis` ("x", "y" or "z" of {Ti}, default z) | N |
 //! | `encoder_freeze`, `stroke_freeze` | one joint's reading held at its value at `start` | — |
+//! | `pressure_freeze` | one joint's chamber A pressure transducer held at its value at `start` | — |
 //! | `wrist_dropout` | one wrist sensor reads zero | — |
 //! | `valve_flow_drop` | one valve's flow coefficients × `size` | factor |
 //! | `valve_stuck` | one valve held at its last command before `start` | — |
@@ -57,6 +58,7 @@ pub enum FaultKind {
     WristBias,
     EncoderFreeze,
     StrokeFreeze,
+    PressureFreeze,
     WristDropout,
     ValveFlowDrop,
     ValveStuck,
@@ -123,6 +125,7 @@ pub const KINDS: &[KindProperties] = {
         kind(WristBias, "wrist_bias", true, false, Finite),
         kind(EncoderFreeze, "encoder_freeze", true, true, Unused),
         kind(StrokeFreeze, "stroke_freeze", true, true, Unused),
+        kind(PressureFreeze, "pressure_freeze", true, true, Unused),
         kind(WristDropout, "wrist_dropout", true, false, Unused),
         kind(ValveFlowDrop, "valve_flow_drop", true, true, NonNegative),
         kind(ValveStuck, "valve_stuck", true, true, Unused),

@@ -345,6 +345,24 @@ pub const KEYS: &[Key] = &[
          the reading to be frozen.",
     ),
     key(
+        "monitor.pressure_threshold",
+        "number",
+        "Pa",
+        Some("1000000"),
+        Positive,
+        "Largest jump of a chamber pressure's one-period increment before its transducer is \
+         flagged (a step no flow makes in one period).",
+    ),
+    key(
+        "monitor.wrist_threshold",
+        "number",
+        "N",
+        Some("200"),
+        Positive,
+        "Largest force by which a dead wrist reading, changing again, may differ from its \
+         replacement to be handed back at once (otherwise after a freeze window of changes).",
+    ),
+    key(
         "sensors.seed",
         "integer",
         "",
@@ -998,7 +1016,7 @@ pub const KEYS: &[Key] = &[
         "",
         None,
         Other("one of the fault kinds"),
-        "What goes wrong: encoder_noise, stroke_noise, pressure_noise, wrist_noise, encoder_bias, pressure_bias, wrist_bias, encoder_freeze, stroke_freeze, wrist_dropout, valve_flow_drop, valve_stuck, supply_drop, mass_added (docs/usage.md, \"Faults\").",
+        "What goes wrong: encoder_noise, stroke_noise, pressure_noise, wrist_noise, encoder_bias, pressure_bias, wrist_bias, encoder_freeze, stroke_freeze, pressure_freeze, wrist_dropout, valve_flow_drop, valve_stuck, supply_drop, mass_added (docs/usage.md, \"Faults\").",
     ),
     key(
         "faults[i].start",

@@ -311,6 +311,11 @@ pub struct MonitorSpec {
     pub freeze_ticks: u32,
     /// How far its partner must move meanwhile (rad).
     pub freeze_motion: f64,
+    /// Largest jump of a chamber pressure's one-period increment (Pa).
+    pub pressure_threshold: f64,
+    /// Largest force (N) by which a dead wrist reading may differ from its replacement when it
+    /// is handed back.
+    pub wrist_threshold: f64,
 }
 
 impl Default for MonitorSpec {
@@ -319,13 +324,21 @@ impl Default for MonitorSpec {
     /// noise of 2e-5 m over a lever of 0.095 m/rad, 2.1e-4 rad), and a fifth of the encoder bias
     /// step the monitor must see (0.01 rad). Ten periods (10 ms) frozen over a partner's motion
     /// of 0.1 mrad: a noisy reading never repeats itself bit for bit, and a noise-free one at
-    /// rest leaves its partner at rest too.
+    /// rest leaves its partner at rest too. 10 bar for a pressure's increment to jump: eight
+    /// standard deviations of the jump under that check's 0.5 bar of noise (its largest in
+    /// `paper`, 5.6 bar), sixty times the largest the flows make without noise (0.16 bar), and
+    /// half the catalogue's pressure bias step. 200 N for a wrist handed back at once: a tenth of
+    /// a grasp's static share on `paper` (m g / 2 = 1975 N); one that disagrees more (the net
+    /// wrench moves by up to 350 N in 200 ms on the circle) is handed back once it has changed
+    /// every period for a freeze window.
     fn default() -> Self {
         Self {
             enabled: true,
             angle_threshold: 2e-3,
             freeze_ticks: 10,
             freeze_motion: 1e-4,
+            pressure_threshold: 1e6,
+            wrist_threshold: 200.0,
         }
     }
 }
