@@ -22,11 +22,14 @@
 //! expect. Oil is compressible and the valve's spool moves continuously, so a chamber's pressure
 //! rate ṗ = β/V (Q − A ẋ) is continuous: its one-period increment changes by a small fraction of
 //! a bar from one period to the next (0.16 bar at most in `paper`, its velocity step included).
-//! A transducer is flagged when
+//! A transducer reading within (cavitation, relief) — and, for a jump, read so in the period
+//! before — is flagged when
 //! - it repeats itself [`MonitorSettings::freeze_ticks`] periods while the joint moves by more
 //!   than [`MonitorSettings::freeze_motion`], or
 //! - its increment jumps by more than [`MonitorSettings::pressure_threshold`] (Pa) from the last
-//!   one used: a step no flow can make in one period.
+//!   one used: a step no flow can make in one period of a machine within its envelope (an
+//!   overloaded one's start can: `paper` with 4000 kg moves a vane's by 115 bar in its second
+//!   period, and is flagged).
 //!
 //! A flagged pressure is replaced by the one the force the dynamics expect implies with the
 //! other chamber, the actuator's last required pressure force f_pr (A_a p_a − A_b p_b = f_pr),
@@ -354,16 +357,23 @@ impl<const ARMS: usize> SensorMonitor<ARMS> {
         let q = readings.q[joint];
         let raw = readings.pressures[joint];
         let chambers = &self.arms[arm].actuators[joint].model.chambers;
+        // Outside (cavitation, relief) the continuity argument does not hold: a cavitated
+        // chamber's pressure stops changing, a relief valve cuts its rise within a period.
+        let (low, high) = (chambers.fluid.cavitation_pressure, chambers.relief.pressure);
+        let within = |p: f64| p > low && p < high;
         let sensors = [Sensor::PressureA, Sensor::PressureB];
         let mut jump = [0.0; 2];
+        let mut checked = [false; 2];
         for (k, c) in w.chambers.iter_mut().enumerate() {
             let p = raw[k];
+            checked[k] = within(p);
             match c.last {
                 None => {
                     c.used = p;
                     c.angle_at_change = q;
                 }
                 Some(p0) => {
+                    checked[k] &= within(p0);
                     jump[k] = (p - c.used - c.increment).abs();
                     if p.to_bits() == p0.to_bits() {
                         c.still += 1;
@@ -413,6 +423,7 @@ impl<const ARMS: usize> SensorMonitor<ARMS> {
                 disagreement: jump[k],
             };
             match c.flag {
+                None if !checked[k] => {}
                 None => {
                     let cause = if frozen {
                         Some(Cause::Frozen)
