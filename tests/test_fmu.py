@@ -34,6 +34,7 @@ def joint_names(field: str) -> list[str]:
 
 #: The controller FMU's sensor monitor flags (0 consistent, 1 encoder replaced, 2 stroke).
 FLAGS = joint_names("sensor_flag")
+WRIST_FLAGS = [f"arm{i}.wrist.sensor_flag" for i in (1, 2)]
 
 
 #: The sensor readings, the controller FMU's inputs (arm by arm, as docs/fmi.md lists them).
@@ -210,11 +211,13 @@ def closed_loop(
     ticks: int,
     estimates: tuple[str, ...] = ("object.mass_estimate",),
     frozen: tuple[str, range] | None = None,
+    zeroed: tuple[list[str], range] | None = None,
 ) -> dict[str, np.ndarray]:
     """Plant and controller FMUs wired as the closed loop: each period, the readings go to the
     controller, its step gives the commands for the period, the plant steps under them. A
     `frozen` (reading, periods) hands the controller that reading as it was at the first of the
-    periods, over them (an `encoder_freeze` fault's)."""
+    periods, over them (an `encoder_freeze` fault's); a `zeroed` (readings, periods) hands it
+    zeros for them (a `wrist_dropout` fault's)."""
     plant = Slave(plant_fmu, folder, "plant")
     control = Slave(controller_fmu, folder, controller_fmu.stem)
     plant.start()
@@ -230,6 +233,7 @@ def closed_loop(
     out["mass"] = np.empty((ticks, len(estimates)))
     out["desired"] = np.empty((ticks, 3))
     out["flags"] = np.empty((ticks, len(FLAGS)))
+    out["wrist_flags"] = np.empty((ticks, 2))
     desired = [f"object.desired_position.{x}" for x in XYZ]
     held = None
     for k in range(ticks):
@@ -240,9 +244,13 @@ def closed_loop(
             at = READINGS.index(frozen[0])
             held = readings[at] if held is None else held
             readings[at] = held
+        if zeroed is not None and k in zeroed[1]:
+            for name in zeroed[0]:
+                readings[READINGS.index(name)] = 0.0
         control.set(READINGS, readings)
         control.step()
         out["flags"][k] = control.get(FLAGS)
+        out["wrist_flags"][k] = control.get(WRIST_FLAGS)
         out["commands"][k] = control.get(VALVES)
         out["mass"][k] = control.get(list(estimates))
         out["desired"][k] = control.get(desired)
@@ -306,6 +314,28 @@ def test_the_controller_fmu_s_monitor_flags_a_frozen_encoder_input_within_20_ms(
     # Cleared once the readings agree again, from the freeze's end (4.1 s) on.
     assert 4100 <= flagged[-1] + 1 < 4200
     assert out["flags"].tobytes() == run.arrays["sensor_flags"].reshape(ticks, -1).tobytes()
+    assert relative_error(out["commands"], run.arrays["valve_commands"]) <= 1e-9
+
+
+def test_the_controller_fmu_s_monitor_replaces_a_dead_wrist_input_as_the_run_does(fmus, tmp_path):
+    """Arm 1's wrist readings handed to the CMC FMU as zeros from 4 s for 200 ms (the `wrist
+    sensor dropout` case, fed by the master) are flagged 10 ms in and replaced, and the loop is
+    the run's with that fault: the same wrist flags period by period, the same commands."""
+    entry = dict(dualarm._core.fault_cases())["wrist sensor dropout"]
+    s = dualarm.Scenario.from_toml(f'extends = "paper"\n[[faults]]\n{entry}\n')
+    run = dualarm.Simulator(s.with_overrides({"trajectory.duration": 4.4})).run(
+        "cmc", progress=False
+    )
+    ticks = len(run.arrays["time"])
+    wrist = [name for name in READINGS if name.startswith("arm1.wrist.")]
+    assert len(wrist) == 6
+    out = closed_loop(
+        fmus["plant"], fmus["cmc"], tmp_path, ticks, zeroed=(wrist, range(4000, 4200))
+    )
+    flagged = np.flatnonzero(out["wrist_flags"][:, 0])
+    assert flagged[0] == 4010 and not out["wrist_flags"][:, 1].any()
+    assert out["wrist_flags"].tobytes() == run.arrays["wrist_flags"].tobytes()
+    assert not out["flags"].any()
     assert relative_error(out["commands"], run.arrays["valve_commands"]) <= 1e-9
 
 

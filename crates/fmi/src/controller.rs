@@ -12,7 +12,7 @@
 //! The scenario's sensor monitor ([`dualarm_sim::sensor_monitor`], `[monitor]`) checks the
 //! readings of every step before the controller sees them, as in the closed loop: a frozen or
 //! departed reading is replaced by its partner's and its arm's adaptation held, and the flags
-//! are outputs (`arm1.J2.sensor_flag`).
+//! are outputs (`arm1.J2.sensor_flag`, a dead wrist's `arm1.wrist.sensor_flag`).
 
 use crate::Slave;
 use crate::variables::{self, BitsPorts, Causality, GroupVisitor, Port, visit_axes, visit_valves};
@@ -78,6 +78,7 @@ pub struct ControllerFmu {
     /// (zeros without it).
     monitor: Option<RunMonitor>,
     flags: [[f64; DOF]; 2],
+    wrist_flags: [f64; 2],
 }
 
 impl Clone for ControllerFmu {
@@ -101,6 +102,7 @@ impl Clone for ControllerFmu {
             stroke_units: self.stroke_units,
             monitor: self.monitor.clone(),
             flags: self.flags,
+            wrist_flags: self.wrist_flags,
         }
     }
 }
@@ -154,6 +156,7 @@ impl ControllerFmu {
             stroke_units: variables::stroke_units(&setup),
             monitor: RunMonitor::of(&setup),
             flags: [[0.0; DOF]; 2],
+            wrist_flags: [0.0; 2],
             dt: machine.dt,
             path: setup.path().clone(),
             machine,
@@ -231,9 +234,10 @@ impl Slave for ControllerFmu {
                 quaternion,
             );
         });
-        let flags = &mut self.flags;
+        let (flags, wrist_flags) = (&mut self.flags, &mut self.wrist_flags);
         v(Causality::Output, &mut |p| {
-            variables::visit_sensor_flags(p, flags)
+            variables::visit_sensor_flags(p, flags);
+            variables::visit_wrist_flags(p, wrist_flags);
         });
     }
 
@@ -270,6 +274,7 @@ impl Slave for ControllerFmu {
         self.commands = out.commands();
         if let Some(monitor) = &self.monitor {
             self.flags = monitor.flags();
+            self.wrist_flags = monitor.wrist_flags();
         }
         self.desired[..3].copy_from_slice(desired.position.as_slice());
         self.desired[3..].copy_from_slice(&quaternion_wxyz(&desired.rotation));
@@ -301,6 +306,7 @@ impl Slave for ControllerFmu {
             &|| "fmu.sensor_flags".into(),
             self.flags.as_flattened_mut(),
         );
+        visit_f64s(v, &|| "fmu.wrist_flags".into(), &mut self.wrist_flags);
         let mut built = self.control.is_some();
         visit_flag(v, &|| "fmu.built".into(), &mut built);
         if !built {

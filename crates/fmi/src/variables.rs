@@ -160,6 +160,26 @@ pub fn visit_valves(p: &mut dyn Ports, commands: &mut [[f64; DOF]; 2]) {
     visit_joints(p, "valve", &what, commands);
 }
 
+/// Visits the sensor monitor's wrist flags as `arm{i}.wrist.sensor_flag` (the closed loop's
+/// `wrist_flags` channel).
+pub fn visit_wrist_flags(p: &mut dyn Ports, flags: &mut [f64; 2]) {
+    for (i, x) in flags.iter_mut().enumerate() {
+        let i = i + 1;
+        p.port(
+            &|| Port {
+                name: format!("arm{i}.wrist.sensor_flag"),
+                unit: "1",
+                description: format!(
+                    "Arm {i}'s wrist sensor: the sensor monitor's flag of the step's reading: 0 \
+                     read (or the scenario's monitor.enabled false), 1 dead and replaced by the \
+                     one the other wrist implies with the last net wrench"
+                ),
+            },
+            x,
+        );
+    }
+}
+
 /// Visits the sensor monitor's flags as `arm{i}.J{j}.sensor_flag` (the closed loop's
 /// `sensor_flags` channel, joint by joint).
 pub fn visit_sensor_flags(p: &mut dyn Ports, flags: &mut [[f64; DOF]; 2]) {
