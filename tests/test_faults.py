@@ -131,3 +131,30 @@ def test_the_wrist_estimator_recovers_from_the_added_mass_and_rides_out_a_dead_w
     dropout = by["wrist sensor dropout"]
     assert dropout.within_bounds and dropout.peak_error_ratio < 2.0
     assert not by["valve flow -30 %"].within_bounds
+
+
+def test_the_sensor_monitor_raises_nothing_on_the_fault_free_runs_of_the_issue() -> None:
+    # docs/results.md's false-alarm list: compare's 25 variants (their sensor noise on alternate
+    # ones) under PC, CMC and CMC with the wrist-sensor estimator, pick-carry-place's table
+    # contacts (its wrists jump by kilonewtons in a period) under PC and CMC, and paper under
+    # PC-adaptive: no flag, angle, pressure or wrist.
+    from dualarm.comparison.objects import configuration, variants
+    from dualarm.simulation import run_many
+
+    base = dualarm.Scenario.load("paper")
+    jobs = {
+        label: [base.with_overrides({**v.overrides, **configuration(label)[1]}) for v in variants()]
+        for label in ("pc", "cmc", "cmc-wrist")
+    }
+    results = {label: run_many(s, configuration(label)[0], workers=2) for label, s in jobs.items()}
+    place = dualarm.Scenario.load("pick-carry-place")
+    results["pick-carry-place"] = [run(place, c) for c in ("pc", "cmc")]
+    results["pc-adaptive"] = [run(base, "pc-adaptive")]
+    flagged = []
+    for label, runs in results.items():
+        for k, r in enumerate(runs):
+            assert r.completed, (label, k)
+            if [w for w in r.warnings if w.startswith("sensor monitor")]:
+                flagged.append((label, k))
+            assert not np.any(r.arrays["sensor_flags"]) and not np.any(r.arrays["wrist_flags"])
+    assert len(results["cmc"]) == 25 and flagged == []
