@@ -1,7 +1,8 @@
 //! The sensor monitor of a run ([`dualarm_vdc_core::monitor`], the scenario's `[monitor]`), of
-//! both arms of a dual-arm run or of the single arm's: each period it checks the readings the
-//! controller is about to see, hands the controller the replaced ones, and keeps what it
-//! flagged, with the time, for the log and the run's warnings.
+//! both arms of a dual-arm run (their joints and the two wrists) or of the single arm's joints:
+//! each period it checks the readings the controller is about to see, hands the controller the
+//! replaced ones, holds the estimates a replaced reading fed, and keeps what it flagged, with
+//! the time, for the log and the run's warnings.
 
 use crate::scenario::spec::MonitorSpec;
 use crate::setup::Setup;
@@ -88,7 +89,7 @@ struct WristMonitor {
 
 impl RunMonitor {
     /// The monitor of a dual-arm set-up's `[monitor]`, over both arms as the controllers know
-    /// them; `None` when it is off.
+    /// them and the wrists of the object's grasps; `None` when it is off.
     pub fn of(setup: &Setup) -> Option<Self> {
         let object = &setup.plant().object;
         Self::new(&setup.scenario().spec.monitor, setup.plant().arms.clone()).map(|m| Self {
