@@ -59,9 +59,13 @@ fn the_controller_reads_the_plant_s_outputs_and_writes_its_inputs() {
     let outputs = names(&cmc, Causality::Output);
     assert_eq!(outputs[..14], names(&plant, Causality::Input)[..]);
     assert!(outputs.iter().any(|n| n == "object.mass_estimate"));
-    // The sensor monitor's flags close the outputs, arm by arm.
-    let flags = &outputs[outputs.len() - 14..];
+    // The sensor monitor's flags close the outputs: the joints' arm by arm, then the wrists'.
+    let flags = &outputs[outputs.len() - 16..];
     assert_eq!(flags[1], "arm1.J2.sensor_flag");
+    assert_eq!(
+        flags[14..],
+        ["arm1.wrist.sensor_flag", "arm2.wrist.sensor_flag"]
+    );
     assert!(
         flags.iter().all(|n| n.ends_with(".sensor_flag")),
         "{flags:?}"
