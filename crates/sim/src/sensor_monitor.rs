@@ -49,6 +49,16 @@ pub struct JointRecord {
 }
 
 impl JointRecord {
+    /// Takes in a flag raised (`e.cause` some) or cleared at `t`.
+    fn record(&mut self, t: f64, e: MonitorEvent) {
+        if e.cause.is_some() {
+            self.first.get_or_insert((t, e));
+            self.raised += 1;
+        } else {
+            self.cleared = Some(t);
+        }
+    }
+
     /// Until when its reading was replaced, for a warning: the last clearing's time, or the
     /// end of the run while it is `still_flagged`, and how many flags if more than one.
     fn until(&self, still_flagged: bool) -> String {
@@ -143,25 +153,13 @@ impl<const ARMS: usize> RunMonitor<ARMS> {
     fn check(&mut self, t: f64, m: &mut [ArmMeasurements; ARMS]) {
         let records = &mut self.records;
         self.held = self.monitor.check(&mut self.state, m, |e| {
-            let r = &mut records[e.arm][e.joint][usize::from(is_pressure(e.sensor))];
-            if e.cause.is_some() {
-                r.first.get_or_insert((t, e));
-                r.raised += 1;
-            } else {
-                r.cleared = Some(t);
-            }
+            records[e.arm][e.joint][usize::from(is_pressure(e.sensor))].record(t, e)
         });
         let both: Option<&mut [ArmMeasurements; 2]> = (&mut m[..]).try_into().ok();
         if let (Some(w), Some(m)) = (&mut self.wrists, both) {
             let records = &mut w.records;
             w.held = w.pair.check(&self.monitor.settings, &mut w.watch, m, |e| {
-                let r = &mut records[e.arm];
-                if e.cause.is_some() {
-                    r.first.get_or_insert((t, e));
-                    r.raised += 1;
-                } else {
-                    r.cleared = Some(t);
-                }
+                records[e.arm].record(t, e)
             });
         }
     }
@@ -342,17 +340,10 @@ impl<const ARMS: usize> RunMonitor<ARMS> {
                     visit_u32(v, &name("smooth"), &mut c.smooth);
                     visit_f64(v, &name("angle_at_change"), &mut c.angle_at_change);
                     visit_u32(v, &name("still"), &mut c.still);
-                    let mut flag = match c.flag {
-                        None => 0,
-                        Some(Cause::Frozen) => 1,
-                        Some(Cause::Departed) => 2,
-                    };
+                    let sensor = [Sensor::PressureA, Sensor::PressureB][k];
+                    let mut flag = flag_code(c.flag.map(|cause| (sensor, cause)));
                     v.word(&name("flag"), &mut flag);
-                    c.flag = match flag {
-                        1 => Some(Cause::Frozen),
-                        2 => Some(Cause::Departed),
-                        _ => None,
-                    };
+                    c.flag = flag_of(flag).map(|(_, cause)| cause);
                 }
             }
         }

@@ -51,6 +51,7 @@
 //! [`MonitorSettings::wrist_threshold`].
 
 use dualarm_model::body_tree::DOF;
+use dualarm_model::internal_force::net_wrench;
 use dualarm_model::machine::ArmSetup;
 use dualarm_model::{ArmMeasurements, Pose, Wrench};
 use nalgebra::Matrix6;
@@ -548,7 +549,7 @@ impl WristPair {
             }
         }
         match w.flagged {
-            [false, false] => w.net = self.u[0] * raw[0] + self.u[1] * raw[1],
+            [false, false] => w.net = net_wrench(&self.u[0], &self.u[1], &raw[0], &raw[1]),
             // Neither can be implied: both keep the last pair used.
             [true, true] => (0..2).for_each(|i| m[i].wrist = w.used[i]),
             flagged => {
