@@ -41,12 +41,15 @@ def test_the_faults_command_runs_every_case_under_pc_and_cmc(tmp_path: Path, cap
     by = {(r["case"], r["controller"]): r for r in rows}
     # As crates/sim/tests/faults.rs measures: a noise burst leaves no trace; a 100 ms frozen
     # encoder, replaced by its stroke 10 ms in, none either (6.8x and 14.3x the peak error without
-    # the sensor monitor); the valve's flow loss is the worst case under both (3.57x and 3.67x).
+    # the sensor monitor); the valve's flow loss, found 45-47 ms in by the valve check, stays
+    # within the bounds (1.76x and 1.88x; 3.57x and 3.67x without the check).
     for c in ("pc", "cmc"):
         for case in ("encoder noise burst", "encoder frozen"):
             assert by[case, c]["peak_error_ratio"] == pytest.approx(1.0, abs=0.01), case
             assert by[case, c]["recovery_s"] is not None and by[case, c]["recovery_s"] <= 1.0
-        assert by["valve flow -30 %", c]["peak_error_ratio"] > 3.0
+        loss = by["valve flow -30 %", c]
+        assert 1.5 < loss["peak_error_ratio"] < 2.2 and loss["within_bounds"]
+        assert loss["recovery_s"] == pytest.approx(0.0)
         # A frozen chamber pressure transducer, replaced 10 ms in by the pressure the required
         # force implies, leaves no trace.
         assert by["pressure sensor frozen", c]["peak_error_ratio"] == pytest.approx(1.0, abs=0.01)
@@ -62,16 +65,14 @@ def test_the_faults_command_runs_two_at_once_against_twice_the_bounds(
     rows = json.loads((tmp_path / "faults.json").read_text())
     assert len(rows) == 6 and all(r["completed"] for r in rows)
     by = {(r["case"], r["controller"]): r for r in rows}
-    # As crates/sim/tests/faults.rs measures: within twice the bounds but for CMC's frozen encoder
-    # with the valve's flow loss, whose last second's RMS is 1.66x the fault-free run's (the flow
-    # loss alone's: 1.71x), so that it never recovers by the rule.
-    outside = [(r["case"], r["controller"]) for r in rows if not r["within_bounds"]]
-    assert outside == [("encoder frozen + valve flow -30 %", "cmc")]
-    assert by["encoder frozen + valve flow -30 %", "cmc"]["recovery_s"] is None
+    # As crates/sim/tests/faults.rs measures: every pair within twice the bounds (CMC's frozen
+    # encoder with the valve's flow loss did not recover before the valve check).
+    assert [r["case"] for r in rows if not r["within_bounds"]] == []
     for c in ("pc", "cmc"):
-        # The frozen encoder, replaced 10 ms in, adds little to the flow loss (3.57x and 3.67x
-        # alone); the frozen stroke and the stuck valve leave no trace.
-        assert 3.5 < by["encoder frozen + valve flow -30 %", c]["peak_error_ratio"] < 3.8
+        # The frozen encoder, replaced 10 ms in, adds little to the flow loss (1.76x and 1.88x
+        # alone: the valve check reads the stroke and the pressures, not the encoder); the
+        # frozen stroke and the stuck valve leave no trace.
+        assert 1.6 < by["encoder frozen + valve flow -30 %", c]["peak_error_ratio"] < 2.1
         pair = by["stroke sensor frozen + valve stuck", c]
         assert pair["peak_error_ratio"] == pytest.approx(1.0, abs=0.02)
         assert pair["peak_internal_force_ratio"] == pytest.approx(1.0, abs=0.02)
@@ -130,7 +131,9 @@ def test_the_wrist_estimator_recovers_from_the_added_mass_and_rides_out_a_dead_w
     assert added.within_bounds and added.recovery_s == pytest.approx(1.0)
     dropout = by["wrist sensor dropout"]
     assert dropout.within_bounds and dropout.peak_error_ratio < 2.0
-    assert not by["valve flow -30 %"].within_bounds
+    # The valve check finds the flow loss 47 ms in and rescales the valve's model (2.38x, 1.90x,
+    # recovered at once; 4.05x, 3.23x and no recovery before it).
+    assert by["valve flow -30 %"].within_bounds
 
 
 def test_the_sensor_monitor_raises_nothing_on_the_fault_free_runs_of_the_issue() -> None:

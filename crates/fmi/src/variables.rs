@@ -188,7 +188,8 @@ pub fn visit_sensor_flags(p: &mut dyn Ports, flags: &mut [[f64; DOF]; 2]) {
             "Arm {i}, joint {j}: the sensor monitor's flag of the step's readings: 0 consistent \
              (or the scenario's monitor.enabled false), 1 encoder replaced by the angle its \
              stroke implies, 2 stroke replaced by the one its encoder implies, 3 (4) chamber A's \
-             (B's) pressure replaced by the one the required force implies"
+             (B's) pressure replaced by the one the required force implies, 5 valve passing less \
+             than its model and its flow coefficients rescaled"
         )
     };
     visit_joints(p, "sensor_flag", &what, flags);

@@ -428,7 +428,7 @@ pub mod shared {
             VALVE_COMMANDS: "valve_commands", [7], "1", "Valve commands after the clip to the valve's range.";
             VALVE_COMMANDS_UNSATURATED: "valve_commands_unsaturated", [7], "1", "Valve commands before the clip.";
             REFERENCE_RESIDUAL: "reference_residual", [], "1", "The joint reference's residual (IK task error norm).";
-            SENSOR_FLAGS: "sensor_flags", [7], "1", "The sensor monitor's flag per joint: 0 readings consistent, 1 encoder replaced by the angle its stroke implies, 2 stroke replaced by the one its encoder implies, 3 (4) chamber A's (B's) pressure replaced by the one the required force implies; an angle's flag shown before a pressure's (logged while monitor.enabled).";
+            SENSOR_FLAGS: "sensor_flags", [7], "1", "The sensor monitor's flag per joint: 0 readings consistent, 1 encoder replaced by the angle its stroke implies, 2 stroke replaced by the one its encoder implies, 3 (4) chamber A's (B's) pressure replaced by the one the required force implies, 5 valve passing less than its model and its flow coefficients rescaled to the chambers' flows; an angle's flag shown before a pressure's, a reading's before the valve's (logged while monitor.enabled).";
         }
     }
 }

@@ -14,11 +14,13 @@ use dualarm_model::regressor::Parameters;
 use dualarm_model::{ArmMeasurements, DOF, Wrench};
 use dualarm_vdc_core::arm_controller::{ArmController, ArmControllerState, ArmTick, FlangeCommand};
 use dualarm_vdc_core::dual_arm::{DualArmController, DualTick};
+use dualarm_vdc_core::hydraulic_control::ActuatorEstimates;
 use dualarm_vdc_core::monitor::{
     Cause, Held, JointWatch, MonitorEvent, MonitorSettings, MonitorState, Sensor, SensorMonitor,
     WristPair, WristWatch,
 };
 use dualarm_vdc_core::object_controller::ObjectDesired;
+use dualarm_vdc_core::valve_check::{self, ValveCheck, ValveCheckSettings, ValveModel, ValveWatch};
 
 /// The channels of a dual-arm run whose monitor is on.
 pub mod channels {
@@ -85,6 +87,18 @@ pub struct RunMonitor<const ARMS: usize = 2> {
     held: [[Held; DOF]; ARMS],
     /// The wrist sensors of a held object (a dual-arm run's).
     wrists: Option<WristMonitor>,
+    /// Each valve checked against its chambers.
+    valves: ValveMonitor<ARMS>,
+}
+
+/// The valve check of a run: the settings, each actuator's geometry as the controller knows it,
+/// the watches and what each valve's check did.
+#[derive(Clone, Debug)]
+struct ValveMonitor<const ARMS: usize> {
+    settings: ValveCheckSettings,
+    models: [[ValveModel; DOF]; ARMS],
+    watch: [[ValveWatch; DOF]; ARMS],
+    records: [[JointRecord; DOF]; ARMS],
 }
 
 /// The wrist check of a dual-arm run: the pair, its memory, what it flagged on each wrist, and
@@ -102,7 +116,9 @@ impl RunMonitor {
     /// them and the wrists of the object's grasps; `None` when it is off.
     pub fn of(setup: &Setup) -> Option<Self> {
         let object = &setup.plant().object;
-        Self::new(&setup.scenario().spec.monitor, setup.plant().arms.clone()).map(|m| Self {
+        let spec = &setup.scenario().spec.monitor;
+        let dt = setup.plant().settings.control_period;
+        Self::new(spec, setup.plant().arms.clone(), dt).map(|m| Self {
             wrists: Some(WristMonitor {
                 pair: WristPair::new(&[*object.grasp(0), *object.grasp(1)]),
                 watch: WristWatch::default(),
@@ -129,8 +145,24 @@ impl RunMonitor {
 }
 
 impl<const ARMS: usize> RunMonitor<ARMS> {
-    /// The monitor `spec` describes over `arms` (arm 1 first); `None` when it is off.
-    pub fn new(spec: &MonitorSpec, arms: [ArmSetup; ARMS]) -> Option<Self> {
+    /// The monitor `spec` describes over `arms` (arm 1 first), sampled every `dt`; `None` when
+    /// it is off.
+    pub fn new(spec: &MonitorSpec, arms: [ArmSetup; ARMS], dt: f64) -> Option<Self> {
+        let settings = ValveCheckSettings {
+            threshold: spec.valve_threshold,
+            ticks: spec.freeze_ticks,
+            excitation: spec.valve_excitation,
+            cutoff_hz: spec.valve_cutoff_hz,
+            averaging: spec.valve_averaging,
+        };
+        let valves = ValveMonitor {
+            settings,
+            models: std::array::from_fn(|i| {
+                arms[i].actuators.map(|a| ValveModel::of(&a.model, dt))
+            }),
+            watch: [[ValveWatch::new(&settings, dt); DOF]; ARMS],
+            records: [[JointRecord::default(); DOF]; ARMS],
+        };
         spec.enabled.then(|| Self {
             monitor: SensorMonitor {
                 arms,
@@ -146,7 +178,61 @@ impl<const ARMS: usize> RunMonitor<ARMS> {
             records: [[[JointRecord::default(); 2]; DOF]; ARMS],
             held: [[Held::default(); DOF]; ARMS],
             wrists: None,
+            valves,
         })
+    }
+
+    /// Checks each valve whose readings were not replaced this period against its chambers
+    /// (readings `m`, the arms' states `arms` after the tick, its commands `ticks`), rescaling the
+    /// estimates of one whose flow has departed from them ([`valve_check`]).
+    fn valves(
+        &mut self,
+        t: f64,
+        m: &[ArmMeasurements; ARMS],
+        arms: &mut [ArmControllerState; ARMS],
+        ticks: [&ArmTick; ARMS],
+    ) {
+        let v = &mut self.valves;
+        for arm in 0..ARMS {
+            for j in 0..DOF {
+                let w = &mut v.watch[arm][j];
+                // A replaced pressure is the required force's, not the chambers': no ratio.
+                if self.held[arm][j].pressure {
+                    w.pass(&v.models[arm][j], ticks[arm].commands[j]);
+                    continue;
+                }
+                let was = w.flagged(&v.settings);
+                let reading = (
+                    m[arm].strokes[j],
+                    m[arm].pressures[j][0],
+                    m[arm].pressures[j][1],
+                    m[arm].supply,
+                );
+                let found = valve_check::check(
+                    &v.settings,
+                    w,
+                    &v.models[arm][j],
+                    reading,
+                    &mut arms[arm].actuators[j].estimates,
+                    ticks[arm].commands[j],
+                );
+                if let ValveCheck::Rescaled(k) = found {
+                    let now = w.flagged(&v.settings);
+                    if now != was {
+                        v.records[arm][j].record(
+                            t,
+                            MonitorEvent {
+                                arm,
+                                joint: j,
+                                sensor: Sensor::Valve,
+                                cause: now.then_some(Cause::Departed),
+                                disagreement: k - 1.0,
+                            },
+                        );
+                    }
+                }
+            }
+        }
     }
 
     /// Checks the readings `m` of the period at `t`, replacing the flagged ones in place.
@@ -207,15 +293,21 @@ impl<const ARMS: usize> RunMonitor<ARMS> {
     }
 
     /// This period's flags, as the `sensor_flags` channel logs them: 1 the encoder, 2 the
-    /// stroke, 3 chamber A's pressure, 4 chamber B's (an angle's flag before a pressure's).
+    /// stroke, 3 chamber A's pressure, 4 chamber B's, 5 the valve (an angle's flag before a
+    /// pressure's, a reading's before the valve's).
     pub fn flags(&self) -> [[f64; DOF]; ARMS] {
-        self.state.map(|arm| {
-            arm.map(|w| match (w.flag, w.chambers.map(|c| c.flag.is_some())) {
-                (Some((Sensor::Encoder, _)), _) => 1.0,
-                (Some(_), _) => 2.0,
-                (None, [true, _]) => 3.0,
-                (None, [false, true]) => 4.0,
-                (None, [false, false]) => 0.0,
+        let v = &self.valves;
+        std::array::from_fn(|arm| {
+            std::array::from_fn(|j| {
+                let w = &self.state[arm][j];
+                match (w.flag, w.chambers.map(|c| c.flag.is_some())) {
+                    (Some((Sensor::Encoder, _)), _) => 1.0,
+                    (Some(_), _) => 2.0,
+                    (None, [true, _]) => 3.0,
+                    (None, [false, true]) => 4.0,
+                    (None, [false, false]) if v.watch[arm][j].flagged(&v.settings) => 5.0,
+                    (None, [false, false]) => 0.0,
+                }
             })
         })
     }
@@ -224,6 +316,13 @@ impl<const ARMS: usize> RunMonitor<ARMS> {
     /// chamber pressures'.
     pub fn records(&self) -> &[[[JointRecord; 2]; DOF]; ARMS] {
         &self.records
+    }
+
+    /// What the valve check did on each joint so far (arm 1 first): its record and the product
+    /// of the valve's rescalings.
+    pub fn valve_records(&self) -> [[(JointRecord, f64); DOF]; ARMS] {
+        let v = &self.valves;
+        std::array::from_fn(|i| std::array::from_fn(|j| (v.records[i][j], v.watch[i][j].scale)))
     }
 
     /// One sentence per joint flagged: when first, which reading, what disagreed, until when.
@@ -258,14 +357,15 @@ impl<const ARMS: usize> RunMonitor<ARMS> {
                     "the pressure the required force implies with the other chamber"
                 }
                 Sensor::Wrist => "the one the other wrist implies",
+                Sensor::Valve => "",
             };
             let w = &self.state[e.arm][e.joint];
             let still_flagged = match e.sensor {
                 Sensor::Encoder | Sensor::Stroke => w.flag.is_some(),
                 Sensor::PressureA => w.chambers[0].flag.is_some(),
                 Sensor::PressureB => w.chambers[1].flag.is_some(),
-                // The wrists keep records of their own.
-                Sensor::Wrist => false,
+                // The wrists and the valves keep records of their own.
+                Sensor::Wrist | Sensor::Valve => false,
             };
             let until = r.until(still_flagged);
             out.push(format!(
@@ -275,6 +375,24 @@ impl<const ARMS: usize> RunMonitor<ARMS> {
                 e.joint + 1,
                 e.sensor.name(),
             ));
+        }
+        let v = &self.valves;
+        for (arm, records) in v.records.iter().enumerate() {
+            for (j, r) in records.iter().enumerate() {
+                let Some((t, e)) = r.first else { continue };
+                let w = &v.watch[arm][j];
+                let until = r.until(w.flagged(&v.settings));
+                out.push(format!(
+                    "sensor monitor: at {t:.3} s arm {} J{} valve passed {:.0} % of the flow its \
+                     model gives (below {:.0} % for {} periods); its flow coefficients rescaled \
+                     to the chambers' flows, its actuator's adaptation held, until {until}",
+                    arm + 1,
+                    j + 1,
+                    100.0 * (1.0 + e.disagreement),
+                    100.0 * (1.0 - v.settings.threshold),
+                    v.settings.ticks,
+                ));
+            }
         }
         if let Some(w) = &self.wrists {
             for (i, r) in w.records.iter().enumerate() {
@@ -349,6 +467,60 @@ impl<const ARMS: usize> RunMonitor<ARMS> {
         }
         if let Some(w) = &mut self.wrists {
             w.visit_bits(v);
+        }
+        self.valves.visit_bits(v);
+    }
+}
+
+impl<const ARMS: usize> ValveMonitor<ARMS> {
+    /// Visits each valve watch's memory and record as exact bits.
+    fn visit_bits(&mut self, v: &mut dyn BitsVisitor) {
+        for (i, (watches, records)) in self.watch.iter_mut().zip(&mut self.records).enumerate() {
+            for (j, (w, r)) in watches.iter_mut().zip(records).enumerate() {
+                let name =
+                    |f: &'static str| move || format!("monitor.arm{}.J{}.valve.{f}", i + 1, j + 1);
+                let record = |f: &str| format!("monitor.arm{}.J{}.valve.{f}", i + 1, j + 1);
+                visit_record_named(v, &record, (i, j), r);
+                for (f, filter) in [
+                    ("force_rate", &mut w.force_rate),
+                    ("stroke_rate", &mut w.stroke_rate),
+                    ("model_flow", &mut w.model_flow),
+                ] {
+                    let started = || format!("{}.started", name(f)());
+                    visit_f64s(v, &name(f), filter.state_mut());
+                    visit_flag(v, &started, filter.started_mut());
+                }
+                for (f, average) in [("product", &mut w.product), ("energy", &mut w.energy)] {
+                    let (y, started) = average.state_mut();
+                    visit_f64(v, &name(f), y);
+                    visit_flag(v, &|| format!("{}.started", name(f)()), started);
+                }
+                visit_option(v, &name("command"), &mut w.command, |v, u| {
+                    visit_f64(v, &name("command.value"), u)
+                });
+                let sp = &mut w.spool;
+                for (f, x) in [
+                    ("spool.position", &mut sp.position),
+                    ("spool.velocity", &mut sp.velocity),
+                    ("spool.reference", &mut sp.reference),
+                    ("ratio", &mut w.ratio),
+                    ("scale", &mut w.scale),
+                ] {
+                    visit_f64(v, &name(f), x);
+                }
+                visit_u32(v, &name("beyond"), &mut w.beyond);
+                let mut held = w.held.is_some();
+                visit_flag(v, &name("held"), &mut held);
+                let mut e = w.held.unwrap_or(ActuatorEstimates {
+                    friction: Default::default(),
+                    cylinder: Default::default(),
+                    valve: Default::default(),
+                });
+                visit_f64s(v, &name("held.friction"), e.friction.as_mut_slice());
+                visit_f64s(v, &name("held.cylinder"), e.cylinder.as_mut_slice());
+                visit_f64s(v, &name("held.valve"), e.valve.as_mut_slice());
+                w.held = held.then_some(e);
+            }
         }
     }
 }
@@ -428,7 +600,7 @@ fn monitored<T: ?Sized, R, const ARMS: usize>(
     target: &mut T,
     states: Estimates<T, ARMS>,
     tick: impl FnOnce(&mut T, &[ArmMeasurements; ARMS]) -> R,
-    arm_ticks: impl FnOnce(&R) -> [&ArmTick; ARMS],
+    arm_ticks: impl Fn(&R) -> [&ArmTick; ARMS],
 ) -> R {
     let Some(monitor) = monitor else {
         return tick(target, m);
@@ -443,6 +615,7 @@ fn monitored<T: ?Sized, R, const ARMS: usize>(
     if let Some(before) = before {
         monitor.hold(&before, states(target));
     }
+    monitor.valves(t, &used, states(target).0, arm_ticks(&out));
     monitor.required_forces(arm_ticks(&out));
     out
 }

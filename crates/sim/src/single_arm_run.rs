@@ -146,7 +146,7 @@ impl SingleArmRun {
         let state = controller.start(&plant.measurements(), &estimates);
         let mut layout = crate::log::LogLayout::new();
         let channels = Channels::of(&layout.add_all(CHANNELS));
-        let monitor = RunMonitor::new(&s.monitor, [arm.clone()]).map(|m| {
+        let monitor = RunMonitor::new(&s.monitor, [arm.clone()], dt).map(|m| {
             let c = layout.add_all(monitor_channels::CHANNELS);
             (m, monitor_channels::Channels::of(&c))
         });

@@ -94,16 +94,14 @@ fn mismatches(cases: &[(String, Scenario)], factor: f64, outside: &[(&str, &str)
 
 /// The (controller, case) pairs outside the bounds, with what was measured (peak error and peak
 /// internal force from 4 s on, and the worst 1 s RMS from 2 s after the fault, each against the
-/// fault-free run's; docs/results.md, "Faults"). A valve's flow loss spikes the force loop (and
-/// CMC's valve estimates follow it and return slowly); a mass that stays is permanent; a wrist
-/// force bias shifts CMC's internal-force loop. The frozen sensors are caught by the sensor
-/// monitor and the supply drop is measured, so that those are within the bounds.
+/// fault-free run's; docs/results.md, "Faults"). A mass that stays is permanent; a wrist force
+/// bias shifts CMC's internal-force loop. The frozen sensors are caught by the sensor monitor,
+/// the supply drop is measured and the valve's flow loss is found by the valve check, so that
+/// those are within the bounds.
 const OUT_OF_BOUNDS: &[(&str, &str)] = &[
-    ("pc", "valve flow -30 %"),  // 3.57x, 2.08x, 1.06x
-    ("cmc", "valve flow -30 %"), // 3.67x, 2.64x, 1.71x
-    ("pc", "50 kg added"),       // 1.89x, 1.13x, 2.31x
-    ("cmc", "50 kg added"),      // 1.67x, 0.92x, 1.45x
-    ("cmc", "wrist bias step"),  // 0.98x, 1.57x, 1.31x
+    ("pc", "50 kg added"),      // 1.89x, 1.13x, 2.31x
+    ("cmc", "50 kg added"),     // 1.67x, 0.92x, 1.45x
+    ("cmc", "wrist bias step"), // 0.98x, 1.57x, 1.31x
 ];
 
 #[test]
@@ -117,13 +115,10 @@ fn every_built_in_fault_is_survived_by_pc_and_cmc() {
 }
 
 /// The (controller, combination) pairs outside twice the bounds (peaks 6× and 4×, recovered
-/// 4 s after the faults' end), with what was measured as in [`OUT_OF_BOUNDS`] (the RMS from 4 s
-/// after the end). CMC's valve estimates follow the valve's flow loss and return slowly, as with
-/// the flow loss alone (1.71x in the last second, as here): the frozen encoder, replaced 10 ms
-/// in, adds 0.06x to the loss's peak error and 0.05x to its peak force.
-const OUT_OF_TWICE_THE_BOUNDS: &[(&str, &str)] = &[
-    ("cmc", "encoder frozen + valve flow -30 %"), // 3.73x, 2.69x, 1.66x
-];
+/// 4 s after the faults' end): none since the valve check (CMC's frozen encoder with the flow
+/// loss was 3.73x, 2.69x and 1.66x before it, its valve estimates following the loss and
+/// returning slowly).
+const OUT_OF_TWICE_THE_BOUNDS: &[(&str, &str)] = &[];
 
 #[test]
 fn two_faults_at_once_are_survived_within_twice_the_bounds() {

@@ -2,6 +2,8 @@
 //! step, a frozen chamber pressure transducer and a pressure bias step are each flagged within
 //! 20 ms of their start, naming the reading, and cleared once the reading is consistent again; fault-free runs raise nothing and log what they logged without it,
 //! the single arm's (`single-arm-circle`) too, whose frozen encoder is flagged as the dual arm's.
+//! A valve's 30 % flow loss is found by the valve check within 50 ms and handed back once the
+//! valve recovers.
 #![allow(missing_docs)]
 
 use dualarm_model::{ArmMeasurements, DOF, JointVector};
@@ -325,4 +327,60 @@ fn the_single_arm_s_frozen_encoder_and_pressure_are_flagged_10_ms_in_and_replace
 /// The largest logged pressure (Pa), the scale of a pressure's rounding.
 fn truth_scale(p: &[f64]) -> f64 {
     p.iter().fold(0.0, |m, x| m.max(x.abs()))
+}
+
+#[test]
+fn a_valve_s_flow_loss_is_found_within_50_ms_and_handed_back_when_it_recovers() {
+    let fault = "[[faults]]\nkind = \"valve_flow_drop\"\nstart = 4.0\nduration = 1.0\narm = 1\njoint = 2\nsize = 0.7\n";
+    for kind in ["pc", "cmc"] {
+        let r = run(fault, 5.5, kind);
+        let records = r.monitor().unwrap().valve_records();
+        for (i, arm) in records.iter().enumerate() {
+            for (j, (record, scale)) in arm.iter().enumerate() {
+                if (i, j) != (0, 1) {
+                    assert!(
+                        record.first.is_none() && *scale == 1.0,
+                        "{kind}: arm {i} J{j}"
+                    );
+                    continue;
+                }
+                let (t, e) = record.first.expect("the lossy valve is flagged");
+                assert!((4.030..4.050).contains(&t), "{kind}: flagged at {t}");
+                assert_eq!((e.arm, e.joint, e.sensor), (0, 1, Sensor::Valve));
+                // The first rescaling is the ratio read then: between the loss and the
+                // threshold, the averages still catching up with it.
+                assert!((-0.3..-0.2).contains(&e.disagreement), "{kind}: {e:?}");
+                assert_eq!(record.raised, 1, "{kind}");
+                let cleared = record.cleared.expect("handed back");
+                assert!(
+                    (5.0..5.1).contains(&cleared),
+                    "{kind}: cleared at {cleared}"
+                );
+                // Handed back within half the threshold of where it started (the gradient law
+                // learns the rest), and no further.
+                assert!((0.9..=1.0).contains(scale), "{kind}: {scale}");
+            }
+        }
+        // The flags channel shows code 5 on arm 1's J2 alone, while the valve is flagged.
+        let (_, flags) = r.log().find("sensor_flags").unwrap();
+        let flagged: Vec<usize> = flags
+            .chunks(2 * DOF)
+            .enumerate()
+            .filter(|(_, row)| row.iter().any(|&f| f != 0.0))
+            .map(|(k, row)| {
+                assert!(
+                    row.iter()
+                        .enumerate()
+                        .all(|(c, &f)| f == if c == 1 { 5.0 } else { 0.0 })
+                );
+                k
+            })
+            .collect();
+        let (first, last) = (flagged[0], flagged[flagged.len() - 1]);
+        assert_eq!(last - first + 1, flagged.len(), "{kind}: one stretch");
+        assert!(
+            (4030..4050).contains(&first) && (5000..5100).contains(&last),
+            "{kind}: {first}..{last}"
+        );
+    }
 }

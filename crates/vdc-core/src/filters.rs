@@ -143,6 +143,16 @@ impl FirstOrder {
         }
     }
 
+    /// Multiplies what it remembers by `k`: the filter of k x from a start of k x.
+    pub fn scale(&mut self, k: f64) {
+        self.y *= k;
+    }
+
+    /// Its output and whether it has started: all it remembers (a snapshot's entries).
+    pub fn state_mut(&mut self) -> (&mut f64, &mut bool) {
+        (&mut self.y, &mut self.started)
+    }
+
     /// Filters the next sample; the first sample sets the state.
     pub fn step(&mut self, x: f64) -> f64 {
         if self.started {

@@ -6,6 +6,7 @@
 //! - [`hydraulic_control`]: VDC of each valve-controlled actuator (§2.2–§2.3);
 //! - [`adaptation`], [`filters`], [`joint_reference`]: projection, signal filters, IK modes;
 //! - [`monitor`]: each joint's encoder and stroke checked against each other, a failed one replaced;
+//! - [`valve_check`]: each valve's flow checked against its chambers, a lost one rescaled;
 //! - [`consistent_body`]: the projection that keeps the object's estimate a body (a departure);
 //! - [`object_controller`]: compliance motion control of the held object (eqs. 14–28, §5);
 //! - [`dual_arm`]: the contract every dual-arm controller keeps ([`dual_arm::DualArmController`]),
@@ -31,5 +32,6 @@ pub mod monitor;
 pub mod nominal;
 pub mod object_controller;
 pub mod pc;
+pub mod valve_check;
 pub mod virtual_decomposition;
 pub mod wrist_estimator;

@@ -85,6 +85,8 @@ pub enum Sensor {
     PressureB,
     /// The wrist force/torque sensor.
     Wrist,
+    /// A valve, checked against its chambers ([`crate::valve_check`]).
+    Valve,
 }
 
 impl Sensor {
@@ -96,6 +98,7 @@ impl Sensor {
             Sensor::PressureA => "chamber A pressure",
             Sensor::PressureB => "chamber B pressure",
             Sensor::Wrist => "wrist sensor",
+            Sensor::Valve => "valve",
         }
     }
 
@@ -280,7 +283,7 @@ impl<const ARMS: usize> SensorMonitor<ARMS> {
                         w.still.1 >= s.freeze_ticks
                             && (q - w.partner_at_change.1).abs() > s.freeze_motion
                     }
-                    Sensor::PressureA | Sensor::PressureB | Sensor::Wrist => false,
+                    Sensor::PressureA | Sensor::PressureB | Sensor::Wrist | Sensor::Valve => false,
                 };
                 let report = |sensor, cause| MonitorEvent {
                     arm,

@@ -363,6 +363,42 @@ pub const KEYS: &[Key] = &[
          replacement to be handed back at once (otherwise after a freeze window of changes).",
     ),
     key(
+        "monitor.valve_threshold",
+        "number",
+        "1",
+        Some("0.2"),
+        Positive,
+        "Largest loss of a valve's flow against its model, as a fraction, before its flow \
+         coefficients are rescaled to the chambers' flows (for monitor.freeze_ticks periods in \
+         a row; docs/theory.md §2.7).",
+    ),
+    key(
+        "monitor.valve_excitation",
+        "number",
+        "1",
+        Some("0.02"),
+        Positive,
+        "The smallest RMS model flow at which a valve's flow ratio is read, as a fraction of \
+         its full opening's.",
+    ),
+    key(
+        "monitor.valve_cutoff_hz",
+        "number",
+        "Hz",
+        Some("24"),
+        BelowNyquist,
+        "Cut-off of the valve check's filtered derivatives (stroke, pressure force) and of its \
+         model flow's low-pass.",
+    ),
+    key(
+        "monitor.valve_averaging",
+        "number",
+        "s",
+        Some("0.02"),
+        Positive,
+        "Time constant of the valve check's averages of the flows' product and square.",
+    ),
+    key(
         "sensors.seed",
         "integer",
         "",

@@ -316,6 +316,15 @@ pub struct MonitorSpec {
     /// Largest force (N) by which a dead wrist reading may differ from its replacement when it
     /// is handed back.
     pub wrist_threshold: f64,
+    /// Largest departure of a valve's flow from its model, as a fraction (docs/theory.md §2.7).
+    pub valve_threshold: f64,
+    /// The smallest RMS model flow a valve's ratio is read at, as a fraction of its full
+    /// opening's.
+    pub valve_excitation: f64,
+    /// Cut-off (Hz) of the valve check's filtered derivatives and of its model flow's low-pass.
+    pub valve_cutoff_hz: f64,
+    /// Time constant (s) of the valve check's averages.
+    pub valve_averaging: f64,
 }
 
 impl Default for MonitorSpec {
@@ -330,7 +339,11 @@ impl Default for MonitorSpec {
     /// half the catalogue's pressure bias step. 200 N for a wrist handed back at once: a tenth of
     /// a grasp's static share on `paper` (m g / 2 = 1975 N); one that disagrees more (the net
     /// wrench moves by up to 350 N in 200 ms on the circle) is handed back once it has changed
-    /// every period for a freeze window.
+    /// every period for a freeze window. A valve below 80 % of its model's flow is rescaled: the
+    /// fault-free runs of `paper` read 0.85–1.31 (the low end in the velocity step's wake), the
+    /// catalogue's loss 0.70; read while the model flow's RMS exceeds 2 % of the full opening's
+    /// (the ratio of two small flows is noise), through 24 Hz filters (the controller's rate
+    /// filters') and 20 ms averages, which reach the threshold some 35 ms after a loss.
     fn default() -> Self {
         Self {
             enabled: true,
@@ -339,6 +352,10 @@ impl Default for MonitorSpec {
             freeze_motion: 1e-4,
             pressure_threshold: 1e6,
             wrist_threshold: 200.0,
+            valve_threshold: 0.2,
+            valve_excitation: 0.02,
+            valve_cutoff_hz: 24.0,
+            valve_averaging: 0.02,
         }
     }
 }
