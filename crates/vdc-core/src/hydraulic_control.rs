@@ -73,7 +73,7 @@ impl ActuatorGeometry {
     }
 
     /// (h_a, h_b) = (V_0a/A_a + x, V_0b/A_b + s_p − x): chamber volumes per area.
-    fn heights(&self, x: f64) -> (f64, f64) {
+    pub(crate) fn heights(&self, x: f64) -> (f64, f64) {
         (
             self.dead_volume_a / self.area_a + x,
             self.dead_volume_b / self.area_b + self.stroke - x,

@@ -32,6 +32,7 @@
 
 use crate::filters::{Biquad, FirstOrder};
 use crate::hydraulic_control::{ActuatorEstimates, ActuatorGeometry};
+use dualarm_hydraulics::orifice::nu;
 use dualarm_hydraulics::valve::SpoolState;
 use dualarm_hydraulics::{Actuator, SpoolMotion};
 
@@ -201,9 +202,9 @@ fn read(
         .step(g.valve_regressor(x, pa, pb, opening).dot(&est.valve));
     let product = w.product.step(taken * passed);
     let energy = w.energy.step(passed * passed);
-    let full = g
-        .valve_regressor(x, g.return_pressure, g.return_pressure, 1.0)
-        .dot(&est.valve);
+    // The flow into chamber A at full opening from an empty chamber: the scale of the valve.
+    let full = nu(g.supply_pressure - g.return_pressure, g.transition_pressure) / g.heights(x).0
+        * est.valve[0];
     let (low, high) = v.pressures;
     let clear = [pa, pb].iter().all(|&p| p > low && p < high);
     if !(clear && energy > (settings.excitation * full).powi(2)) {
