@@ -212,14 +212,16 @@ def closed_loop(
     estimates: tuple[str, ...] = ("object.mass_estimate",),
     frozen: tuple[str, range] | None = None,
     zeroed: tuple[list[str], range] | None = None,
+    messages: list[tuple[int, str]] | None = None,
 ) -> dict[str, np.ndarray]:
     """Plant and controller FMUs wired as the closed loop: each period, the readings go to the
     controller, its step gives the commands for the period, the plant steps under them. A
     `frozen` (reading, periods) hands the controller that reading as it was at the first of the
     periods, over them (an `encoder_freeze` fault's); a `zeroed` (readings, periods) hands it
-    zeros for them (a `wrist_dropout` fault's)."""
+    zeros for them (a `wrist_dropout` fault's). Given `messages`, the controller logs and its
+    logger's (status, text) are appended there."""
     plant = Slave(plant_fmu, folder, "plant")
-    control = Slave(controller_fmu, folder, controller_fmu.stem)
+    control = Slave(controller_fmu, folder, controller_fmu.stem, logging=messages is not None)
     plant.start()
     control.start()
     logged = {
@@ -258,6 +260,8 @@ def closed_loop(
         plant.step()
     plant.close()
     control.close()
+    if messages is not None:
+        messages.extend(control.messages)
     return out
 
 
@@ -304,9 +308,19 @@ def test_the_controller_fmu_s_monitor_flags_a_frozen_encoder_input_within_20_ms(
         "cmc", progress=False
     )
     ticks = len(run.arrays["time"])
+    messages: list[tuple[int, str]] = []
     out = closed_loop(
-        fmus["plant"], fmus["cmc"], tmp_path, ticks, frozen=("arm1.J2.angle", range(4000, 4100))
+        fmus["plant"],
+        fmus["cmc"],
+        tmp_path,
+        ticks,
+        frozen=("arm1.J2.angle", range(4000, 4100)),
+        messages=messages,
     )
+    # The flag reaches the importer's logger as it is raised: one fmi2Warning, naming the reading.
+    (warning,) = [text for status, text in messages if status == 1]
+    assert "at 4.010 s arm 1 J2 encoder stopped changing" in warning, warning
+    assert "still flagged" in warning and not [text for status, text in messages if status > 1]
     flagged = np.flatnonzero(out["flags"].any(axis=1))
     assert 4010 <= flagged[0] <= 4020, flagged[0]
     assert set(np.flatnonzero(out["flags"].any(axis=0))) == {FLAGS.index("arm1.J2.sensor_flag")}

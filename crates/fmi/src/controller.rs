@@ -79,6 +79,10 @@ pub struct ControllerFmu {
     monitor: Option<RunMonitor>,
     flags: [[f64; DOF]; 2],
     wrist_flags: [f64; 2],
+    /// The monitor's warnings as last reported, and those raised since, for the logger. Not
+    /// in the FMU state's bits: after a state is set, a flag raised again may be reported again.
+    reported: Vec<String>,
+    pending: Vec<String>,
 }
 
 impl Clone for ControllerFmu {
@@ -103,6 +107,8 @@ impl Clone for ControllerFmu {
             monitor: self.monitor.clone(),
             flags: self.flags,
             wrist_flags: self.wrist_flags,
+            reported: self.reported.clone(),
+            pending: self.pending.clone(),
         }
     }
 }
@@ -157,6 +163,8 @@ impl ControllerFmu {
             monitor: RunMonitor::of(&setup),
             flags: [[0.0; DOF]; 2],
             wrist_flags: [0.0; 2],
+            reported: Vec::new(),
+            pending: Vec::new(),
             dt: machine.dt,
             path: setup.path().clone(),
             machine,
@@ -261,6 +269,7 @@ impl Slave for ControllerFmu {
         let t = self.ticks as f64 * self.dt;
         let desired = self.path.at(t);
         let m = self.readings;
+        let raised = self.monitor.as_ref().map(RunMonitor::raised);
         // A DualTick, the monitored tick's.
         let mut out = Default::default();
         sensor_monitor::tick(
@@ -275,6 +284,14 @@ impl Slave for ControllerFmu {
         if let Some(monitor) = &self.monitor {
             self.flags = monitor.flags();
             self.wrist_flags = monitor.wrist_flags();
+            if Some(monitor.raised()) != raised {
+                let now = monitor.warnings();
+                let new = now.iter().filter(|w| !self.reported.contains(w));
+                // A machine's run has no end yet: what the run's warnings call its end is now.
+                self.pending
+                    .extend(new.map(|w| w.replace("until the end of the run", "still flagged")));
+                self.reported = now;
+            }
         }
         self.desired[..3].copy_from_slice(desired.position.as_slice());
         self.desired[3..].copy_from_slice(&quaternion_wxyz(&desired.rotation));
@@ -286,6 +303,10 @@ impl Slave for ControllerFmu {
         self.log.clear_rows();
         self.ticks += 1;
         Ok(())
+    }
+
+    fn take_warnings(&mut self) -> Vec<String> {
+        std::mem::take(&mut self.pending)
     }
 
     fn boxed_clone(&self) -> Box<dyn Slave> {

@@ -85,10 +85,10 @@ fn log_to(
     message: &str,
 ) {
     let Some(logger) = logger else { return };
-    let category = if status >= ERROR {
-        c"logStatusError"
-    } else {
-        c"logAll"
+    let category = match status {
+        ERROR.. => c"logStatusError",
+        WARNING => c"logStatusWarning",
+        _ => c"logAll",
     };
     // The message is the format itself, its '%' doubled: a logger that formats prints it as
     // is, and one that does not (fmpy declares no variadic arguments) still gets the text.
@@ -169,6 +169,9 @@ impl Instance {
                 return self.error(&e);
             }
             self.ticks += 1;
+            for w in self.fmu.slave.take_warnings() {
+                self.log(WARNING, &w);
+            }
         }
         OK
     }

@@ -32,6 +32,11 @@ pub trait Slave: Send {
     /// Visits every port in value-reference order, each group with its causality: the inputs
     /// and the parameters as held (a visit may write them), the outputs as computed now.
     fn visit(&mut self, v: &mut GroupVisitor<'_>);
+    /// The warnings its steps raised since the last call, for the importer's logger (the
+    /// controller FMU's sensor monitor: each flag as it is raised).
+    fn take_warnings(&mut self) -> Vec<String> {
+        Vec::new()
+    }
     /// The interval its inputs are clipped to, if any.
     fn input_range(&self) -> Option<(f64, f64)> {
         None

@@ -318,6 +318,15 @@ impl<const ARMS: usize> RunMonitor<ARMS> {
         &self.records
     }
 
+    /// How many flags it has raised so far, every reading's and valve's: a count that grows
+    /// when a step raises one, so that a caller can tell without building the warnings.
+    pub fn raised(&self) -> usize {
+        let joints = self.records.iter().flatten().flatten();
+        let valves = self.valves.records.iter().flatten();
+        let wrists = self.wrists.iter().flat_map(|w| &w.records);
+        joints.chain(valves).chain(wrists).map(|r| r.raised).sum()
+    }
+
     /// What the valve check did on each joint so far (arm 1 first): its record and the product
     /// of the valve's rescalings.
     pub fn valve_records(&self) -> [[(JointRecord, f64); DOF]; ARMS] {
