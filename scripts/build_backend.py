@@ -8,6 +8,10 @@ then gains what maturin's one cargo build cannot give it:
   python/dualarm/_native.py loads in the place of `_core` on a CPU that runs it. Both give the same
   numbers bit for bit (tests/test_native.py).
 
+Its sdist is maturin's with the Cargo.lock of the workspace maturin writes into it: maturin keeps
+the crates the bindings build from and drops the others (the benchmarks) from the members, and the
+lock of the whole workspace would then need updating, which the `--locked` builds refuse.
+
 `DUALARM_PORTABLE_ONLY=1` leaves out the second core: the same results, in a build about a third
 shorter. An editable install (`pip install -e .`, `maturin develop`) is maturin's alone: the
 portable core and no FMU library.
@@ -17,10 +21,13 @@ from __future__ import annotations
 
 import base64
 import hashlib
+import io
 import json
 import os
 import subprocess
 import sys
+import tarfile
+import tempfile
 import zipfile
 from collections.abc import Mapping
 from pathlib import Path
@@ -29,7 +36,6 @@ from typing import Any
 import maturin
 from maturin import (
     build_editable,
-    build_sdist,
     get_requires_for_build_editable,
     get_requires_for_build_sdist,
     get_requires_for_build_wheel,
@@ -60,6 +66,43 @@ def build_wheel(
     name = maturin.build_wheel(wheel_directory, config_settings, metadata_directory)
     complete(Path(wheel_directory) / name)
     return name
+
+
+def build_sdist(sdist_directory: str, config_settings: Mapping[str, Any] | None = None) -> str:
+    """PEP 517's hook: maturin's sdist, its Cargo.lock that of the workspace it holds."""
+    name = maturin.build_sdist(sdist_directory, config_settings)
+    prune_lock(Path(sdist_directory) / name)
+    return name
+
+
+def prune_lock(sdist: Path) -> None:
+    """Rewrites the Cargo.lock of `sdist` (a .tar.gz) for the workspace in it: cargo, offline and
+    unlocked, drops the packages no member needs and keeps every other's pinned version."""
+    with tempfile.TemporaryDirectory(prefix="dualarm-sdist-") as tmp:
+        with tarfile.open(sdist) as src:
+            members = src.getmembers()
+            lock = next(
+                m for m in members if m.name.count("/") == 1 and m.name.endswith("/Cargo.lock")
+            )
+            src.extractall(tmp, filter="data")
+        root = Path(tmp) / lock.name.split("/")[0]
+        subprocess.run(
+            ["cargo", "metadata", "--format-version", "1", "--offline"],
+            cwd=root,
+            check=True,
+            stdout=subprocess.DEVNULL,
+        )
+        pruned = (root / "Cargo.lock").read_bytes()
+        rebuilt = sdist.with_suffix(".tmp")
+        with tarfile.open(sdist) as src, tarfile.open(rebuilt, "w:gz", format=src.format) as dst:
+            for m in members:
+                if m.name == lock.name:
+                    m.size = len(pruned)
+                    dst.addfile(m, io.BytesIO(pruned))
+                else:
+                    dst.addfile(m, src.extractfile(m) if m.isfile() else None)
+        rebuilt.replace(sdist)
+    print(f"pruned the Cargo.lock of {sdist.name} to its workspace")
 
 
 def complete(wheel: Path) -> None:
