@@ -12,23 +12,23 @@
 //!
 //! with u_v the spool's position half-way through the period, from the valve model's spool driven
 //! by the commands (its 30 Hz lag alone would otherwise read as a flow error at every fast change
-//! of the command). A worn, clogged or partly blocked valve passes less than its model at every opening, and k̂
-//! falls below one by as much, whatever the motion. While the valve opens far enough for the ratio
-//! to be read (⟨d²⟩ above [`ValveCheckSettings::excitation`] of the full opening's flow, squared)
-//! and both chambers lie clear of cavitation and relief (where the plant's flows leave the
-//! relation), a k̂ below one by more than [`ValveCheckSettings::threshold`] for
+//! of the command). A worn, clogged or partly blocked valve passes less than its model at every
+//! opening, and k̂ falls below one by as much, whatever the motion. While the valve opens far
+//! enough for the ratio to be read (⟨d²⟩ above [`ValveCheckSettings::excitation`] of the full
+//! opening's flow, squared) and both chambers lie clear of cavitation and relief (where the plant's
+//! flows leave the relation), a k̂ below one by more than [`ValveCheckSettings::threshold`] for
 //! [`ValveCheckSettings::ticks`] periods in a row rescales θ̂_v by k̂: the inverse valve map asks
-//! for the opening the valve needs now, where the gradient law of θ̂_v (§2.2) would take seconds
-//! to learn it. The averages are rescaled with θ̂_v, so that the ratio reads one again at once.
-//! The valve is flagged while the product of its rescalings is below one by more than half the
+//! for the opening the valve needs now, where the gradient law of θ̂_v (§2.2) would take seconds to
+//! learn it. The averages are rescaled with θ̂_v, so that the ratio reads one again at once. The
+//! valve is flagged while the product of its rescalings is below one by more than half the
 //! threshold; a flagged valve is followed closely (rescaled whenever k̂ is off one by more than a
 //! quarter of the threshold, that long), up to where it started, so that one that recovers is
-//! handed back to its model. While flagged, θ̂_v is the check's alone: the gradient law's update
-//! of the period is undone, since it learns the loss over seconds and would carry what it learnt
-//! past the valve's recovery. Only a loss is checked for: in a fast change of the commands (the
-//! velocity step of `paper`) the ratio reads up to 1.3, where the model's orifice and the
-//! chambers' compressibility part ways, and more flow than modelled is what the gradient law
-//! learns anyway.
+//! handed back to its model. While flagged, the actuator's estimates are the check's alone: the
+//! period's gradient updates of θ̂_f, θ̂_d and θ̂_v are undone, since their signal is the force
+//! error the loss makes, and what they learnt from it would outlast the valve's recovery. Only a
+//! loss is checked for: in a fast change of the commands (the velocity step of `paper`) the ratio
+//! reads up to 1.3, where the model's orifice and the chambers' compressibility part ways, and more
+//! flow than modelled is what the gradient law learns anyway.
 
 use crate::filters::{Biquad, FirstOrder};
 use crate::hydraulic_control::{ActuatorEstimates, ActuatorGeometry};
@@ -39,7 +39,7 @@ use dualarm_hydraulics::{Actuator, SpoolMotion};
 /// Thresholds of the valve check (the scenario's `[monitor]` table).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ValveCheckSettings {
-    /// Largest |k̂ − 1| of a valve that agrees with its model.
+    /// Largest loss 1 − k̂ of a valve that agrees with its model.
     pub threshold: f64,
     /// Periods in a row k̂ must stay beyond the threshold.
     pub ticks: u32,

@@ -316,7 +316,7 @@ pub struct MonitorSpec {
     /// Largest force (N) by which a dead wrist reading may differ from its replacement when it
     /// is handed back.
     pub wrist_threshold: f64,
-    /// Largest departure of a valve's flow from its model, as a fraction (docs/theory.md §2.7).
+    /// Largest loss of a valve's flow against its model, as a fraction (docs/theory.md §2.7).
     pub valve_threshold: f64,
     /// The smallest RMS model flow a valve's ratio is read at, as a fraction of its full
     /// opening's.
