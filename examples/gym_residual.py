@@ -32,7 +32,11 @@ TERMINATED_PENALTY = 1e4
 
 def scenario(duration: float | None) -> dualarm.Scenario:
     """`paper` with the fault, shortened to `duration` seconds when given."""
-    s = dualarm.Scenario.from_toml(f'extends = "paper"\n[[faults]]\n{FAULT}\n')
+    # Without the valve check, which rescales the lossy valve's model 47 ms in (docs/theory.md
+    # §2.7): the residual is to learn what a machine without it leaves to CMC's gradient laws.
+    s = dualarm.Scenario.from_toml(
+        f'extends = "paper"\n[monitor]\nvalve_check = false\n[[faults]]\n{FAULT}\n'
+    )
     return s.with_overrides({"trajectory.duration": duration}) if duration else s
 
 

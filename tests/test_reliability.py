@@ -193,13 +193,22 @@ def test_a_run_that_goes_wrong_without_stopping_warns(tmp_path: Path, capsys) ->
     args = ["run", "paper", "--no-plots", "--out", str(out), "--set", "object.mass=4000"]
     assert main([*args, "--set", "trajectory.duration=1.0"]) == 0
     assert "warning: the valves saturated" in capsys.readouterr().out
-    # And the sensor monitor's two: the overloaded machine's start moves each J7 vane chamber's
-    # pressure increment by 115 bar in its second period, beyond the pressure check's 10 bar
-    # (docs/theory.md §2.6: the check assumes a machine within its envelope).
+    # And the sensor monitor's: the overloaded machine's start moves each J7 vane chamber's
+    # pressure increment by 115 bar in its second period, beyond the pressure check's 10 bar, and
+    # its J6 and J7 valves, saturated, pass 69-80 % of their models' flows for 10 periods from
+    # 0.66 s on (docs/theory.md §2.6 and §2.7: the checks assume a machine within its envelope).
     warnings = json.loads((out / "metrics.json").read_text())["warnings"]
     monitor = [w for w in warnings if w.startswith("sensor monitor")]
-    assert len(warnings) == 5 and len(monitor) == 2
-    assert all(" J7 chamber " in w and "at 0.002 s" in w for w in monitor)
+    chambers = [w for w in monitor if " J7 chamber " in w and "at 0.002 s" in w]
+    valves = [w for w in monitor if " valve passed " in w]
+    assert len(chambers) == 2 and len(monitor) == len(chambers) + len(valves)
+    assert sorted(w.split(" valve ")[0][-8:] for w in valves) == [
+        "arm 1 J6",
+        "arm 1 J7",
+        "arm 2 J6",
+        "arm 2 J7",
+    ]
+    assert len(warnings) == 3 + len(monitor)
 
 
 def test_scenario_errors_are_value_errors_of_the_package_family() -> None:

@@ -95,6 +95,7 @@ pub struct RunMonitor<const ARMS: usize = 2> {
 /// the watches and what each valve's check did.
 #[derive(Clone, Debug)]
 struct ValveMonitor<const ARMS: usize> {
+    enabled: bool,
     settings: ValveCheckSettings,
     models: [[ValveModel; DOF]; ARMS],
     watch: [[ValveWatch; DOF]; ARMS],
@@ -156,6 +157,7 @@ impl<const ARMS: usize> RunMonitor<ARMS> {
             averaging: spec.valve_averaging,
         };
         let valves = ValveMonitor {
+            enabled: spec.valve_check,
             settings,
             models: std::array::from_fn(|i| {
                 arms[i].actuators.map(|a| ValveModel::of(&a.model, dt))
@@ -193,6 +195,9 @@ impl<const ARMS: usize> RunMonitor<ARMS> {
         ticks: [&ArmTick; ARMS],
     ) {
         let v = &mut self.valves;
+        if !v.enabled {
+            return;
+        }
         for arm in 0..ARMS {
             for j in 0..DOF {
                 let w = &mut v.watch[arm][j];
@@ -518,6 +523,7 @@ impl<const ARMS: usize> ValveMonitor<ARMS> {
                     visit_f64(v, &name(f), x);
                 }
                 visit_u32(v, &name("beyond"), &mut w.beyond);
+                visit_u32(v, &name("clear"), &mut w.clear);
                 let mut held = w.held.is_some();
                 visit_flag(v, &name("held"), &mut held);
                 let mut e = w.held.unwrap_or(ActuatorEstimates {

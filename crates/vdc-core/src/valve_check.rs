@@ -15,8 +15,8 @@
 //! of the command). A worn, clogged or partly blocked valve passes less than its model at every
 //! opening, and k̂ falls below one by as much, whatever the motion. While the valve opens far
 //! enough for the ratio to be read (⟨d²⟩ above [`ValveCheckSettings::excitation`] of the full
-//! opening's flow, squared) and both chambers lie clear of cavitation and relief (where the plant's
-//! flows leave the relation), a k̂ below one by more than [`ValveCheckSettings::threshold`] for
+//! opening's flow, squared) and both chambers have lain clear of cavitation and relief for three
+//! of the averages' time constants (where the plant's flows leave the relation), a k̂ below one by more than [`ValveCheckSettings::threshold`] for
 //! [`ValveCheckSettings::ticks`] periods in a row rescales θ̂_v by k̂: the inverse valve map asks
 //! for the opening the valve needs now, where the gradient law of θ̂_v (§2.2) would take seconds to
 //! learn it. The averages are rescaled with θ̂_v, so that the ratio reads one again at once. The
@@ -62,6 +62,8 @@ pub struct ValveModel {
     /// The chamber pressures (Pa) between which the ratio is read: a twentieth of the supply
     /// clear of cavitation and of the relief valve's setting.
     pub pressures: (f64, f64),
+    /// The sampling period (s).
+    pub period: f64,
 }
 
 impl ValveModel {
@@ -75,6 +77,7 @@ impl ValveModel {
                 a.chambers.fluid.cavitation_pressure + margin,
                 a.chambers.relief.pressure - margin,
             ),
+            period: dt,
         }
     }
 }
@@ -98,6 +101,8 @@ pub struct ValveWatch {
     pub spool: SpoolState,
     /// Periods in a row k̂ has been beyond the threshold.
     pub beyond: u32,
+    /// Periods in a row both chambers have been clear of cavitation and relief.
+    pub clear: u32,
     /// The last k̂ read (1 before the first).
     pub ratio: f64,
     /// The product of the rescalings so far.
@@ -120,6 +125,7 @@ impl ValveWatch {
             command: None,
             spool: SpoolState::default(),
             beyond: 0,
+            clear: 0,
             ratio: 1.0,
             scale: 1.0,
             held: None,
@@ -206,8 +212,14 @@ fn read(
     let full = nu(g.supply_pressure - g.return_pressure, g.transition_pressure) / g.heights(x).0
         * est.valve[0];
     let (low, high) = v.pressures;
-    let clear = [pa, pb].iter().all(|&p| p > low && p < high);
-    if !(clear && energy > (settings.excitation * full).powi(2)) {
+    w.clear = if [pa, pb].iter().all(|&p| p > low && p < high) {
+        w.clear.saturating_add(1)
+    } else {
+        0
+    };
+    // The averages remember about three time constants: read them once that long is clear.
+    let settled = f64::from(w.clear) * v.period >= 3.0 * settings.averaging;
+    if !(settled && energy > (settings.excitation * full).powi(2)) {
         w.beyond = 0;
         return ValveCheck::Unread;
     }

@@ -363,6 +363,16 @@ pub const KEYS: &[Key] = &[
          replacement to be handed back at once (otherwise after a freeze window of changes).",
     ),
     key(
+        "monitor.valve_check",
+        "boolean",
+        "",
+        Some("true"),
+        Other("true or false"),
+        "Check each valve's flow against the flows its chambers took after every tick, and \
+         rescale the model of one that passes less (docs/theory.md §2.7); false leaves the \
+         valves to the controller's gradient laws.",
+    ),
+    key(
         "monitor.valve_threshold",
         "number",
         "1",

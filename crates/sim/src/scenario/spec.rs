@@ -316,6 +316,8 @@ pub struct MonitorSpec {
     /// Largest force (N) by which a dead wrist reading may differ from its replacement when it
     /// is handed back.
     pub wrist_threshold: f64,
+    /// Whether the monitor checks the valves too.
+    pub valve_check: bool,
     /// Largest loss of a valve's flow against its model, as a fraction (docs/theory.md §2.7).
     pub valve_threshold: f64,
     /// The smallest RMS model flow a valve's ratio is read at, as a fraction of its full
@@ -352,6 +354,7 @@ impl Default for MonitorSpec {
             freeze_motion: 1e-4,
             pressure_threshold: 1e6,
             wrist_threshold: 200.0,
+            valve_check: true,
             valve_threshold: 0.2,
             valve_excitation: 0.02,
             valve_cutoff_hz: 24.0,
