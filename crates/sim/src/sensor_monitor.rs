@@ -149,6 +149,9 @@ impl<const ARMS: usize> RunMonitor<ARMS> {
     /// The monitor `spec` describes over `arms` (arm 1 first), sampled every `dt`; `None` when
     /// it is off.
     pub fn new(spec: &MonitorSpec, arms: [ArmSetup; ARMS], dt: f64) -> Option<Self> {
+        if !spec.enabled {
+            return None;
+        }
         let settings = ValveCheckSettings {
             threshold: spec.valve_threshold,
             ticks: spec.freeze_ticks,
@@ -165,7 +168,7 @@ impl<const ARMS: usize> RunMonitor<ARMS> {
             watch: [[ValveWatch::new(&settings, dt); DOF]; ARMS],
             records: [[JointRecord::default(); DOF]; ARMS],
         };
-        spec.enabled.then(|| Self {
+        Some(Self {
             monitor: SensorMonitor {
                 arms,
                 settings: MonitorSettings {

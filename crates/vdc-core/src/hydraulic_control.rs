@@ -72,6 +72,15 @@ impl ActuatorGeometry {
         }
     }
 
+    /// This geometry fed by the supply pressure `supply` (Pa): the valve's flow follows the supply
+    /// the machine has, not the one it was built for (docs/theory.md §2.5).
+    pub fn with_supply(&self, supply: f64) -> Self {
+        Self {
+            supply_pressure: supply,
+            ..*self
+        }
+    }
+
     /// (h_a, h_b) = (V_0a/A_a + x, V_0b/A_b + s_p − x): chamber volumes per area.
     pub(crate) fn heights(&self, x: f64) -> (f64, f64) {
         (
@@ -267,12 +276,8 @@ impl ActuatorController {
         input: &ActuatorInputs,
         dt: f64,
     ) -> ActuatorOutputs {
-        // The valve's flow follows the supply the machine has, not the one it was built for: a
-        // sagging supply met with the nominal p_S asks too little opening (docs/theory.md §2.5).
-        let g = &ActuatorGeometry {
-            supply_pressure: input.supply,
-            ..self.geometry
-        };
+        // A sagging supply met with the nominal p_S asks too little opening.
+        let g = &self.geometry.with_supply(input.supply);
         let (x, xdot, pa, pb) = (input.x, input.xdot, input.pa, input.pb);
         let est = &mut state.estimates;
         let f_p = g.area_a * pa - g.area_b * pb;

@@ -188,10 +188,7 @@ fn read(
     est: &mut ActuatorEstimates,
     command: f64,
 ) -> ValveCheck {
-    let g = ActuatorGeometry {
-        supply_pressure: supply,
-        ..v.geometry
-    };
+    let g = v.geometry.with_supply(supply);
     let force_rate = w.force_rate.step(g.area_a * pa - g.area_b * pb);
     let xdot = w.stroke_rate.step(x);
     let taken = g
