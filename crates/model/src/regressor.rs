@@ -61,68 +61,91 @@ impl RigidBody {
     }
 }
 
-/// Y(V_r, V̇_r, ω, g) of docs/theory.md §1.4, written out entry by entry.
-pub fn regressor(vr: &Twist, dvr: &Twist, omega: &Vector3<f64>, g: &Vector3<f64>) -> Regressor {
+/// The entries of Y(V_r, V̇_r, ω, g) that are not identically zero, in [`STRUCTURE`]'s order
+/// (column by column), written out one by one (docs/theory.md §1.4).
+#[inline(always)]
+fn entries(vr: &Twist, dvr: &Twist, omega: &Vector3<f64>, g: &Vector3<f64>) -> [f64; 42] {
     let (vrx, vry, vrz, wrx, wry, wrz) = (vr[0], vr[1], vr[2], vr[3], vr[4], vr[5]);
     let (ax, ay, az, dwx, dwy, dwz) = (dvr[0], dvr[1], dvr[2], dvr[3], dvr[4], dvr[5]);
     let (wx, wy, wz) = (omega.x, omega.y, omega.z);
-    let mut y = Regressor::zeros();
     let y11 = ax + g.x - vry * wz + vrz * wy;
     let y21 = ay + g.y + vrx * wz - vrz * wx;
     let y31 = az + g.z - vrx * wy + vry * wx;
-    let set = |y: &mut Regressor, r: usize, c: usize, v: f64| y[(r - 1, c - 1)] = v;
-    set(&mut y, 1, 1, y11);
-    set(&mut y, 1, 2, -wry * wy - wrz * wz);
-    set(&mut y, 1, 3, -dwz + wrx * wy);
-    set(&mut y, 1, 4, dwy + wrx * wz);
-    set(&mut y, 2, 1, y21);
-    set(&mut y, 2, 2, dwz + wry * wx);
-    set(&mut y, 2, 3, -wrx * wx - wrz * wz);
-    set(&mut y, 2, 4, -dwx + wry * wz);
-    set(&mut y, 3, 1, y31);
-    set(&mut y, 3, 2, -dwy + wrz * wx);
-    set(&mut y, 3, 3, dwx + wrz * wy);
-    set(&mut y, 3, 4, -wrx * wx - wry * wy);
-    set(&mut y, 4, 3, y31);
-    set(&mut y, 4, 4, -y21);
-    set(&mut y, 4, 6, dwx + wrz * wy);
-    set(&mut y, 4, 7, dwx - wry * wz);
-    set(&mut y, 4, 8, -dwy + wrz * wx);
-    set(&mut y, 4, 9, -dwz - wry * wx);
-    set(&mut y, 4, 10, -wry * wy + wrz * wz);
-    set(&mut y, 4, 11, dwx - wry * wz + wrz * wy);
-    set(&mut y, 4, 12, -wry * wz);
-    set(&mut y, 4, 13, wrz * wy);
-    set(&mut y, 5, 2, -y31);
-    set(&mut y, 5, 4, y11);
-    set(&mut y, 5, 5, dwy - wrz * wx);
-    set(&mut y, 5, 7, dwy + wrx * wz);
-    set(&mut y, 5, 8, -dwx - wrz * wy);
-    set(&mut y, 5, 9, wrx * wx - wrz * wz);
-    set(&mut y, 5, 10, -dwz + wrx * wy);
-    set(&mut y, 5, 11, wrx * wz);
-    set(&mut y, 5, 12, dwy + wrx * wz - wrz * wx);
-    set(&mut y, 5, 13, -wrz * wx);
-    set(&mut y, 6, 2, y21);
-    set(&mut y, 6, 3, -y11);
-    set(&mut y, 6, 5, dwz + wry * wx);
-    set(&mut y, 6, 6, dwz - wrx * wy);
-    set(&mut y, 6, 8, -wrx * wx + wry * wy);
-    set(&mut y, 6, 9, -dwx + wry * wz);
-    set(&mut y, 6, 10, -dwy - wrx * wz);
-    set(&mut y, 6, 11, -wrx * wy);
-    set(&mut y, 6, 12, wry * wx);
-    set(&mut y, 6, 13, dwz - wrx * wy + wry * wx);
+    [
+        // column 1: m
+        y11,
+        y21,
+        y31,
+        // column 2: m r_x
+        -wry * wy - wrz * wz,
+        dwz + wry * wx,
+        -dwy + wrz * wx,
+        -y31,
+        y21,
+        // column 3: m r_y
+        -dwz + wrx * wy,
+        -wrx * wx - wrz * wz,
+        dwx + wrz * wy,
+        y31,
+        -y11,
+        // column 4: m r_z
+        dwy + wrx * wz,
+        -dwx + wry * wz,
+        -wrx * wx - wry * wy,
+        -y21,
+        y11,
+        // column 5: m r_x²
+        dwy - wrz * wx,
+        dwz + wry * wx,
+        // column 6: m r_y²
+        dwx + wrz * wy,
+        dwz - wrx * wy,
+        // column 7: m r_z²
+        dwx - wry * wz,
+        dwy + wrx * wz,
+        // column 8: m r_x r_y − I_xy
+        -dwy + wrz * wx,
+        -dwx - wrz * wy,
+        -wrx * wx + wry * wy,
+        // column 9: m r_x r_z − I_xz
+        -dwz - wry * wx,
+        wrx * wx - wrz * wz,
+        -dwx + wry * wz,
+        // column 10: m r_y r_z − I_yz
+        -wry * wy + wrz * wz,
+        -dwz + wrx * wy,
+        -dwy - wrx * wz,
+        // column 11: I_xx
+        dwx - wry * wz + wrz * wy,
+        wrx * wz,
+        -wrx * wy,
+        // column 12: I_yy
+        -wry * wz,
+        dwy + wrx * wz - wrz * wx,
+        wry * wx,
+        // column 13: I_zz
+        wrz * wy,
+        -wrz * wx,
+        dwz - wrx * wy + wry * wx,
+    ]
+}
+
+/// Y(V_r, V̇_r, ω, g) of docs/theory.md §1.4.
+pub fn regressor(vr: &Twist, dvr: &Twist, omega: &Vector3<f64>, g: &Vector3<f64>) -> Regressor {
+    let mut y = Regressor::zeros();
+    for (&(r, c), v) in STRUCTURE.iter().zip(entries(vr, dvr, omega, g)) {
+        y[(r, c)] = v;
+    }
     y
 }
 
-/// Y θ and Yᵀ e over the entries of [`regressor`] that are not identically zero, listed once
-/// column by column: each sum takes its terms in the order a dense product does, so the numbers
-/// are the dense products', from 42 multiplications instead of 78. Written out with literal
-/// indices, the sums stay in registers (a loop over a table of the indices ran the whole arm
-/// tick slower than the dense products).
+/// Y θ and Yᵀ e, of a built regressor or of its entries as they are computed, over the entries
+/// of [`regressor`] that are not identically zero, listed once column by column: each sum takes its
+/// terms in the order a dense product does, so the numbers are the dense products', from 42
+/// multiplications instead of 78. Written out with literal indices, the sums stay in registers
+/// (a loop over a table of the indices ran the whole arm tick slower than the dense products).
 macro_rules! over_structure {
-    ($(($r:literal, $c:literal)),* $(,)?) => {
+    ($(($k:literal, $r:literal, $c:literal)),* $(,)?) => {
         /// The entries (row, column) of [`regressor`] that are not identically zero, column by
         /// column: 42 of its 78.
         pub const STRUCTURE: [(usize, usize); 42] = [$(($r, $c)),*];
@@ -142,50 +165,70 @@ macro_rules! over_structure {
             $(s[$c] += y[($r, $c)] * e[$r];)*
             s
         }
+
+        /// (Y θ, Yᵀ e) for Y = [`regressor`]`(vr, dvr, omega, g)` without building Y: each entry
+        /// used where it is computed, the numbers [`regressor_times`]' and
+        /// [`regressor_transpose_times`]' bit for bit. Eq. (21)'s two uses of one body's Y per
+        /// tick, which a 6 × 13 matrix written and read back made a fifth of the arm's tick.
+        pub fn regressor_products(
+            vr: &Twist,
+            dvr: &Twist,
+            omega: &Vector3<f64>,
+            g: &Vector3<f64>,
+            theta: &Parameters,
+            e: &Twist,
+        ) -> (Wrench, Parameters) {
+            let y = entries(vr, dvr, omega, g);
+            let mut f = Wrench::zeros();
+            $(f[$r] += y[$k] * theta[$c];)*
+            let mut s = Parameters::zeros();
+            $(s[$c] += y[$k] * e[$r];)*
+            (f, s)
+        }
     };
 }
 
 over_structure!(
-    (0, 0),
-    (1, 0),
-    (2, 0),
-    (0, 1),
-    (1, 1),
-    (2, 1),
-    (4, 1),
-    (5, 1),
-    (0, 2),
-    (1, 2),
-    (2, 2),
-    (3, 2),
-    (5, 2),
-    (0, 3),
-    (1, 3),
-    (2, 3),
-    (3, 3),
-    (4, 3),
-    (4, 4),
-    (5, 4),
-    (3, 5),
-    (5, 5),
-    (3, 6),
-    (4, 6),
-    (3, 7),
-    (4, 7),
-    (5, 7),
-    (3, 8),
-    (4, 8),
-    (5, 8),
-    (3, 9),
-    (4, 9),
-    (5, 9),
-    (3, 10),
-    (4, 10),
-    (5, 10),
-    (3, 11),
-    (4, 11),
-    (5, 11),
-    (3, 12),
-    (4, 12),
-    (5, 12),
+    (0, 0, 0),
+    (1, 1, 0),
+    (2, 2, 0),
+    (3, 0, 1),
+    (4, 1, 1),
+    (5, 2, 1),
+    (6, 4, 1),
+    (7, 5, 1),
+    (8, 0, 2),
+    (9, 1, 2),
+    (10, 2, 2),
+    (11, 3, 2),
+    (12, 5, 2),
+    (13, 0, 3),
+    (14, 1, 3),
+    (15, 2, 3),
+    (16, 3, 3),
+    (17, 4, 3),
+    (18, 4, 4),
+    (19, 5, 4),
+    (20, 3, 5),
+    (21, 5, 5),
+    (22, 3, 6),
+    (23, 4, 6),
+    (24, 3, 7),
+    (25, 4, 7),
+    (26, 5, 7),
+    (27, 3, 8),
+    (28, 4, 8),
+    (29, 5, 8),
+    (30, 3, 9),
+    (31, 4, 9),
+    (32, 5, 9),
+    (33, 3, 10),
+    (34, 4, 10),
+    (35, 5, 10),
+    (36, 3, 11),
+    (37, 4, 11),
+    (38, 5, 11),
+    (39, 3, 12),
+    (40, 4, 12),
+    (41, 5, 12),
 );

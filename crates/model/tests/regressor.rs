@@ -4,7 +4,9 @@
 mod common;
 use common::Rng;
 use dualarm_model::RigidBody;
-use dualarm_model::regressor::{STRUCTURE, regressor, regressor_times, regressor_transpose_times};
+use dualarm_model::regressor::{
+    STRUCTURE, regressor, regressor_products, regressor_times, regressor_transpose_times,
+};
 use nalgebra::Vector6;
 
 fn twist(rng: &mut Rng) -> Vector6<f64> {
@@ -34,14 +36,16 @@ fn regressor_times_parameters_is_the_rigid_body_dynamics() {
 }
 
 /// The products over the regressor's structure equal the dense products (to the bit, but for the
-/// sign of an exactly zero sum), and every entry outside the structure is zero (an entry added to
-/// the regressor but not to the structure fails here).
+/// sign of an exactly zero sum), every entry outside the structure is zero (an entry added to
+/// the regressor but not to the structure fails here), and the products from the entries as they
+/// are computed are those of the built regressor, bit for bit.
 #[test]
 fn sparse_regressor_products_are_the_dense_ones() {
     let mut rng = Rng(0x5eed_0f5b_a25e);
     for _ in 0..200 {
         let (vr, dvr, g) = (twist(&mut rng), twist(&mut rng), rng.vector(9.81));
-        let y = regressor(&vr, &dvr, &rng.vector(1.0), &g);
+        let omega = rng.vector(1.0);
+        let y = regressor(&vr, &dvr, &omega, &g);
         let mut outside = y;
         for &(r, c) in &STRUCTURE {
             assert_ne!(y[(r, c)], 0.0, "({r}, {c}) is zero on random inputs");
@@ -52,6 +56,16 @@ fn sparse_regressor_products_are_the_dense_ones() {
         assert_eq!(regressor_times(&y, &theta), y * theta);
         let e = twist(&mut rng);
         assert_eq!(regressor_transpose_times(&y, &e), y.tr_mul(&e));
+        let (f, s) = regressor_products(&vr, &dvr, &omega, &g, &theta, &e);
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(
+            bits(f.as_slice()),
+            bits(regressor_times(&y, &theta).as_slice())
+        );
+        assert_eq!(
+            bits(s.as_slice()),
+            bits(regressor_transpose_times(&y, &e).as_slice())
+        );
     }
 }
 

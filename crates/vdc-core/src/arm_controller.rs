@@ -252,7 +252,8 @@ impl ArmController {
             }
             None => &state.bodies,
         };
-        let (net, signals) = required_net_forces(
+        let mut signals = [Parameters::zeros(); BODIES];
+        required_net_forces(
             &self.model,
             frames,
             &twist,
@@ -260,6 +261,8 @@ impl ArmController {
             &out.required_twist_rates,
             estimates,
             &self.body_gains,
+            &mut out.required_net_forces,
+            &mut signals,
         );
         for ((adaptation, estimate), s) in self
             .body_adaptation
@@ -269,14 +272,13 @@ impl ArmController {
         {
             adaptation.update(estimate, s, dt);
         }
-        let forces = backward_recursion(&self.model, frames, &net, tip);
+        let forces = backward_recursion(&self.model, frames, &out.required_net_forces, tip);
 
         out.joint_rates = qd;
         out.desired_angles = desired_angles;
         out.required_rates = qr;
         out.required_torques = forces.joint_torques;
         out.reference_residual = state.reference.residual;
-        out.required_net_forces = net;
         for j in 0..DOF {
             let l = lever(&self.model, j, &frames.triangles);
             let x = m.strokes[j];

@@ -3,7 +3,7 @@
 //! tip wrench (eq. 22); the object's pose and twist come from the arms' forward kinematics.
 
 use crate::arm_controller::{ArmController, ArmControllerState, ArmEstimates, FlangeCommand};
-use crate::dual_arm::{DualArmController, DualTick, estimate_object, flanges, quaternion};
+use crate::dual_arm::{DualArmController, DualTick, estimate_object, flanges, frames, quaternion};
 use crate::gains::ControllerSpec;
 use crate::nominal::{GainsError, Payload, arm_controller, object_controller};
 use crate::object_controller::{
@@ -58,7 +58,8 @@ impl CmcController {
         out: &mut DualTick,
     ) {
         let qd = [0, 1].map(|i| self.arms[i].joint_rates(&mut state.arms[i], &m[i]));
-        let (frames, k) = flanges(&self.arms, m);
+        let frames = frames(&self.arms, m);
+        let k = flanges(&self.arms, &frames);
         let o = estimate_object(&k, &qd, self.object.grasp_inverse());
         let arm_feedback = if self.arm_feedback {
             // c_i = λ J_i(q_i)(q_d,i − q_i) with the q_d this tick's q̇_r will use, moved to {O}.

@@ -58,16 +58,20 @@ impl DualTick {
     }
 }
 
-/// Each arm's body frames at the measured angles, and from them its flange pose and flange-axes
-/// Jacobian: the frames then serve the arm's own tick.
+/// Each arm's body frames at the measured angles: they serve the flanges' kinematics
+/// ([`flanges`]) and then the arm's own tick.
+pub(crate) fn frames(arms: &[ArmController; 2], m: &[ArmMeasurements; 2]) -> [BodyFrames; 2] {
+    // An array literal, not `map`, and returned alone: each frame (3 kB) is built in its place,
+    // not moved there.
+    [arms[0].model.frames(&m[0].q), arms[1].model.frames(&m[1].q)]
+}
+
+/// Each arm's flange pose and flange-axes Jacobian from its body `frames`.
 pub(crate) fn flanges(
     arms: &[ArmController; 2],
-    m: &[ArmMeasurements; 2],
-) -> ([BodyFrames; 2], [(Pose, Jacobian); 2]) {
-    // An array literal, not `map`: each frame (3 kB) is built in its place, not moved there.
-    let frames = [arms[0].model.frames(&m[0].q), arms[1].model.frames(&m[1].q)];
-    let flanges = [0, 1].map(|i| arms[i].model.flange_kinematics_at(&frames[i]));
-    (frames, flanges)
+    frames: &[BodyFrames; 2],
+) -> [(Pose, Jacobian); 2] {
+    [0, 1].map(|i| arms[i].model.flange_kinematics_at(&frames[i]))
 }
 
 /// The object's estimate from the flanges' kinematics `k`, the joint rates `qd` and {O} in each

@@ -6,7 +6,7 @@
 //! arm's do.
 
 use crate::arm_controller::{ArmController, ArmControllerState, ArmEstimates, FlangeCommand};
-use crate::dual_arm::{DualArmController, DualTick, estimate_object, flanges, quaternion};
+use crate::dual_arm::{DualArmController, DualTick, estimate_object, flanges, frames, quaternion};
 use crate::gains::ControllerSpec;
 use crate::nominal::{Payload, arm_controller, initial_object};
 use crate::object_controller::{ObjectDesired, ObjectTick};
@@ -48,7 +48,8 @@ impl PcController {
         out: &mut DualTick,
     ) {
         let qd = [0, 1].map(|i| self.arms[i].joint_rates(&mut state.arms[i], &m[i]));
-        let (frames, k) = flanges(&self.arms, m);
+        let frames = frames(&self.arms, m);
+        let k = flanges(&self.arms, &frames);
         let o = estimate_object(&k, &qd, &self.grasp.map(|g| g.inverse()));
         let target = Pose::new(desired.rotation, desired.position);
         out.object = ObjectTick::default();

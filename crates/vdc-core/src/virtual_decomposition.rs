@@ -16,15 +16,13 @@
 
 use dualarm_model::arm_model::{ArmModel, BODIES, BodyFrames};
 use dualarm_model::body_tree::{Axis, DOF, JointVector, wrench_to_parent};
-use dualarm_model::regressor::{Parameters, regressor, regressor_times, regressor_transpose_times};
+use dualarm_model::regressor::{Parameters, regressor_products};
 use dualarm_model::spatial::{Twist, Wrench};
 use nalgebra::{Vector3, Vector6};
 
 /// The required forces of one arm at one instant.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RequiredForces {
-    /// Required net force F*_r of each body, in its frame.
-    pub net: [Wrench; BODIES],
     /// Required force F_r transmitted into each body through its joint, in its frame.
     pub transmitted: [Wrench; BODIES],
     /// Required generalised force of each joint (N·m).
@@ -32,8 +30,10 @@ pub struct RequiredForces {
 }
 
 /// Eq. (21) for every body: F*_r,b = Y_b θ̂_b + K_b (V_r,b − V_b), with ω_b from the measured
-/// `twist` V_b, g_b from the body's pose in `frames` and K_b diagonal (`gains`, its diagonal).
-/// Returns the required net forces and the adaptation signals s_b = Y_bᵀ (V_r − V).
+/// `twist` V_b, g_b from the body's pose in `frames` and K_b diagonal (`gains`, its diagonal),
+/// written into `net`; each body's adaptation signal s_b = Y_bᵀ (V_r − V) is written into
+/// `signals`.
+#[allow(clippy::too_many_arguments)]
 pub fn required_net_forces(
     model: &ArmModel,
     frames: &BodyFrames,
@@ -42,20 +42,26 @@ pub fn required_net_forces(
     required_rate: &[Twist; BODIES],
     estimates: &[Parameters; BODIES],
     gains: &[Vector6<f64>; BODIES],
-) -> ([Wrench; BODIES], [Parameters; BODIES]) {
+    net: &mut [Wrench; BODIES],
+    signals: &mut [Parameters; BODIES],
+) {
     let g_up_base = -(model.base.rotation.inverse() * model.gravity);
-    let mut net = [Wrench::zeros(); BODIES];
-    let mut signals = [Parameters::zeros(); BODIES];
     for b in 0..BODIES {
         let v = &twist[b];
         let omega = Vector3::new(v[3], v[4], v[5]);
         let g = frames.pose[b].rotation.inverse() * g_up_base;
-        let y = regressor(&required[b], &required_rate[b], &omega, &g);
         let e = required[b] - v;
-        net[b] = regressor_times(&y, &estimates[b]) + gains[b].component_mul(&e);
-        signals[b] = regressor_transpose_times(&y, &e);
+        let (model_part, s) = regressor_products(
+            &required[b],
+            &required_rate[b],
+            &omega,
+            &g,
+            &estimates[b],
+            &e,
+        );
+        net[b] = model_part + gains[b].component_mul(&e);
+        signals[b] = s;
     }
-    (net, signals)
 }
 
 /// The backward recursion of §1.7 and the required joint torques, for required net forces `net`
@@ -95,7 +101,6 @@ pub fn backward_recursion(
         joint_torques[body.joint] += rate * along;
     }
     RequiredForces {
-        net: *net,
         transmitted,
         joint_torques,
     }

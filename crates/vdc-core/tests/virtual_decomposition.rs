@@ -7,9 +7,29 @@
 mod common;
 use common::{Rng, random_arm};
 use dualarm_model::arm_model::BODIES;
+use dualarm_model::arm_model::{ArmModel, BodyFrames};
+use dualarm_model::regressor::Parameters;
+use dualarm_model::spatial::Twist;
 use dualarm_model::{JointVector, Wrench};
 use dualarm_vdc_core::virtual_decomposition::{backward_recursion, required_net_forces};
-use nalgebra::Matrix6;
+use nalgebra::{Matrix6, Vector6};
+
+/// Eq. (21)'s required net forces and adaptation signals of every body, as new arrays.
+fn net_forces(
+    arm: &ArmModel,
+    frames: &BodyFrames,
+    twist: &[Twist; BODIES],
+    required: &[Twist; BODIES],
+    rate: &[Twist; BODIES],
+    theta: &[Parameters; BODIES],
+    gains: &[Vector6<f64>; BODIES],
+) -> ([Wrench; BODIES], [Parameters; BODIES]) {
+    let mut out = ([Wrench::zeros(); BODIES], [Parameters::zeros(); BODIES]);
+    required_net_forces(
+        arm, frames, twist, required, rate, theta, gains, &mut out.0, &mut out.1,
+    );
+    out
+}
 
 #[test]
 fn vdc_recursion_with_exact_parameters_is_the_inverse_dynamics() {
@@ -22,7 +42,7 @@ fn vdc_recursion_with_exact_parameters_is_the_inverse_dynamics() {
         let gains = [nalgebra::Vector6::repeat(5.0); BODIES];
         let f = arm.frames(&q);
         let v = &m.tree.twist;
-        let (net, _) = required_net_forces(&arm, &f, v, v, &m.tree.accel, &theta, &gains);
+        let (net, _) = net_forces(&arm, &f, v, v, &m.tree.accel, &theta, &gains);
         let tip = Wrench::new(120.0, -40.0, 900.0, 30.0, -15.0, 60.0);
         let vdc = backward_recursion(&arm, &f, &net, &tip).joint_torques;
         let id =
@@ -48,8 +68,8 @@ fn required_net_forces_are_linear_in_the_required_twist() {
     let mut required = m.tree.twist;
     required[4] += delta;
     let (f, twist) = (arm.frames(&q), &m.tree.twist);
-    let (net, s) = required_net_forces(&arm, &f, twist, &required, &m.tree.accel, &theta, &gains);
-    let (exact, s0) = required_net_forces(&arm, &f, twist, twist, &m.tree.accel, &theta, &gains);
+    let (net, s) = net_forces(&arm, &f, twist, &required, &m.tree.accel, &theta, &gains);
+    let (exact, s0) = net_forces(&arm, &f, twist, twist, &m.tree.accel, &theta, &gains);
     assert!(
         s0.iter().all(|s| s.norm() == 0.0),
         "no error, no adaptation"
