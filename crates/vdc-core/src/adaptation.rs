@@ -51,10 +51,14 @@ impl<const N: usize> Adaptation<N> {
     /// clipped ends too; elsewhere both are dt ρ s. So no parameter needs P's tests. (Two
     /// differences: a zero estimate held on a zero bound may come out as −0.0, and a frozen
     /// parameter, ρ = 0, on a bound turns an infinite signal into NaN where P gave 0.)
+    ///
+    /// The clip is written out rather than `f64::clamp`, whose check that the bounds are ordered
+    /// (they are, by [`Adaptation::around`]) cost a third of the step; its results are clamp's.
     pub fn update(&self, estimate: &mut SVector<f64, N>, s: &SVector<f64, N>, dt: f64) {
         for k in 0..N {
-            estimate[k] =
-                (estimate[k] + dt * (self.gain[k] * s[k])).clamp(self.lower[k], self.upper[k]);
+            let x = estimate[k] + dt * (self.gain[k] * s[k]);
+            let x = if x < self.lower[k] { self.lower[k] } else { x };
+            estimate[k] = if x > self.upper[k] { self.upper[k] } else { x };
         }
     }
 
