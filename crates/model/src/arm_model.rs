@@ -531,7 +531,7 @@ impl ArmModel {
 
 /// A link's coordinate: its joint angle, turning it one to one.
 fn link_coordinate(q: f64) -> BodyCoordinate {
-    let (s, c) = q.sin_cos();
+    let (s, c) = crate::angle::sin_cos(q);
     BodyCoordinate::revolute(c, s, 1.0, 0.0)
 }
 

@@ -8,6 +8,7 @@
 //!   coordinates follow the cylinder triangles, and the immutable [`ArmModel`] with its
 //!   algorithms as functions of (model, q, q̇, q̈);
 //! - [`ik`], [`urdf`]: inverse kinematics and the URDF export;
+//! - [`angle`]: the sine and cosine of a joint angle;
 //! - [`cholesky`]: the small fixed-size factorisations the plant and the controllers solve with;
 //! - [`internal_force`]: the grasp-wrench algebra of the paper's eqs. (6)–(7), (12), (24)–(27);
 //! - [`machine`]: each arm with its joints' actuators, and the held object with its grasps;
@@ -18,6 +19,7 @@
 //! Every quantity is at its frame's origin and in its frame's axes (`docs/theory.md` §1.1).
 #![deny(missing_docs)]
 
+pub mod angle;
 pub mod arm_model;
 pub mod bits;
 pub mod body_tree;

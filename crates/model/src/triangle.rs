@@ -59,7 +59,7 @@ pub struct TriangleState {
 impl Triangle {
     /// Length and barrel angle at joint angle `q`.
     pub fn at(&self, q: f64) -> TriangleState {
-        let (s, c) = q.sin_cos();
+        let (s, c) = crate::angle::sin_cos(q);
         self.at_turn(c, s)
     }
 
