@@ -3,12 +3,17 @@
 //!
 //! [`sin_cos`] reduces the angle by multiples of π/2 against a three-part π/2 (Cody and Waite:
 //! the first two parts' products with the multiple are exact) and evaluates the minimax
-//! polynomials of FreeBSD's msun (`k_sin.c`, `k_cos.c`, from Sun's fdlibm) on the remainder with
-//! its rounding tail: within one unit in the last place of the exact values. The
-//! plant evaluates 42 of them per 1 ms period and each controller tick 28; libm's general
+//! polynomials of Sun's fdlibm (`k_sin.c`, `k_cos.c`, as FreeBSD's msun keeps them) on the
+//! remainder with its rounding tail: within one unit in the last place of the exact values. The
+//! plant evaluates 48 of them per 1 ms period and each controller tick 28, where libm's general
 //! `sincos` took about 30 instructions more each (a vector form over an arm's seven angles, tried,
-//! ran slower on SSE2). Angles beyond `REDUCED` (far outside
-//! any joint's range) and non-finite ones go to the standard library.
+//! ran slower on SSE2). Angles beyond `REDUCED` (far outside any joint's range) and non-finite ones
+//! go to the standard library.
+//!
+//! The polynomials' coefficients and the reduction's constants are fdlibm's, under its notice:
+//! Copyright (C) 1993 by Sun Microsystems, Inc. All rights reserved. Developed at SunPro, a Sun
+//! Microsystems, Inc. business. Permission to use, copy, modify, and distribute this software is
+//! freely granted, provided that this notice is preserved.
 
 /// The largest |angle| (rad) reduced here: 2²⁰ multiples of π/2, where the multiple's products
 /// with the first two parts of π/2 (33 bits each) are still exact.
