@@ -168,8 +168,8 @@ macro_rules! over_structure {
 
         /// (Y θ, Yᵀ e) for Y = [`regressor`]`(vr, dvr, omega, g)` without building Y: each entry
         /// used where it is computed, the numbers [`regressor_times`]' and
-        /// [`regressor_transpose_times`]' bit for bit. Eq. (21)'s two uses of one body's Y per
-        /// tick, which a 6 × 13 matrix written and read back made a fifth of the arm's tick.
+        /// [`regressor_transpose_times`]' bit for bit: eq. (21)'s two uses of one body's Y per
+        /// tick, without a 6 × 13 matrix zeroed, written and read back.
         pub fn regressor_products(
             vr: &Twist,
             dvr: &Twist,
