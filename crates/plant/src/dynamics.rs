@@ -148,7 +148,7 @@ impl<'a> Dynamics<'a> {
     ) -> Result<StateVector, PlantError> {
         let mut work = PositionWork::default();
         self.positions(x, &mut work)?;
-        self.rates(x, &work, commands, stabilise, out)
+        self.rates(x, &work, commands, stabilise, true, out)
     }
 
     /// The part of an evaluation at `x` that depends on the arms' angles alone, written into
@@ -188,13 +188,16 @@ impl<'a> Dynamics<'a> {
 
     /// The rest of an evaluation at `x`, given the position work of its angles: the arms' rate
     /// terms and actuators, y_i = L_i⁻¹(τ_i − h_i), then J_i M_i⁻¹(τ_i − h_i) = B_iᵀ y_i, the
-    /// grasp wrenches F and q̈_i = L_i⁻ᵀ(y_i − B_i F_i), so that no inverse is formed.
+    /// grasp wrenches F and q̈_i = L_i⁻ᵀ(y_i − B_i F_i), so that no inverse is formed. With
+    /// `diagnostics` false (an integrator's stage, whose outputs no one reads) the closure's
+    /// acceleration residual in `out` is left as it was.
     pub(crate) fn rates(
         &self,
         x: &StateVector,
         work: &PositionWork,
         commands: &ValveCommands,
         stabilise: bool,
+        diagnostics: bool,
         out: &mut PlantOutputs,
     ) -> Result<StateVector, PlantError> {
         if !all_finite(x) {
@@ -277,8 +280,12 @@ impl<'a> Dynamics<'a> {
             let qdd = w.factor.back(&y);
             out.grasp_wrenches[i] = fi[i];
             out.joint_accelerations[i] = qdd;
-            out.closure_acceleration_residual[i] =
-                w.positions.jacobian * qdd + p.bias_acceleration - u[i].tr_mul(&vdot) - p.baumgarte;
+            if diagnostics {
+                out.closure_acceleration_residual[i] = w.positions.jacobian * qdd
+                    + p.bias_acceleration
+                    - u[i].tr_mul(&vdot)
+                    - p.baumgarte;
+            }
             dx.fixed_rows_mut::<DOF>(i * ARM_LEN + DOF).copy_from(&qdd);
         }
         out.object_acceleration = vdot;
@@ -357,6 +364,13 @@ pub(crate) struct PositionWork {
     arms: [ArmPositionWork; 2],
     /// The factor of the closure matrix (rigid grasp; unused with a compliant one).
     closure: Cholesky<12>,
+}
+
+impl PositionWork {
+    /// Each arm's cylinder triangles at the angles of the work.
+    pub(crate) fn triangles(&self) -> [[TriangleState; CYLINDERS]; 2] {
+        [0, 1].map(|i| self.arms[i].positions.triangles)
+    }
 }
 
 /// One arm's position work.

@@ -8,11 +8,13 @@ use crate::dynamics::{Dynamics, ObjectTerms, PlantOutputs, derivative};
 use crate::error::PlantError;
 use crate::integrator::Workspace;
 use crate::model::PlantModel;
-use crate::sensors::{NoiseSource, SensorModel, measure};
+use crate::sensors::{NoiseSource, SensorModel, measure, measure_at};
 use crate::state::{ArmState, ObjectState, PlantState, StateVector};
 use dualarm_hydraulics::valve::Edges;
+use dualarm_model::arm_model::CYLINDERS;
 use dualarm_model::bits::{BitsVisitor, visit_f64, visit_f64s};
 use dualarm_model::machine::JointActuator;
+use dualarm_model::triangle::TriangleState;
 use dualarm_model::{DOF, Measurements, RigidBody, ValveCommands, Wrench};
 
 /// What an environment knows that its sensors do not tell: for analysis and metrics, never for a
@@ -324,12 +326,19 @@ impl RigidPlant {
     }
 
     fn sample(&mut self) {
+        self.sample_at(None);
+    }
+
+    /// Reads the sensors at the current state, with its cylinder `triangles` where the caller has
+    /// them.
+    fn sample_at(&mut self, triangles: Option<&[[TriangleState; CYLINDERS]; 2]>) {
         self.noise_before = self.noise.clone();
-        let ideal = measure(
-            &self.model,
-            &PlantState::from_vector(&self.x),
-            &self.outputs.grasp_wrenches,
-        );
+        let s = PlantState::from_vector(&self.x);
+        let wrist = &self.outputs.grasp_wrenches;
+        let ideal = match triangles {
+            Some(t) => measure_at(&self.model, &s, wrist, t),
+            None => measure(&self.model, &s, wrist),
+        };
         self.measured = self.sensors.corrupt(&ideal, &mut self.noise);
     }
 
@@ -369,12 +378,14 @@ impl Environment for RigidPlant {
         let k1 = dynamics.rates_under(&self.x, &self.rates, commands);
         let ws = &mut self.workspace;
         let x = dynamics.advance_from(&self.x, &k1, commands, s.control_period, s.substeps, ws)?;
-        self.rates = dynamics.evaluate_in(&x, commands, ws)?;
+        self.rates = dynamics.evaluate_in(&x, commands, ws, true)?;
+        // The read's own triangles give the strokes: its evaluation at x just solved them.
+        let triangles = ws.positions.triangles();
         self.x = x;
         self.outputs = ws.outputs;
         self.last_commands = *commands;
         self.steps += 1;
-        self.sample();
+        self.sample_at(Some(&triangles));
         Ok(())
     }
 

@@ -66,15 +66,24 @@ pub(crate) fn put_spools(y: &mut [f64], arm: usize, paths: &[SpoolPath; DOF], s:
 }
 
 impl Dynamics<'_> {
-    /// The rates at `x` under `commands`, the position work and the outputs left in `ws`.
+    /// The rates at `x` under `commands`, the position work and the outputs left in `ws` (the
+    /// closure's acceleration residual with `diagnostics` only: a stage's outputs are scratch).
     pub(crate) fn evaluate_in(
         &self,
         x: &StateVector,
         commands: &ValveCommands,
         ws: &mut Workspace,
+        diagnostics: bool,
     ) -> Result<StateVector, PlantError> {
         self.positions(x, &mut ws.positions)?;
-        self.rates(x, &ws.positions, commands, true, &mut ws.outputs)
+        self.rates(
+            x,
+            &ws.positions,
+            commands,
+            true,
+            diagnostics,
+            &mut ws.outputs,
+        )
     }
 
     /// One step of size `h` whose first stage is `k1`, the rates at `x` under `commands`.
@@ -99,13 +108,13 @@ impl Dynamics<'_> {
         };
         let mut y2 = rk4_stage(k1, 0.5 * h);
         nystrom_positions(&mut y2, x, k1, &second_derivatives(x, k1), 0.5 * h);
-        let k2 = self.evaluate_in(&y2, commands, ws)?;
+        let k2 = self.evaluate_in(&y2, commands, ws, false)?;
         let mut y3 = rk4_stage(&k2, 0.5 * h);
         copy_positions(&mut y3, &y2);
-        let k3 = self.rates(&y3, &ws.positions, commands, true, &mut ws.outputs)?;
+        let k3 = self.rates(&y3, &ws.positions, commands, true, false, &mut ws.outputs)?;
         let mut y4 = rk4_stage(&k3, h);
         nystrom_positions(&mut y4, x, k1, &second_derivatives(&y3, &k3), h);
-        let k4 = self.evaluate_in(&y4, commands, ws)?;
+        let k4 = self.evaluate_in(&y4, commands, ws, false)?;
         let mut y = y4;
         rk4_update(&mut y, x, [k1, &k2, &k3, &k4], h);
         for (i, p) in paths.iter().enumerate() {
@@ -129,7 +138,7 @@ impl Dynamics<'_> {
         substeps: usize,
     ) -> Result<StateVector, PlantError> {
         let mut ws = Workspace::default();
-        let k1 = self.evaluate_in(x, commands, &mut ws)?;
+        let k1 = self.evaluate_in(x, commands, &mut ws, false)?;
         self.advance_from(x, &k1, commands, period, substeps, &mut ws)
     }
 
@@ -153,7 +162,7 @@ impl Dynamics<'_> {
         }
         let mut y = self.step(x, k1, commands, h, ws)?;
         for _ in 1..substeps {
-            let k = self.evaluate_in(&y, commands, ws)?;
+            let k = self.evaluate_in(&y, commands, ws, false)?;
             y = self.step(&y, &k, commands, h, ws)?;
         }
         Ok(y)

@@ -3,16 +3,40 @@
 
 use crate::model::PlantModel;
 use crate::state::PlantState;
+use dualarm_model::arm_model::CYLINDERS;
 use dualarm_model::bits::{BitsVisitor, visit_f64, visit_option};
+use dualarm_model::triangle::TriangleState;
 use dualarm_model::{ArmMeasurements, DOF, Measurements, Wrench};
 
 /// Reads every sensor at a state whose grasp wrenches are `wrist` (noise-free): any engine's
 /// readings, from the state and wrenches it computed.
 pub fn measure(model: &PlantModel, s: &PlantState, wrist: &[Wrench; 2]) -> Measurements {
+    let triangles = [0, 1].map(|i| {
+        let q = &s.arms[i].q;
+        model.arms[i]
+            .model
+            .cylinders
+            .map(|c| c.triangle.at(q[c.joint]))
+    });
+    measure_at(model, s, wrist, &triangles)
+}
+
+/// [`measure`] given each arm's cylinder triangles at the state's angles, as an engine's
+/// evaluation there solved them: the strokes are their lengths, not solved again.
+pub fn measure_at(
+    model: &PlantModel,
+    s: &PlantState,
+    wrist: &[Wrench; 2],
+    triangles: &[[TriangleState; CYLINDERS]; 2],
+) -> Measurements {
     Measurements {
         q: [s.arms[0].q, s.arms[1].q],
         strokes: std::array::from_fn(|i| {
-            std::array::from_fn(|j| model.arms[i].stroke(j, s.arms[i].q[j], 0.0).0)
+            std::array::from_fn(|j| {
+                model.arms[i]
+                    .stroke_from(j, s.arms[i].q[j], 0.0, &triangles[i])
+                    .0
+            })
         }),
         pressures: std::array::from_fn(|i| {
             std::array::from_fn(|j| [s.arms[i].actuators[j].pa, s.arms[i].actuators[j].pb])
