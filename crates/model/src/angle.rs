@@ -5,7 +5,7 @@
 //! the first two parts' products with the multiple are exact) and evaluates the minimax
 //! polynomials of Sun's fdlibm (`k_sin.c`, `k_cos.c`, as FreeBSD's msun keeps them) on the
 //! remainder with its rounding tail: within one unit in the last place of the exact values. The
-//! plant evaluates 48 of them per 1 ms period and each controller tick 28, where libm's general
+//! plant evaluates 42 of them per 1 ms period and each controller tick 28, where libm's general
 //! `sincos` took about 30 instructions more each (a vector form over an arm's seven angles, tried,
 //! ran slower on SSE2). Angles beyond `REDUCED` (far outside any joint's range) and non-finite ones
 //! go to the standard library.
