@@ -7,7 +7,7 @@
 //! remainder with its rounding tail: within one unit in the last place of the exact values. The
 //! plant evaluates 42 of them per 1 ms period and each controller tick 28, where libm's general
 //! `sincos` took about 30 instructions more each (a vector form over an arm's seven angles, tried,
-//! ran slower on SSE2). Angles beyond `REDUCED` (far outside any joint's range) and non-finite ones
+//! ran slower on SSE2). Angles beyond `REDUCED` (400 rad, far outside any joint's range) and non-finite ones
 //! go to the standard library.
 //!
 //! The polynomials' coefficients and the reduction's constants are fdlibm's, under its notice:
@@ -15,9 +15,12 @@
 //! Microsystems, Inc. business. Permission to use, copy, modify, and distribute this software is
 //! freely granted, provided that this notice is preserved.
 
-/// The largest |angle| (rad) reduced here: 2²⁰ multiples of π/2, where the multiple's products
-/// with the first two parts of π/2 (33 bits each) are still exact.
-const REDUCED: f64 = 1600000.0;
+/// The largest |angle| (rad) reduced here, 254 multiples of π/2. The multiple's products with the
+/// first two parts of π/2 (31 and 32 bits) are exact far beyond, but the reduction's error, about
+/// n 2⁻¹²¹, must stay below an ulp of the smallest remainder a double leaves near n π/2; fdlibm
+/// takes a third part for that where the remainder cancels more than 49 bits. Up to here the test
+/// checks the doubles next to every multiple, where the remainder is smallest.
+const REDUCED: f64 = 400.0;
 
 // π/2 = PIO2_1 + PIO2_2 + PIO2_2T to about 118 bits.
 const PIO2_1: f64 = 1.5707963267341256;

@@ -42,21 +42,27 @@ fn within_an_ulp_over_the_joints_range() {
 
 #[test]
 fn within_an_ulp_where_the_reduction_cancels_and_far_out() {
-    let mut rng = Rng(0xfa_11);
-    let near = (-200..=200).flat_map(|k| {
-        let m = k as f64 * FRAC_PI_2;
-        let mut x = m;
-        // The doubles next to the multiple, and a few a little further.
-        (0..6).flat_map(move |_| {
-            x = f64::from_bits(x.to_bits() + 1);
-            [x, -x, m + 1e-9, m - 1e-12]
+    // The remainder is smallest at the doubles next to a multiple of π/2: those next to every
+    // multiple up to the reduced range's 400 rad, each side.
+    let near = (-255i32..=255).flat_map(|k| {
+        let m = f64::from(k) * FRAC_PI_2;
+        (1..=8u64).flat_map(move |d| {
+            let up = f64::from_bits(m.to_bits() + d);
+            let down = f64::from_bits(m.to_bits() - d);
+            [up, down, m + 1e-9, m - 1e-12]
         })
     });
-    let (worst, _) = compare(near);
+    let (worst, _) = compare(near.filter(|x| x.abs() <= 400.0));
     assert!(worst <= 1.0, "near k π/2: {worst} ulp");
-    let (worst, _) = compare((0..20_000).map(|_| rng.uniform(-1.6e6, 1.6e6)));
-    assert!(worst <= 1.0, "up to 1.6e6 rad: {worst} ulp");
-    for x in [2e6, -1e300, f64::INFINITY, f64::NEG_INFINITY] {
+    // Beyond it, and on non-finite angles, the standard library's numbers.
+    for x in [
+        400.0000001,
+        -1e3,
+        1.6e6,
+        -1e300,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    ] {
         let (s, c) = sin_cos(x);
         let (s0, c0) = x.sin_cos();
         assert_eq!(

@@ -53,7 +53,9 @@ impl<const N: usize> Adaptation<N> {
     /// parameter, ρ = 0, on a bound turns an infinite signal into NaN where P gave 0.)
     ///
     /// The clip is written out rather than `f64::clamp`, whose check that the bounds are ordered
-    /// (they are, by [`Adaptation::around`]) cost a third of the step; its results are clamp's.
+    /// cost a third of the step; its results are clamp's wherever θ⁻ ≤ θ⁺, which every controller's
+    /// bounds are ([`Adaptation::around`], and the nominal ones from the scenario's validated
+    /// bounds). Unordered bounds would give θ⁺ where clamp panicked.
     pub fn update(&self, estimate: &mut SVector<f64, N>, s: &SVector<f64, N>, dt: f64) {
         for k in 0..N {
             let x = estimate[k] + dt * (self.gain[k] * s[k]);
