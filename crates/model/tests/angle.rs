@@ -43,8 +43,8 @@ fn within_an_ulp_over_the_joints_range() {
 #[test]
 fn within_an_ulp_where_the_reduction_cancels_and_far_out() {
     // The remainder is smallest at the doubles next to a multiple of π/2: those next to every
-    // multiple up to the reduced range's 400 rad, each side.
-    let near = (-255i32..=255).flat_map(|k| {
+    // multiple up to the reduced range's 400 rad, each side (next to zero: the small angles above).
+    let near = (-255i32..=255).filter(|&k| k != 0).flat_map(|k| {
         let m = f64::from(k) * FRAC_PI_2;
         (1..=8u64).flat_map(move |d| {
             let up = f64::from_bits(m.to_bits() + d);
