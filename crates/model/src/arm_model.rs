@@ -525,7 +525,12 @@ impl ArmModel {
 
     /// Pin-to-pin length, dl/dq (the lever arm) and d²l/dq² of each cylinder at `q`.
     pub fn cylinder_lengths(&self, q: &JointVector) -> [Coordinate; CYLINDERS] {
-        self.cylinders.map(|c| c.triangle.at(q[c.joint]).length)
+        self.cylinder_triangles(q).map(|t| t.length)
+    }
+
+    /// Each cylinder's triangle at its joint's angle in `q`.
+    pub fn cylinder_triangles(&self, q: &JointVector) -> [TriangleState; CYLINDERS] {
+        self.cylinders.map(|c| c.triangle.at(q[c.joint]))
     }
 }
 

@@ -11,13 +11,7 @@ use dualarm_model::{ArmMeasurements, DOF, Measurements, Wrench};
 /// Reads every sensor at a state whose grasp wrenches are `wrist` (noise-free): any engine's
 /// readings, from the state and wrenches it computed.
 pub fn measure(model: &PlantModel, s: &PlantState, wrist: &[Wrench; 2]) -> Measurements {
-    let triangles = [0, 1].map(|i| {
-        let q = &s.arms[i].q;
-        model.arms[i]
-            .model
-            .cylinders
-            .map(|c| c.triangle.at(q[c.joint]))
-    });
+    let triangles = [0, 1].map(|i| model.arms[i].model.cylinder_triangles(&s.arms[i].q));
     measure_at(model, s, wrist, &triangles)
 }
 
