@@ -259,17 +259,18 @@ impl ArmModel {
         &self.bodies
     }
 
-    /// Joint coordinates of every body at `q`: one sine and cosine per joint angle serve its link
-    /// and its cylinder's triangle, whose barrel turns by the triangle's own direction.
+    /// Joint coordinates of every body at `q`, and the cylinders' triangles into `triangles`: one
+    /// sine and cosine per joint angle serve its link and its cylinder's triangle, whose barrel
+    /// turns by the triangle's own direction.
     fn coordinates(
         &self,
         q: &JointVector,
-    ) -> ([BodyCoordinate; BODIES], [TriangleState; CYLINDERS]) {
+        triangles: &mut [TriangleState; CYLINDERS],
+    ) -> [BodyCoordinate; BODIES] {
         let mut coords = [BodyCoordinate::revolute(1.0, 0.0, 1.0, 0.0); BODIES];
         for j in 0..DOF {
             coords[j] = link_coordinate(q[j]);
         }
-        let mut triangles = [TriangleState::default(); CYLINDERS];
         for (i, cyl) in self.cylinders.iter().enumerate() {
             let link = &coords[cyl.joint];
             let t = cyl.triangle.at_turn(link.cos, link.sin);
@@ -278,12 +279,13 @@ impl ArmModel {
                 BodyCoordinate::revolute(t.angle.cos, t.angle.sin, t.angle.d1, t.angle.d2);
             coords[DOF + 2 * i + 1] = BodyCoordinate::prismatic(&t.length);
         }
-        (coords, triangles)
+        coords
     }
 
     /// Poses, twists, accelerations and Jacobians of every body.
     pub fn motion(&self, q: &JointVector, qd: &JointVector, qdd: &JointVector) -> ArmMotion {
-        let (coords, triangles) = self.coordinates(q);
+        let mut triangles = [TriangleState::default(); CYLINDERS];
+        let coords = self.coordinates(q, &mut triangles);
         ArmMotion {
             tree: forward_pass(&self.bodies, &coords, qd, qdd),
             triangles,
@@ -302,7 +304,8 @@ impl ArmModel {
     /// Every body's frame at `q`, composed from the base outwards as [`ArmModel::motion`]
     /// composes them (its poses bit for bit).
     pub fn frames(&self, q: &JointVector) -> BodyFrames {
-        let (coordinates, triangles) = self.coordinates(q);
+        let mut triangles = [TriangleState::default(); CYLINDERS];
+        let coordinates = self.coordinates(q, &mut triangles);
         let mut f = BodyFrames {
             coordinates,
             pose: [Pose::identity(); BODIES],
@@ -474,16 +477,14 @@ impl ArmModel {
     /// The part of [`ArmModel::terms`] that depends on the angles `q` alone, written into `out`:
     /// an integrator whose stages share their angles computes it once for them.
     pub fn positions(&self, q: &JointVector, out: &mut ArmPositions) {
-        let (coords, triangles) = self.coordinates(q);
+        let coords = self.coordinates(q, &mut out.triangles);
         tree_positions(&self.bodies, &coords, DOF - 1, &mut out.tree);
         out.flange = out.tree.pose.compose(&self.flange);
-        out.jacobian = out.tree.jacobian;
-        for mut col in out.jacobian.column_iter_mut() {
-            let in_flange = twist_in_frame(&out.flange, &col.clone_owned());
-            col.copy_from(&in_flange);
+        for (k, col) in out.tree.jacobian.column_iter().enumerate() {
+            out.jacobian
+                .set_column(k, &twist_in_frame(&out.flange, &col.into_owned()));
         }
         out.flange_pose = self.base.compose(&out.flange);
-        out.triangles = triangles;
     }
 
     /// [`ArmModel::terms`] at the angles of `positions` and the rates `qd`.

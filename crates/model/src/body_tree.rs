@@ -204,6 +204,12 @@ pub struct TreeBody {
     /// frame of the shipped arms is turned by multiples of 90°): composing with it then moves and
     /// negates columns instead of multiplying 3 × 3 matrices.
     quarter_turn: Option<SignedPermutation>,
+    /// Whether the placement is the identity (a rod's joint frame is its barrel's, free to
+    /// slide): the body's frame is then its parent's pose itself.
+    unplaced: bool,
+    /// Whether the body's axes are principal (its inertia matrix diagonal, as every body of the
+    /// shipped arms has it): its spatial inertia in the base then takes fewer products.
+    principal: bool,
 }
 
 /// A rotation whose column j is `signs[j]` times the unit vector of axis `axes[j]`.
@@ -263,6 +269,7 @@ impl TreeBody {
             ),
             None => placement,
         };
+        let i = &inertia.inertia;
         Self {
             parent,
             placement,
@@ -270,6 +277,8 @@ impl TreeBody {
             joint,
             inertia,
             quarter_turn,
+            unplaced: placement == Pose::identity(),
+            principal: [i.m12, i.m13, i.m21, i.m23, i.m31, i.m32] == [0.0; 6],
         }
     }
 
@@ -390,16 +399,14 @@ impl SpatialInertia {
     };
 
     /// `body` with its frame at `pose` in the base: Ī = R I Rᵀ + m (|c|² 1 − c cᵀ) (parallel axes),
-    /// of which only the upper triangle is computed.
-    fn of(body: &RigidBody, pose: &Pose) -> Self {
+    /// of which only the upper triangle is computed. With `principal` (the body's inertia matrix
+    /// diagonal), R I is R's columns scaled: the same products, less the zero ones.
+    fn of(body: &RigidBody, principal: bool, pose: &Pose) -> Self {
         let r = pose.rotation.matrix();
         let c = pose.transform_point(&body.com);
         let h = c * body.mass;
         let i = &body.inertia;
-        // Every body of the shipped arms has its axes principal: R I is then R's columns scaled
-        // (the same products, less the zero ones).
-        let diagonal = [i.m12, i.m13, i.m21, i.m23, i.m31, i.m32] == [0.0; 6];
-        let ri = if diagonal {
+        let ri = if principal {
             Matrix3::from_fn(|a, b| r[(a, b)] * i[(b, b)])
         } else {
             r * i
@@ -513,10 +520,9 @@ pub fn tree_positions<const N: usize>(
     for (b, body) in bodies.iter().enumerate() {
         let c = coords[b];
         let frame = match body.parent {
-            // A body whose joint frame is its parent's (a rod's is its barrel's, free to slide):
-            // the composition would return it unchanged but for the sign of zero entries, at the
-            // cost of a 3 × 3 product.
-            Some(p) if body.placement == Pose::identity() => pose[p],
+            // The composition would return the parent's pose unchanged but for the sign of zero
+            // entries, at the cost of a 3 × 3 product.
+            Some(p) if body.unplaced => pose[p],
             Some(p) => body.placed_in(&pose[p]),
             None => body.placement,
         };
@@ -524,7 +530,7 @@ pub fn tree_positions<const N: usize>(
         out.axis[b] = out.unit_axis[b] * c.d1;
         out.d2[b] = c.d2;
         pose[b] = body.axis.moved(&frame, &c);
-        out.inertia[b] = SpatialInertia::of(&body.inertia, &pose[b]);
+        out.inertia[b] = SpatialInertia::of(&body.inertia, body.principal, &pose[b]);
     }
     // Children come after their parents, so a reverse sweep completes each subtree first.
     let mut composite = out.inertia;

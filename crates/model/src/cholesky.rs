@@ -28,12 +28,29 @@ impl<const N: usize> Default for Cholesky<N> {
 impl<const N: usize> Cholesky<N> {
     /// The factor of `a` (its lower triangle is read), or `None` if `a` is not positive definite.
     pub fn new(a: SMatrix<f64, N, N>) -> Option<Self> {
+        let mut c = Self {
+            l: a,
+            inv_diag: SVector::zeros(),
+        };
+        c.factor_in_place().then_some(c)
+    }
+
+    /// Refactors in place for the matrix that `fill` writes over the old factor (its lower
+    /// triangle is read): a workspace's factor renewed at every evaluation, without the matrix
+    /// and the factor moved through the stack (1.2 kB each for the 12 × 12 closure matrix).
+    /// False, and the factor unusable until the next success, if the matrix is not positive
+    /// definite.
+    pub fn refactor(&mut self, fill: impl FnOnce(&mut SMatrix<f64, N, N>)) -> bool {
+        fill(&mut self.l);
+        self.factor_in_place()
+    }
+
+    /// Factors the matrix held in `l`.
+    fn factor_in_place(&mut self) -> bool {
         // Column by column, each updated by the columns before it (contiguous in column-major
         // storage): L_jj² = A_jj − Σ_k L_jk², L_ij = (A_ij − Σ_k L_ik L_jk) / L_jj.
-        let mut l = a;
-        let mut inv_diag = SVector::zeros();
         for j in 0..N {
-            let (done, rest) = l.as_mut_slice().split_at_mut(j * N);
+            let (done, rest) = self.l.as_mut_slice().split_at_mut(j * N);
             let column = &mut rest[j..N];
             for k in 0..j {
                 let before = &done[k * N + j..(k + 1) * N];
@@ -45,17 +62,17 @@ impl<const N: usize> Cholesky<N> {
             let d = column[0];
             // Not positive, or NaN: no factor.
             if d.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
-                return None;
+                return false;
             }
             let ljj = d.sqrt();
             let inv = 1.0 / ljj;
             column[0] = ljj;
-            inv_diag[j] = inv;
+            self.inv_diag[j] = inv;
             for x in &mut column[1..] {
                 *x *= inv;
             }
         }
-        Some(Self { l, inv_diag })
+        true
     }
 
     /// tr(A⁻¹) = ‖L⁻¹‖_F² = Σ 1/λ_i: A's smallest eigenvalue is at least its reciprocal, a bound

@@ -148,7 +148,9 @@ impl<'a> Dynamics<'a> {
     ) -> Result<StateVector, PlantError> {
         let mut work = PositionWork::default();
         self.positions(x, &mut work)?;
-        self.rates(x, &work, commands, stabilise, true, out)
+        let mut dx = StateVector::zeros();
+        self.rates(x, &work, commands, stabilise, true, out, &mut dx)?;
+        Ok(dx)
     }
 
     /// The part of an evaluation at `x` that depends on the arms' angles alone, written into
@@ -168,29 +170,38 @@ impl<'a> Dynamics<'a> {
             let w = &mut work.arms[i];
             arm.model
                 .positions(&JointVector::from_column_slice(q), &mut w.positions);
-            w.factor = Cholesky::new(*w.positions.mass()).ok_or(PlantError::SingularClosure)?;
+            if !w.factor.refactor(|a| a.copy_from(w.positions.mass())) {
+                return Err(PlantError::SingularClosure);
+            }
             w.b = w.factor.forward(&w.positions.jacobian.transpose());
         }
         if let Grasp::Rigid = self.model.grasp {
-            let mut a = self.object.object_block;
-            for (i, w) in work.arms.iter().enumerate() {
-                // The factor reads the lower triangle only.
-                for r in 0..6 {
-                    for c in 0..=r {
-                        a[(6 * i + r, 6 * i + c)] += w.b.column(r).dot(&w.b.column(c));
+            let arms = &work.arms;
+            let fill = |a: &mut SMatrix<f64, 12, 12>| {
+                a.copy_from(&self.object.object_block);
+                for (i, w) in arms.iter().enumerate() {
+                    // The factor reads the lower triangle only.
+                    for r in 0..6 {
+                        for c in 0..=r {
+                            a[(6 * i + r, 6 * i + c)] += w.b.column(r).dot(&w.b.column(c));
+                        }
                     }
                 }
+            };
+            if !work.closure.refactor(fill) {
+                return Err(PlantError::SingularClosure);
             }
-            work.closure = Cholesky::new(a).ok_or(PlantError::SingularClosure)?;
         }
         Ok(())
     }
 
     /// The rest of an evaluation at `x`, given the position work of its angles: the arms' rate
     /// terms and actuators, y_i = L_i⁻¹(τ_i − h_i), then J_i M_i⁻¹(τ_i − h_i) = B_iᵀ y_i, the
-    /// grasp wrenches F and q̈_i = L_i⁻ᵀ(y_i − B_i F_i), so that no inverse is formed. With
-    /// `diagnostics` false (an integrator's stage, whose outputs no one reads) the closure's
-    /// acceleration residual in `out` is left as it was.
+    /// grasp wrenches F and q̈_i = L_i⁻ᵀ(y_i − B_i F_i), so that no inverse is formed. The rates
+    /// go into `dx`, every entry of it written (an integrator's stage buffers are not cleared
+    /// first); on an error, some. With `diagnostics` false (an integrator's stage, whose outputs
+    /// no one reads) the closure's acceleration residual in `out` is left as it was.
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn rates(
         &self,
         x: &StateVector,
@@ -199,13 +210,13 @@ impl<'a> Dynamics<'a> {
         stabilise: bool,
         diagnostics: bool,
         out: &mut PlantOutputs,
-    ) -> Result<StateVector, PlantError> {
+        dx: &mut StateVector,
+    ) -> Result<(), PlantError> {
         if !all_finite(x) {
             return Err(PlantError::NonFinite);
         }
         let model = self.model;
         let s = PlantState::from_vector(x);
-        let mut dx = StateVector::zeros();
         let obj = &model.object;
         let r_o = s.object.orientation.to_rotation_matrix();
         let pose_o = Pose::new(r_o, s.object.position);
@@ -297,7 +308,7 @@ impl<'a> Dynamics<'a> {
         dx.fixed_rows_mut::<4>(o + 3)
             .copy_from_slice(&[qdot.w, qdot.i, qdot.j, qdot.k]);
         dx.fixed_rows_mut::<6>(o + 7).copy_from(&vdot);
-        Ok(dx)
+        Ok(())
     }
 
     /// The rates at `x` under `commands`, given its `rates` under other commands: the commands

@@ -375,14 +375,16 @@ impl Environment for RigidPlant {
     fn step(&mut self, commands: &ValveCommands) -> Result<(), PlantError> {
         let s = &self.model.settings;
         let dynamics = Dynamics::prepared(&self.model, &self.object_terms);
-        let k1 = dynamics.rates_under(&self.x, &self.rates, commands);
+        let mut k1 = dynamics.rates_under(&self.x, &self.rates, commands);
         let ws = &mut self.workspace;
-        let x = dynamics.advance_from(&self.x, &k1, commands, s.control_period, s.substeps, ws)?;
-        self.rates = dynamics.evaluate_in(&x, commands, ws, true)?;
+        let x = *dynamics.advance_from(&self.x, &k1, commands, s.control_period, s.substeps, ws)?;
+        // The read's rates into k1's buffer, free now: an error leaves the plant as it was.
+        dynamics.evaluate_in(&x, commands, &mut ws.eval, &mut k1, true)?;
         // The read's own triangles give the strokes: its evaluation at x just solved them.
-        let triangles = ws.positions.triangles();
+        let triangles = ws.eval.positions.triangles();
         self.x = x;
-        self.outputs = ws.outputs;
+        self.rates = k1;
+        self.outputs = ws.eval.outputs;
         self.last_commands = *commands;
         self.steps += 1;
         self.sample_at(Some(&triangles));

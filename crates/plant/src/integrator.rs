@@ -31,13 +31,36 @@ use nalgebra::{Quaternion, SVector, UnitQuaternion, Vector3};
 const OBJECT: usize = 2 * ARM_LEN;
 
 /// What an integration step writes besides the state, kept from one step to the next so that no
-/// step clears or copies it anew: the stages' position work and their outputs, and the valves'
-/// spool motions for the step size.
+/// step clears or copies it anew: the stages' position work and outputs, their points and rates,
+/// and the valves' spool motions for the step size.
 #[derive(Clone, Debug, Default)]
 pub struct Workspace {
+    pub(crate) eval: Evaluation,
+    spools: [[SpoolMotion; DOF]; 2],
+    stages: Stages,
+}
+
+/// What one derivative evaluation leaves besides the rates.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Evaluation {
     pub(crate) positions: PositionWork,
     pub(crate) outputs: PlantOutputs,
-    spools: [[SpoolMotion; DOF]; 2],
+}
+
+/// A step's stage point (the step's end state once it returns) and the rates k₂, k₃, k₄.
+#[derive(Clone, Debug)]
+struct Stages {
+    point: StateVector,
+    k: [StateVector; 3],
+}
+
+impl Default for Stages {
+    fn default() -> Self {
+        Self {
+            point: StateVector::zeros(),
+            k: [StateVector::zeros(); 3],
+        }
+    }
 }
 
 /// Where the spool of actuator `j` of the arm whose layout starts at `arm` sits in a flat state.
@@ -66,27 +89,33 @@ pub(crate) fn put_spools(y: &mut [f64], arm: usize, paths: &[SpoolPath; DOF], s:
 }
 
 impl Dynamics<'_> {
-    /// The rates at `x` under `commands`, the position work and the outputs left in `ws` (the
-    /// closure's acceleration residual with `diagnostics` only: a stage's outputs are scratch).
+    /// The rates at `x` under `commands` into `dx`, the position work and the outputs left in
+    /// `eval` (the closure's acceleration residual with `diagnostics` only: a stage's outputs are
+    /// scratch).
     pub(crate) fn evaluate_in(
         &self,
         x: &StateVector,
         commands: &ValveCommands,
-        ws: &mut Workspace,
+        eval: &mut Evaluation,
+        dx: &mut StateVector,
         diagnostics: bool,
-    ) -> Result<StateVector, PlantError> {
-        self.positions(x, &mut ws.positions)?;
+    ) -> Result<(), PlantError> {
+        self.positions(x, &mut eval.positions)?;
         self.rates(
             x,
-            &ws.positions,
+            &eval.positions,
             commands,
             true,
             diagnostics,
-            &mut ws.outputs,
+            &mut eval.outputs,
+            dx,
         )
     }
 
-    /// One step of size `h` whose first stage is `k1`, the rates at `x` under `commands`.
+    /// One step of size `h` whose first stage is `k1`, the rates at `x` under `commands`; the
+    /// end state is left in `ws`'s stage point. One point serves the three stages: stage 3 is
+    /// stage 2's point but for its rates, stage 4 overwrites both, and RK4's update reads only
+    /// `x` and the rates.
     fn step(
         &self,
         x: &StateVector,
@@ -94,36 +123,48 @@ impl Dynamics<'_> {
         commands: &ValveCommands,
         h: f64,
         ws: &mut Workspace,
-    ) -> Result<StateVector, PlantError> {
+    ) -> Result<(), PlantError> {
         let paths: [[SpoolPath; DOF]; 2] = std::array::from_fn(|i| {
             spool_paths(&ws.spools[i], x.as_slice(), i * ARM_LEN, &commands[i])
         });
-        let rk4_stage = |k: &StateVector, c: f64| {
-            let mut y = StateVector::zeros();
-            stage_point(&mut y, x, k, c);
+        let spools_at = |y: &mut StateVector, s: f64| {
             for (i, p) in paths.iter().enumerate() {
-                put_spools(y.as_mut_slice(), i * ARM_LEN, p, c / h);
+                put_spools(y.as_mut_slice(), i * ARM_LEN, p, s);
             }
-            y
         };
-        let mut y2 = rk4_stage(k1, 0.5 * h);
-        nystrom_positions(&mut y2, x, k1, &second_derivatives(x, k1), 0.5 * h);
-        let k2 = self.evaluate_in(&y2, commands, ws, false)?;
-        let mut y3 = rk4_stage(&k2, 0.5 * h);
-        copy_positions(&mut y3, &y2);
-        let k3 = self.rates(&y3, &ws.positions, commands, true, false, &mut ws.outputs)?;
-        let mut y4 = rk4_stage(&k3, h);
-        nystrom_positions(&mut y4, x, k1, &second_derivatives(&y3, &k3), h);
-        let k4 = self.evaluate_in(&y4, commands, ws, false)?;
-        let mut y = y4;
-        rk4_update(&mut y, x, [k1, &k2, &k3, &k4], h);
-        for (i, p) in paths.iter().enumerate() {
-            put_spools(y.as_mut_slice(), i * ARM_LEN, p, 1.0);
-        }
+        let eval = &mut ws.eval;
+        let Stages {
+            point: y,
+            k: [k2, k3, k4],
+        } = &mut ws.stages;
+        stage_point(y, x, k1, 0.5 * h);
+        spools_at(y, 0.5);
+        nystrom_positions(y, x, k1, &second_derivatives(x, k1), 0.5 * h);
+        self.evaluate_in(y, commands, eval, k2, false)?;
+        let q2 = positions_of(y);
+        stage_point(y, x, k2, 0.5 * h);
+        spools_at(y, 0.5);
+        set_positions(y, &q2);
+        self.rates(
+            y,
+            &eval.positions,
+            commands,
+            true,
+            false,
+            &mut eval.outputs,
+            k3,
+        )?;
+        let p_dd = second_derivatives(y, k3);
+        stage_point(y, x, k3, h);
+        spools_at(y, 1.0);
+        nystrom_positions(y, x, k1, &p_dd, h);
+        self.evaluate_in(y, commands, eval, k4, false)?;
+        rk4_update(y, x, [k1, k2, k3, k4], h);
+        spools_at(y, 1.0);
         let norm = y.fixed_rows::<4>(OBJECT + 3).norm();
         y.fixed_rows_mut::<4>(OBJECT + 3).unscale_mut(norm);
-        if all_finite(&y) {
-            Ok(y)
+        if all_finite(y) {
+            Ok(())
         } else {
             Err(PlantError::NonFinite)
         }
@@ -138,34 +179,39 @@ impl Dynamics<'_> {
         substeps: usize,
     ) -> Result<StateVector, PlantError> {
         let mut ws = Workspace::default();
-        let k1 = self.evaluate_in(x, commands, &mut ws, false)?;
+        let mut k1 = StateVector::zeros();
+        self.evaluate_in(x, commands, &mut ws.eval, &mut k1, false)?;
         self.advance_from(x, &k1, commands, period, substeps, &mut ws)
+            .copied()
     }
 
     /// [`Dynamics::advance`] given the rates `k1` at `x` under `commands`: a plant that evaluated
     /// them at the end of its last period (for its sensors) saves the first stage, with
-    /// [`Dynamics::rates_under`] for the new commands. `ws` is the plant's own workspace.
-    pub fn advance_from(
+    /// [`Dynamics::rates_under`] for the new commands. `ws` is the plant's own workspace, which
+    /// holds the end state returned.
+    pub fn advance_from<'w>(
         &self,
         x: &StateVector,
         k1: &StateVector,
         commands: &ValveCommands,
         period: f64,
         substeps: usize,
-        ws: &mut Workspace,
-    ) -> Result<StateVector, PlantError> {
+        ws: &'w mut Workspace,
+    ) -> Result<&'w StateVector, PlantError> {
         let h = period / substeps as f64;
         for (motions, arm) in ws.spools.iter_mut().zip(&self.model.arms) {
             for (m, a) in motions.iter_mut().zip(&arm.actuators) {
                 m.refit(&a.model.valve, h);
             }
         }
-        let mut y = self.step(x, k1, commands, h, ws)?;
+        self.step(x, k1, commands, h, ws)?;
         for _ in 1..substeps {
-            let k = self.evaluate_in(&y, commands, ws, false)?;
-            y = self.step(&y, &k, commands, h, ws)?;
+            let y = ws.stages.point;
+            let mut k = StateVector::zeros();
+            self.evaluate_in(&y, commands, &mut ws.eval, &mut k, false)?;
+            self.step(&y, &k, commands, h, ws)?;
         }
-        Ok(y)
+        Ok(&ws.stages.point)
     }
 }
 
@@ -219,10 +265,19 @@ fn nystrom_positions(
     }
 }
 
-/// Gives `y` the position-level coordinates of `from`.
-fn copy_positions(y: &mut StateVector, from: &StateVector) {
-    for r in position_rows() {
-        y[r] = from[r];
+/// The position-level coordinates of `y`, in the order of [`second_derivatives`].
+fn positions_of(y: &StateVector) -> [f64; 2 * DOF + 7] {
+    let mut p = [0.0; 2 * DOF + 7];
+    for (n, r) in position_rows().enumerate() {
+        p[n] = y[r];
+    }
+    p
+}
+
+/// Gives `y` the position-level coordinates `p` (of [`positions_of`]).
+fn set_positions(y: &mut StateVector, p: &[f64; 2 * DOF + 7]) {
+    for (n, r) in position_rows().enumerate() {
+        y[r] = p[n];
     }
 }
 

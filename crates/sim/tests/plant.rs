@@ -488,7 +488,8 @@ fn compliant_grasp_settles_carrying_the_weight() {
 
 /// The plant reuses its sensor evaluation as the next period's first RK4 stage, with only the
 /// spools' rates redone for the new commands: the trajectory is bit for bit the one of fresh
-/// evaluations, with commands that change every period.
+/// evaluations, with commands that change every period. The plant's stage buffers, kept from one
+/// period to the next and never cleared, so hold nothing a fresh step's zeroed ones lack.
 #[test]
 fn reused_first_stage_is_bit_identical_to_a_fresh_one() {
     use dualarm_plant::environment::{Environment, RigidPlant};
