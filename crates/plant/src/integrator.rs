@@ -30,6 +30,10 @@ use nalgebra::{Quaternion, SVector, UnitQuaternion, Vector3};
 /// Where the object's state starts in the flat layout: position, quaternion, then twist.
 const OBJECT: usize = 2 * ARM_LEN;
 
+/// How many position-level coordinates the Nyström stages take: both arms' angles, the object's
+/// position and quaternion.
+const POSITIONS: usize = 2 * DOF + 7;
+
 /// What an integration step writes besides the state, kept from one step to the next so that no
 /// step clears or copies it anew: the stages' position work and outputs, their points and rates,
 /// and the valves' spool motions for the step size.
@@ -218,8 +222,8 @@ impl Dynamics<'_> {
 /// The position-level coordinates' second derivatives P̈ at the state `y` with rates `k`: the
 /// arms' q̈ (read from `k`), and for the object d/dt(R v) = R (v̇ + ω × v) and
 /// d/dt(½ q ⊗ ω) = ½ (q̇ ⊗ ω + q ⊗ ω̇), the twist and its rate in {O} axes.
-fn second_derivatives(y: &StateVector, k: &StateVector) -> SVector<f64, { 2 * DOF + 7 }> {
-    let mut a = SVector::<f64, { 2 * DOF + 7 }>::zeros();
+fn second_derivatives(y: &StateVector, k: &StateVector) -> SVector<f64, POSITIONS> {
+    let mut a = SVector::<f64, POSITIONS>::zeros();
     for i in 0..2 {
         a.fixed_rows_mut::<DOF>(i * DOF)
             .copy_from(&k.fixed_rows::<DOF>(i * ARM_LEN + DOF));
@@ -257,7 +261,7 @@ fn nystrom_positions(
     y: &mut StateVector,
     x: &StateVector,
     k1: &StateVector,
-    p_dd: &SVector<f64, { 2 * DOF + 7 }>,
+    p_dd: &SVector<f64, POSITIONS>,
     c: f64,
 ) {
     for (n, r) in position_rows().enumerate() {
@@ -266,8 +270,8 @@ fn nystrom_positions(
 }
 
 /// The position-level coordinates of `y`, in the order of [`second_derivatives`].
-fn positions_of(y: &StateVector) -> [f64; 2 * DOF + 7] {
-    let mut p = [0.0; 2 * DOF + 7];
+fn positions_of(y: &StateVector) -> [f64; POSITIONS] {
+    let mut p = [0.0; POSITIONS];
     for (n, r) in position_rows().enumerate() {
         p[n] = y[r];
     }
@@ -275,7 +279,7 @@ fn positions_of(y: &StateVector) -> [f64; 2 * DOF + 7] {
 }
 
 /// Gives `y` the position-level coordinates `p` (of [`positions_of`]).
-fn set_positions(y: &mut StateVector, p: &[f64; 2 * DOF + 7]) {
+fn set_positions(y: &mut StateVector, p: &[f64; POSITIONS]) {
     for (n, r) in position_rows().enumerate() {
         y[r] = p[n];
     }
