@@ -3,7 +3,8 @@
 //! h/4, against h/16. Table II's metrics must agree with the reference within 0.1 % (1 % under
 //! PC-adaptive), and the state at 12 s must converge. Its observed order is the closed loop's, not
 //! RK4's: the controller samples the plant at 1 ms and its friction, clamps and projections switch,
-//! so the fourth order shows only while no kink is crossed (2.2–3.0 here; docs/speed.md).
+//! so the fourth order shows only while no kink is crossed (2.2–3.0 here; docs/speed.md). Where
+//! none is, the step's own order is four: `plant.rs`, `the_step_is_fourth_order_where_no_kink_is_crossed`.
 #![allow(missing_docs)]
 
 use dualarm_sim::Scenario;

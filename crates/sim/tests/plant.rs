@@ -1,6 +1,7 @@
 //! The dual-arm plant of the paper scenario: rest, physics from the logs, energy, convergence.
 #![allow(missing_docs)]
 
+use dualarm_hydraulics::friction::FrictionCoefficients;
 use dualarm_model::ValveCommands;
 use dualarm_model::internal_force::{Weight, grasp_wrenches, optimal_internal_wrench};
 use dualarm_plant::dynamics::{PlantOutputs, derivative};
@@ -513,6 +514,75 @@ fn reused_first_stage_is_bit_identical_to_a_fresh_one() {
                 .all(|(p, q)| p.to_bits() == q.to_bits()),
             "period {k}: largest difference {:e}",
             (x - y).amax()
+        );
+    }
+}
+
+/// The largest difference of the joint angles (rad), the object's position (m) and the chamber
+/// pressures (per 100 bar) between two states.
+fn state_difference(a: &PlantState, b: &PlantState) -> f64 {
+    let mut e = (a.object.position - b.object.position).amax();
+    for (x, y) in a.arms.iter().zip(&b.arms) {
+        e = e.max((x.q - y.q).amax());
+        for (p, r) in x.actuators.iter().zip(&y.actuators) {
+            e = e.max((p.pa - r.pa).abs().max((p.pb - r.pb).abs()) / 1e7);
+        }
+    }
+    e
+}
+
+/// The step's own order, where nothing it integrates has a kink: no friction (its unit steps and
+/// clamps switch at every reversal) and 100 ms of the moving-valves run, which ends before the
+/// first threshold is crossed (at 114 ms a chamber of the right arm's sixth joint, dragged by the
+/// closed chain, falls below the cavitation pressure, where the bulk modulus is C¹ only). Both
+/// with the spools held at their commands and moving from centre (their exact solution). A wrong
+/// stage weight or a stale stage would show as an order of three or less.
+#[test]
+fn the_step_is_fourth_order_where_no_kink_is_crossed() {
+    let (mut m, centred) = paper();
+    for arm in &mut m.arms {
+        for a in &mut arm.actuators {
+            a.model.friction.coefficients = FrictionCoefficients {
+                coulomb_pos: 0.0,
+                coulomb_neg: 0.0,
+                offset: 0.0,
+                viscous_pos: 0.0,
+                viscous_neg: 0.0,
+                static_pos: 0.0,
+                static_neg: 0.0,
+            };
+        }
+    }
+    let mut cmd = CLOSED;
+    cmd[0][3] = 0.05;
+    cmd[1][3] = -0.05;
+    cmd[0][1] = -0.03;
+    cmd[1][1] = 0.03;
+    let mut held = centred;
+    for (arm, commands) in held.arms.iter_mut().zip(&cmd) {
+        for (a, &u) in arm.actuators.iter_mut().zip(commands) {
+            a.spool.position = u;
+            a.spool.reference = u;
+        }
+    }
+    for (start, name) in [(held, "spools held"), (centred, "spools from centre")] {
+        let run = |substeps: usize| {
+            let mut x = start.to_vector();
+            for _ in 0..100 {
+                x = advance(&m, &x, &cmd, 1e-3, substeps).unwrap();
+            }
+            PlantState::from_vector(&x)
+        };
+        let reference = run(32);
+        let e = [1, 2, 4, 8].map(|k| state_difference(&run(k), &reference));
+        let order = [0, 1, 2].map(|k| (e[k] / e[k + 1]).log2());
+        println!(
+            "{name}: differences at h to h/8 {:.2e} {:.2e} {:.2e} {:.2e}, observed orders {order:.2?}",
+            e[0], e[1], e[2], e[3]
+        );
+        assert!(
+            order.iter().all(|o| (3.6..4.5).contains(o)),
+            "{name}: observed orders {order:?} (differences {e:?})"
         );
     }
 }
