@@ -7,8 +7,8 @@
 
 use crate::body_tree::{
     Axis, BodyCoordinate, Coordinate, DOF, Jacobian, JointMatrix, JointVector, TreeBody,
-    TreeMotion, TreePositions, forward_pass, generalized_force, mass_matrix, tree_positions,
-    tree_velocities, twist_in_frame,
+    TreeMotion, TreePositions, TreeVelocities, forward_pass, generalized_force, mass_matrix,
+    tree_positions, tree_velocities, tree_velocities_side_by_side, twist_in_frame,
 };
 use crate::rigid_body::RigidBody;
 use crate::spatial::{Pose, Twist, join};
@@ -111,6 +111,41 @@ pub struct ArmRateTerms {
     pub flange_bias_acceleration: Twist,
     /// Flange twist J q̇, in flange axes.
     pub flange_twist: Twist,
+}
+
+impl ArmPositions {
+    /// The flange's terms from the tree's motion `v` at these positions.
+    fn rate_terms(&self, v: &TreeVelocities) -> ArmRateTerms {
+        ArmRateTerms {
+            bias: v.bias,
+            flange_bias_acceleration: twist_in_frame(&self.flange, &v.bias_acceleration),
+            flange_twist: twist_in_frame(&self.flange, &v.velocity),
+        }
+    }
+}
+
+/// Two arms whose trees have one structure ([`ArmModel::side_by_side`]), so that one pass of a
+/// recursion serves both, their numbers side by side.
+#[derive(Clone, Copy, Debug)]
+pub struct ArmPair<'a>([&'a ArmModel; 2]);
+
+impl ArmPair<'_> {
+    /// Each arm's [`ArmModel::rate_terms`] at its `positions` and rates `qd`, bit for bit, from
+    /// one pass of the RNEA over both trees.
+    pub fn rate_terms(
+        &self,
+        positions: [&ArmPositions; 2],
+        qd: [&JointVector; 2],
+    ) -> [ArmRateTerms; 2] {
+        let g = self.0.map(ArmModel::g_up_base);
+        let v = tree_velocities_side_by_side(
+            &self.0[0].bodies,
+            positions.map(|p| &p.tree),
+            qd,
+            [&g[0], &g[1]],
+        );
+        [0, 1].map(|i| positions[i].rate_terms(&v[i]))
+    }
 }
 
 /// An invalid arm description: what is wrong with which cylinder.
@@ -504,13 +539,15 @@ impl ArmModel {
 
     /// The rate-dependent part of [`ArmModel::terms`] at the angles of `positions`.
     pub fn rate_terms(&self, positions: &ArmPositions, qd: &JointVector) -> ArmRateTerms {
-        let p = positions;
-        let v = tree_velocities(&self.bodies, &p.tree, qd, &self.g_up_base());
-        ArmRateTerms {
-            bias: v.bias,
-            flange_bias_acceleration: twist_in_frame(&p.flange, &v.bias_acceleration),
-            flange_twist: twist_in_frame(&p.flange, &v.velocity),
-        }
+        let v = tree_velocities(&self.bodies, &positions.tree, qd, &self.g_up_base());
+        positions.rate_terms(&v)
+    }
+
+    /// The two arms side by side, when their trees have one structure (the same parent and
+    /// joint for every body, as an arm and its mirror image have).
+    pub fn side_by_side<'a>(arms: [&'a ArmModel; 2]) -> Option<ArmPair<'a>> {
+        let [a, b] = arms.map(|arm| arm.bodies.map(|body| (body.parent, body.joint)));
+        (a == b).then_some(ArmPair(arms))
     }
 
     /// The end of link `j`'s segment in its own frame (its start is the frame's origin): the next

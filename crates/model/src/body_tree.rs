@@ -14,6 +14,7 @@
 //! [`forward_pass`] follows it literally, with a Jacobian per body; [`tree_positions`] and [`tree_velocities`] get the mass
 //! matrix and bias a simulator needs in every derivative from the recursive algorithms instead.
 
+use crate::lanes::{self, Lanes, Vec3, Vec6};
 use crate::rigid_body::RigidBody;
 use crate::spatial::{Pose, Twist, Wrench, join, split};
 use nalgebra::{Matrix3, Rotation3, SMatrix, SVector, Vector3};
@@ -572,36 +573,116 @@ pub fn tree_velocities<const N: usize>(
     qd: &JointVector,
     g_up_base: &Vector3<f64>,
 ) -> TreeVelocities {
-    let mut velocity = [Twist::zeros(); N];
-    let mut acceleration = [Twist::zeros(); N];
-    let mut force = [Wrench::zeros(); N];
-    let gravity = join(g_up_base, &Vector3::zeros());
+    let [v] = tree_velocities_side_by_side(bodies, [p], [qd], [g_up_base]);
+    v
+}
+
+/// [`tree_velocities`] of L trees of `bodies`' structure (their parents and joints; the numbers
+/// are the positions' own) at once, each tree's result its own call's bit for bit, in one pass
+/// whose arithmetic on the L trees goes side by side.
+pub fn tree_velocities_side_by_side<const N: usize, const L: usize>(
+    bodies: &[TreeBody; N],
+    p: [&TreePositions<N>; L],
+    qd: [&JointVector; L],
+    g_up_base: [&Vector3<f64>; L],
+) -> [TreeVelocities; L] {
+    let zero = Lanes::ZERO;
+    let mut velocity = [[zero; 6]; N];
+    let mut acceleration = [[zero; 6]; N];
+    let mut force = [[zero; 6]; N];
+    let mut axis = [[zero; 6]; N];
+    let g = |k: usize| Lanes::from_fn(|l| g_up_base[l][k]);
+    let gravity = [g(0), g(1), g(2), zero, zero, zero];
     for (b, body) in bodies.iter().enumerate() {
         let (v_parent, a_parent) = match body.parent {
             Some(k) => (velocity[k], acceleration[k]),
-            None => (Twist::zeros(), Twist::zeros()),
+            None => ([zero; 6], [zero; 6]),
         };
-        let rate = qd[body.joint];
-        let sdot = p.axis[b] * rate;
-        velocity[b] = v_parent + sdot;
-        acceleration[b] =
-            a_parent + p.unit_axis[b] * (p.d2[b] * rate * rate) + motion_cross(&velocity[b], &sdot);
-        let i = &p.inertia[b];
-        force[b] = i.apply(&(acceleration[b] + gravity))
-            + force_cross(&velocity[b], &i.apply(&velocity[b]));
+        let rate = Lanes::from_fn(|l| qd[l][body.joint]);
+        axis[b] = lanes::gather6(|l| p[l].axis[b]);
+        let unit = lanes::gather6(|l| p[l].unit_axis[b]);
+        let sdot: Vec6<L> = std::array::from_fn(|k| axis[b][k] * rate);
+        velocity[b] = lanes::add(&v_parent, &sdot);
+        let s = Lanes::from_fn(|l| p[l].d2[b]) * rate * rate;
+        let bent: Vec6<L> = std::array::from_fn(|k| unit[k] * s);
+        acceleration[b] = lanes::add(
+            &lanes::add(&a_parent, &bent),
+            &motion_cross_lanes(&velocity[b], &sdot),
+        );
+        let i = InertiaLanes::gather(|l| &p[l].inertia[b]);
+        force[b] = lanes::add(
+            &i.apply(&lanes::add(&acceleration[b], &gravity)),
+            &force_cross_lanes(&velocity[b], &i.apply(&velocity[b])),
+        );
     }
-    let mut bias = JointVector::zeros();
+    let mut bias = [zero; DOF];
     for (b, body) in bodies.iter().enumerate().rev() {
-        bias[body.joint] += p.axis[b].dot(&force[b]);
+        bias[body.joint] += lanes::dot6(&axis[b], &force[b]);
         if let Some(k) = body.parent {
-            let f = force[b];
-            force[k] += f;
+            force[k] = lanes::add(&force[k], &force[b]);
         }
     }
-    TreeVelocities {
-        bias,
-        velocity: velocity[p.target],
-        bias_acceleration: acceleration[p.target],
+    std::array::from_fn(|l| TreeVelocities {
+        bias: JointVector::from_fn(|j, _| bias[j].0[l]),
+        velocity: lanes::lane6(&velocity[p[l].target], l),
+        bias_acceleration: lanes::lane6(&acceleration[p[l].target], l),
+    })
+}
+
+/// [`motion_cross`] on lanes.
+#[inline(always)]
+fn motion_cross_lanes<const L: usize>(v: &Vec6<L>, m: &Vec6<L>) -> Vec6<L> {
+    let (lin, ang) = lanes::halves(v);
+    let (m_lin, m_ang) = lanes::halves(m);
+    lanes::joined(
+        &lanes::add(&lanes::cross(&ang, &m_lin), &lanes::cross(&lin, &m_ang)),
+        &lanes::cross(&ang, &m_ang),
+    )
+}
+
+/// [`force_cross`] on lanes.
+#[inline(always)]
+fn force_cross_lanes<const L: usize>(v: &Vec6<L>, f: &Vec6<L>) -> Vec6<L> {
+    let (lin, ang) = lanes::halves(v);
+    let (force, moment) = lanes::halves(f);
+    lanes::joined(
+        &lanes::cross(&ang, &force),
+        &lanes::add(&lanes::cross(&lin, &force), &lanes::cross(&ang, &moment)),
+    )
+}
+
+/// L bodies' [`SpatialInertia`] side by side.
+struct InertiaLanes<const L: usize> {
+    mass: Lanes<L>,
+    moment: Vec3<L>,
+    rotational: [[Lanes<L>; 3]; 3],
+}
+
+impl<const L: usize> InertiaLanes<L> {
+    #[inline(always)]
+    fn gather<'a>(inertia: impl Fn(usize) -> &'a SpatialInertia) -> Self {
+        let trees: [&SpatialInertia; L] = std::array::from_fn(inertia);
+        Self {
+            mass: Lanes::from_fn(|l| trees[l].mass),
+            moment: std::array::from_fn(|k| Lanes::from_fn(|l| trees[l].moment[k])),
+            rotational: std::array::from_fn(|r| {
+                std::array::from_fn(|c| Lanes::from_fn(|l| trees[l].rotational[(r, c)]))
+            }),
+        }
+    }
+
+    /// [`SpatialInertia::apply`] on lanes, the rotational product in nalgebra's order (column
+    /// by column).
+    #[inline(always)]
+    fn apply(&self, x: &Vec6<L>) -> Vec6<L> {
+        let (v, w) = lanes::halves(x);
+        let r = &self.rotational;
+        let rw: Vec3<L> = std::array::from_fn(|i| r[i][0] * w[0] + r[i][1] * w[1] + r[i][2] * w[2]);
+        let mc = lanes::cross(&self.moment, &w);
+        lanes::joined(
+            &std::array::from_fn(|k| v[k] * self.mass - mc[k]),
+            &lanes::add(&lanes::cross(&self.moment, &v), &rw),
+        )
     }
 }
 

@@ -27,6 +27,7 @@ pub mod cholesky;
 pub mod ik;
 pub mod internal_force;
 pub mod io;
+mod lanes;
 pub mod machine;
 pub mod mjcf;
 pub mod regressor;

@@ -320,3 +320,50 @@ fn a_wrench_moved_to_the_parent_is_u_times_it_and_keeps_the_virtual_power() {
         assert!((v.dot(&moved) - power).abs() < 1e-11 * f.norm());
     }
 }
+
+/// Two arms of one tree structure (random and unlike in every number) take one pass of the RNEA
+/// side by side, each arm's terms its own call's bit for bit; arms whose cylinders sit on other
+/// joints have another structure and are not paired.
+#[test]
+fn side_by_side_rate_terms_are_each_arms_own_bit_for_bit() {
+    use dualarm_model::ArmModel;
+    use dualarm_model::arm_model::ArmPositions;
+    for seed in 1..6 {
+        let arms = [random_arm(seed), random_arm(seed + 50)];
+        let pair = ArmModel::side_by_side([&arms[0], &arms[1]]).expect("one structure");
+        let mut rng = Rng(seed + 200);
+        let (q, qd) = (
+            [rng.joints(1.5), rng.joints(1.5)],
+            [rng.joints(2.0), rng.joints(2.0)],
+        );
+        let mut p = [ArmPositions::default(), ArmPositions::default()];
+        for i in 0..2 {
+            arms[i].positions(&q[i], &mut p[i]);
+        }
+        let both = pair.rate_terms([&p[0], &p[1]], [&qd[0], &qd[1]]);
+        for i in 0..2 {
+            let own = arms[i].rate_terms(&p[i], &qd[i]);
+            let bits = |t: &dualarm_model::arm_model::ArmRateTerms| {
+                t.bias
+                    .iter()
+                    .chain(t.flange_twist.iter())
+                    .chain(t.flange_bias_acceleration.iter())
+                    .map(|v| v.to_bits())
+                    .collect::<Vec<_>>()
+            };
+            assert_eq!(bits(&both[i]), bits(&own), "seed {seed}, arm {i}");
+            assert!(own.bias.norm() > 1.0, "seed {seed}: a bias to compare");
+        }
+    }
+    let mut other = random_arm(7);
+    other.cylinders[0].joint = 2;
+    let moved = ArmModel::new(
+        other.base,
+        other.links,
+        other.flange,
+        other.cylinders,
+        other.gravity,
+    )
+    .unwrap();
+    assert!(ArmModel::side_by_side([&random_arm(7), &moved]).is_none());
+}

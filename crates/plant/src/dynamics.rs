@@ -15,7 +15,7 @@ use crate::error::PlantError;
 use crate::model::{Grasp, PlantModel};
 use crate::state::{ARM_LEN, ArmState, PlantState, StateVector, actuator_block};
 use dualarm_hydraulics::ActuatorForces;
-use dualarm_model::arm_model::{ArmPositions, CYLINDERS};
+use dualarm_model::arm_model::{ArmModel, ArmPair, ArmPositions, CYLINDERS};
 use dualarm_model::body_tree::force_cross;
 use dualarm_model::cholesky::Cholesky;
 use dualarm_model::machine::{ArmSetup, ObjectModel};
@@ -100,6 +100,8 @@ impl ObjectTerms {
 pub struct Dynamics<'a> {
     pub(crate) model: &'a PlantModel,
     object: std::borrow::Cow<'a, ObjectTerms>,
+    /// The arms, when one pass of the RNEA serves both.
+    pair: Option<ArmPair<'a>>,
 }
 
 impl<'a> Dynamics<'a> {
@@ -108,6 +110,7 @@ impl<'a> Dynamics<'a> {
         Ok(Self {
             model,
             object: std::borrow::Cow::Owned(ObjectTerms::new(&model.object)?),
+            pair: pair(model),
         })
     }
 
@@ -117,6 +120,7 @@ impl<'a> Dynamics<'a> {
         Self {
             model,
             object: std::borrow::Cow::Borrowed(object),
+            pair: pair(model),
         }
     }
 
@@ -232,9 +236,13 @@ impl<'a> Dynamics<'a> {
         );
         let u = &terms.u;
 
+        let positions = [0, 1].map(|i| &work.arms[i].positions);
+        let rate_terms = match &self.pair {
+            Some(pair) => pair.rate_terms(positions, [&s.arms[0].qd, &s.arms[1].qd]),
+            None => [0, 1].map(|i| model.arms[i].model.rate_terms(positions[i], &s.arms[i].qd)),
+        };
         let mut arm_part = |i: usize| -> ArmPart {
-            let (arm, st, p) = (&model.arms[i], &s.arms[i], &work.arms[i]);
-            let t = arm.model.rate_terms(&p.positions, &st.qd);
+            let (arm, st, p, t) = (&model.arms[i], &s.arms[i], &work.arms[i], &rate_terms[i]);
             let tau = actuator_torques(
                 arm,
                 st,
@@ -337,6 +345,11 @@ impl<'a> Dynamics<'a> {
         }
         dx
     }
+}
+
+/// The arms of `model` side by side, when their trees allow it.
+fn pair(model: &PlantModel) -> Option<ArmPair<'_>> {
+    ArmModel::side_by_side([&model.arms[0].model, &model.arms[1].model])
 }
 
 /// The joint torques the actuators of `arm` deliver at `st` under `commands`; each actuator's
