@@ -7,8 +7,9 @@
 
 use crate::body_tree::{
     Axis, BodyCoordinate, Coordinate, DOF, Jacobian, JointMatrix, JointVector, TreeBody,
-    TreeMotion, TreePositions, TreeVelocities, forward_pass, generalized_force, mass_matrix,
-    tree_positions, tree_velocities, tree_velocities_side_by_side, twist_in_frame,
+    TreeMotion, TreePositions, TreeScratch, TreeVelocities, forward_pass, generalized_force,
+    mass_matrix, tree_positions, tree_positions_side_by_side, tree_velocities,
+    tree_velocities_side_by_side, twist_in_frame,
 };
 use crate::rigid_body::RigidBody;
 use crate::spatial::{Pose, Twist, join};
@@ -124,12 +125,39 @@ impl ArmPositions {
     }
 }
 
+/// The scratch of [`ArmPair::positions`], kept from one call to the next.
+pub type PairScratch = TreeScratch<BODIES, 2>;
+
 /// Two arms whose trees have one structure ([`ArmModel::side_by_side`]), so that one pass of a
 /// recursion serves both, their numbers side by side.
 #[derive(Clone, Copy, Debug)]
 pub struct ArmPair<'a>([&'a ArmModel; 2]);
 
 impl ArmPair<'_> {
+    /// Each arm's [`ArmModel::positions`] at its angles `q`, bit for bit, from one pass of the
+    /// tree's position work over both trees.
+    pub fn positions(
+        &self,
+        q: [&JointVector; 2],
+        out: [&mut ArmPositions; 2],
+        scratch: &mut PairScratch,
+    ) {
+        let [a, b] = out;
+        let coords = [
+            self.0[0].coordinates(q[0], &mut a.triangles),
+            self.0[1].coordinates(q[1], &mut b.triangles),
+        ];
+        tree_positions_side_by_side(
+            self.0.map(|arm| &arm.bodies),
+            [&coords[0], &coords[1]],
+            DOF - 1,
+            [&mut a.tree, &mut b.tree],
+            scratch,
+        );
+        self.0[0].flange_positions(a);
+        self.0[1].flange_positions(b);
+    }
+
     /// Each arm's [`ArmModel::rate_terms`] at its `positions` and rates `qd`, bit for bit, from
     /// one pass of the RNEA over both trees.
     pub fn rate_terms(
@@ -514,6 +542,11 @@ impl ArmModel {
     pub fn positions(&self, q: &JointVector, out: &mut ArmPositions) {
         let coords = self.coordinates(q, &mut out.triangles);
         tree_positions(&self.bodies, &coords, DOF - 1, &mut out.tree);
+        self.flange_positions(out);
+    }
+
+    /// The flange's pose and Jacobian of `out`, from its tree's.
+    fn flange_positions(&self, out: &mut ArmPositions) {
         out.flange = out.tree.pose.compose(&self.flange);
         for (k, col) in out.tree.jacobian.column_iter().enumerate() {
             out.jacobian
@@ -543,10 +576,11 @@ impl ArmModel {
         positions.rate_terms(&v)
     }
 
-    /// The two arms side by side, when their trees have one structure (the same parent and
-    /// joint for every body, as an arm and its mirror image have).
+    /// The two arms side by side, when their trees have one structure (for every body the same
+    /// parent, joint, axis and kind of placement and inertia, as an arm and its mirror image
+    /// have).
     pub fn side_by_side<'a>(arms: [&'a ArmModel; 2]) -> Option<ArmPair<'a>> {
-        let [a, b] = arms.map(|arm| arm.bodies.map(|body| (body.parent, body.joint)));
+        let [a, b] = arms.map(|arm| arm.bodies.map(|body| body.structure()));
         (a == b).then_some(ArmPair(arms))
     }
 

@@ -48,21 +48,6 @@ impl Axis {
         }
     }
 
-    /// The unit joint motion as a spatial motion vector in base coordinates (at the base origin,
-    /// in base axes), for the joint frame's pose `frame` in the base: [o × z; z] for a rotation
-    /// about the frame's z axis through its origin o, [x; 0] for a translation along its x axis.
-    /// The joint moves neither, so the same vector serves the parent and the body.
-    fn spatial(self, frame: &Pose) -> Twist {
-        let r = frame.rotation.matrix();
-        match self {
-            Axis::RevoluteZ => {
-                let z = r.column(2).into_owned();
-                join(&frame.translation.cross(&z), &z)
-            }
-            Axis::PrismaticX => join(&r.column(0).into_owned(), &Vector3::zeros()),
-        }
-    }
-
     /// `frame` moved by the joint at coordinate `c`, from the motion's structure: a rotation about z
     /// mixes the first two columns, a translation along x moves the origin along the first.
     pub(crate) fn moved(self, frame: &Pose, c: &BodyCoordinate) -> Pose {
@@ -213,6 +198,19 @@ pub struct TreeBody {
     principal: bool,
 }
 
+/// A body's [`TreeBody::structure`]: its parent and joint, its axis, its placement's quarter-turn
+/// axes (their signs are numbers, free to differ) and whether it has none, and whether its inertia
+/// is principal.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct BodyStructure {
+    parent: Option<usize>,
+    joint: usize,
+    axis: Axis,
+    quarter_turn: Option<[usize; 3]>,
+    unplaced: bool,
+    principal: bool,
+}
+
 /// A rotation whose column j is `signs[j]` times the unit vector of axis `axes[j]`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct SignedPermutation {
@@ -283,18 +281,16 @@ impl TreeBody {
         }
     }
 
-    /// `parent`'s pose composed with this body's placement.
-    fn placed_in(&self, parent: &Pose) -> Pose {
-        match self.quarter_turn {
-            Some(p) => {
-                let r = parent.rotation.matrix();
-                let rotation = Matrix3::from_fn(|i, j| r[(i, p.axes[j])] * p.signs[j]);
-                Pose::new(
-                    Rotation3::from_matrix_unchecked(rotation),
-                    parent.translation + parent.rotation * self.placement.translation,
-                )
-            }
-            None => parent.compose(&self.placement),
+    /// What a pass over the tree branches on at this body: trees equal in it body by body take
+    /// one pass side by side.
+    pub(crate) fn structure(&self) -> BodyStructure {
+        BodyStructure {
+            parent: self.parent,
+            joint: self.joint,
+            axis: self.axis,
+            quarter_turn: self.quarter_turn.map(|t| t.axes),
+            unplaced: self.unplaced,
+            principal: self.principal,
         }
     }
 }
@@ -398,54 +394,6 @@ impl SpatialInertia {
         moment: Vector3::new(0.0, 0.0, 0.0),
         rotational: Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
     };
-
-    /// `body` with its frame at `pose` in the base: Ī = R I Rᵀ + m (|c|² 1 − c cᵀ) (parallel axes),
-    /// of which only the upper triangle is computed. With `principal` (the body's inertia matrix
-    /// diagonal), R I is R's columns scaled: the same products, less the zero ones.
-    fn of(body: &RigidBody, principal: bool, pose: &Pose) -> Self {
-        let r = pose.rotation.matrix();
-        let c = pose.transform_point(&body.com);
-        let h = c * body.mass;
-        let i = &body.inertia;
-        let ri = if principal {
-            Matrix3::from_fn(|a, b| r[(a, b)] * i[(b, b)])
-        } else {
-            r * i
-        };
-        let ch = c.dot(&h);
-        let e = |i: usize, j: usize| ri.row(i).dot(&r.row(j)) - c[i] * h[j];
-        let (xy, xz, yz) = (e(0, 1), e(0, 2), e(1, 2));
-        Self {
-            mass: body.mass,
-            moment: h,
-            rotational: Matrix3::new(
-                e(0, 0) + ch,
-                xy,
-                xz,
-                xy,
-                e(1, 1) + ch,
-                yz,
-                xz,
-                yz,
-                e(2, 2) + ch,
-            ),
-        }
-    }
-
-    /// The momentum (or, for an acceleration, the inertial wrench) I x.
-    fn apply(&self, x: &Twist) -> Wrench {
-        let (v, w) = split(x);
-        join(
-            &(v * self.mass - self.moment.cross(&w)),
-            &(self.moment.cross(&v) + self.rotational * w),
-        )
-    }
-
-    fn add(&mut self, other: &Self) {
-        self.mass += other.mass;
-        self.moment += other.moment;
-        self.rotational += other.rotational;
-    }
 }
 
 /// The part of the tree's dynamics that depends on the coordinates alone ([`tree_positions`]):
@@ -516,53 +464,216 @@ pub fn tree_positions<const N: usize>(
     target: usize,
     out: &mut TreePositions<N>,
 ) {
-    // The poses only serve this pass; every other array is the output's own.
-    let mut pose = [Pose::identity(); N];
-    for (b, body) in bodies.iter().enumerate() {
-        let c = coords[b];
+    tree_positions_side_by_side(
+        [bodies],
+        [coords],
+        target,
+        [out],
+        &mut TreeScratch::default(),
+    );
+}
+
+/// The scratch of [`tree_positions_side_by_side`] over L trees of N bodies. Every entry is
+/// written before it is read, so one scratch serves pass after pass without being cleared (at
+/// two trees its arrays are past the size where clearing them costs more than the pass saves).
+#[derive(Clone, Debug)]
+pub struct TreeScratch<const N: usize, const L: usize> {
+    pose: [PoseLanes<L>; N],
+    axis: [Vec6<L>; N],
+    composite: [InertiaLanes<L>; N],
+}
+
+impl<const N: usize, const L: usize> Default for TreeScratch<N, L> {
+    fn default() -> Self {
+        Self {
+            pose: [PoseLanes::ZERO; N],
+            axis: [[Lanes::ZERO; 6]; N],
+            composite: [InertiaLanes::ZERO; N],
+        }
+    }
+}
+
+/// [`tree_positions`] of L trees of one structure ([`TreeBody::structure`] equal body by body;
+/// the numbers are each tree's own) at once, each tree's result its own call's bit for bit, in
+/// one pass whose arithmetic on the L trees goes side by side.
+pub fn tree_positions_side_by_side<const N: usize, const L: usize>(
+    bodies: [&[TreeBody; N]; L],
+    coords: [&[BodyCoordinate; N]; L],
+    target: usize,
+    mut out: [&mut TreePositions<N>; L],
+    scratch: &mut TreeScratch<N, L>,
+) {
+    let zero = Lanes::<L>::ZERO;
+    let shape = bodies[0];
+    // Every entry is written before it is read (parents come first), whatever it starts as.
+    let TreeScratch {
+        pose,
+        axis,
+        composite,
+    } = scratch;
+    for (b, body) in shape.iter().enumerate() {
         let frame = match body.parent {
             // The composition would return the parent's pose unchanged but for the sign of zero
             // entries, at the cost of a 3 × 3 product.
             Some(p) if body.unplaced => pose[p],
-            Some(p) => body.placed_in(&pose[p]),
-            None => body.placement,
+            Some(p) => pose[p].placed(body.quarter_turn.map(|t| t.axes), |l| &bodies[l][b]),
+            None => PoseLanes::gather(|l| &bodies[l][b].placement),
         };
-        out.unit_axis[b] = body.axis.spatial(&frame);
-        out.axis[b] = out.unit_axis[b] * c.d1;
-        out.d2[b] = c.d2;
-        pose[b] = body.axis.moved(&frame, &c);
-        out.inertia[b] = SpatialInertia::of(&body.inertia, body.principal, &pose[b]);
+        let unit = frame.spatial(body.axis);
+        let coordinate = |f: fn(&BodyCoordinate) -> f64| Lanes::from_fn(|l| f(&coords[l][b]));
+        let d1 = coordinate(|c| c.d1);
+        axis[b] = std::array::from_fn(|k| unit[k] * d1);
+        pose[b] = frame.moved(
+            body.axis,
+            &coordinate(|c| c.cos),
+            &coordinate(|c| c.sin),
+            &coordinate(|c| c.value),
+        );
+        composite[b] = InertiaLanes::of(|l| &bodies[l][b].inertia, body.principal, &pose[b]);
+        for (l, o) in out.iter_mut().enumerate() {
+            o.unit_axis[b] = lanes::lane6(&unit, l);
+            o.axis[b] = lanes::lane6(&axis[b], l);
+            o.d2[b] = coords[l][b].d2;
+            o.inertia[b] = composite[b].lane(l);
+        }
     }
     // Children come after their parents, so a reverse sweep completes each subtree first.
-    let mut composite = out.inertia;
-    for (b, body) in bodies.iter().enumerate().rev() {
+    for (b, body) in shape.iter().enumerate().rev() {
         if let Some(p) = body.parent {
             let i = composite[b];
             composite[p].add(&i);
         }
     }
-    let mass = &mut out.mass;
-    *mass = JointMatrix::zeros();
-    for (b, body) in bodies.iter().enumerate() {
-        let y = composite[b].apply(&out.axis[b]);
-        mass[(body.joint, body.joint)] += out.axis[b].dot(&y);
+    let mut mass = [[zero; DOF]; DOF];
+    for (b, body) in shape.iter().enumerate() {
+        let y = composite[b].apply(&axis[b]);
+        mass[body.joint][body.joint] += lanes::dot6(&axis[b], &y);
         let mut a = body.parent;
         while let Some(i) = a {
-            let m = out.axis[i].dot(&y);
-            mass[(bodies[i].joint, body.joint)] += m;
-            mass[(body.joint, bodies[i].joint)] += m;
-            a = bodies[i].parent;
+            let m = lanes::dot6(&axis[i], &y);
+            mass[shape[i].joint][body.joint] += m;
+            mass[body.joint][shape[i].joint] += m;
+            a = shape[i].parent;
         }
     }
-    out.jacobian = Jacobian::zeros();
+    let mut jacobian = [[zero; 6]; DOF];
     let mut a = Some(target);
     while let Some(i) = a {
-        let mut col = out.jacobian.column_mut(bodies[i].joint);
-        col += out.axis[i];
-        a = bodies[i].parent;
+        let col = &mut jacobian[shape[i].joint];
+        *col = lanes::add(col, &axis[i]);
+        a = shape[i].parent;
     }
-    out.pose = pose[target];
-    out.target = target;
+    for (l, o) in out.into_iter().enumerate() {
+        o.mass = JointMatrix::from_fn(|r, c| mass[r][c].0[l]);
+        o.jacobian = Jacobian::from_fn(|r, c| jacobian[c][r].0[l]);
+        o.pose = pose[target].lane(l);
+        o.target = target;
+    }
+}
+
+/// L poses side by side: rotation rows by columns, and translation.
+#[derive(Clone, Copy, Debug)]
+struct PoseLanes<const L: usize> {
+    r: [[Lanes<L>; 3]; 3],
+    t: Vec3<L>,
+}
+
+impl<const L: usize> PoseLanes<L> {
+    const ZERO: Self = Self {
+        r: [[Lanes::ZERO; 3]; 3],
+        t: [Lanes::ZERO; 3],
+    };
+
+    #[inline(always)]
+    fn gather<'a>(pose: impl Fn(usize) -> &'a Pose) -> Self {
+        let p: [&Pose; L] = std::array::from_fn(pose);
+        Self {
+            r: std::array::from_fn(|i| {
+                std::array::from_fn(|j| Lanes::from_fn(|l| p[l].rotation.matrix()[(i, j)]))
+            }),
+            t: std::array::from_fn(|k| Lanes::from_fn(|l| p[l].translation[k])),
+        }
+    }
+
+    fn lane(&self, l: usize) -> Pose {
+        Pose::new(
+            Rotation3::from_matrix_unchecked(Matrix3::from_fn(|i, j| self.r[i][j].0[l])),
+            Vector3::from_fn(|k, _| self.t[k].0[l]),
+        )
+    }
+
+    /// R x, in nalgebra's order (column by column).
+    #[inline(always)]
+    fn rotate(&self, x: &Vec3<L>) -> Vec3<L> {
+        let r = &self.r;
+        std::array::from_fn(|i| r[i][0] * x[0] + r[i][1] * x[1] + r[i][2] * x[2])
+    }
+
+    /// These poses composed with each lane's `body(l)`'s placement: through its quarter turn's
+    /// `axes` (one for all lanes; the signs are each body's), moving and negating columns instead
+    /// of multiplying 3 × 3 matrices, or by the general product.
+    #[inline(always)]
+    fn placed<'a>(&self, axes: Option<[usize; 3]>, body: impl Fn(usize) -> &'a TreeBody) -> Self {
+        let bodies: [&TreeBody; L] = std::array::from_fn(body);
+        let placement = PoseLanes::gather(|l| &bodies[l].placement);
+        let translation = lanes::add(&self.t, &self.rotate(&placement.t));
+        let r = match axes {
+            Some(axes) => {
+                let sign = |j: usize| {
+                    Lanes::from_fn(|l| bodies[l].quarter_turn.map_or(0.0, |t| t.signs[j]))
+                };
+                let signs = [sign(0), sign(1), sign(2)];
+                std::array::from_fn(|i| std::array::from_fn(|j| self.r[i][axes[j]] * signs[j]))
+            }
+            None => {
+                let b = &placement.r;
+                std::array::from_fn(|i| {
+                    std::array::from_fn(|j| {
+                        self.r[i][0] * b[0][j] + self.r[i][1] * b[1][j] + self.r[i][2] * b[2][j]
+                    })
+                })
+            }
+        };
+        Self { r, t: translation }
+    }
+
+    /// The unit joint motion as a spatial motion vector in base coordinates (at the base origin,
+    /// in base axes), for the joint frames at these poses in the base: [o × z; z] for a rotation
+    /// about the frame's z axis through its origin o, [x; 0] for a translation along its x axis.
+    /// The joint moves neither, so the same vector serves the parent and the body.
+    #[inline(always)]
+    fn spatial(&self, axis: Axis) -> Vec6<L> {
+        let zero = Lanes::ZERO;
+        match axis {
+            Axis::RevoluteZ => {
+                let z = [self.r[0][2], self.r[1][2], self.r[2][2]];
+                lanes::joined(&lanes::cross(&self.t, &z), &z)
+            }
+            Axis::PrismaticX => {
+                lanes::joined(&[self.r[0][0], self.r[1][0], self.r[2][0]], &[zero; 3])
+            }
+        }
+    }
+
+    /// [`Axis::moved`] at these frames by the coordinates (cos, sin for a rotation, the value for
+    /// a translation).
+    #[inline(always)]
+    fn moved(&self, axis: Axis, cos: &Lanes<L>, sin: &Lanes<L>, value: &Lanes<L>) -> Self {
+        let r = &self.r;
+        match axis {
+            Axis::RevoluteZ => Self {
+                r: std::array::from_fn(|i| {
+                    let (x, y) = (r[i][0], r[i][1]);
+                    [x * *cos + y * *sin, y * *cos - x * *sin, r[i][2]]
+                }),
+                t: self.t,
+            },
+            Axis::PrismaticX => Self {
+                r: self.r,
+                t: std::array::from_fn(|k| self.t[k] + r[k][0] * *value),
+            },
+        }
+    }
 }
 
 /// The rate half of [`tree_positions`]: the RNEA at the positions `p` with rates `qd` and `g_up`
@@ -652,6 +763,7 @@ fn force_cross_lanes<const L: usize>(v: &Vec6<L>, f: &Vec6<L>) -> Vec6<L> {
 }
 
 /// L bodies' [`SpatialInertia`] side by side.
+#[derive(Clone, Copy, Debug)]
 struct InertiaLanes<const L: usize> {
     mass: Lanes<L>,
     moment: Vec3<L>,
@@ -659,6 +771,68 @@ struct InertiaLanes<const L: usize> {
 }
 
 impl<const L: usize> InertiaLanes<L> {
+    const ZERO: Self = Self {
+        mass: Lanes::ZERO,
+        moment: [Lanes::ZERO; 3],
+        rotational: [[Lanes::ZERO; 3]; 3],
+    };
+
+    /// Each lane's `body(l)` with its frame at `pose` in the base: Ī = R I Rᵀ + m (|c|² 1 − c cᵀ)
+    /// (parallel axes), of which only the upper triangle is computed. With `principal` (the
+    /// body's inertia matrix diagonal), R I is R's columns scaled: the same products, less the
+    /// zero ones.
+    #[inline(always)]
+    fn of<'a>(body: impl Fn(usize) -> &'a RigidBody, principal: bool, pose: &PoseLanes<L>) -> Self {
+        let bodies: [&RigidBody; L] = std::array::from_fn(body);
+        let r = &pose.r;
+        let com: Vec3<L> = std::array::from_fn(|k| Lanes::from_fn(|l| bodies[l].com[k]));
+        let c = lanes::add(&pose.rotate(&com), &pose.t);
+        let mass = Lanes::from_fn(|l| bodies[l].mass);
+        let h: Vec3<L> = std::array::from_fn(|k| c[k] * mass);
+        let i = |a: usize, b: usize| Lanes::from_fn(|l| bodies[l].inertia[(a, b)]);
+        let ri: [[Lanes<L>; 3]; 3] = if principal {
+            let d = [i(0, 0), i(1, 1), i(2, 2)];
+            std::array::from_fn(|a| std::array::from_fn(|b| r[a][b] * d[b]))
+        } else {
+            let m: [[Lanes<L>; 3]; 3] = std::array::from_fn(|a| std::array::from_fn(|b| i(a, b)));
+            std::array::from_fn(|a| {
+                std::array::from_fn(|b| r[a][0] * m[0][b] + r[a][1] * m[1][b] + r[a][2] * m[2][b])
+            })
+        };
+        let ch = c[0] * h[0] + c[1] * h[1] + c[2] * h[2];
+        let e = |a: usize, b: usize| {
+            ri[a][0] * r[b][0] + ri[a][1] * r[b][1] + ri[a][2] * r[b][2] - c[a] * h[b]
+        };
+        let (xy, xz, yz) = (e(0, 1), e(0, 2), e(1, 2));
+        Self {
+            mass,
+            moment: h,
+            rotational: [
+                [e(0, 0) + ch, xy, xz],
+                [xy, e(1, 1) + ch, yz],
+                [xz, yz, e(2, 2) + ch],
+            ],
+        }
+    }
+
+    fn lane(&self, l: usize) -> SpatialInertia {
+        SpatialInertia {
+            mass: self.mass.0[l],
+            moment: Vector3::from_fn(|k, _| self.moment[k].0[l]),
+            rotational: Matrix3::from_fn(|a, b| self.rotational[a][b].0[l]),
+        }
+    }
+
+    /// The inertia of the two bodies together (taken about one point in one frame, they add).
+    #[inline(always)]
+    fn add(&mut self, other: &Self) {
+        self.mass += other.mass;
+        self.moment = lanes::add(&self.moment, &other.moment);
+        for (a, b) in self.rotational.iter_mut().zip(&other.rotational) {
+            *a = lanes::add(a, b);
+        }
+    }
+
     #[inline(always)]
     fn gather<'a>(inertia: impl Fn(usize) -> &'a SpatialInertia) -> Self {
         let trees: [&SpatialInertia; L] = std::array::from_fn(inertia);
@@ -671,8 +845,8 @@ impl<const L: usize> InertiaLanes<L> {
         }
     }
 
-    /// [`SpatialInertia::apply`] on lanes, the rotational product in nalgebra's order (column
-    /// by column).
+    /// The momentum (or, for an acceleration, the inertial wrench) I x, the rotational product
+    /// in nalgebra's order (column by column).
     #[inline(always)]
     fn apply(&self, x: &Vec6<L>) -> Vec6<L> {
         let (v, w) = lanes::halves(x);
@@ -710,7 +884,10 @@ mod tests {
             Rotation3::from_euler_angles(0.3, -1.1, 2.0),
             Vector3::new(1.0, 2.0, -0.5),
         );
-        let (fast, product) = (body.placed_in(&parent), parent.compose(&body.placement));
+        let fast = PoseLanes::<1>::gather(|_| &parent)
+            .placed(body.quarter_turn.map(|t| t.axes), |_| &body)
+            .lane(0);
+        let product = parent.compose(&body.placement);
         assert!((fast.rotation.matrix() - product.rotation.matrix()).amax() < 1e-15);
         assert!((fast.translation - product.translation).amax() < 1e-15);
         let oblique = Pose::new(

@@ -321,38 +321,93 @@ fn a_wrench_moved_to_the_parent_is_u_times_it_and_keeps_the_virtual_power() {
     }
 }
 
-/// Two arms of one tree structure (random and unlike in every number) take one pass of the RNEA
-/// side by side, each arm's terms its own call's bit for bit; arms whose cylinders sit on other
-/// joints have another structure and are not paired.
+/// `arm` with every link's placement turned by multiples of 90° about its axes (as the shipped
+/// arms' are), the translations kept.
+fn quarter_turned(arm: &dualarm_model::ArmModel, seed: u64) -> dualarm_model::ArmModel {
+    let mut rng = Rng(seed);
+    let mut links = arm.links;
+    for link in &mut links {
+        let mut turn = || (rng.uniform(0.0, 4.0).floor()) * std::f64::consts::FRAC_PI_2;
+        link.placement.rotation = Rotation3::from_euler_angles(turn(), turn(), turn());
+    }
+    dualarm_model::ArmModel::new(arm.base, links, arm.flange, arm.cylinders, arm.gravity).unwrap()
+}
+
+/// Two arms of one tree structure take one pass of the position work and of the RNEA side by
+/// side, each arm's results its own calls' bit for bit: unlike random arms (general placements),
+/// and quarter-turned arms with their mirror images (the signed permutations' signs differ). Arms
+/// whose cylinders sit on other joints have another structure and are not paired.
 #[test]
-fn side_by_side_rate_terms_are_each_arms_own_bit_for_bit() {
+fn side_by_side_terms_are_each_arms_own_bit_for_bit() {
     use dualarm_model::ArmModel;
-    use dualarm_model::arm_model::ArmPositions;
+    use dualarm_model::arm_model::{ArmPositions, ArmRateTerms, PairScratch};
+    let bits = |v: &mut dyn Iterator<Item = f64>| v.map(f64::to_bits).collect::<Vec<_>>();
+    let positions_bits = |p: &ArmPositions| {
+        bits(
+            &mut p
+                .mass()
+                .iter()
+                .chain(p.jacobian.iter())
+                .chain(p.flange_pose.rotation.matrix().iter())
+                .chain(p.flange_pose.translation.iter())
+                .copied(),
+        )
+    };
+    let terms_bits = |t: &ArmRateTerms| {
+        bits(
+            &mut t
+                .bias
+                .iter()
+                .chain(t.flange_twist.iter())
+                .chain(t.flange_bias_acceleration.iter())
+                .copied(),
+        )
+    };
+    let mut scratch = PairScratch::default();
     for seed in 1..6 {
-        let arms = [random_arm(seed), random_arm(seed + 50)];
-        let pair = ArmModel::side_by_side([&arms[0], &arms[1]]).expect("one structure");
-        let mut rng = Rng(seed + 200);
-        let (q, qd) = (
-            [rng.joints(1.5), rng.joints(1.5)],
-            [rng.joints(2.0), rng.joints(2.0)],
-        );
-        let mut p = [ArmPositions::default(), ArmPositions::default()];
-        for i in 0..2 {
-            arms[i].positions(&q[i], &mut p[i]);
-        }
-        let both = pair.rate_terms([&p[0], &p[1]], [&qd[0], &qd[1]]);
-        for i in 0..2 {
-            let own = arms[i].rate_terms(&p[i], &qd[i]);
-            let bits = |t: &dualarm_model::arm_model::ArmRateTerms| {
-                t.bias
-                    .iter()
-                    .chain(t.flange_twist.iter())
-                    .chain(t.flange_bias_acceleration.iter())
-                    .map(|v| v.to_bits())
-                    .collect::<Vec<_>>()
-            };
-            assert_eq!(bits(&both[i]), bits(&own), "seed {seed}, arm {i}");
-            assert!(own.bias.norm() > 1.0, "seed {seed}: a bias to compare");
+        let turned = quarter_turned(&random_arm(seed), seed + 300);
+        for (name, arms) in [
+            ("random", [random_arm(seed), random_arm(seed + 50)]),
+            (
+                "quarter-turned and mirrored",
+                [turned.clone(), turned.mirrored()],
+            ),
+        ] {
+            let pair = ArmModel::side_by_side([&arms[0], &arms[1]]).expect("one structure");
+            let mut rng = Rng(seed + 200);
+            let (q, qd) = (
+                [rng.joints(1.5), rng.joints(1.5)],
+                [rng.joints(2.0), rng.joints(2.0)],
+            );
+            let (mut both, mut own) = (
+                [0, 1].map(|_| ArmPositions::default()),
+                [0, 1].map(|_| ArmPositions::default()),
+            );
+            // Twice through one scratch: nothing of the first pass may leak into the second.
+            for _ in 0..2 {
+                let [a, b] = &mut both;
+                pair.positions([&q[1], &q[0]], [a, b], &mut scratch);
+                let [a, b] = &mut both;
+                pair.positions([&q[0], &q[1]], [a, b], &mut scratch);
+            }
+            for i in 0..2 {
+                arms[i].positions(&q[i], &mut own[i]);
+                assert_eq!(
+                    positions_bits(&both[i]),
+                    positions_bits(&own[i]),
+                    "{name} {seed}, arm {i}"
+                );
+            }
+            let terms = pair.rate_terms([&both[0], &both[1]], [&qd[0], &qd[1]]);
+            for i in 0..2 {
+                let t = arms[i].rate_terms(&own[i], &qd[i]);
+                assert_eq!(
+                    terms_bits(&terms[i]),
+                    terms_bits(&t),
+                    "{name} {seed}, arm {i}"
+                );
+                assert!(t.bias.norm() > 1.0, "{name} {seed}: a bias to compare");
+            }
         }
     }
     let mut other = random_arm(7);
@@ -366,4 +421,7 @@ fn side_by_side_rate_terms_are_each_arms_own_bit_for_bit() {
     )
     .unwrap();
     assert!(ArmModel::side_by_side([&random_arm(7), &moved]).is_none());
+    // A general placement where the other arm has a quarter turn is another structure too.
+    let turned = quarter_turned(&random_arm(8), 9);
+    assert!(ArmModel::side_by_side([&random_arm(8), &turned]).is_none());
 }

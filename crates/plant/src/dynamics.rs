@@ -15,7 +15,7 @@ use crate::error::PlantError;
 use crate::model::{Grasp, PlantModel};
 use crate::state::{ARM_LEN, ArmState, PlantState, StateVector, actuator_block};
 use dualarm_hydraulics::ActuatorForces;
-use dualarm_model::arm_model::{ArmModel, ArmPair, ArmPositions, CYLINDERS};
+use dualarm_model::arm_model::{ArmModel, ArmPair, ArmPositions, CYLINDERS, PairScratch};
 use dualarm_model::body_tree::force_cross;
 use dualarm_model::cholesky::Cholesky;
 use dualarm_model::machine::{ArmSetup, ObjectModel};
@@ -166,14 +166,24 @@ impl<'a> Dynamics<'a> {
         x: &StateVector,
         work: &mut PositionWork,
     ) -> Result<(), PlantError> {
-        for (i, arm) in self.model.arms.iter().enumerate() {
-            let q = &x.as_slice()[i * ARM_LEN..i * ARM_LEN + DOF];
-            if !q.iter().all(|v| v.is_finite()) {
-                return Err(PlantError::NonFinite);
+        let q = [0, 1].map(|i| JointVector::from_column_slice(&x.as_slice()[i * ARM_LEN..][..DOF]));
+        if !q.iter().all(|q| q.iter().all(|v| v.is_finite())) {
+            return Err(PlantError::NonFinite);
+        }
+        let [a, b] = &mut work.arms;
+        match &self.pair {
+            Some(pair) => pair.positions(
+                [&q[0], &q[1]],
+                [&mut a.positions, &mut b.positions],
+                &mut work.pair,
+            ),
+            None => {
+                for (i, w) in [a, b].into_iter().enumerate() {
+                    self.model.arms[i].model.positions(&q[i], &mut w.positions);
+                }
             }
-            let w = &mut work.arms[i];
-            arm.model
-                .positions(&JointVector::from_column_slice(q), &mut w.positions);
+        }
+        for w in &mut work.arms {
             if !w.factor.refactor(|a| a.copy_from(w.positions.mass())) {
                 return Err(PlantError::SingularClosure);
             }
@@ -386,6 +396,8 @@ pub(crate) fn all_finite<const N: usize>(x: &SVector<f64, N>) -> bool {
 #[derive(Clone, Debug, Default)]
 pub(crate) struct PositionWork {
     arms: [ArmPositionWork; 2],
+    /// The scratch of both arms' position work side by side.
+    pair: PairScratch,
     /// The factor of the closure matrix (rigid grasp; unused with a compliant one).
     closure: Cholesky<12>,
 }
