@@ -6,9 +6,9 @@
 //! Bodies 0–6 are the links; bodies 7–12 are the barrel and rod of each cylinder in turn.
 
 use crate::body_tree::{
-    Axis, BodyCoordinate, Coordinate, DOF, Jacobian, JointMatrix, JointVector, TreeBody,
-    TreeMotion, TreePositions, TreeScratch, TreeVelocities, forward_pass, generalized_force,
-    mass_matrix, tree_positions, tree_positions_side_by_side, tree_velocities,
+    Axis, BodyCoordinate, Coordinate, DOF, Jacobian, JointMatrix, JointVector, PositionScratch,
+    TreeBody, TreeMotion, TreePositions, TreeVelocities, VelocityScratch, forward_pass,
+    generalized_force, mass_matrix, tree_positions, tree_positions_side_by_side, tree_velocities,
     tree_velocities_side_by_side, twist_in_frame,
 };
 use crate::rigid_body::RigidBody;
@@ -126,7 +126,10 @@ impl ArmPositions {
 }
 
 /// The scratch of [`ArmPair::positions`], kept from one call to the next.
-pub type PairScratch = TreeScratch<BODIES, 2>;
+pub type PairPositionScratch = PositionScratch<BODIES, 2>;
+
+/// The scratch of [`ArmPair::rate_terms`], kept from one call to the next.
+pub type PairVelocityScratch = VelocityScratch<BODIES, 2>;
 
 /// Two arms whose trees have one structure ([`ArmModel::side_by_side`]), so that one pass of a
 /// recursion serves both, their numbers side by side.
@@ -140,7 +143,7 @@ impl ArmPair<'_> {
         &self,
         q: [&JointVector; 2],
         out: [&mut ArmPositions; 2],
-        scratch: &mut PairScratch,
+        scratch: &mut PairPositionScratch,
     ) {
         let [a, b] = out;
         let coords = [
@@ -164,6 +167,7 @@ impl ArmPair<'_> {
         &self,
         positions: [&ArmPositions; 2],
         qd: [&JointVector; 2],
+        scratch: &mut PairVelocityScratch,
     ) -> [ArmRateTerms; 2] {
         let g = self.0.map(ArmModel::g_up_base);
         let v = tree_velocities_side_by_side(
@@ -171,6 +175,7 @@ impl ArmPair<'_> {
             positions.map(|p| &p.tree),
             qd,
             [&g[0], &g[1]],
+            scratch,
         );
         [0, 1].map(|i| positions[i].rate_terms(&v[i]))
     }
@@ -580,8 +585,9 @@ impl ArmModel {
     /// parent, joint, axis and kind of placement and inertia, as an arm and its mirror image
     /// have).
     pub fn side_by_side<'a>(arms: [&'a ArmModel; 2]) -> Option<ArmPair<'a>> {
-        let [a, b] = arms.map(|arm| arm.bodies.map(|body| body.structure()));
-        (a == b).then_some(ArmPair(arms))
+        let [a, b] = arms.map(|arm| &arm.bodies);
+        let same = a.iter().zip(b).all(|(x, y)| x.structure() == y.structure());
+        same.then_some(ArmPair(arms))
     }
 
     /// The end of link `j`'s segment in its own frame (its start is the frame's origin): the next

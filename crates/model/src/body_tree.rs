@@ -469,21 +469,21 @@ pub fn tree_positions<const N: usize>(
         [coords],
         target,
         [out],
-        &mut TreeScratch::default(),
+        &mut PositionScratch::default(),
     );
 }
 
 /// The scratch of [`tree_positions_side_by_side`] over L trees of N bodies. Every entry is
 /// written before it is read, so one scratch serves pass after pass without being cleared (at
-/// two trees its arrays are past the size where clearing them costs more than the pass saves).
+/// two trees its arrays are past the size where clearing them costs more than the lanes save).
 #[derive(Clone, Debug)]
-pub struct TreeScratch<const N: usize, const L: usize> {
+pub struct PositionScratch<const N: usize, const L: usize> {
     pose: [PoseLanes<L>; N],
     axis: [Vec6<L>; N],
     composite: [InertiaLanes<L>; N],
 }
 
-impl<const N: usize, const L: usize> Default for TreeScratch<N, L> {
+impl<const N: usize, const L: usize> Default for PositionScratch<N, L> {
     fn default() -> Self {
         Self {
             pose: [PoseLanes::ZERO; N],
@@ -501,12 +501,12 @@ pub fn tree_positions_side_by_side<const N: usize, const L: usize>(
     coords: [&[BodyCoordinate; N]; L],
     target: usize,
     mut out: [&mut TreePositions<N>; L],
-    scratch: &mut TreeScratch<N, L>,
+    scratch: &mut PositionScratch<N, L>,
 ) {
     let zero = Lanes::<L>::ZERO;
     let shape = bodies[0];
     // Every entry is written before it is read (parents come first), whatever it starts as.
-    let TreeScratch {
+    let PositionScratch {
         pose,
         axis,
         composite,
@@ -684,8 +684,36 @@ pub fn tree_velocities<const N: usize>(
     qd: &JointVector,
     g_up_base: &Vector3<f64>,
 ) -> TreeVelocities {
-    let [v] = tree_velocities_side_by_side(bodies, [p], [qd], [g_up_base]);
+    let [v] = tree_velocities_side_by_side(
+        bodies,
+        [p],
+        [qd],
+        [g_up_base],
+        &mut VelocityScratch::default(),
+    );
     v
+}
+
+/// The scratch of [`tree_velocities_side_by_side`] over L trees of N bodies, which like
+/// [`PositionScratch`] serves pass after pass without being cleared.
+#[derive(Clone, Debug)]
+pub struct VelocityScratch<const N: usize, const L: usize> {
+    velocity: [Vec6<L>; N],
+    acceleration: [Vec6<L>; N],
+    force: [Vec6<L>; N],
+    axis: [Vec6<L>; N],
+}
+
+impl<const N: usize, const L: usize> Default for VelocityScratch<N, L> {
+    fn default() -> Self {
+        let zero = [[Lanes::ZERO; 6]; N];
+        Self {
+            velocity: zero,
+            acceleration: zero,
+            force: zero,
+            axis: zero,
+        }
+    }
 }
 
 /// [`tree_velocities`] of L trees of `bodies`' structure (their parents and joints; the numbers
@@ -696,12 +724,16 @@ pub fn tree_velocities_side_by_side<const N: usize, const L: usize>(
     p: [&TreePositions<N>; L],
     qd: [&JointVector; L],
     g_up_base: [&Vector3<f64>; L],
+    scratch: &mut VelocityScratch<N, L>,
 ) -> [TreeVelocities; L] {
     let zero = Lanes::ZERO;
-    let mut velocity = [[zero; 6]; N];
-    let mut acceleration = [[zero; 6]; N];
-    let mut force = [[zero; 6]; N];
-    let mut axis = [[zero; 6]; N];
+    // Every entry is written before it is read (parents come first), whatever it starts as.
+    let VelocityScratch {
+        velocity,
+        acceleration,
+        force,
+        axis,
+    } = scratch;
     let g = |k: usize| Lanes::from_fn(|l| g_up_base[l][k]);
     let gravity = [g(0), g(1), g(2), zero, zero, zero];
     for (b, body) in bodies.iter().enumerate() {

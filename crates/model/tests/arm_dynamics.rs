@@ -340,7 +340,9 @@ fn quarter_turned(arm: &dualarm_model::ArmModel, seed: u64) -> dualarm_model::Ar
 #[test]
 fn side_by_side_terms_are_each_arms_own_bit_for_bit() {
     use dualarm_model::ArmModel;
-    use dualarm_model::arm_model::{ArmPositions, ArmRateTerms, PairScratch};
+    use dualarm_model::arm_model::{
+        ArmPositions, ArmRateTerms, PairPositionScratch, PairVelocityScratch,
+    };
     let bits = |v: &mut dyn Iterator<Item = f64>| v.map(f64::to_bits).collect::<Vec<_>>();
     let positions_bits = |p: &ArmPositions| {
         bits(
@@ -363,7 +365,8 @@ fn side_by_side_terms_are_each_arms_own_bit_for_bit() {
                 .copied(),
         )
     };
-    let mut scratch = PairScratch::default();
+    let mut scratch = PairPositionScratch::default();
+    let mut velocities = PairVelocityScratch::default();
     for seed in 1..6 {
         let turned = quarter_turned(&random_arm(seed), seed + 300);
         for (name, arms) in [
@@ -398,7 +401,9 @@ fn side_by_side_terms_are_each_arms_own_bit_for_bit() {
                     "{name} {seed}, arm {i}"
                 );
             }
-            let terms = pair.rate_terms([&both[0], &both[1]], [&qd[0], &qd[1]]);
+            // Twice through one scratch, as the positions.
+            pair.rate_terms([&both[1], &both[0]], [&qd[1], &qd[0]], &mut velocities);
+            let terms = pair.rate_terms([&both[0], &both[1]], [&qd[0], &qd[1]], &mut velocities);
             for i in 0..2 {
                 let t = arms[i].rate_terms(&own[i], &qd[i]);
                 assert_eq!(

@@ -15,7 +15,9 @@ use crate::error::PlantError;
 use crate::model::{Grasp, PlantModel};
 use crate::state::{ARM_LEN, ArmState, PlantState, StateVector, actuator_block};
 use dualarm_hydraulics::ActuatorForces;
-use dualarm_model::arm_model::{ArmModel, ArmPair, ArmPositions, CYLINDERS, PairScratch};
+use dualarm_model::arm_model::{
+    ArmModel, ArmPair, ArmPositions, CYLINDERS, PairPositionScratch, PairVelocityScratch,
+};
 use dualarm_model::body_tree::force_cross;
 use dualarm_model::cholesky::Cholesky;
 use dualarm_model::machine::{ArmSetup, ObjectModel};
@@ -135,26 +137,11 @@ impl<'a> Dynamics<'a> {
         commands: &ValveCommands,
         stabilise: bool,
     ) -> Result<(StateVector, PlantOutputs), PlantError> {
-        let mut out = PlantOutputs::default();
-        let dx = self.evaluate(x, commands, stabilise, &mut out)?;
-        Ok((dx, out))
-    }
-
-    /// [`Dynamics::derivative`] with the outputs written into `out` (every field of it when it
-    /// returns the rates; on an error, some), so that an integrator's stages, which keep only the
-    /// rates, reuse one scratch instead of moving the outputs out of every evaluation.
-    pub(crate) fn evaluate(
-        &self,
-        x: &StateVector,
-        commands: &ValveCommands,
-        stabilise: bool,
-        out: &mut PlantOutputs,
-    ) -> Result<StateVector, PlantError> {
-        let mut work = PositionWork::default();
-        self.positions(x, &mut work)?;
+        let mut eval = Evaluation::default();
+        self.positions(x, &mut eval.positions)?;
         let mut dx = StateVector::zeros();
-        self.rates(x, &work, commands, stabilise, true, out, &mut dx)?;
-        Ok(dx)
+        self.rates(x, &mut eval, commands, stabilise, true, &mut dx)?;
+        Ok((dx, eval.outputs))
     }
 
     /// The part of an evaluation at `x` that depends on the arms' angles alone, written into
@@ -214,18 +201,21 @@ impl<'a> Dynamics<'a> {
     /// grasp wrenches F and q̈_i = L_i⁻ᵀ(y_i − B_i F_i), so that no inverse is formed. The rates
     /// go into `dx`, every entry of it written (an integrator's stage buffers are not cleared
     /// first); on an error, some. With `diagnostics` false (an integrator's stage, whose outputs
-    /// no one reads) the closure's acceleration residual in `out` is left as it was.
-    #[allow(clippy::too_many_arguments)]
+    /// no one reads) the closure's acceleration residual in the outputs is left as it was.
     pub(crate) fn rates(
         &self,
         x: &StateVector,
-        work: &PositionWork,
+        eval: &mut Evaluation,
         commands: &ValveCommands,
         stabilise: bool,
         diagnostics: bool,
-        out: &mut PlantOutputs,
         dx: &mut StateVector,
     ) -> Result<(), PlantError> {
+        let Evaluation {
+            positions: work,
+            outputs: out,
+            velocities,
+        } = eval;
         if !all_finite(x) {
             return Err(PlantError::NonFinite);
         }
@@ -248,7 +238,7 @@ impl<'a> Dynamics<'a> {
 
         let positions = [0, 1].map(|i| &work.arms[i].positions);
         let rate_terms = match &self.pair {
-            Some(pair) => pair.rate_terms(positions, [&s.arms[0].qd, &s.arms[1].qd]),
+            Some(pair) => pair.rate_terms(positions, [&s.arms[0].qd, &s.arms[1].qd], velocities),
             None => [0, 1].map(|i| model.arms[i].model.rate_terms(positions[i], &s.arms[i].qd)),
         };
         let mut arm_part = |i: usize| -> ArmPart {
@@ -392,12 +382,22 @@ pub(crate) fn all_finite<const N: usize>(x: &SVector<f64, N>) -> bool {
     x.as_slice().iter().all(|v| v.is_finite())
 }
 
+/// What one derivative evaluation leaves besides the rates, kept by an integrator from one
+/// evaluation to the next: the position work, the outputs and the rate work's scratch.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Evaluation {
+    pub(crate) positions: PositionWork,
+    pub(crate) outputs: PlantOutputs,
+    /// The scratch of both arms' RNEA side by side.
+    velocities: PairVelocityScratch,
+}
+
 /// The position work of an evaluation ([`Dynamics::positions`]).
 #[derive(Clone, Debug, Default)]
 pub(crate) struct PositionWork {
     arms: [ArmPositionWork; 2],
     /// The scratch of both arms' position work side by side.
-    pair: PairScratch,
+    pair: PairPositionScratch,
     /// The factor of the closure matrix (rigid grasp; unused with a compliant one).
     closure: Cholesky<12>,
 }

@@ -18,7 +18,7 @@
 //! RK4: each stage point and the step's end take their exact states ([`SpoolMotion`]), and the
 //! pressures' stages see the spools where they are at those times.
 
-use crate::dynamics::{Dynamics, PlantOutputs, PositionWork, all_finite};
+use crate::dynamics::{Dynamics, Evaluation, all_finite};
 use crate::error::PlantError;
 use crate::model::PlantModel;
 use crate::state::{ARM_LEN, StateVector, actuator_block};
@@ -42,13 +42,6 @@ pub struct Workspace {
     pub(crate) eval: Evaluation,
     spools: [[SpoolMotion; DOF]; 2],
     stages: Stages,
-}
-
-/// What one derivative evaluation leaves besides the rates.
-#[derive(Clone, Debug, Default)]
-pub(crate) struct Evaluation {
-    pub(crate) positions: PositionWork,
-    pub(crate) outputs: PlantOutputs,
 }
 
 /// A step's stage point (the step's end state once it returns) and the rates k₂, k₃, k₄.
@@ -105,15 +98,7 @@ impl Dynamics<'_> {
         diagnostics: bool,
     ) -> Result<(), PlantError> {
         self.positions(x, &mut eval.positions)?;
-        self.rates(
-            x,
-            &eval.positions,
-            commands,
-            true,
-            diagnostics,
-            &mut eval.outputs,
-            dx,
-        )
+        self.rates(x, eval, commands, true, diagnostics, dx)
     }
 
     /// One step of size `h` whose first stage is `k1`, the rates at `x` under `commands`; the
@@ -149,15 +134,7 @@ impl Dynamics<'_> {
         stage_point(y, x, k2, 0.5 * h);
         spools_at(y, 0.5);
         set_positions(y, &q2);
-        self.rates(
-            y,
-            &eval.positions,
-            commands,
-            true,
-            false,
-            &mut eval.outputs,
-            k3,
-        )?;
+        self.rates(y, eval, commands, true, false, k3)?;
         let p_dd = second_derivatives(y, k3);
         stage_point(y, x, k3, h);
         spools_at(y, 1.0);
