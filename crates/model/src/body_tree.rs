@@ -493,9 +493,11 @@ impl<const N: usize, const L: usize> Default for PositionScratch<N, L> {
     }
 }
 
-/// [`tree_positions`] of L trees of one structure ([`TreeBody::structure`] equal body by body;
-/// the numbers are each tree's own) at once, each tree's result its own call's bit for bit, in
-/// one pass whose arithmetic on the L trees goes side by side.
+/// [`tree_positions`] of L trees of one structure (body by body the same parent, joint, axis,
+/// quarter-turn axes or none, and whether the inertia is principal, as
+/// [`ArmModel::side_by_side`](crate::ArmModel::side_by_side) checks; the numbers are each tree's
+/// own) at once, each tree's result its own call's bit for bit, in one pass whose arithmetic on
+/// the L trees goes side by side.
 pub fn tree_positions_side_by_side<const N: usize, const L: usize>(
     bodies: [&[TreeBody; N]; L],
     coords: [&[BodyCoordinate; N]; L],
