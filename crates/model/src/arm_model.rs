@@ -8,8 +8,8 @@
 use crate::body_tree::{
     Axis, BodyCoordinate, Coordinate, DOF, Jacobian, JointMatrix, JointVector, PositionScratch,
     TreeBody, TreeMotion, TreePositions, TreeVelocities, VelocityScratch, forward_pass,
-    generalized_force, mass_matrix, tree_positions, tree_positions_side_by_side, tree_velocities,
-    tree_velocities_side_by_side, twist_in_frame,
+    generalized_force, mass_matrix, same_structure, tree_positions, tree_positions_side_by_side,
+    tree_velocities, tree_velocities_side_by_side, twist_in_frame,
 };
 use crate::rigid_body::RigidBody;
 use crate::spatial::{Pose, Twist, join};
@@ -585,9 +585,7 @@ impl ArmModel {
     /// parent, joint, axis and kind of placement and inertia, as an arm and its mirror image
     /// have).
     pub fn side_by_side<'a>(arms: [&'a ArmModel; 2]) -> Option<ArmPair<'a>> {
-        let [a, b] = arms.map(|arm| &arm.bodies);
-        let same = a.iter().zip(b).all(|(x, y)| x.structure() == y.structure());
-        same.then_some(ArmPair(arms))
+        same_structure(&arms[0].bodies, &arms[1].bodies).then_some(ArmPair(arms))
     }
 
     /// The end of link `j`'s segment in its own frame (its start is the frame's origin): the next

@@ -473,7 +473,8 @@ pub fn tree_positions<const N: usize>(
     );
 }
 
-/// The scratch of [`tree_positions_side_by_side`] over L trees of N bodies. Every entry is
+/// The scratch of a position pass over L trees of N bodies side by side
+/// ([`ArmPair::positions`](crate::arm_model::ArmPair::positions)). Every entry is
 /// written before it is read, so one scratch serves pass after pass without being cleared (at
 /// two trees its arrays are past the size where clearing them costs more than the lanes save).
 #[derive(Clone, Debug)]
@@ -498,7 +499,7 @@ impl<const N: usize, const L: usize> Default for PositionScratch<N, L> {
 /// [`ArmModel::side_by_side`](crate::ArmModel::side_by_side) checks; the numbers are each tree's
 /// own) at once, each tree's result its own call's bit for bit, in one pass whose arithmetic on
 /// the L trees goes side by side.
-pub fn tree_positions_side_by_side<const N: usize, const L: usize>(
+pub(crate) fn tree_positions_side_by_side<const N: usize, const L: usize>(
     bodies: [&[TreeBody; N]; L],
     coords: [&[BodyCoordinate; N]; L],
     target: usize,
@@ -507,6 +508,7 @@ pub fn tree_positions_side_by_side<const N: usize, const L: usize>(
 ) {
     let zero = Lanes::<L>::ZERO;
     let shape = bodies[0];
+    debug_assert!(bodies.iter().all(|t| same_structure(&t[..], &shape[..])));
     // Every entry is written before it is read (parents come first), whatever it starts as.
     let PositionScratch {
         pose,
@@ -571,6 +573,11 @@ pub fn tree_positions_side_by_side<const N: usize, const L: usize>(
         o.pose = pose[target].lane(l);
         o.target = target;
     }
+}
+
+/// Whether two trees have one structure, body by body.
+pub(crate) fn same_structure(a: &[TreeBody], b: &[TreeBody]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.structure() == y.structure())
 }
 
 /// L poses side by side: rotation rows by columns, and translation.
@@ -696,7 +703,8 @@ pub fn tree_velocities<const N: usize>(
     v
 }
 
-/// The scratch of [`tree_velocities_side_by_side`] over L trees of N bodies, which like
+/// The scratch of an RNEA over L trees of N bodies side by side
+/// ([`ArmPair::rate_terms`](crate::arm_model::ArmPair::rate_terms)), which like
 /// [`PositionScratch`] serves pass after pass without being cleared.
 #[derive(Clone, Debug)]
 pub struct VelocityScratch<const N: usize, const L: usize> {
@@ -721,7 +729,7 @@ impl<const N: usize, const L: usize> Default for VelocityScratch<N, L> {
 /// [`tree_velocities`] of L trees of `bodies`' structure (their parents and joints; the numbers
 /// are the positions' own) at once, each tree's result its own call's bit for bit, in one pass
 /// whose arithmetic on the L trees goes side by side.
-pub fn tree_velocities_side_by_side<const N: usize, const L: usize>(
+pub(crate) fn tree_velocities_side_by_side<const N: usize, const L: usize>(
     bodies: &[TreeBody; N],
     p: [&TreePositions<N>; L],
     qd: [&JointVector; L],
