@@ -102,12 +102,12 @@ impl ObjectTerms {
 pub struct Dynamics<'a> {
     pub(crate) model: &'a PlantModel,
     object: std::borrow::Cow<'a, ObjectTerms>,
-    /// The arms, when one pass of the RNEA serves both.
+    /// The arms, when one pass of the tree algorithms (position work and RNEA) serves both.
     pair: Option<ArmPair<'a>>,
 }
 
 impl<'a> Dynamics<'a> {
-    /// Prepares the object's terms of `model`.
+    /// Prepares the object's terms of `model` and pairs its arms.
     pub fn new(model: &'a PlantModel) -> Result<Self, PlantError> {
         Ok(Self {
             model,
