@@ -14,7 +14,7 @@
 //! [`forward_pass`] follows it literally, with a Jacobian per body; [`tree_positions`] and [`tree_velocities`] get the mass
 //! matrix and bias a simulator needs in every derivative from the recursive algorithms instead.
 
-use crate::lanes::{self, Lanes, Vec3, Vec6};
+use crate::lanes::{self, Lanes, Mat3, Vec3, Vec6};
 use crate::rigid_body::RigidBody;
 use crate::spatial::{Pose, Twist, Wrench, join, split};
 use nalgebra::{Matrix3, Rotation3, SMatrix, SVector, Vector3};
@@ -583,7 +583,7 @@ pub(crate) fn same_structure(a: &[TreeBody], b: &[TreeBody]) -> bool {
 /// L poses side by side: rotation rows by columns, and translation.
 #[derive(Clone, Copy, Debug)]
 struct PoseLanes<const L: usize> {
-    r: [[Lanes<L>; 3]; 3],
+    r: Mat3<L>,
     t: Vec3<L>,
 }
 
@@ -611,13 +611,6 @@ impl<const L: usize> PoseLanes<L> {
         )
     }
 
-    /// R x, in nalgebra's order (column by column).
-    #[inline(always)]
-    fn rotate(&self, x: &Vec3<L>) -> Vec3<L> {
-        let r = &self.r;
-        std::array::from_fn(|i| r[i][0] * x[0] + r[i][1] * x[1] + r[i][2] * x[2])
-    }
-
     /// These poses composed with each lane's `body(l)`'s placement: through its quarter turn's
     /// `axes` (one for all lanes; the signs are each body's), moving and negating columns instead
     /// of multiplying 3 × 3 matrices, or by the general product.
@@ -625,7 +618,7 @@ impl<const L: usize> PoseLanes<L> {
     fn placed<'a>(&self, axes: Option<[usize; 3]>, body: impl Fn(usize) -> &'a TreeBody) -> Self {
         let bodies: [&TreeBody; L] = std::array::from_fn(body);
         let placement = PoseLanes::gather(|l| &bodies[l].placement);
-        let translation = lanes::add(&self.t, &self.rotate(&placement.t));
+        let translation = lanes::add(&self.t, &lanes::mat_vec(&self.r, &placement.t));
         let r = match axes {
             Some(axes) => {
                 let sign = |j: usize| {
@@ -634,14 +627,7 @@ impl<const L: usize> PoseLanes<L> {
                 let signs = [sign(0), sign(1), sign(2)];
                 std::array::from_fn(|i| std::array::from_fn(|j| self.r[i][axes[j]] * signs[j]))
             }
-            None => {
-                let b = &placement.r;
-                std::array::from_fn(|i| {
-                    std::array::from_fn(|j| {
-                        self.r[i][0] * b[0][j] + self.r[i][1] * b[1][j] + self.r[i][2] * b[2][j]
-                    })
-                })
-            }
+            None => lanes::mat_mul(&self.r, &placement.r),
         };
         Self { r, t: translation }
     }
@@ -809,7 +795,7 @@ fn force_cross_lanes<const L: usize>(v: &Vec6<L>, f: &Vec6<L>) -> Vec6<L> {
 struct InertiaLanes<const L: usize> {
     mass: Lanes<L>,
     moment: Vec3<L>,
-    rotational: [[Lanes<L>; 3]; 3],
+    rotational: Mat3<L>,
 }
 
 impl<const L: usize> InertiaLanes<L> {
@@ -828,15 +814,18 @@ impl<const L: usize> InertiaLanes<L> {
         let bodies: [&RigidBody; L] = std::array::from_fn(body);
         let r = &pose.r;
         let com: Vec3<L> = std::array::from_fn(|k| Lanes::from_fn(|l| bodies[l].com[k]));
-        let c = lanes::add(&pose.rotate(&com), &pose.t);
+        let c = lanes::add(&lanes::mat_vec(r, &com), &pose.t);
         let mass = Lanes::from_fn(|l| bodies[l].mass);
         let h: Vec3<L> = std::array::from_fn(|k| c[k] * mass);
         let i = |a: usize, b: usize| Lanes::from_fn(|l| bodies[l].inertia[(a, b)]);
-        let ri: [[Lanes<L>; 3]; 3] = if principal {
+        let ri: Mat3<L> = if principal {
             let d = [i(0, 0), i(1, 1), i(2, 2)];
             std::array::from_fn(|a| std::array::from_fn(|b| r[a][b] * d[b]))
         } else {
-            let m: [[Lanes<L>; 3]; 3] = std::array::from_fn(|a| std::array::from_fn(|b| i(a, b)));
+            // Written out: through `lanes::mat_mul`, the same products, the position pass took
+            // 2.2 k instructions more a plant period (callgrind; the cause is the compiler's, not
+            // traced).
+            let m: Mat3<L> = std::array::from_fn(|a| std::array::from_fn(|b| i(a, b)));
             std::array::from_fn(|a| {
                 std::array::from_fn(|b| r[a][0] * m[0][b] + r[a][1] * m[1][b] + r[a][2] * m[2][b])
             })
@@ -887,13 +876,11 @@ impl<const L: usize> InertiaLanes<L> {
         }
     }
 
-    /// The momentum (or, for an acceleration, the inertial wrench) I x, the rotational product
-    /// in nalgebra's order (column by column).
+    /// The momentum (or, for an acceleration, the inertial wrench) I x.
     #[inline(always)]
     fn apply(&self, x: &Vec6<L>) -> Vec6<L> {
         let (v, w) = lanes::halves(x);
-        let r = &self.rotational;
-        let rw: Vec3<L> = std::array::from_fn(|i| r[i][0] * w[0] + r[i][1] * w[1] + r[i][2] * w[2]);
+        let rw = lanes::mat_vec(&self.rotational, &w);
         let mc = lanes::cross(&self.moment, &w);
         lanes::joined(
             &std::array::from_fn(|k| v[k] * self.mass - mc[k]),

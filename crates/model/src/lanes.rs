@@ -59,6 +59,23 @@ pub(crate) type Vec3<const L: usize> = [Lanes<L>; 3];
 /// A spatial vector of lanes, [linear; angular] as [`crate::Twist`] and [`crate::Wrench`].
 pub(crate) type Vec6<const L: usize> = [Lanes<L>; 6];
 
+/// A 3 × 3 matrix of lanes, rows by columns.
+pub(crate) type Mat3<const L: usize> = [[Lanes<L>; 3]; 3];
+
+/// m x, in nalgebra's order of operations (column by column).
+#[inline(always)]
+pub(crate) fn mat_vec<const L: usize>(m: &Mat3<L>, x: &Vec3<L>) -> Vec3<L> {
+    std::array::from_fn(|i| m[i][0] * x[0] + m[i][1] * x[1] + m[i][2] * x[2])
+}
+
+/// a b, in nalgebra's order of operations (each column as [`mat_vec`]).
+#[inline(always)]
+pub(crate) fn mat_mul<const L: usize>(a: &Mat3<L>, b: &Mat3<L>) -> Mat3<L> {
+    std::array::from_fn(|i| {
+        std::array::from_fn(|j| a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j])
+    })
+}
+
 /// a × b, in nalgebra's order of operations.
 #[inline(always)]
 pub(crate) fn cross<const L: usize>(a: &Vec3<L>, b: &Vec3<L>) -> Vec3<L> {
