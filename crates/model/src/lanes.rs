@@ -5,7 +5,7 @@
 //! when the operations come in the same order; laid side by side, a compiler issues one vector
 //! instruction for the lanes where it issued one scalar instruction per tree.
 
-use std::ops::{Add, AddAssign, Mul, Sub};
+use std::ops::{Add, AddAssign, Mul, Neg, Sub};
 
 /// One number of each of L trees.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -50,6 +50,14 @@ impl<const L: usize> Mul for Lanes<L> {
     #[inline(always)]
     fn mul(self, o: Self) -> Self {
         Self(std::array::from_fn(|l| self.0[l] * o.0[l]))
+    }
+}
+
+impl<const L: usize> Neg for Lanes<L> {
+    type Output = Self;
+    #[inline(always)]
+    fn neg(self) -> Self {
+        Self(self.0.map(|x| -x))
     }
 }
 

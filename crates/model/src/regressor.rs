@@ -7,9 +7,11 @@
 //! is what VDC adapts. The required velocity V_r and its derivative enter linearly; the measured
 //! angular velocity ω sits inside C; g = ^A R_W ^W g_up is "gravity up" in body axes.
 
+use crate::lanes::Lanes;
 use crate::rigid_body::RigidBody;
 use crate::spatial::{Twist, Wrench};
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
+use std::ops::{Add, Mul, Neg, Sub};
 
 /// Number of inertial parameters per body.
 pub const PARAMETERS: usize = 13;
@@ -62,15 +64,20 @@ impl RigidBody {
 }
 
 /// The entries of Y(V_r, V̇_r, ω, g) that are not identically zero, in [`STRUCTURE`]'s order
-/// (column by column), written out one by one (docs/theory.md §1.4).
+/// (column by column), written out one by one (docs/theory.md §1.4), of one body's numbers (`f64`)
+/// or of several bodies' side by side ([`Lanes`]).
 #[inline(always)]
-fn entries(vr: &Twist, dvr: &Twist, omega: &Vector3<f64>, g: &Vector3<f64>) -> [f64; 42] {
-    let (vrx, vry, vrz, wrx, wry, wrz) = (vr[0], vr[1], vr[2], vr[3], vr[4], vr[5]);
-    let (ax, ay, az, dwx, dwy, dwz) = (dvr[0], dvr[1], dvr[2], dvr[3], dvr[4], dvr[5]);
-    let (wx, wy, wz) = (omega.x, omega.y, omega.z);
-    let y11 = ax + g.x - vry * wz + vrz * wy;
-    let y21 = ay + g.y + vrx * wz - vrz * wx;
-    let y31 = az + g.z - vrx * wy + vry * wx;
+fn entries<T>(vr: &[T; 6], dvr: &[T; 6], omega: &[T; 3], g: &[T; 3]) -> [T; 42]
+where
+    T: Copy + Add<Output = T> + Sub<Output = T> + Mul<Output = T> + Neg<Output = T>,
+{
+    let [vrx, vry, vrz, wrx, wry, wrz] = *vr;
+    let [ax, ay, az, dwx, dwy, dwz] = *dvr;
+    let [wx, wy, wz] = *omega;
+    let [gx, gy, gz] = *g;
+    let y11 = ax + gx - vry * wz + vrz * wy;
+    let y21 = ay + gy + vrx * wz - vrz * wx;
+    let y31 = az + gz - vrx * wy + vry * wx;
     [
         // column 1: m
         y11,
@@ -133,7 +140,10 @@ fn entries(vr: &Twist, dvr: &Twist, omega: &Vector3<f64>, g: &Vector3<f64>) -> [
 /// Y(V_r, V̇_r, ω, g) of docs/theory.md §1.4.
 pub fn regressor(vr: &Twist, dvr: &Twist, omega: &Vector3<f64>, g: &Vector3<f64>) -> Regressor {
     let mut y = Regressor::zeros();
-    for (&(r, c), v) in STRUCTURE.iter().zip(entries(vr, dvr, omega, g)) {
+    let y3 = |v: &Vector3<f64>| [v.x, v.y, v.z];
+    let y6 = |v: &Twist| std::array::from_fn(|i| v[i]);
+    let values = entries(&y6(vr), &y6(dvr), &y3(omega), &y3(g));
+    for (&(r, c), v) in STRUCTURE.iter().zip(values) {
         y[(r, c)] = v;
     }
     y
@@ -166,24 +176,39 @@ macro_rules! over_structure {
             s
         }
 
-        /// (Y θ, Yᵀ e) for Y = [`regressor`]`(vr, dvr, omega, g)` without building Y: each entry
-        /// used where it is computed, the numbers [`regressor_times`]' and
-        /// [`regressor_transpose_times`]' bit for bit: eq. (21)'s two uses of one body's Y per
-        /// tick, without a 6 × 13 matrix zeroed, written and read back.
-        pub fn regressor_products(
-            vr: &Twist,
-            dvr: &Twist,
-            omega: &Vector3<f64>,
-            g: &Vector3<f64>,
-            theta: &Parameters,
-            e: &Twist,
-        ) -> (Wrench, Parameters) {
-            let y = entries(vr, dvr, omega, g);
-            let mut f = Wrench::zeros();
+        /// (Y θ, Yᵀ e) of L bodies side by side, for each body's Y = [`regressor`]`(vr, dvr,
+        /// omega, g)`, without building Y: each entry used where it is computed, each body's
+        /// numbers [`regressor_times`]' and [`regressor_transpose_times`]' bit for bit: eq. (21)'s
+        /// two uses of a body's Y per tick, without a 6 × 13 matrix zeroed, written and read back.
+        /// Bodies side by side share vector instructions (SSE2 holds two).
+        #[inline(always)]
+        pub fn regressor_products<const L: usize>(
+            vr: [&Twist; L],
+            dvr: [&Twist; L],
+            omega: [&Vector3<f64>; L],
+            g: [&Vector3<f64>; L],
+            theta: [&Parameters; L],
+            e: [&Twist; L],
+        ) -> [(Wrench, Parameters); L] {
+            let y = entries(
+                &std::array::from_fn(|i| Lanes::from_fn(|l| vr[l][i])),
+                &std::array::from_fn(|i| Lanes::from_fn(|l| dvr[l][i])),
+                &std::array::from_fn(|i| Lanes::from_fn(|l| omega[l][i])),
+                &std::array::from_fn(|i| Lanes::from_fn(|l| g[l][i])),
+            );
+            let theta: [Lanes<L>; PARAMETERS] =
+                std::array::from_fn(|c| Lanes::from_fn(|l| theta[l][c]));
+            let e: [Lanes<L>; 6] = std::array::from_fn(|r| Lanes::from_fn(|l| e[l][r]));
+            let mut f = [Lanes::<L>::ZERO; 6];
             $(f[$r] += y[$k] * theta[$c];)*
-            let mut s = Parameters::zeros();
+            let mut s = [Lanes::<L>::ZERO; PARAMETERS];
             $(s[$c] += y[$k] * e[$r];)*
-            (f, s)
+            std::array::from_fn(|l| {
+                (
+                    Wrench::from_fn(|r, _| f[r].0[l]),
+                    Parameters::from_fn(|c, _| s[c].0[l]),
+                )
+            })
         }
     };
 }

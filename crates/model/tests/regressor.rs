@@ -38,34 +38,53 @@ fn regressor_times_parameters_is_the_rigid_body_dynamics() {
 /// The products over the regressor's structure equal the dense products (to the bit, but for the
 /// sign of an exactly zero sum), every entry outside the structure is zero (an entry added to
 /// the regressor but not to the structure fails here), and the products from the entries as they
-/// are computed are those of the built regressor, bit for bit.
+/// are computed are those of the built regressor, bit for bit, for a body alone and for each of
+/// two bodies side by side.
 #[test]
 fn sparse_regressor_products_are_the_dense_ones() {
     let mut rng = Rng(0x5eed_0f5b_a25e);
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
     for _ in 0..200 {
-        let (vr, dvr, g) = (twist(&mut rng), twist(&mut rng), rng.vector(9.81));
-        let omega = rng.vector(1.0);
-        let y = regressor(&vr, &dvr, &omega, &g);
-        let mut outside = y;
-        for &(r, c) in &STRUCTURE {
-            assert_ne!(y[(r, c)], 0.0, "({r}, {c}) is zero on random inputs");
-            outside[(r, c)] = 0.0;
+        let inputs: [_; 2] = std::array::from_fn(|_| {
+            let (vr, dvr, g) = (twist(&mut rng), twist(&mut rng), rng.vector(9.81));
+            let omega = rng.vector(1.0);
+            let theta = rng.body().parameters();
+            let e = twist(&mut rng);
+            (vr, dvr, omega, g, theta, e)
+        });
+        let mut dense = vec![];
+        for (vr, dvr, omega, g, theta, e) in &inputs {
+            let y = regressor(vr, dvr, omega, g);
+            let mut outside = y;
+            for &(r, c) in &STRUCTURE {
+                assert_ne!(y[(r, c)], 0.0, "({r}, {c}) is zero on random inputs");
+                outside[(r, c)] = 0.0;
+            }
+            assert_eq!(outside.norm(), 0.0);
+            assert_eq!(regressor_times(&y, theta), y * theta);
+            assert_eq!(regressor_transpose_times(&y, e), y.tr_mul(e));
+            dense.push((
+                bits(regressor_times(&y, theta).as_slice()),
+                bits(regressor_transpose_times(&y, e).as_slice()),
+            ));
         }
-        assert_eq!(outside.norm(), 0.0);
-        let theta = rng.body().parameters();
-        assert_eq!(regressor_times(&y, &theta), y * theta);
-        let e = twist(&mut rng);
-        assert_eq!(regressor_transpose_times(&y, &e), y.tr_mul(&e));
-        let (f, s) = regressor_products(&vr, &dvr, &omega, &g, &theta, &e);
-        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-        assert_eq!(
-            bits(f.as_slice()),
-            bits(regressor_times(&y, &theta).as_slice())
+        let [a, b] = &inputs;
+        let pair = regressor_products(
+            [&a.0, &b.0],
+            [&a.1, &b.1],
+            [&a.2, &b.2],
+            [&a.3, &b.3],
+            [&a.4, &b.4],
+            [&a.5, &b.5],
         );
-        assert_eq!(
-            bits(s.as_slice()),
-            bits(regressor_transpose_times(&y, &e).as_slice())
-        );
+        let [alone] = regressor_products([&a.0], [&a.1], [&a.2], [&a.3], [&a.4], [&a.5]);
+        for ((f, s), (f_dense, s_dense)) in [pair[0], pair[1], alone]
+            .iter()
+            .zip([&dense[0], &dense[1], &dense[0]])
+        {
+            assert_eq!(&bits(f.as_slice()), f_dense);
+            assert_eq!(&bits(s.as_slice()), s_dense);
+        }
     }
 }
 

@@ -46,21 +46,61 @@ pub fn required_net_forces(
     signals: &mut [Parameters; BODIES],
 ) {
     let g_up_base = -(model.base.rotation.inverse() * model.gravity);
-    for b in 0..BODIES {
-        let v = &twist[b];
-        let omega = Vector3::new(v[3], v[4], v[5]);
-        let g = frames.pose[b].rotation.inverse() * g_up_base;
-        let e = required[b] - v;
-        let (model_part, s) = regressor_products(
-            &required[b],
-            &required_rate[b],
-            &omega,
-            &g,
-            &estimates[b],
-            &e,
+    // Two bodies at a time share the regressor's vector instructions; 13 leave one alone.
+    let inputs = Eq21 {
+        g_up_base,
+        frames,
+        twist,
+        required,
+        required_rate,
+        estimates,
+        gains,
+    };
+    for b in (0..BODIES - 1).step_by(2) {
+        inputs.side_by_side([b, b + 1], net, signals);
+    }
+    inputs.side_by_side([BODIES - 1], net, signals);
+}
+
+/// The inputs of [`required_net_forces`].
+struct Eq21<'a> {
+    g_up_base: Vector3<f64>,
+    frames: &'a BodyFrames,
+    twist: &'a [Twist; BODIES],
+    required: &'a [Twist; BODIES],
+    required_rate: &'a [Twist; BODIES],
+    estimates: &'a [Parameters; BODIES],
+    gains: &'a [Vector6<f64>; BODIES],
+}
+
+impl Eq21<'_> {
+    /// Eq. (21) of the bodies `b` side by side, each body's numbers its own computation's bit
+    /// for bit.
+    #[inline(always)]
+    fn side_by_side<const L: usize>(
+        &self,
+        b: [usize; L],
+        net: &mut [Wrench; BODIES],
+        signals: &mut [Parameters; BODIES],
+    ) {
+        let omega = b.map(|b| {
+            let v = &self.twist[b];
+            Vector3::new(v[3], v[4], v[5])
+        });
+        let g = b.map(|b| self.frames.pose[b].rotation.inverse() * self.g_up_base);
+        let e = b.map(|b| self.required[b] - self.twist[b]);
+        let products = regressor_products(
+            b.map(|b| &self.required[b]),
+            b.map(|b| &self.required_rate[b]),
+            omega.each_ref(),
+            g.each_ref(),
+            b.map(|b| &self.estimates[b]),
+            e.each_ref(),
         );
-        net[b] = model_part + gains[b].component_mul(&e);
-        signals[b] = s;
+        for (l, (model_part, s)) in products.into_iter().enumerate() {
+            net[b[l]] = model_part + self.gains[b[l]].component_mul(&e[l]);
+            signals[b[l]] = s;
+        }
     }
 }
 
