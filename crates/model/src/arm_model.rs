@@ -146,10 +146,9 @@ impl ArmPair<'_> {
         scratch: &mut PairPositionScratch,
     ) {
         let [a, b] = out;
-        let coords = [
-            self.0[0].coordinates(q[0], &mut a.triangles),
-            self.0[1].coordinates(q[1], &mut b.triangles),
-        ];
+        let mut coords = [[BodyCoordinate::default(); BODIES]; 2];
+        self.0[0].coordinates(q[0], &mut coords[0], &mut a.triangles);
+        self.0[1].coordinates(q[1], &mut coords[1], &mut b.triangles);
         tree_positions_side_by_side(
             self.0.map(|arm| &arm.bodies),
             [&coords[0], &coords[1]],
@@ -236,6 +235,18 @@ pub struct BodyFrames {
     pub local: [Pose; BODIES],
     /// Length and barrel angle of each cylinder.
     pub triangles: [TriangleState; CYLINDERS],
+}
+
+impl Default for BodyFrames {
+    /// Every body at its joint's zero in an identity pose: storage for [`ArmModel::frames_into`].
+    fn default() -> Self {
+        Self {
+            coordinates: [BodyCoordinate::default(); BODIES],
+            pose: [Pose::identity(); BODIES],
+            local: [Pose::identity(); BODIES],
+            triangles: [TriangleState::default(); CYLINDERS],
+        }
+    }
 }
 
 impl ArmModel {
@@ -327,15 +338,15 @@ impl ArmModel {
         &self.bodies
     }
 
-    /// Joint coordinates of every body at `q`, and the cylinders' triangles into `triangles`: one
-    /// sine and cosine per joint angle serve its link and its cylinder's triangle, whose barrel
-    /// turns by the triangle's own direction.
+    /// Joint coordinates of every body at `q` into `coords`, and the cylinders' triangles into
+    /// `triangles` (every entry of both written): one sine and cosine per joint angle serve its
+    /// link and its cylinder's triangle, whose barrel turns by the triangle's own direction.
     fn coordinates(
         &self,
         q: &JointVector,
+        coords: &mut [BodyCoordinate; BODIES],
         triangles: &mut [TriangleState; CYLINDERS],
-    ) -> [BodyCoordinate; BODIES] {
-        let mut coords = [BodyCoordinate::revolute(1.0, 0.0, 1.0, 0.0); BODIES];
+    ) {
         for j in 0..DOF {
             coords[j] = link_coordinate(q[j]);
         }
@@ -347,13 +358,13 @@ impl ArmModel {
                 BodyCoordinate::revolute(t.angle.cos, t.angle.sin, t.angle.d1, t.angle.d2);
             coords[DOF + 2 * i + 1] = BodyCoordinate::prismatic(&t.length);
         }
-        coords
     }
 
     /// Poses, twists, accelerations and Jacobians of every body.
     pub fn motion(&self, q: &JointVector, qd: &JointVector, qdd: &JointVector) -> ArmMotion {
         let mut triangles = [TriangleState::default(); CYLINDERS];
-        let coords = self.coordinates(q, &mut triangles);
+        let mut coords = [BodyCoordinate::default(); BODIES];
+        self.coordinates(q, &mut coords, &mut triangles);
         ArmMotion {
             tree: forward_pass(&self.bodies, &coords, qd, qdd),
             triangles,
@@ -372,23 +383,23 @@ impl ArmModel {
     /// Every body's frame at `q`, composed from the base outwards as [`ArmModel::motion`]
     /// composes them (its poses bit for bit).
     pub fn frames(&self, q: &JointVector) -> BodyFrames {
-        let mut triangles = [TriangleState::default(); CYLINDERS];
-        let coordinates = self.coordinates(q, &mut triangles);
-        let mut f = BodyFrames {
-            coordinates,
-            pose: [Pose::identity(); BODIES],
-            local: [Pose::identity(); BODIES],
-            triangles,
-        };
+        let mut f = BodyFrames::default();
+        self.frames_into(q, &mut f);
+        f
+    }
+
+    /// [`ArmModel::frames`] written into `f` (every field): a controller that keeps its frames
+    /// from tick to tick neither clears them nor moves 3 kB out of a return.
+    pub fn frames_into(&self, q: &JointVector, f: &mut BodyFrames) {
+        self.coordinates(q, &mut f.coordinates, &mut f.triangles);
         for (b, body) in self.bodies.iter().enumerate() {
-            let local = body.axis.moved(&body.placement, &coordinates[b]);
+            let local = body.axis.moved(&body.placement, &f.coordinates[b]);
             f.pose[b] = match body.parent {
                 Some(p) => f.pose[p].compose(&local),
                 None => local,
             };
             f.local[b] = local;
         }
-        f
     }
 
     /// The forward recursion of §1.6 for the controller: every body's twist ^B V at (q, q̇) and its
@@ -545,7 +556,8 @@ impl ArmModel {
     /// The part of [`ArmModel::terms`] that depends on the angles `q` alone, written into `out`:
     /// an integrator whose stages share their angles computes it once for them.
     pub fn positions(&self, q: &JointVector, out: &mut ArmPositions) {
-        let coords = self.coordinates(q, &mut out.triangles);
+        let mut coords = [BodyCoordinate::default(); BODIES];
+        self.coordinates(q, &mut coords, &mut out.triangles);
         tree_positions(&self.bodies, &coords, DOF - 1, &mut out.tree);
         self.flange_positions(out);
     }

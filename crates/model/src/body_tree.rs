@@ -97,6 +97,13 @@ pub struct BodyCoordinate {
     pub d2: f64,
 }
 
+impl Default for BodyCoordinate {
+    /// A revolute body at c = 0 with c′ = 1: a link at its joint's zero.
+    fn default() -> Self {
+        Self::revolute(1.0, 0.0, 1.0, 0.0)
+    }
+}
+
 impl BodyCoordinate {
     /// A revolute body turned by the angle whose cosine and sine are given.
     pub fn revolute(cos: f64, sin: f64, d1: f64, d2: f64) -> Self {

@@ -3,13 +3,16 @@
 //! tip wrench (eq. 22); the object's pose and twist come from the arms' forward kinematics.
 
 use crate::arm_controller::{ArmController, ArmControllerState, ArmEstimates, FlangeCommand};
-use crate::dual_arm::{DualArmController, DualTick, estimate_object, flanges, frames, quaternion};
+use crate::dual_arm::{
+    DualArmController, DualTick, body_frames, estimate_object, flanges, quaternion,
+};
 use crate::gains::ControllerSpec;
 use crate::nominal::{GainsError, Payload, arm_controller, object_controller};
 use crate::object_controller::{
     ObjectController, ObjectControllerState, ObjectDesired, ObjectMeasured,
 };
 use dualarm_model::ArmMeasurements;
+use dualarm_model::arm_model::BodyFrames;
 use dualarm_model::machine::ArmSetup;
 use dualarm_model::regressor::Parameters;
 use dualarm_model::spatial::{Pose, Twist};
@@ -49,17 +52,19 @@ impl CmcController {
         }
     }
 
-    /// One control period towards the desired object motion, written into `out` (every field).
+    /// One control period towards the desired object motion, written into `out` (every field);
+    /// `frames` is storage for the arms' body frames, written before it is read.
     pub fn tick(
         &self,
         state: &mut CmcState,
         m: &[ArmMeasurements; 2],
         desired: &ObjectDesired,
+        frames: &mut [BodyFrames; 2],
         out: &mut DualTick,
     ) {
         let qd = [0, 1].map(|i| self.arms[i].joint_rates(&mut state.arms[i], &m[i]));
-        let frames = frames(&self.arms, m);
-        let k = flanges(&self.arms, &frames);
+        body_frames(&self.arms, m, frames);
+        let k = flanges(&self.arms, frames);
         let o = estimate_object(&k, &qd, self.object.grasp_inverse());
         let arm_feedback = if self.arm_feedback {
             // c_i = λ J_i(q_i)(q_d,i − q_i) with the q_d this tick's q̇_r will use, moved to {O}.
@@ -105,6 +110,8 @@ pub struct Cmc {
     pub controller: CmcController,
     /// Its memory.
     pub state: CmcState,
+    /// Storage for the arms' body frames within a tick (every entry written before it is read).
+    frames: [BodyFrames; 2],
 }
 
 impl Cmc {
@@ -126,13 +133,18 @@ impl Cmc {
             arm_feedback: gains.object.arm_feedback,
         };
         let state = controller.start(first, &[a.1, b.1], theta);
-        Ok(Self { controller, state })
+        Ok(Self {
+            controller,
+            state,
+            frames: Default::default(),
+        })
     }
 }
 
 impl DualArmController for Cmc {
     fn tick_into(&mut self, m: &[ArmMeasurements; 2], desired: &ObjectDesired, out: &mut DualTick) {
-        self.controller.tick(&mut self.state, m, desired, out);
+        self.controller
+            .tick(&mut self.state, m, desired, &mut self.frames, out);
     }
 
     fn estimates(&mut self) -> (&mut [ArmControllerState; 2], Option<&mut Parameters>) {

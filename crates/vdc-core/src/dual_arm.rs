@@ -58,12 +58,16 @@ impl DualTick {
     }
 }
 
-/// Each arm's body frames at the measured angles: they serve the flanges' kinematics
-/// ([`flanges`]) and then the arm's own tick.
-pub(crate) fn frames(arms: &[ArmController; 2], m: &[ArmMeasurements; 2]) -> [BodyFrames; 2] {
-    // An array literal, not `map`, and returned alone: each frame (3 kB) is built in its place,
-    // not moved there.
-    [arms[0].model.frames(&m[0].q), arms[1].model.frames(&m[1].q)]
+/// Each arm's body frames at the measured angles, written into `out`: they serve the flanges'
+/// kinematics ([`flanges`]) and then the arm's own tick.
+pub(crate) fn body_frames(
+    arms: &[ArmController; 2],
+    m: &[ArmMeasurements; 2],
+    out: &mut [BodyFrames; 2],
+) {
+    for ((arm, m), f) in arms.iter().zip(m).zip(out) {
+        arm.model.frames_into(&m.q, f);
+    }
 }
 
 /// Each arm's flange pose and flange-axes Jacobian from its body `frames`.

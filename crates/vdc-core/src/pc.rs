@@ -6,11 +6,14 @@
 //! arm's do.
 
 use crate::arm_controller::{ArmController, ArmControllerState, ArmEstimates, FlangeCommand};
-use crate::dual_arm::{DualArmController, DualTick, estimate_object, flanges, frames, quaternion};
+use crate::dual_arm::{
+    DualArmController, DualTick, body_frames, estimate_object, flanges, quaternion,
+};
 use crate::gains::ControllerSpec;
 use crate::nominal::{Payload, arm_controller, initial_object};
 use crate::object_controller::{ObjectDesired, ObjectTick};
 use dualarm_model::ArmMeasurements;
+use dualarm_model::arm_model::BodyFrames;
 use dualarm_model::machine::ArmSetup;
 use dualarm_model::regressor::Parameters;
 use dualarm_model::spatial::{Pose, Wrench, join};
@@ -39,17 +42,19 @@ impl PcController {
         }
     }
 
-    /// One control period towards the desired object motion, written into `out` (every field).
+    /// One control period towards the desired object motion, written into `out` (every field);
+    /// `frames` is storage for the arms' body frames, written before it is read.
     pub fn tick(
         &self,
         state: &mut PcState,
         m: &[ArmMeasurements; 2],
         desired: &ObjectDesired,
+        frames: &mut [BodyFrames; 2],
         out: &mut DualTick,
     ) {
         let qd = [0, 1].map(|i| self.arms[i].joint_rates(&mut state.arms[i], &m[i]));
-        let frames = frames(&self.arms, m);
-        let k = flanges(&self.arms, &frames);
+        body_frames(&self.arms, m, frames);
+        let k = flanges(&self.arms, frames);
         let o = estimate_object(&k, &qd, &self.grasp.map(|g| g.inverse()));
         let target = Pose::new(desired.rotation, desired.position);
         out.object = ObjectTick::default();
@@ -85,6 +90,8 @@ pub struct Pc {
     pub controller: PcController,
     /// Its memory.
     pub state: PcState,
+    /// Storage for the arms' body frames within a tick (every entry written before it is read).
+    frames: [BodyFrames; 2],
 }
 
 /// What each arm of a PC carries in its last body.
@@ -127,13 +134,18 @@ impl Pc {
             grasp,
         };
         let state = controller.start(first, &[a.1, b.1]);
-        Self { controller, state }
+        Self {
+            controller,
+            state,
+            frames: Default::default(),
+        }
     }
 }
 
 impl DualArmController for Pc {
     fn tick_into(&mut self, m: &[ArmMeasurements; 2], desired: &ObjectDesired, out: &mut DualTick) {
-        self.controller.tick(&mut self.state, m, desired, out);
+        self.controller
+            .tick(&mut self.state, m, desired, &mut self.frames, out);
     }
 
     fn estimates(&mut self) -> (&mut [ArmControllerState; 2], Option<&mut Parameters>) {
