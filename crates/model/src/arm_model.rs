@@ -413,6 +413,19 @@ impl ArmModel {
     ) -> ([Twist; BODIES], [Twist; BODIES]) {
         let mut twist = [Twist::zeros(); BODIES];
         let mut required = [Twist::zeros(); BODIES];
+        self.velocities_into(frames, qd, qr, &mut twist, &mut required);
+        (twist, required)
+    }
+
+    /// [`ArmModel::velocities`] written into `twist` and `required` (every entry).
+    pub fn velocities_into(
+        &self,
+        frames: &BodyFrames,
+        qd: &JointVector,
+        qr: &JointVector,
+        twist: &mut [Twist; BODIES],
+        required: &mut [Twist; BODIES],
+    ) {
         for (b, body) in self.bodies.iter().enumerate() {
             let c = frames.coordinates[b];
             let s = body.axis.unit();
@@ -426,7 +439,6 @@ impl ArmModel {
             twist[b] = v + s * (c.d1 * qd[body.joint]);
             required[b] = vr + s * (c.d1 * qr[body.joint]);
         }
-        (twist, required)
     }
 
     /// Each link's frame in the arm's base frame at `q`: the links alone (the cylinder bodies hang

@@ -233,7 +233,10 @@ impl ArmController {
         let qr = state.reference.qd + (desired_angles - q) * self.joint_gain;
 
         // Forward recursion of V and V_r in one pass (§1.6).
-        let (twist, required) = self.model.velocities(frames, &qd, &qr);
+        let mut twist = [Twist::zeros(); BODIES];
+        let mut required = [Twist::zeros(); BODIES];
+        self.model
+            .velocities_into(frames, &qd, &qr, &mut twist, &mut required);
         for ((rate, filter), r) in out
             .required_twist_rates
             .iter_mut()
@@ -272,12 +275,12 @@ impl ArmController {
         {
             adaptation.update(estimate, s, dt);
         }
-        let forces = backward_recursion(&self.model, frames, &out.required_net_forces, tip);
+        let torques = backward_recursion(&self.model, frames, &out.required_net_forces, tip);
 
         out.joint_rates = qd;
         out.desired_angles = desired_angles;
         out.required_rates = qr;
-        out.required_torques = forces.joint_torques;
+        out.required_torques = torques;
         out.reference_residual = state.reference.residual;
         for j in 0..DOF {
             let l = lever(&self.model, j, &frames.triangles);
@@ -288,7 +291,7 @@ impl ArmController {
                 pa: state.pressure[j][0].step(m.pressures[j][0]),
                 pb: state.pressure[j][1].step(m.pressures[j][1]),
                 xdot_required: l * qr[j],
-                force_required: forces.joint_torques[j] / l,
+                force_required: torques[j] / l,
                 supply: m.supply,
             };
             let a = self.actuators[j].tick(&mut state.actuators[j], &input, dt);

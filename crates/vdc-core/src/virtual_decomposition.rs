@@ -20,15 +20,6 @@ use dualarm_model::regressor::{Parameters, regressor_products};
 use dualarm_model::spatial::{Twist, Wrench};
 use nalgebra::{Vector3, Vector6};
 
-/// The required forces of one arm at one instant.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct RequiredForces {
-    /// Required force F_r transmitted into each body through its joint, in its frame.
-    pub transmitted: [Wrench; BODIES],
-    /// Required generalised force of each joint (N·m).
-    pub joint_torques: JointVector,
-}
-
 /// Eq. (21) for every body: F*_r,b = Y_b θ̂_b + K_b (V_r,b − V_b), with ω_b from the measured
 /// `twist` V_b, g_b from the body's pose in `frames` and K_b diagonal (`gains`, its diagonal),
 /// written into `net`; each body's adaptation signal s_b = Y_bᵀ (V_r − V) is written into
@@ -104,15 +95,15 @@ impl Eq21<'_> {
     }
 }
 
-/// The backward recursion of §1.7 and the required joint torques, for required net forces `net`
-/// at the bodies' `frames` (their poses in their parents and the triangles), and the required tip
-/// wrench `tip`.
+/// The backward recursion of §1.7 for required net forces `net` at the bodies' `frames` (their
+/// poses in their parents and the triangles) and the required tip wrench `tip`, and its result:
+/// the required joint torques. The forces each joint transmits are its working storage.
 pub fn backward_recursion(
     model: &ArmModel,
     frames: &BodyFrames,
     net: &[Wrench; BODIES],
     tip: &Wrench,
-) -> RequiredForces {
+) -> JointVector {
     let bodies = model.bodies();
     let mut transmitted = *net;
     transmitted[DOF - 1] += wrench_to_parent(&model.flange, tip);
@@ -140,8 +131,5 @@ pub fn backward_recursion(
         };
         joint_torques[body.joint] += rate * along;
     }
-    RequiredForces {
-        transmitted,
-        joint_torques,
-    }
+    joint_torques
 }

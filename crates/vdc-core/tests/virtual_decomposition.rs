@@ -44,7 +44,7 @@ fn vdc_recursion_with_exact_parameters_is_the_inverse_dynamics() {
         let v = &m.tree.twist;
         let (net, _) = net_forces(&arm, &f, v, v, &m.tree.accel, &theta, &gains);
         let tip = Wrench::new(120.0, -40.0, 900.0, 30.0, -15.0, 60.0);
-        let vdc = backward_recursion(&arm, &f, &net, &tip).joint_torques;
+        let vdc = backward_recursion(&arm, &f, &net, &tip);
         let id =
             arm.inverse_dynamics(&q, &qd, &qdd, true) + arm.jacobian_flange(&q).transpose() * tip;
         assert!(
@@ -146,8 +146,8 @@ fn virtual_power_flows_of_all_cuts_sum_to_zero() {
         let body_power: f64 = (0..BODIES)
             .map(|b| (required[b] - twist[b]).dot(&(net_r[b] - net[b])))
             .sum();
-        let tau_r = backward_recursion(&arm, &frames, &net_r, &tip_r).joint_torques;
-        let tau = backward_recursion(&arm, &frames, &net, &tip).joint_torques;
+        let tau_r = backward_recursion(&arm, &frames, &net_r, &tip_r);
+        let tau = backward_recursion(&arm, &frames, &net, &tip);
         let j = arm.jacobian_flange(&q);
         let joint_power = (qr - qd).dot(&(tau_r - tau));
         let tip_power = (j * (qr - qd)).dot(&(tip_r - tip));
