@@ -77,6 +77,32 @@ pub fn pseudo_inverse_from(
     })
 }
 
+/// W⁻¹ Jᵀ core⁻¹ r from `wjt` = W⁻¹ Jᵀ and the factor of the symmetric core (J W⁻¹ Jᵀ + μ² I),
+/// without the matrix: two substitutions of one vector and one product, where
+/// [`pseudo_inverse_from`] substitutes six columns; zeros without a factor.
+pub fn pseudo_inverse_times(
+    core: Option<&Cholesky<6>>,
+    wjt: &nalgebra::SMatrix<f64, 7, 6>,
+    r: &Vector6<f64>,
+) -> JointVector {
+    core.map_or_else(JointVector::zeros, |c| wjt * c.back(&c.forward(r)))
+}
+
+/// [`regularised_pseudo_inverse`]`(j, w_inv, mu2) r`, as [`pseudo_inverse_times`] forms it.
+pub fn regularised_pseudo_inverse_times(
+    j: &Jacobian,
+    w_inv: &JointVector,
+    mu2: f64,
+    r: &Vector6<f64>,
+) -> JointVector {
+    let wjt = weighted_transpose(j, w_inv);
+    pseudo_inverse_times(
+        Cholesky::new(j * wjt + Matrix6::identity() * mu2).as_ref(),
+        &wjt,
+        r,
+    )
+}
+
 /// The damped pseudo-inverse Jᵀ (J Jᵀ + λ² I)⁻¹ of a 6 × 7 Jacobian.
 pub fn damped_pseudo_inverse(j: &Jacobian, damping: f64) -> nalgebra::SMatrix<f64, 7, 6> {
     regularised_pseudo_inverse(j, &JointVector::repeat(1.0), damping * damping)

@@ -12,13 +12,12 @@
 //! Joint-level required rates follow as q̇_r = q̇_d + λ_q (q_d − q).
 
 use dualarm_model::arm_model::ArmModel;
-use dualarm_model::body_tree::{DOF, Jacobian, JointVector};
+use dualarm_model::body_tree::{Jacobian, JointVector};
 use dualarm_model::cholesky::Cholesky;
 use dualarm_model::ik::{
-    pose_error, pseudo_inverse_from, regularised_pseudo_inverse, weighted_transpose,
+    pose_error, pseudo_inverse_times, regularised_pseudo_inverse_times, weighted_transpose,
 };
 use dualarm_model::spatial::{Pose, Twist};
-use nalgebra::SMatrix;
 
 /// Settings of the redundancy resolution.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -35,8 +34,12 @@ pub struct RedundancySettings {
     pub pose_gain: f64,
 }
 
-/// The weighted, damped pseudo-inverse J^#.
-pub fn weighted_pseudo_inverse(j: &Jacobian, s: &RedundancySettings) -> SMatrix<f64, DOF, 6> {
+/// J^# r for the weighted, damped pseudo-inverse J^#, without forming J^#.
+pub fn weighted_pseudo_inverse_times(
+    j: &Jacobian,
+    s: &RedundancySettings,
+    r: &Twist,
+) -> JointVector {
     let threshold2 = s.damping_threshold.powi(2);
     let w_inv = s.weights.map(|w| 1.0 / w);
     let wjt = weighted_transpose(j, &w_inv);
@@ -48,7 +51,7 @@ pub fn weighted_pseudo_inverse(j: &Jacobian, s: &RedundancySettings) -> SMatrix<
     if let Some(c) = Cholesky::new(j * wjt)
         && c.inverse_trace() * w_inv.max() * threshold2 <= 1.0
     {
-        return pseudo_inverse_from(Some(&c), &wjt);
+        return pseudo_inverse_times(Some(&c), &wjt, r);
     }
     // Otherwise the exact test: σ_min ≥ σ_0 exactly when J Jᵀ − σ_0² I is positive
     // semi-definite, a 6 × 6 Cholesky, and the SVD (a third of a tick) only below.
@@ -60,7 +63,7 @@ pub fn weighted_pseudo_inverse(j: &Jacobian, s: &RedundancySettings) -> SMatrix<
         let sigma = j.singular_values().min();
         s.damping_max.powi(2) * (1.0 - (sigma / s.damping_threshold).powi(2)).max(0.0)
     };
-    regularised_pseudo_inverse(j, &w_inv, mu2)
+    regularised_pseudo_inverse_times(j, &w_inv, mu2, r)
 }
 
 /// The desired joint motion and its task residual.
@@ -120,10 +123,9 @@ impl JointReference {
         s: &RedundancySettings,
         dt: f64,
     ) {
-        let jp = weighted_pseudo_inverse(j, s);
         // J^# v + (I − J^# J) p without forming the projector: J^# (v − J p) + p.
         let pull = (posture - self.q) * s.posture_gain;
-        self.qd = jp * (v - j * pull) + pull;
+        self.qd = weighted_pseudo_inverse_times(j, s, &(v - j * pull)) + pull;
         self.residual = (j * self.qd - v).norm();
         self.q += self.qd * dt;
     }

@@ -4,7 +4,7 @@
 
 use dualarm_model::ik::regularised_pseudo_inverse;
 use dualarm_model::{Jacobian, JointVector};
-use dualarm_vdc_core::joint_reference::{RedundancySettings, weighted_pseudo_inverse};
+use dualarm_vdc_core::joint_reference::{RedundancySettings, weighted_pseudo_inverse_times};
 use nalgebra::{Matrix6, SMatrix, Vector6};
 
 /// J = U diag(σ) V₆ᵀ with orthonormal U (6 × 6) and V₆ (7 × 6) from QR of fixed matrices.
@@ -14,6 +14,18 @@ fn jacobian(sigma: &Vector6<f64>) -> Jacobian {
     let u = a.qr().q();
     let v = b.qr().q().fixed_columns::<6>(0).into_owned();
     u * Matrix6::from_diagonal(sigma) * v.transpose()
+}
+
+/// J^# column by column, as the IK applies it to one vector at a time.
+fn weighted_pseudo_inverse(j: &Jacobian, s: &RedundancySettings) -> SMatrix<f64, 7, 6> {
+    let mut jp = SMatrix::<f64, 7, 6>::zeros();
+    for k in 0..6 {
+        jp.set_column(
+            k,
+            &weighted_pseudo_inverse_times(j, s, &Vector6::from_fn(|i, _| f64::from(i == k))),
+        );
+    }
+    jp
 }
 
 fn settings() -> RedundancySettings {
