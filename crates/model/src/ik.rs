@@ -48,11 +48,18 @@ pub fn regularised_pseudo_inverse(
     w_inv: &JointVector,
     mu2: f64,
 ) -> nalgebra::SMatrix<f64, 7, 6> {
+    let (core, wjt) = regularised_core(j, w_inv, mu2);
+    pseudo_inverse_from(core.as_ref(), &wjt)
+}
+
+/// The factor of the core J W⁻¹ Jᵀ + μ² I (none where it is not positive definite) and W⁻¹ Jᵀ.
+fn regularised_core(
+    j: &Jacobian,
+    w_inv: &JointVector,
+    mu2: f64,
+) -> (Option<Cholesky<6>>, nalgebra::SMatrix<f64, 7, 6>) {
     let wjt = weighted_transpose(j, w_inv);
-    pseudo_inverse_from(
-        Cholesky::new(j * wjt + Matrix6::identity() * mu2).as_ref(),
-        &wjt,
-    )
+    (Cholesky::new(j * wjt + Matrix6::identity() * mu2), wjt)
 }
 
 /// W⁻¹ Jᵀ for the diagonal `w_inv` = W⁻¹, row by row: the diagonal's product without its
@@ -95,12 +102,8 @@ pub fn regularised_pseudo_inverse_times(
     mu2: f64,
     r: &Vector6<f64>,
 ) -> JointVector {
-    let wjt = weighted_transpose(j, w_inv);
-    pseudo_inverse_times(
-        Cholesky::new(j * wjt + Matrix6::identity() * mu2).as_ref(),
-        &wjt,
-        r,
-    )
+    let (core, wjt) = regularised_core(j, w_inv, mu2);
+    pseudo_inverse_times(core.as_ref(), &wjt, r)
 }
 
 /// The damped pseudo-inverse Jᵀ (J Jᵀ + λ² I)⁻¹ of a 6 × 7 Jacobian.

@@ -1,5 +1,6 @@
 //! Numbers of L trees side by side, for one pass of a recursion over trees of one structure (the
-//! two arms of a machine).
+//! two arms of a machine), or of L bodies side by side in one body's formula (eq. (21)'s regressor
+//! products, [`crate::regressor::regressor_products`]).
 //!
 //! Every operation is IEEE's on each lane, so a lane's result is the one-tree code's bit for bit
 //! when the operations come in the same order; laid side by side, a compiler issues one vector

@@ -140,9 +140,9 @@ where
 /// Y(V_r, V̇_r, ω, g) of docs/theory.md §1.4.
 pub fn regressor(vr: &Twist, dvr: &Twist, omega: &Vector3<f64>, g: &Vector3<f64>) -> Regressor {
     let mut y = Regressor::zeros();
-    let y3 = |v: &Vector3<f64>| [v.x, v.y, v.z];
-    let y6 = |v: &Twist| std::array::from_fn(|i| v[i]);
-    let values = entries(&y6(vr), &y6(dvr), &y3(omega), &y3(g));
+    let three = |v: &Vector3<f64>| [v.x, v.y, v.z];
+    let six = |v: &Twist| std::array::from_fn(|i| v[i]);
+    let values = entries(&six(vr), &six(dvr), &three(omega), &three(g));
     for (&(r, c), v) in STRUCTURE.iter().zip(values) {
         y[(r, c)] = v;
     }

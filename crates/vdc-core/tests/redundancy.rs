@@ -43,6 +43,17 @@ fn no_damping_above_the_threshold() {
     let j = jacobian(&Vector6::new(1.2, 0.9, 0.7, 0.4, 0.2, 0.0501));
     let jp = weighted_pseudo_inverse(&j, &settings());
     assert!((j * jp - Matrix6::identity()).norm() < 1e-10);
+    // Well clear of σ_0, where the factor's trace bound proves it without the exact test, with
+    // unequal weights: W⁻¹ Jᵀ (J W⁻¹ Jᵀ)⁻¹ as the matrix form gives it.
+    let s = RedundancySettings {
+        weights: JointVector::from_fn(|i, _| 1.0 + 0.5 * i as f64),
+        ..settings()
+    };
+    let j = jacobian(&Vector6::new(1.2, 0.9, 0.8, 0.7, 0.6, 0.5));
+    let jp = weighted_pseudo_inverse(&j, &s);
+    let expect = regularised_pseudo_inverse(&j, &s.weights.map(|w| 1.0 / w), 0.0);
+    assert!((jp - expect).norm() < 1e-12 * expect.norm());
+    assert!((j * jp - Matrix6::identity()).norm() < 1e-10);
 }
 
 #[test]
